@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.22)
+project(nbv_explorer VERSION 0.1.0 LANGUAGES CXX)
+
+option(NBV_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(NBV_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+option(NBV_BUILD_APPS "Build the nbv command-line tool" ON)
+option(NBV_BUILD_ROS "Build the ROS 1 node (needs roscpp)" OFF)
+option(NBV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(NBV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(NbvModule)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Source-tree data (scenes, robots, configs) is found through this path at run time unless
+# NBV_DATA_DIR is set in the environment; installed builds use the install prefix.
+set(NBV_SOURCE_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(NBV_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# Modules in dependency order (see docs/ARCHITECTURE.md). A module directory is added only once
+# it has a CMakeLists.txt, so partial checkouts still configure.
+set(NBV_MODULES core scene sensor sensor_sim robot map views evaluation scoring planning exploration io)
+foreach(m ${NBV_MODULES})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/libs/${m}/CMakeLists.txt)
+    add_subdirectory(libs/${m})
+  endif()
+endforeach()
+
+if(NBV_BUILD_APPS)
+  add_subdirectory(apps/nbv)
+endif()
+if(NBV_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(NBV_BUILD_BENCHMARKS AND NOT NBV_SANITIZE)
+  add_subdirectory(benchmarks)
+endif()
+if(NBV_BUILD_ROS)
+  add_subdirectory(ros)
+endif()
+
+include(NbvPackage)

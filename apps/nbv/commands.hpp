@@ -1,0 +1,19 @@
+#pragma once
+// Each subcommand lives in cmd_<name>.cpp and registers itself on the root app. The CLI only wires
+// library calls together; no algorithm lives here.
+#include <CLI/CLI.hpp>
+
+namespace nbv::cli {
+
+/// Exit codes: 0 success, 1 the run failed (planner error, ...), 2 bad input (file, field, value).
+enum ExitCode : int { kOk = 0, kRunFailed = 1, kBadInput = 2 };
+
+void registerScenes(CLI::App& app);
+void registerRender(CLI::App& app);
+void registerBenchMap(CLI::App& bench);
+void registerEvaluate(CLI::App& app);
+void registerBenchEval(CLI::App& bench);
+void registerExplore(CLI::App& app);
+void registerReport(CLI::App& app);
+
+}  // namespace nbv::cli

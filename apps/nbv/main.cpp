@@ -1,0 +1,50 @@
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "commands.hpp"
+#include "nbv/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"nbv: autonomous next-best-view scene exploration (Santos et al. 2020)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "nbv 0.1.0");
+  auto* bench = app.add_subcommand("bench", "side-by-side benchmarks against library baselines");
+  (void)bench;
+#ifdef NBV_CMD_SCENES
+  nbv::cli::registerScenes(app);
+#endif
+#ifdef NBV_CMD_RENDER
+  nbv::cli::registerRender(app);
+#endif
+#ifdef NBV_CMD_BENCH_MAP
+  nbv::cli::registerBenchMap(*bench);
+#endif
+#ifdef NBV_CMD_EVALUATE
+  nbv::cli::registerEvaluate(app);
+#endif
+#ifdef NBV_CMD_BENCH_EVAL
+  nbv::cli::registerBenchEval(*bench);
+#endif
+#ifdef NBV_CMD_EXPLORE
+  nbv::cli::registerExplore(app);
+#endif
+#ifdef NBV_CMD_REPORT
+  nbv::cli::registerReport(app);
+#endif
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a subcommand's own exit code (see ExitCode)
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : nbv::cli::kBadInput;
+  } catch (const nbv::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return nbv::cli::kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return nbv::cli::kRunFailed;
+  }
+  return 0;
+}

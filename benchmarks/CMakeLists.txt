@@ -1,0 +1,12 @@
+find_package(benchmark REQUIRED)
+# Each bench_<module>.cpp is a Google Benchmark executable; add them below as modules land.
+file(GLOB _benches ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(b ${_benches})
+  get_filename_component(name ${b} NAME_WE)
+  string(REPLACE "bench_" "" module ${name})
+  if(TARGET nbv_${module})
+    add_executable(${name} ${b})
+    target_link_libraries(${name} PRIVATE nbv::${module} benchmark::benchmark)
+    target_compile_definitions(${name} PRIVATE NBV_SOURCE_DIR="${NBV_SOURCE_DATA_DIR}")
+  endif()
+endforeach()

@@ -1,0 +1,36 @@
+# nbv_add_module(NAME SOURCES src... PUBLIC_DEPS ... PRIVATE_DEPS ...)
+# Creates library target nbv_<NAME> with alias nbv::<NAME>, public headers under
+# libs/<NAME>/include, the project's warning set, and registers it for export.
+function(nbv_add_module NAME)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(nbv_${NAME} ${ARG_SOURCES})
+  add_library(nbv::${NAME} ALIAS nbv_${NAME})
+  set_target_properties(nbv_${NAME} PROPERTIES EXPORT_NAME ${NAME} OUTPUT_NAME nbv_${NAME})
+  target_include_directories(nbv_${NAME} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:include>)
+  target_link_libraries(nbv_${NAME} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  nbv_set_warnings(nbv_${NAME})
+  set_property(GLOBAL APPEND PROPERTY NBV_EXPORTED_TARGETS nbv_${NAME})
+  install(DIRECTORY include/ DESTINATION include)
+endfunction()
+
+function(nbv_set_warnings TARGET)
+  target_compile_options(${TARGET} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+    -Wno-deprecated-copy)
+endfunction()
+
+# nbv_add_test(NAME SOURCES ... DEPS ...): one GoogleTest executable, its cases registered in ctest
+# with the label "unit" (run again under the sanitizers) unless LABELS says otherwise.
+function(nbv_add_test NAME)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${NAME} ${ARG_SOURCES})
+  target_link_libraries(${NAME} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${NAME} PRIVATE NBV_SOURCE_DIR="${NBV_SOURCE_DATA_DIR}")
+  nbv_set_warnings(${NAME})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  gtest_discover_tests(${NAME} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60
+    ENVIRONMENT "NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}")
+endfunction()

@@ -1,0 +1,7 @@
+nbv_add_module(core
+  SOURCES src/types.cpp src/error.cpp src/rng.cpp src/parallel.cpp src/yaml.cpp src/ply.cpp
+          src/data_path.cpp
+  PUBLIC_DEPS Eigen3::Eigen yaml-cpp Threads::Threads)
+target_compile_definitions(nbv_core PRIVATE
+  NBV_SOURCE_DATA_DIR="${NBV_SOURCE_DATA_DIR}"
+  NBV_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/share/nbv")

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian package nbv-explorer needs. Idempotent: when everything is present it
+# only checks and returns. Run as root (CI and the quick start do); otherwise it uses sudo.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev libembree-dev libassimp-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libspdlog-dev libfmt-dev liburdfdom-dev liburdfdom-headers-dev liborocos-kdl-dev
+  liboctomap-dev libompl-dev libfcl-dev libccd-dev libboost-dev libboost-serialization-dev
+  libboost-filesystem-dev libboost-system-dev libboost-program-options-dev libtbb-dev libpng-dev
+  zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
+)
+# Browser tests (the report) need chromium and npm. The image may already carry a Node.js build
+# that conflicts with Debian's npm package, so Debian's is installed only when npm is absent.
+PACKAGES+=(chromium)
+if ! command -v npm >/dev/null 2>&1; then PACKAGES+=(nodejs npm); fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "setup: done"

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Quick start, command 2: install what is missing, build, and run the whole test suite:
+#   1. Release build, every ctest test (unit, integration, browser);
+#   2. a second build under AddressSanitizer + UndefinedBehaviorSanitizer running the unit tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+JOBS=${NBV_JOBS:-$(nproc)}
+
+echo "== release build"
+bash scripts/build.sh
+echo "== release tests"
+(cd build && ctest --output-on-failure -j "$JOBS" --timeout 600)
+
+echo "== sanitizer build (ASan + UBSan)"
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNBV_SANITIZE=ON \
+  -DNBV_BUILD_BENCHMARKS=OFF -DNBV_BUILD_APPS=OFF >/dev/null
+cmake --build build-asan -j "$JOBS"
+echo "== sanitizer tests (unit)"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+(cd build-asan && ctest --output-on-failure -j "$JOBS" -L unit --timeout 900)

@@ -1,0 +1,10 @@
+# One test executable per module under unit/<module>/, plus integration tests.
+file(GLOB _unit_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
+foreach(d ${_unit_dirs})
+  if(EXISTS ${d}/CMakeLists.txt)
+    add_subdirectory(${d})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt AND NOT NBV_SANITIZE)
+  add_subdirectory(integration)
+endif()
