@@ -1,0 +1,128 @@
+#pragma once
+// The occupancy map of the paper's section 3.1: OctoMap's probabilistic semantics over a bounded
+// exploration volume, fed by clouds clipped to a larger point-cloud filter volume. Two backends
+// sit behind this interface: "octomap" (octomap::OcTree, the reference) and "fast" (our dense
+// grid, the default). No OctoMap type appears in this header (DESIGN.md example 8).
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nbv/core/point_cloud.hpp"
+#include "nbv/core/yaml.hpp"
+#include "nbv/map/voxel_grid.hpp"
+
+namespace nbv::map {
+
+/// Map parameters. Probabilities are OctoMap's defaults.
+struct MapConfig {
+  std::string backend = "fast";   ///< "fast" or "octomap"
+  double resolution_m = 0.04;     ///< paper Table 1
+  /// Side of the point-cloud filter volume relative to the exploration volume's side, about the
+  /// same centre. 2.0 follows the paper's Fig. 3 caption ("each side is two times bigger", i.e. 8x
+  /// the volume); the text's "five times larger" volume would be a side factor of 1.71. We take
+  /// the caption: rays from points up to half a volume side beyond each face still carve free
+  /// space inside, at 8x the memory of the exploration volume for the dense backend.
+  double filter_scale = 2.0;
+  double prob_hit = 0.7;
+  double prob_miss = 0.4;
+  double clamp_min = 0.1192;       ///< OctoMap's default 0.1192 (log-odds -2)
+  double clamp_max = 0.971;        ///< OctoMap's default 0.971 (log-odds 3.5)
+  double occupancy_threshold = 0.5;
+  std::optional<double> max_range_m;  ///< rays longer than this are truncated (free only); none = unlimited
+  /// Points farther than this from the sensor are treated as invalid ("absurdly far") and counted.
+  double absurd_range_m = 100.0;
+  unsigned threads = 0;            ///< fast backend integration threads (0 = all cores)
+
+  void validate(const std::string& where) const;
+};
+
+/// Reads a `map:` section; unknown keys and bad values are InputErrors naming the key.
+MapConfig loadMapConfig(const YamlReader& section);
+
+/// What happened to the points of one scan.
+struct IntegrationStats {
+  std::size_t points_in = 0;
+  std::size_t points_used = 0;            ///< inside the filter volume and valid
+  std::size_t dropped_invalid = 0;        ///< NaN, infinite or beyond absurd_range_m
+  std::size_t dropped_outside_filter = 0;
+  std::size_t truncated_max_range = 0;    ///< rays cut at max_range_m (free space only)
+};
+
+/// Voxel counts and volumes of the exploration volume.
+struct VolumeStats {
+  std::size_t voxels = 0, unknown = 0, free = 0, occupied = 0;
+  double voxel_volume_m3 = 0;
+  std::size_t known() const { return free + occupied; }
+  double knownFraction() const { return voxels ? double(known()) / double(voxels) : 0.0; }
+  double unknownVolume() const { return double(unknown) * voxel_volume_m3; }
+  double knownVolume() const { return double(known()) * voxel_volume_m3; }
+  double freeVolume() const { return double(free) * voxel_volume_m3; }
+  double occupiedVolume() const { return double(occupied) * voxel_volume_m3; }
+};
+
+/// Occupancy map of one exploration volume. Thread safety: const members may be called
+/// concurrently with each other; integrate() and load must not overlap any other call.
+class OccupancyMap {
+ public:
+  virtual ~OccupancyMap() = default;
+
+  /// Inserts one scan (OctoMap insertPointCloud semantics, discretize off): every valid point
+  /// inside the filter volume casts a ray from origin_W; voxels on the ray are updated free, the
+  /// endpoint voxel occupied, and a voxel holding an endpoint is updated as occupied only. Each
+  /// voxel is updated at most once per scan. An empty cloud is a no-op. Throws InputError when
+  /// origin_W is not finite or lies outside the filter volume.
+  virtual IntegrationStats integrate(const PointCloud& cloud) = 0;
+
+  /// State of any voxel; voxels outside the filter volume are Unknown.
+  virtual VoxelState state(const VoxelIndex& idx) const = 0;
+  VoxelState stateAt(const Vec3& p_W) const { return state(explorationGrid().indexOf(p_W)); }
+  /// Occupancy log-odds of a voxel, nullopt when unknown (for agreement tests).
+  virtual std::optional<float> logOdds(const VoxelIndex& idx) const = 0;
+
+  /// Voxels whose centres lie in the exploration volume.
+  const VoxelGrid& explorationGrid() const { return exploration_grid_; }
+  /// Voxels whose centres lie in the point-cloud filter volume (superset of the above).
+  const VoxelGrid& filterGrid() const { return filter_grid_; }
+  const Aabb& explorationVolume() const { return exploration_volume_; }
+  const Aabb& filterVolume() const { return filter_volume_; }
+  const MapConfig& config() const { return config_; }
+  double resolution() const { return config_.resolution_m; }
+
+  /// States of the exploration grid in its linear order, kept current by integrate().
+  virtual const std::vector<VoxelState>& explorationStates() const = 0;
+  /// Dense states of the whole filter grid in its linear order, when the backend keeps one
+  /// (the fast backend does; octomap returns nullptr). Lets ray casting skip virtual calls.
+  virtual const VoxelState* denseFilterStates() const { return nullptr; }
+
+  /// Unknown voxels of the exploration volume, in the grid's linear order.
+  std::vector<VoxelIndex> unknownVoxels() const;
+  VolumeStats stats() const;
+
+  /// Writes .bt (binary, max-likelihood states) or .ot (full log-odds), chosen by extension;
+  /// readable by octovis and octomap_server. InputError on an unknown extension or write failure.
+  virtual void save(const std::string& path) const = 0;
+  /// Writes the centres of the occupied voxels of the filter volume as a PLY point cloud.
+  void exportOccupiedPly(const std::string& path) const;
+
+  virtual std::string backendName() const = 0;
+
+ protected:
+  OccupancyMap(const MapConfig& config, const Aabb& exploration_volume);
+  MapConfig config_;
+  Aabb exploration_volume_, filter_volume_;
+  VoxelGrid exploration_grid_, filter_grid_;
+};
+
+/// A map of the configured backend; InputError on a bad config or an empty exploration volume.
+std::unique_ptr<OccupancyMap> makeOccupancyMap(const MapConfig& config, const Aabb& exploration_volume);
+
+/// Loads a .bt or .ot file into a map of the configured backend. The file is validated before
+/// OctoMap parses it (header, sizes, node nesting depth at most 16, stream length), and a file that
+/// fails is rejected whole with an InputError naming it. The file's resolution must equal the
+/// config's.
+std::unique_ptr<OccupancyMap> loadOccupancyMap(const std::string& file, const MapConfig& config,
+                                               const Aabb& exploration_volume);
+
+}  // namespace nbv::map

@@ -1,0 +1,99 @@
+#pragma once
+// A serial arm read from URDF (urdfdom), its kinematic chain in orocos-KDL, the camera mounted on
+// the tool flange, and simple per-link collision shapes for planning. KDL and urdfdom types stay
+// in the .cpp.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nbv/core/rng.hpp"
+#include "nbv/core/types.hpp"
+
+namespace nbv::robot {
+
+/// One collision primitive attached to a link, from the URDF's <collision> elements.
+/// Capsules are URDF cylinders with hemispherical caps (radius added at both ends), which bound
+/// the link more tightly than boxes while keeping distance tests cheap.
+struct CollisionShape {
+  enum class Type { Sphere, Capsule, Box };
+  Type type = Type::Sphere;
+  std::string link;              ///< link the shape is attached to
+  Isometry3 T_L_S = Isometry3::Identity();  ///< shape frame in link frame; capsule axis = z
+  double radius_m = 0;           ///< sphere, capsule
+  double length_m = 0;           ///< capsule: distance between the two cap centres
+  Vec3 size_m = Vec3::Zero();    ///< box: full extents
+};
+
+/// Inverse-kinematics options: seeded restarts from random configurations.
+struct IkOptions {
+  int max_restarts = 30;
+  double position_tolerance_m = 1e-6;
+  double orientation_tolerance_rad = 1e-6;
+  int max_iterations = 500;
+};
+
+/// Robot description file (robots/<name>.yaml): the URDF, the chain's base and tip links, and the
+/// hand-eye transform T_flange_camera.
+struct RobotConfig {
+  std::string urdf_file;       ///< absolute after loading
+  std::string base_link = "base_link";
+  std::string tip_link = "tool0";
+  Isometry3 T_F_C = Isometry3::Identity();  ///< camera optical frame in flange frame
+};
+
+/// Loads a robot description YAML; paths inside it are relative to the file. InputError on bad input.
+RobotConfig loadRobotConfig(const std::string& file);
+
+/// Kinematics of one arm placed in the world. Thread safety: all const members may be called
+/// concurrently (each call uses its own KDL solver instance).
+class RobotModel {
+ public:
+  /// Builds the chain base_link..tip_link from the URDF. InputError naming file and link when the
+  /// URDF cannot be parsed or the links do not form a chain.
+  RobotModel(const RobotConfig& config, const Isometry3& T_W_B);
+  ~RobotModel();
+  RobotModel(RobotModel&&) noexcept;
+  RobotModel& operator=(RobotModel&&) noexcept;
+
+  int dof() const;
+  const std::vector<std::string>& jointNames() const;
+  const VectorX& lowerLimits() const;
+  const VectorX& upperLimits() const;
+  bool withinLimits(const VectorX& q) const;
+  /// Uniform random configuration within the joint limits.
+  VectorX randomConfiguration(Rng& rng) const;
+
+  /// Flange pose in the world for joint vector q (size dof()).
+  Isometry3 flangePose(const VectorX& q) const;
+  /// Camera optical frame in the world: T_W_B * FK(q) * T_F_C.
+  Isometry3 cameraPose(const VectorX& q) const;
+
+  /// Joint vector placing the camera optical frame exactly at T_W_C (within IkOptions tolerances)
+  /// and within limits; nullopt when no solution was found. Tries `seed` first, then random
+  /// restarts drawn from rng. Among solutions found, the one closest to seed is returned.
+  std::optional<VectorX> inverseKinematics(const Isometry3& T_W_C, const VectorX& seed, Rng& rng,
+                                           const IkOptions& options = {}) const;
+
+  /// World poses of every link that carries collision shapes, in the order of linkNames().
+  std::vector<Isometry3> linkPoses(const VectorX& q) const;
+  const std::vector<std::string>& linkNames() const;
+  /// Collision shapes of all links (link names match linkNames()).
+  const std::vector<CollisionShape>& collisionShapes() const;
+  /// Pairs (i, j) of linkNames() indices that may collide (not adjacent in the chain).
+  const std::vector<std::pair<int, int>>& selfCollisionPairs() const;
+
+  /// An upper bound of the camera's distance from the base origin over all configurations
+  /// (sum of link lengths plus the mount), for sampling positions within reach.
+  double reachRadius() const;
+  const Isometry3& T_W_B() const;
+  const Isometry3& T_F_C() const;
+  void setT_F_C(const Isometry3& T_F_C);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nbv::robot

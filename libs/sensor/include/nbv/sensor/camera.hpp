@@ -1,0 +1,65 @@
+#pragma once
+// Pinhole depth camera model and its view frustum. The camera frame C is the optical frame
+// (REP-103: z forward, x right, y down). Range limits are on depth (z in C), as a structured-light
+// sensor reports it.
+
+#include <optional>
+
+#include "nbv/core/types.hpp"
+#include "nbv/core/yaml.hpp"
+
+namespace nbv::sensor {
+
+/// Intrinsics and range of a pinhole depth camera. Defaults: 640x480, 58 x 45 degrees FOV,
+/// 0.3 to 3.5 m (a structured-light RGB-D class sensor).
+struct CameraIntrinsics {
+  int width = 640;
+  int height = 480;
+  double fx = 0, fy = 0, cx = 0, cy = 0;  ///< pixels; set by fromFov or given explicitly
+  double min_range_m = 0.3;
+  double max_range_m = 3.5;
+
+  /// Focal lengths from horizontal/vertical FOV in degrees, principal point at the image centre.
+  static CameraIntrinsics fromFov(int width, int height, double hfov_deg, double vfov_deg,
+                                  double min_range_m = 0.3, double max_range_m = 3.5);
+  /// The documented default camera.
+  static CameraIntrinsics defaults() { return fromFov(640, 480, 58.0, 45.0); }
+
+  /// Direction in C through the centre of pixel (u, v) (pixel centres at integer + 0.5),
+  /// scaled so that z = 1.
+  Vec3 pixelRay(double u, double v) const;
+  /// Projects p_C to pixel coordinates (continuous); nullopt when behind the camera.
+  std::optional<Eigen::Vector2d> project(const Vec3& p_C) const;
+  double hfovRad() const;
+  double vfovRad() const;
+  /// Throws InputError naming the field when a value is unusable (non-positive size, fx, range...).
+  void validate(const std::string& where) const;
+};
+
+/// Reads a `camera:` section: width, height, then either fx/fy/cx/cy or hfov_deg/vfov_deg,
+/// min_range_m, max_range_m. Unknown keys are errors.
+CameraIntrinsics loadIntrinsics(const YamlReader& section);
+
+/// The camera's view volume in the world: image bounds and depth in [min_range, max_range].
+/// Thread safety: immutable after construction.
+class Frustum {
+ public:
+  Frustum(const CameraIntrinsics& intrinsics, const Isometry3& T_W_C);
+  /// True when p_W projects inside the image with depth in [min_range, max_range].
+  bool contains(const Vec3& p_W) const;
+  /// Same test for a point already in the camera frame.
+  bool containsCameraPoint(const Vec3& p_C) const;
+  /// World-frame bounding box of the frustum (its 8 corners), for culling.
+  Aabb boundingBox() const;
+  const Isometry3& T_W_C() const { return T_W_C_; }
+  const Isometry3& T_C_W() const { return T_C_W_; }
+  const CameraIntrinsics& intrinsics() const { return intr_; }
+
+ private:
+  CameraIntrinsics intr_;
+  Isometry3 T_W_C_, T_C_W_;
+  // Image-plane half-extents at z = 1, for a projection-free test.
+  double x_min_, x_max_, y_min_, y_max_;
+};
+
+}  // namespace nbv::sensor

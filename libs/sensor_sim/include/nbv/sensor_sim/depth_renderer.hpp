@@ -1,0 +1,68 @@
+#pragma once
+// Simulated RGB-D depth: one Embree ray per pixel against the scene, the Kinect axial noise model
+// of Nguyen, Izadi and Lovell (2012), sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 m, seeded.
+
+#include <string>
+#include <vector>
+
+#include "nbv/core/point_cloud.hpp"
+#include "nbv/core/rng.hpp"
+#include "nbv/core/yaml.hpp"
+#include "nbv/scene/ray_caster.hpp"
+#include "nbv/sensor/camera.hpp"
+
+namespace nbv::sensor_sim {
+
+/// Axial depth noise, sigma(z) = a + b (z - c)^2 metres. On by default.
+struct DepthNoise {
+  bool enabled = true;
+  double a_m = 0.0012;
+  double b_per_m = 0.0019;
+  double c_m = 0.4;
+  double sigma(double z_m) const { return a_m + b_per_m * (z_m - c_m) * (z_m - c_m); }
+};
+
+/// Reads a `noise:` section (enabled, a_m, b_per_m, c_m).
+DepthNoise loadDepthNoise(const YamlReader& section);
+
+/// Row-major depth image in metres; 0 means "no return" in the image only (never in a cloud).
+struct DepthImage {
+  int width = 0, height = 0;
+  std::vector<float> depth_m;
+  float at(int u, int v) const { return depth_m[static_cast<std::size_t>(v) * width + u]; }
+  std::size_t validCount() const;
+};
+
+/// One rendered frame: the depth image and the matching world-frame cloud.
+struct Frame {
+  Isometry3 T_W_C;
+  DepthImage depth;
+  PointCloud cloud;  ///< only pixels with a return; origin_W = camera optical centre
+};
+
+/// Renders depth frames of a scene. Thread safety: render() is const; concurrent calls are safe
+/// when each passes its own Rng.
+class DepthRenderer {
+ public:
+  DepthRenderer(const scene::RayCaster& caster, sensor::CameraIntrinsics intrinsics, DepthNoise noise,
+                unsigned threads = 0);
+  /// Renders from camera pose T_W_C. Pixels whose true depth is outside [min_range, max_range]
+  /// or that hit nothing give no point. Noise is drawn per pixel from a stream derived from rng,
+  /// so the result does not depend on the thread count.
+  Frame render(const Isometry3& T_W_C, Rng& rng) const;
+  const sensor::CameraIntrinsics& intrinsics() const { return intr_; }
+
+ private:
+  const scene::RayCaster& caster_;
+  sensor::CameraIntrinsics intr_;
+  DepthNoise noise_;
+  unsigned threads_;
+  std::vector<Vec3f> unit_rays_C_;  // per pixel, precomputed
+  std::vector<float> ray_z_;        // z component of each unit ray (depth = t * z)
+};
+
+/// Writes a 16-bit grayscale PNG of depth in millimetres (0 = no return). Throws InputError on
+/// write failure.
+void writeDepthPng(const std::string& path, const DepthImage& depth);
+
+}  // namespace nbv::sensor_sim
