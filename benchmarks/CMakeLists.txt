@@ -1,12 +1,8 @@
 find_package(benchmark REQUIRED)
-# Each bench_<module>.cpp is a Google Benchmark executable; add them below as modules land.
-file(GLOB _benches ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
-foreach(b ${_benches})
-  get_filename_component(name ${b} NAME_WE)
-  string(REPLACE "bench_" "" module ${name})
-  if(TARGET nbv_${module})
-    add_executable(${name} ${b})
-    target_link_libraries(${name} PRIVATE nbv::${module} benchmark::benchmark)
-    target_compile_definitions(${name} PRIVATE NBV_SOURCE_DIR="${NBV_SOURCE_DATA_DIR}")
-  endif()
+# Each module that has benchmarks adds them in benchmarks/<module>.cmake, e.g.
+#   add_executable(bench_map bench_map.cpp)
+#   target_link_libraries(bench_map PRIVATE nbv::map nbv::sensor_sim benchmark::benchmark)
+file(GLOB _bench_parts ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(part ${_bench_parts})
+  include(${part})
 endforeach()
