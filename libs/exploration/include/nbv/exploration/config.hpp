@@ -1,0 +1,52 @@
+#pragma once
+// Every parameter of an exploration run, one plain struct per component (DESIGN.md example 2).
+// The documented defaults are the initialisers here and in each component's config; the example
+// file configs/default.yaml lists them all.
+
+#include <cstdint>
+#include <string>
+
+#include "nbv/evaluation/view_evaluator.hpp"
+#include "nbv/map/occupancy_map.hpp"
+#include "nbv/planning/motion_planner.hpp"
+#include "nbv/scoring/score.hpp"
+#include "nbv/sensor/camera.hpp"
+#include "nbv/views/view_sampler.hpp"
+
+namespace nbv::exploration {
+
+/// When the loop stops (paper 3.6 and Fig. 1).
+struct StopConfig {
+  /// Stop after visiting a best pose whose Eq. 2 score is below this (paper: 0.1%).
+  double score_threshold = 0.001;
+  int max_iterations = 30;
+  /// Candidates tried in score order when planning to the best fails (paper Fig. 1).
+  int max_plan_attempts = 8;
+};
+
+/// Sensing while the arm moves (paper 4.1): a frame whenever the camera has moved this far or
+/// turned this much since the last frame, and always at the goal.
+struct SensingConfig {
+  double step_distance_m = 0.10;
+  double step_angle_deg = 10.0;
+  bool sense_while_moving = true;
+};
+
+/// The whole loop's configuration.
+struct ExplorationConfig {
+  std::uint64_t seed = 1;
+  map::MapConfig map;
+  sensor::CameraIntrinsics camera = sensor::CameraIntrinsics::defaults();
+  views::SamplingConfig sampling;
+  evaluation::EvaluationConfig evaluation;
+  scoring::ScoringConfig scoring;
+  planning::PlannerConfig planning;
+  StopConfig stop;
+  SensingConfig sensing;
+};
+
+/// Reads the `stop:` and `sensing:` sections (InputError naming the key on bad values).
+StopConfig loadStopConfig(const YamlReader& section);
+SensingConfig loadSensingConfig(const YamlReader& section);
+
+}  // namespace nbv::exploration

@@ -1,0 +1,28 @@
+#include "nbv/exploration/config.hpp"
+
+namespace nbv::exploration {
+
+StopConfig loadStopConfig(const YamlReader& r) {
+  r.rejectUnknownKeys({"score_threshold", "max_iterations", "max_plan_attempts"});
+  StopConfig c;
+  c.score_threshold = r.get("score_threshold", c.score_threshold);
+  c.max_iterations = r.get("max_iterations", c.max_iterations);
+  c.max_plan_attempts = r.get("max_plan_attempts", c.max_plan_attempts);
+  if (c.score_threshold < 0 || c.score_threshold > 1) r.fail("score_threshold", "must be in [0, 1]");
+  if (c.max_iterations < 1) r.fail("max_iterations", "must be at least 1");
+  if (c.max_plan_attempts < 1) r.fail("max_plan_attempts", "must be at least 1");
+  return c;
+}
+
+SensingConfig loadSensingConfig(const YamlReader& r) {
+  r.rejectUnknownKeys({"step_distance_m", "step_angle_deg", "sense_while_moving"});
+  SensingConfig c;
+  c.step_distance_m = r.get("step_distance_m", c.step_distance_m);
+  c.step_angle_deg = r.get("step_angle_deg", c.step_angle_deg);
+  c.sense_while_moving = r.get("sense_while_moving", c.sense_while_moving);
+  if (c.step_distance_m <= 0) r.fail("step_distance_m", "must be positive");
+  if (c.step_angle_deg <= 0) r.fail("step_angle_deg", "must be positive");
+  return c;
+}
+
+}  // namespace nbv::exploration

@@ -1,0 +1,59 @@
+#pragma once
+// The simulator's side of the loop's interfaces: an arm that moves exactly where it is told and a
+// depth camera rendering the ground-truth scene from the arm's current camera pose. The
+// ground-truth collision judge rides along the arm and checks every state it passes through.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nbv/exploration/interfaces.hpp"
+#include "nbv/judge/collision_judge.hpp"
+#include "nbv/robot/robot_model.hpp"
+#include "nbv/sensor_sim/depth_renderer.hpp"
+
+namespace nbv::simulation {
+
+/// A collision the judge found while the arm moved.
+struct CollisionEvent {
+  VectorX joints;
+  std::string link;
+};
+
+/// An ideal position-controlled arm. Every state it passes through is checked against the true
+/// scene by the judge (when given); collisions are counted, not prevented, so a run that collides
+/// still finishes and reports them.
+class SimulatedArm : public exploration::ArmInterface {
+ public:
+  SimulatedArm(const robot::RobotModel& robot, VectorX start_joints, const judge::CollisionJudge* judge);
+  VectorX joints() const override { return q_; }
+  exploration::ExecutionResult followPath(const std::vector<VectorX>& path,
+                                          const std::function<void(std::size_t)>& at_waypoint) override;
+  const std::vector<CollisionEvent>& collisions() const { return collisions_; }
+  std::size_t statesChecked() const { return states_checked_; }
+
+ private:
+  const robot::RobotModel& robot_;
+  VectorX q_;
+  const judge::CollisionJudge* judge_;
+  std::vector<CollisionEvent> collisions_;
+  std::size_t states_checked_ = 0;
+};
+
+/// Renders the scene from the arm's current camera pose; noise drawn from its own seeded stream.
+class SimulatedCamera : public exploration::CameraInterface {
+ public:
+  SimulatedCamera(const sensor_sim::DepthRenderer& renderer, const robot::RobotModel& robot,
+                  const exploration::ArmInterface& arm, std::uint64_t seed);
+  std::optional<PointCloud> capture() override;
+  std::size_t framesCaptured() const { return frames_; }
+
+ private:
+  const sensor_sim::DepthRenderer& renderer_;
+  const robot::RobotModel& robot_;
+  const exploration::ArmInterface& arm_;
+  Rng rng_;
+  std::size_t frames_ = 0;
+};
+
+}  // namespace nbv::simulation

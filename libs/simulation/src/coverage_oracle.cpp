@@ -1,0 +1,126 @@
+#include "nbv/simulation/coverage_oracle.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <optional>
+
+#include "nbv/core/parallel.hpp"
+#include "nbv/core/rng.hpp"
+#include "nbv/sensor_sim/depth_renderer.hpp"
+
+namespace nbv::simulation {
+
+OracleConfig loadOracleConfig(const YamlReader& r) {
+  r.rejectUnknownKeys({"n_poses", "max_attempts", "min_reach_m", "front_hemisphere", "seed"});
+  OracleConfig c;
+  c.n_poses = r.get("n_poses", c.n_poses);
+  c.max_attempts = r.get("max_attempts", c.max_attempts);
+  c.min_reach_m = r.get("min_reach_m", c.min_reach_m);
+  c.front_hemisphere = r.get("front_hemisphere", c.front_hemisphere);
+  c.seed = r.get("seed", c.seed);
+  if (c.n_poses < 1) r.fail("n_poses", "must be at least 1");
+  if (c.max_attempts < c.n_poses) r.fail("max_attempts", "must be at least n_poses");
+  if (c.min_reach_m < 0) r.fail("min_reach_m", "must not be negative");
+  return c;
+}
+
+namespace {
+
+/// Camera pose at `p` looking at `target` with a random roll: z toward the target, y = z x r.
+Isometry3 lookAt(const Vec3& p, const Vec3& target, Rng& rng) {
+  const Vec3 z = (target - p).normalized();
+  Vec3 y = z.cross(rng.unitVector());
+  while (y.norm() < 1e-6) y = z.cross(rng.unitVector());
+  y.normalize();
+  const Vec3 x = y.cross(z);
+  Isometry3 T = Isometry3::Identity();
+  T.linear().col(0) = x;
+  T.linear().col(1) = y;
+  T.linear().col(2) = z;
+  T.translation() = p;
+  return T;
+}
+
+}  // namespace
+
+CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const robot::RobotModel& robot,
+                                       const judge::CollisionJudge& judge,
+                                       const sensor::CameraIntrinsics& camera,
+                                       const map::MapConfig& map_config, const Aabb& volume,
+                                       const OracleConfig& cfg) {
+  map::MapConfig mc = map_config;
+  mc.backend = "fast";
+  auto truth = map::makeOccupancyMap(mc, volume);
+  sensor_sim::DepthNoise no_noise;
+  no_noise.enabled = false;
+  // Parallelism is across poses; each render then runs on one thread.
+  const sensor_sim::DepthRenderer renderer(caster, camera, no_noise, 1);
+
+  const Rng root(cfg.seed);
+  const Vec3 base = robot.T_W_B().translation();
+  const Vec3 front = robot.T_W_B().rotation().col(0);
+  const double reach = robot.reachRadius();
+  const VectorX seed_q = 0.5 * (robot.lowerLimits() + robot.upperLimits());
+
+  CoverageOracle oracle;
+  const unsigned threads = resolveThreadCount(0);
+  const std::size_t batch = 4 * threads;
+  std::size_t attempt = 0;
+  while (oracle.poses_used_ < static_cast<std::size_t>(cfg.n_poses) &&
+         attempt < static_cast<std::size_t>(cfg.max_attempts)) {
+    const std::size_t n = std::min<std::size_t>(batch, static_cast<std::size_t>(cfg.max_attempts) - attempt);
+    std::vector<std::optional<PointCloud>> clouds(n);
+    parallelFor(n, threads, [&](std::size_t k) {
+      Rng rng = root.fork(attempt + k);
+      // Uniform in the ball of the arm's reach, restricted like the view sampler.
+      Vec3 p;
+      for (;;) {
+        p = base + reach * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        const double r = (p - base).norm();
+        if (r > reach || r < cfg.min_reach_m) continue;
+        if (cfg.front_hemisphere && (p - base).dot(front) < 0) continue;
+        if (p.z() < base.z()) continue;
+        break;
+      }
+      const Vec3 target(rng.uniform(volume.min.x(), volume.max.x()), rng.uniform(volume.min.y(), volume.max.y()),
+                        rng.uniform(volume.min.z(), volume.max.z()));
+      if ((target - p).norm() < camera.min_range_m) return;
+      const Isometry3 T_W_C = lookAt(p, target, rng);
+      const auto q = robot.inverseKinematics(T_W_C, seed_q, rng);
+      if (!q || judge.collides(*q)) return;
+      Rng noise_rng = rng.fork(0);
+      clouds[k] = renderer.render(T_W_C, noise_rng).cloud;
+    });
+    for (std::size_t k = 0; k < n && oracle.poses_used_ < static_cast<std::size_t>(cfg.n_poses); ++k) {
+      if (!clouds[k]) continue;
+      truth->integrate(*clouds[k]);
+      ++oracle.poses_used_;
+    }
+    attempt += n;
+  }
+  if (oracle.poses_used_ < static_cast<std::size_t>(cfg.n_poses))
+    spdlog::warn("coverage oracle: only {} of {} poses reachable within {} attempts", oracle.poses_used_,
+                 cfg.n_poses, cfg.max_attempts);
+
+  oracle.grid_ = truth->explorationGrid();
+  const auto& states = truth->explorationStates();
+  oracle.observable_.resize(states.size());
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    oracle.observable_[i] = states[i] != map::VoxelState::Unknown;
+    oracle.observable_count_ += oracle.observable_[i];
+  }
+  return oracle;
+}
+
+double CoverageOracle::observableKnownFraction(const map::OccupancyMap& map) const {
+  if (observable_count_ == 0) return 0.0;
+  const auto& states = map.explorationStates();
+  if (states.size() != observable_.size())
+    throw std::logic_error("coverage oracle: map grid differs from the oracle's");
+  std::size_t known = 0;
+  for (std::size_t i = 0; i < states.size(); ++i)
+    known += observable_[i] && states[i] != map::VoxelState::Unknown;
+  return double(known) / double(observable_count_);
+}
+
+}  // namespace nbv::simulation

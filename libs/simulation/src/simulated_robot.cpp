@@ -1,0 +1,38 @@
+#include "nbv/simulation/simulated_robot.hpp"
+
+namespace nbv::simulation {
+
+SimulatedArm::SimulatedArm(const robot::RobotModel& robot, VectorX start_joints,
+                           const judge::CollisionJudge* judge)
+    : robot_(robot), q_(std::move(start_joints)), judge_(judge) {}
+
+exploration::ExecutionResult SimulatedArm::followPath(const std::vector<VectorX>& path,
+                                                      const std::function<void(std::size_t)>& at_waypoint) {
+  exploration::ExecutionResult result;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (!robot_.withinLimits(path[i])) {
+      result.completed = false;
+      result.message = "waypoint outside joint limits";
+      return result;
+    }
+    q_ = path[i];
+    ++states_checked_;
+    if (judge_) {
+      if (auto link = judge_->collidingLink(q_)) collisions_.push_back({q_, *link});
+    }
+    result.reached = i;
+    if (at_waypoint) at_waypoint(i);
+  }
+  return result;
+}
+
+SimulatedCamera::SimulatedCamera(const sensor_sim::DepthRenderer& renderer, const robot::RobotModel& robot,
+                                 const exploration::ArmInterface& arm, std::uint64_t seed)
+    : renderer_(renderer), robot_(robot), arm_(arm), rng_(seed) {}
+
+std::optional<PointCloud> SimulatedCamera::capture() {
+  Rng frame_rng = rng_.fork(frames_++);
+  return renderer_.render(robot_.cameraPose(arm_.joints()), frame_rng).cloud;
+}
+
+}  // namespace nbv::simulation
