@@ -47,3 +47,28 @@ class Explorer {
 };
 
 }  // namespace nbv::exploration
+
+namespace nbv::exploration {
+
+/// Forwards every event to several observers in order (e.g. the file writer and a progress line).
+class ObserverList : public ExplorationObserver {
+ public:
+  explicit ObserverList(std::vector<ExplorationObserver*> observers) : observers_(std::move(observers)) {}
+  void onStart(const map::OccupancyMap& m, const Isometry3& T) override {
+    for (auto* o : observers_) o->onStart(m, T);
+  }
+  void onStage(int i, const char* s) override {
+    for (auto* o : observers_) o->onStage(i, s);
+  }
+  void onIteration(const IterationRecord& r, const map::OccupancyMap& m) override {
+    for (auto* o : observers_) o->onIteration(r, m);
+  }
+  void onFinish(const RunSummary& s, const map::OccupancyMap& m) override {
+    for (auto* o : observers_) o->onFinish(s, m);
+  }
+
+ private:
+  std::vector<ExplorationObserver*> observers_;
+};
+
+}  // namespace nbv::exploration
