@@ -1,0 +1,147 @@
+#pragma once
+// Estimating what a camera pose would reveal (paper sections 3.4-3.5): the voxel-sorting ray
+// casting of Algorithm 1 and, behind the same interface, the per-pixel ray casting it replaces.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "nbv/core/types.hpp"
+#include "nbv/core/yaml.hpp"
+#include "nbv/map/occupancy_map.hpp"
+#include "nbv/sensor/camera.hpp"
+
+namespace nbv::evaluation {
+
+/// What one pose is expected to reveal. A voxel is "expected to become known" when it is an
+/// unknown voxel of the exploration volume, its centre's depth in the camera lies in
+/// (min_range, max_range], and some ray from the camera origin reaches it before any occupied
+/// voxel. n_first counts those that are the first such voxel on the ray that registered them,
+/// n_posterior those with an unknown exploration voxel (beyond the near plane) before them on it.
+struct ViewEvaluation {
+  std::size_t n_first = 0, n_posterior = 0;
+  /// The voxels counted in n_first + n_posterior, each once, in the order they were registered.
+  std::vector<map::VoxelIndex> expected_voxels;
+  std::size_t ray_steps = 0;       ///< voxels traversed by all rays (DDA steps)
+  std::size_t rays_cast = 0;
+  std::size_t frustum_voxels = 0;  ///< unknown exploration voxels whose centre is in the frustum
+  std::size_t expected() const { return n_first + n_posterior; }
+};
+
+/// Per-iteration data shared read-only by all candidate evaluations: the map's grids, a direct
+/// pointer to its dense states when the backend has one, and the unknown voxels of the exploration
+/// volume with their centres (paper 3.5: "after computing the central point of all unknown
+/// voxels"). Build it after the last integrate() of the iteration; it holds a reference to `map`,
+/// which must outlive it and not change while it is used. Thread safety: immutable.
+class EvaluationContext {
+ public:
+  explicit EvaluationContext(const map::OccupancyMap& map);
+
+  const map::OccupancyMap& map() const { return *map_; }
+  const map::VoxelGrid& explorationGrid() const { return map_->explorationGrid(); }
+  const map::VoxelGrid& filterGrid() const { return map_->filterGrid(); }
+  /// Dense filter-grid states, nullptr for backends without them (then state(idx) is used).
+  const map::VoxelState* denseStates() const { return dense_; }
+  /// Unknown voxels of the exploration volume: exploration-grid linear indices, ascending.
+  const std::vector<std::uint32_t>& unknownLinear() const { return unknown_linear_; }
+  /// Their centres, structure of arrays (float: the frustum test is the hot loop).
+  const std::vector<float>& cx() const { return cx_; }
+  const std::vector<float>& cy() const { return cy_; }
+  const std::vector<float>& cz() const { return cz_; }
+  std::size_t unknownCount() const { return unknown_linear_.size(); }
+
+ private:
+  const map::OccupancyMap* map_;
+  const map::VoxelState* dense_;
+  std::vector<std::uint32_t> unknown_linear_;
+  std::vector<float> cx_, cy_, cz_;
+};
+
+/// Estimates what a pose would reveal. Thread safety: evaluate() is const and may be called
+/// concurrently (scratch memory is thread-local).
+class ViewEvaluator {
+ public:
+  virtual ~ViewEvaluator();
+  virtual ViewEvaluation evaluate(const EvaluationContext& ctx, const Isometry3& T_W_C) const = 0;
+  virtual std::string name() const = 0;
+};
+
+/// `evaluation:` section of a config.
+struct EvaluationConfig {
+  std::string type = "voxel_sorting";  ///< "voxel_sorting" (Algorithm 1) or "per_pixel"
+  int pixel_stride = 1;                ///< per_pixel only: one ray every `pixel_stride` pixels per axis
+  unsigned threads = 0;                ///< evaluateAll threads, 0 = all cores
+};
+
+/// Reads an `evaluation:` section; unknown keys and bad values are InputErrors.
+EvaluationConfig loadEvaluationConfig(const YamlReader& section);
+
+/// Explicit factory (DESIGN.md example 7). InputError naming the type when it is unknown.
+std::unique_ptr<ViewEvaluator> makeEvaluator(const EvaluationConfig& config,
+                                             const sensor::CameraIntrinsics& camera);
+
+/// Algorithm 1 (paper 3.5), voxel-based ray casting:
+///  1. unknown exploration voxels whose centre lies in the frustum (image bounds, depth in
+///     [min_range, max_range]);
+///  2. sorted by distance to the camera origin, furthest first, ties by linear index;
+///  3. for each one not yet visited, one ray from the origin through its centre, walked by 3D DDA
+///     on the world-aligned grid from the origin to the far end of the frustum (depth max_range)
+///     or the edge of the filter volume. We walk past the target, as OctoMap's castRay to
+///     "ray_endpoint" does: unknown voxels beyond the target are seen by the same beam.
+///     Every unknown exploration voxel passed is marked visited (no ray of its own); those with
+///     centre depth in (min_range, max_range] are registered in passing order (first / posterior)
+///     unless registered before. After an occupied voxel (any voxel of the filter volume) the rest
+///     of the ray is still walked, marking voxels visited but not registering them.
+/// Reads the map's dense states when it has them, else map.state(idx) (same algorithm).
+class VoxelSortingEvaluator final : public ViewEvaluator {
+ public:
+  explicit VoxelSortingEvaluator(const sensor::CameraIntrinsics& camera);
+  ViewEvaluation evaluate(const EvaluationContext& ctx, const Isometry3& T_W_C) const override;
+  std::string name() const override { return "voxel_sorting"; }
+  /// Forces the map.state(idx) path even when dense states exist (benchmarks, agreement tests).
+  void setForceStateQueries(bool on) { force_state_queries_ = on; }
+
+ private:
+  sensor::CameraIntrinsics camera_;
+  bool force_state_queries_ = false;
+};
+
+/// Reference: one ray per camera pixel (every `pixel_stride`-th pixel per axis), walked until the
+/// first occupied voxel, the far end of the frustum or the filter volume's edge; unknown
+/// exploration voxels with centre depth in (min_range, max_range] are counted once per pose, the
+/// first crossing deciding first / posterior.
+class PerPixelEvaluator final : public ViewEvaluator {
+ public:
+  PerPixelEvaluator(const sensor::CameraIntrinsics& camera, int pixel_stride = 1);
+  ViewEvaluation evaluate(const EvaluationContext& ctx, const Isometry3& T_W_C) const override;
+  std::string name() const override { return pixel_stride_ == 1 ? "per_pixel" : "per_pixel_stride" + std::to_string(pixel_stride_); }
+
+ private:
+  sensor::CameraIntrinsics camera_;
+  int pixel_stride_;
+  std::vector<Vec3> rays_C_;  // unnormalised pixel rays, z = 1
+};
+
+/// Evaluates every pose; result i belongs to poses[i] whatever the thread count (0 = all cores).
+std::vector<ViewEvaluation> evaluateAll(const ViewEvaluator& evaluator, const EvaluationContext& ctx,
+                                        const std::vector<Isometry3>& poses, unsigned threads);
+
+/// Lower bound for any frustum-based evaluation, for the benchmarks: touches every voxel of the
+/// exploration grid once with the frustum test and returns how many centres are inside.
+std::size_t frustumTouchBound(const map::VoxelGrid& exploration_grid,
+                              const sensor::CameraIntrinsics& camera, const Isometry3& T_W_C);
+
+/// True when the ray from `origin_W` to the centre of `target` (filter-grid voxels) passes an
+/// occupied voxel before reaching `target` (brute-force visibility for tests and audits).
+bool occludedOnSegment(const map::OccupancyMap& map, const Vec3& origin_W, const map::VoxelIndex& target);
+
+/// Calls visit(idx) for each voxel the segment a -> b passes through, in order, until visit returns
+/// false or the voxel containing b is reached (Amanatides-Woo 3D DDA on the world-aligned grid).
+/// Returns the number of voxels visited.
+template <typename Visit>
+std::size_t walkSegment(const Vec3& a, const Vec3& b, double resolution, Visit&& visit);
+
+}  // namespace nbv::evaluation
+
+#include "nbv/evaluation/detail/dda.hpp"

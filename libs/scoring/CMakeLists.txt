@@ -1,0 +1,3 @@
+nbv_add_module(scoring
+  SOURCES src/score.cpp
+  PUBLIC_DEPS nbv::evaluation nbv::map)

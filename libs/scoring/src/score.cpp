@@ -1,0 +1,56 @@
+#include "nbv/scoring/score.hpp"
+
+#include <cmath>
+
+#include "nbv/core/error.hpp"
+
+namespace nbv::scoring {
+
+Scorer::~Scorer() = default;
+
+namespace {
+void checkW(double w) {
+  if (!(w >= 0.0 && w <= 1.0)) throw InputError("", "scoring.w", "must be in [0, 1], got " + std::to_string(w));
+}
+}  // namespace
+
+Eq2Scorer::Eq2Scorer(double w) : w_(w) { checkW(w); }
+
+double Eq2Scorer::score(const evaluation::ViewEvaluation& e, const map::InnerOuterVolume& v,
+                        double resolution_m) const {
+  const double den = v.outer_m3 + w_ * v.inner_m3;
+  if (den <= 0.0) return 0.0;
+  const double res3 = resolution_m * resolution_m * resolution_m;
+  return (static_cast<double>(e.n_first) + w_ * static_cast<double>(e.n_posterior)) * res3 / den;
+}
+
+double VolumeScorer::score(const evaluation::ViewEvaluation& e, const map::InnerOuterVolume& v,
+                           double resolution_m) const {
+  const double den = v.outer_m3 + v.inner_m3;
+  if (den <= 0.0) return 0.0;
+  const double res3 = resolution_m * resolution_m * resolution_m;
+  return static_cast<double>(e.expected()) * res3 / den;
+}
+
+std::unique_ptr<Scorer> makeScorer(const ScoringConfig& c) {
+  if (c.type == "eq2") return std::make_unique<Eq2Scorer>(c.w);
+  if (c.type == "volume") return std::make_unique<VolumeScorer>();
+  throw InputError("", "scoring.type", "unknown scoring type '" + c.type + "' (eq2, volume)");
+}
+
+double score(const evaluation::ViewEvaluation& e, const map::InnerOuterVolume& v, double resolution_m,
+             const ScoringConfig& config) {
+  return makeScorer(config)->score(e, v, resolution_m);
+}
+
+ScoringConfig loadScoringConfig(const YamlReader& r) {
+  r.rejectUnknownKeys({"type", "w"});
+  ScoringConfig c;
+  c.type = r.get<std::string>("type", c.type);
+  if (c.type != "eq2" && c.type != "volume") r.fail("type", "unknown scoring type '" + c.type + "' (eq2, volume)");
+  c.w = r.get<double>("w", c.w);
+  if (!(c.w >= 0.0 && c.w <= 1.0)) r.fail("w", "must be in [0, 1], got " + std::to_string(c.w));
+  return c;
+}
+
+}  // namespace nbv::scoring

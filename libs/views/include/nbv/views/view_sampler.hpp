@@ -1,0 +1,77 @@
+#pragma once
+// Conditional randomized view sampling (paper 3.3, Eq. 1): positions at random within the arm's
+// reach, each looking at the centroid of an unknown-voxel cluster, kept when the arm can reach the
+// exact camera pose and the view sees at least one unknown voxel.
+
+#include <optional>
+#include <vector>
+
+#include "nbv/core/rng.hpp"
+#include "nbv/core/types.hpp"
+#include "nbv/core/yaml.hpp"
+#include "nbv/map/clusters.hpp"
+#include "nbv/map/occupancy_map.hpp"
+#include "nbv/robot/robot_model.hpp"
+#include "nbv/sensor/camera.hpp"
+
+namespace nbv::views {
+
+/// `sampling:` section. Positions are drawn uniformly in a spherical shell about the shoulder
+/// point T_W_B * shoulder_offset_B between min_reach_m and max_reach_m.
+struct SamplingConfig {
+  int n_candidates = 150;                ///< N of Eq. 1 (paper's value)
+  int max_attempts_per_candidate = 40;   ///< a cluster with quota q gets q * this attempts
+  bool front_hemisphere = true;          ///< paper 3.3: keep the arm from occluding the volume
+  /// Direction of the front hemisphere; none = horizontal direction from the shoulder to the
+  /// exploration volume's centre (so it works for any scene placement).
+  std::optional<Vec3> front_direction_W;
+  Vec3 shoulder_offset_B = Vec3::Zero();  ///< reach-shell centre in the base frame
+  double min_reach_m = 0.35;
+  std::optional<double> max_reach_m;     ///< none = robot.reachRadius()
+  double min_height_m = 0.05;            ///< world z the camera must stay above (floor, table)
+  std::optional<double> min_distance_to_target_m;  ///< camera to cluster centroid; none = camera min range
+  int ik_max_restarts = 5;               ///< random IK restarts after the seeded attempt
+  unsigned threads = 0;                  ///< 0 = all cores; results do not depend on it
+
+  void validate(const std::string& where) const;
+};
+
+/// Reads a `sampling:` section; unknown keys and bad values are InputErrors naming the key.
+SamplingConfig loadSamplingConfig(const YamlReader& section);
+
+/// A reachable, plausible camera pose and the joints that reach it.
+struct Candidate {
+  Isometry3 T_W_C = Isometry3::Identity();
+  VectorX joints;
+  int cluster = -1;  ///< index into the clusters it was aimed at
+};
+
+/// Why attempts were rejected (each attempt counts once, for the first failing test in the
+/// order hemisphere, height, distance, plausibility, reach).
+struct SamplingStats {
+  std::size_t attempts = 0, unreachable = 0, implausible = 0, out_of_hemisphere = 0, too_close = 0,
+              too_low = 0;
+  std::vector<int> quota_per_cluster;  ///< Eq. 1: max(1, round(N / N_clusters)) each
+  std::vector<int> kept_per_cluster;
+};
+
+struct SamplingResult {
+  std::vector<Candidate> candidates;  ///< cluster by cluster, in attempt order
+  SamplingStats stats;
+};
+
+/// Eq. 1: poses per cluster, round(n_poses / n_clusters), at least 1 (0 when there are no clusters).
+int posesPerCluster(int n_poses, std::size_t n_clusters);
+
+/// Paper 3.3 orientation: z from `position_W` towards `target_W`, y = z x r for the random unit
+/// vector r, x = y x z. Draws r from rng until z x r is not degenerate.
+Isometry3 lookAtPose(const Vec3& position_W, const Vec3& target_W, Rng& rng);
+
+/// Samples up to posesPerCluster() candidates for each cluster. Attempt k of cluster c uses
+/// rng-derived stream (c, k), and attempts are judged in order, so the same rng state gives the
+/// same candidates for any thread count. Advances `rng` by one draw.
+SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::Cluster>& clusters,
+                           const robot::RobotModel& robot, const sensor::CameraIntrinsics& camera,
+                           const VectorX& current_joints, const SamplingConfig& cfg, Rng& rng);
+
+}  // namespace nbv::views

@@ -1,0 +1,185 @@
+#include "nbv/views/view_sampler.hpp"
+
+#include <cmath>
+
+#include "nbv/core/error.hpp"
+#include "nbv/core/parallel.hpp"
+
+namespace nbv::views {
+
+void SamplingConfig::validate(const std::string& where) const {
+  auto bad = [&](const std::string& key, const std::string& msg) { throw InputError(where, key, msg); };
+  if (n_candidates < 1) bad("n_candidates", "must be >= 1, got " + std::to_string(n_candidates));
+  if (max_attempts_per_candidate < 1)
+    bad("max_attempts_per_candidate", "must be >= 1, got " + std::to_string(max_attempts_per_candidate));
+  if (!(min_reach_m >= 0)) bad("min_reach_m", "must be >= 0, got " + std::to_string(min_reach_m));
+  if (max_reach_m && !(*max_reach_m > min_reach_m))
+    bad("max_reach_m", "must exceed min_reach_m, got " + std::to_string(*max_reach_m));
+  if (front_direction_W && !(front_direction_W->norm() > 1e-9)) bad("front_direction_W", "must not be zero");
+  if (min_distance_to_target_m && !(*min_distance_to_target_m >= 0))
+    bad("min_distance_to_target_m", "must be >= 0");
+  if (ik_max_restarts < 0) bad("ik_max_restarts", "must be >= 0");
+}
+
+SamplingConfig loadSamplingConfig(const YamlReader& r) {
+  r.rejectUnknownKeys({"n_candidates", "max_attempts_per_candidate", "front_hemisphere", "front_direction_W",
+                       "shoulder_offset_B", "min_reach_m", "max_reach_m", "min_height_m",
+                       "min_distance_to_target_m", "ik_max_restarts", "threads"});
+  SamplingConfig c;
+  c.n_candidates = r.get<int>("n_candidates", c.n_candidates);
+  c.max_attempts_per_candidate = r.get<int>("max_attempts_per_candidate", c.max_attempts_per_candidate);
+  c.front_hemisphere = r.get<bool>("front_hemisphere", c.front_hemisphere);
+  if (r.has("front_direction_W")) c.front_direction_W = r.requireVec3("front_direction_W");
+  c.shoulder_offset_B = r.getVec3("shoulder_offset_B", c.shoulder_offset_B);
+  c.min_reach_m = r.get<double>("min_reach_m", c.min_reach_m);
+  if (r.has("max_reach_m")) c.max_reach_m = r.require<double>("max_reach_m");
+  c.min_height_m = r.get<double>("min_height_m", c.min_height_m);
+  if (r.has("min_distance_to_target_m")) c.min_distance_to_target_m = r.require<double>("min_distance_to_target_m");
+  c.ik_max_restarts = r.get<int>("ik_max_restarts", c.ik_max_restarts);
+  c.threads = r.get<unsigned>("threads", c.threads);
+  c.validate(r.file() + (r.path().empty() ? "" : ": " + r.path()));
+  return c;
+}
+
+int posesPerCluster(int n_poses, std::size_t n_clusters) {
+  if (n_clusters == 0) return 0;
+  const long q = std::lround(static_cast<double>(n_poses) / static_cast<double>(n_clusters));
+  return static_cast<int>(std::max(1L, q));
+}
+
+Isometry3 lookAtPose(const Vec3& position_W, const Vec3& target_W, Rng& rng) {
+  const Vec3 z = (target_W - position_W).normalized();
+  Vec3 y;
+  for (;;) {
+    y = z.cross(rng.unitVector());
+    if (y.norm() > 1e-3) break;
+  }
+  y.normalize();
+  const Vec3 x = y.cross(z).normalized();
+  Isometry3 T = Isometry3::Identity();
+  T.linear().col(0) = x;
+  T.linear().col(1) = y;
+  T.linear().col(2) = z;
+  T.translation() = position_W;
+  return T;
+}
+
+namespace {
+
+enum class Outcome { Kept, OutOfHemisphere, TooLow, TooClose, Implausible, Unreachable };
+
+/// True when some unknown centre lies in the frustum; tries the target cluster first since the
+/// camera looks at its centroid (early exit).
+bool plausible(const sensor::Frustum& fr, const std::vector<Vec3>& cluster_centres,
+               const std::vector<Vec3>& all_unknown) {
+  for (const Vec3& c : cluster_centres)
+    if (fr.contains(c)) return true;
+  for (const Vec3& c : all_unknown)
+    if (fr.contains(c)) return true;
+  return false;
+}
+
+}  // namespace
+
+SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::Cluster>& clusters,
+                           const robot::RobotModel& robot, const sensor::CameraIntrinsics& camera,
+                           const VectorX& current_joints, const SamplingConfig& cfg, Rng& rng) {
+  cfg.validate("sampling");
+  SamplingResult res;
+  const std::size_t nc = clusters.size();
+  const int ppc = posesPerCluster(cfg.n_candidates, nc);
+  res.stats.quota_per_cluster.assign(nc, ppc);
+  res.stats.kept_per_cluster.assign(nc, 0);
+  if (nc == 0) return res;
+
+  const Rng base(rng.engine()());
+  const map::VoxelGrid& eg = map.explorationGrid();
+  std::vector<Vec3> all_unknown;
+  for (const map::VoxelIndex& v : map.unknownVoxels()) all_unknown.push_back(eg.center(v));
+
+  const Vec3 shoulder = robot.T_W_B() * cfg.shoulder_offset_B;
+  const double r_min = cfg.min_reach_m;
+  const double r_max = cfg.max_reach_m.value_or(robot.reachRadius());
+  if (!(r_max > r_min))
+    throw InputError("", "sampling.max_reach_m",
+                     "reach shell is empty: max " + std::to_string(r_max) + " <= min " + std::to_string(r_min));
+  Vec3 front = cfg.front_direction_W.value_or(map.explorationVolume().center() - shoulder);
+  if (!cfg.front_direction_W) front.z() = 0;
+  if (front.norm() < 1e-9) front = Vec3::UnitX();
+  front.normalize();
+  const double min_dist = cfg.min_distance_to_target_m.value_or(camera.min_range_m);
+  robot::IkOptions ik;
+  ik.max_restarts = cfg.ik_max_restarts;
+
+  struct Attempt {
+    Outcome outcome = Outcome::Unreachable;
+    Candidate cand;
+  };
+
+  for (std::size_t c = 0; c < nc; ++c) {
+    const Vec3 target = clusters[c].centroid_W;
+    std::vector<Vec3> cluster_centres;
+    cluster_centres.reserve(clusters[c].voxels.size());
+    for (const map::VoxelIndex& v : clusters[c].voxels) cluster_centres.push_back(eg.center(v));
+    const Rng cluster_rng = base.fork(c);
+    const long budget = static_cast<long>(ppc) * cfg.max_attempts_per_candidate;
+    int kept = 0;
+    long next = 0;
+    while (kept < ppc && next < budget) {
+      // Batch size depends only on the remaining quota, never on the thread count.
+      const long batch = std::min<long>(budget - next, std::max<long>(8, 2L * (ppc - kept)));
+      std::vector<Attempt> att(static_cast<std::size_t>(batch));
+      parallelFor(att.size(), cfg.threads, [&](std::size_t i) {
+        Rng r = cluster_rng.fork(static_cast<std::uint64_t>(next) + i);
+        Attempt& a = att[i];
+        const double u = r.uniform();
+        const double rad = std::cbrt(u * (r_max * r_max * r_max - r_min * r_min * r_min) + r_min * r_min * r_min);
+        const Vec3 p = shoulder + rad * r.unitVector();
+        if (cfg.front_hemisphere && (p - shoulder).dot(front) <= 0) {
+          a.outcome = Outcome::OutOfHemisphere;
+          return;
+        }
+        if (p.z() < cfg.min_height_m) {
+          a.outcome = Outcome::TooLow;
+          return;
+        }
+        if ((target - p).norm() < std::max(min_dist, 1e-6)) {
+          a.outcome = Outcome::TooClose;
+          return;
+        }
+        const Isometry3 T = lookAtPose(p, target, r);
+        if (!plausible(sensor::Frustum(camera, T), cluster_centres, all_unknown)) {
+          a.outcome = Outcome::Implausible;
+          return;
+        }
+        std::optional<VectorX> q = robot.inverseKinematics(T, current_joints, r, ik);
+        if (!q) {
+          a.outcome = Outcome::Unreachable;
+          return;
+        }
+        a.outcome = Outcome::Kept;
+        a.cand = Candidate{T, *q, static_cast<int>(c)};
+      });
+      for (Attempt& a : att) {
+        ++res.stats.attempts;
+        switch (a.outcome) {
+          case Outcome::Kept:
+            res.candidates.push_back(std::move(a.cand));
+            ++kept;
+            break;
+          case Outcome::OutOfHemisphere: ++res.stats.out_of_hemisphere; break;
+          case Outcome::TooLow: ++res.stats.too_low; break;
+          case Outcome::TooClose: ++res.stats.too_close; break;
+          case Outcome::Implausible: ++res.stats.implausible; break;
+          case Outcome::Unreachable: ++res.stats.unreachable; break;
+        }
+        if (kept == ppc) break;
+      }
+      next += batch;
+    }
+    res.stats.kept_per_cluster[c] = kept;
+  }
+  return res;
+}
+
+}  // namespace nbv::views
