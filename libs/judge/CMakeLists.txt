@@ -1,0 +1,6 @@
+# Ground-truth collision judge (simulation only): FCL meshes of the true scene vs the arm's shapes.
+find_package(fcl REQUIRED)
+nbv_add_module(judge
+  SOURCES src/collision_judge.cpp
+  PUBLIC_DEPS nbv::scene nbv::robot
+  PRIVATE_DEPS fcl)

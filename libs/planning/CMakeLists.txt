@@ -1,0 +1,11 @@
+# Joint-space planning: OMPL RRT-Connect, state validity against the occupancy map (our exact
+# voxel test, or FCL over an OctoMap OcTree). OMPL, FCL and OctoMap stay private.
+find_package(ompl REQUIRED)
+find_package(octomap REQUIRED)
+find_package(fcl REQUIRED)
+
+nbv_add_module(planning
+  SOURCES src/collision_checker.cpp src/motion_planner.cpp
+  PUBLIC_DEPS nbv::map nbv::robot
+  PRIVATE_DEPS fcl ${OMPL_LIBRARIES} ${OCTOMAP_LIBRARIES} spdlog::spdlog)
+target_include_directories(nbv_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})

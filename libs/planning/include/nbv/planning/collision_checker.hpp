@@ -1,0 +1,85 @@
+#pragma once
+// State validity for the planner: the arm's collision shapes against the occupancy map, plus
+// self-collision. Two backends give the same verdicts (proven in tests/unit/planning): "fast", our
+// exact primitive-vs-voxel test on a dense snapshot of the map, and "fcl", FCL's shape-vs-OcTree
+// collision. No FCL, OctoMap or OMPL type appears here (DESIGN.md example 8). Semantics are
+// documented in docs/PLANNING.md.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nbv/core/types.hpp"
+#include "nbv/core/yaml.hpp"
+#include "nbv/map/occupancy_map.hpp"
+#include "nbv/robot/robot_model.hpp"
+
+namespace nbv::planning {
+
+/// Collision parameters (keys of the YAML section `planning:`).
+struct CollisionConfig {
+  /// Safety padding added to every link shape for the map check: sphere and capsule radii grow by
+  /// padding_m, box full extents by 2 * padding_m (a box stays a box, with sharp corners).
+  double padding_m = 0.02;
+  /// Unknown voxels of the exploration volume are obstacles: the arm must not sweep through what
+  /// it has not seen. Unknown voxels of the filter volume outside the exploration volume, and
+  /// everything outside the filter volume, are free (nothing is known there, and treating them as
+  /// obstacles would wall the arm in).
+  bool unknown_is_obstacle = true;
+  /// "fast" (our exact check on a dense snapshot of the map) or "fcl" (fcl::OcTree).
+  std::string backend = "fast";
+  /// Padding of the shapes in the self-collision test. 0: the URDF shapes as they are (the robot's
+  /// selfCollisionPairs() already excludes links that touch at rest).
+  double self_padding_m = 0.0;
+
+  void validate(const std::string& where) const;
+};
+
+/// What made a state invalid (for diagnostics and plan messages).
+struct CollisionInfo {
+  enum class Kind { Limits, Map, Self };
+  Kind kind = Kind::Map;
+  std::string link;                     ///< the colliding link (Limits: empty)
+  std::string other_link;               ///< Self: the other link
+  std::optional<map::VoxelIndex> voxel; ///< Map, fast backend: the first obstacle voxel hit
+  std::string describe() const;
+};
+
+/// Arm (and camera body, a collision shape on the tool link) vs the map's occupied voxels (and,
+/// optionally, the unknown voxels of the exploration volume), plus self-collision between the
+/// non-adjacent link pairs of robot.selfCollisionPairs(). Links whose pose does not depend on the
+/// joints (the base) are left out of the map test: they never move, and a base resting on an
+/// observed floor would otherwise invalidate every state.
+///
+/// The checker takes a snapshot of the map at construction; later integrate() calls are not seen.
+/// Thread safety: const members may be called concurrently. The robot model must outlive it.
+class CollisionChecker {
+ public:
+  /// InputError on a bad config (names the key).
+  CollisionChecker(const robot::RobotModel& robot, const map::OccupancyMap& map,
+                   const CollisionConfig& config);
+  ~CollisionChecker();
+  CollisionChecker(CollisionChecker&&) noexcept;
+  CollisionChecker& operator=(CollisionChecker&&) noexcept;
+
+  /// True when q is within the joint limits and collision-free. q.size() must equal robot.dof()
+  /// (std::invalid_argument otherwise).
+  bool isValid(const VectorX& q) const;
+  /// The first collision found (limits, then map link by link, then self), nullopt when valid.
+  std::optional<CollisionInfo> firstCollision(const VectorX& q) const;
+  /// Only the map part (no limits, no self-collision): for backend comparisons.
+  bool mapCollides(const VectorX& q) const;
+  /// Only the self-collision part.
+  bool selfCollides(const VectorX& q) const;
+
+  const CollisionConfig& config() const;
+  /// Number of obstacle voxels in the snapshot (occupied + unknown-as-obstacle).
+  std::size_t obstacleVoxelCount() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nbv::planning
