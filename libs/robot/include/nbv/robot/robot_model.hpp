@@ -32,6 +32,9 @@ struct IkOptions {
   double position_tolerance_m = 1e-6;
   double orientation_tolerance_rad = 1e-6;
   int max_iterations = 500;
+  /// Keep restarting until this many solutions are found (or restarts run out) and return the one
+  /// closest to the seed; 1 = return the first verified solution (fastest).
+  int solutions_to_compare = 1;
 };
 
 /// Robot description file (robots/<name>.yaml): the URDF, the chain's base and tip links, and the
@@ -83,6 +86,8 @@ class RobotModel {
   const std::vector<CollisionShape>& collisionShapes() const;
   /// Pairs (i, j) of linkNames() indices that may collide (not adjacent in the chain).
   const std::vector<std::pair<int, int>>& selfCollisionPairs() const;
+  /// True when the shapes of any pair in selfCollisionPairs() intersect at configuration q.
+  bool selfCollides(const VectorX& q) const;
 
   /// An upper bound of the camera's distance from the base origin over all configurations
   /// (sum of link lengths plus the mount), for sampling positions within reach.

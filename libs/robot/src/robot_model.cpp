@@ -1,0 +1,340 @@
+// RobotModel: KDL forward/inverse kinematics of the URDF chain, the hand-eye mount and the
+// collision shapes. Every const member builds its own solver objects and works on a per-thread
+// copy of the KDL::Chain: KDL::Joint::pose() caches its last result in mutable members, so even
+// "read-only" use of one shared chain from several threads is a data race.
+#include "nbv/robot/robot_model.hpp"
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
+#include <kdl/frames.hpp>
+#include <kdl/jntarray.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+
+#include "nbv/core/error.hpp"
+#include "urdf_chain.hpp"
+
+namespace nbv::robot {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * M_PI;
+
+std::uint64_t nextModelId() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
+
+KDL::Frame toKdl(const Isometry3& T) {
+  const Mat3& R = T.linear();
+  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+                    KDL::Vector(T.translation().x(), T.translation().y(), T.translation().z()));
+}
+
+Isometry3 toEigen(const KDL::Frame& F) {
+  Isometry3 T = Isometry3::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) T.linear()(r, c) = F.M(r, c);
+    T.translation()(r) = F.p(r);
+  }
+  return T;
+}
+
+/// Rotation angle between two orientations, accurate near zero (unlike acos of the trace).
+double rotationAngle(const Mat3& A, const Mat3& B) {
+  const Quat q(A.transpose() * B);
+  return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w()));
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> makeGeometry(const CollisionShape& s) {
+  switch (s.type) {
+    case CollisionShape::Type::Sphere:
+      return std::make_shared<fcl::Sphered>(s.radius_m);
+    case CollisionShape::Type::Capsule:
+      return std::make_shared<fcl::Capsuled>(s.radius_m, s.length_m);
+    case CollisionShape::Type::Box:
+      return std::make_shared<fcl::Boxd>(s.size_m.x(), s.size_m.y(), s.size_m.z());
+  }
+  throw std::logic_error("unknown collision shape type");
+}
+
+}  // namespace
+
+struct RobotModel::Impl {
+  std::uint64_t id = nextModelId();  ///< never reused, keys the per-thread chain copy
+  RobotConfig config;
+  Isometry3 T_W_B = Isometry3::Identity();
+  Isometry3 T_B_W = Isometry3::Identity();
+  Isometry3 T_C_F = Isometry3::Identity();
+  detail::UrdfChain urdf;
+  std::vector<std::string> link_names;       ///< links carrying shapes, chain order
+  std::vector<int> link_segment;             ///< segment index of link_names[i]; -1 = base link
+  std::vector<int> shape_link;               ///< shape k belongs to link_names[shape_link[k]]
+  std::vector<std::shared_ptr<const fcl::CollisionGeometryd>> geometries;  ///< immutable, per shape
+  std::vector<std::pair<int, int>> pairs;
+  Vec3 anchor_B = Vec3::Zero();              ///< point fixed in B that every config keeps the flange near
+  double flange_reach_from_anchor_m = 0;     ///< |p_flange - anchor| <= this for all q
+  double reach_radius_m = 0;
+
+  /// This thread's copy of the chain (one slot per thread; refilled when another model is used).
+  const KDL::Chain& threadChain() const {
+    thread_local std::uint64_t cached_id = 0;
+    thread_local KDL::Chain cached;
+    if (cached_id != id) {
+      cached = urdf.chain;
+      cached_id = id;
+    }
+    return cached;
+  }
+
+  /// World pose of the chain root and of every segment tip (index s+1 = after segment s).
+  std::vector<Isometry3> segmentPoses_W(const VectorX& q) const {
+    std::vector<Isometry3> out;
+    const KDL::Chain& chain = threadChain();
+    out.reserve(chain.getNrOfSegments() + 1);
+    KDL::Frame F = KDL::Frame::Identity();
+    out.push_back(T_W_B);
+    int j = 0;
+    for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
+      const KDL::Segment& seg = chain.getSegment(s);
+      const bool movable = seg.getJoint().getType() != KDL::Joint::None;
+      F = F * seg.pose(movable ? q(j++) : 0.0);
+      out.push_back(T_W_B * toEigen(F));
+    }
+    return out;
+  }
+
+  Isometry3 flange_B(const VectorX& q) const {
+    KDL::ChainFkSolverPos_recursive fk(threadChain());
+    KDL::JntArray jq(static_cast<unsigned>(q.size()));
+    jq.data = q;
+    KDL::Frame F;
+    if (fk.JntToCart(jq, F) < 0) throw std::logic_error("KDL forward kinematics failed");
+    return toEigen(F);
+  }
+
+  /// Moves each revolute joint by multiples of 2*pi to the value nearest `ref` inside the limits.
+  bool wrapIntoLimits(VectorX& q, const VectorX& ref) const {
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      if (!std::isfinite(q(i))) return false;
+      if (urdf.revolute[static_cast<std::size_t>(i)]) {
+        q(i) += kTwoPi * std::round((ref(i) - q(i)) / kTwoPi);
+        if (q(i) > urdf.upper(i)) q(i) -= kTwoPi * std::ceil((q(i) - urdf.upper(i)) / kTwoPi);
+        if (q(i) < urdf.lower(i)) q(i) += kTwoPi * std::ceil((urdf.lower(i) - q(i)) / kTwoPi);
+      }
+      if (q(i) < urdf.lower(i) || q(i) > urdf.upper(i)) return false;
+    }
+    return true;
+  }
+
+  void checkSize(const VectorX& q, const char* what) const {
+    if (q.size() != static_cast<Eigen::Index>(urdf.joint_names.size())) {
+      throw std::invalid_argument(std::string(what) + ": joint vector has " + std::to_string(q.size()) +
+                                  " entries, robot has " + std::to_string(urdf.joint_names.size()) + " joints");
+    }
+  }
+
+  bool linksCollide(const std::vector<Isometry3>& link_poses_W, int a, int b) const {
+    for (std::size_t i = 0; i < geometries.size(); ++i) {
+      if (shape_link[i] != a) continue;
+      const fcl::CollisionObjectd oa(std::const_pointer_cast<fcl::CollisionGeometryd>(geometries[i]),
+                                     link_poses_W[static_cast<std::size_t>(a)] * urdf.shapes[i].T_L_S);
+      for (std::size_t k = 0; k < geometries.size(); ++k) {
+        if (shape_link[k] != b) continue;
+        const fcl::CollisionObjectd ob(std::const_pointer_cast<fcl::CollisionGeometryd>(geometries[k]),
+                                       link_poses_W[static_cast<std::size_t>(b)] * urdf.shapes[k].T_L_S);
+        fcl::CollisionRequestd request;
+        fcl::CollisionResultd result;
+        if (fcl::collide(&oa, &ob, request, result) > 0) return true;
+      }
+    }
+    return false;
+  }
+
+  std::vector<Isometry3> linkPoses(const VectorX& q) const {
+    const std::vector<Isometry3> seg = segmentPoses_W(q);
+    std::vector<Isometry3> out;
+    out.reserve(link_names.size());
+    for (int s : link_segment) out.push_back(seg[static_cast<std::size_t>(s + 1)]);
+    return out;
+  }
+};
+
+RobotModel::RobotModel(const RobotConfig& config, const Isometry3& T_W_B) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.config = config;
+  m.T_W_B = T_W_B;
+  m.T_B_W = T_W_B.inverse();
+  m.T_C_F = config.T_F_C.inverse();
+  m.urdf = detail::parseUrdfChain(config.urdf_file, config.base_link, config.tip_link);
+  const KDL::Chain& chain = m.urdf.chain;
+
+  // Links with shapes, in chain order, and the number of movable joints from the root to each.
+  std::map<std::string, int> segment_of;
+  std::vector<int> joints_before_segment_tip;  // index s+1 -> movable joints up to segment s
+  joints_before_segment_tip.push_back(0);
+  segment_of[config.base_link] = -1;
+  for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
+    segment_of[chain.getSegment(s).getName()] = static_cast<int>(s);
+    joints_before_segment_tip.push_back(joints_before_segment_tip.back() +
+                                        (chain.getSegment(s).getJoint().getType() != KDL::Joint::None ? 1 : 0));
+  }
+  for (const CollisionShape& s : m.urdf.shapes) {
+    if (m.link_names.empty() || m.link_names.back() != s.link) {
+      m.link_names.push_back(s.link);
+      m.link_segment.push_back(segment_of.at(s.link));
+    }
+    m.shape_link.push_back(static_cast<int>(m.link_names.size()) - 1);
+    m.geometries.push_back(makeGeometry(s));
+  }
+
+  // Self-collision rule (docs/ROBOT.md): links separated by 0 or 1 movable joints never count
+  // (rigidly attached or adjacent: their shapes touch by construction at the joint); links two
+  // joints apart count unless their shapes already overlap at q = 0, where the overlap is the
+  // joint housing, not a collision; links three or more joints apart always count.
+  const VectorX q0 = VectorX::Zero(static_cast<Eigen::Index>(m.urdf.joint_names.size()));
+  const std::vector<Isometry3> poses0 = m.linkPoses(q0);
+  for (int a = 0; a < static_cast<int>(m.link_names.size()); ++a) {
+    for (int b = a + 1; b < static_cast<int>(m.link_names.size()); ++b) {
+      const int ja = joints_before_segment_tip[static_cast<std::size_t>(m.link_segment[a] + 1)];
+      const int jb = joints_before_segment_tip[static_cast<std::size_t>(m.link_segment[b] + 1)];
+      const int apart = std::abs(ja - jb);
+      if (apart <= 1) continue;
+      if (apart == 2 && m.linksCollide(poses0, a, b)) continue;
+      m.pairs.emplace_back(a, b);
+    }
+  }
+
+  // Reach bound: KDL segments built as in kdl_parser rotate about an axis through their own
+  // translation, so each segment's translation p_s is constant in its parent frame and the tip is
+  // sum_s R_<s(q) p_s. Everything up to the first movable joint is a fixed point (the shoulder);
+  // the rest adds at most |p_s| each (plus the stroke of prismatic joints).
+  Mat3 R = Mat3::Identity();
+  bool past_first_movable = false;
+  for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
+    const KDL::Segment& seg = chain.getSegment(s);
+    const KDL::Frame F = seg.getFrameToTip();
+    const Vec3 p(F.p.x(), F.p.y(), F.p.z());
+    const bool movable = seg.getJoint().getType() != KDL::Joint::None;
+    const bool prismatic = seg.getJoint().getType() == KDL::Joint::TransAxis;
+    if (!past_first_movable && !prismatic) {
+      m.anchor_B += R * p;
+      R = R * toEigen(F).linear();
+    } else {
+      m.flange_reach_from_anchor_m += p.norm();
+    }
+    if (movable) {
+      if (prismatic) {
+        const int j = joints_before_segment_tip[s + 1] - 1;
+        m.flange_reach_from_anchor_m += std::max(std::abs(m.urdf.lower(j)), std::abs(m.urdf.upper(j)));
+      }
+      past_first_movable = true;
+    }
+  }
+  m.reach_radius_m = m.anchor_B.norm() + m.flange_reach_from_anchor_m + config.T_F_C.translation().norm();
+}
+
+RobotModel::~RobotModel() = default;
+RobotModel::RobotModel(RobotModel&&) noexcept = default;
+RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
+
+int RobotModel::dof() const { return static_cast<int>(impl_->urdf.joint_names.size()); }
+const std::vector<std::string>& RobotModel::jointNames() const { return impl_->urdf.joint_names; }
+const VectorX& RobotModel::lowerLimits() const { return impl_->urdf.lower; }
+const VectorX& RobotModel::upperLimits() const { return impl_->urdf.upper; }
+
+bool RobotModel::withinLimits(const VectorX& q) const {
+  if (q.size() != dof()) return false;
+  return (q.array() >= impl_->urdf.lower.array()).all() && (q.array() <= impl_->urdf.upper.array()).all();
+}
+
+VectorX RobotModel::randomConfiguration(Rng& rng) const {
+  VectorX q(dof());
+  for (int i = 0; i < dof(); ++i) q(i) = rng.uniform(impl_->urdf.lower(i), impl_->urdf.upper(i));
+  return q;
+}
+
+Isometry3 RobotModel::flangePose(const VectorX& q) const {
+  impl_->checkSize(q, "flangePose");
+  return impl_->T_W_B * impl_->flange_B(q);
+}
+
+Isometry3 RobotModel::cameraPose(const VectorX& q) const { return flangePose(q) * impl_->config.T_F_C; }
+
+std::optional<VectorX> RobotModel::inverseKinematics(const Isometry3& T_W_C, const VectorX& seed, Rng& rng,
+                                                     const IkOptions& options) const {
+  const Impl& m = *impl_;
+  m.checkSize(seed, "inverseKinematics");
+  const Isometry3 T_B_F = m.T_B_W * T_W_C * m.T_C_F;
+  // Fail fast: no configuration puts the flange farther than this from the shoulder.
+  if ((T_B_F.translation() - m.anchor_B).norm() > m.flange_reach_from_anchor_m + 1e-9) return std::nullopt;
+
+  // Rotation weight ~ lever arm of the wrist; the stopping threshold is far below the tolerances
+  // because the result is verified by FK below and LMA converges quadratically near a solution.
+  Eigen::Matrix<double, 6, 1> L;
+  L << 1, 1, 1, 0.3, 0.3, 0.3;
+  KDL::ChainIkSolverPos_LMA solver(m.threadChain(), L, 1e-12, options.max_iterations, 1e-15);
+  const KDL::Frame goal = toKdl(T_B_F);
+  KDL::JntArray q_init(static_cast<unsigned>(dof())), q_out(static_cast<unsigned>(dof()));
+
+  std::optional<VectorX> best;
+  double best_distance = 0;
+  int found = 0;
+  for (int attempt = 0; attempt <= options.max_restarts; ++attempt) {
+    q_init.data = attempt == 0 ? seed : randomConfiguration(rng);
+    solver.CartToJnt(q_init, goal, q_out);  // return code ignored: the FK check below decides
+    VectorX q = q_out.data;
+    if (!m.wrapIntoLimits(q, seed)) continue;
+    const Isometry3 T_W_C_q = cameraPose(q);
+    if ((T_W_C_q.translation() - T_W_C.translation()).norm() > options.position_tolerance_m) continue;
+    if (rotationAngle(T_W_C_q.linear(), T_W_C.linear()) > options.orientation_tolerance_rad) continue;
+    const double d = (q - seed).norm();
+    if (!best || d < best_distance) {
+      best = q;
+      best_distance = d;
+    }
+    if (++found >= std::max(1, options.solutions_to_compare)) break;
+  }
+  return best;
+}
+
+std::vector<Isometry3> RobotModel::linkPoses(const VectorX& q) const {
+  impl_->checkSize(q, "linkPoses");
+  return impl_->linkPoses(q);
+}
+
+const std::vector<std::string>& RobotModel::linkNames() const { return impl_->link_names; }
+const std::vector<CollisionShape>& RobotModel::collisionShapes() const { return impl_->urdf.shapes; }
+const std::vector<std::pair<int, int>>& RobotModel::selfCollisionPairs() const { return impl_->pairs; }
+
+bool RobotModel::selfCollides(const VectorX& q) const {
+  impl_->checkSize(q, "selfCollides");
+  const std::vector<Isometry3> poses = impl_->linkPoses(q);
+  for (const auto& [a, b] : impl_->pairs) {
+    if (impl_->linksCollide(poses, a, b)) return true;
+  }
+  return false;
+}
+
+double RobotModel::reachRadius() const { return impl_->reach_radius_m; }
+const Isometry3& RobotModel::T_W_B() const { return impl_->T_W_B; }
+const Isometry3& RobotModel::T_F_C() const { return impl_->config.T_F_C; }
+
+void RobotModel::setT_F_C(const Isometry3& T_F_C) {
+  impl_->config.T_F_C = T_F_C;
+  impl_->T_C_F = T_F_C.inverse();
+  impl_->reach_radius_m = impl_->anchor_B.norm() + impl_->flange_reach_from_anchor_m + T_F_C.translation().norm();
+}
+
+}  // namespace nbv::robot

@@ -1,0 +1,26 @@
+#pragma once
+// URDF -> KDL chain conversion (the kdl_parser treeFromUrdfModel logic, restricted to the single
+// chain base..tip) plus joint limits and <collision> primitives. Private to nbv_robot.
+
+#include <kdl/chain.hpp>
+#include <string>
+#include <vector>
+
+#include "nbv/core/types.hpp"
+#include "nbv/robot/robot_model.hpp"
+
+namespace nbv::robot::detail {
+
+struct UrdfChain {
+  KDL::Chain chain;                         ///< segments base..tip; segment i is named after its child link
+  std::vector<std::string> joint_names;     ///< movable joints in chain order
+  VectorX lower, upper;                     ///< limits per movable joint
+  std::vector<bool> revolute;               ///< movable joint i is revolute/continuous (2*pi periodic)
+  std::vector<CollisionShape> shapes;       ///< collision primitives of base_link and every chain link
+};
+
+/// InputError naming the file and the offending link/joint on any problem.
+UrdfChain parseUrdfChain(const std::string& urdf_file, const std::string& base_link,
+                         const std::string& tip_link);
+
+}  // namespace nbv::robot::detail

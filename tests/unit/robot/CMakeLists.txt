@@ -1,0 +1,1 @@
+nbv_add_test(test_robot SOURCES test_robot.cpp DEPS nbv::robot)
