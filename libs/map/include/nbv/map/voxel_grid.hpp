@@ -1,7 +1,7 @@
 #pragma once
 // Integer voxel coordinates on the world-aligned grid OctoMap uses: voxel k covers
-// [k * res, (k + 1) * res) on each axis, so index = floor(coord / res) and an OctoMap key is
-// index + 32768. Both backends share this grid, which is what makes their states comparable.
+// [k * res, (k + 1) * res) on each axis, so index = floor(coord * (1 / res)) (computed exactly like
+// OctoMap's coordToKey, whose resolution_factor is 1.0 / res) and an OctoMap key is index + 32768. Both backends share this grid, which is what makes their states comparable.
 
 #include <cmath>
 #include <cstddef>
@@ -32,10 +32,12 @@ struct VoxelGrid {
     return static_cast<std::size_t>(dims.x()) * static_cast<std::size_t>(dims.y()) *
            static_cast<std::size_t>(dims.z());
   }
+  /// Voxel holding p_W. Multiplies by 1 / res like OctoMap's coordToKey so that both backends put
+  /// a point on a voxel border into the same voxel as octomap::OcTree does.
   VoxelIndex indexOf(const Vec3& p_W) const {
-    return VoxelIndex(static_cast<int>(std::floor(p_W.x() / resolution_m)),
-                      static_cast<int>(std::floor(p_W.y() / resolution_m)),
-                      static_cast<int>(std::floor(p_W.z() / resolution_m)));
+    const double f = 1.0 / resolution_m;
+    return VoxelIndex(static_cast<int>(std::floor(f * p_W.x())), static_cast<int>(std::floor(f * p_W.y())),
+                      static_cast<int>(std::floor(f * p_W.z())));
   }
   Vec3 center(const VoxelIndex& idx) const { return (idx.cast<double>().array() + 0.5).matrix() * resolution_m; }
   bool contains(const VoxelIndex& idx) const {

@@ -1,0 +1,100 @@
+#pragma once
+// Shared internals of the two map backends: scan filtering, OctoMap's float log-odds parameters and
+// the .bt/.ot validation. Not installed; OctoMap types may appear only in the backends' .cpp files.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "nbv/map/occupancy_map.hpp"
+
+namespace nbv::map::detail {
+
+/// OctoMap's logodds(): computed in double, stored as float (octomap_utils.h).
+inline float logodds(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+
+/// Log-odds parameters exactly as octomap::OccupancyOcTreeBase holds them.
+struct LogOddsParams {
+  float hit = 0, miss = 0, clamp_min = 0, clamp_max = 0, occ_threshold = 0;
+  explicit LogOddsParams(const MapConfig& c)
+      : hit(logodds(c.prob_hit)),
+        miss(logodds(c.prob_miss)),
+        clamp_min(logodds(c.clamp_min)),
+        clamp_max(logodds(c.clamp_max)),
+        occ_threshold(logodds(c.occupancy_threshold)) {}
+  /// updateNodeLogOdds(): add, then clamp (min tested first, as OctoMap does).
+  float update(float value, float delta) const {
+    value += delta;
+    if (value < clamp_min) return clamp_min;
+    if (value > clamp_max) return clamp_max;
+    return value;
+  }
+  VoxelState classify(float value) const {
+    return value >= occ_threshold ? VoxelState::Occupied : VoxelState::Free;
+  }
+};
+
+/// One scan after filtering: float points (OctoMap's point3d precision) and the float origin.
+struct PreparedScan {
+  float origin[3] = {0, 0, 0};
+  std::vector<float> xyz;  ///< 3 floats per point
+  std::size_t size() const { return xyz.size() / 3; }
+  IntegrationStats stats;
+};
+
+/// Checks the origin (finite, inside the filter volume: InputError otherwise), drops NaN/infinite
+/// and absurdly far points and points outside the filter volume, counts what was dropped and warns
+/// once per scan. max-range truncation is left to the backend (OctoMap semantics) but counted here.
+PreparedScan prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& filter_volume);
+
+/// OctoMap's float ray length test: (p - origin).norm() <= maxrange, norm in float squares.
+inline double octoNorm(float dx, float dy, float dz) {
+  const float sq = dx * dx + dy * dy + dz * dz;
+  return std::sqrt(static_cast<double>(sq));
+}
+
+/// Header fields of a validated .bt/.ot file and where its node stream starts.
+struct OctreeFileInfo {
+  bool binary = true;        ///< .bt (true) or .ot (false)
+  std::string id;
+  std::size_t size = 0;      ///< node count from the header (verified against the stream)
+  double resolution = 0;
+  std::size_t data_offset = 0;
+};
+
+/// Validates a whole .bt or .ot file held in memory before OctoMap sees it: header lines, id
+/// "OcTree", size, res > 0, and a node stream that nests at most 16 levels, holds exactly `size`
+/// nodes and ends at the end of the file. InputError naming `file` and the reason otherwise.
+OctreeFileInfo validateOctreeFile(const std::string& bytes, const std::string& file, bool binary);
+
+}  // namespace nbv::map::detail
+
+namespace nbv::map::detail {
+
+/// What both backends offer beyond the public interface, for loading files.
+class MapBackend : public OccupancyMap {
+ public:
+  /// Sets one finest-level voxel of the filter grid to `log_odds` (voxels outside are ignored).
+  virtual void loadVoxel(const VoxelIndex& idx, float log_odds) = 0;
+  /// Rebuilds caches after a series of loadVoxel calls.
+  virtual void finishLoad() = 0;
+
+ protected:
+  MapBackend(const MapConfig& config, const Aabb& exploration_volume)
+      : OccupancyMap(config, exploration_volume) {}
+};
+
+std::unique_ptr<MapBackend> makeOctomapBackend(const MapConfig& config, const Aabb& exploration_volume);
+std::unique_ptr<MapBackend> makeFastBackend(const MapConfig& config, const Aabb& exploration_volume);
+
+/// Known voxels (index, log-odds) of a map, written through octomap::OcTree (setNodeValue, prune)
+/// as .bt or .ot chosen by the extension of `path`.
+void writeVoxelsAsOctree(const std::vector<std::pair<VoxelIndex, float>>& voxels, const MapConfig& config,
+                         const std::string& path);
+
+/// "bt" or "ot" from the path's extension; InputError otherwise.
+bool isBinaryOctreePath(const std::string& path);
+
+}  // namespace nbv::map::detail

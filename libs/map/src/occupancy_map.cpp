@@ -1,0 +1,208 @@
+#include "nbv/map/occupancy_map.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "internal.hpp"
+#include "nbv/core/error.hpp"
+
+namespace nbv::map {
+
+const char* toString(VoxelState s) {
+  switch (s) {
+    case VoxelState::Unknown: return "unknown";
+    case VoxelState::Free: return "free";
+    case VoxelState::Occupied: return "occupied";
+  }
+  return "?";
+}
+
+VoxelGrid VoxelGrid::covering(const Aabb& box, double resolution_m) {
+  // Voxel k's centre is (k + 0.5) * res; keep every k whose centre lies in [min, max].
+  VoxelGrid g;
+  g.resolution_m = resolution_m;
+  for (int a = 0; a < 3; ++a) {
+    const int lo = static_cast<int>(std::ceil(box.min[a] / resolution_m - 0.5));
+    const int hi = static_cast<int>(std::floor(box.max[a] / resolution_m - 0.5));
+    g.min_index[a] = lo;
+    g.dims[a] = std::max(0, hi - lo + 1);
+  }
+  return g;
+}
+
+namespace {
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+void requireProbability(const std::string& where, const std::string& key, double v) {
+  if (!std::isfinite(v) || v <= 0.0 || v >= 1.0)
+    throw InputError(where, key, "must be a probability in (0, 1), got " + num(v));
+}
+}  // namespace
+
+void MapConfig::validate(const std::string& where) const {
+  if (backend != "fast" && backend != "octomap")
+    throw InputError(where, "backend", "must be 'fast' or 'octomap', got '" + backend + "'");
+  if (!std::isfinite(resolution_m) || resolution_m < 0.001 || resolution_m > 10.0)
+    throw InputError(where, "resolution_m", "must be in [0.001, 10] m, got " + num(resolution_m));
+  if (!std::isfinite(filter_scale) || filter_scale < 1.0 || filter_scale > 10.0)
+    throw InputError(where, "filter_scale", "must be in [1, 10], got " + num(filter_scale));
+  requireProbability(where, "prob_hit", prob_hit);
+  requireProbability(where, "prob_miss", prob_miss);
+  requireProbability(where, "clamp_min", clamp_min);
+  requireProbability(where, "clamp_max", clamp_max);
+  requireProbability(where, "occupancy_threshold", occupancy_threshold);
+  if (prob_hit <= 0.5) throw InputError(where, "prob_hit", "must be > 0.5, got " + num(prob_hit));
+  if (prob_miss >= 0.5) throw InputError(where, "prob_miss", "must be < 0.5, got " + num(prob_miss));
+  if (clamp_min >= clamp_max)
+    throw InputError(where, "clamp_min", "must be below clamp_max (" + num(clamp_max) + "), got " + num(clamp_min));
+  if (occupancy_threshold < clamp_min || occupancy_threshold > clamp_max)
+    throw InputError(where, "occupancy_threshold",
+                     "must lie within [clamp_min, clamp_max], got " + num(occupancy_threshold));
+  if (max_range_m && (!std::isfinite(*max_range_m) || *max_range_m <= 0.0))
+    throw InputError(where, "max_range_m", "must be > 0 when set, got " + num(*max_range_m));
+  if (!std::isfinite(absurd_range_m) || absurd_range_m <= 0.0)
+    throw InputError(where, "absurd_range_m", "must be > 0, got " + num(absurd_range_m));
+  if (threads > 256) throw InputError(where, "threads", "must be at most 256, got " + num(threads));
+}
+
+MapConfig loadMapConfig(const YamlReader& r) {
+  r.rejectUnknownKeys({"backend", "resolution_m", "filter_scale", "prob_hit", "prob_miss", "clamp_min",
+                       "clamp_max", "occupancy_threshold", "max_range_m", "absurd_range_m", "threads"});
+  MapConfig c;
+  c.backend = r.get("backend", c.backend);
+  c.resolution_m = r.get("resolution_m", c.resolution_m);
+  c.filter_scale = r.get("filter_scale", c.filter_scale);
+  c.prob_hit = r.get("prob_hit", c.prob_hit);
+  c.prob_miss = r.get("prob_miss", c.prob_miss);
+  c.clamp_min = r.get("clamp_min", c.clamp_min);
+  c.clamp_max = r.get("clamp_max", c.clamp_max);
+  c.occupancy_threshold = r.get("occupancy_threshold", c.occupancy_threshold);
+  if (r.has("max_range_m")) c.max_range_m = r.require<double>("max_range_m");
+  c.absurd_range_m = r.get("absurd_range_m", c.absurd_range_m);
+  c.threads = r.get("threads", c.threads);
+  c.validate(r.file() + (r.path().empty() ? "" : ": " + r.path()));
+  return c;
+}
+
+OccupancyMap::OccupancyMap(const MapConfig& config, const Aabb& exploration_volume)
+    : config_(config), exploration_volume_(exploration_volume) {
+  config_.validate("map config");
+  const Vec3 s = exploration_volume.size();
+  if (!exploration_volume.min.allFinite() || !exploration_volume.max.allFinite() || (s.array() <= 0.0).any())
+    throw InputError("", "exploration_volume", "must be a non-empty finite box");
+  filter_volume_ = exploration_volume.scaledAboutCenter(config_.filter_scale);
+  exploration_grid_ = VoxelGrid::covering(exploration_volume_, config_.resolution_m);
+  filter_grid_ = VoxelGrid::covering(filter_volume_, config_.resolution_m);
+  if (exploration_grid_.count() == 0)
+    throw InputError("", "exploration_volume", "holds no voxel centre at resolution " + num(config_.resolution_m));
+  if (filter_grid_.count() > (std::size_t(1) << 31))
+    throw InputError("", "resolution_m",
+                     "filter volume would need " + std::to_string(filter_grid_.count()) + " voxels (max 2^31)");
+}
+
+std::vector<VoxelIndex> OccupancyMap::unknownVoxels() const {
+  const auto& st = explorationStates();
+  std::vector<VoxelIndex> out;
+  for (std::size_t i = 0; i < st.size(); ++i)
+    if (st[i] == VoxelState::Unknown) out.push_back(exploration_grid_.fromLinear(i));
+  return out;
+}
+
+VolumeStats OccupancyMap::stats() const {
+  VolumeStats v;
+  const auto& st = explorationStates();
+  v.voxels = st.size();
+  v.voxel_volume_m3 = exploration_grid_.voxelVolume();
+  for (VoxelState s : st) {
+    if (s == VoxelState::Unknown) ++v.unknown;
+    else if (s == VoxelState::Free) ++v.free;
+    else ++v.occupied;
+  }
+  return v;
+}
+
+void OccupancyMap::exportOccupiedPly(const std::string& path) const {
+  std::vector<Vec3f> pts;
+  const VoxelState* dense = denseFilterStates();
+  for (std::size_t i = 0; i < filter_grid_.count(); ++i) {
+    const VoxelIndex idx = filter_grid_.fromLinear(i);
+    const VoxelState s = dense ? dense[i] : state(idx);
+    if (s == VoxelState::Occupied) pts.push_back(filter_grid_.center(idx).cast<float>());
+  }
+  writePlyPoints(path, pts);
+}
+
+namespace detail {
+
+PreparedScan prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& filter_volume) {
+  PreparedScan scan;
+  const Vec3& o = cloud.origin_W;
+  if (!o.allFinite()) {
+    std::ostringstream s;
+    s << "sensor origin is not finite (" << o.transpose() << ")";
+    throw InputError("", "cloud.origin_W", s.str());
+  }
+  // OctoMap works on float points; the origin is converted first so both backends see the same.
+  for (int a = 0; a < 3; ++a) scan.origin[a] = static_cast<float>(o[a]);
+  const Vec3 of(scan.origin[0], scan.origin[1], scan.origin[2]);
+  if (!filter_volume.contains(of)) {
+    std::ostringstream s;
+    s << "sensor origin (" << o.transpose() << ") lies outside the point-cloud filter volume ["
+      << filter_volume.min.transpose() << "] .. [" << filter_volume.max.transpose() << "]";
+    throw InputError("", "cloud.origin_W", s.str());
+  }
+  IntegrationStats& st = scan.stats;
+  st.points_in = cloud.size();
+  scan.xyz.reserve(cloud.size() * 3);
+  const double absurd_sq = config.absurd_range_m * config.absurd_range_m;
+  const double maxr = config.max_range_m ? *config.max_range_m : -1.0;
+  for (const Vec3f& p : cloud.points_W) {
+    if (!p.allFinite()) {
+      ++st.dropped_invalid;
+      continue;
+    }
+    const Vec3 pd = p.cast<double>();
+    if ((pd - of).squaredNorm() > absurd_sq) {
+      ++st.dropped_invalid;
+      continue;
+    }
+    if (!filter_volume.contains(pd)) {
+      ++st.dropped_outside_filter;
+      continue;
+    }
+    if (maxr >= 0.0 && octoNorm(p.x() - scan.origin[0], p.y() - scan.origin[1], p.z() - scan.origin[2]) > maxr)
+      ++st.truncated_max_range;
+    scan.xyz.push_back(p.x());
+    scan.xyz.push_back(p.y());
+    scan.xyz.push_back(p.z());
+  }
+  st.points_used = scan.size();
+  if (st.dropped_invalid > 0)
+    spdlog::warn("map: dropped {} of {} points of a scan as invalid (NaN, infinite or farther than {} m)",
+                 st.dropped_invalid, st.points_in, config.absurd_range_m);
+  return scan;
+}
+
+bool isBinaryOctreePath(const std::string& path) {
+  const auto dot = path.rfind('.');
+  const std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
+  if (ext == "bt") return true;
+  if (ext == "ot") return false;
+  throw InputError(path, "", "unknown map file extension '" + ext + "' (expected .bt or .ot)");
+}
+
+}  // namespace detail
+
+std::unique_ptr<OccupancyMap> makeOccupancyMap(const MapConfig& config, const Aabb& exploration_volume) {
+  config.validate("map config");
+  if (config.backend == "octomap") return detail::makeOctomapBackend(config, exploration_volume);
+  return detail::makeFastBackend(config, exploration_volume);
+}
+
+}  // namespace nbv::map

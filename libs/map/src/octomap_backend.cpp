@@ -1,0 +1,132 @@
+// The reference backend: octomap::OcTree with insertPointCloud (discretize off).
+#include <octomap/OcTree.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "internal.hpp"
+#include "nbv/core/error.hpp"
+
+namespace nbv::map::detail {
+namespace {
+
+constexpr int kKeyOffset = 32768;  // octomap tree_max_val at depth 16
+
+octomap::OcTreeKey toKey(const VoxelIndex& i) {
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(i.x() + kKeyOffset),
+                            static_cast<octomap::key_type>(i.y() + kKeyOffset),
+                            static_cast<octomap::key_type>(i.z() + kKeyOffset));
+}
+
+void configureTree(octomap::OcTree& t, const MapConfig& c) {
+  t.setProbHit(c.prob_hit);
+  t.setProbMiss(c.prob_miss);
+  t.setClampingThresMin(c.clamp_min);
+  t.setClampingThresMax(c.clamp_max);
+  t.setOccupancyThres(c.occupancy_threshold);
+}
+
+void writeTree(octomap::OcTree& tree, const std::string& path) {
+  const bool binary = isBinaryOctreePath(path);
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw InputError(path, "", "cannot open for writing");
+  // writeBinary converts to max likelihood and prunes: callers pass a tree they may modify.
+  const bool ok = binary ? tree.writeBinary(out) : tree.write(out);
+  out.flush();
+  if (!ok || !out) throw InputError(path, "", "write failed");
+}
+
+class OctomapMap final : public MapBackend {
+ public:
+  OctomapMap(const MapConfig& config, const Aabb& volume)
+      : MapBackend(config, volume), tree_(config.resolution_m), expl_states_(exploration_grid_.count()) {
+    configureTree(tree_, config_);
+    tree_.enableChangeDetection(true);
+  }
+
+  IntegrationStats integrate(const PointCloud& cloud) override {
+    if (cloud.empty()) return IntegrationStats{};
+    PreparedScan scan = prepareScan(cloud, config_, filter_volume_);
+    if (scan.size() == 0) return scan.stats;
+    octomap::Pointcloud pc;
+    pc.reserve(scan.size());
+    for (std::size_t i = 0; i < scan.size(); ++i)
+      pc.push_back(scan.xyz[3 * i], scan.xyz[3 * i + 1], scan.xyz[3 * i + 2]);
+    const octomap::point3d origin(scan.origin[0], scan.origin[1], scan.origin[2]);
+    tree_.insertPointCloud(pc, origin, config_.max_range_m ? *config_.max_range_m : -1.0, false, false);
+    refreshChanged();
+    return scan.stats;
+  }
+
+  VoxelState state(const VoxelIndex& idx) const override {
+    if (!filter_grid_.contains(idx)) return VoxelState::Unknown;
+    const octomap::OcTreeNode* n = tree_.search(toKey(idx));
+    if (!n) return VoxelState::Unknown;
+    return tree_.isNodeOccupied(n) ? VoxelState::Occupied : VoxelState::Free;
+  }
+
+  std::optional<float> logOdds(const VoxelIndex& idx) const override {
+    if (!filter_grid_.contains(idx)) return std::nullopt;
+    const octomap::OcTreeNode* n = tree_.search(toKey(idx));
+    if (!n) return std::nullopt;
+    return n->getLogOdds();
+  }
+
+  const std::vector<VoxelState>& explorationStates() const override { return expl_states_; }
+
+  void save(const std::string& path) const override {
+    isBinaryOctreePath(path);
+    octomap::OcTree copy(tree_);
+    writeTree(copy, path);
+  }
+
+  std::string backendName() const override { return "octomap"; }
+
+  void loadVoxel(const VoxelIndex& idx, float log_odds) override {
+    if (!filter_grid_.contains(idx)) return;
+    tree_.setNodeValue(toKey(idx), log_odds, true);
+  }
+
+  void finishLoad() override {
+    tree_.updateInnerOccupancy();
+    tree_.prune();
+    tree_.resetChangeDetection();
+    const VoxelGrid& g = exploration_grid_;
+    for (std::size_t i = 0; i < g.count(); ++i) expl_states_[i] = state(g.fromLinear(i));
+  }
+
+ private:
+  // Change detection reports every leaf created or flipped by the last scan, so the exploration
+  // cache is refreshed without enumerating the whole volume.
+  void refreshChanged() {
+    for (auto it = tree_.changedKeysBegin(); it != tree_.changedKeysEnd(); ++it) {
+      const octomap::OcTreeKey& k = it->first;
+      const VoxelIndex idx(static_cast<int>(k[0]) - kKeyOffset, static_cast<int>(k[1]) - kKeyOffset,
+                           static_cast<int>(k[2]) - kKeyOffset);
+      if (exploration_grid_.contains(idx)) expl_states_[exploration_grid_.linear(idx)] = state(idx);
+    }
+    tree_.resetChangeDetection();
+  }
+
+  octomap::OcTree tree_;
+  std::vector<VoxelState> expl_states_;
+};
+
+}  // namespace
+
+std::unique_ptr<MapBackend> makeOctomapBackend(const MapConfig& config, const Aabb& exploration_volume) {
+  return std::make_unique<OctomapMap>(config, exploration_volume);
+}
+
+void writeVoxelsAsOctree(const std::vector<std::pair<VoxelIndex, float>>& voxels, const MapConfig& config,
+                         const std::string& path) {
+  isBinaryOctreePath(path);
+  octomap::OcTree tree(config.resolution_m);
+  configureTree(tree, config);
+  for (const auto& [idx, lo] : voxels) tree.setNodeValue(toKey(idx), lo, true);
+  tree.updateInnerOccupancy();
+  tree.prune();
+  writeTree(tree, path);
+}
+
+}  // namespace nbv::map::detail

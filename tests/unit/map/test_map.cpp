@@ -1,0 +1,442 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <octomap/OcTree.h>
+#include <unistd.h>
+
+#include "nbv/core/error.hpp"
+#include "nbv/map/clusters.hpp"
+#include "nbv/map/occupancy_map.hpp"
+#include "synthetic.hpp"
+
+namespace nbv::map {
+namespace {
+
+using test::lookAt;
+using test::renderBoxes;
+
+const Aabb kVolume{Vec3(-0.5, -0.5, -0.5), Vec3(0.5, 0.5, 0.5)};  // filter volume [-1, 1]^3
+const Aabb kBox{Vec3(0.1, -0.15, -0.15), Vec3(0.3, 0.15, 0.15)};
+const Aabb kWall{Vec3(0.8, -0.99, -0.99), Vec3(0.9, 0.99, 0.99)};  // between the two volumes
+
+MapConfig cfg(const std::string& backend, double res = 0.04) {
+  MapConfig c;
+  c.backend = backend;
+  c.resolution_m = res;
+  return c;
+}
+
+std::string tmpPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("nbv_map_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+class BothBackends : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BothBackends, BoxSeenFromOnePose) {
+  auto map = makeOccupancyMap(cfg(GetParam()), kVolume);
+  const Isometry3 T = lookAt(Vec3(-0.9, 0, 0), Vec3(0, 0, 0));
+  const PointCloud pc = renderBoxes(T, {kBox, kWall});
+  const IntegrationStats st = map->integrate(pc);
+  EXPECT_EQ(st.points_in, pc.size());
+  EXPECT_EQ(st.points_used, pc.size());
+  // Visible face x = 0.1 lies in voxel column x index 2 ([0.08, 0.12)).
+  std::size_t face = 0, face_occ = 0, occ_elsewhere = 0;
+  const VoxelGrid& g = map->explorationGrid();
+  for (std::size_t i = 0; i < g.count(); ++i) {
+    const VoxelIndex v = g.fromLinear(i);
+    const Vec3 c = g.center(v);
+    const bool on_face = v.x() == 2 && std::abs(c.y()) < 0.13 && std::abs(c.z()) < 0.13;
+    const VoxelState s = map->explorationStates()[i];
+    if (on_face) {
+      ++face;
+      face_occ += s == VoxelState::Occupied;
+    } else if (s == VoxelState::Occupied && !(v.x() == 2 && std::abs(c.y()) < 0.17 && std::abs(c.z()) < 0.17)) {
+      ++occ_elsewhere;
+    }
+  }
+  EXPECT_GT(face, 30u);
+  EXPECT_EQ(face_occ, face);
+  EXPECT_EQ(occ_elsewhere, 0u);
+  EXPECT_EQ(map->stateAt(Vec3(-0.3, 0, 0)), VoxelState::Free);     // between camera and box
+  EXPECT_EQ(map->stateAt(Vec3(0.0, 0.05, -0.05)), VoxelState::Free);
+  EXPECT_EQ(map->stateAt(Vec3(0.4, 0.0, 0.0)), VoxelState::Unknown);   // behind the box
+  EXPECT_EQ(map->stateAt(Vec3(-0.4, 0.45, 0.45)), VoxelState::Unknown);  // outside the frustum
+  // Rays to the wall (outside the exploration volume, inside the filter volume) carve free space
+  // inside (paper Fig. 2b).
+  EXPECT_EQ(map->stateAt(Vec3(0.45, 0.3, 0.0)), VoxelState::Free);
+  const VolumeStats vs = map->stats();
+  EXPECT_EQ(vs.voxels, g.count());
+  EXPECT_EQ(vs.unknown + vs.free + vs.occupied, vs.voxels);
+  EXPECT_GT(vs.free, 1000u);
+  EXPECT_EQ(map->unknownVoxels().size(), vs.unknown);
+  EXPECT_NEAR(vs.knownFraction(), double(vs.known()) / double(vs.voxels), 1e-12);
+}
+
+TEST_P(BothBackends, FilterVolumeEqualToExplorationVolumeLosesTheWallRays) {
+  MapConfig c = cfg(GetParam());
+  c.filter_scale = 1.0;
+  // Camera must be inside the (now smaller) filter volume.
+  auto map = makeOccupancyMap(c, kVolume);
+  const PointCloud pc = renderBoxes(lookAt(Vec3(-0.45, 0, 0), Vec3(0, 0, 0)), {kBox, kWall});
+  const IntegrationStats st = map->integrate(pc);
+  EXPECT_GT(st.dropped_outside_filter, 0u);
+  EXPECT_EQ(map->stateAt(Vec3(0.45, 0.3, 0.0)), VoxelState::Unknown);  // paper Fig. 2a
+}
+
+TEST_P(BothBackends, BadInput) {
+  auto map = makeOccupancyMap(cfg(GetParam()), kVolume);
+  PointCloud empty;
+  empty.origin_W = Vec3(5, 5, 5);  // an empty cloud is a no-op, even with a bad origin
+  EXPECT_NO_THROW(map->integrate(empty));
+  EXPECT_EQ(map->stats().unknown, map->stats().voxels);
+
+  PointCloud pc = renderBoxes(lookAt(Vec3(-0.9, 0, 0), Vec3(0, 0, 0)), {kBox, kWall}, 40, 30);
+  const std::size_t good = pc.size();
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  pc.points_W.push_back(Vec3f(nan, 0, 0));
+  pc.points_W.push_back(Vec3f(0, inf, 0));
+  pc.points_W.push_back(Vec3f(1e6f, 0, 0));
+  pc.points_W.push_back(Vec3f(0, 0, 3.0f));  // outside the filter volume
+  const IntegrationStats st = map->integrate(pc);
+  EXPECT_EQ(st.dropped_invalid, 3u);
+  EXPECT_EQ(st.dropped_outside_filter, 1u);
+  EXPECT_EQ(st.points_used, good);
+
+  PointCloud bad = pc;
+  bad.origin_W = Vec3(std::nan(""), 0, 0);
+  EXPECT_THROW(map->integrate(bad), InputError);
+  bad.origin_W = Vec3(0, 0, 1.5);  // outside the filter volume
+  try {
+    map->integrate(bad);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("origin"), std::string::npos);
+  }
+}
+
+TEST_P(BothBackends, MaxRangeGivesFreeRayWithoutEndpoint) {
+  MapConfig c = cfg(GetParam());
+  c.max_range_m = 0.6;
+  auto map = makeOccupancyMap(c, kVolume);
+  const IntegrationStats st = map->integrate(renderBoxes(lookAt(Vec3(-0.9, 0, 0), Vec3(0, 0, 0)), {kBox, kWall}));
+  EXPECT_EQ(st.truncated_max_range, st.points_used);
+  EXPECT_EQ(map->stats().occupied, 0u);
+  EXPECT_EQ(map->stateAt(Vec3(-0.5, 0, 0)), VoxelState::Free);
+  EXPECT_EQ(map->stateAt(Vec3(-0.2, 0, 0)), VoxelState::Unknown);  // beyond 0.6 m from the camera
+}
+
+TEST_P(BothBackends, EndpointVoxelIsOccupiedOnlyAndUpdatedOncePerScan) {
+  auto map = makeOccupancyMap(cfg(GetParam()), kVolume);
+  PointCloud pc;
+  pc.origin_W = Vec3(-0.3, 0.01, 0.01);
+  // Two rays: the first ends in voxel V; the second passes through V to a farther point.
+  pc.points_W.push_back(Vec3f(0.1f, 0.01f, 0.01f));
+  pc.points_W.push_back(Vec3f(0.3f, 0.01f, 0.01f));
+  pc.points_W.push_back(Vec3f(0.1f, 0.015f, 0.015f));  // same voxel again: still one update
+  map->integrate(pc);
+  const MapConfig c = cfg(GetParam());
+  const float hit = static_cast<float>(std::log(c.prob_hit / (1 - c.prob_hit)));
+  const float miss = static_cast<float>(std::log(c.prob_miss / (1 - c.prob_miss)));
+  const VoxelIndex v = map->explorationGrid().indexOf(Vec3(0.1, 0.01, 0.01));
+  ASSERT_TRUE(map->logOdds(v).has_value());
+  EXPECT_FLOAT_EQ(*map->logOdds(v), hit);
+  const VoxelIndex f = map->explorationGrid().indexOf(Vec3(0.0, 0.01, 0.01));
+  EXPECT_FLOAT_EQ(*map->logOdds(f), miss);  // traversed by three rays, updated once
+  map->integrate(pc);
+  EXPECT_FLOAT_EQ(*map->logOdds(v), hit + hit);
+  EXPECT_FLOAT_EQ(*map->logOdds(f), miss + miss);
+  for (int i = 0; i < 20; ++i) map->integrate(pc);
+  EXPECT_FLOAT_EQ(*map->logOdds(v), static_cast<float>(std::log(0.971 / 0.029)));  // clamped
+  EXPECT_FLOAT_EQ(*map->logOdds(f), static_cast<float>(std::log(0.1192 / 0.8808)));
+}
+
+TEST_P(BothBackends, FileRoundTrip) {
+  auto map = makeOccupancyMap(cfg(GetParam()), kVolume);
+  Rng rng(7);
+  map->integrate(renderBoxes(lookAt(Vec3(-0.9, 0.1, 0.2), Vec3(0, 0, 0)), {kBox, kWall}, 160, 120, 3.5, &rng));
+  map->integrate(renderBoxes(lookAt(Vec3(-0.2, -0.9, 0.3), Vec3(0, 0, 0)), {kBox, kWall}, 160, 120, 3.5, &rng));
+  for (const std::string ext : {"bt", "ot"}) {
+    const std::string path = tmpPath("rt." + ext);
+    map->save(path);
+    for (const std::string backend : {"fast", "octomap"}) {
+      auto back = loadOccupancyMap(path, cfg(backend), kVolume);
+      const VoxelGrid& g = map->filterGrid();
+      std::size_t diff_state = 0, diff_lo = 0;
+      for (std::size_t i = 0; i < g.count(); ++i) {
+        const VoxelIndex v = g.fromLinear(i);
+        if (map->state(v) != back->state(v)) ++diff_state;
+        if (ext == "ot" && map->logOdds(v) != back->logOdds(v)) ++diff_lo;
+      }
+      EXPECT_EQ(diff_state, 0u) << ext << " -> " << backend;
+      EXPECT_EQ(diff_lo, 0u) << ext << " -> " << backend;
+      EXPECT_EQ(back->explorationStates(), map->explorationStates()) << ext << " -> " << backend;
+    }
+    std::remove(path.c_str());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Map, BothBackends, ::testing::Values("fast", "octomap"));
+
+/// Fraction of exploration-volume voxels with equal state, and of those with equal log-odds.
+struct Agreement {
+  double state = 0, log_odds = 0;
+  std::size_t occupied_mismatch = 0;
+};
+Agreement compare(const OccupancyMap& a, const OccupancyMap& b) {
+  const VoxelGrid& g = a.explorationGrid();
+  std::size_t same = 0, same_lo = 0, occ_mm = 0;
+  for (std::size_t i = 0; i < g.count(); ++i) {
+    const VoxelIndex v = g.fromLinear(i);
+    const VoxelState sa = a.explorationStates()[i], sb = b.explorationStates()[i];
+    same += sa == sb;
+    same_lo += a.logOdds(v) == b.logOdds(v);
+    occ_mm += (sa == VoxelState::Occupied) != (sb == VoxelState::Occupied);
+    EXPECT_EQ(sa, a.state(v));
+    EXPECT_EQ(sb, b.state(v));
+  }
+  return {double(same) / double(g.count()), double(same_lo) / double(g.count()), occ_mm};
+}
+
+TEST(MapAgreement, FastEqualsOctomapOnSyntheticScans) {
+  const std::vector<Aabb> scene = {kBox, kWall, Aabb{Vec3(-0.99, -0.99, -0.99), Vec3(0.99, 0.99, -0.45)},
+                                   Aabb{Vec3(-0.3, 0.2, -0.45), Vec3(-0.1, 0.4, 0.05)}};
+  const std::vector<Isometry3> poses = {lookAt(Vec3(-0.9, 0.05, 0.3), Vec3(0, 0, 0)),
+                                        lookAt(Vec3(0.2, -0.9, 0.4), Vec3(0, 0.1, 0)),
+                                        lookAt(Vec3(0.6, 0.7, 0.5), Vec3(0, 0, -0.2)),
+                                        lookAt(Vec3(-0.5, 0.8, 0.9), Vec3(0.1, 0, 0))};
+  for (double res : {0.04, 0.02}) {
+    for (bool max_range : {false, true}) {
+      MapConfig c = cfg("fast", res);
+      if (max_range) c.max_range_m = 1.1;
+      auto fast = makeOccupancyMap(c, kVolume);
+      c.backend = "octomap";
+      auto ref = makeOccupancyMap(c, kVolume);
+      Rng rng(42);
+      for (const Isometry3& T : poses) {
+        const PointCloud pc = renderBoxes(T, scene, 160, 120, 3.5, &rng);
+        fast->integrate(pc);
+        ref->integrate(pc);
+      }
+      const Agreement ag = compare(*fast, *ref);
+      EXPECT_EQ(ag.state, 1.0) << "res " << res;
+      EXPECT_EQ(ag.log_odds, 1.0) << "res " << res;
+      EXPECT_EQ(ag.occupied_mismatch, 0u);
+      EXPECT_GT(fast->stats().occupied, 50u);
+    }
+  }
+}
+
+TEST(MapClusters, TwoBlobsGiveTwoClustersWithTheirCentroids) {
+  VoxelGrid g;
+  g.resolution_m = 0.1;
+  g.min_index = VoxelIndex(0, 0, 0);
+  g.dims = VoxelIndex(20, 10, 10);
+  std::vector<VoxelIndex> unknown;
+  for (int z = 1; z <= 3; ++z)
+    for (int y = 1; y <= 3; ++y)
+      for (int x = 1; x <= 3; ++x) unknown.emplace_back(x, y, z);  // 27 voxels around (2,2,2)
+  for (int z = 5; z <= 6; ++z)
+    for (int y = 5; y <= 6; ++y)
+      for (int x = 10; x <= 13; ++x) unknown.emplace_back(x, y, z);  // 16 voxels
+  unknown.emplace_back(16, 6, 6);  // 3 voxels from the second blob: a third cluster
+  const auto clusters = clusterUnknown(unknown, g);
+  ASSERT_EQ(clusters.size(), 3u);
+  EXPECT_EQ(clusters[0].size(), 27u);
+  EXPECT_EQ(clusters[1].size(), 16u);
+  EXPECT_EQ(clusters[2].size(), 1u);
+  EXPECT_TRUE(clusters[0].centroid_W.isApprox(Vec3(0.25, 0.25, 0.25), 1e-9));
+  EXPECT_TRUE(clusters[1].centroid_W.isApprox(Vec3(1.2, 0.6, 0.6), 1e-9));
+  EXPECT_NEAR(clusters[1].volume_m3, 16 * 0.001, 1e-12);
+  // A gap of exactly one voxel (centres 2 apart) still connects (2 <= 2.05).
+  unknown.emplace_back(15, 6, 6);
+  EXPECT_EQ(clusterUnknown(unknown, g).size(), 2u);
+  // Order does not depend on input order.
+  std::reverse(unknown.begin(), unknown.end());
+  const auto again = clusterUnknown(unknown, g);
+  EXPECT_EQ(again[0].voxels.front(), VoxelIndex(1, 1, 1));
+}
+
+/// Writes a .ot (or .bt) file in which every voxel of `grid` is free except those for which
+/// `unknown(v)` holds, using OctoMap directly (the reference writer).
+std::string writeKnownExcept(const VoxelGrid& grid, const std::function<bool(const VoxelIndex&)>& unknown,
+                             const std::string& name) {
+  octomap::OcTree t(grid.resolution_m);
+  for (std::size_t i = 0; i < grid.count(); ++i) {
+    const VoxelIndex v = grid.fromLinear(i);
+    if (unknown(v)) continue;
+    t.updateNode(octomap::OcTreeKey(v.x() + 32768, v.y() + 32768, v.z() + 32768), false);
+  }
+  const std::string path = tmpPath(name);
+  if (name.substr(name.size() - 2) == "bt") t.writeBinary(path);
+  else t.write(path);
+  return path;
+}
+
+TEST(MapClusters, ThreeCubeInKnownSpaceGivesOneInnerAnd26Outer) {
+  for (const std::string backend : {"fast", "octomap"}) {
+    MapConfig c = cfg(backend, 0.1);
+    const Aabb vol{Vec3(0, 0, 0), Vec3(1, 1, 1)};
+    auto probe = makeOccupancyMap(c, vol);
+    auto in_cube = [](const VoxelIndex& v) { return (v.array() >= 4).all() && (v.array() <= 6).all(); };
+    const std::string path = writeKnownExcept(probe->filterGrid(), in_cube, "cube.ot");
+    auto m = loadOccupancyMap(path, c, vol);
+    std::remove(path.c_str());
+    const auto unknown = m->unknownVoxels();
+    ASSERT_EQ(unknown.size(), 27u) << backend;
+    const InnerOuterVolume io = computeInnerOuter(*m);
+    EXPECT_EQ(io.inner, 1u) << backend;
+    EXPECT_EQ(io.outer, 26u) << backend;
+    EXPECT_NEAR(io.inner_m3, 0.001, 1e-12);
+    EXPECT_NEAR(io.outer_m3, 0.026, 1e-12);
+    const auto clusters = clusterUnknown(unknown, m->explorationGrid());
+    ASSERT_EQ(clusters.size(), 1u);
+    EXPECT_TRUE(clusters[0].centroid_W.isApprox(Vec3(0.55, 0.55, 0.55), 1e-9));
+  }
+}
+
+TEST(MapClusters, UnknownBeyondTheExplorationGridCountsAsUnknown) {
+  // An unknown slab on the exploration volume's face continues into the filter volume: its face
+  // voxels have unknown neighbours outside the exploration grid and can be inner.
+  MapConfig c = cfg("fast", 0.1);
+  const Aabb vol{Vec3(0, 0, 0), Vec3(1, 1, 1)};
+  auto probe = makeOccupancyMap(c, vol);
+  auto slab = [](const VoxelIndex& v) { return v.x() <= 0 && v.y() >= 3 && v.y() <= 5 && v.z() >= 3 && v.z() <= 5; };
+  const std::string path = writeKnownExcept(probe->filterGrid(), slab, "slab.bt");
+  auto m = loadOccupancyMap(path, c, vol);
+  std::remove(path.c_str());
+  ASSERT_EQ(m->unknownVoxels().size(), 9u);  // x = 0 layer of the slab
+  const InnerOuterVolume io = computeInnerOuter(*m);
+  EXPECT_EQ(io.inner, 0u);  // x = 1 neighbour is known for all of them
+  EXPECT_EQ(io.outer, 9u);
+  EXPECT_EQ(m->state(VoxelIndex(-1, 4, 4)), VoxelState::Unknown);
+  EXPECT_EQ(m->state(VoxelIndex(-1, 0, 0)), VoxelState::Free);
+}
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+void writeAll(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out << bytes;
+}
+
+class BadFiles : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BadFiles, AreRejectedBeforeOctomapParsesThem) {
+  const std::string ext = GetParam();
+  const bool bt = ext == "bt";
+  MapConfig c = cfg("fast", 0.04);
+  auto m = makeOccupancyMap(c, kVolume);
+  m->integrate(renderBoxes(lookAt(Vec3(-0.9, 0, 0), Vec3(0, 0, 0)), {kBox, kWall}));
+  const std::string good = tmpPath("good." + ext);
+  m->save(good);
+  const std::string bytes = readAll(good);
+  ASSERT_NO_THROW(loadOccupancyMap(good, c, kVolume));
+  const std::string header = std::string(bt ? "# Octomap OcTree binary file" : "# Octomap OcTree file") +
+                             "\nid OcTree\nsize 1000000\nres 0.04\ndata\n";
+  std::string deep = header;
+  // Every node says "has children": the chain nests far deeper than 16 levels.
+  if (bt) {
+    deep += std::string(1 << 20, '\xff');
+  } else {
+    const float zero = 0.0f;
+    for (int i = 0; i < (1 << 20) / 5; ++i) {
+      deep.append(reinterpret_cast<const char*>(&zero), 4);
+      deep.push_back('\x01');
+    }
+  }
+  const auto data_at = bytes.find("data\n") + 5;
+  std::string wrong_id = bytes;
+  wrong_id.replace(wrong_id.find("id OcTree"), 9, "id ColorOcTree");
+  std::string wrong_size = bytes;
+  {
+    const auto p = wrong_size.find("size ") + 5;
+    wrong_size.insert(p, "1");
+  }
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"empty", ""},
+      {"garbage", "this is not an octree\n\x01\x02\x03"},
+      {"header only", bytes.substr(0, data_at)},
+      {"truncated", bytes.substr(0, bytes.size() - 7)},
+      {"truncated half", bytes.substr(0, data_at + (bytes.size() - data_at) / 2)},
+      {"trailing garbage", bytes + "garbage"},
+      {"wrong id", wrong_id},
+      {"wrong size", wrong_size},
+      {"deep nesting", deep},
+  };
+  for (const auto& [name, content] : cases) {
+    const std::string path = tmpPath("bad_" + std::to_string(&name - &cases[0].first) + "." + ext);
+    writeAll(path, content);
+    try {
+      loadOccupancyMap(path, c, kVolume);
+      ADD_FAILURE() << name << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << name << ": " << e.what();
+    }
+    std::remove(path.c_str());
+  }
+  // Resolution must equal the config's.
+  EXPECT_THROW(loadOccupancyMap(good, cfg("fast", 0.02), kVolume), InputError);
+  EXPECT_THROW(loadOccupancyMap(tmpPath("missing." + ext), c, kVolume), InputError);
+  EXPECT_THROW(m->save(tmpPath("x.pcd")), InputError);
+  std::remove(good.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Map, BadFiles, ::testing::Values("bt", "ot"));
+
+TEST(MapConfig, LoadAndValidate) {
+  const auto r = YamlReader::fromString(
+      "backend: octomap\nresolution_m: 0.02\nfilter_scale: 1.5\nprob_hit: 0.8\nprob_miss: 0.3\n"
+      "clamp_min: 0.12\nclamp_max: 0.97\noccupancy_threshold: 0.6\nmax_range_m: 2.5\n"
+      "absurd_range_m: 50\nthreads: 2\n",
+      "map.yaml");
+  const MapConfig c = loadMapConfig(r);
+  EXPECT_EQ(c.backend, "octomap");
+  EXPECT_DOUBLE_EQ(c.resolution_m, 0.02);
+  EXPECT_DOUBLE_EQ(c.filter_scale, 1.5);
+  EXPECT_DOUBLE_EQ(c.prob_hit, 0.8);
+  EXPECT_DOUBLE_EQ(c.prob_miss, 0.3);
+  EXPECT_DOUBLE_EQ(c.clamp_min, 0.12);
+  EXPECT_DOUBLE_EQ(c.clamp_max, 0.97);
+  EXPECT_DOUBLE_EQ(c.occupancy_threshold, 0.6);
+  ASSERT_TRUE(c.max_range_m.has_value());
+  EXPECT_DOUBLE_EQ(*c.max_range_m, 2.5);
+  EXPECT_DOUBLE_EQ(c.absurd_range_m, 50);
+  EXPECT_EQ(c.threads, 2u);
+  const MapConfig d = loadMapConfig(YamlReader::fromString("{}", "empty.yaml"));
+  EXPECT_EQ(d.backend, "fast");
+  EXPECT_DOUBLE_EQ(d.filter_scale, 2.0);
+  EXPECT_FALSE(d.max_range_m.has_value());
+  for (const char* bad : {"resolutoin_m: 0.04", "backend: voxblox", "prob_hit: 0.4", "prob_miss: 0.6",
+                          "clamp_min: 0.9\nclamp_max: 0.5", "filter_scale: 0.5", "resolution_m: -1",
+                          "max_range_m: 0", "resolution_m: .nan"}) {
+    EXPECT_THROW(loadMapConfig(YamlReader::fromString(bad, "bad.yaml")), InputError) << bad;
+  }
+  EXPECT_THROW(makeOccupancyMap(MapConfig{}, Aabb{Vec3(0, 0, 0), Vec3(0, 1, 1)}), InputError);
+}
+
+TEST(MapPly, ExportsOccupiedCentres) {
+  auto m = makeOccupancyMap(cfg("fast"), kVolume);
+  m->integrate(renderBoxes(lookAt(Vec3(-0.9, 0, 0), Vec3(0, 0, 0)), {kBox, kWall}));
+  const std::string path = tmpPath("occ.ply");
+  m->exportOccupiedPly(path);
+  const auto pts = readPlyPoints(path);
+  std::remove(path.c_str());
+  std::size_t occ = 0;
+  for (std::size_t i = 0; i < m->filterGrid().count(); ++i) occ += m->denseFilterStates()[i] == VoxelState::Occupied;
+  EXPECT_EQ(pts.size(), occ);
+  ASSERT_FALSE(pts.empty());
+  EXPECT_EQ(m->stateAt(pts.front().cast<double>()), VoxelState::Occupied);
+}
+
+}  // namespace
+}  // namespace nbv::map
