@@ -124,7 +124,8 @@ struct Walker {
   /// per-pixel reference stops, Algorithm 1 walks on marking the occluded voxels.
   template <typename StateAt>
   void walk(const Vec3& dir, const StateAt& state_at, std::vector<std::uint32_t>& stamp,
-            std::uint32_t base, bool mark_visited, bool stop_at_occupied, ViewEvaluation& out) const {
+            std::uint32_t base, bool mark_visited, bool stop_at_occupied, ViewEvaluation& out,
+            const VoxelIndex* record_target = nullptr) const {
     const double dz = dir.dot(zc);
     if (dz <= 0) return;
     double t0 = 0, t1 = max_r / dz;
@@ -169,6 +170,7 @@ struct Walker {
         else
           ++out.n_first;
         out.expected_voxels.push_back(dda.idx);
+        if (record_target) out.registered_by_target.push_back(*record_target);
       }
       seen_unknown = true;
     } while (dda.next());
@@ -191,7 +193,7 @@ struct FrustumBounds {
 
 template <typename StateAt>
 ViewEvaluation voxelSorting(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam,
-                            const Isometry3& T_W_C, const StateAt& state_at) {
+                            const Isometry3& T_W_C, const StateAt& state_at, bool record_targets) {
   ViewEvaluation out;
   Scratch& s = threadScratch();
   const std::uint32_t base = s.begin(ctx.explorationGrid().count());
@@ -230,8 +232,10 @@ ViewEvaluation voxelSorting(const EvaluationContext& ctx, const sensor::CameraIn
   for (std::uint64_t k : s.keys) {
     const std::uint32_t lin = static_cast<std::uint32_t>(k & 0xffffffffu);
     if (s.stamp[lin] >= base) continue;
-    const Vec3 dir = (eg.center(eg.fromLinear(lin)) - w.o).normalized();
-    w.walk(dir, state_at, s.stamp, base, /*mark_visited=*/true, /*stop_at_occupied=*/false, out);
+    const VoxelIndex target = eg.fromLinear(lin);
+    const Vec3 dir = (eg.center(target) - w.o).normalized();
+    w.walk(dir, state_at, s.stamp, base, /*mark_visited=*/true, /*stop_at_occupied=*/false, out,
+           record_targets ? &target : nullptr);
     if (s.stamp[lin] < base) s.stamp[lin] = base;  // rounding guard: never revisit a target
   }
   return out;
@@ -246,9 +250,10 @@ VoxelSortingEvaluator::VoxelSortingEvaluator(const sensor::CameraIntrinsics& cam
 ViewEvaluation VoxelSortingEvaluator::evaluate(const EvaluationContext& ctx, const Isometry3& T_W_C) const {
   const map::VoxelState* dense = ctx.denseStates();
   if (dense && !force_state_queries_)
-    return voxelSorting(ctx, camera_, T_W_C, [dense](const VoxelIndex&, std::size_t fl) { return dense[fl]; });
+    return voxelSorting(ctx, camera_, T_W_C, [dense](const VoxelIndex&, std::size_t fl) { return dense[fl]; }, record_targets_);
   const map::OccupancyMap& m = ctx.map();
-  return voxelSorting(ctx, camera_, T_W_C, [&m](const VoxelIndex& idx, std::size_t) { return m.state(idx); });
+  return voxelSorting(ctx, camera_, T_W_C, [&m](const VoxelIndex& idx, std::size_t) { return m.state(idx); },
+                      record_targets_);
 }
 
 PerPixelEvaluator::PerPixelEvaluator(const sensor::CameraIntrinsics& camera, int pixel_stride)

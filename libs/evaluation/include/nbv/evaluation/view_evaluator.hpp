@@ -23,6 +23,9 @@ struct ViewEvaluation {
   std::size_t n_first = 0, n_posterior = 0;
   /// The voxels counted in n_first + n_posterior, each once, in the order they were registered.
   std::vector<map::VoxelIndex> expected_voxels;
+  /// Audit trail, filled only when VoxelSortingEvaluator::setRecordRayTargets(true): for each
+  /// expected voxel, the target voxel of the ray that registered it.
+  std::vector<map::VoxelIndex> registered_by_target;
   std::size_t ray_steps = 0;       ///< voxels traversed by all rays (DDA steps)
   std::size_t rays_cast = 0;
   std::size_t frustum_voxels = 0;  ///< unknown exploration voxels whose centre is in the frustum
@@ -101,10 +104,13 @@ class VoxelSortingEvaluator final : public ViewEvaluator {
   std::string name() const override { return "voxel_sorting"; }
   /// Forces the map.state(idx) path even when dense states exist (benchmarks, agreement tests).
   void setForceStateQueries(bool on) { force_state_queries_ = on; }
+  /// Fills ViewEvaluation::registered_by_target (tests and audits).
+  void setRecordRayTargets(bool on) { record_targets_ = on; }
 
  private:
   sensor::CameraIntrinsics camera_;
   bool force_state_queries_ = false;
+  bool record_targets_ = false;
 };
 
 /// Reference: one ray per camera pixel (every `pixel_stride`-th pixel per axis), walked until the

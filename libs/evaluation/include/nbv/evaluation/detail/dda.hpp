@@ -20,8 +20,9 @@ struct Dda {
   Dda(const Vec3& origin, const Vec3& dir, double t_start, double t_end_, double res) : t_end(t_end_) {
     const Vec3 p = origin + t_start * dir;
     constexpr double inf = std::numeric_limits<double>::infinity();
+    const double inv = 1.0 / res;  // same rounding as VoxelGrid::indexOf (OctoMap's coordToKey)
     for (int a = 0; a < 3; ++a) {
-      idx[a] = static_cast<int>(std::floor(p[a] / res));
+      idx[a] = static_cast<int>(std::floor(inv * p[a]));
       if (dir[a] > 0) {
         step[a] = 1;
         t_delta[a] = res / dir[a];
@@ -74,9 +75,9 @@ template <typename Visit>
 std::size_t walkSegment(const Vec3& a, const Vec3& b, double resolution, Visit&& visit) {
   const Vec3 d = b - a;
   const double len = d.norm();
-  const map::VoxelIndex last(static_cast<int>(std::floor(b.x() / resolution)),
-                             static_cast<int>(std::floor(b.y() / resolution)),
-                             static_cast<int>(std::floor(b.z() / resolution)));
+  const double inv = 1.0 / resolution;
+  const map::VoxelIndex last(static_cast<int>(std::floor(inv * b.x())), static_cast<int>(std::floor(inv * b.y())),
+                             static_cast<int>(std::floor(inv * b.z())));
   if (len <= 0.0) {
     visit(last);
     return 1;

@@ -1,0 +1,1 @@
+nbv_add_test(test_evaluation SOURCES test_evaluation.cpp DEPS nbv::evaluation)
