@@ -39,6 +39,10 @@ struct Scene {
 /// Throws InputError naming the file, the field and the bad value.
 Scene loadScene(const std::string& name_or_file);
 
+/// Throws InputError naming the scene file and `robot.start_joints` when the start configuration
+/// does not have `dof` angles (the scene cannot know the arm's joint count by itself).
+void checkStartJoints(const Scene& scene, int dof);
+
 /// Names of the built-in scenes (the YAML files under scenes/), sorted.
 std::vector<std::string> builtinSceneNames();
 

@@ -59,6 +59,7 @@ class DepthRenderer {
   unsigned threads_;
   std::vector<Vec3f> unit_rays_C_;  // per pixel, precomputed
   std::vector<float> ray_z_;        // z component of each unit ray (depth = t * z)
+  float t_max_ = 0;                 // longest ray length that can still be within max range
 };
 
 /// Writes a 16-bit grayscale PNG of depth in millimetres (0 = no return). Throws InputError on

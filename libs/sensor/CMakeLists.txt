@@ -1,0 +1,3 @@
+nbv_add_module(sensor
+  SOURCES src/camera.cpp
+  PUBLIC_DEPS nbv::core)

@@ -1,0 +1,5 @@
+find_package(PNG REQUIRED)
+nbv_add_module(sensor_sim
+  SOURCES src/depth_renderer.cpp src/depth_png.cpp
+  PUBLIC_DEPS nbv::scene nbv::sensor
+  PRIVATE_DEPS PNG::PNG)

@@ -1,0 +1,95 @@
+#include "nbv/sensor_sim/depth_renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nbv/core/parallel.hpp"
+
+namespace nbv::sensor_sim {
+
+DepthNoise loadDepthNoise(const YamlReader& r) {
+  r.rejectUnknownKeys({"enabled", "a_m", "b_per_m", "c_m"});
+  DepthNoise n;
+  n.enabled = r.get<bool>("enabled", n.enabled);
+  n.a_m = r.get<double>("a_m", n.a_m);
+  n.b_per_m = r.get<double>("b_per_m", n.b_per_m);
+  n.c_m = r.get<double>("c_m", n.c_m);
+  if (n.a_m < 0) r.fail("a_m", "must be >= 0, got " + std::to_string(n.a_m));
+  if (n.b_per_m < 0) r.fail("b_per_m", "must be >= 0, got " + std::to_string(n.b_per_m));
+  return n;
+}
+
+std::size_t DepthImage::validCount() const {
+  return static_cast<std::size_t>(std::count_if(depth_m.begin(), depth_m.end(), [](float d) { return d > 0; }));
+}
+
+DepthRenderer::DepthRenderer(const scene::RayCaster& caster, sensor::CameraIntrinsics intrinsics,
+                             DepthNoise noise, unsigned threads)
+    : caster_(caster), intr_(std::move(intrinsics)), noise_(noise), threads_(threads) {
+  intr_.validate("camera");
+  const std::size_t n = static_cast<std::size_t>(intr_.width) * intr_.height;
+  unit_rays_C_.resize(n);
+  ray_z_.resize(n);
+  float min_z = 1.0f;
+  for (int v = 0; v < intr_.height; ++v)
+    for (int u = 0; u < intr_.width; ++u) {
+      const Vec3 d = intr_.pixelRay(u, v).normalized();
+      const std::size_t i = static_cast<std::size_t>(v) * intr_.width + u;
+      unit_rays_C_[i] = d.cast<float>();
+      ray_z_[i] = static_cast<float>(d.z());
+      min_z = std::min(min_z, ray_z_[i]);
+    }
+  // Slightly past the far limit so a surface exactly at max range is still found.
+  t_max_ = static_cast<float>(intr_.max_range_m * 1.001) / min_z;
+}
+
+Frame DepthRenderer::render(const Isometry3& T_W_C, Rng& rng) const {
+  Frame f;
+  f.T_W_C = T_W_C;
+  f.depth.width = intr_.width;
+  f.depth.height = intr_.height;
+  f.depth.depth_m.assign(static_cast<std::size_t>(intr_.width) * intr_.height, 0.0f);
+  f.cloud.origin_W = T_W_C.translation();
+
+  // One draw from the caller's generator per frame, so consecutive frames get fresh noise; rows
+  // then fork from it by row index, which keeps the result independent of the thread count.
+  const Rng frame_rng(rng.engine()());
+  const Eigen::Matrix3f R = T_W_C.rotation().cast<float>();
+  const Vec3f o = T_W_C.translation().cast<float>();
+  const float min_r = static_cast<float>(intr_.min_range_m), max_r = static_cast<float>(intr_.max_range_m);
+  const int W = intr_.width;
+  std::vector<std::vector<Vec3f>> row_points(static_cast<std::size_t>(intr_.height));
+
+  parallelFor(static_cast<std::size_t>(intr_.height), threads_, [&](std::size_t v) {
+    std::vector<Vec3f> dirs(W);
+    std::vector<float> t_hit;
+    const std::size_t row0 = v * W;
+    for (int u = 0; u < W; ++u) dirs[u] = R * unit_rays_C_[row0 + u];
+    // Cast from the optical centre (t = 0): surfaces nearer than min range give no return but
+    // still hide what is behind them, as on the real sensor.
+    caster_.castRays(T_W_C.translation(), dirs, 0.0, t_max_, t_hit, 1);
+    Rng row_rng = frame_rng.fork(v);
+    auto& pts = row_points[v];
+    pts.reserve(W);
+    for (int u = 0; u < W; ++u) {
+      const float t = t_hit[u];
+      if (!std::isfinite(t)) continue;
+      const float rz = ray_z_[row0 + u];
+      const float z = t * rz;
+      if (z < min_r || z > max_r) continue;
+      float z_meas = z;
+      if (noise_.enabled) z_meas = static_cast<float>(z + row_rng.normal(0.0, noise_.sigma(z)));
+      if (!(z_meas > 0)) continue;
+      f.depth.depth_m[row0 + u] = z_meas;
+      pts.push_back(o + dirs[u] * (z_meas / rz));
+    }
+  });
+
+  std::size_t total = 0;
+  for (const auto& r : row_points) total += r.size();
+  f.cloud.points_W.reserve(total);
+  for (const auto& r : row_points) f.cloud.points_W.insert(f.cloud.points_W.end(), r.begin(), r.end());
+  return f;
+}
+
+}  // namespace nbv::sensor_sim

@@ -1,0 +1,10 @@
+find_package(PNG REQUIRED)
+set(_deps nbv::sensor_sim PNG::PNG)
+set(_defs "")
+# The start-configuration tests need the arm's kinematics; they are compiled in once it exists.
+if(TARGET nbv_robot)
+  list(APPEND _deps nbv::robot)
+  set(_defs NBV_TEST_WITH_ROBOT)
+endif()
+nbv_add_test(test_sensor_sim SOURCES test_depth_renderer.cpp DEPS ${_deps})
+target_compile_definitions(test_sensor_sim PRIVATE ${_defs})

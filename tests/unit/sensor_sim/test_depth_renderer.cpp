@@ -1,0 +1,211 @@
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "nbv/sensor_sim/depth_renderer.hpp"
+#ifdef NBV_TEST_WITH_ROBOT
+#include "nbv/robot/robot_model.hpp"
+#endif
+
+using namespace nbv;
+using namespace nbv::sensor_sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A 20 x 20 m wall whose near face is the plane x = x_face, seen by a camera at the origin
+/// looking along world +x.
+scene::Scene wallAt(double x_face) {
+  scene::TriangleMesh m;
+  m.name = "wall";
+  const float x = static_cast<float>(x_face);
+  m.vertices_W = {Vec3f(x, -10, -10), Vec3f(x, 10, -10), Vec3f(x, 10, 10), Vec3f(x, -10, 10)};
+  m.triangles = {Eigen::Vector3i(0, 1, 2), Eigen::Vector3i(0, 2, 3)};
+  scene::Scene s;
+  s.name = "wall";
+  s.meshes.push_back(m);
+  s.exploration_volume = Aabb{Vec3(0, -1, -1), Vec3(5, 1, 1)};
+  return s;
+}
+
+Isometry3 lookingAlongX() {
+  Isometry3 T = Isometry3::Identity();
+  Mat3 R;
+  R.col(0) = -Vec3::UnitY();  // image right
+  R.col(1) = -Vec3::UnitZ();  // image down
+  R.col(2) = Vec3::UnitX();   // optical axis
+  T.linear() = R;
+  return T;
+}
+
+DepthNoise noiseOff() {
+  DepthNoise n;
+  n.enabled = false;
+  return n;
+}
+
+}  // namespace
+
+TEST(DepthNoise, SigmaModel) {
+  const DepthNoise n;
+  EXPECT_TRUE(n.enabled);
+  EXPECT_NEAR(n.sigma(0.4), 0.0012, 1e-15);
+  EXPECT_NEAR(n.sigma(1.0), 0.0012 + 0.0019 * 0.36, 1e-15);
+  const DepthNoise m = loadDepthNoise(YamlReader::fromString("enabled: false\na_m: 0.002\n", "n.yaml"));
+  EXPECT_FALSE(m.enabled);
+  EXPECT_DOUBLE_EQ(m.a_m, 0.002);
+  EXPECT_THROW(loadDepthNoise(YamlReader::fromString("sigma: 1\n", "n.yaml")), InputError);
+}
+
+TEST(DepthRenderer, PlaneAtOneMetreWithoutNoiseIsExact) {
+  const scene::RayCaster rc(wallAt(1.0));
+  const auto intr = sensor::CameraIntrinsics::defaults();
+  const DepthRenderer r(rc, intr, noiseOff(), 2);
+  Rng rng(1);
+  const Frame f = r.render(lookingAlongX(), rng);
+  ASSERT_EQ(f.depth.width, 640);
+  ASSERT_EQ(f.depth.height, 480);
+  EXPECT_EQ(f.depth.validCount(), 640u * 480u);
+  ASSERT_EQ(f.cloud.size(), 640u * 480u);
+  EXPECT_TRUE(f.cloud.origin_W.isZero());
+  for (float d : f.depth.depth_m) ASSERT_NEAR(d, 1.0, 1e-3);
+  for (const auto& p : f.cloud.points_W) ASSERT_NEAR(p.x(), 1.0, 1e-3);
+  // Pixel (0, 0) is top-left: world +y (left of the view) and +z (up).
+  const Vec3f& first = f.cloud.points_W.front();
+  EXPECT_GT(first.y(), 0.5f);
+  EXPECT_GT(first.z(), 0.35f);
+  // The image corners span the field of view.
+  EXPECT_NEAR(first.y(), std::tan(29.0 * M_PI / 180.0) * (1 - 1.0 / 640), 1e-3);
+}
+
+TEST(DepthRenderer, NoiseMatchesTheAxialModel) {
+  const scene::RayCaster rc(wallAt(1.0));
+  const DepthNoise noise;
+  const DepthRenderer r(rc, sensor::CameraIntrinsics::defaults(), noise, 2);
+  Rng rng(42);
+  const Frame f = r.render(lookingAlongX(), rng);
+  ASSERT_EQ(f.cloud.size(), 640u * 480u);
+  double sum = 0, sum2 = 0;
+  for (float d : f.depth.depth_m) {
+    sum += d;
+    sum2 += static_cast<double>(d) * d;
+  }
+  const double n = static_cast<double>(f.depth.depth_m.size());
+  const double mean = sum / n;
+  const double sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 1.0, 0.002);
+  EXPECT_NEAR(sd, noise.sigma(1.0), 0.12 * noise.sigma(1.0)) << "sd " << sd;
+  // Noise moves points along their rays, so the world x spreads the same way.
+  double sx = 0;
+  for (const auto& p : f.cloud.points_W) sx += p.x();
+  EXPECT_NEAR(sx / n, 1.0, 0.002);
+}
+
+TEST(DepthRenderer, NoReturnGivesNoPoint) {
+  const auto intr = sensor::CameraIntrinsics::defaults();
+  Rng rng(3);
+  {  // Nothing in view.
+    const scene::RayCaster rc(wallAt(-2.0));
+    const Frame f = DepthRenderer(rc, intr, DepthNoise{}, 1).render(lookingAlongX(), rng);
+    EXPECT_EQ(f.cloud.size(), 0u);
+    EXPECT_EQ(f.depth.validCount(), 0u);
+  }
+  {  // Beyond the far limit.
+    const scene::RayCaster rc(wallAt(3.6));
+    const Frame f = DepthRenderer(rc, intr, DepthNoise{}, 1).render(lookingAlongX(), rng);
+    EXPECT_EQ(f.cloud.size(), 0u);
+  }
+  {  // Nearer than the near limit.
+    const scene::RayCaster rc(wallAt(0.25));
+    const Frame f = DepthRenderer(rc, intr, DepthNoise{}, 1).render(lookingAlongX(), rng);
+    EXPECT_EQ(f.cloud.size(), 0u);
+  }
+  {  // At 3.4 m the centre is in range but the corners (longer rays, same depth) too: all in.
+    const scene::RayCaster rc(wallAt(3.4));
+    const Frame f = DepthRenderer(rc, intr, noiseOff(), 1).render(lookingAlongX(), rng);
+    EXPECT_EQ(f.cloud.size(), 640u * 480u);
+    for (const auto& p : f.cloud.points_W) ASSERT_FALSE(p.isZero());
+  }
+}
+
+TEST(DepthRenderer, SameSeedSameCloudForAnyThreadCount) {
+  const scene::Scene s = scene::loadScene("shelf_cabinet");
+  const scene::RayCaster rc(s);
+  const auto intr = sensor::CameraIntrinsics::fromFov(160, 120, 58, 45);
+  const Isometry3 T = makeIsometry(Vec3(0.3, 0.17, 1.2), Quat(Eigen::AngleAxisd(0.6, Vec3::UnitY())) *
+                                                             Quat(lookingAlongX().rotation()));
+  Rng a(5), b(5), c(6);
+  const Frame f1 = DepthRenderer(rc, intr, DepthNoise{}, 1).render(T, a);
+  const Frame f2 = DepthRenderer(rc, intr, DepthNoise{}, 2).render(T, b);
+  const Frame f3 = DepthRenderer(rc, intr, DepthNoise{}, 2).render(T, c);
+  ASSERT_GT(f1.cloud.size(), 1000u);
+  ASSERT_EQ(f1.cloud.size(), f2.cloud.size());
+  EXPECT_EQ(f1.cloud.points_W, f2.cloud.points_W);
+  EXPECT_EQ(f1.depth.depth_m, f2.depth.depth_m);
+  EXPECT_NE(f1.depth.depth_m, f3.depth.depth_m);
+  // A second frame from the same generator gets fresh noise.
+  const Frame f4 = DepthRenderer(rc, intr, DepthNoise{}, 1).render(T, a);
+  EXPECT_NE(f1.depth.depth_m, f4.depth.depth_m);
+  // Noise off: the seed does not matter.
+  Rng d(1), e(2);
+  const Frame g1 = DepthRenderer(rc, intr, noiseOff(), 2).render(T, d);
+  const Frame g2 = DepthRenderer(rc, intr, noiseOff(), 1).render(T, e);
+  EXPECT_EQ(g1.cloud.points_W, g2.cloud.points_W);
+}
+
+TEST(DepthPng, WritesMillimetres) {
+  DepthImage img;
+  img.width = 3;
+  img.height = 2;
+  img.depth_m = {0.0f, 1.0f, 1.2345f, 3.5f, 0.3f, 0.0f};
+  const std::string path = (fs::temp_directory_path() / "nbv_depth_test.png").string();
+  writeDepthPng(path, img);
+  std::unique_ptr<FILE, int (*)(FILE*)> fp(std::fopen(path.c_str(), "rb"), &std::fclose);
+  ASSERT_TRUE(fp);
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  ASSERT_FALSE(setjmp(png_jmpbuf(png)));
+  png_init_io(png, fp.get());
+  png_read_info(png, info);
+  EXPECT_EQ(png_get_image_width(png, info), 3u);
+  EXPECT_EQ(png_get_image_height(png, info), 2u);
+  EXPECT_EQ(png_get_bit_depth(png, info), 16);
+  EXPECT_EQ(png_get_color_type(png, info), PNG_COLOR_TYPE_GRAY);
+  std::vector<png_byte> rows(3 * 2 * 2);
+  png_bytep ptrs[2] = {rows.data(), rows.data() + 6};
+  png_read_image(png, ptrs);
+  png_destroy_read_struct(&png, &info, nullptr);
+  std::vector<int> mm;
+  for (int i = 0; i < 6; ++i) mm.push_back(rows[2 * i] << 8 | rows[2 * i + 1]);
+  EXPECT_EQ(mm, (std::vector<int>{0, 1000, 1235, 3500, 300, 0}));
+  fs::remove(path);
+  EXPECT_THROW(writeDepthPng("/nonexistent_dir/x.png", img), InputError);
+}
+
+#ifdef NBV_TEST_WITH_ROBOT
+TEST(DepthRenderer, StartConfigurationSeesPartOfTheExplorationVolume) {
+  for (const auto& name : scene::builtinSceneNames()) {
+    SCOPED_TRACE(name);
+    const scene::Scene s = scene::loadScene(name);
+    const robot::RobotModel model(robot::loadRobotConfig(s.robot.robot_file), s.robot.T_W_B);
+    scene::checkStartJoints(s, model.dof());
+    const VectorX q = Eigen::Map<const VectorX>(s.robot.start_joints.data(), model.dof());
+    ASSERT_TRUE(model.withinLimits(q));
+    const Isometry3 T_W_C = model.cameraPose(q);
+    // The camera itself stands outside the volume, in front of the arm.
+    EXPECT_FALSE(s.exploration_volume.contains(T_W_C.translation())) << formatPose(T_W_C);
+    const scene::RayCaster rc(s);
+    Rng rng(1);
+    const Frame f = DepthRenderer(rc, sensor::CameraIntrinsics::defaults(), DepthNoise{}, 0).render(T_W_C, rng);
+    std::size_t inside = 0;
+    for (const auto& p : f.cloud.points_W) inside += s.exploration_volume.contains(p.cast<double>()) ? 1 : 0;
+    // Most of the image lands in the volume, but the view does not cover all of it.
+    EXPECT_GT(inside, f.cloud.size() / 2) << formatPose(T_W_C);
+    EXPECT_GT(inside, 50000u);
+  }
+}
+#endif
