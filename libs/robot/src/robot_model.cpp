@@ -12,6 +12,7 @@
 
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
 
@@ -30,6 +31,9 @@ namespace nbv::robot {
 namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
+
+/// Added to the numerically found maximum flange distance before it is used as a bound.
+constexpr double kReachMargin_m = 0.01;
 
 std::uint64_t nextModelId() {
   static std::atomic<std::uint64_t> counter{0};
@@ -84,7 +88,7 @@ struct RobotModel::Impl {
   std::vector<std::shared_ptr<const fcl::CollisionGeometryd>> geometries;  ///< immutable, per shape
   std::vector<std::pair<int, int>> pairs;
   Vec3 anchor_B = Vec3::Zero();              ///< point fixed in B that every config keeps the flange near
-  double flange_reach_from_anchor_m = 0;     ///< |p_flange - anchor| <= this for all q
+  double flange_reach_from_anchor_m = 0;     ///< |p_flange - anchor| <= this for all q (IK fail-fast)
   double reach_radius_m = 0;
 
   /// This thread's copy of the chain (one slot per thread; refilled when another model is used).
@@ -160,6 +164,50 @@ struct RobotModel::Impl {
       }
     }
     return false;
+  }
+
+  /// Largest flange distance from the anchor over the joint limits, found by sampling and
+  /// projected gradient ascent from the best samples. Tight for the UR10e (the stretched arm),
+  /// unlike the segment-length sum, which overestimates by the wrist offsets.
+  double estimateMaxFlangeDistance() const {
+    const int n = static_cast<int>(urdf.joint_names.size());
+    auto dist = [&](const VectorX& q) { return (flange_B(q).translation() - anchor_B).norm(); };
+    Rng rng(0x726561636855ULL);  // fixed: the estimate is a property of the arm, not of a run
+    std::vector<std::pair<double, VectorX>> samples;
+    for (int i = 0; i < 4000; ++i) {
+      VectorX q(n);
+      for (int j = 0; j < n; ++j) q(j) = rng.uniform(urdf.lower(j), urdf.upper(j));
+      samples.emplace_back(dist(q), q);
+    }
+    std::partial_sort(samples.begin(), samples.begin() + 16, samples.end(),
+                      [](const auto& a, const auto& b) { return a.first > b.first; });
+    KDL::ChainJntToJacSolver jac_solver(threadChain());
+    KDL::Jacobian J(static_cast<unsigned>(n));
+    KDL::JntArray jq(static_cast<unsigned>(n));
+    double best = samples.front().first;
+    for (int k = 0; k < 16; ++k) {
+      VectorX q = samples[static_cast<std::size_t>(k)].second;
+      double d = samples[static_cast<std::size_t>(k)].first;
+      double step = 0.1;
+      for (int it = 0; it < 300 && step > 1e-10; ++it) {
+        jq.data = q;
+        jac_solver.JntToJac(jq, J);
+        const Vec3 u = (flange_B(q).translation() - anchor_B).normalized();
+        VectorX g = J.data.topRows(3).transpose() * u;
+        if (g.norm() < 1e-12) break;
+        VectorX q_new = (q + step * g.normalized()).cwiseMax(urdf.lower).cwiseMin(urdf.upper);
+        const double d_new = dist(q_new);
+        if (d_new > d) {
+          q = q_new;
+          d = d_new;
+          step *= 1.5;
+        } else {
+          step *= 0.5;
+        }
+      }
+      best = std::max(best, d);
+    }
+    return best;
   }
 
   std::vector<Isometry3> linkPoses(const VectorX& q) const {
@@ -242,6 +290,11 @@ RobotModel::RobotModel(const RobotConfig& config, const Isometry3& T_W_B) : impl
       past_first_movable = true;
     }
   }
+  // The segment sum is a proof but loose (1.45 m vs ~1.3 m for the UR10e); out-of-reach targets in
+  // between cost every IK restart (~6 ms). The numerical maximum plus a margin is tight; targets
+  // within the margin of full stretch are singular and useless as views anyway.
+  m.flange_reach_from_anchor_m =
+      std::min(m.flange_reach_from_anchor_m, m.estimateMaxFlangeDistance() + kReachMargin_m);
   m.reach_radius_m = m.anchor_B.norm() + m.flange_reach_from_anchor_m + config.T_F_C.translation().norm();
 }
 

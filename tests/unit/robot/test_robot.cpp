@@ -198,6 +198,19 @@ TEST(RobotModel, IkRoundTripOnThousandRandomConfigurations) {
   EXPECT_LT(worst_rot, 1e-6);
 }
 
+TEST(RobotModel, IkSolvesNearlyStretchedArms) {
+  // The fail-fast reach bound must not reject poses of the (almost) fully stretched arm.
+  const RobotModel robot = loadUr10e();
+  Rng rng(31);
+  int failures = 0;
+  for (int i = 0; i < 200; ++i) {
+    VectorX q = robot.randomConfiguration(rng);
+    q(2) = rng.uniform(-0.05, 0.05);
+    if (!robot.inverseKinematics(robot.cameraPose(q), robot.randomConfiguration(rng), rng)) ++failures;
+  }
+  EXPECT_EQ(failures, 0);
+}
+
 TEST(RobotModel, IkPrefersTheSeedBranch) {
   const RobotModel robot = loadUr10e();
   Rng rng(4);
@@ -334,6 +347,8 @@ TEST(RobotModel, SelfCollisionRule) {
   EXPECT_TRUE(has("base_link", "forearm_link"));
   EXPECT_TRUE(has("shoulder_link", "wrist_1_link"));
   EXPECT_TRUE(has("upper_arm_link", "tool0"));
+  EXPECT_TRUE(has("wrist_1_link", "wrist_3_link"));  // two joints apart, apart at q = 0
+  EXPECT_EQ(pairs.size(), 20u);                     // 28 pairs minus 7 adjacent minus 1 rigid
   EXPECT_FALSE(robot.selfCollides(VectorX::Zero(6)));
   EXPECT_FALSE(robot.selfCollides(startJoints()));
   // Elbow folded almost completely: the wrist lands on the shoulder.

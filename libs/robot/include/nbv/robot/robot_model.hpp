@@ -75,7 +75,11 @@ class RobotModel {
 
   /// Joint vector placing the camera optical frame exactly at T_W_C (within IkOptions tolerances)
   /// and within limits; nullopt when no solution was found. Tries `seed` first, then random
-  /// restarts drawn from rng. Among solutions found, the one closest to seed is returned.
+  /// restarts drawn from rng (KDL Levenberg-Marquardt). Every candidate has its revolute joints
+  /// moved by multiples of 2*pi to the value nearest the seed inside the limits and is verified by
+  /// FK before it counts. Among the solutions found (IkOptions::solutions_to_compare), the one
+  /// closest to seed is returned. Targets whose flange lies beyond the arm's reach from the
+  /// shoulder are rejected before any solver runs. Same (target, seed, rng state), same answer.
   std::optional<VectorX> inverseKinematics(const Isometry3& T_W_C, const VectorX& seed, Rng& rng,
                                            const IkOptions& options = {}) const;
 
@@ -84,13 +88,17 @@ class RobotModel {
   const std::vector<std::string>& linkNames() const;
   /// Collision shapes of all links (link names match linkNames()).
   const std::vector<CollisionShape>& collisionShapes() const;
-  /// Pairs (i, j) of linkNames() indices that may collide (not adjacent in the chain).
+  /// Pairs (i, j), i < j, of linkNames() indices that may collide. Rule (docs/ROBOT.md): links 0
+  /// or 1 movable joints apart are never checked; links 2 joints apart are checked unless their
+  /// shapes already overlap at q = 0; links 3 or more joints apart are always checked.
   const std::vector<std::pair<int, int>>& selfCollisionPairs() const;
   /// True when the shapes of any pair in selfCollisionPairs() intersect at configuration q.
   bool selfCollides(const VectorX& q) const;
 
-  /// An upper bound of the camera's distance from the base origin over all configurations
-  /// (sum of link lengths plus the mount), for sampling positions within reach.
+  /// An upper bound of the camera's distance from the base origin over all configurations, for
+  /// sampling positions within reach: |shoulder| + maximum flange distance from the shoulder +
+  /// |mount offset|. The flange term is the smaller of the segment-length sum (a proof) and the
+  /// numerically maximised distance plus 1 cm (tight). UR10e with the default mount: 1.62 m.
   double reachRadius() const;
   const Isometry3& T_W_B() const;
   const Isometry3& T_F_C() const;
