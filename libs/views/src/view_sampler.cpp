@@ -120,7 +120,11 @@ SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::
     const Vec3 target = clusters[c].centroid_W;
     std::vector<Vec3> cluster_centres;
     cluster_centres.reserve(clusters[c].voxels.size());
-    for (const map::VoxelIndex& v : clusters[c].voxels) cluster_centres.push_back(eg.center(v));
+    // Only voxels that really are unknown exploration voxels make a view plausible (clusters built
+    // by hand, or from an older map, may hold others).
+    const std::vector<map::VoxelState>& states = map.explorationStates();
+    for (const map::VoxelIndex& v : clusters[c].voxels)
+      if (eg.contains(v) && states[eg.linear(v)] == map::VoxelState::Unknown) cluster_centres.push_back(eg.center(v));
     const Rng cluster_rng = base.fork(c);
     const long budget = static_cast<long>(ppc) * cfg.max_attempts_per_candidate;
     int kept = 0;

@@ -1,0 +1,236 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "nbv/core/data_path.hpp"
+#include "nbv/map/clusters.hpp"
+#include "nbv/views/view_sampler.hpp"
+
+using namespace nbv;
+using namespace nbv::views;
+
+namespace {
+
+const Aabb kVolume{Vec3(0.5, -0.875, 0.0), Vec3(2.0, 0.875, 1.345)};  // shelf_cabinet's
+
+struct World {
+  std::unique_ptr<map::OccupancyMap> map;
+  std::vector<map::Cluster> clusters;
+  robot::RobotModel robot;
+  VectorX q0;
+  World()
+      : robot(robot::loadRobotConfig(dataPath("robots/ur10e.yaml")), Isometry3::Identity()) {
+    map::MapConfig mc;
+    mc.resolution_m = 0.1;
+    map = map::makeOccupancyMap(mc, kVolume);
+    clusters = map::clusterUnknown(map->unknownVoxels(), map->explorationGrid());
+    q0.resize(6);
+    q0 << 0.0, -2.0, 1.05, -1.6, -1.5708, 0.0;
+  }
+};
+
+World& world() {
+  static World w;
+  return w;
+}
+
+/// Fake clusters: one unknown voxel each, at the given centroids.
+std::vector<map::Cluster> fakeClusters(const std::vector<Vec3>& centroids, const map::VoxelGrid& g) {
+  std::vector<map::Cluster> out;
+  for (const Vec3& c : centroids) {
+    map::Cluster k;
+    k.voxels.push_back(g.indexOf(c));
+    k.centroid_W = c;
+    out.push_back(k);
+  }
+  return out;
+}
+
+void expectValidCandidates(const World& w, const SamplingResult& r, const std::vector<map::Cluster>& clusters,
+                           const SamplingConfig& cfg, const sensor::CameraIntrinsics& cam) {
+  const double r_max = cfg.max_reach_m.value_or(w.robot.reachRadius());
+  const std::vector<map::VoxelIndex> unknown = w.map->unknownVoxels();
+  for (const Candidate& c : r.candidates) {
+    ASSERT_GE(c.cluster, 0);
+    ASSERT_LT(c.cluster, static_cast<int>(clusters.size()));
+    const Vec3 p = c.T_W_C.translation();
+    const double d = p.norm();  // shell centre: base origin (identity T_W_B, zero shoulder offset)
+    EXPECT_GE(d, cfg.min_reach_m - 1e-9);
+    EXPECT_LE(d, r_max + 1e-9);
+    EXPECT_GE(p.z(), cfg.min_height_m);
+    if (cfg.front_hemisphere) EXPECT_GT(p.x(), 0.0) << "front = towards the volume = +x here";
+    const Mat3 R = c.T_W_C.linear();
+    EXPECT_NEAR((R.transpose() * R - Mat3::Identity()).norm(), 0.0, 1e-9);
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-9);
+    const Vec3 to_target = (clusters[static_cast<std::size_t>(c.cluster)].centroid_W - p).normalized();
+    EXPECT_NEAR(R.col(2).dot(to_target), 1.0, 1e-9) << "camera z must point at the cluster centroid";
+    // Reachable: the joints place the camera exactly at the pose, within limits.
+    EXPECT_TRUE(w.robot.withinLimits(c.joints));
+    const Isometry3 fk = w.robot.cameraPose(c.joints);
+    EXPECT_LT((fk.translation() - p).norm(), 1e-4);
+    EXPECT_LT((fk.linear() - R).norm(), 1e-4);
+    // Plausible: at least one unknown voxel in the frustum.
+    const sensor::Frustum fr(cam, c.T_W_C);
+    bool any = false;
+    for (const auto& v : unknown)
+      if (fr.contains(w.map->explorationGrid().center(v))) {
+        any = true;
+        break;
+      }
+    EXPECT_TRUE(any);
+  }
+  const SamplingStats& s = r.stats;
+  std::size_t kept = 0;
+  for (int k : s.kept_per_cluster) kept += static_cast<std::size_t>(k);
+  EXPECT_EQ(kept, r.candidates.size());
+  EXPECT_EQ(s.attempts, kept + s.unreachable + s.implausible + s.out_of_hemisphere + s.too_close + s.too_low);
+  for (std::size_t c = 0; c < clusters.size(); ++c) EXPECT_LE(s.kept_per_cluster[c], s.quota_per_cluster[c]);
+}
+
+}  // namespace
+
+TEST(Eq1, PosesPerCluster) {
+  EXPECT_EQ(posesPerCluster(150, 0), 0);
+  EXPECT_EQ(posesPerCluster(150, 1), 150);
+  EXPECT_EQ(posesPerCluster(150, 4), 38);   // round(37.5)
+  EXPECT_EQ(posesPerCluster(150, 7), 21);   // round(21.4)
+  EXPECT_EQ(posesPerCluster(150, 200), 1);  // at least one
+  for (std::size_t n = 1; n <= 150; ++n) {
+    const int total = posesPerCluster(150, n) * static_cast<int>(n);
+    EXPECT_LE(std::abs(total - 150), static_cast<int>(n) / 2 + 1) << n;
+  }
+}
+
+TEST(LookAt, PaperOrientation) {
+  Rng rng(1);
+  for (int i = 0; i < 100; ++i) {
+    const Vec3 p = 2 * rng.unitVector(), t = rng.unitVector();
+    const Isometry3 T = lookAtPose(p, t, rng);
+    const Mat3 R = T.linear();
+    EXPECT_NEAR(R.col(2).dot((t - p).normalized()), 1.0, 1e-12);
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+    EXPECT_NEAR(R.col(0).cross(R.col(1)).dot(R.col(2)), 1.0, 1e-12);
+    EXPECT_EQ(T.translation(), p);
+  }
+}
+
+TEST(Sampling, OneClusterKeepsQuotaOfValidCandidates) {
+  World& w = world();
+  ASSERT_EQ(w.clusters.size(), 1u);
+  SamplingConfig cfg;
+  cfg.n_candidates = 20;
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  Rng rng(5);
+  const SamplingResult r = sampleViews(*w.map, w.clusters, w.robot, cam, w.q0, cfg, rng);
+  EXPECT_EQ(r.stats.quota_per_cluster, std::vector<int>{20});
+  EXPECT_EQ(r.candidates.size(), 20u);
+  expectValidCandidates(w, r, w.clusters, cfg, cam);
+  EXPECT_GT(r.stats.out_of_hemisphere, 0u);
+  std::printf("[ sampling ] attempts %zu: unreachable %zu implausible %zu out_of_hemisphere %zu too_close %zu too_low %zu\n",
+              r.stats.attempts, r.stats.unreachable, r.stats.implausible, r.stats.out_of_hemisphere,
+              r.stats.too_close, r.stats.too_low);
+}
+
+TEST(Sampling, SameSeedSameCandidatesForAnyThreadCount) {
+  World& w = world();
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  const auto clusters = fakeClusters({Vec3(1.0, -0.4, 0.5), Vec3(1.2, 0.4, 0.8), Vec3(0.9, 0.0, 0.2)},
+                                     w.map->explorationGrid());
+  SamplingConfig cfg;
+  cfg.n_candidates = 12;
+  std::vector<SamplingResult> rs;
+  for (unsigned t : {1u, 2u, 5u}) {
+    cfg.threads = t;
+    Rng rng(42);
+    rs.push_back(sampleViews(*w.map, clusters, w.robot, cam, w.q0, cfg, rng));
+  }
+  for (std::size_t k = 1; k < rs.size(); ++k) {
+    ASSERT_EQ(rs[k].candidates.size(), rs[0].candidates.size());
+    for (std::size_t i = 0; i < rs[0].candidates.size(); ++i) {
+      EXPECT_TRUE(rs[k].candidates[i].T_W_C.isApprox(rs[0].candidates[i].T_W_C, 0.0));
+      EXPECT_EQ(rs[k].candidates[i].joints, rs[0].candidates[i].joints);
+      EXPECT_EQ(rs[k].candidates[i].cluster, rs[0].candidates[i].cluster);
+    }
+    EXPECT_EQ(rs[k].stats.attempts, rs[0].stats.attempts);
+    EXPECT_EQ(rs[k].stats.unreachable, rs[0].stats.unreachable);
+  }
+  // A different seed gives different candidates, and the caller's rng advances.
+  Rng rng(43);
+  const SamplingResult other = sampleViews(*w.map, clusters, w.robot, cam, w.q0, cfg, rng);
+  ASSERT_FALSE(other.candidates.empty());
+  EXPECT_FALSE(other.candidates[0].T_W_C.isApprox(rs[0].candidates[0].T_W_C));
+  const SamplingResult again = sampleViews(*w.map, clusters, w.robot, cam, w.q0, cfg, rng);
+  ASSERT_FALSE(again.candidates.empty());
+  EXPECT_FALSE(again.candidates[0].T_W_C.isApprox(other.candidates[0].T_W_C));
+}
+
+TEST(Sampling, QuotasSpreadOverClustersAndRejectionsAreCounted) {
+  World& w = world();
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  std::vector<Vec3> cs;
+  for (int i = 0; i < 7; ++i) cs.push_back(Vec3(0.8 + 0.1 * i, -0.6 + 0.2 * i, 0.2 + 0.1 * i));
+  const auto clusters = fakeClusters(cs, w.map->explorationGrid());
+  SamplingConfig cfg;
+  cfg.n_candidates = 30;
+  cfg.max_reach_m = 2.5;  // beyond the arm: some positions must fail IK
+  cfg.min_distance_to_target_m = 0.6;
+  Rng rng(9);
+  const SamplingResult r = sampleViews(*w.map, clusters, w.robot, cam, w.q0, cfg, rng);
+  EXPECT_EQ(r.stats.quota_per_cluster, std::vector<int>(7, 4));  // round(30 / 7)
+  expectValidCandidates(w, r, clusters, cfg, cam);
+  EXPECT_GT(r.stats.unreachable, 0u);
+  EXPECT_GT(r.stats.too_close, 0u);
+  EXPECT_GT(r.stats.out_of_hemisphere, 0u);
+  EXPECT_GE(r.candidates.size(), 20u);
+  for (const Candidate& c : r.candidates)
+    EXPECT_GE((c.T_W_C.translation() - cs[static_cast<std::size_t>(c.cluster)]).norm(), 0.6);
+}
+
+TEST(Sampling, ImplausibleViewsAreRejected) {
+  World& w = world();
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  // A "cluster" below the floor and behind the robot: looking at it from most positions shows no
+  // unknown voxel of the exploration volume.
+  auto clusters = fakeClusters({Vec3(-0.8, 0.0, -0.5)}, w.map->explorationGrid());
+  SamplingConfig cfg;
+  cfg.n_candidates = 5;
+  cfg.front_hemisphere = false;
+  cfg.max_attempts_per_candidate = 20;
+  Rng rng(3);
+  const SamplingResult r = sampleViews(*w.map, clusters, w.robot, cam, w.q0, cfg, rng);
+  EXPECT_GT(r.stats.implausible, 0u);
+  EXPECT_EQ(r.stats.out_of_hemisphere, 0u);
+  expectValidCandidates(w, r, clusters, cfg, cam);
+}
+
+TEST(Sampling, NoClustersNoCandidatesAndBudgetIsRespected) {
+  World& w = world();
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  SamplingConfig cfg;
+  Rng rng(1);
+  const SamplingResult none = sampleViews(*w.map, {}, w.robot, cam, w.q0, cfg, rng);
+  EXPECT_TRUE(none.candidates.empty());
+  EXPECT_EQ(none.stats.attempts, 0u);
+  // Unreachable everywhere: a shell entirely beyond the arm's reach spends exactly the budget.
+  cfg.n_candidates = 2;
+  cfg.max_attempts_per_candidate = 3;
+  cfg.min_reach_m = 3.0;
+  cfg.max_reach_m = 3.2;
+  const SamplingResult r = sampleViews(*w.map, w.clusters, w.robot, cam, w.q0, cfg, rng);
+  EXPECT_TRUE(r.candidates.empty());
+  EXPECT_EQ(r.stats.attempts, 6u);
+}
+
+TEST(SamplingConfig, LoadsAndRejects) {
+  const auto c = loadSamplingConfig(YamlReader::fromString(
+      "n_candidates: 50\nfront_direction_W: [0, 1, 0]\nmax_reach_m: 1.2\nmin_height_m: 0.2\nthreads: 1\n", "s.yaml"));
+  EXPECT_EQ(c.n_candidates, 50);
+  ASSERT_TRUE(c.front_direction_W.has_value());
+  EXPECT_EQ(*c.front_direction_W, Vec3(0, 1, 0));
+  EXPECT_EQ(c.max_reach_m, 1.2);
+  EXPECT_EQ(c.min_height_m, 0.2);
+  EXPECT_THROW(loadSamplingConfig(YamlReader::fromString("n_candidate: 5\n", "s.yaml")), InputError);
+  EXPECT_THROW(loadSamplingConfig(YamlReader::fromString("n_candidates: 0\n", "s.yaml")), InputError);
+  EXPECT_THROW(loadSamplingConfig(YamlReader::fromString("min_reach_m: 1.0\nmax_reach_m: 0.5\n", "s.yaml")), InputError);
+  EXPECT_THROW(loadSamplingConfig(YamlReader::fromString("front_direction_W: [0, 0, 0]\n", "s.yaml")), InputError);
+}
