@@ -345,7 +345,10 @@ std::optional<VectorX> RobotModel::inverseKinematics(const Isometry3& T_W_C, con
   double best_distance = 0;
   int found = 0;
   for (int attempt = 0; attempt <= options.max_restarts; ++attempt) {
-    q_init.data = attempt == 0 ? seed : randomConfiguration(rng);
+    // Copy from an lvalue of the same size: moving a temporary in would hand our Eigen buffer to
+    // liborocos-kdl to free, and under ASan Eigen aligns our allocations by hand (not malloc'd).
+    const VectorX start = attempt == 0 ? seed : randomConfiguration(rng);
+    q_init.data = start;
     solver.CartToJnt(q_init, goal, q_out);  // return code ignored: the FK check below decides
     VectorX q = q_out.data;
     if (!m.wrapIntoLimits(q, seed)) continue;
