@@ -1,0 +1,308 @@
+#include "nbv/report/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "encode.hpp"
+#include "nbv/core/error.hpp"
+#include "nbv/scene/scene.hpp"
+#include "report_assets.hpp"
+
+namespace nbv::report {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace detail;
+
+namespace {
+
+json readJsonFile(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "", "cannot open (not a run directory? expected files of docs/RUN_OUTPUT.md)");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), "", std::string("not valid JSON: ") + e.what());
+  }
+}
+
+/// The field as an unsigned integer, or InputError naming it.
+long long requireInt(const json& j, const std::string& key, const std::string& file, long long min_value) {
+  if (!j.contains(key)) throw InputError(file, key, "missing");
+  const auto& v = j.at(key);
+  if (!v.is_number_integer() || v.get<long long>() < min_value)
+    throw InputError(file, key, "expected an integer >= " + std::to_string(min_value) + ", got " + v.dump());
+  return v.get<long long>();
+}
+
+json roundedVector(const json& v, int decimals) {
+  if (!v.is_array()) return nullptr;
+  json out = json::array();
+  for (const auto& x : v) out.push_back(x.is_number() ? json(roundTo(x.get<double>(), decimals)) : json(nullptr));
+  return out;
+}
+
+json roundedPose(const json& pose) {
+  if (!pose.is_object()) return nullptr;
+  return json{{"position", roundedVector(pose.value("position", json()), 4)},
+              {"quaternion", roundedVector(pose.value("quaternion", json()), 5)}};
+}
+
+struct Grid {
+  long long dims[3] = {0, 0, 0};
+  long long min_index[3] = {0, 0, 0};
+  double resolution_m = 0;
+  std::size_t count = 0;
+};
+
+Grid readGrid(const json& summary, const std::string& file) {
+  if (!summary.contains("grid") || !summary["grid"].is_object()) throw InputError(file, "grid", "missing (the exploration grid the voxel indices refer to)");
+  const json& g = summary["grid"];
+  Grid grid;
+  const auto& dims = g.value("dims", json());
+  const auto& mi = g.value("min_index", json());
+  if (!dims.is_array() || dims.size() != 3) throw InputError(file, "grid.dims", "expected [nx, ny, nz], got " + dims.dump());
+  if (!mi.is_array() || mi.size() != 3) throw InputError(file, "grid.min_index", "expected [i, j, k], got " + mi.dump());
+  for (int a = 0; a < 3; ++a) {
+    if (!dims[a].is_number_integer() || dims[a].get<long long>() <= 0)
+      throw InputError(file, "grid.dims[" + std::to_string(a) + "]", "expected a positive integer, got " + dims[a].dump());
+    if (!mi[a].is_number_integer()) throw InputError(file, "grid.min_index[" + std::to_string(a) + "]", "expected an integer, got " + mi[a].dump());
+    grid.dims[a] = dims[a].get<long long>();
+    grid.min_index[a] = mi[a].get<long long>();
+  }
+  const auto& res = g.value("resolution_m", summary.value("resolution_m", json()));
+  if (!res.is_number() || !(res.get<double>() > 0)) throw InputError(file, "grid.resolution_m", "expected a positive number, got " + res.dump());
+  grid.resolution_m = res.get<double>();
+  const long long product = grid.dims[0] * grid.dims[1] * grid.dims[2];
+  const long long count = requireInt(g, "count", file + ": grid", 1);
+  if (count != product)
+    throw InputError(file, "grid.count", std::to_string(count) + " is not dims[0]*dims[1]*dims[2] = " + std::to_string(product));
+  grid.count = static_cast<std::size_t>(count);
+  return grid;
+}
+
+std::string iterationFileName(int it) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "iter_%03d.json", it);
+  return name;
+}
+
+std::string htmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+/// The ground-truth triangles as integers in units of 0.1 mm (compact JSON that compresses well).
+json meshJson(const scene::Scene& s) {
+  json meshes = json::array();
+  for (const auto& m : s.meshes) {
+    json pos = json::array();
+    for (const auto& v : m.vertices_W)
+      for (int a = 0; a < 3; ++a) pos.push_back(static_cast<long long>(std::lround(static_cast<double>(v[a]) * 1e4)));
+    json idx = json::array();
+    for (const auto& t : m.triangles)
+      for (int a = 0; a < 3; ++a) idx.push_back(t[a]);
+    meshes.push_back({{"name", m.name}, {"positions_e4", std::move(pos)}, {"indices", std::move(idx)}});
+  }
+  return json{{"name", s.name}, {"file", s.file}, {"triangles", s.triangleCount()}, {"meshes", std::move(meshes)}};
+}
+
+/// Maps before iteration f (f = 0..N; f = N is the final map) as diff-RLE frames relative to the
+/// previous kept frame; frames not kept (stride) are null.
+json encodeFrames(const std::vector<std::vector<int>>& maps, int stride) {
+  json frames = json::array();
+  const std::vector<int>* prev = nullptr;
+  const int last = static_cast<int>(maps.size()) - 1;
+  for (int f = 0; f <= last; ++f) {
+    if (f % stride != 0 && f != last) {
+      frames.push_back(nullptr);
+      continue;
+    }
+    frames.push_back(prev ? encodeDiffRle(*prev, maps[f]) : encodeRle(maps[f]));
+    prev = &maps[f];
+  }
+  return frames;
+}
+
+}  // namespace
+
+ReportInfo writeReport(const std::string& run_dir, const std::string& out_html) {
+  return writeReport(run_dir, out_html, ReportOptions{});
+}
+
+ReportInfo writeReport(const std::string& run_dir, const std::string& out_html, const ReportOptions& options) {
+  const fs::path dir = fs::absolute(run_dir);
+  if (!fs::is_directory(dir)) throw InputError(run_dir, "", "run directory not found");
+  const fs::path summary_file = dir / "summary.json";
+  const std::string sfile = summary_file.string();
+  json summary = readJsonFile(summary_file);
+  if (!summary.is_object()) throw InputError(sfile, "", "expected a JSON object");
+  const std::string format = summary.value("format", std::string());
+  if (format.rfind("nbv-run/", 0) != 0)
+    throw InputError(sfile, "format", "expected \"nbv-run/1\", got " + summary.value("format", json()).dump());
+
+  ReportInfo info;
+  const Grid grid = readGrid(summary, sfile);
+  const long long n_claimed = summary.contains("iterations") ? requireInt(summary, "iterations", sfile, 0) : 0;
+
+  // Maps: frame 0 before iteration 0, frame f+1 after iteration f.
+  std::vector<std::vector<int>> maps;
+  if (summary.contains("initial_map_rle")) {
+    maps.push_back(expandRle(summary["initial_map_rle"], grid.count, 0, 2, sfile, "initial_map_rle"));
+  } else {
+    maps.emplace_back(grid.count, 0);
+    info.notes.push_back("summary.json has no initial_map_rle: the map before iteration 0 is shown as all unknown");
+  }
+
+  json iterations = json::array();
+  for (int it = 0; it < n_claimed; ++it) {
+    const fs::path file = dir / "iterations" / iterationFileName(it);
+    if (!fs::exists(file)) {
+      info.notes.push_back("iterations/" + iterationFileName(it) + " is missing: the report shows iterations 0.." +
+                           std::to_string(it - 1) + " of " + std::to_string(n_claimed));
+      break;
+    }
+    const std::string f = file.string();
+    const json j = readJsonFile(file);
+    if (!j.is_object()) throw InputError(f, "", "expected a JSON object");
+    json out;
+    out["iteration"] = it;
+    out["clusters"] = json::array();
+    for (const auto& c : j.value("clusters", json::array()))
+      out["clusters"].push_back({{"id", c.value("id", -1)}, {"size", c.value("size", 0)},
+                                 {"centroid", roundedVector(c.value("centroid", json()), 4)},
+                                 {"volume_m3", c.value("volume_m3", json())}});
+    if (j.contains("cluster_labels_rle")) {
+      // Validated here so the browser can trust the length; the run's own RLE is compact already.
+      expandRle(j["cluster_labels_rle"], grid.count, -1, 1 << 30, f, "cluster_labels_rle");
+      out["labels_rle"] = j["cluster_labels_rle"];
+    } else {
+      out["labels_rle"] = nullptr;
+    }
+    out["candidates"] = json::array();
+    const json& cands = j.value("candidates", json::array());
+    for (const auto& c : cands) {
+      out["candidates"].push_back({{"position", roundedVector(c.value("position", json()), 4)},
+                                   {"quaternion", roundedVector(c.value("quaternion", json()), 5)},
+                                   {"cluster", c.value("cluster", json())},
+                                   {"score", c.value("score", json())},
+                                   {"n_first", c.value("n_first", json())},
+                                   {"n_posterior", c.value("n_posterior", json())},
+                                   {"plan_status", c.value("plan_status", json())}});
+    }
+    const json chosen = j.value("chosen", json());
+    if (!chosen.is_null() && (!chosen.is_number_integer() || chosen.get<long long>() < 0 ||
+                              chosen.get<long long>() >= static_cast<long long>(cands.size())))
+      throw InputError(f, "chosen", "index " + chosen.dump() + " outside the " + std::to_string(cands.size()) + " candidates");
+    out["chosen"] = chosen;
+    out["best_score"] = j.value("best_score", json());
+    out["expected_d"] = deltaEncodeIndices(j.value("expected_voxels", json::array()), grid.count, f, "expected_voxels");
+    out["realized_d"] = deltaEncodeIndices(j.value("realized_voxels", json::array()), grid.count, f, "realized_voxels");
+    json path = json::array();
+    for (const auto& p : j.value("camera_path", json::array())) path.push_back(roundedVector(p, 4));
+    out["camera_path"] = std::move(path);
+    json sensing = json::array();
+    for (const auto& p : j.value("sensing_poses", json::array())) sensing.push_back(roundedPose(p));
+    out["sensing_poses"] = std::move(sensing);
+    if (j.contains("map_after_rle")) {
+      maps.push_back(expandRle(j["map_after_rle"], grid.count, 0, 2, f, "map_after_rle"));
+    } else {
+      maps.push_back(maps.back());
+      info.notes.push_back(f + " has no map_after_rle: the map is shown unchanged after iteration " + std::to_string(it));
+    }
+    iterations.push_back(std::move(out));
+  }
+  info.iterations = static_cast<int>(iterations.size());
+
+  // Keep the maps within budget: every map, else every 2nd, 4th, ... (the final map always).
+  int stride = 1;
+  json frames = encodeFrames(maps, stride);
+  while (gzip(frames.dump()).size() > options.max_map_bytes && stride < static_cast<int>(maps.size())) {
+    stride *= 2;
+    frames = encodeFrames(maps, stride);
+  }
+  info.map_stride = stride;
+  if (stride > 1)
+    info.notes.push_back("voxel maps reduced to every " + std::to_string(stride) +
+                         "th iteration (and the final map) to keep the file small; other iterations show the nearest earlier map");
+
+  // The ground-truth mesh: scene_file (relative paths against the run directory), else the name.
+  json mesh = nullptr;
+  if (options.include_mesh) {
+    std::string scene_ref = summary.value("scene_file", std::string());
+    if (!scene_ref.empty() && fs::path(scene_ref).is_relative()) scene_ref = (dir / scene_ref).string();
+    if (scene_ref.empty()) scene_ref = summary.value("scene", std::string());
+    if (scene_ref.empty()) {
+      info.notes.push_back("summary.json names no scene_file: the ground-truth mesh is omitted");
+    } else {
+      try {
+        mesh = meshJson(scene::loadScene(scene_ref));
+        info.mesh_included = true;
+      } catch (const std::exception& e) {
+        info.notes.push_back(std::string("ground-truth mesh omitted: cannot load the scene: ") + e.what());
+      }
+    }
+  }
+
+  json data;
+  data["format"] = "nbv-report/1";
+  data["run_dir"] = dir.string();
+  json summary_out = summary;
+  summary_out.erase("initial_map_rle");
+  data["summary"] = std::move(summary_out);
+  data["grid"] = {{"resolution_m", grid.resolution_m},
+                  {"min_index", {grid.min_index[0], grid.min_index[1], grid.min_index[2]}},
+                  {"dims", {grid.dims[0], grid.dims[1], grid.dims[2]}},
+                  {"count", grid.count}};
+  data["map_stride"] = stride;
+  data["frames"] = std::move(frames);
+  data["iterations"] = std::move(iterations);
+  data["mesh"] = std::move(mesh);
+  data["notes"] = info.notes;
+
+  const std::string packed = gzip(data.dump());
+  info.data_bytes = packed.size();
+
+  std::string html(reportTemplate());
+  const std::string title = "nbv report: " + summary.value("scene", std::string("run")) + " (seed " +
+                            (summary.contains("seed") ? summary["seed"].dump() : std::string("?")) + ")";
+  const auto replaceOnce = [&html](const std::string& key, const std::string& value) {
+    const auto at = html.find(key);
+    if (at == std::string::npos) throw std::logic_error("report template lacks " + key);
+    html.replace(at, key.size(), value);
+  };
+  replaceOnce("@@NBV_TITLE@@", htmlEscape(title));
+  replaceOnce("@@NBV_DATA@@", base64(packed));
+
+  fs::path out = out_html.empty() ? dir / "report.html" : fs::absolute(out_html);
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  // Written beside the target and renamed, so a browser never opens a half-written report.
+  const fs::path tmp = out.string() + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
+    if (!o) throw InputError(out.string(), "", "cannot write the report");
+    o.write(html.data(), static_cast<std::streamsize>(html.size()));
+    if (!o) throw InputError(out.string(), "", "write failed");
+  }
+  fs::rename(tmp, out);
+  info.html_file = out.string();
+  info.html_bytes = html.size();
+  return info;
+}
+
+}  // namespace nbv::report

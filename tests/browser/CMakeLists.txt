@@ -1,0 +1,43 @@
+# Browser tests of the interactive report (label "browser"): Debian's chromium, headless, driven by
+# puppeteer-core from the report's npm install (report/package.json), on
+#   - the hand-made fixture run (tests/browser/fixture/run), always; fast;
+#   - a real `nbv explore` run, once the CLI has the explore command (a ctest fixture runs it first).
+if(NOT TARGET nbv_report)
+  message(STATUS "browser tests: skipped until the report module exists")
+  return()
+endif()
+find_program(NBV_CHROMIUM NAMES chromium chromium-browser PATHS /usr/bin)
+if(NOT NBV_CHROMIUM)
+  message(STATUS "browser tests: skipped, chromium not found (scripts/setup.sh installs it)")
+  return()
+endif()
+
+set(_out ${CMAKE_CURRENT_BINARY_DIR})
+set(_test ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.mjs)
+set(_fixture ${CMAKE_CURRENT_SOURCE_DIR}/fixture/run)
+
+# The test reads the run dir in the build tree; the report is written by `nbv report` (the CLI
+# path users take) when the CLI is built, else by the library through the unit-test binary.
+if(TARGET nbv)
+  add_test(NAME browser_fixture_setup
+    COMMAND ${CMAKE_COMMAND} -E env NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}
+            sh -c "rm -rf '${_out}/fixture_run' && cp -r '${_fixture}' '${_out}/fixture_run' && '$<TARGET_FILE:nbv>' report '${_out}/fixture_run'")
+  set_tests_properties(browser_fixture_setup PROPERTIES FIXTURES_SETUP nbv_browser_fixture LABELS browser)
+  add_test(NAME browser_report_fixture
+    COMMAND ${NBV_NODE} ${_test} ${NBV_REPORT_NPM_DIR} ${_out}/fixture_run ${_out}/report_fixture.png ${NBV_CHROMIUM})
+  set_tests_properties(browser_report_fixture PROPERTIES FIXTURES_REQUIRED nbv_browser_fixture LABELS browser TIMEOUT 240)
+
+  # A real exploration run, when the CLI has `explore`.
+  if(EXISTS ${PROJECT_SOURCE_DIR}/apps/nbv/cmd_explore.cpp)
+    set(NBV_BROWSER_EXPLORE_ARGS --scene shelf_cabinet --config ${PROJECT_SOURCE_DIR}/configs/fast.yaml
+        CACHE STRING "arguments of `nbv explore` for the browser test's real run (besides --out)")
+    add_test(NAME browser_explore_setup
+      COMMAND ${CMAKE_COMMAND} -E env NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}
+              sh -c "rm -rf '${_out}/browser_run' && exec \"$0\" \"$@\""
+              $<TARGET_FILE:nbv> explore ${NBV_BROWSER_EXPLORE_ARGS} --out ${_out}/browser_run)
+    set_tests_properties(browser_explore_setup PROPERTIES FIXTURES_SETUP nbv_browser_explore LABELS browser TIMEOUT 900)
+    add_test(NAME browser_report_explore
+      COMMAND ${NBV_NODE} ${_test} ${NBV_REPORT_NPM_DIR} ${_out}/browser_run ${_out}/report_explore.png ${NBV_CHROMIUM})
+    set_tests_properties(browser_report_explore PROPERTIES FIXTURES_REQUIRED nbv_browser_explore LABELS browser TIMEOUT 300)
+  endif()
+endif()

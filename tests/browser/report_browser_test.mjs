@@ -1,0 +1,185 @@
+// Browser test of the interactive report: Debian's chromium, headless, loads RUN_DIR/report.html
+// from file:// and checks, each independently able to fail:
+//   1. no console errors, no page errors, no request leaving the file (no network, no server);
+//   2. the WebGL canvas draws (its pixels are not all one colour);
+//   3. moving the iteration slider changes what is drawn;
+//   4. the plots hold one point per iteration of the run (count read from summary.json here);
+//   5. hovering the chosen NBV shows its score, n_first and n_posterior.
+// Writes SCREENSHOT (a PNG of the whole page) as a test artifact.
+// usage: node report_browser_test.mjs NPM_DIR RUN_DIR SCREENSHOT [CHROMIUM]
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { createRequire } from 'node:module';
+import { pathToFileURL } from 'node:url';
+
+const [npmDir, runDir, screenshot, chromium = '/usr/bin/chromium'] = process.argv.slice(2);
+if (!screenshot) {
+  console.error('usage: node report_browser_test.mjs NPM_DIR RUN_DIR SCREENSHOT [CHROMIUM]');
+  process.exit(2);
+}
+// puppeteer-core comes from the report's npm install in the build tree (no browser download).
+const require = createRequire(path.join(path.resolve(npmDir), 'package.json'));
+const puppeteer = require('puppeteer-core');
+
+const failures = [];
+const check = (ok, what) => {
+  console.log(`${ok ? 'PASS' : 'FAIL'}: ${what}`);
+  if (!ok) failures.push(what);
+};
+
+const reportFile = path.resolve(runDir, 'report.html');
+const summary = JSON.parse(fs.readFileSync(path.join(runDir, 'summary.json'), 'utf8'));
+const perIteration = Array.isArray(summary.per_iteration) ? summary.per_iteration.length : 0;
+let iterFiles = 0;
+while (fs.existsSync(path.join(runDir, 'iterations', `iter_${String(iterFiles).padStart(3, '0')}.json`))) ++iterFiles;
+if (!fs.existsSync(reportFile)) {
+  console.error(`FAIL: ${reportFile} does not exist`);
+  process.exit(1);
+}
+console.log(`report ${reportFile}: ${fs.statSync(reportFile).size} bytes; summary.iterations ${summary.iterations}, ` +
+  `per_iteration rows ${perIteration}, iteration files ${iterFiles}`);
+
+const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'nbv-chromium-'));
+const browser = await puppeteer.launch({
+  executablePath: chromium,
+  headless: true,
+  userDataDir,
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--disable-background-networking',
+    `--user-data-dir=${userDataDir}`, '--window-size=1600,1000'],
+  defaultViewport: { width: 1600, height: 1000 },
+  protocolTimeout: 120000,
+});
+let exitCode = 0;
+try {
+  const page = await browser.newPage();
+  const consoleErrors = [];
+  const external = [];
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', (e) => consoleErrors.push(`page error: ${e.message}`));
+  await page.setRequestInterception(true);
+  page.on('request', (r) => {
+    const u = r.url();
+    if (u.startsWith('file:') || u.startsWith('data:') || u.startsWith('blob:')) r.continue();
+    else { external.push(u); r.abort(); }
+  });
+
+  await page.goto(pathToFileURL(reportFile).href, { waitUntil: 'load', timeout: 120000 });
+  await page.waitForFunction(() => document.body.dataset.ready === '1' || document.querySelector('.loading.error'),
+    { timeout: 120000 });
+  const loadError = await page.evaluate(() => document.querySelector('.loading.error')?.textContent ?? null);
+  check(loadError === null, `the report loads${loadError ? ': ' + loadError : ''}`);
+
+  // The canvas, read by the test itself: distinct colours and a hash of the pixels.
+  const canvasStats = () => page.evaluate(() => {
+    const c = document.querySelector('#viewer canvas');
+    if (!c) return null;
+    const w = c.width, h = c.height;
+    const t = document.createElement('canvas');
+    t.width = w; t.height = h;
+    const ctx = t.getContext('2d');
+    ctx.drawImage(c, 0, 0);
+    const d = ctx.getImageData(0, 0, w, h).data;
+    const colours = new Set();
+    let hash = 2166136261;
+    for (let n = 0; n < d.length; n += 4) {
+      const v = (d[n] << 16) | (d[n + 1] << 8) | d[n + 2];
+      if (colours.size < 5000) colours.add(v);
+      hash = Math.imul(hash ^ v, 16777619) >>> 0;
+    }
+    return { w, h, colours: colours.size, hash, webgl: !!(c.getContext('webgl2') || c.getContext('webgl')) };
+  });
+  const nextFrames = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+
+  await nextFrames();
+  const first = await canvasStats();
+  check(first !== null && first.webgl && first.w > 100 && first.h > 100, `a WebGL canvas exists (${first ? `${first.w}x${first.h}` : 'none'})`);
+  check(first !== null && first.colours > 20, `the canvas draws: ${first ? first.colours : 0} distinct colours (not all one colour)`);
+
+  // Slider: another iteration must change the picture.
+  const sliderMax = await page.$eval('#slider', (s) => Number(s.max));
+  check(sliderMax === iterFiles, `the slider spans the ${iterFiles} iterations and the final map (max ${sliderMax})`);
+  const hashes = [first.hash];
+  for (const v of [Math.min(1, sliderMax), sliderMax]) {
+    await page.$eval('#slider', (s, val) => { s.value = String(val); s.dispatchEvent(new Event('input', { bubbles: true })); }, v);
+    await nextFrames();
+    const st = await canvasStats();
+    hashes.push(st.hash);
+  }
+  check(sliderMax > 0 && hashes[1] !== hashes[0], `moving the slider 0 -> ${Math.min(1, sliderMax)} changes the canvas`);
+  check(sliderMax > 0 && hashes[2] !== hashes[0], `moving the slider 0 -> ${sliderMax} changes the canvas`);
+
+  // Plots: one point per iteration in the per-iteration plots.
+  const plots = await page.evaluate(() => {
+    const count = (sel) => document.querySelectorAll(sel).length;
+    return {
+      known: count('#plot-known-iter .series.known circle.pt'),
+      observable: count('#plot-known-iter .series.observable circle.pt'),
+      score: count('#plot-score .series.best circle.pt'),
+      predicted: count('#plot-voxels .series.predicted circle.pt'),
+      realized: count('#plot-voxels .series.realized circle.pt'),
+      bars: count('#plot-time g.bar'),
+      header: document.querySelector('.figure[data-key="iterations"] .v')?.textContent ?? null,
+    };
+  });
+  const expectPts = perIteration > 0 ? perIteration : iterFiles;
+  check(expectPts === summary.iterations || perIteration === 0, `summary.json is consistent (${perIteration} rows, iterations ${summary.iterations})`);
+  for (const [k, n] of Object.entries(plots)) {
+    if (k === 'header') continue;
+    if (k !== 'score' && k !== 'predicted' && k !== 'realized' && perIteration === 0) continue;  // need per_iteration
+    check(n === expectPts, `plot ${k} has ${n} points for ${expectPts} iterations`);
+  }
+  check(plots.header === String(summary.iterations), `the header shows ${summary.iterations} iterations (got ${plots.header})`);
+
+  // Hover the chosen NBV of iteration 0: the tooltip names its score, n_first, n_posterior.
+  if (iterFiles > 0) {
+    await page.$eval('#slider', (s) => { s.value = '0'; s.dispatchEvent(new Event('input', { bubbles: true })); });
+    await nextFrames();
+    const it0 = JSON.parse(fs.readFileSync(path.join(runDir, 'iterations', 'iter_000.json'), 'utf8'));
+    if (it0.chosen !== null && it0.chosen !== undefined) {
+      const c = it0.candidates[it0.chosen];
+      // Points along the chosen camera's optical axis (z of the optical frame), some inside its
+      // (large) frustum; each projected to the screen by the report's camera and hovered.
+      const [w, x, y, z] = c.quaternion;
+      const axis = [2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)];
+      const world = [];
+      for (let t = 0.004; t < 0.6; t *= 1.25) world.push(c.position.map((v, a) => v + t * axis[a]));
+      const tip = await page.evaluate(async (pts) => {
+        const el = document.querySelector('#viewer canvas');
+        const r = el.getBoundingClientRect();
+        const t = document.getElementById('tooltip');
+        for (const p of pts) {
+          const [sx, sy] = window.nbvReport.project(p);
+          el.dispatchEvent(new PointerEvent('pointermove', { clientX: r.left + sx, clientY: r.top + sy, bubbles: true }));
+          if (!t.classList.contains('hidden') && t.textContent.includes('chosen')) return t.textContent;
+        }
+        return t.textContent;
+      }, world);
+      check(tip.includes('chosen') && tip.includes('n_first') && tip.includes('n_posterior') && tip.includes('score'),
+        `hovering the chosen NBV shows its figures: "${tip}"`);
+    }
+    await page.mouse.move(5, 5);
+  }
+
+  // The screenshot artifact shows the first iteration.
+  await page.$eval('#slider', (s, v) => { s.value = String(v); s.dispatchEvent(new Event('input', { bubbles: true })); }, Math.min(1, sliderMax));
+  await nextFrames();
+  await page.evaluate(() => document.getElementById('tooltip').classList.add('hidden'));
+  fs.mkdirSync(path.dirname(path.resolve(screenshot)), { recursive: true });
+  await page.screenshot({ path: screenshot });
+  console.log(`screenshot: ${screenshot}`);
+
+  check(external.length === 0, `no network requests (${external.slice(0, 3).join(', ')})`);
+  check(consoleErrors.length === 0, `no console errors${consoleErrors.length ? ': ' + consoleErrors.slice(0, 5).join(' | ') : ''}`);
+} catch (e) {
+  console.error(`FAIL: ${e.stack || e}`);
+  exitCode = 1;
+} finally {
+  await browser.close();
+  fs.rmSync(userDataDir, { recursive: true, force: true });
+}
+if (failures.length) {
+  console.error(`${failures.length} check(s) failed`);
+  exitCode = 1;
+}
+process.exit(exitCode);
