@@ -198,6 +198,21 @@ TEST(RobotModel, IkRoundTripOnThousandRandomConfigurations) {
   EXPECT_LT(worst_rot, 1e-6);
 }
 
+TEST(RobotModel, IkWithAPlacedBase) {
+  Isometry3 T_W_B = Isometry3::Identity();
+  T_W_B.linear() = Eigen::AngleAxisd(2.0, Vec3::UnitZ()).toRotationMatrix();
+  T_W_B.translation() = Vec3(-0.5, 1.5, 0.2);
+  const RobotModel robot = loadUr10e(T_W_B);
+  Rng rng(30);
+  for (int i = 0; i < 100; ++i) {
+    const Isometry3 target = robot.cameraPose(robot.randomConfiguration(rng));
+    const auto sol = robot.inverseKinematics(target, VectorX::Zero(6), rng);
+    ASSERT_TRUE(sol);
+    EXPECT_LT(positionError(robot.cameraPose(*sol), target), 1e-6);
+    EXPECT_LT(rotationError(robot.cameraPose(*sol), target), 1e-6);
+  }
+}
+
 TEST(RobotModel, IkSolvesNearlyStretchedArms) {
   // The fail-fast reach bound must not reject poses of the (almost) fully stretched arm.
   const RobotModel robot = loadUr10e();
