@@ -6,6 +6,8 @@
 // byte writes, so rays run on several threads without locks); (3) apply one update per marked voxel
 // and clear its mark. That is computeUpdate's set semantics (free keys deduplicated, endpoints
 // removed from the free set) without hash sets.
+#include <emmintrin.h>
+
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -28,15 +30,19 @@ class FastMap final : public MapBackend {
         n_(filter_grid_.count()),
         log_odds_(n_, std::numeric_limits<float>::quiet_NaN()),
         states_(n_, VoxelState::Unknown),
-        marks_(new std::atomic<std::uint8_t>[n_]),
         expl_states_(exploration_grid_.count(), VoxelState::Unknown) {
-    for (std::size_t i = 0; i < n_; ++i) marks_[i].store(0, std::memory_order_relaxed);
     dims_ = filter_grid_.dims;
-    stride_[0] = 1;
-    stride_[1] = dims_.x();
-    stride_[2] = std::int64_t(dims_.x()) * dims_.y();
-    expl_off_ = exploration_grid_.min_index - filter_grid_.min_index;
+    pmin_ = filter_grid_.min_index - VoxelIndex::Constant(kPad);
+    pdims_ = dims_ + VoxelIndex::Constant(2 * kPad);
+    pstride_[0] = 1;
+    pstride_[1] = pdims_.x();
+    pstride_[2] = std::int64_t(pdims_.x()) * pdims_.y();
+    pn_ = static_cast<std::size_t>(pstride_[2]) * static_cast<std::size_t>(pdims_.z());
+    marks_.reset(new std::atomic<std::uint8_t>[pn_]);
+    for (std::size_t i = 0; i < pn_; ++i) marks_[i].store(0, std::memory_order_relaxed);
     inv_res_ = 1.0 / config_.resolution_m;
+    inv_px_ = 1.0 / double(pstride_[1]);
+    inv_pxy_ = 1.0 / double(pstride_[2]);
   }
 
   IntegrationStats integrate(const PointCloud& cloud) override;
@@ -75,16 +81,21 @@ class FastMap final : public MapBackend {
   }
 
  private:
-  /// Relative coordinate of an OctoMap key component along axis a (may lie outside the grid).
-  int keyOf(float coord, int a) const {
-    return static_cast<int>(std::floor(inv_res_ * static_cast<double>(coord))) - filter_grid_.min_index[a];
-  }
-  bool inside(const int c[3]) const {
-    return c[0] >= 0 && c[1] >= 0 && c[2] >= 0 && c[0] < dims_.x() && c[1] < dims_.y() && c[2] < dims_.z();
-  }
-  std::int64_t lin(const int c[3]) const { return c[0] + stride_[1] * c[1] + stride_[2] * c[2]; }
+  // Marks live on the filter grid padded by kPad voxels per side. Every point and the origin lie
+  // in the filter volume, so their voxels are inside the filter grid or one layer beyond it, and
+  // OctoMap's walk between them strays at most one voxel from the segment: the padded box holds
+  // every key it produces without a per-step bounds test. (The walk still checks its linear
+  // index against the padded array, so memory stays safe whatever the input.)
+  static constexpr int kPad = 2;
 
-  void markFree(std::int64_t i, std::vector<std::uint32_t>& touched) {
+  /// OctoMap key component (coordToKey: floor(resolution_factor * coord)) as a voxel index.
+  int keyOf(float coord) const { return static_cast<int>(std::floor(inv_res_ * static_cast<double>(coord))); }
+  bool insidePadded(const int p[3]) const {
+    return p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && p[0] < pdims_.x() && p[1] < pdims_.y() && p[2] < pdims_.z();
+  }
+  std::int64_t plin(const int p[3]) const { return p[0] + pstride_[1] * p[1] + pstride_[2] * p[2]; }
+
+  void mark(std::int64_t i, std::vector<std::uint32_t>& touched) {
     std::atomic<std::uint8_t>& m = marks_[static_cast<std::size_t>(i)];
     if (m.load(std::memory_order_relaxed) == 0) {
       m.store(kMarkFree, std::memory_order_relaxed);
@@ -92,9 +103,7 @@ class FastMap final : public MapBackend {
     }
   }
 
-  /// OcTreeBaseImpl::computeRayKeys from `o` to `e` (float points), marking the keys it would
-  /// return that lie in the filter grid. Keys outside are clipped: every coordinate moves
-  /// monotonically along the ray, so once the walk leaves the grid it never returns.
+  /// OcTreeBaseImpl::computeRayKeys from `o` to `e` (float points), marking every key it returns.
   void walkRay(const float o[3], const float e[3], std::vector<std::uint32_t>& touched);
 
   LogOddsParams lo_;
@@ -103,9 +112,10 @@ class FastMap final : public MapBackend {
   std::vector<VoxelState> states_;
   std::unique_ptr<std::atomic<std::uint8_t>[]> marks_;
   std::vector<VoxelState> expl_states_;
-  VoxelIndex dims_, expl_off_;
-  std::int64_t stride_[3];
-  double inv_res_ = 25.0;
+  VoxelIndex dims_, pmin_, pdims_;
+  std::int64_t pstride_[3];
+  std::size_t pn_ = 0;
+  double inv_res_ = 25.0, inv_px_ = 1.0, inv_pxy_ = 1.0;
   std::vector<std::vector<std::uint32_t>> chunk_touched_;
 };
 
@@ -113,8 +123,8 @@ void FastMap::walkRay(const float o[3], const float e[3], std::vector<std::uint3
   const double res = config_.resolution_m;
   int cur[3], end[3];
   for (int a = 0; a < 3; ++a) {
-    cur[a] = keyOf(o[a], a);
-    end[a] = keyOf(e[a], a);
+    cur[a] = keyOf(o[a]);
+    end[a] = keyOf(e[a]);
   }
   if (cur[0] == end[0] && cur[1] == end[1] && cur[2] == end[2]) return;  // same cell: empty ray
 
@@ -127,8 +137,7 @@ void FastMap::walkRay(const float o[3], const float e[3], std::vector<std::uint3
   for (int a = 0; a < 3; ++a) {
     step[a] = dir[a] > 0.0f ? 1 : (dir[a] < 0.0f ? -1 : 0);
     if (step[a] != 0) {
-      // keyToCoord of the absolute key = (index + 0.5) * res
-      double border = (static_cast<double>(cur[a] + filter_grid_.min_index[a]) + 0.5) * res;
+      double border = (static_cast<double>(cur[a]) + 0.5) * res;  // keyToCoord
       border += static_cast<float>(step[a] * res * 0.5);
       tmax[a] = (border - static_cast<double>(o[a])) / static_cast<double>(dir[a]);
       tdelta[a] = res / static_cast<double>(std::fabs(dir[a]));
@@ -137,56 +146,39 @@ void FastMap::walkRay(const float o[3], const float e[3], std::vector<std::uint3
       tdelta[a] = std::numeric_limits<double>::max();
     }
   }
-  const double len = static_cast<double>(length);
-
-  if (!inside(cur)) {
-    // Origin voxel outside the grid (origin within half a voxel of the filter volume's face):
-    // rare, so a fully checked walk.
-    for (;;) {
-      int dim;
-      if (tmax[0] < tmax[1]) dim = tmax[0] < tmax[2] ? 0 : 2;
-      else dim = tmax[1] < tmax[2] ? 1 : 2;
-      cur[dim] += step[dim];
-      tmax[dim] += tdelta[dim];
-      if (cur[0] == end[0] && cur[1] == end[1] && cur[2] == end[2]) return;
-      if (std::min(std::min(tmax[0], tmax[1]), tmax[2]) > len) return;
-      if (inside(cur)) markFree(lin(cur), touched);
-      // Leaving in a stepped direction is final; bail out once beyond the grid on any axis that
-      // moves away from it.
-      for (int a = 0; a < 3; ++a)
-        if ((step[a] > 0 && cur[a] >= dims_[a]) || (step[a] < 0 && cur[a] < 0)) return;
-    }
+  int pc[3], pe[3];
+  for (int a = 0; a < 3; ++a) {
+    pc[a] = cur[a] - pmin_[a];
+    pe[a] = end[a] - pmin_[a];
   }
-
-  markFree(lin(cur), touched);  // the origin's key is the first free key
-  const std::int64_t end_lin = inside(end) ? lin(end) : -1;
-  std::int64_t li = lin(cur);
-  const std::int64_t dl[3] = {step[0] * stride_[0], step[1] * stride_[1], step[2] * stride_[2]};
-  // bound[a]: the coordinate at which the walk has left the grid along a.
-  const int bound[3] = {step[0] > 0 ? dims_.x() : -1, step[1] > 0 ? dims_.y() : -1,
-                        step[2] > 0 ? dims_.z() : -1};
-  double t0 = tmax[0], t1 = tmax[1], t2 = tmax[2];
-  int c0 = cur[0], c1 = cur[1], c2 = cur[2];
+  if (!insidePadded(pc)) return;  // cannot happen for an origin inside the filter volume
+  std::int64_t li = plin(pc);
+  const std::int64_t end_li = insidePadded(pe) ? plin(pe) : -1;
+  mark(li, touched);  // the origin's key is the first free key
+  // Step increments by the dimension selector below: bits 1 -> x, 2 -> y, 0 -> z.
+  const std::int64_t dsel[4] = {step[2] * pstride_[2], step[0] * pstride_[0], step[1] * pstride_[1], 0};
+  const std::uint64_t pn = pn_;
+  const double len = static_cast<double>(length);
+  // Branch-free version of OctoMap's "find minimum tMax" (same comparisons, same tie-breaking):
+  // x if t0 < t1 && t0 < t2, y if !(t0 < t1) && t1 < t2, else z. The choice is data dependent
+  // and mispredicts as a branch.
+  __m128d T0 = _mm_set_sd(tmax[0]), T1 = _mm_set_sd(tmax[1]), T2 = _mm_set_sd(tmax[2]);
+  const __m128d D0 = _mm_set_sd(tdelta[0]), D1 = _mm_set_sd(tdelta[1]), D2 = _mm_set_sd(tdelta[2]);
+  const __m128d L = _mm_set_sd(len);
   for (;;) {
-    // Same argmin and tie-breaking as OctoMap.
-    if (t0 < t1 ? t0 < t2 : false) {
-      c0 += step[0];
-      t0 += tdelta[0];
-      li += dl[0];
-      if (c0 == bound[0]) return;
-    } else if (!(t0 < t1) && t1 < t2) {
-      c1 += step[1];
-      t1 += tdelta[1];
-      li += dl[1];
-      if (c1 == bound[1]) return;
-    } else {
-      c2 += step[2];
-      t2 += tdelta[2];
-      li += dl[2];
-      if (c2 == bound[2]) return;
-    }
-    if (li == end_lin) return;
-    if (std::min(std::min(t0, t1), t2) > len) return;
+    const __m128d lt01 = _mm_cmplt_sd(T0, T1), lt02 = _mm_cmplt_sd(T0, T2), lt12 = _mm_cmplt_sd(T1, T2);
+    const __m128d m0 = _mm_and_pd(lt01, lt02);
+    const __m128d m1 = _mm_andnot_pd(lt01, lt12);
+    const __m128d m2 = _mm_andnot_pd(_mm_or_pd(m0, m1), _mm_castsi128_pd(_mm_set1_epi32(-1)));
+    const int bits = (_mm_movemask_pd(m0) & 1) | ((_mm_movemask_pd(m1) & 1) << 1);
+    T0 = _mm_add_sd(T0, _mm_and_pd(m0, D0));
+    T1 = _mm_add_sd(T1, _mm_and_pd(m1, D1));
+    T2 = _mm_add_sd(T2, _mm_and_pd(m2, D2));
+    li += dsel[bits];
+    if (static_cast<std::uint64_t>(li) >= pn) return;
+    if (li == end_li) return;  // reached the endpoint's key
+    // Border distance beyond the ray length: OctoMap's guard against discretisation error.
+    if (_mm_comigt_sd(_mm_min_sd(_mm_min_sd(T0, T1), T2), L)) return;
     std::atomic<std::uint8_t>& m = marks_[static_cast<std::size_t>(li)];
     if (m.load(std::memory_order_relaxed) == 0) {
       m.store(kMarkFree, std::memory_order_relaxed);
@@ -213,9 +205,9 @@ IntegrationStats FastMap::integrate(const PointCloud& cloud) {
       is_full[i] = 0;
       continue;
     }
-    int c[3] = {keyOf(p[0], 0), keyOf(p[1], 1), keyOf(p[2], 2)};
-    if (!inside(c)) continue;
-    const std::int64_t li = lin(c);
+    int c[3] = {keyOf(p[0]) - pmin_.x(), keyOf(p[1]) - pmin_.y(), keyOf(p[2]) - pmin_.z()};
+    if (!insidePadded(c)) continue;
+    const std::int64_t li = plin(c);
     if (marks_[li].load(std::memory_order_relaxed) != kMarkOccupied) {
       marks_[li].store(kMarkOccupied, std::memory_order_relaxed);
       occupied.push_back(static_cast<std::uint32_t>(li));
@@ -237,7 +229,8 @@ IntegrationStats FastMap::integrate(const PointCloud& cloud) {
         // computeUpdate's max-range branch: a free ray of length maxrange, no endpoint.
         float d[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]};
         const double l = octoNorm(d[0], d[1], d[2]);
-        if (l > 0) for (float& x : d) x /= static_cast<float>(l);
+        if (l > 0)
+          for (float& x : d) x /= static_cast<float>(l);
         const float mr = static_cast<float>(maxr);
         const float ne[3] = {o[0] + d[0] * mr, o[1] + d[1] * mr, o[2] + d[2] * mr};
         walkRay(o, ne, touched);
@@ -245,25 +238,34 @@ IntegrationStats FastMap::integrate(const PointCloud& cloud) {
     }
   });
 
-  // (3) one update per marked voxel; a duplicate entry finds its mark already cleared.
-  const std::int64_t ex0 = expl_off_.x(), ey0 = expl_off_.y(), ez0 = expl_off_.z();
-  const std::int64_t edx = exploration_grid_.dims.x(), edy = exploration_grid_.dims.y(),
-                     edz = exploration_grid_.dims.z();
-  const std::uint32_t dx = static_cast<std::uint32_t>(dims_.x()), dxy = static_cast<std::uint32_t>(stride_[2]);
+  // (3) one update per marked voxel; a duplicate entry finds its mark already cleared. Entries in
+  // the padding (outside the filter grid) only clear their mark.
+  const VoxelIndex eoff = exploration_grid_.min_index - pmin_, foff = filter_grid_.min_index - pmin_;
+  const VoxelIndex edims = exploration_grid_.dims;
+  const std::int64_t px = pstride_[1], pxy = pstride_[2];
   auto apply = [&](std::uint32_t li) {
     const std::uint8_t m = marks_[li].load(std::memory_order_relaxed);
     if (m == 0) return;
     marks_[li].store(0, std::memory_order_relaxed);
-    float v = log_odds_[li];
+    // Padded coordinates without integer division (quotients corrected by at most one).
+    std::int64_t z = static_cast<std::int64_t>(double(li) * inv_pxy_), r = std::int64_t(li) - z * pxy;
+    if (r < 0) --z, r += pxy;
+    else if (r >= pxy) ++z, r -= pxy;
+    std::int64_t y = static_cast<std::int64_t>(double(r) * inv_px_), x = r - y * px;
+    if (x < 0) --y, x += px;
+    else if (x >= px) ++y, x -= px;
+    const std::int64_t fx = x - foff.x(), fy = y - foff.y(), fz = z - foff.z();
+    if (fx < 0 || fy < 0 || fz < 0 || fx >= dims_.x() || fy >= dims_.y() || fz >= dims_.z()) return;
+    const std::size_t fi = static_cast<std::size_t>(fx + std::int64_t(dims_.x()) * (fy + std::int64_t(dims_.y()) * fz));
+    float v = log_odds_[fi];
     if (std::isnan(v)) v = 0.0f;  // a new OctoMap node starts at log-odds 0
     v = lo_.update(v, m == kMarkOccupied ? lo_.hit : lo_.miss);
-    log_odds_[li] = v;
+    log_odds_[fi] = v;
     const VoxelState s = lo_.classify(v);
-    states_[li] = s;
-    const std::int64_t z = li / dxy, rem = li - z * dxy, y = rem / dx, x = rem - y * dx;
-    const std::int64_t ex = x - ex0, ey = y - ey0, ez = z - ez0;
-    if (ex >= 0 && ey >= 0 && ez >= 0 && ex < edx && ey < edy && ez < edz)
-      expl_states_[static_cast<std::size_t>(ex + edx * (ey + edy * ez))] = s;
+    states_[fi] = s;
+    const std::int64_t ex = x - eoff.x(), ey = y - eoff.y(), ez = z - eoff.z();
+    if (ex >= 0 && ey >= 0 && ez >= 0 && ex < edims.x() && ey < edims.y() && ez < edims.z())
+      expl_states_[static_cast<std::size_t>(ex + std::int64_t(edims.x()) * (ey + std::int64_t(edims.y()) * ez))] = s;
   };
   for (std::uint32_t li : occupied) apply(li);
   for (const auto& t : chunk_touched_)

@@ -108,9 +108,15 @@ OccupancyMap::OccupancyMap(const MapConfig& config, const Aabb& exploration_volu
 
 std::vector<VoxelIndex> OccupancyMap::unknownVoxels() const {
   const auto& st = explorationStates();
+  const VoxelGrid& g = exploration_grid_;
   std::vector<VoxelIndex> out;
-  for (std::size_t i = 0; i < st.size(); ++i)
-    if (st[i] == VoxelState::Unknown) out.push_back(exploration_grid_.fromLinear(i));
+  out.reserve(st.size() / 2);
+  // Nested loops instead of fromLinear: no divisions per voxel.
+  std::size_t i = 0;
+  for (int z = 0; z < g.dims.z(); ++z)
+    for (int y = 0; y < g.dims.y(); ++y)
+      for (int x = 0; x < g.dims.x(); ++x, ++i)
+        if (st[i] == VoxelState::Unknown) out.emplace_back(g.min_index + VoxelIndex(x, y, z));
   return out;
 }
 

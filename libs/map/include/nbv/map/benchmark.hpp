@@ -1,0 +1,41 @@
+#pragma once
+// Side-by-side measurements of the fast backend against OctoMap on the same input, for
+// `nbv bench map` and docs/BENCHMARKS.md. Lives in the library because the baselines call
+// octomap::OcTree directly, and OctoMap stays out of the CLI (DESIGN.md example 8).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nbv/core/point_cloud.hpp"
+#include "nbv/map/occupancy_map.hpp"
+
+namespace nbv::map {
+
+/// One measured (case, resolution, implementation).
+struct MapBenchRow {
+  std::string case_name;  ///< "integrate", "unknown_scan" or "cluster"
+  double resolution_m = 0;
+  std::string impl;       ///< "octomap", "octomap_discretize", "octomap_search" or "fast"
+  double median = 0;      ///< ms per frame (integrate) or ns per exploration voxel (the others)
+  std::vector<double> samples;
+  /// integrate only: fraction of exploration-volume voxels whose state equals insertPointCloud's
+  /// (discretize off) on the same cloud.
+  std::optional<double> agreement;
+  std::size_t voxels = 0;  ///< exploration-volume voxels
+};
+
+struct MapBenchOptions {
+  std::vector<double> resolutions_m = {0.01, 0.02, 0.04};
+  int repeat = 5;
+  unsigned threads = 0;  ///< fast backend threads (0 = all cores)
+};
+
+/// Integrates `cloud` into fresh maps (fast backend vs OcTree::insertPointCloud with discretize
+/// off and on; the OctoMap runs get the same filtered cloud the map would use), then times unknown
+/// extraction over the exploration volume (fast explorationStates scan vs OcTree::search per key)
+/// and clustering. Medians over `repeat` runs.
+std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& exploration_volume,
+                                          const MapBenchOptions& options);
+
+}  // namespace nbv::map

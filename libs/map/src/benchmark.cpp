@@ -1,0 +1,151 @@
+#include "nbv/map/benchmark.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <functional>
+
+#include "internal.hpp"
+#include "nbv/core/error.hpp"
+#include "nbv/core/timer.hpp"
+#include "nbv/map/clusters.hpp"
+
+namespace nbv::map {
+namespace {
+
+MapBenchRow row(const char* case_name, double res, const char* impl) {
+  MapBenchRow r;
+  r.case_name = case_name;
+  r.resolution_m = res;
+  r.impl = impl;
+  return r;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::unique_ptr<octomap::OcTree> makeTree(const MapConfig& c) {
+  auto t = std::make_unique<octomap::OcTree>(c.resolution_m);
+  t->setProbHit(c.prob_hit);
+  t->setProbMiss(c.prob_miss);
+  t->setClampingThresMin(c.clamp_min);
+  t->setClampingThresMax(c.clamp_max);
+  t->setOccupancyThres(c.occupancy_threshold);
+  return t;
+}
+
+VoxelState treeState(const octomap::OcTree& t, const VoxelIndex& v) {
+  const octomap::OcTreeNode* n =
+      t.search(octomap::OcTreeKey(static_cast<octomap::key_type>(v.x() + 32768),
+                                  static_cast<octomap::key_type>(v.y() + 32768),
+                                  static_cast<octomap::key_type>(v.z() + 32768)));
+  if (!n) return VoxelState::Unknown;
+  return t.isNodeOccupied(n) ? VoxelState::Occupied : VoxelState::Free;
+}
+
+double agreementWith(const octomap::OcTree& ref, const VoxelGrid& g,
+                     const std::function<VoxelState(std::size_t, const VoxelIndex&)>& state) {
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < g.count(); ++i) {
+    const VoxelIndex v = g.fromLinear(i);
+    same += state(i, v) == treeState(ref, v);
+  }
+  return double(same) / double(g.count());
+}
+
+}  // namespace
+
+std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& volume, const MapBenchOptions& opt) {
+  if (opt.repeat < 1) throw InputError("", "repeat", "must be >= 1, got " + std::to_string(opt.repeat));
+  std::vector<MapBenchRow> rows;
+  for (double res : opt.resolutions_m) {
+    MapConfig cfg;
+    cfg.resolution_m = res;
+    cfg.threads = opt.threads;
+    cfg.validate("bench");
+    auto probe = makeOccupancyMap(cfg, volume);
+    const detail::PreparedScan scan = detail::prepareScan(cloud, cfg, probe->filterVolume());
+    octomap::Pointcloud pc;
+    pc.reserve(scan.size());
+    for (std::size_t i = 0; i < scan.size(); ++i) pc.push_back(scan.xyz[3 * i], scan.xyz[3 * i + 1], scan.xyz[3 * i + 2]);
+    const octomap::point3d origin(scan.origin[0], scan.origin[1], scan.origin[2]);
+    probe.reset();
+
+    MapBenchRow oct = row("integrate", res, "octomap"), disc = row("integrate", res, "octomap_discretize"),
+                fast = row("integrate", res, "fast");
+    std::unique_ptr<octomap::OcTree> ref, ref_disc;
+    std::unique_ptr<OccupancyMap> fmap;
+    for (int r = 0; r < opt.repeat; ++r) {
+      // Interleaved so that load from other processes hits all three alike.
+      auto t = makeTree(cfg);
+      Stopwatch sw;
+      t->insertPointCloud(pc, origin, -1.0, false, false);
+      oct.samples.push_back(sw.elapsedMs());
+      ref = std::move(t);
+
+      auto td = makeTree(cfg);
+      sw.reset();
+      td->insertPointCloud(pc, origin, -1.0, false, true);
+      disc.samples.push_back(sw.elapsedMs());
+      ref_disc = std::move(td);
+
+      fmap.reset();
+      auto m = makeOccupancyMap(cfg, volume);
+      sw.reset();
+      m->integrate(cloud);
+      fast.samples.push_back(sw.elapsedMs());
+      fmap = std::move(m);
+    }
+    const VoxelGrid& g = fmap->explorationGrid();
+    oct.agreement = 1.0;
+    disc.agreement = agreementWith(*ref, g, [&](std::size_t, const VoxelIndex& v) { return treeState(*ref_disc, v); });
+    fast.agreement = agreementWith(*ref, g, [&](std::size_t i, const VoxelIndex&) { return fmap->explorationStates()[i]; });
+    for (MapBenchRow* r : {&oct, &disc, &fast}) {
+      r->median = median(r->samples);
+      r->voxels = g.count();
+      rows.push_back(*r);
+    }
+    ref_disc.reset();
+
+    // Unknown extraction over the exploration volume, on the map both just built.
+    MapBenchRow search = row("unknown_scan", res, "octomap_search"), scan_fast = row("unknown_scan", res, "fast"),
+                clus = row("cluster", res, "fast");
+    std::size_t n_search = 0, n_fast = 0;
+    std::vector<VoxelIndex> unknown;
+    for (int r = 0; r < opt.repeat; ++r) {
+      Stopwatch sw;
+      std::vector<VoxelIndex> u;
+      for (int z = 0; z < g.dims.z(); ++z)
+        for (int y = 0; y < g.dims.y(); ++y)
+          for (int x = 0; x < g.dims.x(); ++x) {
+            const VoxelIndex v = g.min_index + VoxelIndex(x, y, z);
+            if (treeState(*ref, v) == VoxelState::Unknown) u.push_back(v);
+          }
+      search.samples.push_back(sw.elapsedMs() * 1e6 / double(g.count()));
+      n_search = u.size();
+
+      sw.reset();
+      unknown = fmap->unknownVoxels();
+      scan_fast.samples.push_back(sw.elapsedMs() * 1e6 / double(g.count()));
+      n_fast = unknown.size();
+
+      sw.reset();
+      const auto clusters = clusterUnknown(unknown, g);
+      clus.samples.push_back(sw.elapsedMs() * 1e6 / double(g.count()));
+    }
+    if (n_search != n_fast)
+      throw RunError("bench map: unknown voxel counts differ (octomap " + std::to_string(n_search) + ", fast " +
+                     std::to_string(n_fast) + ")");
+    for (MapBenchRow* r : {&search, &scan_fast, &clus}) {
+      r->median = median(r->samples);
+      r->voxels = g.count();
+      rows.push_back(*r);
+    }
+  }
+  return rows;
+}
+
+}  // namespace nbv::map
