@@ -96,26 +96,47 @@ CollisionJudge::CollisionJudge(const scene::Scene& scene, const robot::RobotMode
     m.meshes.push_back(std::move(mesh));
   }
 
-  // Static links (pose independent of every joint) are skipped; see the header.
+  // Static shapes (placed geometry independent of every joint) are skipped, as in the planner's
+  // checker; see the header.
   const auto& names = robot.linkNames();
   const VectorX lo = robot.lowerLimits(), hi = robot.upperLimits();
   const VectorX mid = 0.5 * (lo + hi);
-  const std::vector<Isometry3> ref = robot.linkPoses(mid);
-  std::vector<bool> moves(names.size(), false);
+  std::vector<std::vector<Isometry3>> probes{robot.linkPoses(mid)};
   for (int j = 0; j < robot.dof(); ++j) {
     VectorX q = mid;
     q[j] += std::min(1.0, 0.5 * (hi[j] - lo[j]));
-    const std::vector<Isometry3> p = robot.linkPoses(q);
-    for (std::size_t l = 0; l < names.size(); ++l)
-      if (!p[l].isApprox(ref[l], 1e-12)) moves[l] = true;
+    probes.push_back(robot.linkPoses(q));
   }
+  auto isStatic = [&](const robot::CollisionShape& cs, std::size_t link) {
+    constexpr double eps = 1e-9;
+    const Isometry3 T0 = probes[0][link] * cs.T_L_S;
+    for (std::size_t k = 1; k < probes.size(); ++k) {
+      const Isometry3 T = probes[k][link] * cs.T_L_S;
+      switch (cs.type) {
+        case robot::CollisionShape::Type::Sphere:
+          if ((T.translation() - T0.translation()).norm() > eps) return false;
+          break;
+        case robot::CollisionShape::Type::Capsule: {
+          const Vec3 h(0, 0, 0.5 * cs.length_m);
+          const Vec3 a = T * h, b = T * (-h), a0 = T0 * h, b0 = T0 * (-h);
+          if (!(((a - a0).norm() < eps && (b - b0).norm() < eps) || ((a - b0).norm() < eps && (b - a0).norm() < eps)))
+            return false;
+          break;
+        }
+        case robot::CollisionShape::Type::Box:
+          if ((T.matrix() - T0.matrix()).norm() > eps) return false;
+          break;
+      }
+    }
+    return true;
+  };
 
   for (const robot::CollisionShape& cs : robot.collisionShapes()) {
     int link = -1;
     for (std::size_t i = 0; i < names.size(); ++i)
       if (names[i] == cs.link) link = static_cast<int>(i);
     if (link < 0) throw std::logic_error("CollisionJudge: shape on unknown link " + cs.link);
-    if (!moves[static_cast<std::size_t>(link)]) continue;
+    if (isStatic(cs, static_cast<std::size_t>(link))) continue;
     Shape s;
     s.link = link;
     s.T_L_S = cs.T_L_S;

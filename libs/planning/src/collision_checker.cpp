@@ -323,20 +323,37 @@ CollisionChecker::CollisionChecker(const robot::RobotModel& robot, const map::Oc
   }
   m.self_pairs = robot.selfCollisionPairs();
 
-  // A link is static when moving each joint on its own leaves its pose unchanged.
+  // A shape is static when its placed geometry does not change as any joint moves on its own:
+  // the base's, and a shoulder capsule coaxial with the first joint. Such a shape occupies the
+  // same space in every state, so a map collision there would invalidate every state.
   const VectorX lo = robot.lowerLimits(), hi = robot.upperLimits();
   const VectorX mid = 0.5 * (lo + hi);
   const std::vector<Isometry3> ref = robot.linkPoses(mid);
-  std::vector<bool> moves(names.size(), false);
+  std::vector<bool> moves(m.shapes.size(), false);
+  auto same = [](const WorldShape& a, const WorldShape& b) {
+    constexpr double eps = 1e-9;
+    switch (a.type) {
+      case WorldShape::Type::Sphere:
+        return (a.a - b.a).norm() < eps;
+      case WorldShape::Type::Capsule:
+        return ((a.a - b.a).norm() < eps && (a.b - b.b).norm() < eps) ||
+               ((a.a - b.b).norm() < eps && (a.b - b.a).norm() < eps);
+      case WorldShape::Type::Box:
+        return (a.a - b.a).norm() < eps && (a.R - b.R).norm() < eps;
+    }
+    return false;
+  };
   for (int j = 0; j < robot.dof(); ++j) {
     VectorX q = mid;
     q[j] += std::min(1.0, 0.5 * (hi[j] - lo[j]));
     const std::vector<Isometry3> p = robot.linkPoses(q);
-    for (std::size_t l = 0; l < names.size(); ++l)
-      if (!p[l].isApprox(ref[l], 1e-12)) moves[l] = true;
+    for (std::size_t i = 0; i < m.shapes.size(); ++i) {
+      const std::size_t l = static_cast<std::size_t>(m.shapes[i].link);
+      if (!same(place(m.shapes[i], p[l], 0.0), place(m.shapes[i], ref[l], 0.0))) moves[i] = true;
+    }
   }
   for (std::size_t i = 0; i < m.shapes.size(); ++i)
-    if (moves[static_cast<std::size_t>(m.shapes[i].link)]) m.map_shapes.push_back(static_cast<int>(i));
+    if (moves[i]) m.map_shapes.push_back(static_cast<int>(i));
 
   m.buildSnapshot(map);
   if (m.config.backend == "fcl") {

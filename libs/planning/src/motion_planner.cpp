@@ -144,6 +144,70 @@ class SeededPathSimplifier : public og::PathSimplifier {
   }
 };
 
+/// Number of equal sub-steps of the segment a -> b so that no joint moves more than step_rad and
+/// the L2 step is at most max_l2_rad. The same function decides the states OMPL's motion checks
+/// visit and the states of the final dense path, so a path OMPL accepted passes the final check.
+int segmentSteps(const double* a, const double* b, int dof, double step_rad, double max_l2_rad) {
+  double max_abs = 0, l2 = 0;
+  for (int i = 0; i < dof; ++i) {
+    const double d = std::abs(b[i] - a[i]);
+    max_abs = std::max(max_abs, d);
+    l2 += d * d;
+  }
+  const double n = std::max(std::ceil(max_abs / step_rad - 1e-9), std::ceil(std::sqrt(l2) / max_l2_rad - 1e-9));
+  return std::max(1, static_cast<int>(n));
+}
+
+/// Sub-state k of n on the segment a -> b (exactly b at k = n).
+void segmentState(const double* a, const double* b, int dof, int k, int n, double* out) {
+  if (k == n) {
+    std::copy(b, b + dof, out);
+    return;
+  }
+  const double t = static_cast<double>(k) / n;
+  for (int i = 0; i < dof; ++i) out[i] = a[i] + t * (b[i] - a[i]);
+}
+
+/// OMPL motion checks on the states of our dense interpolation (see segmentSteps). Like OMPL's
+/// DiscreteMotionValidator, the first state is assumed valid.
+class DenseMotionValidator : public ob::MotionValidator {
+ public:
+  DenseMotionValidator(ob::SpaceInformation* si, const CollisionChecker& checker, int dof, double step_rad,
+                       double max_l2_rad)
+      : ob::MotionValidator(si), checker_(checker), dof_(dof), step_(step_rad), max_l2_(max_l2_rad) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    std::pair<ob::State*, double> unused(nullptr, 0.0);
+    return checkMotion(s1, s2, unused);
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
+    const double* a = s1->as<ob::RealVectorStateSpace::StateType>()->values;
+    const double* b = s2->as<ob::RealVectorStateSpace::StateType>()->values;
+    const int n = segmentSteps(a, b, dof_, step_, max_l2_);
+    VectorX q(dof_);
+    for (int k = 1; k <= n; ++k) {
+      segmentState(a, b, dof_, k, n, q.data());
+      if (!checker_.isValid(q)) {
+        last_valid.second = static_cast<double>(k - 1) / n;
+        if (last_valid.first) {
+          double* out = last_valid.first->as<ob::RealVectorStateSpace::StateType>()->values;
+          segmentState(a, b, dof_, k - 1, n, out);
+        }
+        ++invalid_;
+        return false;
+      }
+    }
+    ++valid_;
+    return true;
+  }
+
+ private:
+  const CollisionChecker& checker_;
+  int dof_;
+  double step_, max_l2_;
+};
+
 VectorX toVector(const ob::State* s, int dof) {
   const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
   return Eigen::Map<const VectorX>(v, dof);
@@ -215,8 +279,14 @@ PlanResult MotionPlanner::plan(const CollisionChecker& checker, const VectorX& s
     return std::make_shared<SeededSampler>(s, base_rng.fork((*sampler_count)++).seed());
   });
 
+  double extent2 = 0;
+  for (int i = 0; i < dof; ++i) extent2 += std::pow(robot_->upperLimits()[i] - robot_->lowerLimits()[i], 2);
+  const double max_l2 = config_.validity_resolution * std::sqrt(extent2);
+  const double step = config_.interpolation_step_rad;
+
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker([&checker, dof](const ob::State* s) { return checker.isValid(toVector(s, dof)); });
+  si->setMotionValidator(std::make_shared<DenseMotionValidator>(si.get(), checker, dof, step, max_l2));
   si->setup();
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -260,27 +330,26 @@ PlanResult MotionPlanner::plan(const CollisionChecker& checker, const VectorX& s
   r.waypoints.front() = start;
   r.waypoints.back() = goal;
 
-  // Dense interpolation: each segment is split so that no joint moves more than the step. (OMPL's
-  // PathGeometric::interpolate spreads a state count by L2 length, which bounds the step only on
-  // average; the per-joint bound is what the executor and the final check rely on.)
+  // Dense interpolation on exactly the states the motion checks visited (segmentSteps). OMPL's
+  // PathGeometric::interpolate spreads a state count by L2 length, which bounds the per-joint
+  // step only on average; the per-joint bound is what the executor and the final check rely on.
   r.interpolated.push_back(r.waypoints.front());
   for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
-    const VectorX& a = r.waypoints[i];
-    const VectorX& b = r.waypoints[i + 1];
-    const double max_delta = (b - a).cwiseAbs().maxCoeff();
-    const int n = std::max(1, static_cast<int>(std::ceil(max_delta / config_.interpolation_step_rad - 1e-9)));
+    const double* a = r.waypoints[i].data();
+    const double* b = r.waypoints[i + 1].data();
+    const int n = segmentSteps(a, b, dof, step, max_l2);
     for (int k = 1; k <= n; ++k) {
-      const double t = static_cast<double>(k) / n;
-      r.interpolated.push_back(k == n ? b : VectorX(a + t * (b - a)));
+      VectorX q(dof);
+      segmentState(a, b, dof, k, n, q.data());
+      r.interpolated.push_back(std::move(q));
     }
   }
+  // Defensive: by construction every state below passed a motion check already.
   for (std::size_t i = 0; i < r.interpolated.size(); ++i) {
     if (auto c = checker.firstCollision(r.interpolated[i])) {
       return finish(PlanStatus::Failed, "interpolated state " + std::to_string(i) + "/" +
                                             std::to_string(r.interpolated.size()) + " " +
-                                            formatQ(r.interpolated[i]) + ": " + c->describe() +
-                                            " (OMPL's motion check is coarser than the interpolation;"
-                                            " lower validity_resolution)");
+                                            formatQ(r.interpolated[i]) + ": " + c->describe());
     }
   }
   std::ostringstream msg;

@@ -48,9 +48,10 @@ struct CollisionInfo {
 
 /// Arm (and camera body, a collision shape on the tool link) vs the map's occupied voxels (and,
 /// optionally, the unknown voxels of the exploration volume), plus self-collision between the
-/// non-adjacent link pairs of robot.selfCollisionPairs(). Links whose pose does not depend on the
-/// joints (the base) are left out of the map test: they never move, and a base resting on an
-/// observed floor would otherwise invalidate every state.
+/// non-adjacent link pairs of robot.selfCollisionPairs(). Shapes whose placed geometry does not
+/// depend on the joints (the base; on the UR10e also the shoulder capsule, coaxial with joint 1)
+/// are left out of the map test: they occupy the same space in every state, and a base resting on
+/// an observed floor would otherwise invalidate every state.
 ///
 /// The checker takes a snapshot of the map at construction; later integrate() calls are not seen.
 /// Thread safety: const members may be called concurrently. The robot model must outlive it.

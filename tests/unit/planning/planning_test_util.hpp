@@ -1,0 +1,119 @@
+#pragma once
+// Small deterministic worlds for the planning and judge tests: the UR10e model, maps built from
+// synthetic clouds, and the arm's padded shapes placed in the world (via the planner's own exact
+// primitive tests, which test_geometry proves against FCL).
+
+#include <vector>
+
+#include "nbv/core/data_path.hpp"
+#include "nbv/core/point_cloud.hpp"
+#include "nbv/core/rng.hpp"
+#include "nbv/map/occupancy_map.hpp"
+#include "nbv/robot/robot_model.hpp"
+#include "nbv/scene/scene.hpp"
+#include "../../../libs/planning/src/geometry.hpp"
+
+namespace nbv::test {
+
+inline robot::RobotModel loadUr10e() {
+  return robot::RobotModel(robot::loadRobotConfig(dataPath("robots/ur10e.yaml")), Isometry3::Identity());
+}
+
+inline map::MapConfig mapConfig(double res, const std::string& backend = "fast") {
+  map::MapConfig c;
+  c.resolution_m = res;
+  c.backend = backend;
+  c.threads = 1;
+  return c;
+}
+
+/// One point at every voxel centre of `box`: after integration every voxel of the box is occupied.
+inline PointCloud solidBlockCloud(const Aabb& box, double res, const Vec3& origin) {
+  PointCloud c;
+  c.origin_W = origin;
+  const map::VoxelGrid g = map::VoxelGrid::covering(box, res);
+  for (std::size_t i = 0; i < g.count(); ++i) c.points_W.push_back(g.center(g.fromLinear(i)).cast<float>());
+  return c;
+}
+
+/// Area-weighted random points on a scene's triangles.
+inline std::vector<Vec3f> samplePointsOnMeshes(const std::vector<scene::TriangleMesh>& meshes, std::size_t n, Rng& rng) {
+  std::vector<std::pair<const scene::TriangleMesh*, int>> tris;
+  std::vector<double> cum;
+  double total = 0;
+  for (const auto& m : meshes)
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+      const auto& f = m.triangles[t];
+      const Vec3 a = m.vertices_W[f[0]].cast<double>(), b = m.vertices_W[f[1]].cast<double>(),
+                 c = m.vertices_W[f[2]].cast<double>();
+      total += 0.5 * (b - a).cross(c - a).norm();
+      tris.emplace_back(&m, static_cast<int>(t));
+      cum.push_back(total);
+    }
+  std::vector<Vec3f> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = rng.uniform(0, total);
+    const std::size_t k = static_cast<std::size_t>(std::lower_bound(cum.begin(), cum.end(), u) - cum.begin());
+    const auto& m = *tris[std::min(k, tris.size() - 1)].first;
+    const auto& f = m.triangles[static_cast<std::size_t>(tris[std::min(k, tris.size() - 1)].second)];
+    double s = rng.uniform(), t = rng.uniform();
+    if (s + t > 1) {
+      s = 1 - s;
+      t = 1 - t;
+    }
+    const Vec3 a = m.vertices_W[f[0]].cast<double>(), b = m.vertices_W[f[1]].cast<double>(),
+               c = m.vertices_W[f[2]].cast<double>();
+    out.push_back((a + s * (b - a) + t * (c - a)).cast<float>());
+  }
+  return out;
+}
+
+/// A closed axis-aligned box as a triangle mesh (12 triangles).
+inline scene::TriangleMesh boxMesh(const std::string& name, const Vec3& center, const Vec3& size) {
+  scene::TriangleMesh m;
+  m.name = name;
+  const Vec3 h = 0.5 * size;
+  for (int i = 0; i < 8; ++i)
+    m.vertices_W.push_back((center + Vec3((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(), (i & 4) ? h.z() : -h.z())).cast<float>());
+  const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                        {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const auto& t : f) m.triangles.emplace_back(t[0], t[1], t[2]);
+  return m;
+}
+
+/// The arm's shapes at q with padding, in the world (all links, static ones included).
+inline std::vector<planning::geom::WorldShape> placedShapes(const robot::RobotModel& robot, const VectorX& q, double pad) {
+  using planning::geom::WorldShape;
+  const std::vector<Isometry3> poses = robot.linkPoses(q);
+  std::vector<WorldShape> out;
+  for (const auto& cs : robot.collisionShapes()) {
+    std::size_t l = 0;
+    while (robot.linkNames()[l] != cs.link) ++l;
+    const Isometry3 T = poses[l] * cs.T_L_S;
+    WorldShape w;
+    switch (cs.type) {
+      case robot::CollisionShape::Type::Sphere:
+        w.type = WorldShape::Type::Sphere;
+        w.a = T.translation();
+        w.radius = cs.radius_m + pad;
+        break;
+      case robot::CollisionShape::Type::Capsule:
+        w.type = WorldShape::Type::Capsule;
+        w.a = T * Vec3(0, 0, -0.5 * cs.length_m);
+        w.b = T * Vec3(0, 0, 0.5 * cs.length_m);
+        w.radius = cs.radius_m + pad;
+        break;
+      case robot::CollisionShape::Type::Box:
+        w.type = WorldShape::Type::Box;
+        w.a = T.translation();
+        w.R = T.linear();
+        w.half = (0.5 * cs.size_m).array() + pad;
+        break;
+    }
+    planning::geom::computeAabb(w);
+    out.push_back(w);
+  }
+  return out;
+}
+
+}  // namespace nbv::test

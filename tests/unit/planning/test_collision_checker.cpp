@@ -1,0 +1,253 @@
+// CollisionChecker: the fast backend gives FCL's verdicts on a realistic map, unknown/outside
+// semantics, padding, self-collision, config loading.
+#include <gtest/gtest.h>
+
+#include "nbv/core/error.hpp"
+#include "nbv/planning/collision_checker.hpp"
+#include "nbv/planning/motion_planner.hpp"
+#include "planning_test_util.hpp"
+
+namespace nbv::planning {
+namespace {
+
+using test::loadUr10e;
+
+/// The shelf_cabinet scene seen by five clouds of points sampled on its true surfaces: a map with
+/// occupied, free and unknown voxels in realistic places.
+std::unique_ptr<map::OccupancyMap> shelfMap(const std::string& backend, double res = 0.04) {
+  const scene::Scene sc = scene::loadScene("shelf_cabinet");
+  auto m = map::makeOccupancyMap(test::mapConfig(res, backend), sc.exploration_volume);
+  Rng rng(11);
+  const std::vector<Vec3> origins = {{0.3, 0.17, 1.2}, {0.4, -0.6, 1.0}, {0.5, 0.6, 0.9}, {0.2, 0.0, 0.6}, {0.6, -0.2, 1.5}};
+  for (const Vec3& o : origins) {
+    PointCloud c;
+    c.origin_W = o;
+    c.points_W = test::samplePointsOnMeshes(sc.meshes, 20000, rng);
+    m->integrate(c);
+  }
+  return m;
+}
+
+std::vector<VectorX> randomConfigs(const robot::RobotModel& robot, int n, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<VectorX> qs;
+  for (int i = 0; i < n; ++i) qs.push_back(robot.randomConfiguration(rng));
+  return qs;
+}
+
+struct Agreement {
+  int same = 0, differ = 0, colliding = 0;
+};
+
+Agreement compare(const CollisionChecker& a, const CollisionChecker& b, const std::vector<VectorX>& qs) {
+  Agreement r;
+  for (const VectorX& q : qs) {
+    const bool ca = a.mapCollides(q), cb = b.mapCollides(q);
+    (ca == cb ? r.same : r.differ)++;
+    if (ca) ++r.colliding;
+    EXPECT_EQ(a.isValid(q), b.isValid(q));
+  }
+  return r;
+}
+
+class CheckerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    robot_ = new robot::RobotModel(loadUr10e());
+    map_ = shelfMap("fast").release();
+  }
+  static void TearDownTestSuite() {
+    delete map_;
+    delete robot_;
+  }
+  static robot::RobotModel* robot_;
+  static map::OccupancyMap* map_;
+};
+robot::RobotModel* CheckerTest::robot_ = nullptr;
+map::OccupancyMap* CheckerTest::map_ = nullptr;
+
+// The requirement's proof: the same verdict as FCL's shape-vs-OcTree collision on 2000 random
+// configurations, with unknown-as-obstacle on and off, with and without padding.
+TEST_F(CheckerTest, FastEqualsFcl) {
+  const map::VolumeStats st = map_->stats();
+  ASSERT_GT(st.occupied, 500u);
+  ASSERT_GT(st.free, 5000u);
+  ASSERT_GT(st.unknown, 5000u);
+  const std::vector<VectorX> qs = randomConfigs(*robot_, 2000, 5);
+  for (const bool unknown : {true, false}) {
+    for (const double pad : {0.0, 0.02, 0.035}) {
+      CollisionConfig cf;
+      cf.unknown_is_obstacle = unknown;
+      cf.padding_m = pad;
+      cf.backend = "fast";
+      CollisionChecker fast(*robot_, *map_, cf);
+      cf.backend = "fcl";
+      CollisionChecker fcl(*robot_, *map_, cf);
+      EXPECT_EQ(fast.obstacleVoxelCount(), fcl.obstacleVoxelCount());
+      const Agreement a = compare(fast, fcl, qs);
+      EXPECT_EQ(a.differ, 0) << "unknown_is_obstacle=" << unknown << " padding=" << pad;
+      // Both verdicts must be well represented for the comparison to mean anything.
+      EXPECT_GT(a.colliding, 200);
+      EXPECT_LT(a.colliding, 1800);
+      std::printf("[ agreement ] unknown_is_obstacle=%d padding=%.3f: %d/%d same, %d colliding\n", unknown, pad,
+                  a.same, a.same + a.differ, a.colliding);
+    }
+  }
+}
+
+// A map backend without a dense grid (octomap) goes through state(idx); still FCL's verdicts.
+TEST_F(CheckerTest, FastEqualsFclOnOctomapBackend) {
+  auto om = shelfMap("octomap");
+  ASSERT_EQ(om->denseFilterStates(), nullptr);
+  const std::vector<VectorX> qs = randomConfigs(*robot_, 500, 6);
+  CollisionConfig cf;
+  CollisionChecker fast(*robot_, *om, cf);
+  cf.backend = "fcl";
+  CollisionChecker fcl(*robot_, *om, cf);
+  const Agreement a = compare(fast, fcl, qs);
+  EXPECT_EQ(a.differ, 0);
+  EXPECT_GT(a.colliding, 50);
+}
+
+TEST_F(CheckerTest, SelfCollisionEqualsRobotModel) {
+  CollisionConfig cf;
+  cf.unknown_is_obstacle = false;
+  CollisionChecker checker(*robot_, *map_, cf);
+  int self = 0;
+  for (const VectorX& q : randomConfigs(*robot_, 2000, 7)) {
+    const bool ours = checker.selfCollides(q);
+    EXPECT_EQ(ours, robot_->selfCollides(q));
+    self += ours;
+  }
+  EXPECT_GT(self, 20);
+  EXPECT_LT(self, 1900);
+}
+
+TEST_F(CheckerTest, PaddingOnlyAddsCollisions) {
+  CollisionConfig cf;
+  cf.unknown_is_obstacle = false;
+  cf.padding_m = 0.0;
+  CollisionChecker thin(*robot_, *map_, cf);
+  cf.padding_m = 0.05;
+  CollisionChecker fat(*robot_, *map_, cf);
+  int thin_hits = 0, fat_hits = 0;
+  for (const VectorX& q : randomConfigs(*robot_, 1000, 8)) {
+    const bool t = thin.mapCollides(q), f = fat.mapCollides(q);
+    if (t) {
+      EXPECT_TRUE(f);
+    }
+    thin_hits += t;
+    fat_hits += f;
+  }
+  EXPECT_GT(fat_hits, thin_hits);
+}
+
+TEST_F(CheckerTest, DiagnosticsNameLinkAndObstacleVoxel) {
+  CollisionConfig cf;
+  cf.unknown_is_obstacle = false;
+  CollisionChecker checker(*robot_, *map_, cf);
+  int found = 0;
+  for (const VectorX& q : randomConfigs(*robot_, 300, 9)) {
+    const auto c = checker.firstCollision(q);
+    EXPECT_EQ(c.has_value(), !checker.isValid(q));
+    if (!c || c->kind != CollisionInfo::Kind::Map) continue;
+    ++found;
+    ASSERT_TRUE(c->voxel.has_value());
+    EXPECT_EQ(map_->state(*c->voxel), map::VoxelState::Occupied);
+    EXPECT_NE(std::find(robot_->linkNames().begin(), robot_->linkNames().end(), c->link), robot_->linkNames().end());
+    EXPECT_NE(c->describe().find(c->link), std::string::npos);
+  }
+  EXPECT_GT(found, 10);
+  VectorX out = robot_->upperLimits();
+  out[0] += 0.1;
+  const auto lim = checker.firstCollision(out);
+  ASSERT_TRUE(lim.has_value());
+  EXPECT_EQ(lim->kind, CollisionInfo::Kind::Limits);
+  EXPECT_THROW(checker.isValid(VectorX::Zero(3)), std::invalid_argument);
+}
+
+// Unknown voxels of the exploration volume block the arm only when configured; the rest of the
+// filter volume and everything outside it are free.
+TEST(CheckerSemantics, UnknownExplorationVolumeOnly) {
+  const robot::RobotModel robot = loadUr10e();
+  // Exploration volume in front of the robot; nothing integrated: all unknown.
+  const Aabb volume{Vec3(0.6, -0.3, 0.3), Vec3(1.0, 0.3, 0.7)};
+  auto m = map::makeOccupancyMap(test::mapConfig(0.05), volume);
+  CollisionConfig cf;
+  cf.padding_m = 0.0;
+  CollisionChecker blocked(robot, *m, cf);
+  cf.unknown_is_obstacle = false;
+  CollisionChecker open(robot, *m, cf);
+  EXPECT_EQ(open.obstacleVoxelCount(), 0u);
+  EXPECT_EQ(blocked.obstacleVoxelCount(), m->explorationGrid().count());
+  int inside = 0, outside_free = 0;
+  for (const VectorX& q : randomConfigs(robot, 1000, 10)) {
+    EXPECT_FALSE(open.mapCollides(q));
+    // Exactly the configurations whose shapes touch the exploration volume's voxels collide.
+    bool touches = false;
+    const Aabb vox = m->explorationGrid().bounds();
+    std::size_t k = 0;
+    for (const auto& s : test::placedShapes(robot, q, 0.0)) {
+      // The UR10e's static shapes (left out of the map test): base and shoulder.
+      const std::string& link = robot.collisionShapes()[k++].link;
+      const bool base = link == "base_link" || link == "shoulder_link";
+      if (!base && geom::shapeAabbOverlap(s, vox.min, vox.max)) touches = true;
+    }
+    EXPECT_EQ(blocked.mapCollides(q), touches);
+    (touches ? inside : outside_free)++;
+  }
+  EXPECT_GT(inside, 20);
+  EXPECT_GT(outside_free, 200);
+}
+
+// The base and the shoulder (coaxial with joint 1) never move: an occupied floor right under them
+// must not invalidate every state.
+TEST(CheckerSemantics, StaticBaseIgnored) {
+  const robot::RobotModel robot = loadUr10e();
+  const Aabb volume{Vec3(-0.5, -0.5, -0.1), Vec3(0.5, 0.5, 0.3)};
+  auto m = map::makeOccupancyMap(test::mapConfig(0.04), volume);
+  // A solid slab (z 0 .. 0.08) through the base's box (z 0.01 .. 0.13), below the shoulder.
+  m->integrate(test::solidBlockCloud(Aabb{Vec3(-0.2, -0.2, 0.0), Vec3(0.2, 0.2, 0.07)}, 0.04, Vec3(0, 0, 0.28)));
+  CollisionConfig cf;
+  cf.unknown_is_obstacle = false;
+  CollisionChecker checker(robot, *m, cf);
+  ASSERT_GT(checker.obstacleVoxelCount(), 50u);
+  // Arm pointing up, well clear of the slab except at the base.
+  VectorX q(6);
+  q << 0.0, -1.5708, 0.0, -1.5708, 0.0, 0.0;
+  EXPECT_TRUE(checker.isValid(q)) << checker.firstCollision(q)->describe();
+}
+
+TEST(PlannerConfigYaml, LoadsAndRejects) {
+  const auto r = YamlReader::fromString(
+      "planning:\n  time_limit_s: 1.5\n  padding_m: 0.03\n  unknown_is_obstacle: false\n  backend: fcl\n"
+      "  interpolation_step_rad: 0.01\n  simplify: false\n",
+      "cfg.yaml");
+  const PlannerConfig c = loadPlannerConfig(r.child("planning"));
+  EXPECT_DOUBLE_EQ(c.time_limit_s, 1.5);
+  EXPECT_DOUBLE_EQ(c.collision.padding_m, 0.03);
+  EXPECT_FALSE(c.collision.unknown_is_obstacle);
+  EXPECT_EQ(c.collision.backend, "fcl");
+  EXPECT_DOUBLE_EQ(c.interpolation_step_rad, 0.01);
+  EXPECT_FALSE(c.simplify);
+  EXPECT_DOUBLE_EQ(c.validity_resolution, 0.005);
+
+  auto expectError = [](const std::string& yaml, const std::string& key) {
+    try {
+      loadPlannerConfig(YamlReader::fromString(yaml, "cfg.yaml").child("planning"));
+      ADD_FAILURE() << "no error for " << yaml;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("cfg.yaml"), std::string::npos) << e.what();
+    }
+  };
+  expectError("planning:\n  time_limit: 2\n", "time_limit");
+  expectError("planning:\n  time_limit_s: -1\n", "time_limit_s");
+  expectError("planning:\n  padding_m: -0.1\n", "padding_m");
+  expectError("planning:\n  backend: ode\n", "backend");
+  expectError("planning:\n  validity_resolution: 2\n", "validity_resolution");
+  expectError("planning:\n  interpolation_step_rad: 0\n", "interpolation_step_rad");
+}
+
+}  // namespace
+}  // namespace nbv::planning
