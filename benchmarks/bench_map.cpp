@@ -44,9 +44,11 @@ void BM_IntegrateFast(benchmark::State& st) {
   const double res = st.range(0) / 1000.0;
   map::MapConfig c = config(res);
   c.threads = static_cast<unsigned>(st.range(1));
+  auto m = map::makeOccupancyMap(c, kVolume);
+  m->integrate(frame());  // warm-up: buffers sized once, as in an exploration loop
   for (auto _ : st) {
     st.PauseTiming();
-    auto m = map::makeOccupancyMap(c, kVolume);
+    m->clear();
     st.ResumeTiming();
     m->integrate(frame());
     benchmark::DoNotOptimize(m->explorationStates().data());
@@ -59,9 +61,14 @@ void BM_IntegrateOctomap(benchmark::State& st) {
   auto probe = map::makeOccupancyMap(config(res), kVolume);
   const octomap::Pointcloud pc = filtered(*probe);
   const Vec3& o = frame().origin_W;
+  const octomap::point3d origin(float(o.x()), float(o.y()), float(o.z()));
+  octomap::OcTree t(res);
+  t.insertPointCloud(pc, origin, -1.0, false, discretize);
   for (auto _ : st) {
-    octomap::OcTree t(res);
-    t.insertPointCloud(pc, octomap::point3d(float(o.x()), float(o.y()), float(o.z())), -1.0, false, discretize);
+    st.PauseTiming();
+    t.clear();
+    st.ResumeTiming();
+    t.insertPointCloud(pc, origin, -1.0, false, discretize);
     benchmark::DoNotOptimize(t.size());
   }
 }
@@ -69,7 +76,11 @@ void BM_IntegrateOctomap(benchmark::State& st) {
 void BM_UnknownScanFast(benchmark::State& st) {
   auto m = map::makeOccupancyMap(config(st.range(0) / 1000.0), kVolume);
   m->integrate(frame());
-  for (auto _ : st) benchmark::DoNotOptimize(m->unknownVoxels().size());
+  std::vector<map::VoxelIndex> u;
+  for (auto _ : st) {
+    m->unknownVoxels(u);
+    benchmark::DoNotOptimize(u.data());
+  }
   st.SetItemsProcessed(static_cast<int64_t>(st.iterations() * m->explorationGrid().count()));
 }
 
@@ -80,8 +91,9 @@ void BM_UnknownScanOctomapSearch(benchmark::State& st) {
   const Vec3& o = frame().origin_W;
   t.insertPointCloud(filtered(*probe), octomap::point3d(float(o.x()), float(o.y()), float(o.z())), -1.0, false, false);
   const map::VoxelGrid& g = probe->explorationGrid();
+  std::vector<map::VoxelIndex> u;
   for (auto _ : st) {
-    std::vector<map::VoxelIndex> u;
+    u.clear();
     for (int z = 0; z < g.dims.z(); ++z)
       for (int y = 0; y < g.dims.y(); ++y)
         for (int x = 0; x < g.dims.x(); ++x) {

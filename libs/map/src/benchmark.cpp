@@ -76,28 +76,30 @@ std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& v
 
     MapBenchRow oct = row("integrate", res, "octomap"), disc = row("integrate", res, "octomap_discretize"),
                 fast = row("integrate", res, "fast");
-    std::unique_ptr<octomap::OcTree> ref, ref_disc;
-    std::unique_ptr<OccupancyMap> fmap;
+    // One map per implementation, warmed up by a first insertion and cleared before every timed
+    // one: fresh multi-megabyte buffers would add page faults (about 10 us per 4 KiB page on this
+    // VM) to both sides, which an exploration loop reusing its map does not pay.
+    std::unique_ptr<octomap::OcTree> ref = makeTree(cfg), ref_disc = makeTree(cfg);
+    std::unique_ptr<OccupancyMap> fmap = makeOccupancyMap(cfg, volume);
+    ref->insertPointCloud(pc, origin, -1.0, false, false);
+    ref_disc->insertPointCloud(pc, origin, -1.0, false, true);
+    fmap->integrate(cloud);
     for (int r = 0; r < opt.repeat; ++r) {
       // Interleaved so that load from other processes hits all three alike.
-      auto t = makeTree(cfg);
+      ref->clear();
       Stopwatch sw;
-      t->insertPointCloud(pc, origin, -1.0, false, false);
+      ref->insertPointCloud(pc, origin, -1.0, false, false);
       oct.samples.push_back(sw.elapsedMs());
-      ref = std::move(t);
 
-      auto td = makeTree(cfg);
+      ref_disc->clear();
       sw.reset();
-      td->insertPointCloud(pc, origin, -1.0, false, true);
+      ref_disc->insertPointCloud(pc, origin, -1.0, false, true);
       disc.samples.push_back(sw.elapsedMs());
-      ref_disc = std::move(td);
 
-      fmap.reset();
-      auto m = makeOccupancyMap(cfg, volume);
+      fmap->clear();
       sw.reset();
-      m->integrate(cloud);
+      fmap->integrate(cloud);
       fast.samples.push_back(sw.elapsedMs());
-      fmap = std::move(m);
     }
     const VoxelGrid& g = fmap->explorationGrid();
     oct.agreement = 1.0;
@@ -114,27 +116,31 @@ std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& v
     MapBenchRow search = row("unknown_scan", res, "octomap_search"), scan_fast = row("unknown_scan", res, "fast"),
                 clus = row("cluster", res, "fast");
     std::size_t n_search = 0, n_fast = 0;
-    std::vector<VoxelIndex> unknown;
-    for (int r = 0; r < opt.repeat; ++r) {
+    std::vector<VoxelIndex> unknown, u;
+    for (int r = 0; r < opt.repeat + 1; ++r) {  // the first round only sizes the output vectors
       Stopwatch sw;
-      std::vector<VoxelIndex> u;
+      u.clear();
       for (int z = 0; z < g.dims.z(); ++z)
         for (int y = 0; y < g.dims.y(); ++y)
           for (int x = 0; x < g.dims.x(); ++x) {
             const VoxelIndex v = g.min_index + VoxelIndex(x, y, z);
             if (treeState(*ref, v) == VoxelState::Unknown) u.push_back(v);
           }
-      search.samples.push_back(sw.elapsedMs() * 1e6 / double(g.count()));
+      const double t_search = sw.elapsedMs() * 1e6 / double(g.count());
       n_search = u.size();
 
       sw.reset();
-      unknown = fmap->unknownVoxels();
-      scan_fast.samples.push_back(sw.elapsedMs() * 1e6 / double(g.count()));
+      fmap->unknownVoxels(unknown);
+      const double t_fast = sw.elapsedMs() * 1e6 / double(g.count());
       n_fast = unknown.size();
 
       sw.reset();
       const auto clusters = clusterUnknown(unknown, g);
-      clus.samples.push_back(sw.elapsedMs() * 1e6 / double(g.count()));
+      const double t_clus = sw.elapsedMs() * 1e6 / double(g.count());
+      if (r == 0) continue;
+      search.samples.push_back(t_search);
+      scan_fast.samples.push_back(t_fast);
+      clus.samples.push_back(t_clus);
     }
     if (n_search != n_fast)
       throw RunError("bench map: unknown voxel counts differ (octomap " + std::to_string(n_search) + ", fast " +

@@ -8,6 +8,7 @@
 // removed from the free set) without hash sets.
 #include <emmintrin.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -69,6 +70,12 @@ class FastMap final : public MapBackend {
   }
   std::string backendName() const override { return "fast"; }
 
+  void clear() override {
+    std::fill(log_odds_.begin(), log_odds_.end(), std::numeric_limits<float>::quiet_NaN());
+    std::fill(states_.begin(), states_.end(), VoxelState::Unknown);
+    std::fill(expl_states_.begin(), expl_states_.end(), VoxelState::Unknown);
+  }
+
   void loadVoxel(const VoxelIndex& idx, float value) override {
     if (!filter_grid_.contains(idx)) return;
     const std::size_t i = filter_grid_.linear(idx);
@@ -103,8 +110,21 @@ class FastMap final : public MapBackend {
     }
   }
 
-  /// OcTreeBaseImpl::computeRayKeys from `o` to `e` (float points), marking every key it returns.
-  void walkRay(const float o[3], const float e[3], std::vector<std::uint32_t>& touched);
+  /// State of one ray of OcTreeBaseImpl::computeRayKeys's DDA after its initialisation phase.
+  struct RayState {
+    double t[3], d[3], len;
+    std::int64_t li, end_li;
+    std::int64_t dsel[4];  // linear step by selector: 1 -> x, 2 -> y, 0 -> z
+  };
+  /// computeRayKeys's initialisation from `o` to `e` (float points); marks the origin's key (the
+  /// first free key). False when the ray has no further keys.
+  bool initRay(const float o[3], const float e[3], RayState& r, std::vector<std::uint32_t>& touched);
+  /// computeRayKeys's incremental phase for one ray, marking every key it returns.
+  void walkScalar(RayState& r, std::vector<std::uint32_t>& touched);
+  /// The rays end[b..e) from o (or their max-range ends), two at a time in the lanes of SSE2
+  /// registers: each lane runs exactly the scalar operations, the two dependency chains overlap.
+  void walkRays(const float o[3], const float* ends, std::size_t b, std::size_t e,
+                std::vector<std::uint32_t>& touched);
 
   LogOddsParams lo_;
   std::size_t n_;
@@ -117,88 +137,175 @@ class FastMap final : public MapBackend {
   std::size_t pn_ = 0;
   double inv_res_ = 25.0, inv_px_ = 1.0, inv_pxy_ = 1.0;
   std::vector<std::vector<std::uint32_t>> chunk_touched_;
+  std::vector<std::uint32_t> occupied_;
+  std::vector<std::uint8_t> is_full_;
+  PreparedScan scan_;
 };
 
-void FastMap::walkRay(const float o[3], const float e[3], std::vector<std::uint32_t>& touched) {
+bool FastMap::initRay(const float o[3], const float e[3], RayState& r, std::vector<std::uint32_t>& touched) {
   const double res = config_.resolution_m;
   int cur[3], end[3];
   for (int a = 0; a < 3; ++a) {
     cur[a] = keyOf(o[a]);
     end[a] = keyOf(e[a]);
   }
-  if (cur[0] == end[0] && cur[1] == end[1] && cur[2] == end[2]) return;  // same cell: empty ray
+  if (cur[0] == end[0] && cur[1] == end[1] && cur[2] == end[2]) return false;  // same cell: empty ray
 
   // Initialisation exactly as OctoMap: float direction and length, double tMax/tDelta.
   float dir[3] = {e[0] - o[0], e[1] - o[1], e[2] - o[2]};
   const float length = static_cast<float>(octoNorm(dir[0], dir[1], dir[2]));
   for (float& d : dir) d /= length;
   int step[3];
-  double tmax[3], tdelta[3];
   for (int a = 0; a < 3; ++a) {
     step[a] = dir[a] > 0.0f ? 1 : (dir[a] < 0.0f ? -1 : 0);
     if (step[a] != 0) {
       double border = (static_cast<double>(cur[a]) + 0.5) * res;  // keyToCoord
       border += static_cast<float>(step[a] * res * 0.5);
-      tmax[a] = (border - static_cast<double>(o[a])) / static_cast<double>(dir[a]);
-      tdelta[a] = res / static_cast<double>(std::fabs(dir[a]));
+      r.t[a] = (border - static_cast<double>(o[a])) / static_cast<double>(dir[a]);
+      r.d[a] = res / static_cast<double>(std::fabs(dir[a]));
     } else {
-      tmax[a] = std::numeric_limits<double>::max();
-      tdelta[a] = std::numeric_limits<double>::max();
+      r.t[a] = std::numeric_limits<double>::max();
+      r.d[a] = std::numeric_limits<double>::max();
     }
   }
+  r.len = static_cast<double>(length);
   int pc[3], pe[3];
   for (int a = 0; a < 3; ++a) {
     pc[a] = cur[a] - pmin_[a];
     pe[a] = end[a] - pmin_[a];
   }
-  if (!insidePadded(pc)) return;  // cannot happen for an origin inside the filter volume
-  std::int64_t li = plin(pc);
-  const std::int64_t end_li = insidePadded(pe) ? plin(pe) : -1;
-  mark(li, touched);  // the origin's key is the first free key
-  // Step increments by the dimension selector below: bits 1 -> x, 2 -> y, 0 -> z.
-  const std::int64_t dsel[4] = {step[2] * pstride_[2], step[0] * pstride_[0], step[1] * pstride_[1], 0};
+  if (!insidePadded(pc)) return false;  // cannot happen for an origin inside the filter volume
+  r.li = plin(pc);
+  r.end_li = insidePadded(pe) ? plin(pe) : -1;
+  r.dsel[0] = step[2] * pstride_[2];
+  r.dsel[1] = step[0] * pstride_[0];
+  r.dsel[2] = step[1] * pstride_[1];
+  r.dsel[3] = 0;
+  mark(r.li, touched);  // the origin's key is the first free key
+  return true;
+}
+
+// OctoMap's "find minimum tMax" without branches (same comparisons, same tie-breaking): x if
+// t0 < t1 && t0 < t2, y if !(t0 < t1) && t1 < t2, else z. As a branch it mispredicts.
+void FastMap::walkScalar(RayState& r, std::vector<std::uint32_t>& touched) {
   const std::uint64_t pn = pn_;
-  const double len = static_cast<double>(length);
-  // Branch-free version of OctoMap's "find minimum tMax" (same comparisons, same tie-breaking):
-  // x if t0 < t1 && t0 < t2, y if !(t0 < t1) && t1 < t2, else z. The choice is data dependent
-  // and mispredicts as a branch.
-  __m128d T0 = _mm_set_sd(tmax[0]), T1 = _mm_set_sd(tmax[1]), T2 = _mm_set_sd(tmax[2]);
-  const __m128d D0 = _mm_set_sd(tdelta[0]), D1 = _mm_set_sd(tdelta[1]), D2 = _mm_set_sd(tdelta[2]);
-  const __m128d L = _mm_set_sd(len);
+  __m128d T0 = _mm_set_sd(r.t[0]), T1 = _mm_set_sd(r.t[1]), T2 = _mm_set_sd(r.t[2]);
+  const __m128d D0 = _mm_set_sd(r.d[0]), D1 = _mm_set_sd(r.d[1]), D2 = _mm_set_sd(r.d[2]);
+  const __m128d L = _mm_set_sd(r.len);
+  const __m128d ones = _mm_castsi128_pd(_mm_set1_epi32(-1));
+  std::int64_t li = r.li;
   for (;;) {
     const __m128d lt01 = _mm_cmplt_sd(T0, T1), lt02 = _mm_cmplt_sd(T0, T2), lt12 = _mm_cmplt_sd(T1, T2);
     const __m128d m0 = _mm_and_pd(lt01, lt02);
     const __m128d m1 = _mm_andnot_pd(lt01, lt12);
-    const __m128d m2 = _mm_andnot_pd(_mm_or_pd(m0, m1), _mm_castsi128_pd(_mm_set1_epi32(-1)));
+    const __m128d m2 = _mm_andnot_pd(_mm_or_pd(m0, m1), ones);
     const int bits = (_mm_movemask_pd(m0) & 1) | ((_mm_movemask_pd(m1) & 1) << 1);
     T0 = _mm_add_sd(T0, _mm_and_pd(m0, D0));
     T1 = _mm_add_sd(T1, _mm_and_pd(m1, D1));
     T2 = _mm_add_sd(T2, _mm_and_pd(m2, D2));
-    li += dsel[bits];
+    li += r.dsel[bits];
     if (static_cast<std::uint64_t>(li) >= pn) return;
-    if (li == end_li) return;  // reached the endpoint's key
+    if (li == r.end_li) return;  // reached the endpoint's key
     // Border distance beyond the ray length: OctoMap's guard against discretisation error.
     if (_mm_comigt_sd(_mm_min_sd(_mm_min_sd(T0, T1), T2), L)) return;
-    std::atomic<std::uint8_t>& m = marks_[static_cast<std::size_t>(li)];
-    if (m.load(std::memory_order_relaxed) == 0) {
-      m.store(kMarkFree, std::memory_order_relaxed);
-      touched.push_back(static_cast<std::uint32_t>(li));
+    mark(li, touched);
+  }
+}
+
+void FastMap::walkRays(const float o[3], const float* ends, std::size_t b, std::size_t e,
+                       std::vector<std::uint32_t>& touched) {
+  std::size_t next = b;
+  auto fetch = [&](RayState& r) {
+    while (next < e) {
+      if (initRay(o, ends + 3 * next++, r, touched)) return true;
     }
+    return false;
+  };
+  RayState ra, rb;
+  if (!fetch(ra)) return;
+  if (!fetch(rb)) {
+    walkScalar(ra, touched);
+    return;
+  }
+  const std::uint64_t pn = pn_;
+  const __m128d ones = _mm_castsi128_pd(_mm_set1_epi32(-1));
+  // Lane 0 holds ray a, lane 1 ray b.
+  __m128d T0 = _mm_set_pd(rb.t[0], ra.t[0]), T1 = _mm_set_pd(rb.t[1], ra.t[1]), T2 = _mm_set_pd(rb.t[2], ra.t[2]);
+  __m128d D0 = _mm_set_pd(rb.d[0], ra.d[0]), D1 = _mm_set_pd(rb.d[1], ra.d[1]), D2 = _mm_set_pd(rb.d[2], ra.d[2]);
+  __m128d L = _mm_set_pd(rb.len, ra.len);
+  std::int64_t la = ra.li, lb = rb.li;
+  for (;;) {
+    const __m128d lt01 = _mm_cmplt_pd(T0, T1), lt02 = _mm_cmplt_pd(T0, T2), lt12 = _mm_cmplt_pd(T1, T2);
+    const __m128d m0 = _mm_and_pd(lt01, lt02);
+    const __m128d m1 = _mm_andnot_pd(lt01, lt12);
+    const __m128d m2 = _mm_andnot_pd(_mm_or_pd(m0, m1), ones);
+    const int b0 = _mm_movemask_pd(m0), b1 = _mm_movemask_pd(m1);
+    T0 = _mm_add_pd(T0, _mm_and_pd(m0, D0));
+    T1 = _mm_add_pd(T1, _mm_and_pd(m1, D1));
+    T2 = _mm_add_pd(T2, _mm_and_pd(m2, D2));
+    la += ra.dsel[(b0 & 1) | ((b1 & 1) << 1)];
+    lb += rb.dsel[((b0 >> 1) & 1) | (b1 & 2)];
+    const int over = _mm_movemask_pd(_mm_cmpgt_pd(_mm_min_pd(_mm_min_pd(T0, T1), T2), L));
+    // Same exit tests as the scalar walk, in the same order; a lane that exits gets the next ray.
+    const bool end_a = static_cast<std::uint64_t>(la) >= pn || la == ra.end_li || (over & 1);
+    const bool end_b = static_cast<std::uint64_t>(lb) >= pn || lb == rb.end_li || (over & 2);
+    if (!(end_a | end_b)) {
+      mark(la, touched);
+      mark(lb, touched);
+      continue;
+    }
+    if (!end_a) mark(la, touched);
+    if (!end_b) mark(lb, touched);
+    double t0[2], t1[2], t2[2];
+    _mm_storeu_pd(t0, T0);
+    _mm_storeu_pd(t1, T1);
+    _mm_storeu_pd(t2, T2);
+    if (end_a) {
+      if (!fetch(ra)) {  // no rays left: finish b alone
+        if (!end_b) {
+          rb.t[0] = t0[1], rb.t[1] = t1[1], rb.t[2] = t2[1], rb.li = lb;
+          walkScalar(rb, touched);
+        }
+        return;
+      }
+      t0[0] = ra.t[0], t1[0] = ra.t[1], t2[0] = ra.t[2];
+      la = ra.li;
+    }
+    if (end_b) {
+      if (!fetch(rb)) {
+        ra.t[0] = t0[0], ra.t[1] = t1[0], ra.t[2] = t2[0], ra.li = la;
+        walkScalar(ra, touched);
+        return;
+      }
+      t0[1] = rb.t[0], t1[1] = rb.t[1], t2[1] = rb.t[2];
+      lb = rb.li;
+    }
+    T0 = _mm_loadu_pd(t0);
+    T1 = _mm_loadu_pd(t1);
+    T2 = _mm_loadu_pd(t2);
+    D0 = _mm_set_pd(rb.d[0], ra.d[0]);
+    D1 = _mm_set_pd(rb.d[1], ra.d[1]);
+    D2 = _mm_set_pd(rb.d[2], ra.d[2]);
+    L = _mm_set_pd(rb.len, ra.len);
   }
 }
 
 IntegrationStats FastMap::integrate(const PointCloud& cloud) {
   if (cloud.empty()) return IntegrationStats{};
-  PreparedScan scan = prepareScan(cloud, config_, filter_volume_);
+  prepareScan(cloud, config_, filter_volume_, scan_);
+  PreparedScan& scan = scan_;
   const std::size_t np = scan.size();
   if (np == 0) return scan.stats;
   const float* o = scan.origin;
   const double maxr = config_.max_range_m ? *config_.max_range_m : -1.0;
 
   // (1) endpoints, serially: cheap, and it must finish before any ray runs.
-  std::vector<std::uint32_t> occupied;
-  occupied.reserve(np);
-  std::vector<std::uint8_t> is_full(np, 1);  // 0: ray truncated at max range (no endpoint)
+  // Scratch buffers are members: their capacity survives between scans (page faults on fresh
+  // memory cost more than the work on this VM).
+  std::vector<std::uint32_t>& occupied = occupied_;
+  occupied.clear();
+  std::vector<std::uint8_t>& is_full = is_full_;
+  is_full.assign(np, 1);  // 0: ray truncated at max range (no endpoint)
   for (std::size_t i = 0; i < np; ++i) {
     const float* p = &scan.xyz[3 * i];
     if (maxr >= 0.0 && octoNorm(p[0] - o[0], p[1] - o[1], p[2] - o[2]) > maxr) {
@@ -214,28 +321,26 @@ IntegrationStats FastMap::integrate(const PointCloud& cloud) {
     }
   }
 
-  // (2) rays in chunks; each chunk records the voxels it marked first.
+  // (2) rays in chunks; each chunk records the voxels it marked first. Rays beyond max range
+  // get computeUpdate's max-range branch: a free ray of length maxrange, no endpoint.
+  if (maxr >= 0.0) {
+    const float mr = static_cast<float>(maxr);
+    for (std::size_t i = 0; i < np; ++i) {
+      if (is_full[i]) continue;
+      float* p = &scan.xyz[3 * i];
+      float d[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]};
+      const double l = octoNorm(d[0], d[1], d[2]);
+      if (l > 0)
+        for (float& x : d) x /= static_cast<float>(l);
+      for (int a = 0; a < 3; ++a) p[a] = o[a] + d[a] * mr;
+    }
+  }
   const std::size_t chunks = (np + kRaysPerChunk - 1) / kRaysPerChunk;
   chunk_touched_.resize(chunks);
   parallelFor(chunks, config_.threads, [&](std::size_t c) {
     std::vector<std::uint32_t>& touched = chunk_touched_[c];
     touched.clear();
-    const std::size_t b = c * kRaysPerChunk, e = std::min(np, b + kRaysPerChunk);
-    for (std::size_t i = b; i < e; ++i) {
-      const float* p = &scan.xyz[3 * i];
-      if (is_full[i]) {
-        walkRay(o, p, touched);
-      } else {
-        // computeUpdate's max-range branch: a free ray of length maxrange, no endpoint.
-        float d[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]};
-        const double l = octoNorm(d[0], d[1], d[2]);
-        if (l > 0)
-          for (float& x : d) x /= static_cast<float>(l);
-        const float mr = static_cast<float>(maxr);
-        const float ne[3] = {o[0] + d[0] * mr, o[1] + d[1] * mr, o[2] + d[2] * mr};
-        walkRay(o, ne, touched);
-      }
-    }
+    walkRays(o, scan.xyz.data(), c * kRaysPerChunk, std::min(np, (c + 1) * kRaysPerChunk), touched);
   });
 
   // (3) one update per marked voxel; a duplicate entry finds its mark already cleared. Entries in

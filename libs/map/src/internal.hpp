@@ -48,6 +48,8 @@ struct PreparedScan {
 /// and absurdly far points and points outside the filter volume, counts what was dropped and warns
 /// once per scan. max-range truncation is left to the backend (OctoMap semantics) but counted here.
 PreparedScan prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& filter_volume);
+/// Same, into `scan`, reusing its buffer.
+void prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& filter_volume, PreparedScan& scan);
 
 /// OctoMap's float ray length test: (p - origin).norm() <= maxrange, norm in float squares.
 inline double octoNorm(float dx, float dy, float dz) {

@@ -107,17 +107,21 @@ OccupancyMap::OccupancyMap(const MapConfig& config, const Aabb& exploration_volu
 }
 
 std::vector<VoxelIndex> OccupancyMap::unknownVoxels() const {
+  std::vector<VoxelIndex> out;
+  unknownVoxels(out);
+  return out;
+}
+
+void OccupancyMap::unknownVoxels(std::vector<VoxelIndex>& out) const {
   const auto& st = explorationStates();
   const VoxelGrid& g = exploration_grid_;
-  std::vector<VoxelIndex> out;
-  out.reserve(st.size() / 2);
+  out.clear();
   // Nested loops instead of fromLinear: no divisions per voxel.
   std::size_t i = 0;
   for (int z = 0; z < g.dims.z(); ++z)
     for (int y = 0; y < g.dims.y(); ++y)
       for (int x = 0; x < g.dims.x(); ++x, ++i)
         if (st[i] == VoxelState::Unknown) out.emplace_back(g.min_index + VoxelIndex(x, y, z));
-  return out;
 }
 
 VolumeStats OccupancyMap::stats() const {
@@ -148,6 +152,13 @@ namespace detail {
 
 PreparedScan prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& filter_volume) {
   PreparedScan scan;
+  prepareScan(cloud, config, filter_volume, scan);
+  return scan;
+}
+
+void prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& filter_volume, PreparedScan& scan) {
+  scan.xyz.clear();
+  scan.stats = IntegrationStats{};
   const Vec3& o = cloud.origin_W;
   if (!o.allFinite()) {
     std::ostringstream s;
@@ -192,7 +203,6 @@ PreparedScan prepareScan(const PointCloud& cloud, const MapConfig& config, const
   if (st.dropped_invalid > 0)
     spdlog::warn("map: dropped {} of {} points of a scan as invalid (NaN, infinite or farther than {} m)",
                  st.dropped_invalid, st.points_in, config.absurd_range_m);
-  return scan;
 }
 
 bool isBinaryOctreePath(const std::string& path) {

@@ -1,6 +1,7 @@
 // The reference backend: octomap::OcTree with insertPointCloud (discretize off).
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -81,6 +82,12 @@ class OctomapMap final : public MapBackend {
   }
 
   std::string backendName() const override { return "octomap"; }
+
+  void clear() override {
+    tree_.clear();
+    tree_.resetChangeDetection();
+    std::fill(expl_states_.begin(), expl_states_.end(), VoxelState::Unknown);
+  }
 
   void loadVoxel(const VoxelIndex& idx, float log_odds) override {
     if (!filter_grid_.contains(idx)) return;

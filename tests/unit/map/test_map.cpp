@@ -78,6 +78,22 @@ TEST_P(BothBackends, BoxSeenFromOnePose) {
   EXPECT_NEAR(vs.knownFraction(), double(vs.known()) / double(vs.voxels), 1e-12);
 }
 
+TEST_P(BothBackends, ClearForgetsEverything) {
+  auto map = makeOccupancyMap(cfg(GetParam()), kVolume);
+  const PointCloud pc = renderBoxes(lookAt(Vec3(-0.9, 0, 0), Vec3(0, 0, 0)), {kBox, kWall});
+  map->integrate(pc);
+  const auto before = map->explorationStates();
+  EXPECT_LT(map->stats().unknown, map->stats().voxels);
+  map->clear();
+  EXPECT_EQ(map->stats().unknown, map->stats().voxels);
+  EXPECT_FALSE(map->logOdds(map->explorationGrid().indexOf(Vec3(-0.3, 0, 0))).has_value());
+  map->integrate(pc);
+  EXPECT_EQ(map->explorationStates(), before);
+  std::vector<VoxelIndex> u(5, VoxelIndex::Zero());
+  map->unknownVoxels(u);
+  EXPECT_EQ(u, map->unknownVoxels());
+}
+
 TEST_P(BothBackends, FilterVolumeEqualToExplorationVolumeLosesTheWallRays) {
   MapConfig c = cfg(GetParam());
   c.filter_scale = 1.0;
@@ -276,6 +292,59 @@ std::string writeKnownExcept(const VoxelGrid& grid, const std::function<bool(con
   if (name.substr(name.size() - 2) == "bt") t.writeBinary(path);
   else t.write(path);
   return path;
+}
+
+TEST(MapClusters, MatchesNaiveFloodFillOverCentres) {
+  // The paper's procedure literally: grow clusters while some unknown centre is within
+  // 2.05 * resolution, O(n^2) over random voxel sets.
+  VoxelGrid g;
+  g.resolution_m = 0.05;
+  g.min_index = VoxelIndex(-3, 2, 0);
+  g.dims = VoxelIndex(14, 9, 7);
+  for (double density : {0.05, 0.15, 0.4}) {
+    Rng rng(static_cast<std::uint64_t>(density * 1000));
+    std::vector<VoxelIndex> unknown;
+    for (std::size_t i = 0; i < g.count(); ++i)
+      if (rng.uniform() < density) unknown.push_back(g.fromLinear(i));
+    std::vector<int> label(unknown.size(), -1);
+    std::vector<std::vector<VoxelIndex>> naive;
+    for (std::size_t s = 0; s < unknown.size(); ++s) {
+      if (label[s] >= 0) continue;
+      const int id = static_cast<int>(naive.size());
+      naive.emplace_back();
+      std::vector<std::size_t> q{s};
+      label[s] = id;
+      for (std::size_t k = 0; k < q.size(); ++k) {
+        naive[id].push_back(unknown[q[k]]);
+        for (std::size_t j = 0; j < unknown.size(); ++j)
+          if (label[j] < 0 && (g.center(unknown[j]) - g.center(unknown[q[k]])).norm() <= 2.05 * g.resolution_m) {
+            label[j] = id;
+            q.push_back(j);
+          }
+      }
+    }
+    auto ours = clusterUnknown(unknown, g);
+    ASSERT_EQ(ours.size(), naive.size()) << density;
+    auto key = [&](std::vector<VoxelIndex> v) {
+      std::vector<std::size_t> l;
+      for (const auto& x : v) l.push_back(g.linear(x));
+      std::sort(l.begin(), l.end());
+      return l;
+    };
+    std::vector<std::vector<std::size_t>> a, b;
+    for (const auto& c : ours) a.push_back(key(c.voxels));
+    for (const auto& c : naive) b.push_back(key(c));
+    // Expected order: size descending, then smallest linear index.
+    std::sort(b.begin(), b.end(), [](const auto& x, const auto& y) {
+      return x.size() != y.size() ? x.size() > y.size() : x.front() < y.front();
+    });
+    EXPECT_EQ(a, b) << density;
+    for (std::size_t c = 0; c < ours.size(); ++c) {
+      Vec3 sum = Vec3::Zero();
+      for (const auto& v : ours[c].voxels) sum += g.center(v);
+      EXPECT_TRUE(ours[c].centroid_W.isApprox(sum / double(ours[c].size()), 1e-9));
+    }
+  }
 }
 
 TEST(MapClusters, ThreeCubeInKnownSpaceGivesOneInnerAnd26Outer) {

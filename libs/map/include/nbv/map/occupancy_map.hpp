@@ -98,6 +98,9 @@ class OccupancyMap {
 
   /// Unknown voxels of the exploration volume, in the grid's linear order.
   std::vector<VoxelIndex> unknownVoxels() const;
+  /// Same, into `out` (cleared first), reusing its capacity: a fresh multi-megabyte vector costs
+  /// more in page faults than the scan itself at 10 mm.
+  void unknownVoxels(std::vector<VoxelIndex>& out) const;
   VolumeStats stats() const;
 
   /// Writes .bt (binary, max-likelihood states) or .ot (full log-odds), chosen by extension;
@@ -107,6 +110,9 @@ class OccupancyMap {
   void exportOccupiedPly(const std::string& path) const;
 
   virtual std::string backendName() const = 0;
+
+  /// Forgets every observation (all voxels unknown again), keeping the allocated memory.
+  virtual void clear() = 0;
 
  protected:
   OccupancyMap(const MapConfig& config, const Aabb& exploration_volume);
