@@ -1,5 +1,6 @@
 // Rays per second of a 640x480 depth render of shelf_cabinet from its start configuration.
-//   BM_Render/threads:N   the full DepthRenderer::render (rays, noise, cloud), N = 1 or all cores
+//   BM_Render/threads:N/noise:B  the full DepthRenderer::render (rays, noise, cloud), N = 1 or all
+//                         cores (0), B = axial noise on/off
 //   BM_CastRays/threads:N RayCaster::castRays alone (Embree rtcIntersect16 packets)
 //   BM_CastRay1           the same rays one rtcIntersect1 call at a time, single thread (baseline)
 // items_per_second = rays.
@@ -43,7 +44,9 @@ unsigned threadsArg(const benchmark::State& s) { return static_cast<unsigned>(s.
 
 void BM_Render(benchmark::State& state) {
   Fixture& f = fixture();
-  const sensor_sim::DepthRenderer r(*f.caster, f.intr, sensor_sim::DepthNoise{}, threadsArg(state));
+  sensor_sim::DepthNoise noise;
+  noise.enabled = state.range(1) != 0;
+  const sensor_sim::DepthRenderer r(*f.caster, f.intr, noise, threadsArg(state));
   Rng rng(1);
   std::size_t points = 0;
   for (auto _ : state) {
@@ -80,8 +83,8 @@ void BM_CastRay1(benchmark::State& state) {
 
 }  // namespace
 
-// Arg = threads (0 = all cores).
-BENCHMARK(BM_Render)->ArgName("threads")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+// threads: 0 = all cores.
+BENCHMARK(BM_Render)->ArgNames({"threads", "noise"})->Args({1, 1})->Args({0, 1})->Args({1, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_CastRays)->ArgName("threads")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_CastRay1)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "nbv/core/parallel.hpp"
 
@@ -69,6 +70,9 @@ Frame DepthRenderer::render(const Isometry3& T_W_C, Rng& rng) const {
     // still hide what is behind them, as on the real sensor.
     caster_.castRays(T_W_C.translation(), dirs, 0.0, t_max_, t_hit, 1);
     Rng row_rng = frame_rng.fork(v);
+    // One distribution per row keeps the second value of each polar-method pair (Rng::normal
+    // builds a fresh distribution per call and throws it away).
+    std::normal_distribution<double> gauss(0.0, 1.0);
     auto& pts = row_points[v];
     pts.reserve(W);
     for (int u = 0; u < W; ++u) {
@@ -78,7 +82,7 @@ Frame DepthRenderer::render(const Isometry3& T_W_C, Rng& rng) const {
       const float z = t * rz;
       if (z < min_r || z > max_r) continue;
       float z_meas = z;
-      if (noise_.enabled) z_meas = static_cast<float>(z + row_rng.normal(0.0, noise_.sigma(z)));
+      if (noise_.enabled) z_meas = static_cast<float>(z + noise_.sigma(z) * gauss(row_rng.engine()));
       if (!(z_meas > 0)) continue;
       f.depth.depth_m[row0 + u] = z_meas;
       pts.push_back(o + dirs[u] * (z_meas / rz));
