@@ -207,8 +207,10 @@ TEST(SceneErrors, NonPositiveSizes) {
   EXPECT_TRUE(contains(e, "primitives[0].radius_m")) << e;
   e = loadError(dir, kRobot + kVolume + "primitives:\n  - {type: sphere, radius_m: -1}\n");
   EXPECT_TRUE(contains(e, "primitives[0].radius_m")) << e;
+  dir.write("a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   e = loadError(dir, kRobot + kVolume + "meshes:\n  - {file: a.obj, scale: -2}\n");
-  EXPECT_FALSE(e.empty());
+  EXPECT_TRUE(contains(e, "meshes[0].scale")) << e;
+  EXPECT_TRUE(contains(e, "-2")) << e;
 }
 
 TEST(SceneErrors, NaNIsRejected) {

@@ -206,6 +206,15 @@ TEST(DepthRenderer, StartConfigurationSeesPartOfTheExplorationVolume) {
     // Most of the image lands in the volume, but the view does not cover all of it.
     EXPECT_GT(inside, f.cloud.size() / 2) << formatPose(T_W_C);
     EXPECT_GT(inside, 50000u);
+    const sensor::Frustum frustum(sensor::CameraIntrinsics::defaults(), T_W_C);
+    int corners_in_view = 0;
+    for (int c = 0; c < 8; ++c) {
+      const Aabb& v = s.exploration_volume;
+      const Vec3 corner((c & 1) ? v.max.x() : v.min.x(), (c & 2) ? v.max.y() : v.min.y(),
+                        (c & 4) ? v.max.z() : v.min.z());
+      corners_in_view += frustum.contains(corner) ? 1 : 0;
+    }
+    EXPECT_LT(corners_in_view, 8);
   }
 }
 #endif
