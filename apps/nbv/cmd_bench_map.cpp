@@ -48,6 +48,7 @@ void run(const BenchMapOptions& o) {
       nlohmann::json j{{"case", r.case_name}, {"resolution_m", r.resolution_m}, {"impl", r.impl}};
       if (r.case_name == "integrate") {
         j["ms"] = r.median;
+        j["cpu_ms"] = r.cpu_median_ms;
         j["agreement"] = r.agreement.value_or(0.0);
       } else {
         j["ns_per_voxel"] = r.median;
@@ -58,17 +59,21 @@ void run(const BenchMapOptions& o) {
   }
   std::printf("scene %s, start view: %zu points, camera %s\n", sc.name.c_str(), frame.cloud.size(),
               formatPose(T_W_C).c_str());
-  std::printf("%-13s %6s %-19s %12s %10s %11s\n", "case", "res_m", "impl", "median", "vs_octomap", "agreement");
-  double base = 0;
+  std::printf("%-13s %6s %-19s %12s %10s %11s %10s\n", "case", "res_m", "impl", "median", "vs_octomap", "agreement",
+              "cpu_ms");
+  double base = 0, base_cpu = 0;
   for (const auto& r : rows) {
-    if (r.impl == "octomap" || r.impl == "octomap_search") base = r.median;
+    if (r.impl == "octomap" || r.impl == "octomap_search") base = r.median, base_cpu = r.cpu_median_ms;
     const char* unit = r.case_name == "integrate" ? "ms" : "ns/voxel";
     char ratio[32] = "";
     if (r.case_name != "cluster" && r.median > 0) std::snprintf(ratio, sizeof ratio, "%.1fx", base / r.median);
     char agree[32] = "";
     if (r.agreement) std::snprintf(agree, sizeof agree, "%.6f", *r.agreement);
-    std::printf("%-13s %6.3f %-19s %9.3f %-2s %10s %11s\n", r.case_name.c_str(), r.resolution_m, r.impl.c_str(),
-                r.median, unit, ratio, agree);
+    char cpu[48] = "";
+    if (r.case_name == "integrate" && r.cpu_median_ms > 0)
+      std::snprintf(cpu, sizeof cpu, "%.1f (%.1fx)", r.cpu_median_ms, base_cpu / r.cpu_median_ms);
+    std::printf("%-13s %6.3f %-19s %9.3f %-2s %10s %11s %s\n", r.case_name.c_str(), r.resolution_m, r.impl.c_str(),
+                r.median, unit, ratio, agree, cpu);
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <octomap/OcTree.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <functional>
 
@@ -21,7 +23,14 @@ MapBenchRow row(const char* case_name, double res, const char* impl) {
   return r;
 }
 
+double cpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+}
+
 double median(std::vector<double> v) {
+  if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
@@ -87,19 +96,25 @@ std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& v
     for (int r = 0; r < opt.repeat; ++r) {
       // Interleaved so that load from other processes hits all three alike.
       ref->clear();
+      double c0 = cpuMs();
       Stopwatch sw;
       ref->insertPointCloud(pc, origin, -1.0, false, false);
       oct.samples.push_back(sw.elapsedMs());
+      oct.cpu_samples.push_back(cpuMs() - c0);
 
       ref_disc->clear();
+      c0 = cpuMs();
       sw.reset();
       ref_disc->insertPointCloud(pc, origin, -1.0, false, true);
       disc.samples.push_back(sw.elapsedMs());
+      disc.cpu_samples.push_back(cpuMs() - c0);
 
       fmap->clear();
+      c0 = cpuMs();
       sw.reset();
       fmap->integrate(cloud);
       fast.samples.push_back(sw.elapsedMs());
+      fast.cpu_samples.push_back(cpuMs() - c0);
     }
     const VoxelGrid& g = fmap->explorationGrid();
     oct.agreement = 1.0;
@@ -107,6 +122,7 @@ std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& v
     fast.agreement = agreementWith(*ref, g, [&](std::size_t i, const VoxelIndex&) { return fmap->explorationStates()[i]; });
     for (MapBenchRow* r : {&oct, &disc, &fast}) {
       r->median = median(r->samples);
+      r->cpu_median_ms = median(r->cpu_samples);
       r->voxels = g.count();
       rows.push_back(*r);
     }

@@ -6,11 +6,12 @@
 // byte writes, so rays run on several threads without locks); (3) apply one update per marked voxel
 // and clear its mark. That is computeUpdate's set semantics (free keys deduplicated, endpoints
 // removed from the free set) without hash sets.
-#include <emmintrin.h>
+#include <immintrin.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include "internal.hpp"
@@ -22,6 +23,13 @@ namespace {
 
 constexpr std::uint8_t kMarkFree = 1, kMarkOccupied = 2;
 constexpr std::size_t kRaysPerChunk = 2048;
+
+/// AVX2 lanes unless the CPU lacks them or NBV_MAP_NO_AVX2 is set (tests run both paths).
+bool cpuHasAvx2() {
+  const char* off = std::getenv("NBV_MAP_NO_AVX2");
+  if (off && *off && *off != '0') return false;
+  return __builtin_cpu_supports("avx2");
+}
 
 class FastMap final : public MapBackend {
  public:
@@ -125,6 +133,10 @@ class FastMap final : public MapBackend {
   /// registers: each lane runs exactly the scalar operations, the two dependency chains overlap.
   void walkRays(const float o[3], const float* ends, std::size_t b, std::size_t e,
                 std::vector<std::uint32_t>& touched);
+  /// Four rays at a time in AVX2 lanes, everything but the marks in vector registers. Used when
+  /// the CPU has AVX2 (checked at run time; the build targets baseline x86-64).
+  void walkRaysAvx2(const float o[3], const float* ends, std::size_t b, std::size_t e,
+                    std::vector<std::uint32_t>& touched);
 
   LogOddsParams lo_;
   std::size_t n_;
@@ -140,6 +152,7 @@ class FastMap final : public MapBackend {
   std::vector<std::uint32_t> occupied_;
   std::vector<std::uint8_t> is_full_;
   PreparedScan scan_;
+  bool use_avx2_ = cpuHasAvx2();
 };
 
 bool FastMap::initRay(const float o[3], const float e[3], RayState& r, std::vector<std::uint32_t>& touched) {
@@ -290,6 +303,83 @@ void FastMap::walkRays(const float o[3], const float* ends, std::size_t b, std::
   }
 }
 
+__attribute__((target("avx2"))) void FastMap::walkRaysAvx2(const float o[3], const float* ends, std::size_t b,
+                                                             std::size_t e, std::vector<std::uint32_t>& touched) {
+  std::size_t next = b;
+  // Lane state in memory for refills; the loop keeps it in registers.
+  alignas(32) double t0[4], t1[4], t2[4], d0[4], d1[4], d2[4], len[4];
+  alignas(32) std::int64_t li[4], end_li[4], sx[4], sy[4], sz[4];
+  auto load = [&](int k, const RayState& r) {
+    t0[k] = r.t[0], t1[k] = r.t[1], t2[k] = r.t[2];
+    d0[k] = r.d[0], d1[k] = r.d[1], d2[k] = r.d[2];
+    len[k] = r.len;
+    li[k] = r.li, end_li[k] = r.end_li;
+    sx[k] = r.dsel[1], sy[k] = r.dsel[2], sz[k] = r.dsel[0];
+  };
+  int alive = 0;
+  RayState r;
+  auto fetch = [&](int k) {
+    while (next < e) {
+      if (initRay(o, ends + 3 * next++, r, touched)) {
+        load(k, r);
+        alive |= 1 << k;
+        return;
+      }
+    }
+    alive &= ~(1 << k);
+    // A dead lane keeps harmless finite values and is never marked.
+    t0[k] = t1[k] = t2[k] = 0.0;
+    d0[k] = d1[k] = d2[k] = 1.0;
+    len[k] = 0.0;
+    li[k] = 0, end_li[k] = -1, sx[k] = sy[k] = sz[k] = 0;
+  };
+  for (int k = 0; k < 4; ++k) fetch(k);
+  if (!alive) return;
+  const __m256d ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  const __m256i pn_minus_1 = _mm256_set1_epi64x(static_cast<std::int64_t>(pn_) - 1), zero = _mm256_setzero_si256();
+  for (;;) {
+    __m256d T0 = _mm256_load_pd(t0), T1 = _mm256_load_pd(t1), T2 = _mm256_load_pd(t2);
+    const __m256d D0 = _mm256_load_pd(d0), D1 = _mm256_load_pd(d1), D2 = _mm256_load_pd(d2);
+    const __m256d L = _mm256_load_pd(len);
+    __m256i LI = _mm256_load_si256(reinterpret_cast<const __m256i*>(li));
+    const __m256i END = _mm256_load_si256(reinterpret_cast<const __m256i*>(end_li));
+    const __m256i SX = _mm256_load_si256(reinterpret_cast<const __m256i*>(sx));
+    const __m256i SY = _mm256_load_si256(reinterpret_cast<const __m256i*>(sy));
+    const __m256i SZ = _mm256_load_si256(reinterpret_cast<const __m256i*>(sz));
+    int exits;
+    for (;;) {
+      const __m256d lt01 = _mm256_cmp_pd(T0, T1, _CMP_LT_OQ), lt02 = _mm256_cmp_pd(T0, T2, _CMP_LT_OQ),
+                    lt12 = _mm256_cmp_pd(T1, T2, _CMP_LT_OQ);
+      const __m256d m0 = _mm256_and_pd(lt01, lt02);
+      const __m256d m1 = _mm256_andnot_pd(lt01, lt12);
+      const __m256d m2 = _mm256_andnot_pd(_mm256_or_pd(m0, m1), ones);
+      T0 = _mm256_add_pd(T0, _mm256_and_pd(m0, D0));
+      T1 = _mm256_add_pd(T1, _mm256_and_pd(m1, D1));
+      T2 = _mm256_add_pd(T2, _mm256_and_pd(m2, D2));
+      const __m256i dl = _mm256_or_si256(
+          _mm256_or_si256(_mm256_and_si256(_mm256_castpd_si256(m0), SX), _mm256_and_si256(_mm256_castpd_si256(m1), SY)),
+          _mm256_and_si256(_mm256_castpd_si256(m2), SZ));
+      LI = _mm256_add_epi64(LI, dl);
+      const __m256d over = _mm256_cmp_pd(_mm256_min_pd(_mm256_min_pd(T0, T1), T2), L, _CMP_GT_OQ);
+      const __m256i stop = _mm256_or_si256(
+          _mm256_or_si256(_mm256_cmpeq_epi64(LI, END), _mm256_castpd_si256(over)),
+          _mm256_or_si256(_mm256_cmpgt_epi64(LI, pn_minus_1), _mm256_cmpgt_epi64(zero, LI)));
+      exits = _mm256_movemask_pd(_mm256_castsi256_pd(stop)) & alive;
+      _mm256_store_si256(reinterpret_cast<__m256i*>(li), LI);
+      const int markable = alive & ~exits;
+      for (int k = 0; k < 4; ++k)
+        if (markable & (1 << k)) mark(li[k], touched);
+      if (exits) break;
+    }
+    _mm256_store_pd(t0, T0);
+    _mm256_store_pd(t1, T1);
+    _mm256_store_pd(t2, T2);
+    for (int k = 0; k < 4; ++k)
+      if (exits & (1 << k)) fetch(k);
+    if (!alive) return;
+  }
+}
+
 IntegrationStats FastMap::integrate(const PointCloud& cloud) {
   if (cloud.empty()) return IntegrationStats{};
   prepareScan(cloud, config_, filter_volume_, scan_);
@@ -340,7 +430,9 @@ IntegrationStats FastMap::integrate(const PointCloud& cloud) {
   parallelFor(chunks, config_.threads, [&](std::size_t c) {
     std::vector<std::uint32_t>& touched = chunk_touched_[c];
     touched.clear();
-    walkRays(o, scan.xyz.data(), c * kRaysPerChunk, std::min(np, (c + 1) * kRaysPerChunk), touched);
+    const std::size_t b = c * kRaysPerChunk, e = std::min(np, (c + 1) * kRaysPerChunk);
+    if (use_avx2_) walkRaysAvx2(o, scan.xyz.data(), b, e, touched);
+    else walkRays(o, scan.xyz.data(), b, e, touched);
   });
 
   // (3) one update per marked voxel; a duplicate entry finds its mark already cleared. Entries in

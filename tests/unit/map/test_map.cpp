@@ -227,10 +227,14 @@ TEST(MapAgreement, FastEqualsOctomapOnSyntheticScans) {
                                         lookAt(Vec3(0.6, 0.7, 0.5), Vec3(0, 0, -0.2)),
                                         lookAt(Vec3(-0.5, 0.8, 0.9), Vec3(0.1, 0, 0))};
   for (double res : {0.04, 0.02}) {
-    for (bool max_range : {false, true}) {
+    for (int variant = 0; variant < 3; ++variant) {
+      const bool max_range = variant == 1;
       MapConfig c = cfg("fast", res);
       if (max_range) c.max_range_m = 1.1;
+      // Variant 2: the SSE2 two-lane walk instead of the AVX2 one (chosen when the map is made).
+      if (variant == 2) ::setenv("NBV_MAP_NO_AVX2", "1", 1);
       auto fast = makeOccupancyMap(c, kVolume);
+      ::unsetenv("NBV_MAP_NO_AVX2");
       c.backend = "octomap";
       auto ref = makeOccupancyMap(c, kVolume);
       Rng rng(42);
@@ -240,8 +244,8 @@ TEST(MapAgreement, FastEqualsOctomapOnSyntheticScans) {
         ref->integrate(pc);
       }
       const Agreement ag = compare(*fast, *ref);
-      EXPECT_EQ(ag.state, 1.0) << "res " << res;
-      EXPECT_EQ(ag.log_odds, 1.0) << "res " << res;
+      EXPECT_EQ(ag.state, 1.0) << "res " << res << " variant " << variant;
+      EXPECT_EQ(ag.log_odds, 1.0) << "res " << res << " variant " << variant;
       EXPECT_EQ(ag.occupied_mismatch, 0u);
       EXPECT_GT(fast->stats().occupied, 50u);
     }

@@ -19,6 +19,10 @@ struct MapBenchRow {
   std::string impl;       ///< "octomap", "octomap_discretize", "octomap_search" or "fast"
   double median = 0;      ///< ms per frame (integrate) or ns per exploration voxel (the others)
   std::vector<double> samples;
+  /// integrate only: median process CPU time in ms (all threads). On a loaded machine wall time
+  /// mostly measures waiting for a core; CPU time is the work done.
+  double cpu_median_ms = 0;
+  std::vector<double> cpu_samples;
   /// integrate only: fraction of exploration-volume voxels whose state equals insertPointCloud's
   /// (discretize off) on the same cloud.
   std::optional<double> agreement;
