@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <limits>
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
@@ -35,6 +36,25 @@ EvaluationContext::EvaluationContext(const map::OccupancyMap& map)
     cy_.push_back(static_cast<float>(c.y()));
     cz_.push_back(static_cast<float>(c.z()));
   }
+  // Occupied voxels of the filter volume outside the exploration grid (they occlude, paper 3.5).
+  const map::VoxelGrid& f = map.filterGrid();
+  VoxelIndex lo = VoxelIndex::Constant(std::numeric_limits<int>::max());
+  VoxelIndex hi = VoxelIndex::Constant(std::numeric_limits<int>::min());
+  bool any = false;
+  for (int z = 0; z < f.dims.z(); ++z)
+    for (int y = 0; y < f.dims.y(); ++y) {
+      const std::size_t row = static_cast<std::size_t>(f.dims.x()) *
+                              (static_cast<std::size_t>(y) + static_cast<std::size_t>(f.dims.y()) * static_cast<std::size_t>(z));
+      for (int x = 0; x < f.dims.x(); ++x) {
+        const VoxelIndex idx = f.min_index + VoxelIndex(x, y, z);
+        const VoxelState st = dense_ ? dense_[row + static_cast<std::size_t>(x)] : map.state(idx);
+        if (st != VoxelState::Occupied || g.contains(idx)) continue;
+        lo = lo.cwiseMin(idx);
+        hi = hi.cwiseMax(idx);
+        any = true;
+      }
+    }
+  if (any) outside_occluders_ = Aabb{lo.cast<double>() * f.resolution_m, (hi + VoxelIndex::Ones()).cast<double>() * f.resolution_m};
 }
 
 namespace {
@@ -96,7 +116,8 @@ struct Walker {
   double res;
   VoxelIndex fmin, emin;
   unsigned fdx, fdy, fdz, edx, edy, edz;
-  Aabb fbox;
+  Aabb fbox, ebox;
+  std::optional<Aabb> occ_box;
   Vec3 o, zc;
   double min_r, max_r;
 
@@ -113,6 +134,8 @@ struct Walker {
     edy = static_cast<unsigned>(e.dims.y());
     edz = static_cast<unsigned>(e.dims.z());
     fbox = f.bounds();
+    ebox = e.bounds();
+    occ_box = ctx.outsideOccluderBox();
     o = T_W_C.translation();
     zc = T_W_C.linear().col(2);
     min_r = cam.min_range_m;
@@ -128,9 +151,15 @@ struct Walker {
             const VoxelIndex* record_target = nullptr) const {
     const double dz = dir.dot(zc);
     if (dz <= 0) return;
+    // Only the part inside the exploration grid can count; before it only occluders matter.
     double t0 = 0, t1 = max_r / dz;
-    detail::clipToBox(o, dir, fbox, t0, t1);
+    detail::clipToBox(o, dir, ebox, t0, t1);
     if (t0 > t1) return;
+    if (occ_box && t0 > 0) {
+      double u0 = 0, u1 = t1;
+      detail::clipToBox(o, dir, *occ_box, u0, u1);
+      if (u0 <= u1) t0 = std::min(t0, u0);
+    }
     detail::Dda dda(o, dir, t0, t1, res);
     bool occluded = false, seen_unknown = false;
     std::size_t steps = 0;

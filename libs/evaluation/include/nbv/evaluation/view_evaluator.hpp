@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,10 +54,15 @@ class EvaluationContext {
   const std::vector<float>& cy() const { return cy_; }
   const std::vector<float>& cz() const { return cz_; }
   std::size_t unknownCount() const { return unknown_linear_.size(); }
+  /// World box around every occupied voxel of the filter volume outside the exploration grid
+  /// (nullopt when there is none). Before a ray enters the exploration grid nothing can be
+  /// counted, only occluded, so walks start where the ray first meets this box or the grid.
+  const std::optional<Aabb>& outsideOccluderBox() const { return outside_occluders_; }
 
  private:
   const map::OccupancyMap* map_;
   const map::VoxelState* dense_;
+  std::optional<Aabb> outside_occluders_;
   std::vector<std::uint32_t> unknown_linear_;
   std::vector<float> cx_, cy_, cz_;
 };
@@ -89,9 +95,13 @@ std::unique_ptr<ViewEvaluator> makeEvaluator(const EvaluationConfig& config,
 ///     [min_range, max_range]);
 ///  2. sorted by distance to the camera origin, furthest first, ties by linear index;
 ///  3. for each one not yet visited, one ray from the origin through its centre, walked by 3D DDA
-///     on the world-aligned grid from the origin to the far end of the frustum (depth max_range)
-///     or the edge of the filter volume. We walk past the target, as OctoMap's castRay to
-///     "ray_endpoint" does: unknown voxels beyond the target are seen by the same beam.
+///     on the world-aligned grid from the origin to the far end of the frustum (depth max_range).
+///     We walk past the target, as OctoMap's castRay to "ray_endpoint" does: unknown voxels
+///     beyond the target are seen by the same beam. Parts of the ray that cannot change the
+///     result are skipped: beyond the exploration grid nothing is counted, and before it only an
+///     occupied voxel matters, so the walk starts where the ray meets the exploration grid or the
+///     box of the occupied voxels outside it (EvaluationContext::outsideOccluderBox), whichever
+///     comes first, and ends where it leaves the exploration grid.
 ///     Every unknown exploration voxel passed is marked visited (no ray of its own); those with
 ///     centre depth in (min_range, max_range] are registered in passing order (first / posterior)
 ///     unless registered before. After an occupied voxel (any voxel of the filter volume) the rest
