@@ -111,14 +111,19 @@ class Viewer {
     this.grid = g;
     this.res = g.resolution_m;
     this.maps = new MapFrames(data.frames, g.count);
-    this.labelCache = new Map();
     const s = data.summary;
     const ev = s.exploration_volume ?? {
       min: g.min_index.map((m) => m * this.res), max: g.min_index.map((m, a) => (m + g.dims[a]) * this.res) };
     this.ev = ev;
     const diag = Math.hypot(...ev.max.map((v, a) => v - ev.min[a]));
     this.diag = diag;
-    this.frustumLen = Math.max(0.045 * diag, 2 * this.res);
+    // What the default view frames: the volume, every candidate and the camera path.
+    this.bounds = new THREE.Box3(new THREE.Vector3(...ev.min), new THREE.Vector3(...ev.max));
+    for (const it of data.iterations) {
+      for (const c of it.candidates) if (c.position) this.bounds.expandByPoint(new THREE.Vector3(...c.position));
+      for (const p of it.camera_path) this.bounds.expandByPoint(new THREE.Vector3(...p));
+    }
+    this.frustumLen = Math.max(0.03 * diag, 2 * this.res);
 
     const container = $('viewer');
     this.container = container;
@@ -127,7 +132,7 @@ class Viewer {
     this.renderer.setClearColor(0x1a1e26);
     container.appendChild(this.renderer.domElement);
     this.scene = new THREE.Scene();
-    this.camera = new THREE.PerspectiveCamera(45, 1, diag * 0.01, diag * 50);
+    this.camera = new THREE.PerspectiveCamera(40, 1, diag * 0.005, diag * 60);
     this.camera.up.set(0, 0, 1);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = false;
@@ -157,8 +162,12 @@ class Viewer {
   resetView() {
     const c = this.ev.min.map((v, a) => 0.5 * (v + this.ev.max[a]));
     this.controls.target.set(c[0], c[1], c[2]);
-    const d = this.diag * 1.35;
-    this.camera.position.set(c[0] - 0.55 * d, c[1] - 0.75 * d, c[2] + 0.55 * d);
+    // Far enough that the bounding sphere of everything fits the vertical field of view.
+    const sphere = this.bounds.getBoundingSphere(new THREE.Sphere());
+    const radius = sphere.radius + sphere.center.distanceTo(new THREE.Vector3(...c));
+    const d = (radius / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 1.05;
+    const dir = new THREE.Vector3(-0.55, -0.75, 0.55).normalize();
+    this.camera.position.set(c[0] + dir.x * d, c[1] + dir.y * d, c[2] + dir.z * d);
     this.controls.update();
     this.requestRender();
   }
@@ -201,7 +210,8 @@ class Viewer {
     this.scene.add(vols);
     this.layers.volumes = vols;
 
-    const floor = new THREE.GridHelper(this.diag * 3, 30, 0x3a4250, 0x2a303a);
+    const bsize = this.bounds.getSize(new THREE.Vector3());
+    const floor = new THREE.GridHelper(Math.max(bsize.x, bsize.y) * 1.6, 32, 0x3a4250, 0x2a303a);
     floor.rotation.x = Math.PI / 2;
     floor.position.set(0.5 * (this.ev.min[0] + this.ev.max[0]), 0.5 * (this.ev.min[1] + this.ev.max[1]), Math.min(0, this.ev.min[2]));
     this.scene.add(floor);
@@ -270,8 +280,12 @@ class Viewer {
 
   labels(it) {
     if (!it.labels_rle) return null;
-    if (!this.labelCache.has(it.iteration)) this.labelCache.set(it.iteration, expandRle(it.labels_rle, this.grid.count, Int32Array));
-    return this.labelCache.get(it.iteration);
+    // One iteration at a time: at 10 mm a label array is 14 MB.
+    if (this.labelIteration !== it.iteration) {
+      this.labelArray = expandRle(it.labels_rle, this.grid.count, Int32Array);
+      this.labelIteration = it.iteration;
+    }
+    return this.labelArray;
   }
 
   /** Voxels of `state` with a face not hidden by a neighbour of the same state (the rest cannot be seen). */
@@ -373,6 +387,7 @@ class Viewer {
     if (it && it.candidates.length) {
       const scores = it.candidates.map((c) => c.score).filter((s) => typeof s === 'number');
       const hi = Math.max(...scores), lo = Math.min(...scores);
+      info.scoreRange = [lo, hi];
       const colorOf = (n) => {
         const s = it.candidates[n].score;
         if (typeof s !== 'number') return new THREE.Color(0x777777);
@@ -426,7 +441,7 @@ class Viewer {
     }
     if (sensing.length) {
       const geo = new THREE.BufferGeometry().setFromPoints(sensing.map((s) => new THREE.Vector3(...s.position)));
-      pathGroup.add(new THREE.Points(geo, new THREE.PointsMaterial({ color: COLORS.path, size: Math.max(3 * r, 0.01 * this.diag) })));
+      pathGroup.add(new THREE.Points(geo, new THREE.PointsMaterial({ color: COLORS.path, size: 6, sizeAttenuation: false })));
     }
     add('path', pathGroup);
 
@@ -478,7 +493,13 @@ const TOGGLES = [
 function hex(c) { return '#' + c.toString(16).padStart(6, '0'); }
 
 function buildLegend(toggles, onChange, hasMesh) {
-  const box = $('overlay-legend');
+  const box = document.createElement('div');
+  const details = document.createElement('details');
+  details.open = true;
+  const summary = document.createElement('summary');
+  summary.textContent = 'Layers';
+  details.append(summary, box);
+  $('overlay-legend').appendChild(details);
   for (const t of TOGGLES) {
     if (t.length === 1) {
       const h = document.createElement('h3');
@@ -508,6 +529,10 @@ function buildLegend(toggles, onChange, hasMesh) {
       sub.className = 'sub';
       sub.textContent = 'blue best → red worst; chosen NBV: large green. Hover or click a pose for its score.';
       box.appendChild(sub);
+      const range = document.createElement('div');
+      range.className = 'sub mono';
+      range.id = 'score-range';
+      box.appendChild(range);
     }
   }
 }
@@ -545,6 +570,7 @@ async function main() {
     if (kept !== f) text += ` (map of iteration ${kept}: reduced in this file)`;
     if (r.stride.length) text += ` · shown subsampled: ${r.stride.join(', ')}`;
     info.textContent = text;
+    $('score-range').textContent = r.scoreRange ? `this iteration: ${fmtNum(r.scoreRange[1], 3)} (blue) … ${fmtNum(r.scoreRange[0], 3)} (red)` : '';
     setPlotCursor(it ? it.iteration : null);
     hideTooltip();
   };

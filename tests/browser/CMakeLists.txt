@@ -16,20 +16,27 @@ set(_out ${CMAKE_CURRENT_BINARY_DIR})
 set(_test ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.mjs)
 set(_fixture ${CMAKE_CURRENT_SOURCE_DIR}/fixture/run)
 
-# The test reads the run dir in the build tree; the report is written by `nbv report` (the CLI
-# path users take) when the CLI is built, else by the library through the unit-test binary.
-if(TARGET nbv)
-  add_test(NAME browser_fixture_setup
-    COMMAND ${CMAKE_COMMAND} -E env NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}
-            sh -c "rm -rf '${_out}/fixture_run' && cp -r '${_fixture}' '${_out}/fixture_run' && '$<TARGET_FILE:nbv>' report '${_out}/fixture_run'")
-  set_tests_properties(browser_fixture_setup PROPERTIES FIXTURES_SETUP nbv_browser_fixture LABELS browser)
-  add_test(NAME browser_report_fixture
-    COMMAND ${NBV_NODE} ${_test} ${NBV_REPORT_NPM_DIR} ${_out}/fixture_run ${_out}/report_fixture.png ${NBV_CHROMIUM})
-  set_tests_properties(browser_report_fixture PROPERTIES FIXTURES_REQUIRED nbv_browser_fixture LABELS browser TIMEOUT 240)
+# The fixture's report is written by a small tool on the library (independent of the CLI, which
+# links every module); the real run's report is written by `nbv explore` itself.
+add_executable(nbv_write_report write_report.cpp)
+target_link_libraries(nbv_write_report PRIVATE nbv::report)
+nbv_set_warnings(nbv_write_report)
+add_test(NAME browser_fixture_setup
+  COMMAND ${CMAKE_COMMAND} -E env NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}
+          sh -c "rm -rf '${_out}/fixture_run' && cp -r '${_fixture}' '${_out}/fixture_run' && '$<TARGET_FILE:nbv_write_report>' '${_out}/fixture_run'")
+set_tests_properties(browser_fixture_setup PROPERTIES FIXTURES_SETUP nbv_browser_fixture LABELS browser)
+add_test(NAME browser_report_fixture
+  COMMAND ${NBV_NODE} ${_test} ${NBV_REPORT_NPM_DIR} ${_out}/fixture_run ${_out}/report_fixture.png ${NBV_CHROMIUM})
+set_tests_properties(browser_report_fixture PROPERTIES FIXTURES_REQUIRED nbv_browser_fixture LABELS browser TIMEOUT 240)
 
+if(TARGET nbv)
   # A real exploration run, when the CLI has `explore`.
   if(EXISTS ${PROJECT_SOURCE_DIR}/apps/nbv/cmd_explore.cpp)
-    set(NBV_BROWSER_EXPLORE_ARGS --scene shelf_cabinet --config ${PROJECT_SOURCE_DIR}/configs/fast.yaml
+    set(_args --scene shelf_cabinet --seed 1)
+    if(EXISTS ${PROJECT_SOURCE_DIR}/configs/fast.yaml)
+      list(APPEND _args --config ${PROJECT_SOURCE_DIR}/configs/fast.yaml)
+    endif()
+    set(NBV_BROWSER_EXPLORE_ARGS ${_args}
         CACHE STRING "arguments of `nbv explore` for the browser test's real run (besides --out)")
     add_test(NAME browser_explore_setup
       COMMAND ${CMAKE_COMMAND} -E env NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}

@@ -122,12 +122,21 @@ try {
       header: document.querySelector('.figure[data-key="iterations"] .v')?.textContent ?? null,
     };
   });
-  const expectPts = perIteration > 0 ? perIteration : iterFiles;
-  check(expectPts === summary.iterations || perIteration === 0, `summary.json is consistent (${perIteration} rows, iterations ${summary.iterations})`);
-  for (const [k, n] of Object.entries(plots)) {
-    if (k === 'header') continue;
-    if (k !== 'score' && k !== 'predicted' && k !== 'realized' && perIteration === 0) continue;  // need per_iteration
-    check(n === expectPts, `plot ${k} has ${n} points for ${expectPts} iterations`);
+  // Expected points per series: one per iteration whose row has the figure (a run without the
+  // coverage oracle has no observable_known_fraction; without per_iteration the plots fall back to
+  // the iteration files for score, predicted and realised voxels).
+  const rows = perIteration > 0 ? summary.per_iteration : null;
+  const has = (k) => (rows ? rows.filter((r) => typeof r[k] === 'number' && Number.isFinite(r[k])).length : null);
+  const expected = {
+    known: has('known_fraction'), observable: has('observable_known_fraction'),
+    score: rows ? has('best_score') : iterFiles, predicted: rows ? has('predicted_voxels') : iterFiles,
+    realized: rows ? has('realized_voxels') : iterFiles, bars: rows ? rows.length : null,
+  };
+  check(rows === null || rows.length === summary.iterations, `summary.json is consistent (${perIteration} rows, iterations ${summary.iterations})`);
+  check(expected.known === null || expected.known === summary.iterations, `every per_iteration row has known_fraction`);
+  for (const [k, n] of Object.entries(expected)) {
+    if (n === null) continue;
+    check(plots[k] === n, `plot ${k} has ${plots[k]} points for ${n} iterations`);
   }
   check(plots.header === String(summary.iterations), `the header shows ${summary.iterations} iterations (got ${plots.header})`);
 

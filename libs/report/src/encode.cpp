@@ -77,7 +77,7 @@ std::vector<std::int64_t> deltaEncodeIndices(const nlohmann::json& indices, std:
 std::string gzip(std::string_view bytes) {
   z_stream zs{};
   // windowBits 15 + 16: gzip header and trailer.
-  if (deflateInit2(&zs, 9, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::runtime_error("zlib: deflateInit2 failed");
+  if (deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw std::runtime_error("zlib: deflateInit2 failed");
   std::string out(deflateBound(&zs, static_cast<uLong>(bytes.size())), '\0');
   zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
   zs.avail_in = static_cast<uInt>(bytes.size());
