@@ -104,9 +104,10 @@ std::vector<Cluster> clusterUnknown(const std::vector<VoxelIndex>& unknown, cons
       }
     }
 
-  // Clusters numbered by their first run in scan order (= smallest linear index).
+  // Clusters numbered by their first run in scan order (= smallest linear index). Two passes:
+  // sizes first, so every voxel list is allocated once at its final size.
   std::vector<std::int32_t> cluster_of_root(runs.size(), -1);
-  std::vector<Cluster> clusters;
+  std::vector<std::uint32_t> run_cluster(runs.size());
   struct Sum { std::int64_t x = 0, y = 0, z = 0, n = 0; };
   std::vector<Sum> sums;
   for (int z = 0; z < dz; ++z)
@@ -115,11 +116,11 @@ std::vector<Cluster> clusterUnknown(const std::vector<VoxelIndex>& unknown, cons
       for (std::uint32_t i = row_start[row]; i < row_start[row + 1]; ++i) {
         const std::uint32_t root = dsu.find(i);
         if (cluster_of_root[root] < 0) {
-          cluster_of_root[root] = static_cast<std::int32_t>(clusters.size());
-          clusters.emplace_back();
+          cluster_of_root[root] = static_cast<std::int32_t>(sums.size());
           sums.emplace_back();
         }
-        const auto c = static_cast<std::size_t>(cluster_of_root[root]);
+        const auto c = static_cast<std::uint32_t>(cluster_of_root[root]);
+        run_cluster[i] = c;
         const Run& run = runs[i];
         const std::int64_t n = run.x1 - run.x0 + 1;
         Sum& s = sums[c];
@@ -127,8 +128,16 @@ std::vector<Cluster> clusterUnknown(const std::vector<VoxelIndex>& unknown, cons
         s.y += std::int64_t(y) * n;
         s.z += std::int64_t(z) * n;
         s.n += n;
-        std::vector<VoxelIndex>& vox = clusters[c].voxels;
-        for (int x = run.x0; x <= run.x1; ++x) vox.emplace_back(grid.min_index + VoxelIndex(x, y, z));
+      }
+    }
+  std::vector<Cluster> clusters(sums.size());
+  for (std::size_t c = 0; c < sums.size(); ++c) clusters[c].voxels.reserve(static_cast<std::size_t>(sums[c].n));
+  for (int z = 0; z < dz; ++z)
+    for (int y = 0; y < dy; ++y) {
+      const std::size_t row = static_cast<std::size_t>(y) + static_cast<std::size_t>(dy) * static_cast<std::size_t>(z);
+      for (std::uint32_t i = row_start[row]; i < row_start[row + 1]; ++i) {
+        std::vector<VoxelIndex>& vox = clusters[run_cluster[i]].voxels;
+        for (int x = runs[i].x0; x <= runs[i].x1; ++x) vox.emplace_back(grid.min_index + VoxelIndex(x, y, z));
       }
     }
   const double vol = grid.voxelVolume(), res = grid.resolution_m;
