@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "nbv/core/error.hpp"
+#include "nbv/core/parallel.hpp"
 #include "nbv/planning/collision_checker.hpp"
 #include "nbv/planning/motion_planner.hpp"
 #include "planning_test_util.hpp"
@@ -164,6 +165,20 @@ TEST_F(CheckerTest, DiagnosticsNameLinkAndObstacleVoxel) {
   ASSERT_TRUE(lim.has_value());
   EXPECT_EQ(lim->kind, CollisionInfo::Kind::Limits);
   EXPECT_THROW(checker.isValid(VectorX::Zero(3)), std::invalid_argument);
+}
+
+// const calls from several threads give the serial verdicts (both backends).
+TEST_F(CheckerTest, ConcurrentCallsMatchSerial) {
+  const std::vector<VectorX> qs = randomConfigs(*robot_, 400, 12);
+  for (const char* backend : {"fast", "fcl"}) {
+    CollisionConfig cf;
+    cf.backend = backend;
+    const CollisionChecker checker(*robot_, *map_, cf);
+    std::vector<char> serial(qs.size()), parallel(qs.size());
+    for (std::size_t i = 0; i < qs.size(); ++i) serial[i] = checker.isValid(qs[i]);
+    parallelFor(qs.size(), 4, [&](std::size_t i) { parallel[i] = checker.isValid(qs[i]); });
+    EXPECT_EQ(serial, parallel) << backend;
+  }
 }
 
 // Unknown voxels of the exploration volume block the arm only when configured; the rest of the
