@@ -23,7 +23,15 @@ meshes:
     rpy_deg: [90, 0, 0]
 
 primitives:
-  - {name: floor, type: box, size_m: [4.0, 4.0, 0.02], position: [0.5, 0.0, -0.01]}
+  # The room: a lab has walls within the sensor's range, and a ray that returns nothing carves
+  # no free space (OctoMap inserts points, not misses). Without a background, the air above and
+  # behind the objects would stay unknown however often it is looked at. Back wall at x 1.90, side walls at y = +-1.15, ceiling at z = 1.45;
+  # all inside the point-cloud filter volume, so their rays are kept.
+  - {name: floor, type: box, size_m: [3.42, 2.34, 0.02], position: [0.210, 0.0, -0.01]}
+  - {name: wall_back, type: box, size_m: [0.04, 2.34, 1.45], position: [1.900, 0.0, 0.725]}
+  - {name: wall_left, type: box, size_m: [3.42, 0.04, 1.45], position: [0.210, 1.150, 0.725]}
+  - {name: wall_right, type: box, size_m: [3.42, 0.04, 1.45], position: [0.210, -1.150, 0.725]}
+  - {name: ceiling, type: box, size_m: [3.42, 2.34, 0.02], position: [0.210, 0.0, 1.460]}
 
   # Table: top surface at z = 0.6.
   - {name: table_top, type: box, size_m: [0.7, 1.0, 0.04], position: [0.95, 0.0, 0.58]}

@@ -17,7 +17,15 @@ exploration_volume:
   max: [1.9, 0.6, 1.274]
 
 primitives:
-  - {name: floor, type: box, size_m: [4.0, 4.0, 0.02], position: [0.5, 0.0, -0.01]}
+  # The room: a lab has walls within the sensor's range, and a ray that returns nothing carves
+  # no free space (OctoMap inserts points, not misses). Without a background, the air above and
+  # behind the objects would stay unknown however often it is looked at. Back wall at x 2.55, side walls at y = +-1.15, ceiling at z = 1.88;
+  # all inside the point-cloud filter volume, so their rays are kept.
+  - {name: floor, type: box, size_m: [4.07, 2.34, 0.02], position: [0.535, 0.0, -0.01]}
+  - {name: wall_back, type: box, size_m: [0.04, 2.34, 1.88], position: [2.550, 0.0, 0.940]}
+  - {name: wall_left, type: box, size_m: [4.07, 0.04, 1.88], position: [0.535, 1.150, 0.940]}
+  - {name: wall_right, type: box, size_m: [4.07, 0.04, 1.88], position: [0.535, -1.150, 0.940]}
+  - {name: ceiling, type: box, size_m: [4.07, 2.34, 0.02], position: [0.535, 0.0, 1.890]}
 
   # Triangle pointing at the robot: apex at x = 0.6, back edge at x = 1.1, 0.76 wide, 1.7 tall.
   - name: obstacle

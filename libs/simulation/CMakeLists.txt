@@ -7,5 +7,5 @@ foreach(_dep exploration sensor_sim judge robot map)
 endforeach()
 nbv_add_module(simulation
   SOURCES src/simulated_robot.cpp src/coverage_oracle.cpp
-  PUBLIC_DEPS nbv::exploration nbv::sensor_sim nbv::judge nbv::robot nbv::map
+  PUBLIC_DEPS nbv::exploration nbv::views nbv::sensor_sim nbv::judge nbv::robot nbv::map
   PRIVATE_DEPS spdlog::spdlog)

@@ -11,6 +11,7 @@
 #include "nbv/core/rng.hpp"
 #include "nbv/core/timer.hpp"
 #include "nbv/map/clusters.hpp"
+#include "nbv/planning/collision_checker.hpp"
 
 namespace nbv::exploration {
 
@@ -68,7 +69,12 @@ struct Explorer::Impl {
     std::optional<PointCloud> cloud = camera.capture();
     if (!cloud) throw RunError("camera produced no frame");
     Stopwatch sw;
-    map->integrate(*cloud);
+    try {
+      map->integrate(*cloud);
+    } catch (const InputError& e) {
+      // A frame the map cannot take is the sensor's fault, not the user's: the run fails.
+      throw RunError(std::string("frame rejected by the map: ") + e.what());
+    }
     return sw.elapsedMs();
   }
 
@@ -112,6 +118,7 @@ struct Explorer::Impl {
         rec.sampling = sampled.stats;
         rec.sample_ms = sw.elapsedMs();
         if (sampled.candidates.empty()) {
+          rec.stats_after = map->stats();
           if (obs) obs->onIteration(rec, *map);
           ++iteration;
           return finish(StopReason::NoCandidates);
@@ -141,13 +148,22 @@ struct Explorer::Impl {
         });
         rec.best_score = rec.candidates[order.front()].score;
 
-        // Plan to the best, then the next best (paper Fig. 1).
+        // Plan to the best, then the next best (paper Fig. 1). A goal the planner's own collision
+        // check rejects can never be planned to, so it is ruled out first (microseconds each)
+        // instead of spending a planning attempt on it.
         if (obs) obs->onStage(iteration, "plan");
         sw.reset();
+        const planning::CollisionChecker checker(robot, *map, cfg.planning.collision);
+        std::vector<std::size_t> feasible;
+        for (std::size_t ci : order) {
+          if (checker.isValid(rec.candidates[ci].candidate.joints)) feasible.push_back(ci);
+          else rec.candidates[ci].plan_status = "goal_in_collision";
+        }
+        rec.goals_in_collision = order.size() - feasible.size();
         planning::PlanResult plan;
-        const int attempts = std::min<int>(cfg.stop.max_plan_attempts, static_cast<int>(order.size()));
+        const int attempts = std::min<int>(cfg.stop.max_plan_attempts, static_cast<int>(feasible.size()));
         for (int k = 0; k < attempts; ++k) {
-          const std::size_t ci = order[static_cast<std::size_t>(k)];
+          const std::size_t ci = feasible[static_cast<std::size_t>(k)];
           const std::uint64_t plan_seed =
               root.fork(kPlanningStream).fork(static_cast<std::uint64_t>(iteration) * 1000 + k).seed();
           plan = planner.plan(*map, q_now, rec.candidates[ci].candidate.joints, plan_seed);
@@ -164,6 +180,7 @@ struct Explorer::Impl {
         rec.plan_ms = sw.elapsedMs();
         summary.planning_failures += rec.plan_failures;
         if (!rec.chosen) {
+          rec.stats_after = map->stats();
           if (obs) obs->onIteration(rec, *map);
           ++iteration;
           return finish(StopReason::AllPlansFailed);

@@ -7,6 +7,7 @@
 #include "nbv/core/parallel.hpp"
 #include "nbv/core/rng.hpp"
 #include "nbv/sensor_sim/depth_renderer.hpp"
+#include "nbv/views/view_sampler.hpp"
 
 namespace nbv::simulation {
 
@@ -24,24 +25,6 @@ OracleConfig loadOracleConfig(const YamlReader& r) {
   return c;
 }
 
-namespace {
-
-/// Camera pose at `p` looking at `target` with a random roll: z toward the target, y = z x r.
-Isometry3 lookAt(const Vec3& p, const Vec3& target, Rng& rng) {
-  const Vec3 z = (target - p).normalized();
-  Vec3 y = z.cross(rng.unitVector());
-  while (y.norm() < 1e-6) y = z.cross(rng.unitVector());
-  y.normalize();
-  const Vec3 x = y.cross(z);
-  Isometry3 T = Isometry3::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = y;
-  T.linear().col(2) = z;
-  T.translation() = p;
-  return T;
-}
-
-}  // namespace
 
 CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const robot::RobotModel& robot,
                                        const judge::CollisionJudge& judge,
@@ -85,7 +68,7 @@ CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const rob
       const Vec3 target(rng.uniform(volume.min.x(), volume.max.x()), rng.uniform(volume.min.y(), volume.max.y()),
                         rng.uniform(volume.min.z(), volume.max.z()));
       if ((target - p).norm() < camera.min_range_m) return;
-      const Isometry3 T_W_C = lookAt(p, target, rng);
+      const Isometry3 T_W_C = views::lookAtPose(p, target, rng);
       const auto q = robot.inverseKinematics(T_W_C, seed_q, rng);
       if (!q || judge.collides(*q)) return;
       Rng noise_rng = rng.fork(0);

@@ -18,7 +18,7 @@ exploration::ExecutionResult SimulatedArm::followPath(const std::vector<VectorX>
     q_ = path[i];
     ++states_checked_;
     if (judge_) {
-      if (auto link = judge_->collidingLink(q_)) collisions_.push_back({q_, *link});
+      if (auto contact = judge_->firstContact(q_)) collisions_.push_back({q_, contact->first, contact->second, i});
     }
     result.reached = i;
     if (at_waypoint) at_waypoint(i);

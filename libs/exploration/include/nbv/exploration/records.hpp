@@ -28,6 +28,7 @@ struct CandidateRecord {
   views::Candidate candidate;
   std::size_t n_first = 0, n_posterior = 0;
   double score = 0;
+  /// "not_tried", "goal_in_collision", or the planner's status for the attempts made.
   std::string plan_status = "not_tried";
 };
 
@@ -45,6 +46,7 @@ struct IterationRecord {
   std::vector<Vec3> camera_path;             ///< camera optical centre along joint_path
   std::vector<Isometry3> sensing_poses;      ///< frames integrated during the move
   int plan_attempts = 0, plan_failures = 0;
+  std::size_t goals_in_collision = 0;        ///< candidates whose goal configuration is not valid
   double camera_distance_m = 0, joint_distance_rad = 0, camera_rotation_rad = 0;
   double sample_ms = 0, eval_ms = 0, plan_ms = 0, move_ms = 0, integrate_ms = 0;
   map::VolumeStats stats_after;

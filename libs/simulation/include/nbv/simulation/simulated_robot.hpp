@@ -17,7 +17,9 @@ namespace nbv::simulation {
 /// A collision the judge found while the arm moved.
 struct CollisionEvent {
   VectorX joints;
-  std::string link;
+  std::string link;    ///< arm link that touched the scene
+  std::string object;  ///< scene mesh it touched
+  std::size_t path_index = 0;  ///< waypoint of the path being followed
 };
 
 /// An ideal position-controlled arm. Every state it passes through is checked against the true

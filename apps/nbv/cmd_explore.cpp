@@ -1,0 +1,192 @@
+// `nbv explore`: the product's main job. Wires the simulator (scene, camera, arm, judges) to the
+// exploration loop and the run writer; no algorithm lives here.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "nbv/core/error.hpp"
+#include "nbv/core/timer.hpp"
+#include "nbv/exploration/explorer.hpp"
+#include "nbv/io/run_config.hpp"
+#include "nbv/io/run_writer.hpp"
+#include "nbv/judge/collision_judge.hpp"
+#include "nbv/robot/robot_model.hpp"
+#include "nbv/scene/ray_caster.hpp"
+#include "nbv/scene/scene.hpp"
+#include "nbv/sensor_sim/depth_renderer.hpp"
+#include "nbv/simulation/coverage_oracle.hpp"
+#include "nbv/simulation/simulated_robot.hpp"
+#if __has_include("nbv/report/report.hpp")
+#include "nbv/report/report.hpp"
+#define NBV_HAVE_REPORT 1
+#endif
+
+namespace nbv::cli {
+namespace {
+
+/// Progress on a terminal: one line rewritten in place; otherwise plain log lines.
+class ProgressPrinter : public exploration::ExplorationObserver {
+ public:
+  explicit ProgressPrinter(bool tty) : tty_(tty) {}
+  void onStart(const map::OccupancyMap& map, const Isometry3&) override {
+    known_ = map.stats().knownFraction();
+    print(-1, "start");
+  }
+  void onStage(int iteration, const char* stage) override { print(iteration, stage); }
+  void onIteration(const exploration::IterationRecord& r, const map::OccupancyMap&) override {
+    known_ = r.stats_after.knownFraction();
+    best_ = r.best_score;
+    if (!tty_)
+      std::printf("iteration %d: best score %.5f, known %.1f%%, %zu candidates, plan attempts %d, "
+                  "times sample %.0f eval %.0f plan %.0f integrate %.0f ms\n",
+                  r.iteration, r.best_score, 100 * known_, r.candidates.size(), r.plan_attempts, r.sample_ms,
+                  r.eval_ms, r.plan_ms, r.integrate_ms);
+    std::fflush(stdout);
+  }
+  void onFinish(const exploration::RunSummary& s, const map::OccupancyMap&) override {
+    if (tty_) std::printf("\n");
+    std::printf("finished: %s after %d iterations, known %.1f%%, camera travelled %.2f m, %.1f s\n",
+                exploration::toString(s.stop_reason), s.iterations, 100 * s.final_stats.knownFraction(),
+                s.camera_distance_m, s.total_time_s);
+    std::fflush(stdout);
+  }
+
+ private:
+  void print(int iteration, const char* stage) {
+    if (tty_) {
+      std::printf("\r\033[Kiteration %d | known %5.1f%% | best score %.5f | %s", iteration, 100 * known_, best_, stage);
+    } else if (iteration < 0) {
+      std::printf("start: known %.1f%%\n", 100 * known_);
+    }
+    std::fflush(stdout);
+  }
+  bool tty_;
+  double known_ = 0, best_ = 0;
+};
+
+struct ExploreOptions {
+  std::string scene = scene::kDefaultScene;
+  std::string config;
+  std::optional<std::uint64_t> seed;
+  std::string out;
+  bool quiet = false;
+  bool no_oracle = false;
+  bool no_report = false;
+};
+
+int runExplore(const ExploreOptions& o) {
+  const bool tty = !o.quiet && isatty(fileno(stdout));
+  if (o.quiet) spdlog::set_level(spdlog::level::err);
+  Stopwatch setup;
+
+  // Bad input is reported before anything is written, except that a given --out still gets a
+  // summary.json saying what was wrong.
+  const std::string out_dir = o.out.empty() ? "runs/explore" : o.out;
+  std::unique_ptr<io::RunWriter> writer;
+  try {
+    io::RunConfig cfg = o.config.empty() ? io::parseRunConfig("", "defaults") : io::loadRunConfig(o.config);
+    if (o.seed) cfg.exploration.seed = *o.seed;
+    const scene::Scene sc = scene::loadScene(o.scene);
+    const robot::RobotModel robot(robot::loadRobotConfig(sc.robot.robot_file), sc.robot.T_W_B);
+    scene::checkStartJoints(sc, robot.dof());
+    const VectorX q0 = Eigen::Map<const VectorX>(sc.robot.start_joints.data(), robot.dof());
+    if (!robot.withinLimits(q0)) throw InputError(sc.file, "robot.start_joints", "outside the joint limits");
+
+    const scene::RayCaster caster(sc);
+    const sensor_sim::DepthRenderer renderer(caster, cfg.exploration.camera, cfg.noise);
+    const judge::CollisionJudge judge(sc, robot);
+    if (auto link = judge.collidingLink(q0))
+      throw InputError(sc.file, "robot.start_joints", "the start configuration collides with the scene (" + *link + ")");
+
+    std::optional<simulation::CoverageOracle> oracle;
+    if (cfg.oracle_enabled && !o.no_oracle) {
+      if (!o.quiet) std::printf("coverage oracle: sensing the true scene from %d reachable poses...\n", cfg.oracle.n_poses);
+      Stopwatch sw;
+      oracle = simulation::CoverageOracle::compute(caster, robot, judge, cfg.exploration.camera, cfg.exploration.map,
+                                                   sc.exploration_volume, cfg.oracle);
+      if (!o.quiet)
+        std::printf("coverage oracle: %zu observable voxels from %zu poses (%.1f s)\n", oracle->observableCount(),
+                    oracle->posesUsed(), sw.elapsedS());
+    }
+
+    simulation::SimulatedArm arm(robot, q0, &judge);
+    simulation::SimulatedCamera camera(renderer, robot, arm, Rng(cfg.exploration.seed).fork(99).seed());
+
+    io::RunMetadata meta{sc.name, sc.file, cfg.exploration.seed, io::toJson(cfg), io::toYaml(cfg)};
+    io::RunJudges judges;
+    judges.collisions = [&arm] { return static_cast<int>(arm.collisions().size()); };
+    if (oracle) {
+      judges.observable_known_fraction = [&oracle](const map::OccupancyMap& m) {
+        return oracle->observableKnownFraction(m);
+      };
+      judges.observable_voxels = oracle->observableCount();
+    }
+    writer = std::make_unique<io::RunWriter>(out_dir, meta, judges);
+
+    exploration::Explorer explorer(cfg.exploration, robot, sc.exploration_volume, camera, arm);
+    ProgressPrinter progress(tty);
+    std::vector<exploration::ExplorationObserver*> observers{writer.get()};
+    if (!o.quiet) observers.push_back(&progress);
+    exploration::ObserverList all(observers);
+    const exploration::RunSummary summary = explorer.run(&all);
+
+    // One line per contiguous run of colliding states, not one per state.
+    const auto& hits = arm.collisions();
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+      if (i > 0 && hits[i].path_index == hits[i - 1].path_index + 1 && hits[i].link == hits[i - 1].link) continue;
+      std::size_t n = 1;
+      while (i + n < hits.size() && hits[i + n].path_index == hits[i + n - 1].path_index + 1) ++n;
+      spdlog::error("ground-truth collision: {} touched {} for {} interpolated state(s) from waypoint {}", hits[i].link,
+                    hits[i].object, n, hits[i].path_index);
+    }
+#ifdef NBV_HAVE_REPORT
+    if (!o.no_report) {
+      try {
+        report::writeReport(out_dir);
+      } catch (const std::exception& e) {
+        spdlog::error("report: {}", e.what());
+      }
+    }
+#endif
+    if (!o.quiet) std::printf("wrote %s\n", out_dir.c_str());
+    const bool failed = summary.stop_reason == exploration::StopReason::Error || !arm.collisions().empty();
+    return failed ? kRunFailed : kOk;
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    try {
+      // An explicit --out always ends with a summary.json saying what went wrong.
+      if (!writer && !o.out.empty()) writer = std::make_unique<io::RunWriter>(out_dir, io::RunMetadata{}, io::RunJudges{});
+      if (writer) writer->writeFailure(std::string("bad input: ") + e.what());
+    } catch (const std::exception&) {
+    }
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    if (writer) writer->writeFailure(e.what());
+    return kRunFailed;
+  }
+}
+
+}  // namespace
+
+void registerExplore(CLI::App& app) {
+  auto opts = std::make_shared<ExploreOptions>();
+  auto* cmd = app.add_subcommand("explore", "explore a scene autonomously (simulation) and write a run directory");
+  cmd->add_option("--scene", opts->scene, "built-in scene name or scene YAML file")->capture_default_str();
+  cmd->add_option("--config", opts->config, "run configuration YAML (see configs/default.yaml)");
+  cmd->add_option("--seed", opts->seed, "random seed (overrides the config's seed)");
+  cmd->add_option("--out", opts->out, "output directory (default runs/explore)");
+  cmd->add_flag("--quiet", opts->quiet, "print nothing but errors");
+  cmd->add_flag("--no-oracle", opts->no_oracle, "skip the coverage oracle (no observable_known_fraction)");
+  cmd->add_flag("--no-report", opts->no_report, "do not write report.html");
+  cmd->callback([opts] {
+    const int rc = runExplore(*opts);
+    if (rc != kOk) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace nbv::cli

@@ -1,0 +1,32 @@
+#pragma once
+// One YAML file holds every parameter of a run (configs/default.yaml lists them all with their
+// defaults). Top-level sections: seed, map, camera, sampling, evaluation, scoring, planning, stop,
+// sensing, and for the simulator noise and oracle. Unknown keys anywhere are errors naming the key.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "nbv/exploration/config.hpp"
+#include "nbv/sensor_sim/depth_renderer.hpp"
+#include "nbv/simulation/coverage_oracle.hpp"
+
+namespace nbv::io {
+
+/// Everything `nbv explore` needs besides the scene.
+struct RunConfig {
+  exploration::ExplorationConfig exploration;
+  sensor_sim::DepthNoise noise;          ///< simulated camera noise (section `noise:`)
+  bool oracle_enabled = true;            ///< compute observable_known_fraction (section `oracle:`)
+  simulation::OracleConfig oracle;
+};
+
+/// Parses a run config file; sections left out keep their defaults.
+RunConfig loadRunConfig(const std::string& file);
+/// Same from text (tests); `name` stands in for the file name in messages.
+RunConfig parseRunConfig(const std::string& yaml_text, const std::string& name);
+
+/// The effective configuration, every parameter, as JSON (summary.json "config") and YAML.
+nlohmann::json toJson(const RunConfig& config);
+std::string toYaml(const RunConfig& config);
+
+}  // namespace nbv::io

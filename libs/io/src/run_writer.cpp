@@ -1,0 +1,258 @@
+#include "nbv/io/run_writer.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "nbv/core/error.hpp"
+
+namespace nbv::io {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::vector<std::int64_t> runLengthEncode(const std::vector<std::int64_t>& values) {
+  std::vector<std::int64_t> out;
+  for (std::size_t i = 0; i < values.size();) {
+    std::size_t j = i;
+    while (j < values.size() && values[j] == values[i]) ++j;
+    out.push_back(values[i]);
+    out.push_back(static_cast<std::int64_t>(j - i));
+    i = j;
+  }
+  return out;
+}
+
+std::vector<std::int64_t> runLengthDecode(const std::vector<std::int64_t>& rle) {
+  if (rle.size() % 2) throw InputError("run-length array has an odd number of entries");
+  std::vector<std::int64_t> out;
+  for (std::size_t i = 0; i < rle.size(); i += 2) {
+    if (rle[i + 1] < 0) throw InputError("run-length array has a negative count");
+    out.insert(out.end(), static_cast<std::size_t>(rle[i + 1]), rle[i]);
+  }
+  return out;
+}
+
+void writeJsonFile(const std::string& path, const json& j) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError(path, "", "cannot open for writing");
+    out << j.dump(1) << "\n";
+    if (!out) throw InputError(path, "", "write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+namespace {
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+json vec(const VectorX& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+json pose(const Isometry3& T) {
+  const Quat q(T.rotation());
+  return {{"position", vec(Vec3(T.translation()))}, {"quaternion", json::array({q.w(), q.x(), q.y(), q.z()})}};
+}
+json box(const Aabb& b) { return {{"min", vec(b.min)}, {"max", vec(b.max)}}; }
+
+json statesRle(const map::OccupancyMap& map) {
+  const auto& s = map.explorationStates();
+  std::vector<std::int64_t> v(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) v[i] = static_cast<std::int64_t>(s[i]);
+  return runLengthEncode(v);
+}
+
+json linearIndices(const map::VoxelGrid& grid, const std::vector<map::VoxelIndex>& voxels) {
+  std::vector<std::size_t> idx;
+  idx.reserve(voxels.size());
+  for (const auto& v : voxels)
+    if (grid.contains(v)) idx.push_back(grid.linear(v));
+  std::sort(idx.begin(), idx.end());
+  return idx;
+}
+
+const char* kCsvColumns[] = {"iteration", "best_score", "n_candidates", "n_reachable", "predicted_voxels",
+                             "realized_voxels", "known_fraction", "observable_known_fraction",
+                             "camera_distance_m", "sample_ms", "eval_ms", "plan_ms", "move_ms",
+                             "integrate_ms", "plan_attempts", "plan_failures", "goals_in_collision",
+                             "frames_integrated"};
+
+}  // namespace
+
+RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges)
+    : out_dir_(std::move(out_dir)), meta_(std::move(meta)), judges_(std::move(judges)) {
+  std::error_code ec;
+  fs::create_directories(fs::path(out_dir_) / "iterations", ec);
+  if (ec) throw InputError(out_dir_, "--out", "cannot create directory: " + ec.message());
+  summary_ = {{"format", "nbv-run/1"},       {"status", "running"},        {"error", nullptr},
+              {"scene", meta_.scene},        {"scene_file", meta_.scene_file}, {"seed", meta_.seed},
+              {"config", meta_.config},      {"iterations", 0},            {"stop_reason", "none"},
+              {"collisions", 0},             {"planning_failures", 0},     {"per_iteration", json::array()}};
+  if (meta_.config.contains("stop")) summary_["threshold"] = meta_.config["stop"]["score_threshold"];
+  if (meta_.config.contains("map")) summary_["resolution_m"] = meta_.config["map"]["resolution_m"];
+  if (!meta_.config_yaml.empty()) {
+    std::ofstream cfg(fs::path(out_dir_) / "config.yaml");
+    cfg << meta_.config_yaml;
+  }
+  writeSummary();
+}
+
+void RunWriter::onStart(const map::OccupancyMap& map, const Isometry3& T_W_C) {
+  const auto& g = map.explorationGrid();
+  summary_["resolution_m"] = map.resolution();
+  summary_["exploration_volume"] = box(map.explorationVolume());
+  summary_["exploration_volume_m3"] = map.explorationVolume().volume();
+  summary_["filter_volume"] = box(map.filterVolume());
+  summary_["grid"] = {{"resolution_m", g.resolution_m},
+                      {"min_index", {g.min_index.x(), g.min_index.y(), g.min_index.z()}},
+                      {"dims", {g.dims.x(), g.dims.y(), g.dims.z()}},
+                      {"count", g.count()}};
+  summary_["initial_map_rle"] = statesRle(map);
+  summary_["start_camera_pose"] = pose(T_W_C);
+  summary_["observable_voxels"] = judges_.observable_voxels;
+  const auto st = map.stats();
+  summary_["known_fraction"] = st.knownFraction();
+  if (judges_.observable_known_fraction) summary_["observable_known_fraction"] = judges_.observable_known_fraction(map);
+  writeSummary();
+}
+
+void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::OccupancyMap& map) {
+  const auto& grid = map.explorationGrid();
+  json it;
+  it["iteration"] = rec.iteration;
+  it["clusters"] = json::array();
+  std::vector<std::int64_t> labels(grid.count(), -1);
+  for (std::size_t c = 0; c < rec.clusters.size(); ++c) {
+    const auto& cl = rec.clusters[c];
+    it["clusters"].push_back({{"id", c}, {"size", cl.size()}, {"centroid", vec(cl.centroid_W)}, {"volume_m3", cl.volume_m3}});
+    for (const auto& v : cl.voxels)
+      if (grid.contains(v)) labels[grid.linear(v)] = static_cast<std::int64_t>(c);
+  }
+  it["cluster_labels_rle"] = runLengthEncode(labels);
+  it["candidates"] = json::array();
+  for (const auto& c : rec.candidates) {
+    json cj = pose(c.candidate.T_W_C);
+    cj["cluster"] = c.candidate.cluster;
+    cj["score"] = c.score;
+    cj["n_first"] = c.n_first;
+    cj["n_posterior"] = c.n_posterior;
+    cj["joints"] = vec(c.candidate.joints);
+    cj["plan_status"] = c.plan_status;
+    it["candidates"].push_back(cj);
+  }
+  it["chosen"] = rec.chosen ? json(*rec.chosen) : json(nullptr);
+  it["best_score"] = rec.best_score;
+  it["sampling"] = {{"attempts", rec.sampling.attempts},
+                    {"unreachable", rec.sampling.unreachable},
+                    {"implausible", rec.sampling.implausible},
+                    {"out_of_hemisphere", rec.sampling.out_of_hemisphere},
+                    {"too_close", rec.sampling.too_close}};
+  it["expected_voxels"] = linearIndices(grid, rec.expected_voxels);
+  it["realized_voxels"] = linearIndices(grid, rec.realized_voxels);
+  it["joint_path"] = json::array();
+  for (const auto& q : rec.joint_path) it["joint_path"].push_back(vec(q));
+  it["camera_path"] = json::array();
+  for (const auto& p : rec.camera_path) it["camera_path"].push_back(vec(p));
+  it["sensing_poses"] = json::array();
+  for (const auto& T : rec.sensing_poses) it["sensing_poses"].push_back(pose(T));
+  it["map_after_rle"] = statesRle(map);
+  char name[64];
+  std::snprintf(name, sizeof(name), "iter_%03d.json", rec.iteration);
+  writeJsonFile((fs::path(out_dir_) / "iterations" / name).string(), it);
+
+  camera_distance_m_ += rec.camera_distance_m;
+  const auto st = map.stats();
+  json row = {{"iteration", rec.iteration},
+              {"best_score", rec.best_score},
+              // Poses drawn, and those kept because IK reached them and they see unknown space.
+              {"n_candidates", rec.sampling.attempts},
+              {"n_reachable", rec.candidates.size()},
+              {"predicted_voxels", rec.expected_voxels.size()},
+              {"realized_voxels", rec.realized_voxels.size()},
+              {"known_fraction", st.knownFraction()},
+              {"observable_known_fraction",
+               judges_.observable_known_fraction ? json(judges_.observable_known_fraction(map)) : json(nullptr)},
+              {"camera_distance_m", camera_distance_m_},
+              {"sample_ms", rec.sample_ms},
+              {"eval_ms", rec.eval_ms},
+              {"plan_ms", rec.plan_ms},
+              {"move_ms", rec.move_ms},
+              {"integrate_ms", rec.integrate_ms},
+              {"plan_attempts", rec.plan_attempts},
+              {"plan_failures", rec.plan_failures},
+              {"goals_in_collision", rec.goals_in_collision},
+              {"frames_integrated", rec.sensing_poses.size()}};
+  rows_.push_back(row);
+  summary_["per_iteration"].push_back(row);
+  summary_["iterations"] = rows_.size();
+  summary_["known_fraction"] = st.knownFraction();
+  summary_["observable_known_fraction"] = row["observable_known_fraction"];
+  summary_["camera_distance_m"] = camera_distance_m_;
+  summary_["planning_failures"] = summary_["planning_failures"].get<int>() + rec.plan_failures;
+  if (judges_.collisions) summary_["collisions"] = judges_.collisions();
+  writeSummary();
+  writeCsv();
+}
+
+void RunWriter::onFinish(const exploration::RunSummary& s, const map::OccupancyMap& map) {
+  summary_["status"] = s.stop_reason == exploration::StopReason::Error ? "failed" : "ok";
+  summary_["error"] = s.error.empty() ? json(nullptr) : json(s.error);
+  summary_["iterations"] = s.iterations;
+  summary_["stop_reason"] = exploration::toString(s.stop_reason);
+  summary_["known_fraction"] = s.final_stats.knownFraction();
+  summary_["camera_distance_m"] = s.camera_distance_m;
+  summary_["joint_distance_rad"] = s.joint_distance_rad;
+  summary_["camera_rotation_rad"] = s.camera_rotation_rad;
+  summary_["planning_failures"] = s.planning_failures;
+  summary_["total_time_s"] = s.total_time_s;
+  summary_["known_volume_m3"] = s.final_stats.knownVolume();
+  summary_["unknown_volume_m3"] = s.final_stats.unknownVolume();
+  if (judges_.observable_known_fraction) summary_["observable_known_fraction"] = judges_.observable_known_fraction(map);
+  if (judges_.collisions) summary_["collisions"] = judges_.collisions();
+  if (summary_["collisions"].get<int>() > 0) {
+    summary_["status"] = "failed";
+    if (summary_["error"].is_null()) summary_["error"] = "the arm collided with the scene";
+  }
+  try {
+    map.save((fs::path(out_dir_) / "final.bt").string());
+  } catch (const std::exception& e) {
+    summary_["status"] = "failed";
+    summary_["error"] = std::string("could not write final.bt: ") + e.what();
+  }
+  writeSummary();
+  writeCsv();
+}
+
+void RunWriter::writeFailure(const std::string& message) {
+  summary_["status"] = "failed";
+  summary_["error"] = message;
+  summary_["stop_reason"] = "error";
+  writeSummary();
+}
+
+void RunWriter::writeSummary() const { writeJsonFile((fs::path(out_dir_) / "summary.json").string(), summary_); }
+
+void RunWriter::writeCsv() const {
+  std::ofstream out(fs::path(out_dir_) / "iterations.csv");
+  bool first = true;
+  for (const char* c : kCsvColumns) {
+    out << (first ? "" : ",") << c;
+    first = false;
+  }
+  out << "\n";
+  for (const auto& row : rows_) {
+    first = true;
+    for (const char* c : kCsvColumns) {
+      out << (first ? "" : ",");
+      first = false;
+      const json& v = row[c];
+      if (v.is_null()) continue;
+      out << v.dump();
+    }
+    out << "\n";
+  }
+}
+
+}  // namespace nbv::io
