@@ -226,6 +226,12 @@ TEST(MapAgreement, FastEqualsOctomapOnSyntheticScans) {
                                         lookAt(Vec3(0.2, -0.9, 0.4), Vec3(0, 0.1, 0)),
                                         lookAt(Vec3(0.6, 0.7, 0.5), Vec3(0, 0, -0.2)),
                                         lookAt(Vec3(-0.5, 0.8, 0.9), Vec3(0.1, 0, 0))};
+  // Sanitizer builds (unoptimised, instrumented) check fewer poses to stay within CI time.
+#if defined(__SANITIZE_ADDRESS__)
+  const std::size_t n_poses = 2;
+#else
+  const std::size_t n_poses = poses.size();
+#endif
   for (double res : {0.04, 0.02}) {
     for (int variant = 0; variant < 3; ++variant) {
       const bool max_range = variant == 1;
@@ -238,7 +244,8 @@ TEST(MapAgreement, FastEqualsOctomapOnSyntheticScans) {
       c.backend = "octomap";
       auto ref = makeOccupancyMap(c, kVolume);
       Rng rng(42);
-      for (const Isometry3& T : poses) {
+      for (std::size_t pi = 0; pi < n_poses; ++pi) {
+        const Isometry3& T = poses[pi];
         const PointCloud pc = renderBoxes(T, scene, 160, 120, 3.5, &rng);
         fast->integrate(pc);
         ref->integrate(pc);

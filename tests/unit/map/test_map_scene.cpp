@@ -20,6 +20,12 @@ TEST(MapAgreementScene, FastEqualsOctomapOnShelfCabinet) {
       test::lookAt(Vec3(0.30, 0.17, 1.20), c), test::lookAt(Vec3(0.2, -1.1, 1.4), c),
       test::lookAt(Vec3(0.4, 1.2, 0.9), c + Vec3(0, 0, -0.2)), test::lookAt(Vec3(2.5, 0.6, 1.6), c),
       test::lookAt(Vec3(1.25, -1.5, 1.9), c + Vec3(0.1, 0.2, -0.3))};
+  // Sanitizer builds (unoptimised, instrumented) check fewer poses to stay within CI time.
+#if defined(__SANITIZE_ADDRESS__)
+  const std::size_t n_poses = 2;
+#else
+  const std::size_t n_poses = poses.size();
+#endif
   for (double res : {0.04, 0.02}) {
     MapConfig cfg;
     cfg.resolution_m = res;
@@ -28,7 +34,8 @@ TEST(MapAgreementScene, FastEqualsOctomapOnShelfCabinet) {
     cfg.backend = "octomap";
     auto ref = makeOccupancyMap(cfg, sc.exploration_volume);
     Rng rng(2020);
-    for (const Isometry3& T : poses) {
+    for (std::size_t pi = 0; pi < n_poses; ++pi) {
+      const Isometry3& T = poses[pi];
       Rng r = rng.fork(static_cast<std::uint64_t>(&T - &poses[0]));
       const sensor_sim::Frame f = renderer.render(T, r);
       ASSERT_GT(f.cloud.size(), 1000u);
