@@ -1,0 +1,12 @@
+# End-to-end tests of the nbv binary on a small scene (label "integration").
+if(TARGET nbv AND TARGET nbv_io)
+  add_executable(test_integration test_explore_cli.cpp)
+  target_link_libraries(test_integration PRIVATE nbv::io nbv::map GTest::gtest GTest::gtest_main
+                        nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_integration PRIVATE NBV_SOURCE_DIR="${NBV_SOURCE_DATA_DIR}"
+                             NBV_BINARY="$<TARGET_FILE:nbv>")
+  add_dependencies(test_integration nbv)
+  nbv_set_warnings(test_integration)
+  gtest_discover_tests(test_integration PROPERTIES LABELS integration TIMEOUT 900
+                       ENVIRONMENT "NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}")
+endif()
