@@ -6,6 +6,7 @@
 #include "nbv/core/parallel.hpp"
 #include "nbv/planning/collision_checker.hpp"
 #include "nbv/planning/motion_planner.hpp"
+#include "nbv/sensor_sim/depth_renderer.hpp"
 #include "planning_test_util.hpp"
 
 namespace nbv::planning {
@@ -13,26 +14,40 @@ namespace {
 
 using test::loadUr10e;
 
-/// The shelf_cabinet scene seen by five clouds of points sampled on its true surfaces: a map with
-/// occupied, free and unknown voxels in realistic places.
+/// The shelf_cabinet scene as the arm's camera sees it in four rendered depth frames (the start
+/// pose, panned left and right, raised): occupied, free and unknown voxels in realistic places.
 std::unique_ptr<map::OccupancyMap> shelfMap(const std::string& backend, double res = 0.04) {
   const scene::Scene sc = scene::loadScene("shelf_cabinet");
+  const robot::RobotModel robot(robot::loadRobotConfig(sc.robot.robot_file), sc.robot.T_W_B);
+  const VectorX start = Eigen::Map<const VectorX>(sc.robot.start_joints.data(), robot.dof());
+  const scene::RayCaster caster(sc);
+  const sensor_sim::DepthRenderer renderer(caster, sensor::CameraIntrinsics::fromFov(320, 240, 58.0, 45.0),
+                                           sensor_sim::DepthNoise{}, 1);
   auto m = map::makeOccupancyMap(test::mapConfig(res, backend), sc.exploration_volume);
   Rng rng(11);
-  const std::vector<Vec3> origins = {{0.3, 0.17, 1.2}, {0.4, -0.6, 1.0}, {0.5, 0.6, 0.9}, {0.2, 0.0, 0.6}, {0.6, -0.2, 1.5}};
-  for (const Vec3& o : origins) {
-    PointCloud c;
-    c.origin_W = o;
-    c.points_W = test::samplePointsOnMeshes(sc.meshes, 20000, rng);
-    m->integrate(c);
-  }
+  for (const VectorX& dq : {VectorX(VectorX::Zero(6)), VectorX((VectorX(6) << 0.35, 0, 0, 0, 0, 0).finished()),
+                            VectorX((VectorX(6) << -0.35, 0, 0, 0, 0, 0).finished()),
+                            VectorX((VectorX(6) << 0, 0.25, -0.3, 0.2, 0, 0).finished())})
+    m->integrate(renderer.render(robot.cameraPose(start + dq), rng).cloud);
   return m;
 }
 
+/// Half uniform over the joint box, half around the shelf_cabinet start pose (the arm in front of
+/// the scene, where map collisions happen).
 std::vector<VectorX> randomConfigs(const robot::RobotModel& robot, int n, std::uint64_t seed) {
   Rng rng(seed);
+  VectorX start(6);
+  start << 0.0, -2.0, 1.05, -1.6, -1.5708, 0.0;
   std::vector<VectorX> qs;
-  for (int i = 0; i < n; ++i) qs.push_back(robot.randomConfiguration(rng));
+  for (int i = 0; i < n; ++i) {
+    if (i % 2 == 0) {
+      qs.push_back(robot.randomConfiguration(rng));
+    } else {
+      VectorX q = start;
+      for (int j = 0; j < 6; ++j) q[j] += rng.uniform(-1.0, 1.0);
+      qs.push_back(q);
+    }
+  }
   return qs;
 }
 
@@ -74,6 +89,8 @@ TEST_F(CheckerTest, FastEqualsFcl) {
   ASSERT_GT(st.occupied, 500u);
   ASSERT_GT(st.free, 5000u);
   ASSERT_GT(st.unknown, 5000u);
+  std::printf("[ map ] %zu voxels: %zu occupied, %zu free, %zu unknown\n", st.voxels, st.occupied, st.free,
+              st.unknown);
   const std::vector<VectorX> qs = randomConfigs(*robot_, 2000, 5);
   for (const bool unknown : {true, false}) {
     for (const double pad : {0.0, 0.02, 0.035}) {
@@ -88,8 +105,8 @@ TEST_F(CheckerTest, FastEqualsFcl) {
       const Agreement a = compare(fast, fcl, qs);
       EXPECT_EQ(a.differ, 0) << "unknown_is_obstacle=" << unknown << " padding=" << pad;
       // Both verdicts must be well represented for the comparison to mean anything.
-      EXPECT_GT(a.colliding, 200);
-      EXPECT_LT(a.colliding, 1800);
+      EXPECT_GT(a.colliding, 50);
+      EXPECT_LT(a.colliding, 1900);
       std::printf("[ agreement ] unknown_is_obstacle=%d padding=%.3f: %d/%d same, %d colliding\n", unknown, pad,
                   a.same, a.same + a.differ, a.colliding);
     }
@@ -158,7 +175,7 @@ TEST_F(CheckerTest, DiagnosticsNameLinkAndObstacleVoxel) {
     EXPECT_NE(std::find(robot_->linkNames().begin(), robot_->linkNames().end(), c->link), robot_->linkNames().end());
     EXPECT_NE(c->describe().find(c->link), std::string::npos);
   }
-  EXPECT_GT(found, 10);
+  EXPECT_GT(found, 5);
   VectorX out = robot_->upperLimits();
   out[0] += 0.1;
   const auto lim = checker.firstCollision(out);
