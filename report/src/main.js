@@ -11,7 +11,7 @@ const COLORS = {
   chosen: 0x2dff6a, path: 0xffd54a, exploration: 0xaab3c0, filter: 0xf0c674, mesh: 0xc9ced8, start: 0xffffff,
 };
 // Cluster colours: distinct from the state colours (no pure red/green/orange).
-const PALETTE = [0xffd21f, 0x29d8ff, 0xff5cc8, 0xa58bff, 0xc6ff4a, 0x00c2a8, 0xff8f8f, 0x7fb2ff, 0xe6b3ff, 0xfff099,
+const PALETTE = [0xff5cc8, 0x29d8ff, 0xa58bff, 0xc6ff4a, 0x00c2a8, 0xffd21f, 0xff8f8f, 0x7fb2ff, 0xe6b3ff, 0xfff099,
   0x4affd2, 0xff6ef0];
 // A display budget per voxel layer; the writer keeps every voxel, the view subsamples above it.
 const MAX_INSTANCES = 400000;
@@ -165,7 +165,7 @@ class Viewer {
     // Far enough that the bounding sphere of everything fits the vertical field of view.
     const sphere = this.bounds.getBoundingSphere(new THREE.Sphere());
     const radius = sphere.radius + sphere.center.distanceTo(new THREE.Vector3(...c));
-    const d = (radius / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 1.05;
+    const d = (radius / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 1.2;
     const dir = new THREE.Vector3(-0.55, -0.75, 0.55).normalize();
     this.camera.position.set(c[0] + dir.x * d, c[1] + dir.y * d, c[2] + dir.z * d);
     this.controls.update();

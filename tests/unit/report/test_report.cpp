@@ -34,12 +34,30 @@ json readJson(const fs::path& p) { return json::parse(readText(p)); }
 
 void writeJson(const fs::path& p, const json& j) { std::ofstream(p) << j.dump(); }
 
+/// Temporary copies of the fixture run, removed when the test ends.
+class TempRuns : public ::testing::EmptyTestEventListener {
+ public:
+  static std::vector<fs::path>& dirs() {
+    static std::vector<fs::path> d;
+    return d;
+  }
+  void OnTestEnd(const ::testing::TestInfo&) override {
+    for (const auto& d : dirs()) fs::remove_all(d);
+    dirs().clear();
+  }
+};
+const bool kRegistered = [] {
+  ::testing::UnitTest::GetInstance()->listeners().Append(new TempRuns);
+  return true;
+}();
+
 /// A fresh copy of the fixture run in a temporary directory.
 fs::path copyFixture(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("nbv_report_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::copy(kFixture, dir, fs::copy_options::recursive);
   fs::remove(dir / "report.html");
+  TempRuns::dirs().push_back(dir);
   return dir;
 }
 
