@@ -216,23 +216,32 @@ class Viewer {
     floor.position.set(0.5 * (this.ev.min[0] + this.ev.max[0]), 0.5 * (this.ev.min[1] + this.ev.max[1]), Math.min(0, this.ev.min[2]));
     this.scene.add(floor);
 
+    // Ground truth. Parts reaching well beyond the filter volume (a room's walls, floor and
+    // ceiling) get their own layer, hidden by default: they would veil everything else.
     const mesh = this.data.mesh;
-    const meshGroup = new THREE.Group();
+    const meshGroup = new THREE.Group(), roomGroup = new THREE.Group();
     if (mesh) {
-      const mat = new THREE.MeshStandardMaterial({ color: COLORS.mesh, transparent: true, opacity: 0.3, depthWrite: false,
-        side: THREE.DoubleSide, roughness: 0.8, metalness: 0.0 });
+      const mat = new THREE.MeshStandardMaterial({ color: COLORS.mesh, transparent: true, opacity: 0.32, depthWrite: false,
+        side: THREE.FrontSide, roughness: 0.8, metalness: 0.0 });
+      const fv = s.filter_volume ?? s.exploration_volume ?? this.ev;
+      const inner = new THREE.Box3(new THREE.Vector3(...fv.min), new THREE.Vector3(...fv.max));
+      inner.expandByScalar(0.1 * this.diag);
       for (const m of mesh.meshes) {
         const geo = new THREE.BufferGeometry();
         geo.setAttribute('position', new THREE.BufferAttribute(Float32Array.from(m.positions_e4, (v) => v * 1e-4), 3));
         geo.setIndex(m.indices);
         geo.computeVertexNormals();
+        geo.computeBoundingBox();
         const obj = new THREE.Mesh(geo, mat);
+        obj.name = m.name;
         obj.renderOrder = 10;
-        meshGroup.add(obj);
+        (inner.containsBox(geo.boundingBox) ? meshGroup : roomGroup).add(obj);
       }
     }
-    this.scene.add(meshGroup);
+    this.scene.add(meshGroup, roomGroup);
     this.layers.mesh = meshGroup;
+    this.layers.room = roomGroup;
+    this.roomParts = roomGroup.children.length;
 
     const start = s.start_camera_pose;
     if (start && start.position) {
@@ -452,7 +461,7 @@ class Viewer {
 
   applyToggles(t) {
     const vis = { occupied: t.occupied, free: t.free, unknown: t.unknown, expected: t.expected, realized: t.realized,
-      centroids: t.centroids, candidates: t.candidates, path: t.path, volumes: t.volumes, mesh: t.mesh };
+      centroids: t.centroids, candidates: t.candidates, path: t.path, volumes: t.volumes, mesh: t.mesh, room: t.room };
     for (const [k, v] of Object.entries(vis)) if (this.layers[k]) this.layers[k].visible = v;
     this.requestRender();
   }
@@ -488,11 +497,12 @@ const TOGGLES = [
   ['Scene'],
   ['volumes', 'exploration / filter volume', COLORS.exploration, true],
   ['mesh', 'ground-truth mesh', COLORS.mesh, true],
+  ['room', 'room shell (walls, floor…)', 0x8a919c, false],
 ];
 
 function hex(c) { return '#' + c.toString(16).padStart(6, '0'); }
 
-function buildLegend(toggles, onChange, hasMesh) {
+function buildLegend(toggles, onChange, hasMesh, roomParts) {
   const box = document.createElement('div');
   const details = document.createElement('details');
   details.open = true;
@@ -508,6 +518,7 @@ function buildLegend(toggles, onChange, hasMesh) {
       continue;
     }
     const [key, label, color, def] = t;
+    if (key === 'room' && !roomParts) continue;
     toggles[key] = key === 'mesh' ? def && hasMesh : def;
     const l = document.createElement('label');
     const cb = document.createElement('input');
@@ -577,7 +588,7 @@ async function main() {
   buildLegend(toggles, (key) => {
     if (key === 'clusters' || key === 'expected' || key === 'realized') render();
     else viewer.applyToggles(toggles);
-  }, !!data.mesh);
+  }, !!data.mesh, viewer.roomParts);
 
   slider.addEventListener('input', render);
   const step = (d) => { slider.value = String(Math.min(N, Math.max(0, Number(slider.value) + d))); render(); };

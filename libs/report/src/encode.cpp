@@ -10,13 +10,12 @@
 
 namespace nbv::report::detail {
 
-std::vector<int> expandRle(const nlohmann::json& rle, std::size_t count, int min_value, int max_value,
-                           const std::string& file, const std::string& field) {
+void walkRle(const nlohmann::json& rle, std::size_t count, int min_value, int max_value, const std::string& file,
+             const std::string& field, const std::function<void(int value, std::size_t run)>& emit) {
   if (!rle.is_array()) throw InputError(file, field, "expected an RLE array [value, count, ...], got " + std::string(rle.type_name()));
   if (rle.size() % 2 != 0)
     throw InputError(file, field, "RLE array has odd length " + std::to_string(rle.size()) + " (pairs of value, count)");
-  std::vector<int> out;
-  out.reserve(count);
+  std::size_t total = 0;
   for (std::size_t p = 0; p < rle.size(); p += 2) {
     const auto& v = rle[p];
     const auto& n = rle[p + 1];
@@ -27,33 +26,30 @@ std::vector<int> expandRle(const nlohmann::json& rle, std::size_t count, int min
     if (value < min_value || value > max_value)
       throw InputError(file, field + "[" + std::to_string(p) + "]",
                        "value " + std::to_string(value) + " outside [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]");
-    if (run < 0 || static_cast<unsigned long long>(run) > count - out.size())
+    if (run < 0 || static_cast<unsigned long long>(run) > count - total)
       throw InputError(file, field + "[" + std::to_string(p + 1) + "]",
                        "run length " + std::to_string(run) + " overflows grid.count " + std::to_string(count));
-    out.insert(out.end(), static_cast<std::size_t>(run), static_cast<int>(value));
+    emit(static_cast<int>(value), static_cast<std::size_t>(run));
+    total += static_cast<std::size_t>(run);
   }
-  if (out.size() != count)
-    throw InputError(file, field, "RLE expands to " + std::to_string(out.size()) + " entries, grid.count is " + std::to_string(count));
+  if (total != count)
+    throw InputError(file, field, "RLE expands to " + std::to_string(total) + " entries, grid.count is " + std::to_string(count));
+}
+
+std::vector<int> expandRle(const nlohmann::json& rle, std::size_t count, int min_value, int max_value,
+                           const std::string& file, const std::string& field) {
+  std::vector<int> out;
+  out.reserve(count);
+  walkRle(rle, count, min_value, max_value, file, field, [&out](int v, std::size_t run) { out.insert(out.end(), run, v); });
   return out;
 }
 
-std::vector<int> encodeRle(const std::vector<int>& values) {
-  std::vector<int> r;
-  for (std::size_t n = 0; n < values.size();) {
-    std::size_t m = n;
-    while (m < values.size() && values[m] == values[n]) ++m;
-    r.push_back(values[n]);
-    r.push_back(static_cast<int>(m - n));
-    n = m;
-  }
-  return r;
-}
-
-std::vector<int> encodeDiffRle(const std::vector<int>& prev, const std::vector<int>& cur) {
-  if (prev.size() != cur.size()) throw std::logic_error("encodeDiffRle: maps of different sizes");
-  std::vector<int> d(cur.size());
-  for (std::size_t n = 0; n < cur.size(); ++n) d[n] = cur[n] == prev[n] ? kUnchanged : cur[n];
-  return encodeRle(d);
+VoxelStates expandStates(const nlohmann::json& rle, std::size_t count, const std::string& file, const std::string& field) {
+  VoxelStates out;
+  out.reserve(count);
+  walkRle(rle, count, 0, 2, file, field,
+          [&out](int v, std::size_t run) { out.insert(out.end(), run, static_cast<std::uint8_t>(v)); });
+  return out;
 }
 
 std::vector<std::int64_t> deltaEncodeIndices(const nlohmann::json& indices, std::size_t count,

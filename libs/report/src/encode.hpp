@@ -3,6 +3,8 @@
 // report/src/data.js decodes them). Exposed in a header so the unit tests can check round trips.
 
 #include <cstdint>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -11,20 +13,56 @@
 
 namespace nbv::report::detail {
 
-/// Expands a run file's RLE array ([value0, count0, value1, count1, ...]) to exactly `count`
-/// values in [min_value, max_value]. Throws InputError naming file, field and the bad value.
+/// Calls emit(value, run) for each pair of a run file's RLE array ([value0, count0, ...]) after
+/// checking it: integers, values in [min_value, max_value], runs summing to exactly `count`.
+/// Throws InputError naming file, field and the bad value.
+void walkRle(const nlohmann::json& rle, std::size_t count, int min_value, int max_value, const std::string& file,
+             const std::string& field, const std::function<void(int value, std::size_t run)>& emit);
+
+/// Expands an RLE array to exactly `count` values in [min_value, max_value] (see walkRle).
 std::vector<int> expandRle(const nlohmann::json& rle, std::size_t count, int min_value, int max_value,
                            const std::string& file, const std::string& field);
 
+/// Voxel states (0 unknown, 1 free, 2 occupied), one byte each: at 10 mm a map is 3.5 M voxels.
+using VoxelStates = std::vector<std::uint8_t>;
+
+/// Expands a map RLE (values 0..2) to bytes (see walkRle).
+VoxelStates expandStates(const nlohmann::json& rle, std::size_t count, const std::string& file, const std::string& field);
+
 /// Run-length encodes values (the run files' convention).
-std::vector<int> encodeRle(const std::vector<int>& values);
+template <class Values>
+std::vector<int> encodeRle(const Values& values) {
+  std::vector<int> r;
+  for (std::size_t n = 0; n < values.size();) {
+    std::size_t m = n;
+    while (m < values.size() && values[m] == values[n]) ++m;
+    r.push_back(static_cast<int>(values[n]));
+    r.push_back(static_cast<int>(m - n));
+    n = m;
+  }
+  return r;
+}
 
 /// The value the diff encoding uses for "unchanged since the previous kept map".
 inline constexpr int kUnchanged = 3;
 
 /// RLE of `cur` where entries equal to `prev` become kUnchanged: maps change little between
 /// iterations, so these runs are long.
-std::vector<int> encodeDiffRle(const std::vector<int>& prev, const std::vector<int>& cur);
+template <class Values>
+std::vector<int> encodeDiffRle(const Values& prev, const Values& cur) {
+  if (prev.size() != cur.size()) throw std::logic_error("encodeDiffRle: maps of different sizes");
+  const auto at = [&](std::size_t n) { return cur[n] == prev[n] ? kUnchanged : static_cast<int>(cur[n]); };
+  std::vector<int> r;
+  for (std::size_t n = 0; n < cur.size();) {
+    const int v = at(n);
+    std::size_t m = n + 1;
+    while (m < cur.size() && at(m) == v) ++m;
+    r.push_back(v);
+    r.push_back(static_cast<int>(m - n));
+    n = m;
+  }
+  return r;
+}
 
 /// Sorted, de-duplicated linear voxel indices as first value then differences. Throws InputError
 /// when an index is outside [0, count).

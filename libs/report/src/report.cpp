@@ -124,9 +124,9 @@ json meshJson(const scene::Scene& s) {
 
 /// Maps before iteration f (f = 0..N; f = N is the final map) as diff-RLE frames relative to the
 /// previous kept frame; frames not kept (stride) are null.
-json encodeFrames(const std::vector<std::vector<int>>& maps, int stride) {
+json encodeFrames(const std::vector<VoxelStates>& maps, int stride) {
   json frames = json::array();
-  const std::vector<int>* prev = nullptr;
+  const VoxelStates* prev = nullptr;
   const int last = static_cast<int>(maps.size()) - 1;
   for (int f = 0; f <= last; ++f) {
     if (f % stride != 0 && f != last) {
@@ -161,9 +161,9 @@ ReportInfo writeReport(const std::string& run_dir, const std::string& out_html, 
   const long long n_claimed = summary.contains("iterations") ? requireInt(summary, "iterations", sfile, 0) : 0;
 
   // Maps: frame 0 before iteration 0, frame f+1 after iteration f.
-  std::vector<std::vector<int>> maps;
+  std::vector<VoxelStates> maps;
   if (summary.contains("initial_map_rle")) {
-    maps.push_back(expandRle(summary["initial_map_rle"], grid.count, 0, 2, sfile, "initial_map_rle"));
+    maps.push_back(expandStates(summary["initial_map_rle"], grid.count, sfile, "initial_map_rle"));
   } else {
     maps.emplace_back(grid.count, 0);
     info.notes.push_back("summary.json has no initial_map_rle: the map before iteration 0 is shown as all unknown");
@@ -189,7 +189,7 @@ ReportInfo writeReport(const std::string& run_dir, const std::string& out_html, 
                                  {"volume_m3", c.value("volume_m3", json())}});
     if (j.contains("cluster_labels_rle")) {
       // Validated here so the browser can trust the length; the run's own RLE is compact already.
-      expandRle(j["cluster_labels_rle"], grid.count, -1, 1 << 30, f, "cluster_labels_rle");
+      walkRle(j["cluster_labels_rle"], grid.count, -1, 1 << 30, f, "cluster_labels_rle", [](int, std::size_t) {});
       out["labels_rle"] = j["cluster_labels_rle"];
     } else {
       out["labels_rle"] = nullptr;
@@ -220,7 +220,7 @@ ReportInfo writeReport(const std::string& run_dir, const std::string& out_html, 
     for (const auto& p : j.value("sensing_poses", json::array())) sensing.push_back(roundedPose(p));
     out["sensing_poses"] = std::move(sensing);
     if (j.contains("map_after_rle")) {
-      maps.push_back(expandRle(j["map_after_rle"], grid.count, 0, 2, f, "map_after_rle"));
+      maps.push_back(expandStates(j["map_after_rle"], grid.count, f, "map_after_rle"));
     } else {
       maps.push_back(maps.back());
       info.notes.push_back(f + " has no map_after_rle: the map is shown unchanged after iteration " + std::to_string(it));
