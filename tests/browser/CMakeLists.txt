@@ -32,16 +32,21 @@ set_tests_properties(browser_report_fixture PROPERTIES FIXTURES_REQUIRED nbv_bro
 if(TARGET nbv)
   # A real exploration run, when the CLI has `explore`.
   if(EXISTS ${PROJECT_SOURCE_DIR}/apps/nbv/cmd_explore.cpp)
-    set(_args --scene shelf_cabinet --seed 1)
-    if(EXISTS ${PROJECT_SOURCE_DIR}/configs/fast.yaml)
-      list(APPEND _args --config ${PROJECT_SOURCE_DIR}/configs/fast.yaml)
+    # The integration test's small scene and fast config when they exist, else the default scene.
+    if(EXISTS ${PROJECT_SOURCE_DIR}/tests/data/scene_small.yaml AND EXISTS ${PROJECT_SOURCE_DIR}/tests/data/config_fast.yaml)
+      set(_args --scene ${PROJECT_SOURCE_DIR}/tests/data/scene_small.yaml --config ${PROJECT_SOURCE_DIR}/tests/data/config_fast.yaml)
+    else()
+      set(_args --scene shelf_cabinet --seed 1)
     endif()
-    set(NBV_BROWSER_EXPLORE_ARGS ${_args}
-        CACHE STRING "arguments of `nbv explore` for the browser test's real run (besides --out)")
+    list(APPEND _args --quiet)
+    # -DNBV_BROWSER_EXPLORE_ARGS="..." (a ;-list) replaces them.
+    if(NBV_BROWSER_EXPLORE_ARGS)
+      set(_args ${NBV_BROWSER_EXPLORE_ARGS})
+    endif()
     add_test(NAME browser_explore_setup
       COMMAND ${CMAKE_COMMAND} -E env NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}
               sh -c "rm -rf '${_out}/browser_run' && exec \"$0\" \"$@\""
-              $<TARGET_FILE:nbv> explore ${NBV_BROWSER_EXPLORE_ARGS} --out ${_out}/browser_run)
+              $<TARGET_FILE:nbv> explore ${_args} --out ${_out}/browser_run)
     set_tests_properties(browser_explore_setup PROPERTIES FIXTURES_SETUP nbv_browser_explore LABELS browser TIMEOUT 900)
     add_test(NAME browser_report_explore
       COMMAND ${NBV_NODE} ${_test} ${NBV_REPORT_NPM_DIR} ${_out}/browser_run ${_out}/report_explore.png ${NBV_CHROMIUM})
