@@ -96,8 +96,9 @@ class FastMap final : public MapBackend {
   }
 
  private:
-  // Marks live on the filter grid padded by kPad voxels per side. Every point and the origin lie
-  // in the filter volume, so their voxels are inside the filter grid or one layer beyond it, and
+  // Marks live on the filter grid padded by kPad voxels per side. Every point lies in the filter
+  // volume (an origin outside it takes walkFromOutside), so their voxels are inside the filter
+  // grid or one layer beyond it, and
   // OctoMap's walk between them strays at most one voxel from the segment: the padded box holds
   // every key it produces without a per-step bounds test. (The walk still checks its linear
   // index against the padded array, so memory stays safe whatever the input.)
@@ -127,6 +128,10 @@ class FastMap final : public MapBackend {
   /// computeRayKeys's initialisation from `o` to `e` (float points); marks the origin's key (the
   /// first free key). False when the ray has no further keys.
   bool initRay(const float o[3], const float e[3], RayState& r, std::vector<std::uint32_t>& touched);
+  /// computeRayKeys's incremental phase on 3D keys for a ray whose origin lies outside the padded
+  /// grid; marks the keys inside it.
+  void walkFromOutside(const int cur[3], const int end[3], const int step[3], double t[3], const double d[3],
+                       double len, std::vector<std::uint32_t>& touched);
   /// computeRayKeys's incremental phase for one ray, marking every key it returns.
   void walkScalar(RayState& r, std::vector<std::uint32_t>& touched);
   /// The rays end[b..e) from o (or their max-range ends), two at a time in the lanes of SSE2
@@ -187,7 +192,12 @@ bool FastMap::initRay(const float o[3], const float e[3], RayState& r, std::vect
     pc[a] = cur[a] - pmin_[a];
     pe[a] = end[a] - pmin_[a];
   }
-  if (!insidePadded(pc)) return false;  // cannot happen for an origin inside the filter volume
+  if (!insidePadded(pc)) {
+    // The camera is outside the filter volume (an arm moving behind its base): the linear-index
+    // walks assume a start inside the padded grid, so this ray takes the exact 3D-key walk.
+    walkFromOutside(cur, end, step, r.t, r.d, r.len, touched);
+    return false;
+  }
   r.li = plin(pc);
   r.end_li = insidePadded(pe) ? plin(pe) : -1;
   r.dsel[0] = step[2] * pstride_[2];
@@ -196,6 +206,25 @@ bool FastMap::initRay(const float o[3], const float e[3], RayState& r, std::vect
   r.dsel[3] = 0;
   mark(r.li, touched);  // the origin's key is the first free key
   return true;
+}
+
+void FastMap::walkFromOutside(const int cur_in[3], const int end[3], const int step[3], double t[3],
+                              const double d[3], double len, std::vector<std::uint32_t>& touched) {
+  // OcTreeBaseImpl::computeRayKeys's incremental phase on 3D keys, marking only the keys that fall
+  // in the padded grid (those outside are not stored; OctoMap would create nodes there that no
+  // query of ours reads).
+  int cur[3] = {cur_in[0], cur_in[1], cur_in[2]};
+  for (;;) {
+    int dim;
+    if (t[0] < t[1]) dim = t[0] < t[2] ? 0 : 2;
+    else dim = t[1] < t[2] ? 1 : 2;
+    cur[dim] += step[dim];
+    t[dim] += d[dim];
+    if (cur[0] == end[0] && cur[1] == end[1] && cur[2] == end[2]) return;
+    if (std::min(std::min(t[0], t[1]), t[2]) > len) return;
+    const int p[3] = {cur[0] - pmin_[0], cur[1] - pmin_[1], cur[2] - pmin_[2]};
+    if (insidePadded(p)) mark(plin(p), touched);
+  }
 }
 
 // OctoMap's "find minimum tMax" without branches (same comparisons, same tie-breaking): x if

@@ -168,10 +168,15 @@ void prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& f
   // OctoMap works on float points; the origin is converted first so both backends see the same.
   for (int a = 0; a < 3; ++a) scan.origin[a] = static_cast<float>(o[a]);
   const Vec3 of(scan.origin[0], scan.origin[1], scan.origin[2]);
-  if (!filter_volume.contains(of)) {
+  // A camera may legitimately be outside the filter volume (the arm swings behind its base): its
+  // rays still carve the volume, as in OctoMap. An origin farther than absurd_range_m from the
+  // filter volume is a broken transform, not a pose.
+  const Vec3 nearest = of.cwiseMax(filter_volume.min).cwiseMin(filter_volume.max);
+  if ((of - nearest).norm() > config.absurd_range_m) {
     std::ostringstream s;
-    s << "sensor origin (" << o.transpose() << ") lies outside the point-cloud filter volume ["
-      << filter_volume.min.transpose() << "] .. [" << filter_volume.max.transpose() << "]";
+    s << "sensor origin (" << o.transpose() << ") is more than absurd_range_m = " << config.absurd_range_m
+      << " m from the point-cloud filter volume [" << filter_volume.min.transpose() << "] .. ["
+      << filter_volume.max.transpose() << "]";
     throw InputError("", "cloud.origin_W", s.str());
   }
   IntegrationStats& st = scan.stats;

@@ -127,7 +127,7 @@ TEST_P(BothBackends, BadInput) {
   PointCloud bad = pc;
   bad.origin_W = Vec3(std::nan(""), 0, 0);
   EXPECT_THROW(map->integrate(bad), InputError);
-  bad.origin_W = Vec3(0, 0, 1.5);  // outside the filter volume
+  bad.origin_W = Vec3(0, 0, 500.0);  // far beyond absurd_range_m of the filter volume
   try {
     map->integrate(bad);
     FAIL() << "expected InputError";
@@ -225,12 +225,15 @@ TEST(MapAgreement, FastEqualsOctomapOnSyntheticScans) {
   const std::vector<Isometry3> poses = {lookAt(Vec3(-0.9, 0.05, 0.3), Vec3(0, 0, 0)),
                                         lookAt(Vec3(0.2, -0.9, 0.4), Vec3(0, 0.1, 0)),
                                         lookAt(Vec3(0.6, 0.7, 0.5), Vec3(0, 0, -0.2)),
-                                        lookAt(Vec3(-0.5, 0.8, 0.9), Vec3(0.1, 0, 0))};
+                                        lookAt(Vec3(-0.5, 0.8, 0.9), Vec3(0.1, 0, 0)),
+                                        // outside the filter volume: rays enter it from beyond
+                                        lookAt(Vec3(-2.6, 0.3, 0.4), Vec3(0, 0, 0)),
+                                        lookAt(Vec3(1.5, -2.2, 2.0), Vec3(0, 0, -0.2))};
   // Sanitizer builds (unoptimised, instrumented) check fewer poses to stay within CI time.
 #if defined(__SANITIZE_ADDRESS__)
-  const std::size_t n_poses = 2;
+  const std::vector<std::size_t> pose_ids = {0, 4};
 #else
-  const std::size_t n_poses = poses.size();
+  const std::vector<std::size_t> pose_ids = {0, 1, 2, 3, 4, 5};
 #endif
   for (double res : {0.04, 0.02}) {
     for (int variant = 0; variant < 3; ++variant) {
@@ -244,7 +247,7 @@ TEST(MapAgreement, FastEqualsOctomapOnSyntheticScans) {
       c.backend = "octomap";
       auto ref = makeOccupancyMap(c, kVolume);
       Rng rng(42);
-      for (std::size_t pi = 0; pi < n_poses; ++pi) {
+      for (std::size_t pi : pose_ids) {
         const Isometry3& T = poses[pi];
         const PointCloud pc = renderBoxes(T, scene, 160, 120, 3.5, &rng);
         fast->integrate(pc);
