@@ -148,9 +148,9 @@ class Viewer {
     this.dynamic = new THREE.Group();
     this.scene.add(this.dynamic);
     this.buildStatic();
+    this.resize();
     this.resetView();
     new ResizeObserver(() => this.resize()).observe(container);
-    this.resize();
   }
 
   centre(n) {
@@ -162,11 +162,25 @@ class Viewer {
   resetView() {
     const c = this.ev.min.map((v, a) => 0.5 * (v + this.ev.max[a]));
     this.controls.target.set(c[0], c[1], c[2]);
-    // Far enough that the bounding sphere of everything fits the vertical field of view.
+    // Far enough that every corner of what matters (volume, candidates, path) is in view: start
+    // from the bounding sphere and rescale the distance by the corners' projected extent.
     const sphere = this.bounds.getBoundingSphere(new THREE.Sphere());
-    const radius = sphere.radius + sphere.center.distanceTo(new THREE.Vector3(...c));
-    const d = (radius / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 1.2;
+    let d = (sphere.radius + sphere.center.distanceTo(new THREE.Vector3(...c))) / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2));
     const dir = new THREE.Vector3(-0.55, -0.75, 0.55).normalize();
+    const b = this.bounds, corners = [];
+    for (let k = 0; k < 8; ++k) corners.push(new THREE.Vector3(k & 1 ? b.max.x : b.min.x, k & 2 ? b.max.y : b.min.y, k & 4 ? b.max.z : b.min.z));
+    for (let pass = 0; pass < 4; ++pass) {
+      this.camera.position.set(c[0] + dir.x * d, c[1] + dir.y * d, c[2] + dir.z * d);
+      this.camera.lookAt(c[0], c[1], c[2]);
+      this.camera.updateMatrixWorld();
+      let m = 0;
+      for (const p of corners) {
+        const v = p.clone().project(this.camera);
+        if (v.z > 1 || v.z < -1) { m = 2; break; }  // behind the camera or clipped: back off
+        m = Math.max(m, Math.abs(v.x), Math.abs(v.y));
+      }
+      d *= Math.min(2, Math.max(0.5, m / 0.88));
+    }
     this.camera.position.set(c[0] + dir.x * d, c[1] + dir.y * d, c[2] + dir.z * d);
     this.controls.update();
     this.requestRender();
