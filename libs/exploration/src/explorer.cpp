@@ -166,7 +166,7 @@ struct Explorer::Impl {
           const std::size_t ci = feasible[static_cast<std::size_t>(k)];
           const std::uint64_t plan_seed =
               root.fork(kPlanningStream).fork(static_cast<std::uint64_t>(iteration) * 1000 + k).seed();
-          plan = planner.plan(*map, q_now, rec.candidates[ci].candidate.joints, plan_seed);
+          plan = planner.plan(checker, q_now, rec.candidates[ci].candidate.joints, plan_seed);
           ++rec.plan_attempts;
           rec.candidates[ci].plan_status = planning::toString(plan.status);
           if (plan.status == planning::PlanStatus::Success) {

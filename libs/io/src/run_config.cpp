@@ -122,7 +122,8 @@ json toJson(const RunConfig& c) {
                    {"padding_m", p.collision.padding_m},
                    {"unknown_is_obstacle", p.collision.unknown_is_obstacle},
                    {"backend", p.collision.backend},
-                   {"self_padding_m", p.collision.self_padding_m}};
+                   {"self_padding_m", p.collision.self_padding_m},
+                   {"mounting_plane", p.collision.mounting_plane}};
   j["stop"] = {{"score_threshold", e.stop.score_threshold},
                {"max_iterations", e.stop.max_iterations},
                {"max_plan_attempts", e.stop.max_plan_attempts}};

@@ -36,6 +36,9 @@ std::string CollisionInfo::describe() const {
     case Kind::Self:
       s << "self-collision " << link << " / " << other_link;
       break;
+    case Kind::Mount:
+      s << "link " << link << " goes below the plane the robot is mounted on";
+      break;
     case Kind::Map:
       s << "link " << link << " hits the map";
       if (voxel) s << " at voxel [" << voxel->x() << ", " << voxel->y() << ", " << voxel->z() << "]";
@@ -244,6 +247,37 @@ struct CollisionChecker::Impl {
   }
 
   /// Map part; fills info when given.
+  /// Lowest point of a placed (padded) shape along the unit normal n.
+  static double lowestAlong(const WorldShape& w, const Vec3& n) {
+    switch (w.type) {
+      case WorldShape::Type::Sphere:
+        return n.dot(w.a) - w.radius;
+      case WorldShape::Type::Capsule:
+        return std::min(n.dot(w.a), n.dot(w.b)) - w.radius;
+      case WorldShape::Type::Box:
+        return n.dot(w.a) - (w.R.transpose() * n).cwiseAbs().dot(w.half);
+    }
+    return 0;
+  }
+
+  /// A moving shape (padded like the map test) reaching below the base frame's xy-plane.
+  bool mountCollision(const std::vector<Isometry3>& poses, CollisionInfo* info) const {
+    if (!config.mounting_plane) return false;
+    const Vec3 n = robot->T_W_B().linear().col(2);
+    const double d = n.dot(robot->T_W_B().translation());
+    for (std::size_t k = map_shapes.size(); k-- > 0;) {
+      const LinkShape& ls = shapes[static_cast<std::size_t>(map_shapes[k])];
+      if (lowestAlong(place(ls, poses[static_cast<std::size_t>(ls.link)], config.padding_m), n) < d) {
+        if (info) {
+          info->kind = CollisionInfo::Kind::Mount;
+          info->link = robot->linkNames()[static_cast<std::size_t>(ls.link)];
+        }
+        return true;
+      }
+    }
+    return false;
+  }
+
   bool mapCollision(const std::vector<Isometry3>& poses, CollisionInfo* info) const {
     if (obstacle_count == 0) return false;
     // Distal links first: the camera and wrist are the parts that reach into the scene.
@@ -373,7 +407,8 @@ bool CollisionChecker::isValid(const VectorX& q) const {
   impl_->checkSize(q);
   if (!impl_->withinLimits(q)) return false;
   const std::vector<Isometry3> poses = impl_->robot->linkPoses(q);
-  return !impl_->mapCollision(poses, nullptr) && !impl_->selfCollision(poses, nullptr);
+  return !impl_->mountCollision(poses, nullptr) && !impl_->mapCollision(poses, nullptr) &&
+         !impl_->selfCollision(poses, nullptr);
 }
 
 std::optional<CollisionInfo> CollisionChecker::firstCollision(const VectorX& q) const {
@@ -384,7 +419,8 @@ std::optional<CollisionInfo> CollisionChecker::firstCollision(const VectorX& q) 
     return info;
   }
   const std::vector<Isometry3> poses = impl_->robot->linkPoses(q);
-  if (impl_->mapCollision(poses, &info) || impl_->selfCollision(poses, &info)) return info;
+  if (impl_->mountCollision(poses, &info) || impl_->mapCollision(poses, &info) || impl_->selfCollision(poses, &info))
+    return info;
   return std::nullopt;
 }
 

@@ -46,7 +46,7 @@ void PlannerConfig::validate(const std::string& where) const {
 
 PlannerConfig loadPlannerConfig(const YamlReader& r) {
   r.rejectUnknownKeys({"time_limit_s", "range_rad", "validity_resolution", "interpolation_step_rad", "simplify",
-                       "padding_m", "unknown_is_obstacle", "backend", "self_padding_m"});
+                       "padding_m", "unknown_is_obstacle", "backend", "self_padding_m", "mounting_plane"});
   PlannerConfig c;
   c.time_limit_s = r.get("time_limit_s", c.time_limit_s);
   c.range_rad = r.get("range_rad", c.range_rad);
@@ -57,6 +57,7 @@ PlannerConfig loadPlannerConfig(const YamlReader& r) {
   c.collision.unknown_is_obstacle = r.get("unknown_is_obstacle", c.collision.unknown_is_obstacle);
   c.collision.backend = r.get("backend", c.collision.backend);
   c.collision.self_padding_m = r.get("self_padding_m", c.collision.self_padding_m);
+  c.collision.mounting_plane = r.get("mounting_plane", c.collision.mounting_plane);
   c.validate(r.file() + ": " + (r.path().empty() ? std::string("planning") : r.path()));
   return c;
 }

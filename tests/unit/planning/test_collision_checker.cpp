@@ -281,5 +281,39 @@ TEST(PlannerConfigYaml, LoadsAndRejects) {
   expectError("planning:\n  interpolation_step_rad: 0\n", "interpolation_step_rad");
 }
 
+// The plane the robot stands on is known before anything is seen: a wrist dipping below it is
+// invalid even in an empty map, and allowed when the check is switched off.
+TEST(CheckerSemantics, MountingPlane) {
+  const robot::RobotModel robot = loadUr10e();
+  const Aabb volume{Vec3(0.6, -0.3, 0.3), Vec3(1.0, 0.3, 0.7)};
+  auto m = map::makeOccupancyMap(test::mapConfig(0.05), volume);
+  CollisionConfig cf;
+  cf.unknown_is_obstacle = false;
+  CollisionChecker with_plane(robot, *m, cf);
+  cf.mounting_plane = false;
+  CollisionChecker without(robot, *m, cf);
+  int below = 0, above = 0;
+  for (const VectorX& q : randomConfigs(robot, 1000, 11)) {
+    if (without.selfCollides(q)) continue;
+    double lowest = 1e9;
+    std::size_t k = 0;
+    for (const auto& s : test::placedShapes(robot, q, cf.padding_m)) {
+      const std::string& link = robot.collisionShapes()[k++].link;
+      if (link == "base_link" || link == "shoulder_link") continue;
+      lowest = std::min(lowest, s.aabb_min.z());
+    }
+    EXPECT_TRUE(without.isValid(q));
+    EXPECT_EQ(with_plane.isValid(q), lowest >= 0.0) << "lowest point " << lowest;
+    if (lowest < 0) {
+      const auto info = with_plane.firstCollision(q);
+      ASSERT_TRUE(info.has_value());
+      EXPECT_EQ(info->kind, CollisionInfo::Kind::Mount);
+    }
+    (lowest < 0 ? below : above)++;
+  }
+  EXPECT_GT(below, 50);
+  EXPECT_GT(above, 50);
+}
+
 }  // namespace
 }  // namespace nbv::planning

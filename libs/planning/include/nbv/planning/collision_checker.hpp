@@ -32,13 +32,18 @@ struct CollisionConfig {
   /// Padding of the shapes in the self-collision test. 0: the URDF shapes as they are (the robot's
   /// selfCollisionPairs() already excludes links that touch at rest).
   double self_padding_m = 0.0;
+  /// No moving link (padded) may go below the plane the robot is mounted on: the base frame's
+  /// xy-plane. The floor or table under an arm is part of its workcell and known before anything
+  /// is seen, while the map rarely sees the floor around the base (it lies outside the
+  /// exploration volume, where unknown counts as free).
+  bool mounting_plane = true;
 
   void validate(const std::string& where) const;
 };
 
 /// What made a state invalid (for diagnostics and plan messages).
 struct CollisionInfo {
-  enum class Kind { Limits, Map, Self };
+  enum class Kind { Limits, Mount, Map, Self };
   Kind kind = Kind::Map;
   std::string link;                     ///< the colliding link (Limits: empty)
   std::string other_link;               ///< Self: the other link
@@ -67,9 +72,10 @@ class CollisionChecker {
   /// True when q is within the joint limits and collision-free. q.size() must equal robot.dof()
   /// (std::invalid_argument otherwise).
   bool isValid(const VectorX& q) const;
-  /// The first collision found (limits, then map link by link, then self), nullopt when valid.
+  /// The first collision found (limits, mounting plane, then map link by link, then self),
+  /// nullopt when valid.
   std::optional<CollisionInfo> firstCollision(const VectorX& q) const;
-  /// Only the map part (no limits, no self-collision): for backend comparisons.
+  /// Only the map part (no limits, no mounting plane, no self-collision): for backend comparisons.
   bool mapCollides(const VectorX& q) const;
   /// Only the self-collision part.
   bool selfCollides(const VectorX& q) const;
