@@ -149,6 +149,7 @@ struct Walker {
   void walk(const Vec3& dir, const StateAt& state_at, std::vector<std::uint32_t>& stamp,
             std::uint32_t base, bool mark_visited, bool stop_at_occupied, ViewEvaluation& out,
             const VoxelIndex* record_target = nullptr) const {
+    ++out.rays_cast;  // counted even when the ray misses the exploration grid
     const double dz = dir.dot(zc);
     if (dz <= 0) return;
     // Only the part inside the exploration grid can count; before it only occluders matter.
@@ -163,48 +164,60 @@ struct Walker {
     detail::Dda dda(o, dir, t0, t1, res);
     bool occluded = false, seen_unknown = false;
     std::size_t steps = 0;
-    do {
+    // Coordinates relative to both grids, linear indices and the centre's depth are carried along
+    // incrementally: one voxel step changes one axis by +-1.
+    VoxelIndex f = dda.idx - fmin, e = dda.idx - emin;
+    const std::ptrdiff_t fstride[3] = {1, static_cast<std::ptrdiff_t>(fdx),
+                                       static_cast<std::ptrdiff_t>(fdx) * static_cast<std::ptrdiff_t>(fdy)};
+    const std::ptrdiff_t estride[3] = {1, static_cast<std::ptrdiff_t>(edx),
+                                       static_cast<std::ptrdiff_t>(edx) * static_cast<std::ptrdiff_t>(edy)};
+    std::ptrdiff_t fl = f.x() + fstride[1] * f.y() + fstride[2] * f.z();
+    std::ptrdiff_t el = e.x() + estride[1] * e.y() + estride[2] * e.z();
+    double depth = ((dda.idx.cast<double>().array() + 0.5).matrix() * res - o).dot(zc);
+    double ddepth[3];
+    for (int a = 0; a < 3; ++a) ddepth[a] = res * dda.step[a] * zc[a];
+    for (;;) {
       ++steps;
-      const VoxelIndex f = dda.idx - fmin;
-      if (static_cast<unsigned>(f.x()) >= fdx || static_cast<unsigned>(f.y()) >= fdy ||
-          static_cast<unsigned>(f.z()) >= fdz)
-        continue;  // outside the filter volume: unknown, neither counted nor occluding
-      const std::size_t fl = static_cast<std::size_t>(f.x()) +
-                             static_cast<std::size_t>(fdx) * (static_cast<std::size_t>(f.y()) +
-                                                              static_cast<std::size_t>(fdy) * static_cast<std::size_t>(f.z()));
-      const VoxelState st = state_at(dda.idx, fl);
-      if (st == VoxelState::Occupied) {
-        if (stop_at_occupied) break;
-        occluded = true;
-        continue;
+      const bool in_filter = static_cast<unsigned>(f.x()) < fdx && static_cast<unsigned>(f.y()) < fdy &&
+                             static_cast<unsigned>(f.z()) < fdz;
+      // Outside the filter volume a voxel is unknown, neither counted nor occluding.
+      if (in_filter) {
+        const VoxelState st = state_at(dda.idx, static_cast<std::size_t>(fl));
+        if (st == VoxelState::Occupied) {
+          if (stop_at_occupied) break;
+          occluded = true;
+        } else if (st == VoxelState::Unknown && static_cast<unsigned>(e.x()) < edx &&
+                   static_cast<unsigned>(e.y()) < edy && static_cast<unsigned>(e.z()) < edz) {
+          // (unknown outside the exploration volume: ignored)
+          std::uint32_t& s = stamp[static_cast<std::size_t>(el)];
+          if (mark_visited && s < base) s = base;
+          if (!occluded && depth > min_r && depth <= max_r) {
+            if (s != base + 1) {
+              s = base + 1;
+              if (seen_unknown)
+                ++out.n_posterior;
+              else
+                ++out.n_first;
+              out.expected_voxels.push_back(dda.idx);
+              if (record_target) out.registered_by_target.push_back(*record_target);
+            }
+            seen_unknown = true;
+          }
+        }
       }
-      if (st != VoxelState::Unknown) continue;
-      const VoxelIndex e = dda.idx - emin;
-      if (static_cast<unsigned>(e.x()) >= edx || static_cast<unsigned>(e.y()) >= edy ||
-          static_cast<unsigned>(e.z()) >= edz)
-        continue;  // unknown outside the exploration volume: ignored
-      const std::size_t el = static_cast<std::size_t>(e.x()) +
-                             static_cast<std::size_t>(edx) * (static_cast<std::size_t>(e.y()) +
-                                                              static_cast<std::size_t>(edy) * static_cast<std::size_t>(e.z()));
-      std::uint32_t& s = stamp[el];
-      if (mark_visited && s < base) s = base;
-      if (occluded) continue;
-      const Vec3 c = (dda.idx.cast<double>().array() + 0.5).matrix() * res;
-      const double depth = (c - o).dot(zc);
-      if (depth <= min_r || depth > max_r) continue;
-      if (s != base + 1) {
-        s = base + 1;
-        if (seen_unknown)
-          ++out.n_posterior;
-        else
-          ++out.n_first;
-        out.expected_voxels.push_back(dda.idx);
-        if (record_target) out.registered_by_target.push_back(*record_target);
-      }
-      seen_unknown = true;
-    } while (dda.next());
+      const int a = dda.t_max.x() < dda.t_max.y() ? (dda.t_max.x() < dda.t_max.z() ? 0 : 2)
+                                                  : (dda.t_max.y() < dda.t_max.z() ? 1 : 2);
+      if (dda.t_max[a] > dda.t_end) break;
+      const int st = dda.step[a];
+      dda.idx[a] += st;
+      dda.t_max[a] += dda.t_delta[a];
+      f[a] += st;
+      e[a] += st;
+      fl += st * fstride[a];
+      el += st * estride[a];
+      depth += ddepth[a];
+    }
     out.ray_steps += steps;
-    ++out.rays_cast;
   }
 };
 

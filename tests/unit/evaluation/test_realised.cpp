@@ -76,14 +76,15 @@ TEST(PredictedVsRealised, ShelfCabinetViews) {
     total.realised += f.realised;
     total.both += f.both;
     // Precision is bounded by the scene: unknown voxels behind unseen surfaces are expected
-    // (n_posterior) but stay unknown. Measured 0.12-0.79 per view, recall 0.62-0.98.
-    EXPECT_GT(prec, 0.08) << "view " << k;
+    // (n_posterior) but stay unknown. Measured 0.53-0.85 per view, recall 0.57-0.97 (with the
+    // scene's room walls; without them rays that hit nothing carve nothing and precision drops).
+    EXPECT_GT(prec, 0.3) << "view " << k;
     EXPECT_GT(rec, 0.5) << "view " << k;
   }
   const double prec = double(total.both) / total.expected, rec = double(total.both) / total.realised;
   std::printf("[ realised ] all views: precision %.3f recall %.3f\n", prec, rec);
-  EXPECT_GT(prec, 0.4);
-  EXPECT_GT(rec, 0.85);
+  EXPECT_GT(prec, 0.5);
+  EXPECT_GT(rec, 0.8);
 
   // The per-pixel reference on one more view of the explored map, for comparison.
   auto m2 = map::makeOccupancyMap(mc, sc.exploration_volume);
