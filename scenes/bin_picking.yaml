@@ -24,14 +24,14 @@ meshes:
 
 primitives:
   # The room: a lab has walls within the sensor's range, and a ray that returns nothing carves
-  # no free space (OctoMap inserts points, not misses). Without a background, the air above and
-  # behind the objects would stay unknown however often it is looked at. Back wall at x 1.90, side walls at y = +-1.15, ceiling at z = 1.45;
-  # all inside the point-cloud filter volume, so their rays are kept.
-  - {name: floor, type: box, size_m: [3.42, 2.34, 0.02], position: [0.210, 0.0, -0.01]}
-  - {name: wall_back, type: box, size_m: [0.04, 2.34, 1.45], position: [1.900, 0.0, 0.725]}
-  - {name: wall_left, type: box, size_m: [3.42, 0.04, 1.45], position: [0.210, 1.150, 0.725]}
-  - {name: wall_right, type: box, size_m: [3.42, 0.04, 1.45], position: [0.210, -1.150, 0.725]}
-  - {name: ceiling, type: box, size_m: [3.42, 2.34, 0.02], position: [0.210, 0.0, 1.460]}
+  # no free space (OctoMap inserts points, not misses), so without a background the air above and
+  # behind the objects would stay unknown however often it is looked at. Walls stand inside the
+  # point-cloud filter volume (side x 2 of the exploration volume's, about its centre) so their
+  # points are kept: a back wall at x = 1.880, 1.45 m tall. No side walls or ceiling: what the
+  # map never sees counts as free for the planner outside the exploration volume, so unseen walls
+  # within the arm's reach would be traps; the floor under the arm is the mounting plane.
+  - {name: floor, type: box, size_m: [3.40, 2.30, 0.02], position: [0.200, 0.0, -0.01]}
+  - {name: wall_back, type: box, size_m: [0.04, 2.30, 1.45], position: [1.880, 0.0, 0.725]}
 
   # Table: top surface at z = 0.6.
   - {name: table_top, type: box, size_m: [0.7, 1.0, 0.04], position: [0.95, 0.0, 0.58]}

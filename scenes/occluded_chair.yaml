@@ -18,14 +18,14 @@ exploration_volume:
 
 primitives:
   # The room: a lab has walls within the sensor's range, and a ray that returns nothing carves
-  # no free space (OctoMap inserts points, not misses). Without a background, the air above and
-  # behind the objects would stay unknown however often it is looked at. Back wall at x 2.55, side walls at y = +-1.15, ceiling at z = 1.88;
-  # all inside the point-cloud filter volume, so their rays are kept.
-  - {name: floor, type: box, size_m: [4.07, 2.34, 0.02], position: [0.535, 0.0, -0.01]}
-  - {name: wall_back, type: box, size_m: [0.04, 2.34, 1.88], position: [2.550, 0.0, 0.940]}
-  - {name: wall_left, type: box, size_m: [4.07, 0.04, 1.88], position: [0.535, 1.150, 0.940]}
-  - {name: wall_right, type: box, size_m: [4.07, 0.04, 1.88], position: [0.535, -1.150, 0.940]}
-  - {name: ceiling, type: box, size_m: [4.07, 2.34, 0.02], position: [0.535, 0.0, 1.890]}
+  # no free space (OctoMap inserts points, not misses), so without a background the air above and
+  # behind the objects would stay unknown however often it is looked at. Walls stand inside the
+  # point-cloud filter volume (side x 2 of the exploration volume's, about its centre) so their
+  # points are kept: a back wall at x = 2.530, 1.86 m tall. No side walls or ceiling: what the
+  # map never sees counts as free for the planner outside the exploration volume, so unseen walls
+  # within the arm's reach would be traps; the floor under the arm is the mounting plane.
+  - {name: floor, type: box, size_m: [4.20, 2.30, 0.02], position: [0.450, 0.0, -0.01]}
+  - {name: wall_back, type: box, size_m: [0.04, 2.30, 1.86], position: [2.530, 0.0, 0.930]}
 
   # Triangle pointing at the robot: apex at x = 0.6, back edge at x = 1.1, 0.76 wide, 1.7 tall.
   - name: obstacle

@@ -23,14 +23,14 @@ meshes:
 
 primitives:
   # The room: a lab has walls within the sensor's range, and a ray that returns nothing carves
-  # no free space (OctoMap inserts points, not misses). Without a background, the air above and
-  # behind the objects would stay unknown however often it is looked at. Back wall at x 2.65, side walls at y = +-1.70, ceiling at z = 1.98;
-  # all inside the point-cloud filter volume, so their rays are kept.
-  - {name: floor, type: box, size_m: [4.17, 3.44, 0.02], position: [0.585, 0.0, -0.01]}
-  - {name: wall_back, type: box, size_m: [0.04, 3.44, 1.98], position: [2.650, 0.0, 0.990]}
-  - {name: wall_left, type: box, size_m: [4.17, 0.04, 1.98], position: [0.585, 1.700, 0.990]}
-  - {name: wall_right, type: box, size_m: [4.17, 0.04, 1.98], position: [0.585, -1.700, 0.990]}
-  - {name: ceiling, type: box, size_m: [4.17, 3.44, 0.02], position: [0.585, 0.0, 1.990]}
+  # no free space (OctoMap inserts points, not misses), so without a background the air above and
+  # behind the objects would stay unknown however often it is looked at. Walls stand inside the
+  # point-cloud filter volume (side x 2 of the exploration volume's, about its centre) so their
+  # points are kept: a back wall at x = 2.680, 1.97 m tall. No side walls or ceiling: what the
+  # map never sees counts as free for the planner outside the exploration volume, so unseen walls
+  # within the arm's reach would be traps; the floor under the arm is the mounting plane.
+  - {name: floor, type: box, size_m: [4.40, 3.40, 0.02], position: [0.500, 0.0, -0.01]}
+  - {name: wall_back, type: box, size_m: [0.04, 3.40, 1.97], position: [2.680, 0.0, 0.984]}
 
   # Cabinet: front face at x = 0.85, 0.5 deep, 0.6 wide, 0.8 tall.
   - {name: cabinet_side_left, type: box, size_m: [0.5, 0.02, 0.8], position: [1.10, -0.74, 0.40]}
