@@ -66,7 +66,7 @@ Isometry3 lookAtPose(const Vec3& position_W, const Vec3& target_W, Rng& rng) {
 
 namespace {
 
-enum class Outcome { Kept, OutOfHemisphere, TooLow, OutsideFilter, TooClose, Implausible, Unreachable };
+enum class Outcome { Kept, OutOfHemisphere, TooLow, TooClose, Implausible, Unreachable };
 
 /// True when some unknown centre lies in the frustum; tries the target cluster first since the
 /// camera looks at its centroid (early exit).
@@ -147,10 +147,6 @@ SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::
           a.outcome = Outcome::TooLow;
           return;
         }
-        if (!map.filterVolume().contains(p)) {
-          a.outcome = Outcome::OutsideFilter;
-          return;
-        }
         if ((target - p).norm() < std::max(min_dist, 1e-6)) {
           a.outcome = Outcome::TooClose;
           return;
@@ -177,7 +173,6 @@ SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::
             break;
           case Outcome::OutOfHemisphere: ++res.stats.out_of_hemisphere; break;
           case Outcome::TooLow: ++res.stats.too_low; break;
-          case Outcome::OutsideFilter: ++res.stats.outside_filter_volume; break;
           case Outcome::TooClose: ++res.stats.too_close; break;
           case Outcome::Implausible: ++res.stats.implausible; break;
           case Outcome::Unreachable: ++res.stats.unreachable; break;

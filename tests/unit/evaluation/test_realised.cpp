@@ -76,8 +76,8 @@ TEST(PredictedVsRealised, ShelfCabinetViews) {
     total.realised += f.realised;
     total.both += f.both;
     // Precision is bounded by the scene: unknown voxels behind unseen surfaces are expected
-    // (n_posterior) but stay unknown. Measured 0.53-0.85 per view, recall 0.57-0.97 (with the
-    // scene's room walls; without them rays that hit nothing carve nothing and precision drops).
+    // (n_posterior) but stay unknown. Measured 0.47-0.86 per view, recall 0.64-0.97 (with the
+    // scene's back wall; without them rays that hit nothing carve nothing and precision drops).
     EXPECT_GT(prec, 0.3) << "view " << k;
     EXPECT_GT(rec, 0.5) << "view " << k;
   }

@@ -58,7 +58,6 @@ void expectValidCandidates(const World& w, const SamplingResult& r, const std::v
     EXPECT_GE(d, cfg.min_reach_m - 1e-9);
     EXPECT_LE(d, r_max + 1e-9);
     EXPECT_GE(p.z(), cfg.min_height_m);
-    EXPECT_TRUE(w.map->filterVolume().contains(p));
     if (cfg.front_hemisphere) EXPECT_GT(p.x(), 0.0) << "front = towards the volume = +x here";
     const Mat3 R = c.T_W_C.linear();
     EXPECT_NEAR((R.transpose() * R - Mat3::Identity()).norm(), 0.0, 1e-9);
@@ -84,8 +83,7 @@ void expectValidCandidates(const World& w, const SamplingResult& r, const std::v
   std::size_t kept = 0;
   for (int k : s.kept_per_cluster) kept += static_cast<std::size_t>(k);
   EXPECT_EQ(kept, r.candidates.size());
-  EXPECT_EQ(s.attempts, kept + s.unreachable + s.implausible + s.out_of_hemisphere + s.too_close + s.too_low +
-                            s.outside_filter_volume);
+  EXPECT_EQ(s.attempts, kept + s.unreachable + s.implausible + s.out_of_hemisphere + s.too_close + s.too_low);
   for (std::size_t c = 0; c < clusters.size(); ++c) EXPECT_LE(s.kept_per_cluster[c], s.quota_per_cluster[c]);
 }
 
@@ -202,7 +200,6 @@ TEST(Sampling, ImplausibleViewsAreRejected) {
   const SamplingResult r = sampleViews(*w.map, clusters, w.robot, cam, w.q0, cfg, rng);
   EXPECT_GT(r.stats.implausible, 0u);
   EXPECT_EQ(r.stats.out_of_hemisphere, 0u);
-  EXPECT_GT(r.stats.outside_filter_volume, 0u);  // behind the robot, x < -0.25, is outside
   expectValidCandidates(w, r, clusters, cfg, cam);
 }
 

@@ -47,12 +47,10 @@ struct Candidate {
 };
 
 /// Why attempts were rejected (each attempt counts once, for the first failing test in the
-/// order hemisphere, height, filter volume, distance, plausibility, reach).
-/// outside_filter_volume: the camera would sit outside the map's point-cloud filter volume, where
-/// the map rejects a scan's origin.
+/// order hemisphere, height, distance, plausibility, reach).
 struct SamplingStats {
   std::size_t attempts = 0, unreachable = 0, implausible = 0, out_of_hemisphere = 0, too_close = 0,
-              too_low = 0, outside_filter_volume = 0;
+              too_low = 0;
   std::vector<int> quota_per_cluster;  ///< Eq. 1: max(1, round(N / N_clusters)) each
   std::vector<int> kept_per_cluster;
 };
