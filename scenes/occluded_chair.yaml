@@ -26,6 +26,8 @@ primitives:
   # within the arm's reach would be traps; the floor under the arm is the mounting plane.
   - {name: floor, type: box, size_m: [4.20, 2.30, 0.02], position: [0.450, 0.0, -0.01]}
   - {name: wall_back, type: box, size_m: [0.04, 2.30, 1.86], position: [2.530, 0.0, 0.930]}
+  # A ceiling beyond the arm's reach (1.62 m from the base): safe though unseen.
+  - {name: ceiling, type: box, size_m: [2.70, 2.30, 0.02], position: [1.190, 0.0, 1.870]}
 
   # Triangle pointing at the robot: apex at x = 0.6, back edge at x = 1.1, 0.76 wide, 1.7 tall.
   - name: obstacle

@@ -31,6 +31,10 @@ primitives:
   # within the arm's reach would be traps; the floor under the arm is the mounting plane.
   - {name: floor, type: box, size_m: [4.40, 3.40, 0.02], position: [0.500, 0.0, -0.01]}
   - {name: wall_back, type: box, size_m: [0.04, 3.40, 1.97], position: [2.680, 0.0, 0.984]}
+  # Side walls and a ceiling beyond the arm's reach (1.62 m from the base): safe though unseen.
+  - {name: wall_left, type: box, size_m: [2.90, 0.04, 1.97], position: [1.240, 1.700, 0.985]}
+  - {name: wall_right, type: box, size_m: [2.90, 0.04, 1.97], position: [1.240, -1.700, 0.985]}
+  - {name: ceiling, type: box, size_m: [2.90, 3.44, 0.02], position: [1.240, 0.0, 1.980]}
 
   # Cabinet: front face at x = 0.85, 0.5 deep, 0.6 wide, 0.8 tall.
   - {name: cabinet_side_left, type: box, size_m: [0.5, 0.02, 0.8], position: [1.10, -0.74, 0.40]}

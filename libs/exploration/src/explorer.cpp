@@ -23,6 +23,7 @@ const char* toString(StopReason r) {
     case StopReason::NoCandidates: return "no_candidates";
     case StopReason::NoUnknownVoxels: return "no_unknown_voxels";
     case StopReason::AllPlansFailed: return "all_plans_failed";
+    case StopReason::NoProgress: return "no_progress";
     case StopReason::Error: return "error";
   }
   return "unknown";
@@ -101,6 +102,7 @@ struct Explorer::Impl {
       inner_outer = map::computeInnerOuter(*map);
       if (obs) obs->onStart(*map, robot.cameraPose(arm.joints()));
 
+      std::vector<std::size_t> revealed;  // realised voxels per iteration, for the stall rule
       for (; iteration < cfg.stop.max_iterations; ++iteration) {
         IterationRecord rec;
         rec.iteration = iteration;
@@ -199,6 +201,15 @@ struct Explorer::Impl {
         if (rec.best_score < cfg.stop.score_threshold) {
           ++iteration;
           return finish(StopReason::ScoreBelowThreshold);
+        }
+        revealed.push_back(rec.realized_voxels.size());
+        const auto n = static_cast<std::size_t>(cfg.stop.stall_iterations);
+        if (n > 0 && revealed.size() >= n) {
+          const std::size_t recent = std::accumulate(revealed.end() - static_cast<std::ptrdiff_t>(n), revealed.end(), std::size_t{0});
+          if (double(recent) < cfg.stop.stall_fraction * double(map->explorationGrid().count())) {
+            ++iteration;
+            return finish(StopReason::NoProgress);
+          }
         }
       }
       return finish(StopReason::MaxIterations);

@@ -64,7 +64,7 @@ void emit(YAML::Emitter& out, const json& j) {
   } else if (j.is_number_integer()) {
     out << j.get<std::int64_t>();
   } else if (j.is_number_float()) {
-    out << YAML::Precision(10) << j.get<double>();
+    out << j.dump();  // nlohmann prints the shortest text that reads back to the same double
   } else {
     out << j.get<std::string>();
   }
@@ -126,7 +126,9 @@ json toJson(const RunConfig& c) {
                    {"mounting_plane", p.collision.mounting_plane}};
   j["stop"] = {{"score_threshold", e.stop.score_threshold},
                {"max_iterations", e.stop.max_iterations},
-               {"max_plan_attempts", e.stop.max_plan_attempts}};
+               {"max_plan_attempts", e.stop.max_plan_attempts},
+               {"stall_iterations", e.stop.stall_iterations},
+               {"stall_fraction", e.stop.stall_fraction}};
   j["sensing"] = {{"step_distance_m", e.sensing.step_distance_m},
                   {"step_angle_deg", e.sensing.step_angle_deg},
                   {"sense_while_moving", e.sensing.sense_while_moving}};

@@ -22,6 +22,13 @@ struct StopConfig {
   int max_iterations = 30;
   /// Candidates tried in score order when planning to the best fails (paper Fig. 1).
   int max_plan_attempts = 8;
+  /// Beyond the paper: stop ("no_progress") when the last `stall_iterations` iterations together
+  /// revealed less than `stall_fraction` of the exploration volume. Eq. 2 counts every unknown
+  /// voxel a ray can reach, also where the sensor will return nothing (open space with no surface
+  /// behind it within range), so a view can keep its score while revealing nothing; the paper
+  /// itself lists lack of progress as a common termination criterion (sec. 1). 0 disables.
+  int stall_iterations = 3;
+  double stall_fraction = 0.001;
 };
 
 /// Sensing while the arm moves (paper 4.1): a frame whenever the camera has moved this far or

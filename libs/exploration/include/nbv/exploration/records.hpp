@@ -19,6 +19,7 @@ enum class StopReason {
   NoCandidates,         ///< no reachable, plausible candidate
   NoUnknownVoxels,
   AllPlansFailed,       ///< every candidate tried failed to plan
+  NoProgress,           ///< the last iterations revealed (almost) nothing (StopConfig::stall_*)
   Error,
 };
 const char* toString(StopReason r);
