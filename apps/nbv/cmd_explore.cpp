@@ -76,6 +76,7 @@ struct ExploreOptions {
   bool quiet = false;
   bool no_oracle = false;
   bool no_report = false;
+  bool print_config = false;
 };
 
 int runExplore(const ExploreOptions& o) {
@@ -90,6 +91,10 @@ int runExplore(const ExploreOptions& o) {
   try {
     io::RunConfig cfg = o.config.empty() ? io::parseRunConfig("", "defaults") : io::loadRunConfig(o.config);
     if (o.seed) cfg.exploration.seed = *o.seed;
+    if (o.print_config) {
+      std::cout << io::toYaml(cfg);
+      return kOk;
+    }
     const scene::Scene sc = scene::loadScene(o.scene);
     const robot::RobotModel robot(robot::loadRobotConfig(sc.robot.robot_file), sc.robot.T_W_B);
     scene::checkStartJoints(sc, robot.dof());
@@ -183,6 +188,7 @@ void registerExplore(CLI::App& app) {
   cmd->add_flag("--quiet", opts->quiet, "print nothing but errors");
   cmd->add_flag("--no-oracle", opts->no_oracle, "skip the coverage oracle (no observable_known_fraction)");
   cmd->add_flag("--no-report", opts->no_report, "do not write report.html");
+  cmd->add_flag("--print-config", opts->print_config, "print the effective configuration (YAML) and exit");
   cmd->callback([opts] {
     const int rc = runExplore(*opts);
     if (rc != kOk) throw CLI::RuntimeError(rc);
