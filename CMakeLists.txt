@@ -18,6 +18,11 @@ endif()
 if(NBV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan, Eigen would align its heap blocks by hand, while the uninstrumented orocos-KDL frees
+  # Eigen memory it received with plain free(): restore Eigen's assumption that malloc already
+  # aligns (true on x86-64 glibc and for ASan's allocator). Set for every target so all
+  # translation units see one definition of Eigen's allocator.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

@@ -10,11 +10,4 @@ nbv_add_module(robot
   PRIVATE_DEPS urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES} fcl)
 target_include_directories(nbv_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 
-# Under ASan, Eigen stops trusting glibc's 16-byte malloc alignment and aligns by hand
-# (__SANITIZE_ADDRESS__ in Eigen/src/Core/util/Memory.h), while the uninstrumented liborocos-kdl
-# frees with plain free(): KDL's IK then frees a pointer that our aligned_malloc returned.
-# Restore the assumption (true on x86-64 glibc and for ASan's allocator) so both sides agree.
-# PUBLIC so every executable linking nbv_robot gets one consistent definition.
-if(NBV_SANITIZE)
-  target_compile_definitions(nbv_robot PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
-endif()
+

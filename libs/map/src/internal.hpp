@@ -3,6 +3,7 @@
 // the .bt/.ot validation. Not installed; OctoMap types may appear only in the backends' .cpp files.
 
 #include <cmath>
+#include <iostream>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -11,6 +12,20 @@
 #include "nbv/map/occupancy_map.hpp"
 
 namespace nbv::map::detail {
+
+/// Mutes std::cerr for its lifetime. OctoMap's file functions print progress there
+/// (OCTOMAP_DEBUG_STR, e.g. " done."); a library must not write to the terminal, and
+/// `nbv explore --quiet` promises errors only. Our own errors are exceptions, unaffected.
+class MuteStdErr {
+ public:
+  MuteStdErr() : saved_(std::cerr.rdbuf(nullptr)) {}
+  ~MuteStdErr() { std::cerr.rdbuf(saved_); }
+  MuteStdErr(const MuteStdErr&) = delete;
+  MuteStdErr& operator=(const MuteStdErr&) = delete;
+
+ private:
+  std::streambuf* saved_;
+};
 
 /// OctoMap's logodds(): computed in double, stored as float (octomap_utils.h).
 inline float logodds(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }

@@ -32,7 +32,22 @@ void writeTree(octomap::OcTree& tree, const std::string& path) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw InputError(path, "", "cannot open for writing");
   // writeBinary converts to max likelihood and prunes: callers pass a tree they may modify.
-  const bool ok = binary ? tree.writeBinary(out) : tree.write(out);
+  bool ok = false;
+  if (binary) {
+    // OcTree::writeBinary, spelled out: its writeBinaryConst prints " done." on stderr, and a
+    // library must not write to the terminal (`nbv explore --quiet` promises errors only).
+    tree.toMaxLikelihood();
+    tree.prune();
+    out << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n";
+    out << "id " << tree.getTreeType() << "\n";
+    out << "size " << tree.size() << "\n";
+    out << "res " << tree.getResolution() << "\n";
+    out << "data\n";
+    tree.writeBinaryData(out);
+    ok = static_cast<bool>(out);
+  } else {
+    ok = tree.write(out);
+  }
   out.flush();
   if (!ok || !out) throw InputError(path, "", "write failed");
 }

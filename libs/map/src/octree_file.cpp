@@ -198,6 +198,7 @@ std::unique_ptr<OccupancyMap> loadOccupancyMap(const std::string& file, const Ma
   }
   std::unique_ptr<octomap::OcTree> tree;
   std::istringstream is(bytes);
+  const detail::MuteStdErr mute;
   if (binary) {
     tree = std::make_unique<octomap::OcTree>(config.resolution_m);
     tree->setClampingThresMin(config.clamp_min);

@@ -83,8 +83,10 @@ TEST(Scene, BuiltinScenesLoadWithDocumentedVolumes) {
         b.min = b.min.cwiseMin(v.cast<double>());
         b.max = b.max.cwiseMax(v.cast<double>());
       }
-      EXPECT_TRUE((b.max.array() >= s.exploration_volume.min.array()).all() &&
-                  (b.min.array() <= s.exploration_volume.max.array()).all())
+      // The room (floor, walls, ceiling) is the background behind the volume, outside it on purpose.
+      const bool room = m.name == "floor" || m.name == "ceiling" || m.name.rfind("wall_", 0) == 0;
+      EXPECT_TRUE(room || ((b.max.array() >= s.exploration_volume.min.array()).all() &&
+                           (b.min.array() <= s.exploration_volume.max.array()).all()))
           << m.name << " lies outside the exploration volume";
       EXPECT_GE(b.min.z(), -0.05) << m.name << " is below the floor";
       if (m.name == "floor") {
