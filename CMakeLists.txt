@@ -44,14 +44,10 @@ if(NBV_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
-# Modules in dependency order (see docs/ARCHITECTURE.md). A module directory is added only once
-# it has a CMakeLists.txt, so partial checkouts still configure.
-set(NBV_MODULES core scene sensor sensor_sim robot map views evaluation scoring planning judge
-  exploration simulation io report)
-foreach(m ${NBV_MODULES})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/libs/${m}/CMakeLists.txt)
-    add_subdirectory(libs/${m})
-  endif()
+# Modules in dependency order (see docs/ARCHITECTURE.md).
+foreach(m core scene sensor sensor_sim robot map views evaluation scoring planning judge exploration
+          simulation io report)
+  add_subdirectory(libs/${m})
 endforeach()
 
 if(NBV_BUILD_APPS)

@@ -20,10 +20,7 @@
 #include "nbv/sensor_sim/depth_renderer.hpp"
 #include "nbv/simulation/coverage_oracle.hpp"
 #include "nbv/simulation/simulated_robot.hpp"
-#if __has_include("nbv/report/report.hpp")
 #include "nbv/report/report.hpp"
-#define NBV_HAVE_REPORT 1
-#endif
 
 namespace nbv::cli {
 namespace {
@@ -148,7 +145,6 @@ int runExplore(const ExploreOptions& o) {
       spdlog::error("ground-truth collision: {} touched {} for {} interpolated state(s) from waypoint {}", hits[i].link,
                     hits[i].object, n, hits[i].path_index);
     }
-#ifdef NBV_HAVE_REPORT
     if (!o.no_report) {
       try {
         report::writeReport(out_dir);
@@ -156,7 +152,6 @@ int runExplore(const ExploreOptions& o) {
         spdlog::error("report: {}", e.what());
       }
     }
-#endif
     if (!o.quiet) std::printf("wrote %s\n", out_dir.c_str());
     const bool failed = summary.stop_reason == exploration::StopReason::Error || !arm.collisions().empty();
     return failed ? kRunFailed : kOk;

@@ -10,28 +10,14 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "nbv 0.1.0");
   auto* bench = app.add_subcommand("bench", "side-by-side benchmarks against library baselines");
-  (void)bench;
-#ifdef NBV_CMD_SCENES
+  bench->require_subcommand(1);
   nbv::cli::registerScenes(app);
-#endif
-#ifdef NBV_CMD_RENDER
   nbv::cli::registerRender(app);
-#endif
-#ifdef NBV_CMD_BENCH_MAP
   nbv::cli::registerBenchMap(*bench);
-#endif
-#ifdef NBV_CMD_EVALUATE
   nbv::cli::registerEvaluate(app);
-#endif
-#ifdef NBV_CMD_BENCH_EVAL
   nbv::cli::registerBenchEval(*bench);
-#endif
-#ifdef NBV_CMD_EXPLORE
   nbv::cli::registerExplore(app);
-#endif
-#ifdef NBV_CMD_REPORT
   nbv::cli::registerReport(app);
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

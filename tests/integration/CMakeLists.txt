@@ -1,5 +1,5 @@
 # End-to-end tests of the nbv binary on a small scene (label "integration").
-if(TARGET nbv AND TARGET nbv_io)
+if(TARGET nbv)
   add_executable(test_integration test_explore_cli.cpp)
   target_link_libraries(test_integration PRIVATE nbv::io nbv::map GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json)

@@ -1,3 +1,1 @@
-if(TARGET nbv_io)
-  nbv_add_test(test_io SOURCES test_io.cpp DEPS nbv::io)
-endif()
+nbv_add_test(test_io SOURCES test_io.cpp DEPS nbv::io)
