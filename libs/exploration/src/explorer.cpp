@@ -48,7 +48,6 @@ struct Explorer::Impl {
   CameraInterface& camera;
   ArmInterface& arm;
   std::unique_ptr<map::OccupancyMap> map;
-  evaluation::EvaluationConfig eval_cfg;
   std::unique_ptr<evaluation::ViewEvaluator> evaluator;
   planning::MotionPlanner planner;
   map::InnerOuterVolume inner_outer;
