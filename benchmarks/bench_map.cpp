@@ -1,4 +1,4 @@
-// Integrating one synthetic 640x480 frame (analytic boxes, tests/unit/map/synthetic.hpp) and
+// Integrating one synthetic 640x480 frame (analytic boxes, tests/common/synthetic_boxes.hpp) and
 // scanning the exploration volume for unknown voxels: fast backend vs octomap::OcTree.
 // `nbv bench map` measures the same on the rendered start view of shelf_cabinet.
 #include <benchmark/benchmark.h>
@@ -6,7 +6,7 @@
 
 #include "nbv/map/clusters.hpp"
 #include "nbv/map/occupancy_map.hpp"
-#include "synthetic.hpp"
+#include "synthetic_boxes.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 if(TARGET nbv_map)
   find_package(octomap REQUIRED)
   add_executable(bench_map ${CMAKE_CURRENT_LIST_DIR}/bench_map.cpp)
-  target_include_directories(bench_map PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../tests/unit/map)
+  target_include_directories(bench_map PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../tests/common)
   target_link_libraries(bench_map PRIVATE nbv::map octomap octomath benchmark::benchmark)
   nbv_set_warnings(bench_map)
 endif()

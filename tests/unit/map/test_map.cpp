@@ -12,7 +12,7 @@
 #include "nbv/core/error.hpp"
 #include "nbv/map/clusters.hpp"
 #include "nbv/map/occupancy_map.hpp"
-#include "synthetic.hpp"
+#include "../../common/synthetic_boxes.hpp"
 
 namespace nbv::map {
 namespace {

@@ -5,7 +5,7 @@
 #include "nbv/scene/ray_caster.hpp"
 #include "nbv/scene/scene.hpp"
 #include "nbv/sensor_sim/depth_renderer.hpp"
-#include "synthetic.hpp"
+#include "../../common/synthetic_boxes.hpp"
 
 namespace nbv::map {
 namespace {
