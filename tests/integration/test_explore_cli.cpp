@@ -119,6 +119,11 @@ TEST_F(ExploreSmallScene, FinishesWithoutCollisionAndWritesEveryFile) {
   auto m = nbv::map::loadOccupancyMap((out_ / "final.bt").string(), mc, vol);
   EXPECT_NEAR(m->stats().knownFraction(), s["known_fraction"].get<double>(), 0.02);
   EXPECT_TRUE(fs::exists(out_ / "config.yaml"));
+  // poses.csv: a header and the visited view of every iteration.
+  std::ifstream poses(out_ / "poses.csv");
+  int pose_lines = 0;
+  while (std::getline(poses, line)) ++pose_lines;
+  EXPECT_EQ(pose_lines, iterations + 1);
 }
 
 TEST_F(ExploreSmallScene, SameSeedSameRun) {

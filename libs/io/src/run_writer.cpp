@@ -162,6 +162,25 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
   std::snprintf(name, sizeof(name), "iter_%03d.json", rec.iteration);
   writeJsonFile((fs::path(out_dir_) / "iterations" / name).string(), it);
 
+  if (rec.chosen) {
+    // poses.csv: the visited view of every iteration, one row each, header on the first.
+    const fs::path poses = fs::path(out_dir_) / "poses.csv";
+    const bool fresh = rec.iteration == 0 || !fs::exists(poses);
+    std::ofstream pc(poses, fresh ? std::ios::trunc : std::ios::app);
+    const auto& c = rec.candidates[*rec.chosen];
+    if (fresh) {
+      pc << "iteration,x,y,z,qw,qx,qy,qz,score";
+      for (Eigen::Index j = 0; j < c.candidate.joints.size(); ++j) pc << ",q" << j + 1;
+      pc << "\n";
+    }
+    const Quat q(c.candidate.T_W_C.rotation());
+    const Vec3 t = c.candidate.T_W_C.translation();
+    pc << rec.iteration << "," << json(t.x()).dump() << "," << json(t.y()).dump() << "," << json(t.z()).dump() << ","
+       << json(q.w()).dump() << "," << json(q.x()).dump() << "," << json(q.y()).dump() << "," << json(q.z()).dump()
+       << "," << json(c.score).dump();
+    for (Eigen::Index j = 0; j < c.candidate.joints.size(); ++j) pc << "," << json(c.candidate.joints[j]).dump();
+    pc << "\n";
+  }
   camera_distance_m_ += rec.camera_distance_m;
   const auto st = map.stats();
   json row = {{"iteration", rec.iteration},
