@@ -2,6 +2,7 @@
 // pose and one more view, 32 fixed poses looking at the volume's centre from the front.
 #include <benchmark/benchmark.h>
 
+#include "nbv/core/look_at.hpp"
 #include "nbv/evaluation/view_evaluator.hpp"
 #include "nbv/robot/robot_model.hpp"
 #include "nbv/scene/ray_caster.hpp"
@@ -11,17 +12,6 @@
 using namespace nbv;
 
 namespace {
-
-Isometry3 lookAt(const Vec3& eye, const Vec3& target) {
-  const Vec3 z = (target - eye).normalized();
-  const Vec3 x = z.cross(Vec3::UnitZ()).normalized();
-  Isometry3 T = Isometry3::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = z.cross(x);
-  T.linear().col(2) = z;
-  T.translation() = eye;
-  return T;
-}
 
 struct World {
   scene::Scene sc = scene::loadScene("shelf_cabinet");

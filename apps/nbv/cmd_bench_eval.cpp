@@ -11,6 +11,7 @@
 #include <numeric>
 
 #include "commands.hpp"
+#include "nbv/core/look_at.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
 #include "nbv/core/timer.hpp"
@@ -49,17 +50,6 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-Isometry3 lookAt(const Vec3& eye, const Vec3& target) {
-  const Vec3 z = (target - eye).normalized();
-  const Vec3 x = z.cross(Vec3::UnitZ()).normalized();
-  Isometry3 T = Isometry3::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = z.cross(x);
-  T.linear().col(2) = z;
-  T.translation() = eye;
-  return T;
 }
 
 struct ImplResult {

@@ -5,25 +5,13 @@
 #include <limits>
 #include <vector>
 
+#include "nbv/core/look_at.hpp"
 #include "nbv/core/point_cloud.hpp"
 #include "nbv/core/rng.hpp"
 
 namespace nbv::map::test {
 
-/// Camera pose looking from `eye` at `target` (optical frame: z forward, x right, y down; world z up).
-inline Isometry3 lookAt(const Vec3& eye, const Vec3& target) {
-  const Vec3 z = (target - eye).normalized();
-  Vec3 up(0, 0, 1);
-  if (std::abs(z.dot(up)) > 0.99) up = Vec3(0, 1, 0);
-  const Vec3 x = z.cross(up).normalized();  // right = forward x up... (x right, y down)
-  const Vec3 y = z.cross(x);
-  Isometry3 T = Isometry3::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = y;
-  T.linear().col(2) = z;
-  T.translation() = eye;
-  return T;
-}
+using nbv::lookAt;  // nbv/core/look_at.hpp
 
 /// Distance along unit `d` from `o` to box `b`, or +inf (slab method).
 inline double rayBox(const Vec3& o, const Vec3& d, const Aabb& b) {
