@@ -7,3 +7,11 @@ tip_link: tool0           # tool flange F (DH frame 6, z out of the flange)
 camera_mount:
   position: [0.0, 0.0, 0.07]
   rpy_deg: [0.0, 0.0, 0.0]
+# Inverse kinematics: ur = closed form for UR-type arms (all 8 branches, nearest to the current
+# joints wins), kdl = numerical (any arm). For ur, RobotModel checks at load that
+# base_link_to_dh0 * DH(q) * dh6_to_tip equals the URDF chain base_link..tip_link to 1e-9.
+kinematics:
+  ik: ur
+  dh: {d1: 0.1807, a2: -0.6127, a3: -0.57155, d4: 0.17415, d5: 0.11985, d6: 0.11655}  # metres, UR10e
+  base_link_to_dh0: {position: [0, 0, 0], rpy_deg: [0, 0, 180]}  # base_link_inertia (ur_description)
+  dh6_to_tip: {position: [0, 0, 0], rpy_deg: [0, 0, 0]}          # tool0 = DH frame 6

@@ -1,6 +1,7 @@
 // Robot description YAML -> RobotConfig.
 #include <cmath>
 #include <filesystem>
+#include <string>
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/yaml.hpp"
@@ -19,13 +20,13 @@ Mat3 rotationFromRpy(const Vec3& rpy_rad) {
       .toRotationMatrix();
 }
 
-Isometry3 readMount(const YamlReader& mount) {
+/// {position, rpy_deg | quaternion}. Offsets beyond 1 m are refused: every transform read here is
+/// a rigid mount on the arm, so a larger value is a unit mistake (mm for m).
+Isometry3 readTransform(const YamlReader& mount, const std::string& too_far_message) {
   mount.rejectUnknownKeys({"position", "rpy_deg", "quaternion"});
   Isometry3 T = Isometry3::Identity();
   T.translation() = mount.requireVec3("position");
-  if (T.translation().norm() > 1.0) {
-    mount.fail("position", "camera more than 1 m from the flange; positions are in metres");
-  }
+  if (T.translation().norm() > 1.0) mount.fail("position", too_far_message);
   const bool has_rpy = mount.has("rpy_deg");
   const bool has_quat = mount.has("quaternion");
   if (has_rpy && has_quat) mount.fail("rpy_deg", "give either rpy_deg or quaternion, not both");
@@ -45,12 +46,47 @@ Isometry3 readMount(const YamlReader& mount) {
   return T;
 }
 
+Isometry3 readMount(const YamlReader& mount) {
+  return readTransform(mount, "camera more than 1 m from the flange; positions are in metres");
+}
+
+KinematicsConfig readKinematics(const YamlReader& k) {
+  k.rejectUnknownKeys({"ik", "dh", "base_link_to_dh0", "dh6_to_tip"});
+  KinematicsConfig cfg;
+  const std::string ik = k.get<std::string>("ik", "kdl");
+  if (ik == "kdl") {
+    // The DH data would be silently ignored: say so rather than let it look active.
+    for (const char* key : {"dh", "base_link_to_dh0", "dh6_to_tip"}) {
+      if (k.has(key)) k.fail(key, "only used with ik: ur (ik is kdl)");
+    }
+    return cfg;
+  }
+  if (ik != "ur") k.fail("ik", "unknown solver '" + ik + "': expected ur (analytic, UR-type arms) or kdl (numerical)");
+  cfg.ik = IkSolver::Ur;
+  const YamlReader dh = k.child("dh");
+  dh.rejectUnknownKeys({"d1", "a2", "a3", "d4", "d5", "d6"});
+  cfg.dh.d1 = dh.require<double>("d1");
+  cfg.dh.a2 = dh.require<double>("a2");
+  cfg.dh.a3 = dh.require<double>("a3");
+  cfg.dh.d4 = dh.require<double>("d4");
+  cfg.dh.d5 = dh.require<double>("d5");
+  cfg.dh.d6 = dh.require<double>("d6");
+  // The elbow solution divides by a2 * a3.
+  if (cfg.dh.a2 == 0) dh.fail("a2", "must not be 0 (upper-arm length)");
+  if (cfg.dh.a3 == 0) dh.fail("a3", "must not be 0 (forearm length)");
+  const std::string too_far = "DH frame more than 1 m from the URDF frame; positions are in metres";
+  if (k.has("base_link_to_dh0")) cfg.T_base_dh0 = readTransform(k.child("base_link_to_dh0"), too_far);
+  if (k.has("dh6_to_tip")) cfg.T_dh6_tip = readTransform(k.child("dh6_to_tip"), too_far);
+  return cfg;
+}
+
 }  // namespace
 
 RobotConfig loadRobotConfig(const std::string& file) {
   const YamlReader r = YamlReader::fromFile(file);
-  r.rejectUnknownKeys({"urdf", "base_link", "tip_link", "camera_mount"});
+  r.rejectUnknownKeys({"urdf", "base_link", "tip_link", "camera_mount", "kinematics"});
   RobotConfig cfg;
+  cfg.file = file;
   const std::string urdf = r.require<std::string>("urdf");
   std::filesystem::path urdf_path(urdf);
   if (urdf_path.is_relative()) urdf_path = std::filesystem::absolute(file).parent_path() / urdf_path;
@@ -62,6 +98,7 @@ RobotConfig loadRobotConfig(const std::string& file) {
   if (cfg.base_link.empty()) r.fail("base_link", "empty link name");
   if (cfg.tip_link.empty()) r.fail("tip_link", "empty link name");
   if (r.has("camera_mount")) cfg.T_F_C = readMount(r.child("camera_mount"));
+  if (r.has("kinematics")) cfg.kinematics = readKinematics(r.child("kinematics"));
   return cfg;
 }
 

@@ -1,7 +1,8 @@
-// RobotModel: KDL forward/inverse kinematics of the URDF chain, the hand-eye mount and the
-// collision shapes. Every const member builds its own solver objects and works on a per-thread
-// copy of the KDL::Chain: KDL::Joint::pose() caches its last result in mutable members, so even
-// "read-only" use of one shared chain from several threads is a data race.
+// RobotModel: KDL forward/inverse kinematics of the URDF chain, the analytic UR inverse
+// kinematics, the hand-eye mount and the collision shapes. Every const member builds its own
+// solver objects and works on a per-thread copy of the KDL::Chain: KDL::Joint::pose() caches its
+// last result in mutable members, so even "read-only" use of one shared chain from several
+// threads is a data race.
 #include "nbv/robot/robot_model.hpp"
 
 #include <fcl/geometry/shape/box.h>
@@ -17,13 +18,18 @@
 #include <kdl/jntarray.hpp>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
+#include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 #include "nbv/core/error.hpp"
+#include "ur_kinematics.hpp"
 #include "urdf_chain.hpp"
 
 namespace nbv::robot {
@@ -31,9 +37,46 @@ namespace nbv::robot {
 namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
+constexpr double kInvTwoPi = 1.0 / kTwoPi;
 
 /// Added to the numerically found maximum flange distance before it is used as a bound.
 constexpr double kReachMargin_m = 0.01;
+
+/// A solution this close to a joint limit (rounding of an exact limit value) is clamped onto it
+/// rather than refused; the FK check runs on the clamped value.
+constexpr double kLimitSlack_rad = 1e-10;
+
+/// Solutions whose joints all agree to this are one solution (the camera moves < 0.2 mm between
+/// them): KDL restarts converging to one branch differ by up to ~1e-5 rad near singularities, where
+/// a 1e-7 m pose error leaves that much joint freedom; distinct branches differ by far more.
+constexpr double kSameSolution_rad = 1e-4;
+
+/// The analytic model must reproduce the URDF chain this closely (m and rad); both are exact
+/// descriptions of the same arm, so anything above rounding is a wrong DH value or frame.
+constexpr double kModelAgreement = 1e-9;
+constexpr int kModelCheckConfigurations = 300;
+
+std::string formatJoints(const VectorX& q) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "[";
+  for (Eigen::Index i = 0; i < q.size(); ++i) out << (i ? ", " : "") << q(i);
+  out << "]";
+  return out.str();
+}
+
+/// Nearest to the seed first; exact ties (symmetric branches) by joint values, so the order never
+/// depends on the order the solver produced them in.
+template <typename Vec>
+bool nearerToSeed(double da, const Vec& a, double db, const Vec& b) {
+  if (da != db) return da < db;
+  return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size());
+}
+
+template <typename Vec>
+bool sameSolution(const Vec& a, const Vec& b) {
+  return ((a - b).cwiseAbs().array() < kSameSolution_rad).all();
+}
 
 std::uint64_t nextModelId() {
   static std::atomic<std::uint64_t> counter{0};
@@ -87,6 +130,12 @@ struct RobotModel::Impl {
   std::vector<int> shape_link;               ///< shape k belongs to link_names[shape_link[k]]
   std::vector<std::shared_ptr<const fcl::CollisionGeometryd>> geometries;  ///< immutable, per shape
   std::vector<std::pair<int, int>> pairs;
+  IkSolver ik_solver = IkSolver::Kdl;
+  UrDhParameters dh;                         ///< IkSolver::Ur only
+  Isometry3 T_W_D0 = Isometry3::Identity();  ///< DH base frame in the world
+  Isometry3 T_D0_W = Isometry3::Identity();
+  Isometry3 T_D6_C = Isometry3::Identity();  ///< camera in DH frame 6 (follows setT_F_C)
+  Isometry3 T_C_D6 = Isometry3::Identity();
   Vec3 anchor_B = Vec3::Zero();              ///< point fixed in B that every config keeps the flange near
   double flange_reach_from_anchor_m = 0;     ///< |p_flange - anchor| <= this for all q (IK fail-fast)
   double reach_radius_m = 0;
@@ -128,18 +177,182 @@ struct RobotModel::Impl {
     return toEigen(F);
   }
 
-  /// Moves each revolute joint by multiples of 2*pi to the value nearest `ref` inside the limits.
-  bool wrapIntoLimits(VectorX& q, const VectorX& ref) const {
+  /// Moves each revolute joint by multiples of 2*pi to the equivalent nearest `ref` inside the
+  /// limits (for limits wider than 2*pi there are several); false when a joint has none.
+  bool wrapIntoLimits(Eigen::Ref<VectorX> q, const Eigen::Ref<const VectorX>& ref) const {
     for (Eigen::Index i = 0; i < q.size(); ++i) {
       if (!std::isfinite(q(i))) return false;
+      const double lo = urdf.lower(i), hi = urdf.upper(i);
       if (urdf.revolute[static_cast<std::size_t>(i)]) {
-        q(i) += kTwoPi * std::round((ref(i) - q(i)) / kTwoPi);
-        if (q(i) > urdf.upper(i)) q(i) -= kTwoPi * std::ceil((q(i) - urdf.upper(i)) / kTwoPi);
-        if (q(i) < urdf.lower(i)) q(i) += kTwoPi * std::ceil((urdf.lower(i) - q(i)) / kTwoPi);
+        // |q + 2*pi*k - ref| is convex in k, so the best feasible k is the unconstrained optimum
+        // clamped to the range of k that lands inside the limits.
+        const double k_lo = std::ceil((lo - kLimitSlack_rad - q(i)) * kInvTwoPi);
+        const double k_hi = std::floor((hi + kLimitSlack_rad - q(i)) * kInvTwoPi);
+        if (k_lo > k_hi) return false;
+        const double k = std::round((ref(i) - q(i)) * kInvTwoPi);
+        if (!std::isfinite(k)) return false;
+        q(i) += kTwoPi * std::clamp(k, k_lo, k_hi);
       }
-      if (q(i) < urdf.lower(i) || q(i) > urdf.upper(i)) return false;
+      if (q(i) < lo - kLimitSlack_rad || q(i) > hi + kLimitSlack_rad) return false;
+      q(i) = std::clamp(q(i), lo, hi);
     }
     return true;
+  }
+
+  /// The FK check every returned solution passes: the camera pose itself, within the tolerances.
+  /// The rotation test uses |R_a - R_b|_F = 2 sqrt(2) sin(angle / 2), monotone in the angle, so it
+  /// is exact without the quaternion conversion (this runs for up to 8 branches per call).
+  static bool matches(const Isometry3& achieved, const Isometry3& target, const IkOptions& options) {
+    if ((achieved.translation() - target.translation()).norm() > options.position_tolerance_m) return false;
+    const double tol = options.orientation_tolerance_rad;
+    if (tol >= M_PI) return true;
+    if (!(tol >= 0)) return false;
+    return (achieved.linear() - target.linear()).norm() <= 2.0 * std::sqrt(2.0) * std::sin(0.5 * tol);
+  }
+
+  void updateMount(const Isometry3& T_F_C, const Isometry3& T_dh6_tip) {
+    T_C_F = T_F_C.inverse();
+    T_D6_C = T_dh6_tip * T_F_C;
+    T_C_D6 = T_D6_C.inverse();
+  }
+
+  /// Camera pose in the world from the analytic model (equal to the KDL chain's to 1e-9, checked
+  /// at construction) — ~10x cheaper than KDL, which matters when verifying 8 branches per call.
+  Isometry3 analyticCamera_W(const detail::Joints6& q) const { return T_W_D0 * detail::urForward(dh, q) * T_D6_C; }
+
+  /// Analytic IK: verified, wrapped, deduplicated solutions in `out`, sorted nearest-first;
+  /// returns their number, at most `max_solutions`. Candidates are ordered before the FK check so
+  /// that asking for the nearest one costs one FK instead of eight; the first `max_solutions`
+  /// entries are the same either way. Fixed buffers: the sampler calls this thousands of times
+  /// per iteration.
+  int analyticSolutions(const Isometry3& T_W_C, const VectorX& seed, const IkOptions& options, int max_solutions,
+                        std::array<detail::Joints6, 8>& out) const {
+    const detail::Joints6 seed6 = seed;
+    detail::UrCandidates cand;
+    detail::urInverse(dh, T_D0_W * T_W_C * T_C_D6, seed6, cand);
+    std::array<double, 8> dist{};
+    std::array<int, 8> order{};
+    int n = 0;
+    for (int c = 0; c < cand.count; ++c) {
+      detail::Joints6& q = cand.q[static_cast<std::size_t>(c)];
+      if (!wrapIntoLimits(q, seed6)) continue;
+      dist[static_cast<std::size_t>(c)] = (q - seed6).norm();
+      order[static_cast<std::size_t>(n++)] = c;
+    }
+    // Insertion sort: at most 8 entries (and std::sort trips GCC 12's -Warray-bounds here).
+    auto before = [&](int a, int b) {
+      return nearerToSeed(dist[static_cast<std::size_t>(a)], cand.q[static_cast<std::size_t>(a)],
+                          dist[static_cast<std::size_t>(b)], cand.q[static_cast<std::size_t>(b)]);
+    };
+    for (int i = 1; i < n; ++i) {
+      const int c = order[static_cast<std::size_t>(i)];
+      int j = i;
+      for (; j > 0 && before(c, order[static_cast<std::size_t>(j - 1)]); --j) {
+        order[static_cast<std::size_t>(j)] = order[static_cast<std::size_t>(j - 1)];
+      }
+      order[static_cast<std::size_t>(j)] = c;
+    }
+    int kept = 0;
+    for (int k = 0; k < n && kept < max_solutions; ++k) {
+      const detail::Joints6& q = cand.q[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
+      bool duplicate = false;
+      for (int j = 0; j < kept && !duplicate; ++j) duplicate = sameSolution(q, out[static_cast<std::size_t>(j)]);
+      if (duplicate || !matches(analyticCamera_W(q), T_W_C, options)) continue;
+      out[static_cast<std::size_t>(kept++)] = q;
+    }
+    return kept;
+  }
+
+  /// KDL IK from the seed, then from random restarts, until `stop_after` verified solutions or the
+  /// restarts run out; verified, wrapped, deduplicated, sorted nearest-first.
+  std::vector<VectorX> kdlSolutions(const Isometry3& T_W_C, const VectorX& seed, Rng& rng, const IkOptions& options,
+                                    int stop_after, const RobotModel& model) const {
+    const Isometry3 T_B_F = T_B_W * T_W_C * T_C_F;
+    // Rotation weight ~ lever arm of the wrist; the stopping threshold is far below the tolerances
+    // because the result is verified by FK below and LMA converges quadratically near a solution.
+    Eigen::Matrix<double, 6, 1> L;
+    L << 1, 1, 1, 0.3, 0.3, 0.3;
+    KDL::ChainIkSolverPos_LMA solver(threadChain(), L, 1e-12, options.max_iterations, 1e-15);
+    const KDL::Frame goal = toKdl(T_B_F);
+    const unsigned n = static_cast<unsigned>(urdf.joint_names.size());
+    KDL::JntArray q_init(n), q_out(n);
+    std::vector<VectorX> found;
+    std::vector<double> dist;
+    for (int attempt = 0; attempt <= options.max_restarts && static_cast<int>(found.size()) < stop_after; ++attempt) {
+      // Copy from an lvalue of the same size: moving a temporary in would hand our Eigen buffer to
+      // liborocos-kdl to free, and under ASan Eigen aligns our allocations by hand (not malloc'd).
+      const VectorX start = attempt == 0 ? seed : model.randomConfiguration(rng);
+      q_init.data = start;
+      solver.CartToJnt(q_init, goal, q_out);  // return code ignored: the FK check below decides
+      VectorX q = q_out.data;
+      if (!wrapIntoLimits(q, seed)) continue;
+      if (!matches(model.cameraPose(q), T_W_C, options)) continue;
+      dist.push_back((q - seed).norm());
+      found.push_back(std::move(q));
+    }
+    std::vector<std::size_t> order(found.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return nearerToSeed(dist[a], found[a], dist[b], found[b]); });
+    std::vector<VectorX> out;
+    for (std::size_t k : order) {
+      bool duplicate = false;
+      for (std::size_t j = 0; j < out.size() && !duplicate; ++j) duplicate = sameSolution(found[k], out[j]);
+      if (!duplicate) out.push_back(found[k]);
+    }
+    return out;
+  }
+
+  /// Fail fast: no configuration puts the flange farther than this from the shoulder.
+  bool beyondReach(const Isometry3& T_W_C) const {
+    const Vec3 p_B_F = (T_B_W * T_W_C * T_C_F).translation();
+    return (p_B_F - anchor_B).norm() > flange_reach_from_anchor_m + 1e-9;
+  }
+
+  /// IkSolver::Ur: the analytic model must be the URDF chain, or every IK answer would be wrong
+  /// without any sign of it. InputError naming the robot file and the key otherwise.
+  void checkAnalyticModel(const RobotConfig& cfg) const {
+    const std::string file = cfg.file.empty() ? cfg.urdf_file : cfg.file;
+    const int n = static_cast<int>(urdf.joint_names.size());
+    const bool all_revolute = std::all_of(urdf.revolute.begin(), urdf.revolute.end(), [](bool r) { return r; });
+    if (n != 6 || !all_revolute) {
+      throw InputError(file, "kinematics.ik",
+                       "ur needs a chain of 6 revolute joints; " + cfg.base_link + ".." + cfg.tip_link + " in " +
+                           cfg.urdf_file + " has " + std::to_string(n) + " movable joints" +
+                           (all_revolute ? "" : ", not all revolute"));
+    }
+    const KinematicsConfig& k = cfg.kinematics;
+    Rng rng(0x75726b696eULL);  // fixed: the check is a property of the files, not of a run
+    double worst = -1, worst_pos = 0, worst_rot = 0;
+    VectorX worst_q = VectorX::Zero(n);
+    for (int i = 0; i <= kModelCheckConfigurations; ++i) {
+      VectorX q = VectorX::Zero(n);
+      if (i > 0) {
+        for (int j = 0; j < n; ++j) q(j) = rng.uniform(urdf.lower(j), urdf.upper(j));
+      }
+      const Isometry3 T_an = k.T_base_dh0 * detail::urForward(k.dh, q) * k.T_dh6_tip;
+      const Isometry3 T_kdl = flange_B(q);
+      const double pos = (T_an.translation() - T_kdl.translation()).norm();
+      const double rot = rotationAngle(T_an.linear(), T_kdl.linear());
+      // NaN (a non-finite DH value set in code) must count as the worst error, not be skipped.
+      const double err = std::isnan(pos) || std::isnan(rot) ? std::numeric_limits<double>::infinity()
+                                                            : std::max(pos, rot);
+      if (err > worst) {
+        worst = err;
+        worst_pos = pos;
+        worst_rot = rot;
+        worst_q = q;
+      }
+    }
+    if (!(worst <= kModelAgreement)) {
+      std::ostringstream msg;
+      msg << "the analytic UR model (kinematics.dh with base_link_to_dh0 and dh6_to_tip) does not reproduce the "
+             "URDF chain "
+          << cfg.base_link << ".." << cfg.tip_link << " of " << cfg.urdf_file << ": flange off by "
+          << worst_pos << " m and " << worst_rot << " rad at q = " << formatJoints(worst_q)
+          << " (allowed 1e-9); check the DH values and signs against the URDF joint origins";
+      throw InputError(file, "kinematics.dh", msg.str());
+    }
   }
 
   void checkSize(const VectorX& q, const char* what) const {
@@ -224,9 +437,16 @@ RobotModel::RobotModel(const RobotConfig& config, const Isometry3& T_W_B) : impl
   m.config = config;
   m.T_W_B = T_W_B;
   m.T_B_W = T_W_B.inverse();
-  m.T_C_F = config.T_F_C.inverse();
   m.urdf = detail::parseUrdfChain(config.urdf_file, config.base_link, config.tip_link);
   const KDL::Chain& chain = m.urdf.chain;
+  m.ik_solver = config.kinematics.ik;
+  if (m.ik_solver == IkSolver::Ur) {
+    m.checkAnalyticModel(config);
+    m.dh = config.kinematics.dh;
+  }
+  m.T_W_D0 = T_W_B * config.kinematics.T_base_dh0;
+  m.T_D0_W = m.T_W_D0.inverse();
+  m.updateMount(config.T_F_C, config.kinematics.T_dh6_tip);
 
   // Links with shapes, in chain order, and the number of movable joints from the root to each.
   std::map<std::string, int> segment_of;
@@ -303,6 +523,7 @@ RobotModel::RobotModel(RobotModel&&) noexcept = default;
 RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
 
 int RobotModel::dof() const { return static_cast<int>(impl_->urdf.joint_names.size()); }
+IkSolver RobotModel::ikSolver() const { return impl_->ik_solver; }
 const std::vector<std::string>& RobotModel::jointNames() const { return impl_->urdf.joint_names; }
 const VectorX& RobotModel::lowerLimits() const { return impl_->urdf.lower; }
 const VectorX& RobotModel::upperLimits() const { return impl_->urdf.upper; }
@@ -325,44 +546,35 @@ Isometry3 RobotModel::flangePose(const VectorX& q) const {
 
 Isometry3 RobotModel::cameraPose(const VectorX& q) const { return flangePose(q) * impl_->config.T_F_C; }
 
+std::vector<VectorX> RobotModel::inverseKinematicsAll(const Isometry3& T_W_C, const VectorX& seed, Rng& rng,
+                                                      const IkOptions& options) const {
+  const Impl& m = *impl_;
+  m.checkSize(seed, "inverseKinematicsAll");
+  if (m.beyondReach(T_W_C)) return {};
+  if (m.ik_solver == IkSolver::Ur) {
+    std::array<detail::Joints6, 8> sol;
+    const int n = m.analyticSolutions(T_W_C, seed, options, 8, sol);
+    std::vector<VectorX> out;
+    out.reserve(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) out.emplace_back(sol[static_cast<std::size_t>(i)]);
+    return out;
+  }
+  return m.kdlSolutions(T_W_C, seed, rng, options, std::numeric_limits<int>::max(), *this);
+}
+
 std::optional<VectorX> RobotModel::inverseKinematics(const Isometry3& T_W_C, const VectorX& seed, Rng& rng,
                                                      const IkOptions& options) const {
   const Impl& m = *impl_;
   m.checkSize(seed, "inverseKinematics");
-  const Isometry3 T_B_F = m.T_B_W * T_W_C * m.T_C_F;
-  // Fail fast: no configuration puts the flange farther than this from the shoulder.
-  if ((T_B_F.translation() - m.anchor_B).norm() > m.flange_reach_from_anchor_m + 1e-9) return std::nullopt;
-
-  // Rotation weight ~ lever arm of the wrist; the stopping threshold is far below the tolerances
-  // because the result is verified by FK below and LMA converges quadratically near a solution.
-  Eigen::Matrix<double, 6, 1> L;
-  L << 1, 1, 1, 0.3, 0.3, 0.3;
-  KDL::ChainIkSolverPos_LMA solver(m.threadChain(), L, 1e-12, options.max_iterations, 1e-15);
-  const KDL::Frame goal = toKdl(T_B_F);
-  KDL::JntArray q_init(static_cast<unsigned>(dof())), q_out(static_cast<unsigned>(dof()));
-
-  std::optional<VectorX> best;
-  double best_distance = 0;
-  int found = 0;
-  for (int attempt = 0; attempt <= options.max_restarts; ++attempt) {
-    // Copy from an lvalue of the same size: moving a temporary in would hand our Eigen buffer to
-    // liborocos-kdl to free, and under ASan Eigen aligns our allocations by hand (not malloc'd).
-    const VectorX start = attempt == 0 ? seed : randomConfiguration(rng);
-    q_init.data = start;
-    solver.CartToJnt(q_init, goal, q_out);  // return code ignored: the FK check below decides
-    VectorX q = q_out.data;
-    if (!m.wrapIntoLimits(q, seed)) continue;
-    const Isometry3 T_W_C_q = cameraPose(q);
-    if ((T_W_C_q.translation() - T_W_C.translation()).norm() > options.position_tolerance_m) continue;
-    if (rotationAngle(T_W_C_q.linear(), T_W_C.linear()) > options.orientation_tolerance_rad) continue;
-    const double d = (q - seed).norm();
-    if (!best || d < best_distance) {
-      best = q;
-      best_distance = d;
-    }
-    if (++found >= std::max(1, options.solutions_to_compare)) break;
+  if (m.beyondReach(T_W_C)) return std::nullopt;
+  if (m.ik_solver == IkSolver::Ur) {
+    std::array<detail::Joints6, 8> sol;
+    if (m.analyticSolutions(T_W_C, seed, options, 1, sol) == 0) return std::nullopt;
+    return VectorX(sol[0]);
   }
-  return best;
+  std::vector<VectorX> found = m.kdlSolutions(T_W_C, seed, rng, options, std::max(1, options.solutions_to_compare), *this);
+  if (found.empty()) return std::nullopt;
+  return std::move(found.front());
 }
 
 std::vector<Isometry3> RobotModel::linkPoses(const VectorX& q) const {
@@ -389,7 +601,7 @@ const Isometry3& RobotModel::T_F_C() const { return impl_->config.T_F_C; }
 
 void RobotModel::setT_F_C(const Isometry3& T_F_C) {
   impl_->config.T_F_C = T_F_C;
-  impl_->T_C_F = T_F_C.inverse();
+  impl_->updateMount(T_F_C, impl_->config.kinematics.T_dh6_tip);
   impl_->reach_radius_m = impl_->anchor_B.norm() + impl_->flange_reach_from_anchor_m + T_F_C.translation().norm();
 }
 

@@ -1,1 +1,3 @@
-nbv_add_test(test_robot SOURCES test_robot.cpp DEPS nbv::robot)
+nbv_add_test(test_robot SOURCES test_robot.cpp test_ur_ik.cpp DEPS nbv::robot)
+# test_ur_ik.cpp checks the private analytic FK (libs/robot/src/ur_kinematics.hpp) directly.
+target_include_directories(test_robot PRIVATE ${PROJECT_SOURCE_DIR}/libs/robot/src)

@@ -75,6 +75,23 @@ RobotModel loadUr10e(const Isometry3& T_W_B = Isometry3::Identity()) {
   return RobotModel(loadRobotConfig(kRobotYaml), T_W_B);
 }
 
+/// The shipped arm on the numerical (KDL) solver instead of the analytic one.
+RobotModel loadUr10eKdl(const Isometry3& T_W_B = Isometry3::Identity()) {
+  RobotConfig cfg = loadRobotConfig(kRobotYaml);
+  cfg.kinematics = KinematicsConfig{};
+  return RobotModel(cfg, T_W_B);
+}
+
+/// The IK tests below hold for both solvers.
+std::vector<RobotModel> bothSolvers(const Isometry3& T_W_B = Isometry3::Identity()) {
+  std::vector<RobotModel> out;
+  out.push_back(loadUr10e(T_W_B));
+  out.push_back(loadUr10eKdl(T_W_B));
+  return out;
+}
+
+const char* solverName(const RobotModel& robot) { return robot.ikSolver() == IkSolver::Ur ? "ur" : "kdl"; }
+
 /// A scratch directory for broken robot descriptions.
 struct TempDir {
   fs::path path;
@@ -175,81 +192,91 @@ TEST(RobotModel, SetMountChangesCameraPose) {
 }
 
 TEST(RobotModel, IkRoundTripOnThousandRandomConfigurations) {
-  const RobotModel robot = loadUr10e();
-  Rng rng(3);
-  int failures = 0;
-  double worst_pos = 0, worst_rot = 0;
-  for (int i = 0; i < 1000; ++i) {
-    const VectorX q = robot.randomConfiguration(rng);
-    const VectorX seed = robot.randomConfiguration(rng);  // not q: IK must really search
-    const Isometry3 target = robot.cameraPose(q);
-    const std::optional<VectorX> sol = robot.inverseKinematics(target, seed, rng);
-    if (!sol) {
-      ++failures;
-      continue;
+  for (const RobotModel& robot : bothSolvers()) {
+    SCOPED_TRACE(solverName(robot));
+    Rng rng(3);
+    int failures = 0;
+    double worst_pos = 0, worst_rot = 0;
+    for (int i = 0; i < 1000; ++i) {
+      const VectorX q = robot.randomConfiguration(rng);
+      const VectorX seed = robot.randomConfiguration(rng);  // not q: IK must really search
+      const Isometry3 target = robot.cameraPose(q);
+      const std::optional<VectorX> sol = robot.inverseKinematics(target, seed, rng);
+      if (!sol) {
+        ++failures;
+        continue;
+      }
+      ASSERT_TRUE(robot.withinLimits(*sol)) << sol->transpose();
+      const Isometry3 achieved = robot.cameraPose(*sol);
+      worst_pos = std::max(worst_pos, positionError(achieved, target));
+      worst_rot = std::max(worst_rot, rotationError(achieved, target));
     }
-    ASSERT_TRUE(robot.withinLimits(*sol)) << sol->transpose();
-    const Isometry3 achieved = robot.cameraPose(*sol);
-    worst_pos = std::max(worst_pos, positionError(achieved, target));
-    worst_rot = std::max(worst_rot, rotationError(achieved, target));
+    EXPECT_EQ(failures, 0);
+    EXPECT_LT(worst_pos, 1e-6);
+    EXPECT_LT(worst_rot, 1e-6);
   }
-  EXPECT_EQ(failures, 0);
-  EXPECT_LT(worst_pos, 1e-6);
-  EXPECT_LT(worst_rot, 1e-6);
 }
 
 TEST(RobotModel, IkWithAPlacedBase) {
   Isometry3 T_W_B = Isometry3::Identity();
   T_W_B.linear() = Eigen::AngleAxisd(2.0, Vec3::UnitZ()).toRotationMatrix();
   T_W_B.translation() = Vec3(-0.5, 1.5, 0.2);
-  const RobotModel robot = loadUr10e(T_W_B);
-  Rng rng(30);
-  for (int i = 0; i < 100; ++i) {
-    const Isometry3 target = robot.cameraPose(robot.randomConfiguration(rng));
-    const auto sol = robot.inverseKinematics(target, VectorX::Zero(6), rng);
-    ASSERT_TRUE(sol);
-    EXPECT_LT(positionError(robot.cameraPose(*sol), target), 1e-6);
-    EXPECT_LT(rotationError(robot.cameraPose(*sol), target), 1e-6);
+  for (const RobotModel& robot : bothSolvers(T_W_B)) {
+    SCOPED_TRACE(solverName(robot));
+    Rng rng(30);
+    for (int i = 0; i < 100; ++i) {
+      const Isometry3 target = robot.cameraPose(robot.randomConfiguration(rng));
+      const auto sol = robot.inverseKinematics(target, VectorX::Zero(6), rng);
+      ASSERT_TRUE(sol);
+      EXPECT_LT(positionError(robot.cameraPose(*sol), target), 1e-6);
+      EXPECT_LT(rotationError(robot.cameraPose(*sol), target), 1e-6);
+    }
   }
 }
 
 TEST(RobotModel, IkSolvesNearlyStretchedArms) {
   // The fail-fast reach bound must not reject poses of the (almost) fully stretched arm.
-  const RobotModel robot = loadUr10e();
-  Rng rng(31);
-  int failures = 0;
-  for (int i = 0; i < 200; ++i) {
-    VectorX q = robot.randomConfiguration(rng);
-    q(2) = rng.uniform(-0.05, 0.05);
-    if (!robot.inverseKinematics(robot.cameraPose(q), robot.randomConfiguration(rng), rng)) ++failures;
+  for (const RobotModel& robot : bothSolvers()) {
+    SCOPED_TRACE(solverName(robot));
+    Rng rng(31);
+    int failures = 0;
+    for (int i = 0; i < 200; ++i) {
+      VectorX q = robot.randomConfiguration(rng);
+      q(2) = rng.uniform(-0.05, 0.05);
+      if (!robot.inverseKinematics(robot.cameraPose(q), robot.randomConfiguration(rng), rng)) ++failures;
+    }
+    EXPECT_EQ(failures, 0);
   }
-  EXPECT_EQ(failures, 0);
 }
 
 TEST(RobotModel, IkPrefersTheSeedBranch) {
-  const RobotModel robot = loadUr10e();
-  Rng rng(4);
-  const VectorX q = (VectorX(6) << 0.3, -1.2, 1.4, -1.0, -1.5, 0.2).finished();
-  const VectorX near = q + VectorX::Constant(6, 0.05);
-  const std::optional<VectorX> sol = robot.inverseKinematics(robot.cameraPose(q), near, rng);
-  ASSERT_TRUE(sol);
-  EXPECT_LT((*sol - q).norm(), 1e-6);  // a nearby seed converges to the nearby branch
+  for (const RobotModel& robot : bothSolvers()) {
+    SCOPED_TRACE(solverName(robot));
+    Rng rng(4);
+    const VectorX q = (VectorX(6) << 0.3, -1.2, 1.4, -1.0, -1.5, 0.2).finished();
+    const VectorX near = q + VectorX::Constant(6, 0.05);
+    const std::optional<VectorX> sol = robot.inverseKinematics(robot.cameraPose(q), near, rng);
+    ASSERT_TRUE(sol);
+    EXPECT_LT((*sol - q).norm(), 1e-6);  // a nearby seed gives the nearby branch
+  }
 }
 
 TEST(RobotModel, IkRefusesUnreachablePoseQuickly) {
-  const RobotModel robot = loadUr10e();
-  Rng rng(5);
-  Isometry3 far = Isometry3::Identity();
-  far.translation() = Vec3(3.0, 0.0, 0.5);
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::optional<VectorX> sol = robot.inverseKinematics(far, VectorX::Zero(6), rng);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_FALSE(sol);
-  EXPECT_LT(ms, 5.0);
-  // Within the bound but still out of reach (1.5 m from the shoulder): a clear failure, too.
-  Isometry3 edge = Isometry3::Identity();
-  edge.translation() = Vec3(1.5, 0.0, 0.2);
-  EXPECT_FALSE(robot.inverseKinematics(edge, VectorX::Zero(6), rng));
+  for (const RobotModel& robot : bothSolvers()) {
+    SCOPED_TRACE(solverName(robot));
+    Rng rng(5);
+    Isometry3 far = Isometry3::Identity();
+    far.translation() = Vec3(3.0, 0.0, 0.5);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::optional<VectorX> sol = robot.inverseKinematics(far, VectorX::Zero(6), rng);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_FALSE(sol);
+    EXPECT_LT(ms, 5.0);
+    // Within the bound but still out of reach (1.5 m from the shoulder): a clear failure, too.
+    Isometry3 edge = Isometry3::Identity();
+    edge.translation() = Vec3(1.5, 0.0, 0.2);
+    EXPECT_FALSE(robot.inverseKinematics(edge, VectorX::Zero(6), rng));
+  }
 }
 
 TEST(RobotModel, ReachRadiusBoundsTheCamera) {
@@ -289,41 +316,45 @@ TEST(RobotModel, IkRespectsNarrowJointLimits) {
 }
 
 TEST(RobotModel, IkIsDeterministicForTheSameSeed) {
-  const RobotModel robot = loadUr10e();
-  Rng targets(8);
-  IkOptions opt;
-  opt.solutions_to_compare = 3;  // exercises several random restarts
-  for (int i = 0; i < 50; ++i) {
-    const Isometry3 target = robot.cameraPose(robot.randomConfiguration(targets));
-    const VectorX seed = robot.randomConfiguration(targets);
-    Rng a(100 + i), b(100 + i);
-    const auto sa = robot.inverseKinematics(target, seed, a, opt);
-    const auto sb = robot.inverseKinematics(target, seed, b, opt);
-    ASSERT_EQ(sa.has_value(), sb.has_value());
-    if (sa) {
-      ASSERT_EQ(*sa, *sb);  // bitwise identical
+  for (const RobotModel& robot : bothSolvers()) {
+    SCOPED_TRACE(solverName(robot));
+    Rng targets(8);
+    IkOptions opt;
+    opt.solutions_to_compare = 3;  // exercises several random restarts
+    for (int i = 0; i < 50; ++i) {
+      const Isometry3 target = robot.cameraPose(robot.randomConfiguration(targets));
+      const VectorX seed = robot.randomConfiguration(targets);
+      Rng a(100 + i), b(100 + i);
+      const auto sa = robot.inverseKinematics(target, seed, a, opt);
+      const auto sb = robot.inverseKinematics(target, seed, b, opt);
+      ASSERT_EQ(sa.has_value(), sb.has_value());
+      if (sa) {
+        ASSERT_EQ(*sa, *sb);  // bitwise identical
+      }
     }
   }
 }
 
 TEST(RobotModel, ParallelIkMatchesSerial) {
-  const RobotModel robot = loadUr10e();
-  Rng gen(9);
-  const int n = 200;
-  std::vector<Isometry3> targets;
-  for (int i = 0; i < n; ++i) targets.push_back(robot.cameraPose(robot.randomConfiguration(gen)));
-  const Rng base(10);
-  auto solve = [&](std::size_t i) {
-    Rng rng = base.fork(i);
-    return robot.inverseKinematics(targets[i], VectorX::Zero(6), rng);
-  };
-  std::vector<std::optional<VectorX>> serial(n), parallel(n);
-  for (int i = 0; i < n; ++i) serial[i] = solve(i);
-  parallelFor(n, 4, [&](std::size_t i) { parallel[i] = solve(i); });
-  for (int i = 0; i < n; ++i) {
-    ASSERT_EQ(serial[i].has_value(), parallel[i].has_value()) << i;
-    if (serial[i]) {
-      ASSERT_EQ(*serial[i], *parallel[i]) << i;
+  for (const RobotModel& robot : bothSolvers()) {
+    SCOPED_TRACE(solverName(robot));
+    Rng gen(9);
+    const int n = 200;
+    std::vector<Isometry3> targets;
+    for (int i = 0; i < n; ++i) targets.push_back(robot.cameraPose(robot.randomConfiguration(gen)));
+    const Rng base(10);
+    auto solve = [&](std::size_t i) {
+      Rng rng = base.fork(i);
+      return robot.inverseKinematics(targets[i], VectorX::Zero(6), rng);
+    };
+    std::vector<std::optional<VectorX>> serial(n), parallel(n);
+    for (int i = 0; i < n; ++i) serial[i] = solve(i);
+    parallelFor(n, 4, [&](std::size_t i) { parallel[i] = solve(i); });
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(serial[i].has_value(), parallel[i].has_value()) << i;
+      if (serial[i]) {
+        ASSERT_EQ(*serial[i], *parallel[i]) << i;
+      }
     }
   }
 }

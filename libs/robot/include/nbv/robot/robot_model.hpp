@@ -26,41 +26,70 @@ struct CollisionShape {
   Vec3 size_m = Vec3::Zero();    ///< box: full extents
 };
 
-/// Inverse-kinematics options: seeded restarts from random configurations.
+/// Inverse-kinematics options. The tolerances apply to every solver; the restart and iteration
+/// fields only to the numerical (KDL) solver — the analytic UR solver always enumerates every branch.
 struct IkOptions {
   int max_restarts = 30;
   double position_tolerance_m = 1e-6;
   double orientation_tolerance_rad = 1e-6;
   int max_iterations = 500;
-  /// Keep restarting until this many solutions are found (or restarts run out) and return the one
-  /// closest to the seed; 1 = return the first verified solution (fastest).
+  /// KDL only, inverseKinematics() only: keep restarting until this many solutions are found (or
+  /// restarts run out) and return the one closest to the seed; 1 = the first verified solution
+  /// (fastest). inverseKinematicsAll() always runs every restart.
   int solutions_to_compare = 1;
 };
 
-/// Robot description file (robots/<name>.yaml): the URDF, the chain's base and tip links, and the
-/// hand-eye transform T_flange_camera.
+/// Which inverse-kinematics solver a RobotModel uses (robot YAML `kinematics.ik`).
+enum class IkSolver {
+  Kdl,  ///< numerical: KDL Levenberg-Marquardt from the seed plus random restarts (any serial arm)
+  Ur,   ///< closed form for UR-type arms (6R, shoulder offset, three parallel axes), all 8 branches
+};
+
+/// Standard-DH lengths of a UR-type arm, `T_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)` with
+/// alpha = (pi/2, 0, 0, pi/2, -pi/2, 0) and a1 = d2 = d3 = a4 = a5 = a6 = 0 (metres).
+struct UrDhParameters {
+  double d1 = 0, a2 = 0, a3 = 0, d4 = 0, d5 = 0, d6 = 0;
+};
+
+/// Robot YAML `kinematics:` section. For `Ur`, the analytic model is
+/// T_base_tip(q) = T_base_dh0 * DH(q) * T_dh6_tip; RobotModel checks it against the URDF chain.
+struct KinematicsConfig {
+  IkSolver ik = IkSolver::Kdl;
+  UrDhParameters dh;                             ///< used by IkSolver::Ur
+  Isometry3 T_base_dh0 = Isometry3::Identity();  ///< DH frame 0 in base_link
+  Isometry3 T_dh6_tip = Isometry3::Identity();   ///< tip_link in DH frame 6
+};
+
+/// Robot description file (robots/<name>.yaml): the URDF, the chain's base and tip links, the
+/// hand-eye transform T_flange_camera and the IK solver.
 struct RobotConfig {
+  std::string file;            ///< the YAML it was loaded from (error messages); empty when built in code
   std::string urdf_file;       ///< absolute after loading
   std::string base_link = "base_link";
   std::string tip_link = "tool0";
   Isometry3 T_F_C = Isometry3::Identity();  ///< camera optical frame in flange frame
+  KinematicsConfig kinematics;
 };
 
 /// Loads a robot description YAML; paths inside it are relative to the file. InputError on bad input.
 RobotConfig loadRobotConfig(const std::string& file);
 
 /// Kinematics of one arm placed in the world. Thread safety: all const members may be called
-/// concurrently (each call uses its own KDL solver instance).
+/// concurrently (each call uses its own KDL solver instance; the analytic IK has no state).
 class RobotModel {
  public:
   /// Builds the chain base_link..tip_link from the URDF. InputError naming file and link when the
-  /// URDF cannot be parsed or the links do not form a chain.
+  /// URDF cannot be parsed or the links do not form a chain. With `kinematics.ik: ur`, the analytic
+  /// FK must reproduce the URDF chain's FK on a few hundred random configurations (1e-9 m / rad);
+  /// otherwise InputError naming the robot YAML and `kinematics.dh`.
   RobotModel(const RobotConfig& config, const Isometry3& T_W_B);
   ~RobotModel();
   RobotModel(RobotModel&&) noexcept;
   RobotModel& operator=(RobotModel&&) noexcept;
 
   int dof() const;
+  /// The solver behind inverseKinematics() / inverseKinematicsAll().
+  IkSolver ikSolver() const;
   const std::vector<std::string>& jointNames() const;
   const VectorX& lowerLimits() const;
   const VectorX& upperLimits() const;
@@ -73,13 +102,22 @@ class RobotModel {
   /// Camera optical frame in the world: T_W_B * FK(q) * T_F_C.
   Isometry3 cameraPose(const VectorX& q) const;
 
-  /// Joint vector placing the camera optical frame exactly at T_W_C (within IkOptions tolerances)
-  /// and within limits; nullopt when no solution was found. Tries `seed` first, then random
-  /// restarts drawn from rng (KDL Levenberg-Marquardt). Every candidate has its revolute joints
-  /// moved by multiples of 2*pi to the value nearest the seed inside the limits and is verified by
-  /// FK before it counts. Among the solutions found (IkOptions::solutions_to_compare), the one
-  /// closest to seed is returned. Targets whose flange lies beyond the arm's reach from the
-  /// shoulder are rejected before any solver runs. Same (target, seed, rng state), same answer.
+  /// Every IK solution for the camera pose T_W_C within the joint limits, each verified by FK
+  /// (IkOptions tolerances), duplicates removed, each revolute joint moved by multiples of 2*pi to
+  /// the equivalent nearest the seed within limits, sorted by Euclidean (L2) joint-space distance
+  /// to `seed` (nearest first; ties broken by lexicographic joint order).
+  /// UR arms: all analytic branches (up to 8; at a singularity the free joint is taken from the
+  /// seed); rng is not used. KDL arms: the distinct solutions found from the seed and from every
+  /// one of IkOptions::max_restarts random restarts drawn from rng. Empty when unreachable (targets
+  /// whose flange lies beyond the arm's reach are rejected before any solver runs). Same (target,
+  /// seed, rng state), same answer.
+  std::vector<VectorX> inverseKinematicsAll(const Isometry3& T_W_C, const VectorX& seed, Rng& rng,
+                                            const IkOptions& options = {}) const;
+
+  /// The IK solution nearest to `seed` (L2 joint distance), nullopt when none was found: for UR
+  /// arms exactly inverseKinematicsAll(...).front(), i.e. the nearest over all branches. For KDL
+  /// arms the restarts stop after IkOptions::solutions_to_compare verified solutions (default 1)
+  /// and the nearest of those is returned. Same (target, seed, rng state), same answer.
   std::optional<VectorX> inverseKinematics(const Isometry3& T_W_C, const VectorX& seed, Rng& rng,
                                            const IkOptions& options = {}) const;
 
