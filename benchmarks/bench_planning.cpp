@@ -6,12 +6,20 @@
 //   BM_BuildChecker/<backend>   snapshot of the map taken once per plan
 //   BM_Plan/<backend>/<goal>    MotionPlanner::plan from the start pose; goal 0 = a typical move
 //                               between views (camera moved > 0.3 m), 1 = a far one (> 0.8 m)
+//   BM_PathQuality/<variant>    path length vs compute on seeded start/goal pairs (docs/PLANNING.md,
+//                               "Path length"): joint and camera path length and plan time of each
+//                               variant in kVariants; counters over the pairs whose straight segment
+//                               is blocked. The first one run prints the per-plan table and the
+//                               summaries (blocked and free pairs) to stderr.
 // The fixture prints the map's voxel counts and the fast/FCL agreement on the benchmark's
 // configurations.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
+#include <string>
 
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/planning/collision_checker.hpp"
@@ -173,6 +181,193 @@ void BM_Plan(benchmark::State& state) {
   state.counters["interpolated_states"] = static_cast<double>(states) / static_cast<double>(state.iterations());
 }
 
+// ---- Path length: today's RRT-Connect + simplifyMax vs direct + shortcut to convergence vs the
+// asymptotically optimal planners given the same compute (docs/PLANNING.md, "Path length").
+
+/// Camera optical-centre path length (m) and joint-space L2 length (rad) of a dense path.
+struct PathLengths {
+  double joint_rad = 0, camera_m = 0;
+};
+PathLengths pathLengths(const robot::RobotModel& robot, const std::vector<VectorX>& qs) {
+  PathLengths l;
+  for (std::size_t i = 1; i < qs.size(); ++i) {
+    l.joint_rad += (qs[i] - qs[i - 1]).norm();
+    l.camera_m += (robot.cameraPose(qs[i]).translation() - robot.cameraPose(qs[i - 1]).translation()).norm();
+  }
+  return l;
+}
+
+struct Variant {
+  const char* name;
+  const char* planner;
+  bool try_direct;
+  int rounds;        // shortcut_rounds_max; -1 = simplify off (the planner's raw path)
+  double tolerance;  // shortcut_tolerance
+  double time_s;     // time_limit_s; 0 = the time (b) took on the same pair and seed
+};
+const Variant kVariants[] = {
+    {"(a) rrt_connect + simplifyMax (before)", "rrt_connect", false, 0, 0.005, 3.0},
+    {"(b) direct + rrt_connect + shortcut (default)", "rrt_connect", true, 20, 0.005, 3.0},
+    {"(b') as (b), 100 rounds, tolerance 0", "rrt_connect", true, 100, 0, 3.0},
+    {"(c) rrt_star, time of (b)", "rrt_star", true, -1, 0.005, 0},
+    {"(c) bit_star, time of (b)", "bit_star", true, -1, 0.005, 0},
+    {"(c) rrt_star, 1 s", "rrt_star", true, -1, 0.005, 1.0},
+    {"(c) bit_star, 1 s", "bit_star", true, -1, 0.005, 1.0},
+    {"(d) bit_star, time of (b), + shortcut", "bit_star", true, 20, 0.005, 0},
+};
+constexpr std::size_t kNumVariants = std::size(kVariants);
+constexpr std::size_t kVariantB = 1;
+constexpr int kBlockedPairs = 12, kFreePairs = 6, kSeeds = 3;
+
+struct PlanOutcome {
+  bool ok = false;
+  PathLengths len;
+  double time_s = 0;
+  int rounds = 0;
+};
+
+struct PathQuality {
+  std::vector<std::pair<VectorX, VectorX>> pairs;  // kBlockedPairs blocked ones, then kFreePairs free ones
+  std::vector<double> straight_camera_m;
+  std::vector<std::vector<PlanOutcome>> results;  // [variant][pair * kSeeds + seed]
+  bool b_reproducible = true;
+};
+
+void printSummary(const PathQuality& pq, std::size_t first_pair, std::size_t end_pair, const char* title) {
+  std::fprintf(stderr, "\n%s: %zu pairs x %d seeds\n", title, end_pair - first_pair, kSeeds);
+  std::fprintf(stderr,
+               "| variant | solved | joint rad | camera m | camera / straight | joint / (b) | camera / (b) | time ms "
+               "(mean) | time ms (max) |\n|---|---|---|---|---|---|---|---|---|\n");
+  const auto& rb = pq.results[kVariantB];
+  for (std::size_t v = 0; v < kNumVariants; ++v) {
+    double j = 0, cm = 0, ratio = 0, t = 0, tmax = 0, jb = 0, cb = 0;
+    int solved = 0, both = 0, total = 0;
+    for (std::size_t i = first_pair * kSeeds; i < end_pair * kSeeds; ++i) {
+      const PlanOutcome& r = pq.results[v][i];
+      ++total;
+      t += r.time_s;
+      tmax = std::max(tmax, r.time_s);
+      if (!r.ok) continue;
+      ++solved;
+      j += r.len.joint_rad;
+      cm += r.len.camera_m;
+      ratio += r.len.camera_m / pq.straight_camera_m[i / kSeeds];
+      if (rb[i].ok) {  // paired with (b): same pair and seed, both solved
+        ++both;
+        jb += r.len.joint_rad / rb[i].len.joint_rad;
+        cb += r.len.camera_m / rb[i].len.camera_m;
+      }
+    }
+    const double ns = std::max(1, solved), nb = std::max(1, both);
+    std::fprintf(stderr, "| %s | %d/%d | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f |\n", kVariants[v].name, solved,
+                 total, j / ns, cm / ns, ratio / ns, jb / nb, cb / nb, 1e3 * t / std::max(1, total), 1e3 * tmax);
+  }
+}
+
+/// Start/goal pairs near the start pose (the arm in front of the shelf, where the views are), both
+/// valid, the camera 0.3-1.0 m apart; first kBlockedPairs whose straight joint segment is blocked
+/// (the planner and the shortcutting decide the path), then kFreePairs whose segment is free.
+/// Seeded: the same set on every run. Each pair is planned with kSeeds seeds by every variant.
+PathQuality& pathQuality() {
+  static PathQuality q = [] {
+    Fixture& f = fixture();
+    PathQuality pq;
+    const planning::PlannerConfig defaults;
+    const planning::CollisionChecker checker(*f.robot, *f.map, defaults.collision);
+    std::vector<std::pair<VectorX, VectorX>> free_pairs;
+    std::vector<double> free_d;
+    Rng rng(7);
+    int tried = 0;
+    while ((static_cast<int>(pq.pairs.size()) < kBlockedPairs || static_cast<int>(free_pairs.size()) < kFreePairs) &&
+           tried < 200000) {
+      ++tried;
+      VectorX a = f.start, b = f.start;
+      for (int j = 0; j < f.robot->dof(); ++j) {
+        a[j] += rng.uniform(-0.8, 0.8);
+        b[j] += rng.uniform(-0.8, 0.8);
+      }
+      if (!checker.isValid(a) || !checker.isValid(b)) continue;
+      const double d = (f.robot->cameraPose(a).translation() - f.robot->cameraPose(b).translation()).norm();
+      if (d < 0.3 || d > 1.0) continue;
+      bool blocked = false;
+      const int n = static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / defaults.interpolation_step_rad));
+      for (int k = 1; k < n && !blocked; ++k) blocked = !checker.isValid(a + (static_cast<double>(k) / n) * (b - a));
+      if (blocked && static_cast<int>(pq.pairs.size()) < kBlockedPairs) {
+        pq.pairs.emplace_back(a, b);
+        pq.straight_camera_m.push_back(d);
+      } else if (!blocked && static_cast<int>(free_pairs.size()) < kFreePairs) {
+        free_pairs.emplace_back(a, b);
+        free_d.push_back(d);
+      }
+    }
+    pq.pairs.insert(pq.pairs.end(), free_pairs.begin(), free_pairs.end());
+    pq.straight_camera_m.insert(pq.straight_camera_m.end(), free_d.begin(), free_d.end());
+    pq.results.assign(kNumVariants, std::vector<PlanOutcome>(pq.pairs.size() * kSeeds));
+    std::fprintf(stderr, "\npath quality: %zu pairs (%d tried)\n", pq.pairs.size(), tried);
+    std::fprintf(stderr,
+                 "| pair.seed | straight camera m | variant | ok | joint rad | camera m | time ms | rounds |\n");
+    for (std::size_t p = 0; p < pq.pairs.size(); ++p)
+      for (int s = 0; s < kSeeds; ++s)
+        for (std::size_t v = 0; v < kNumVariants; ++v) {
+          const Variant& var = kVariants[v];
+          const std::size_t i = p * kSeeds + static_cast<std::size_t>(s);
+          planning::PlannerConfig c;
+          c.planner = var.planner;
+          c.try_direct = var.try_direct;
+          c.simplify = var.rounds >= 0;
+          c.shortcut_rounds_max = std::max(var.rounds, 0);
+          c.shortcut_tolerance = var.tolerance;
+          c.time_limit_s = var.time_s > 0 ? var.time_s : std::max(1e-3, pq.results[kVariantB][i].time_s);
+          const planning::MotionPlanner planner(*f.robot, c);
+          const std::uint64_t seed = 100 + static_cast<std::uint64_t>(s);
+          const planning::PlanResult r = planner.plan(checker, pq.pairs[p].first, pq.pairs[p].second, seed);
+          PlanOutcome& out = pq.results[v][i];
+          out.ok = r.ok();
+          out.time_s = r.planning_time_s;
+          out.rounds = r.shortcut_rounds;
+          if (r.ok()) out.len = pathLengths(*f.robot, r.interpolated);
+          if (v == kVariantB) {
+            const planning::PlanResult again = planner.plan(checker, pq.pairs[p].first, pq.pairs[p].second, seed);
+            pq.b_reproducible = pq.b_reproducible && again.waypoints == r.waypoints;
+          }
+          std::fprintf(stderr, "| %zu.%d | %.2f | %s | %d | %.2f | %.2f | %.1f | %d |%s\n", p, s,
+                       pq.straight_camera_m[p], var.name, out.ok, out.len.joint_rad, out.len.camera_m,
+                       1e3 * out.time_s, out.rounds,
+                       r.ok() ? "" : (" " + std::string(planning::toString(r.status)) + ": " + r.message).c_str());
+        }
+    printSummary(pq, 0, kBlockedPairs, "straight segment blocked");
+    printSummary(pq, kBlockedPairs, pq.pairs.size(), "straight segment free");
+    std::fprintf(stderr, "(b) same seed, same path: %s\n", pq.b_reproducible ? "yes" : "NO");
+    return pq;
+  }();
+  return q;
+}
+
+/// Counters over the blocked pairs; the tables are on stderr.
+void BM_PathQuality(benchmark::State& state) {
+  PathQuality& pq = pathQuality();
+  const auto v = static_cast<std::size_t>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(pq.results[v].size());
+  double j = 0, cm = 0, t = 0;
+  int ok = 0;
+  const std::size_t n = static_cast<std::size_t>(kBlockedPairs) * kSeeds;
+  for (std::size_t i = 0; i < n; ++i) {
+    const PlanOutcome& r = pq.results[v][i];
+    ok += r.ok;
+    t += r.time_s;
+    if (r.ok) {
+      j += r.len.joint_rad;
+      cm += r.len.camera_m;
+    }
+  }
+  state.SetLabel(kVariants[v].name);
+  state.counters["success_rate"] = ok / static_cast<double>(n);
+  state.counters["joint_rad"] = j / std::max(1, ok);
+  state.counters["camera_m"] = cm / std::max(1, ok);
+  state.counters["plan_ms"] = 1e3 * t / static_cast<double>(n);
+  state.counters["reproducible"] = pq.b_reproducible;
+}
+
 }  // namespace
 
 BENCHMARK(BM_IsValid)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kNanosecond);
@@ -180,4 +375,5 @@ BENCHMARK(BM_MapCollides)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kNanos
 BENCHMARK(BM_LinkPoses)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_BuildChecker)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Plan)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(20);
+BENCHMARK(BM_PathQuality)->DenseRange(0, static_cast<int>(kNumVariants) - 1)->Iterations(1);
 BENCHMARK_MAIN();

@@ -7,16 +7,22 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/samplers/InformedStateSampler.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -41,11 +47,22 @@ void PlannerConfig::validate(const std::string& where) const {
     bad("validity_resolution", validity_resolution, "must be in (0, 1]");
   if (!(interpolation_step_rad > 0) || !std::isfinite(interpolation_step_rad))
     bad("interpolation_step_rad", interpolation_step_rad, "must be > 0");
+  if (planner != "rrt_connect" && planner != "rrt_star" && planner != "bit_star")
+    throw InputError(where, "planner",
+                     "must be \"rrt_connect\", \"rrt_star\" or \"bit_star\", got \"" + planner + "\"");
+  if (shortcut_rounds_max < 0) bad("shortcut_rounds_max", shortcut_rounds_max, "must be >= 0 (0 = one simplifyMax)");
+  if (!(shortcut_tolerance >= 0 && shortcut_tolerance < 1))
+    bad("shortcut_tolerance", shortcut_tolerance, "must be in [0, 1)");
+  if (!(shortcut_time_limit_s > 0) || !std::isfinite(shortcut_time_limit_s))
+    bad("shortcut_time_limit_s", shortcut_time_limit_s, "must be > 0");
+  camera_line.validate(where);
   collision.validate(where);
 }
 
 PlannerConfig loadPlannerConfig(const YamlReader& r) {
   r.rejectUnknownKeys({"time_limit_s", "range_rad", "validity_resolution", "interpolation_step_rad", "simplify",
+                       "planner", "try_direct", "shortcut_rounds_max", "shortcut_tolerance", "shortcut_time_limit_s",
+                       "camera_line", "camera_line_step_m", "camera_line_step_rad", "camera_line_max_joint_step_rad",
                        "padding_m", "unknown_is_obstacle", "backend", "self_padding_m", "mounting_plane"});
   PlannerConfig c;
   c.time_limit_s = r.get("time_limit_s", c.time_limit_s);
@@ -53,6 +70,15 @@ PlannerConfig loadPlannerConfig(const YamlReader& r) {
   c.validity_resolution = r.get("validity_resolution", c.validity_resolution);
   c.interpolation_step_rad = r.get("interpolation_step_rad", c.interpolation_step_rad);
   c.simplify = r.get("simplify", c.simplify);
+  c.planner = r.get("planner", c.planner);
+  c.try_direct = r.get("try_direct", c.try_direct);
+  c.shortcut_rounds_max = r.get("shortcut_rounds_max", c.shortcut_rounds_max);
+  c.shortcut_tolerance = r.get("shortcut_tolerance", c.shortcut_tolerance);
+  c.shortcut_time_limit_s = r.get("shortcut_time_limit_s", c.shortcut_time_limit_s);
+  c.camera_line.enabled = r.get("camera_line", c.camera_line.enabled);
+  c.camera_line.step_m = r.get("camera_line_step_m", c.camera_line.step_m);
+  c.camera_line.step_rad = r.get("camera_line_step_rad", c.camera_line.step_rad);
+  c.camera_line.max_joint_step_rad = r.get("camera_line_max_joint_step_rad", c.camera_line.max_joint_step_rad);
   c.collision.padding_m = r.get("padding_m", c.collision.padding_m);
   c.collision.unknown_is_obstacle = r.get("unknown_is_obstacle", c.collision.unknown_is_obstacle);
   c.collision.backend = r.get("backend", c.collision.backend);
@@ -138,11 +164,124 @@ class SeededRRTConnect : public og::RRTConnect {
     rng_.setLocalSeed(seed);
   }
 };
+class SeededRRTstar : public og::RRTstar {
+ public:
+  SeededRRTstar(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) : og::RRTstar(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
 class SeededPathSimplifier : public og::PathSimplifier {
  public:
   SeededPathSimplifier(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) : og::PathSimplifier(si) {
     rng_.setLocalSeed(seed);
   }
+};
+
+/// Uniform samples of the informed set of the path-length objective: the joint-space states x with
+/// |x - start| + |goal - x| below the cost bound (a prolate hyperspheroid), within the joint box.
+/// Replaces OMPL's PathLengthDirectInfSampler, whose ProlateHyperspheroid runs Eigen template code
+/// that this process resolves to another library's instantiation (liborocos-kdl's, linked for the
+/// robot model, is loaded first): with the system packages here that crashed BIT*'s setup. OMPL's
+/// rejection sampler instead does not return in time once the set is small (BIT* draws a whole
+/// batch without looking at the clock: 16 s for a 1 s limit in the measurement).
+class EllipsoidInfSampler : public ob::InformedSampler {
+ public:
+  EllipsoidInfSampler(const ob::ProblemDefinitionPtr& pdef, unsigned max_calls, Rng rng)
+      : ob::InformedSampler(pdef, max_calls), rng_(std::move(rng)) {
+    base_ = space_->allocStateSampler();
+    const auto n = static_cast<Eigen::Index>(space_->getDimension());
+    const auto* rv = space_->as<ob::RealVectorStateSpace>();
+    start_ = Eigen::Map<const VectorX>(pdef->getStartState(0)->as<ob::RealVectorStateSpace::StateType>()->values, n);
+    goal_ = Eigen::Map<const VectorX>(
+        pdef->getGoal()->as<ob::GoalState>()->getState()->as<ob::RealVectorStateSpace::StateType>()->values, n);
+    low_ = Eigen::Map<const VectorX>(rv->getBounds().low.data(), n);
+    high_ = Eigen::Map<const VectorX>(rv->getBounds().high.data(), n);
+    box_measure_ = (high_ - low_).prod();
+    d_min_ = (goal_ - start_).norm();
+    centre_ = 0.5 * (start_ + goal_);
+    // Orthonormal basis whose first axis is start -> goal: the Householder reflection taking e1 there.
+    basis_ = Eigen::MatrixXd::Identity(n, n);
+    if (d_min_ > 0) {
+      VectorX v = (goal_ - start_) / d_min_;
+      v[0] -= 1;
+      if (v.squaredNorm() > 1e-24) basis_ -= 2 * v * v.transpose() / v.squaredNorm();
+    }
+    unit_ball_ = std::pow(M_PI, 0.5 * static_cast<double>(n)) / std::tgamma(0.5 * static_cast<double>(n) + 1);
+  }
+
+  bool sampleUniform(ob::State* s, const ob::Cost& max_cost) override {
+    return sampleUniform(s, ob::Cost(0), max_cost);
+  }
+
+  bool sampleUniform(ob::State* s, const ob::Cost& min_cost, const ob::Cost& max_cost) override {
+    const double cmax = max_cost.value(), cmin = min_cost.value();
+    // Draw from the smaller of ellipsoid and box, reject by the other (as OMPL's direct sampler).
+    const bool from_ellipsoid = std::isfinite(cmax) && ellipsoidMeasure(cmax) < box_measure_;
+    double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    const auto n = start_.size();
+    const unsigned tries = cmax > d_min_ ? std::min(numIters_, kMaxTries) : 0;  // else the set is empty
+    for (unsigned i = 0; i < tries; ++i) {
+      if (from_ellipsoid) {
+        VectorX x(n);
+        for (Eigen::Index j = 0; j < n; ++j) x[j] = rng_.normal(0, 1);
+        x *= std::pow(rng_.uniform(), 1.0 / static_cast<double>(n)) / x.norm();
+        const double a = 0.5 * cmax, b = 0.5 * std::sqrt(std::max(0.0, cmax * cmax - d_min_ * d_min_));
+        x[0] *= a;
+        x.tail(n - 1) *= b;
+        const VectorX y = centre_ + basis_ * x;
+        if ((y.array() < low_.array()).any() || (y.array() > high_.array()).any()) continue;
+        std::copy(y.data(), y.data() + n, v);
+      } else {
+        base_->sampleUniform(s);
+      }
+      const double c = heuristic(v);
+      if (c < cmax && c >= cmin) return true;
+    }
+    // BIT* ignores the return value and uses the state: leave a uniform one in the box (it cannot
+    // improve the solution, and BIT* prunes it).
+    base_->sampleUniform(s);
+    return false;
+  }
+
+  bool hasInformedMeasure() const override { return true; }
+  double getInformedMeasure(const ob::Cost& cost) const override {
+    return std::isfinite(cost.value()) ? std::min(box_measure_, ellipsoidMeasure(cost.value())) : box_measure_;
+  }
+
+ private:
+  /// Bounds the time of a draw, since BIT* does not look at the clock during a batch. Direct
+  /// sampling accepts most draws, so 1000 failures in a row practically never happen.
+  static constexpr unsigned kMaxTries = 1000;
+  double heuristic(const double* v) const {
+    const Eigen::Map<const VectorX> x(v, start_.size());
+    return (x - start_).norm() + (goal_ - x).norm();
+  }
+  double ellipsoidMeasure(double c) const {
+    if (c <= d_min_) return 0;
+    const double b = 0.5 * std::sqrt(c * c - d_min_ * d_min_);
+    return unit_ball_ * 0.5 * c * std::pow(b, static_cast<double>(start_.size() - 1));
+  }
+
+  Rng rng_;
+  ob::StateSamplerPtr base_;
+  VectorX start_, goal_, low_, high_, centre_;
+  Eigen::MatrixXd basis_;
+  double box_measure_ = 0, d_min_ = 0, unit_ball_ = 0;
+};
+
+/// Joint-space L2 path length with the informed sampler above, its draws seeded from the plan.
+class PathLengthObjective : public ob::PathLengthOptimizationObjective {
+ public:
+  PathLengthObjective(const ob::SpaceInformationPtr& si, Rng rng)
+      : ob::PathLengthOptimizationObjective(si), rng_(std::move(rng)) {}
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
+                                                   unsigned int max_calls) const override {
+    return std::make_shared<EllipsoidInfSampler>(pdef, max_calls, rng_.fork(count_++));
+  }
+
+ private:
+  Rng rng_;
+  mutable std::uint64_t count_ = 0;
 };
 
 /// Number of equal sub-steps of the segment a -> b so that no joint moves more than step_rad and
@@ -169,6 +308,19 @@ void segmentState(const double* a, const double* b, int dof, int k, int n, doubl
   for (int i = 0; i < dof; ++i) out[i] = a[i] + t * (b[i] - a[i]);
 }
 
+/// The first sub-state k (1..n, see segmentSteps) of the segment a -> b that is invalid, 0 when all
+/// are valid. The segment's first state is not checked: it is the end of the previous segment.
+int firstInvalidStep(const CollisionChecker& checker, const double* a, const double* b, int dof, double step_rad,
+                     double max_l2_rad) {
+  const int n = segmentSteps(a, b, dof, step_rad, max_l2_rad);
+  VectorX q(dof);
+  for (int k = 1; k <= n; ++k) {
+    segmentState(a, b, dof, k, n, q.data());
+    if (!checker.isValid(q)) return k;
+  }
+  return 0;
+}
+
 /// OMPL motion checks on the states of our dense interpolation (see segmentSteps). Like OMPL's
 /// DiscreteMotionValidator, the first state is assumed valid.
 class DenseMotionValidator : public ob::MotionValidator {
@@ -185,19 +337,16 @@ class DenseMotionValidator : public ob::MotionValidator {
   bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
     const double* a = s1->as<ob::RealVectorStateSpace::StateType>()->values;
     const double* b = s2->as<ob::RealVectorStateSpace::StateType>()->values;
-    const int n = segmentSteps(a, b, dof_, step_, max_l2_);
-    VectorX q(dof_);
-    for (int k = 1; k <= n; ++k) {
-      segmentState(a, b, dof_, k, n, q.data());
-      if (!checker_.isValid(q)) {
-        last_valid.second = static_cast<double>(k - 1) / n;
-        if (last_valid.first) {
-          double* out = last_valid.first->as<ob::RealVectorStateSpace::StateType>()->values;
-          segmentState(a, b, dof_, k - 1, n, out);
-        }
-        ++invalid_;
-        return false;
+    const int k = firstInvalidStep(checker_, a, b, dof_, step_, max_l2_);
+    if (k > 0) {
+      const int n = segmentSteps(a, b, dof_, step_, max_l2_);
+      last_valid.second = static_cast<double>(k - 1) / n;
+      if (last_valid.first) {
+        double* out = last_valid.first->as<ob::RealVectorStateSpace::StateType>()->values;
+        segmentState(a, b, dof_, k - 1, n, out);
       }
+      ++invalid_;
+      return false;
     }
     ++valid_;
     return true;
@@ -207,6 +356,104 @@ class DenseMotionValidator : public ob::MotionValidator {
   const CollisionChecker& checker_;
   int dof_;
   double step_, max_l2_;
+};
+
+/// Random streams of a plan besides the samplers' (which are numbered 0, 1, ... from its seed).
+constexpr std::uint64_t kShortcutStream = 1ull << 40;
+constexpr std::uint64_t kInformedStream = (1ull << 40) + 1;
+/// Shortcut attempts per round. A round's gain decides convergence, so a round must be long
+/// enough that "no gain" means the path is locally short rather than that the draws were unlucky;
+/// 100 rounds of no tolerance gain 1 % over the converged path in the measurement.
+constexpr int kShortcutAttemptsPerRound = 100;
+
+/// Random shortcutting between points anywhere on the path (not only its vertices), accepting a
+/// shortcut only when it shortens the path and every segment it creates passes the dense check.
+/// OMPL's PathSimplifier::shortcutPath checks only the new connecting segment: the pieces of the
+/// old segments it keeps up to the cut points are re-interpolated at different sub-states, which
+/// nobody checked, and in the measurement that made the final check reject 10 of 36 paths. Here
+/// those pieces are checked too, so the final check cannot trip.
+class Shortcutter {
+ public:
+  /// valid(a, b): the dense check of segment a -> b (b included, a assumed valid).
+  Shortcutter(std::function<bool(const VectorX&, const VectorX&)> valid, Rng rng)
+      : valid_(std::move(valid)), rng_(std::move(rng)) {}
+
+  /// Joint-space L2, as the planner's. (A metric weighting each joint by how far it moves the
+  /// camera was measured and gave the same camera paths within 1 %; see docs/PLANNING.md.)
+  static double distance(const VectorX& a, const VectorX& b) { return (a - b).norm(); }
+  double length(const std::vector<VectorX>& path) const {
+    double l = 0;
+    for (std::size_t i = 1; i < path.size(); ++i) l += distance(path[i - 1], path[i]);
+    return l;
+  }
+
+  /// One round of `attempts` tries.
+  void round(std::vector<VectorX>& path, int attempts) {
+    for (int i = 0; i < attempts && path.size() > 2; ++i) tryOnce(path);
+  }
+
+ private:
+  /// A point of the path at arc length t: on vertex `index` (vertex) or inside segment
+  /// index -> index + 1.
+  struct Point {
+    std::size_t index = 0;
+    bool vertex = false;
+    VectorX q;
+    double t = 0;
+  };
+  Point pointAt(const std::vector<VectorX>& path, const std::vector<double>& cum, double t, double snap) const {
+    Point p;
+    const auto it = std::upper_bound(cum.begin(), cum.end(), t);
+    std::size_t i = it == cum.begin() ? 0 : static_cast<std::size_t>(it - cum.begin()) - 1;
+    i = std::min(i, path.size() - 2);
+    if (t - cum[i] <= snap) {
+      p = {i, true, path[i], cum[i]};
+    } else if (cum[i + 1] - t <= snap) {
+      p = {i + 1, true, path[i + 1], cum[i + 1]};
+    } else {
+      const double f = (t - cum[i]) / (cum[i + 1] - cum[i]);
+      p = {i, false, path[i] + f * (path[i + 1] - path[i]), t};
+    }
+    return p;
+  }
+
+  void tryOnce(std::vector<VectorX>& path) {
+    std::vector<double> cum(path.size(), 0.0);
+    for (std::size_t i = 1; i < path.size(); ++i) cum[i] = cum[i - 1] + distance(path[i - 1], path[i]);
+    const double total = cum.back();
+    if (!(total > 0)) return;
+    const double snap = kSnapFraction * total;
+    double t0 = rng_.uniform(0, total), t1 = rng_.uniform(0, total);
+    if (t0 > t1) std::swap(t0, t1);
+    const Point p0 = pointAt(path, cum, t0, snap), p1 = pointAt(path, cum, t1, snap);
+    // Original vertices strictly between the two points; none: both lie on one segment.
+    const std::size_t first_inside = p0.index + 1;
+    const std::size_t last_inside = p1.vertex ? p1.index - std::min<std::size_t>(p1.index, 1) : p1.index;
+    if (p1.vertex && p1.index == 0) return;
+    if (first_inside > last_inside) return;
+    const double gain = (p1.t - p0.t) - distance(p0.q, p1.q);
+    if (!(gain > kMinGainFraction * total)) return;
+    // The connecting segment first (it is the one most likely to fail), then the kept pieces.
+    if (!valid_(p0.q, p1.q)) return;
+    if (!p0.vertex && !valid_(path[p0.index], p0.q)) return;
+    if (!p1.vertex && !valid_(p1.q, path[p1.index + 1])) return;
+    std::vector<VectorX> out;
+    out.reserve(path.size());
+    out.insert(out.end(), path.begin(), path.begin() + static_cast<std::ptrdiff_t>(p0.index) + 1);
+    if (!p0.vertex) out.push_back(p0.q);
+    if (!p1.vertex) out.push_back(p1.q);
+    const std::size_t resume = p1.vertex ? p1.index : p1.index + 1;
+    out.insert(out.end(), path.begin() + static_cast<std::ptrdiff_t>(resume), path.end());
+    path.swap(out);
+  }
+
+  /// Points closer than this fraction of the path length to a vertex snap to it (as OMPL's
+  /// snapToVertex), which lets vertices disappear instead of piling up.
+  static constexpr double kSnapFraction = 0.005;
+  /// Shortcuts that gain less than this fraction of the length are not worth a vertex.
+  static constexpr double kMinGainFraction = 1e-6;
+  std::function<bool(const VectorX&, const VectorX&)> valid_;
+  Rng rng_;
 };
 
 VectorX toVector(const ob::State* s, int dof) {
@@ -261,6 +508,15 @@ PlanResult MotionPlanner::plan(const CollisionChecker& checker, const VectorX& s
   if (auto c = checker.firstCollision(start)) return finish(PlanStatus::InvalidStart, "start " + formatQ(start) + ": " + c->describe());
   if (auto c = checker.firstCollision(goal)) return finish(PlanStatus::InvalidGoal, "goal " + formatQ(goal) + ": " + c->describe());
 
+  if (config_.camera_line.enabled) {
+    if (auto line = cameraLinePath(*robot_, checker, start, goal, config_.interpolation_step_rad, config_.camera_line)) {
+      r.camera_line = true;
+      r.waypoints = {line->front(), line->back()};
+      r.interpolated = std::move(*line);
+      return finish(PlanStatus::Success, "camera line, " + std::to_string(r.interpolated.size()) + " interpolated states");
+    }
+  }
+
   initOmplOnce();
   // Every random draw of this plan derives from `seed`: samplers are numbered in the (deterministic)
   // order OMPL allocates them.
@@ -287,7 +543,8 @@ PlanResult MotionPlanner::plan(const CollisionChecker& checker, const VectorX& s
 
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker([&checker, dof](const ob::State* s) { return checker.isValid(toVector(s, dof)); });
-  si->setMotionValidator(std::make_shared<DenseMotionValidator>(si.get(), checker, dof, step, max_l2));
+  const auto validator = std::make_shared<DenseMotionValidator>(si.get(), checker, dof, step, max_l2);
+  si->setMotionValidator(validator);
   si->setup();
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -298,35 +555,89 @@ PlanResult MotionPlanner::plan(const CollisionChecker& checker, const VectorX& s
   }
   pdef->setStartAndGoalStates(s_start, s_goal);
 
-  auto planner = std::make_shared<SeededRRTConnect>(si, seed32);
-  if (config_.range_rad > 0) planner->setRange(config_.range_rad);
-  planner->setProblemDefinition(pdef);
-  planner->setup();
-  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(config_.time_limit_s));
+  og::PathGeometric path(si);
+  if (config_.try_direct && validator->checkMotion(s_start.get(), s_goal.get())) {
+    path.append(s_start.get());
+    path.append(s_goal.get());
+    r.direct = true;
+  } else {
+    ob::PlannerPtr planner;
+    if (config_.planner == "rrt_connect") {
+      auto p = std::make_shared<SeededRRTConnect>(si, seed32);
+      if (config_.range_rad > 0) p->setRange(config_.range_rad);
+      planner = p;
+    } else if (config_.planner == "rrt_star") {
+      auto p = std::make_shared<SeededRRTstar>(si, seed32);
+      if (config_.range_rad > 0) p->setRange(config_.range_rad);
+      planner = p;
+    } else if (config_.planner == "bit_star") {
+      planner = std::make_shared<og::BITstar>(si);
+    } else {
+      throw std::logic_error("MotionPlanner: planner \"" + config_.planner + "\" passed validate()");
+    }
+    // The asymptotically optimal planners optimise (joint-space L2) path length.
+    if (config_.planner != "rrt_connect")
+      pdef->setOptimizationObjective(std::make_shared<PathLengthObjective>(si, base_rng.fork(kInformedStream)));
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(config_.time_limit_s));
 
-  switch (ob::PlannerStatus::StatusType(status)) {
-    case ob::PlannerStatus::EXACT_SOLUTION:
-      break;
-    case ob::PlannerStatus::APPROXIMATE_SOLUTION:
-      return finish(PlanStatus::Approximate, "only an approximate solution within " +
-                                                 std::to_string(config_.time_limit_s) + " s (discarded)");
-    case ob::PlannerStatus::TIMEOUT:
-      return finish(PlanStatus::Timeout, "no solution within " + std::to_string(config_.time_limit_s) + " s");
-    case ob::PlannerStatus::INVALID_START:
-      return finish(PlanStatus::InvalidStart, "OMPL rejected the start state");
-    case ob::PlannerStatus::INVALID_GOAL:
-      return finish(PlanStatus::InvalidGoal, "OMPL rejected the goal state");
-    default:
-      return finish(PlanStatus::Failed, std::string("OMPL: ") + status.asString());
+    switch (ob::PlannerStatus::StatusType(status)) {
+      case ob::PlannerStatus::EXACT_SOLUTION:
+        break;
+      case ob::PlannerStatus::APPROXIMATE_SOLUTION:
+        return finish(PlanStatus::Approximate, "only an approximate solution within " +
+                                                   std::to_string(config_.time_limit_s) + " s (discarded)");
+      case ob::PlannerStatus::TIMEOUT:
+        return finish(PlanStatus::Timeout, "no solution within " + std::to_string(config_.time_limit_s) + " s");
+      case ob::PlannerStatus::INVALID_START:
+        return finish(PlanStatus::InvalidStart, "OMPL rejected the start state");
+      case ob::PlannerStatus::INVALID_GOAL:
+        return finish(PlanStatus::InvalidGoal, "OMPL rejected the goal state");
+      default:
+        return finish(PlanStatus::Failed, std::string("OMPL: ") + status.asString());
+    }
+    if (!pdef->hasExactSolution()) return finish(PlanStatus::Failed, "OMPL reported a solution but holds none");
+    path = *pdef->getSolutionPath()->as<og::PathGeometric>();
   }
-  if (!pdef->hasExactSolution()) return finish(PlanStatus::Failed, "OMPL reported a solution but holds none");
 
-  og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
+  bool shortcut_cut_off = false;
   if (config_.simplify && path.getStateCount() > 2) {
-    SeededPathSimplifier simplifier(si, seed32 ^ 0x5bd1e995u);
-    simplifier.simplifyMax(path);
+    if (config_.shortcut_rounds_max == 0) {
+      SeededPathSimplifier simplifier(si, seed32 ^ 0x5bd1e995u);
+      simplifier.simplifyMax(path);
+    } else {
+      std::vector<VectorX> w;
+      for (std::size_t i = 0; i < path.getStateCount(); ++i) w.push_back(toVector(path.getState(i), dof));
+      Shortcutter shortcutter(
+          [&](const VectorX& a, const VectorX& b) {
+            return firstInvalidStep(checker, a.data(), b.data(), dof, step, max_l2) == 0;
+          },
+          base_rng.fork(kShortcutStream));
+      // Converged = a round gains less than the tolerance: decided by lengths and the round
+      // count only, so the result does not depend on the machine. The clock is a safety net.
+      const auto deadline =
+          std::chrono::steady_clock::now() + std::chrono::duration<double>(config_.shortcut_time_limit_s);
+      double length = shortcutter.length(w);
+      while (r.shortcut_rounds < config_.shortcut_rounds_max && w.size() > 2) {
+        shortcutter.round(w, kShortcutAttemptsPerRound);
+        ++r.shortcut_rounds;
+        const double shorter = shortcutter.length(w);
+        const bool converged = length - shorter < config_.shortcut_tolerance * length;
+        length = shorter;
+        if (converged) break;
+        if (std::chrono::steady_clock::now() > deadline) {
+          shortcut_cut_off = true;
+          spdlog::warn("planning: shortcutting stopped by shortcut_time_limit_s = {} s after {} rounds (path not "
+                       "reproducible)", config_.shortcut_time_limit_s, r.shortcut_rounds);
+          break;
+        }
+      }
+      r.waypoints = std::move(w);
+    }
   }
-  for (std::size_t i = 0; i < path.getStateCount(); ++i) r.waypoints.push_back(toVector(path.getState(i), dof));
+  if (r.waypoints.empty())
+    for (std::size_t i = 0; i < path.getStateCount(); ++i) r.waypoints.push_back(toVector(path.getState(i), dof));
   // The simplifier keeps the endpoints, but pin them exactly to the request.
   r.waypoints.front() = start;
   r.waypoints.back() = goal;
@@ -355,6 +666,9 @@ PlanResult MotionPlanner::plan(const CollisionChecker& checker, const VectorX& s
   }
   std::ostringstream msg;
   msg << r.waypoints.size() << " waypoints, " << r.interpolated.size() << " interpolated states";
+  if (r.direct) msg << ", direct";
+  else msg << ", " << config_.planner << ", " << r.shortcut_rounds << " shortcut rounds";
+  if (shortcut_cut_off) msg << " (cut off by shortcut_time_limit_s)";
   return finish(PlanStatus::Success, msg.str());
 }
 

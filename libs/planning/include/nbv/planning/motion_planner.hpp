@@ -1,6 +1,7 @@
 #pragma once
-// Joint-space motion planning with OMPL's RRT-Connect against the occupancy map (the "planning"
-// box of the paper's Fig. 1: the arm moves to the chosen view). OMPL stays in the .cpp.
+// Joint-space motion planning against the occupancy map (the "planning" box of the paper's Fig. 1:
+// the arm moves to the chosen view): the straight segment if it is free, else OMPL's RRT-Connect
+// (or an asymptotically optimal planner) and shortcutting to convergence. OMPL stays in the .cpp.
 
 #include <cstdint>
 #include <string>
@@ -9,6 +10,7 @@
 #include "nbv/core/types.hpp"
 #include "nbv/core/yaml.hpp"
 #include "nbv/map/occupancy_map.hpp"
+#include "nbv/planning/camera_line.hpp"
 #include "nbv/planning/collision_checker.hpp"
 #include "nbv/robot/robot_model.hpp"
 
@@ -16,14 +18,44 @@ namespace nbv::planning {
 
 /// Planner parameters (YAML section `planning:`; the CollisionConfig keys sit in the same section).
 struct PlannerConfig {
-  double time_limit_s = 3.0;           ///< wall-clock limit of RRT-Connect per plan
-  double range_rad = 0;                ///< RRT-Connect range (L2 in joint space); 0 = OMPL default (0.2 x extent)
+  /// Wall-clock limit of the sampling planner per plan. RRT-Connect stops at its first solution,
+  /// so this is only an upper bound for it; the asymptotically optimal planners run for all of it.
+  double time_limit_s = 3.0;
+  double range_rad = 0;                ///< planner range (L2 in joint space); 0 = OMPL default (0.2 x extent)
   /// OMPL motion-check resolution as a fraction of the joint space's extent (L2 diagonal).
   double validity_resolution = 0.005;
   /// The final path is interpolated so that no joint moves more than this between two states,
   /// and every one of those states is checked.
   double interpolation_step_rad = 0.02;
-  bool simplify = true;                ///< deterministic shortcutting (PathSimplifier::simplifyMax)
+  /// Shorten the planner's path (see shortcut_rounds_max). Off: the raw planner path.
+  bool simplify = true;
+  /// "rrt_connect" (default: fastest to a first path, and with the shortcutting below the
+  /// shortest for the same compute in docs/PLANNING.md's measurement; reproducible), "rrt_star"
+  /// or "bit_star" (asymptotically optimal with a path-length objective; they run for the whole
+  /// time_limit_s, so their paths depend on the machine's speed and load: not reproducible).
+  std::string planner = "rrt_connect";
+  /// Check the straight joint-space segment start -> goal (with the same dense motion check as
+  /// everything else, unknown space included) before running the planner; if it is free it is the
+  /// path. Default on: it is the shortest joint path there is, and one motion check is far cheaper
+  /// than a planner run (0.3 vs 4.8 ms in the measurement).
+  bool try_direct = true;
+  /// Shortcutting rounds (100 random shortcuts between points anywhere on the path each) after the
+  /// planner, until a round shortens the path by less than shortcut_tolerance. 0 = one
+  /// PathSimplifier::simplifyMax, the behaviour before. 20: the measured plans converge after 2-5
+  /// rounds, so the tolerance decides and this only bounds the work deterministically.
+  int shortcut_rounds_max = 20;
+  /// A round that shortens the joint-space path by less than this fraction of its length ends
+  /// the shortcutting. 0.5 %: 100 rounds with no tolerance gain only 1 % more, for 8x the time.
+  double shortcut_tolerance = 0.005;
+  /// Safety net only: the shortcutting stops after this wall-clock time even if it has not
+  /// converged (and the plan's message says so; such a path is no longer reproducible). The
+  /// measured rounds take milliseconds, so at 1 s it should never trigger.
+  double shortcut_time_limit_s = 1.0;
+  /// Beyond the paper: first try moving the camera along the straight line to the goal view
+  /// (camera_line.hpp); keys camera_line, camera_line_step_m, camera_line_step_rad,
+  /// camera_line_max_joint_step_rad. The line may end in another IK branch than the goal
+  /// configuration, at the same camera pose.
+  CameraLineConfig camera_line;
   CollisionConfig collision;
 
   void validate(const std::string& where) const;
@@ -49,14 +81,18 @@ struct PlanResult {
   std::vector<VectorX> interpolated;  ///< dense path (max joint change interpolation_step_rad), all checked valid
   double planning_time_s = 0;         ///< wall clock of the whole call
   std::string message;                ///< why it failed, or a short summary
+  bool camera_line = false;           ///< the camera's straight line to the goal view is the path
+  bool direct = false;                ///< the straight segment start -> goal was free and is the path
+  int shortcut_rounds = 0;            ///< shortcutting rounds run (0: none, or simplifyMax)
   bool ok() const { return status == PlanStatus::Success; }
 };
 
-/// RRT-Connect in the arm's joint space (RealVectorStateSpace bounded by the joint limits) with
-/// CollisionChecker as OMPL's state validity checker. Same map, start, goal and seed give the same
-/// path, within a process and across processes, unless the time limit interferes (see
-/// docs/PLANNING.md). Thread safety: plan() is const and may run concurrently. The robot model
-/// must outlive the planner.
+/// Plans in the arm's joint space (RealVectorStateSpace bounded by the joint limits) with
+/// CollisionChecker as OMPL's state validity checker: the direct segment, else the configured
+/// planner and shortcutting. With rrt_connect, same map, start, goal and seed give the same path,
+/// within a process and across processes, unless a time limit interferes (see docs/PLANNING.md).
+/// Thread safety: plan() is const and may run concurrently. The robot model must outlive the
+/// planner.
 class MotionPlanner {
  public:
   /// InputError on a bad config.

@@ -1,0 +1,65 @@
+#include "nbv/planning/camera_line.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "nbv/core/error.hpp"
+#include "nbv/core/rng.hpp"
+
+namespace nbv::planning {
+
+void CameraLineConfig::validate(const std::string& where) const {
+  auto positive = [&](const char* key, double v) {
+    if (!(v > 0) || !std::isfinite(v)) throw InputError(where, key, "must be > 0, got " + std::to_string(v));
+  };
+  positive("camera_line_step_m", step_m);
+  positive("camera_line_step_rad", step_rad);
+  positive("camera_line_max_joint_step_rad", max_joint_step_rad);
+}
+
+std::optional<std::vector<VectorX>> cameraLinePath(const robot::RobotModel& robot, const CollisionChecker& checker,
+                                                   const VectorX& start, const VectorX& goal,
+                                                   double interpolation_step_rad, const CameraLineConfig& cfg) {
+  const Isometry3 A = robot.cameraPose(start);
+  const Isometry3 B = robot.cameraPose(goal);
+  const Quat qa(A.rotation()), qb(B.rotation());
+  const double dist = (B.translation() - A.translation()).norm();
+  const double angle = qa.angularDistance(qb);
+  const int n = std::max(1, static_cast<int>(std::ceil(std::max(dist / cfg.step_m, angle / cfg.step_rad))));
+
+  // Poses on the line, each solved from the previous solution: the nearest branch keeps the
+  // joints continuous. The solver is analytic for UR arms; the Rng only feeds KDL's restarts.
+  std::vector<VectorX> line{start};
+  line.reserve(static_cast<std::size_t>(n) + 1);
+  Rng rng(0x6c696e65);
+  robot::IkOptions ik;
+  ik.max_restarts = 0;
+  for (int k = 1; k <= n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    // The last pose is the goal's own: solved like the others, so the line may end in the branch
+    // it followed rather than in `goal`'s, with the camera at the same pose.
+    const Isometry3 T = k == n ? B : makeIsometry((1 - t) * A.translation() + t * B.translation(), qa.slerp(t, qb));
+    std::optional<VectorX> s = robot.inverseKinematics(T, line.back(), rng, ik);
+    if (!s) return std::nullopt;
+    VectorX q = std::move(*s);
+    if (k == n && (q - goal).cwiseAbs().maxCoeff() < 1e-6) q = goal;  // same branch: end exactly there
+    if ((q - line.back()).cwiseAbs().maxCoeff() > cfg.max_joint_step_rad) return std::nullopt;
+    line.push_back(std::move(q));
+  }
+
+  // Dense joint interpolation between the line's poses; every state is checked, as for every
+  // other path the arm executes.
+  std::vector<VectorX> dense{start};
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const VectorX d = line[i + 1] - line[i];
+    const int m = std::max(1, static_cast<int>(std::ceil(d.cwiseAbs().maxCoeff() / interpolation_step_rad - 1e-9)));
+    for (int k = 1; k <= m; ++k) {
+      VectorX q = k == m ? line[i + 1] : VectorX(line[i] + (static_cast<double>(k) / m) * d);
+      if (!checker.isValid(q)) return std::nullopt;
+      dense.push_back(std::move(q));
+    }
+  }
+  return dense;
+}
+
+}  // namespace nbv::planning
