@@ -54,6 +54,7 @@ evaluation:
 scoring:
   type: eq2                 # eq2 or volume
   w: 0.5                    # weight of posterior voxels (the authors' value)
+  travel_cost_per_m: 0      # beyond the paper: rank by score x exp(-this x distance); 0 = off
 
 # nbv::planning::PlannerConfig and CollisionConfig (libs/planning/include/nbv/planning/).
 planning:
@@ -62,6 +63,15 @@ planning:
   validity_resolution: 0.005
   interpolation_step_rad: 0.02
   simplify: true
+  planner: rrt_connect      # rrt_connect (reproducible), rrt_star or bit_star (run for all of time_limit_s)
+  try_direct: true          # the straight joint segment when it is free
+  shortcut_rounds_max: 20   # shortcutting rounds until converged; 0 = one simplifyMax
+  shortcut_tolerance: 0.005 # converged when a round shortens the path by less than 0.5%
+  shortcut_time_limit_s: 1  # safety net only (a cut-off path is not reproducible)
+  camera_line: true         # beyond the paper: first try the camera's straight line to the view
+  camera_line_step_m: 0.01  #   IK every 1 cm and every camera_line_step_rad of rotation
+  camera_line_step_rad: 0.03
+  camera_line_max_joint_step_rad: 0.3  # a larger joint change between two poses is a branch jump
   padding_m: 0.02
   unknown_is_obstacle: true # unknown voxels of the exploration volume are obstacles
   backend: fast             # fast (own check, proven equal to FCL) or fcl
@@ -75,12 +85,21 @@ stop:
   max_plan_attempts: 8      # candidates tried in score order when planning fails (Fig. 1)
   stall_iterations: 3       # beyond the paper: stop when the last 3 iterations together
   stall_fraction: 0.001     #   revealed less than 0.1% of the volume (0 disables)
+  visit_final_view: false   # paper 3.6 visits the below-threshold view before stopping (true)
 
 # nbv::exploration::SensingConfig: frames taken while the arm moves (paper sec. 4.1).
 sensing:
   step_distance_m: 0.1
   step_angle_deg: 10
   sense_while_moving: true
+
+# nbv::scoring::VisibilityLearningConfig (libs/scoring/include/nbv/scoring/visibility.hpp), beyond
+# the paper: a voxel a visited view expected and did not reveal weighs miss_discount per such miss
+# for later views whose direction to it is within miss_cone_deg of the missed one.
+learning:
+  enabled: true
+  miss_discount: 0.25
+  miss_cone_deg: 30
 
 # nbv::sensor_sim::DepthNoise (simulator only): sigma(z) = a + b (z - c)^2, Nguyen et al. 2012.
 noise:

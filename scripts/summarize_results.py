@@ -1,20 +1,448 @@
 #!/usr/bin/env python3
-"""Prints the docs/RESULTS.md table (mean +- sd over seeds) from run directories OUT/<scene>_seed<N>/."""
-import json, glob, statistics as st, sys, os
-out = sys.argv[1]
-print("| scene | runs | iterations | camera distance m | observable known % | known % | collisions | planning failures | stop reasons | compute s / iteration (median / max) |")
-print("|---|---|---|---|---|---|---|---|---|---|")
-for scene in ["shelf_cabinet", "occluded_chair"]:
-    runs = [json.load(open(f)) for f in sorted(glob.glob(os.path.join(out, scene + "_seed*/summary.json")))]
-    runs = [r for r in runs if r.get("status") != "running"]  # finished runs only
-    if not runs: continue
-    def ms(k, scale=1.0):
-        v = [r[k] * scale for r in runs]
-        return f"{st.mean(v):.2f} +- {st.stdev(v) if len(v) > 1 else 0:.2f}"
-    times = sorted((p["sample_ms"] + p["eval_ms"] + p["plan_ms"]) / 1000 for r in runs for p in r["per_iteration"])
-    comp = f"{st.median(times):.2f} / {times[-1]:.2f}"
-    reasons = {}
-    for r in runs: reasons[r["stop_reason"]] = reasons.get(r["stop_reason"], 0) + 1
-    print(f"| {scene} | {len(runs)} | {ms('iterations')} | {ms('camera_distance_m')} | {ms('observable_known_fraction', 100)} | "
-          f"{ms('known_fraction', 100)} | {sum(r['collisions'] for r in runs)} | {sum(r['planning_failures'] for r in runs)} | "
-          f"{', '.join(f'{k} x{v}' for k, v in reasons.items())} | {comp} |")
+"""Writes docs/RESULTS.md from the run directories scripts/results.sh makes.
+
+usage: summarize_results.py [RUNS=runs/results] [--out docs/RESULTS.md] [--configs configs]
+                            [--seeds "1 2 3 4 5 6"]
+
+The whole of docs/RESULTS.md is generated here (this script is its source of truth): the protocol
+prose, the Table-1 layout per mode, every run, the ablations and the targets. Runs are read from
+RUNS/<mode>/<scene>_seed<N>/summary.json; a run still "running" is left out and said so.
+"""
+import argparse
+import glob
+import json
+import os
+import statistics as st
+import sys
+import time
+
+SCENES = ["shelf_cabinet", "occluded_chair"]
+SCENE_NAMES = {"shelf_cabinet": "shelf and cabinet", "occluded_chair": "occluded chair"}
+# Santos et al. 2020, Table 1 (real robot, 6 runs each): exploration volume m^3, iterations, distance m.
+PAPER = {
+    "shelf_cabinet": {"volume": 3.531, "views": (8.00, 1.789), "distance": (8.525, 1.084)},
+    "occluded_chair": {"volume": 2.140, "views": (5.17, 0.408), "distance": (6.365, 1.089)},
+}
+# Targets per mode and scene: mean views and mean pose distance (m) at most this.
+TARGETS = {
+    "paper": {"shelf_cabinet": (8.0, 8.5), "occluded_chair": (5.2, 6.4)},
+    "default": {"shelf_cabinet": (6.0, 6.4), "occluded_chair": (3.9, 4.8)},
+}
+MAIN_MODES = ["paper", "default"]
+MODE_CONFIG = {"paper": "configs/paper.yaml", "default": "configs/default.yaml"}
+PROTOCOL = {"resolution_m": 0.04, "n_candidates": 150, "score_threshold": 0.001}
+MIN_OBSERVABLE_KNOWN = 0.99
+MIN_THRESHOLD_STOPS = 5  # of 6 runs per scene
+MAX_PATH_RATIO = 1.5     # default mode: median camera_path_m / pose_distance_m
+MAX_COMPUTE_S = 1.0      # sample + evaluate + plan, every iteration
+
+
+# ----------------------------------------------------------------------------------- reading
+
+def load_runs(runs_dir, mode, seeds):
+    """{scene: [summary, ...]} of the finished runs of a mode, and the unfinished / missing ones."""
+    out, unfinished, missing = {}, [], []
+    for scene in SCENES:
+        out[scene] = []
+        for seed in seeds:
+            f = os.path.join(runs_dir, mode, f"{scene}_seed{seed}", "summary.json")
+            if not os.path.exists(f):
+                missing.append(f"{scene} seed {seed}")
+                continue
+            try:
+                with open(f) as fh:
+                    s = json.load(fh)
+            except (OSError, json.JSONDecodeError) as e:
+                unfinished.append(f"{scene} seed {seed} (unreadable: {e})")
+                continue
+            if s.get("status") == "running":
+                unfinished.append(f"{scene} seed {seed} (still running)")
+                continue
+            s["_seed"] = seed
+            s["_mtime"] = os.path.getmtime(f)
+            out[scene].append(s)
+    return out, unfinished, missing
+
+
+def ablation_modes(configs_dir):
+    """[(mode, config path, what it changes)] for every configs/ablations/*.yaml, by name."""
+    out = []
+    for f in sorted(glob.glob(os.path.join(configs_dir, "ablations", "*.yaml"))):
+        what = ""
+        with open(f) as fh:
+            for line in fh:
+                line = line.strip()
+                if line.startswith("#"):
+                    what = line.lstrip("#").strip()
+                    break
+                if line:
+                    break
+        name = os.path.splitext(os.path.basename(f))[0]
+        out.append(("ablation_" + name, os.path.relpath(f), what or "(the file's first line is no comment)"))
+    return out
+
+
+# ----------------------------------------------------------------------------------- figures
+
+def num(v):
+    return v if isinstance(v, (int, float)) and not isinstance(v, bool) else None
+
+
+def vals(runs, key, scale=1.0):
+    return [num(r.get(key)) * scale for r in runs if num(r.get(key)) is not None]
+
+
+def mean_sd(v):
+    if not v:
+        return None, None
+    return st.mean(v), (st.stdev(v) if len(v) > 1 else 0.0)
+
+
+def fmt_ms(v, digits=2):
+    m, s = mean_sd(v)
+    return "–" if m is None else f"{m:.{digits}f} ± {s:.{digits}f}"
+
+
+def fmt(v, digits=2, unit=""):
+    return "–" if v is None else f"{v:.{digits}f}{unit}"
+
+
+def ratio(r):
+    p, c = num(r.get("pose_distance_m")), num(r.get("camera_path_m"))
+    return c / p if p and c is not None and p > 0 else None
+
+
+def compute_times(runs):
+    """Seconds of sample + evaluate + plan of every iteration of the runs."""
+    t = []
+    for r in runs:
+        for row in r.get("per_iteration") or []:
+            parts = [num(row.get(k)) for k in ("sample_ms", "eval_ms", "plan_ms")]
+            if all(p is not None for p in parts):
+                t.append(sum(parts) / 1000.0)
+    return t
+
+
+def stop_reasons(runs):
+    counts = {}
+    for r in runs:
+        k = r.get("stop_reason", "?")
+        counts[k] = counts.get(k, 0) + 1
+    return ", ".join(f"{k} ×{v}" for k, v in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))) or "–"
+
+
+def views_to(runs, key):
+    """'mean ± sd (reached in k/n)' over the runs that reached the level."""
+    reached = [num(r.get(key)) for r in runs if num(r.get(key)) is not None]
+    if not runs:
+        return "–"
+    judged = [r for r in runs if num(r.get("observable_known_fraction")) is not None]
+    if not judged:
+        return "no oracle"
+    m = fmt_ms(reached, 1) if reached else "never"
+    return f"{m} ({len(reached)}/{len(runs)})"
+
+
+def run_config(r):
+    c = r.get("config") or {}
+    return {"resolution_m": (c.get("map") or {}).get("resolution_m", r.get("resolution_m")),
+            "n_candidates": (c.get("sampling") or {}).get("n_candidates"),
+            "score_threshold": (c.get("stop") or {}).get("score_threshold", r.get("threshold"))}
+
+
+def protocol_note(all_runs):
+    """Departures from the protocol's resolution, candidates or threshold, grouped by mode and value."""
+    groups = {}
+    for mode, by_scene in all_runs.items():
+        for scene, runs in by_scene.items():
+            for r in runs:
+                c = run_config(r)
+                for k, want in PROTOCOL.items():
+                    if c[k] is None or abs(float(c[k]) - want) > 1e-12:
+                        groups.setdefault((mode, k, c[k]), []).append(f"{scene} {r['_seed']}")
+    return [f"{mode}: {k} = {v} in {len(runs)} run(s) ({', '.join(runs)})" for (mode, k, v), runs in groups.items()]
+
+
+# ----------------------------------------------------------------------------------- tables
+
+def table(header, rows):
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(out)
+
+
+def table1(by_scene):
+    rows = []
+    for scene in SCENES:
+        runs, p = by_scene[scene], PAPER[scene]
+        vol = vals(runs, "exploration_volume_m3")
+        rows.append([SCENE_NAMES[scene], (fmt(vol[0], 3) if vol else "–") + f" (paper {p['volume']:.3f})", len(runs),
+                     fmt_ms(vals(runs, "views")), fmt_ms(vals(runs, "pose_distance_m"), 3),
+                     f"{p['views'][0]:.2f} ± {p['views'][1]:.3f}", f"{p['distance'][0]:.3f} ± {p['distance'][1]:.3f}"])
+    return table(["scene", "exploration volume m³", "runs", "views", "pose distance m",
+                  "paper iterations", "paper distance m"], rows)
+
+
+def details(by_scene):
+    rows = []
+    for scene in SCENES:
+        runs = by_scene[scene]
+        okf = vals(runs, "observable_known_fraction", 100)
+        t = compute_times(runs)
+        ratios = [x for x in (ratio(r) for r in runs) if x is not None]
+        rows.append([SCENE_NAMES[scene], fmt_ms(vals(runs, "iterations")), fmt_ms(vals(runs, "camera_path_m")),
+                     fmt(st.median(ratios)) if ratios else "–", fmt(min(okf)) if okf else "–",
+                     sum(int(num(r.get("collisions")) or 0) for r in runs) if runs else "–", stop_reasons(runs),
+                     views_to(runs, "views_to_95"), views_to(runs, "views_to_99"),
+                     fmt_ms(vals(runs, "precision", 100), 1), fmt_ms(vals(runs, "recall", 100), 1),
+                     f"{st.median(t):.2f} / {max(t):.2f}" if t else "–"])
+    return table(["scene", "iterations", "camera path m", "path / pose (median)", "observable known % (min)",
+                  "collisions", "stop reasons", "views to 95 %", "views to 99 %", "precision %", "recall %",
+                  "compute s / iteration (median / max)"], rows)
+
+
+def reached(r, key):
+    """A run's views_to_X: the count, 'never' (judged, not reached) or '–' (no coverage judge)."""
+    if num(r.get(key)) is not None:
+        return r[key]
+    return "never" if num(r.get("observable_known_fraction")) is not None else "–"
+
+
+def per_run(all_runs):
+    rows = []
+    for mode, by_scene in all_runs.items():
+        for scene in SCENES:
+            for r in sorted(by_scene[scene], key=lambda r: r["_seed"]):
+                t = compute_times([r])
+                okf = num(r.get("observable_known_fraction"))
+                rows.append([mode, scene, r["_seed"], r.get("status", "?"), r.get("iterations", "–"), r.get("views", "–"),
+                             r.get("stop_reason", "?"), fmt(okf * 100 if okf is not None else None),
+                             fmt(num(r.get("pose_distance_m")), 3), fmt(num(r.get("camera_path_m")), 3), fmt(ratio(r)),
+                             reached(r, "views_to_95"), reached(r, "views_to_99"),
+                             fmt(100 * r["precision"] if num(r.get("precision")) is not None else None, 1),
+                             fmt(100 * r["recall"] if num(r.get("recall")) is not None else None, 1),
+                             r.get("collisions", "–"), f"{st.median(t):.2f} / {max(t):.2f}" if t else "–"])
+    return table(["mode", "scene", "seed", "status", "iterations", "views", "stop reason", "observable known %",
+                  "pose distance m", "camera path m", "path / pose", "views to 95 %", "views to 99 %",
+                  "precision %", "recall %", "collisions", "compute s / it. (median / max)"], rows)
+
+
+def ablations(all_runs, abl):
+    base = all_runs.get("default", {})
+    rows = []
+    for mode, cfg, what in [("default", MODE_CONFIG["default"], "the default configuration (reference)")] + abl:
+        by_scene = all_runs.get(mode, {})
+        for scene in SCENES:
+            runs = by_scene.get(scene, [])
+            bv, bp = mean_sd(vals(base.get(scene, []), "views"))[0], mean_sd(vals(base.get(scene, []), "pose_distance_m"))[0]
+            v, p = mean_sd(vals(runs, "views"))[0], mean_sd(vals(runs, "pose_distance_m"))[0]
+            dv = f"{v - bv:+.2f}" if mode != "default" and v is not None and bv is not None else ""
+            dp = f"{p - bp:+.3f}" if mode != "default" and p is not None and bp is not None else ""
+            okf = vals(runs, "observable_known_fraction", 100)
+            rows.append([mode.replace("ablation_", ""), what, scene, len(runs), fmt_ms(vals(runs, "views")), dv,
+                         fmt_ms(vals(runs, "pose_distance_m"), 3), dp, fmt_ms(vals(runs, "camera_path_m"), 3),
+                         fmt(min(okf)) if okf else "–", stop_reasons(runs)])
+    return table(["config", "what it changes", "scene", "runs", "views", "Δ views", "pose distance m", "Δ pose m",
+                  "camera path m", "observable known % (min)", "stop reasons"], rows)
+
+
+def verdict(measured, limit, unit="", lower_is_better=True, digits=2):
+    """'met' / 'missed' and by how much."""
+    if measured is None:
+        return "not measured", "–"
+    d = (limit - measured) if lower_is_better else (measured - limit)
+    ok = d >= -1e-12
+    rel = f" ({abs(d) / abs(limit) * 100:.0f} %)" if limit else ""
+    return ("met" if ok else "missed"), f"{'by' if ok else 'missed by'} {abs(d):.{digits}f}{unit}{rel}"
+
+
+def targets(all_runs, n_seeds):
+    rows = []
+    for mode in MAIN_MODES:
+        by_scene = all_runs.get(mode, {})
+        # A target over fewer runs than seeds says so in its "measured" cell.
+        short = {sc: (f" [{len(by_scene.get(sc, []))} of {n_seeds} runs]" if len(by_scene.get(sc, [])) < n_seeds else "")
+                 for sc in SCENES}
+        first = len(rows)
+        for scene in SCENES:
+            runs = by_scene.get(scene, [])
+            tv, tp = TARGETS[mode][scene]
+            v = mean_sd(vals(runs, "views"))[0]
+            p = mean_sd(vals(runs, "pose_distance_m"))[0]
+            rows.append([mode, scene, f"mean views ≤ {tv}", fmt(v), *verdict(v, tv, " views")])
+            rows.append([mode, scene, f"mean pose distance ≤ {tp} m", fmt(p, 3, " m"), *verdict(p, tp, " m", digits=3)])
+        for scene in SCENES:
+            runs = by_scene.get(scene, [])
+            okf = vals(runs, "observable_known_fraction", 100)
+            lo = min(okf) if okf else None
+            complete = len(okf) == len(runs)
+            m, how = verdict(lo, 100 * MIN_OBSERVABLE_KNOWN, " points", lower_is_better=False)
+            if runs and not complete:
+                m, how = "missed", f"{len(runs) - len(okf)} run(s) without the coverage oracle"
+            rows.append([mode, scene, f"every run ≥ {100 * MIN_OBSERVABLE_KNOWN:.0f} % observable known",
+                         fmt(lo, 2, " % (min)"), m, how])
+            col = sum(int(num(r.get("collisions")) or 0) for r in runs) if runs else None
+            rows.append([mode, scene, "0 collisions", "–" if col is None else str(col), *verdict(col, 0, " collisions", digits=0)])
+            thr = sum(1 for r in runs if r.get("stop_reason") == "score_below_threshold") if runs else None
+            need = MIN_THRESHOLD_STOPS if n_seeds == 6 else max(1, round(MIN_THRESHOLD_STOPS * n_seeds / 6))
+            m, how = verdict(thr, need, " runs", lower_is_better=False, digits=0)
+            rows.append([mode, scene, f"≥ {need} of {n_seeds} runs stop on score_below_threshold",
+                         "–" if thr is None else f"{thr} of {len(runs)}", m, how])
+            if mode == "default":
+                ratios = [x for x in (ratio(r) for r in runs) if x is not None]
+                med = st.median(ratios) if ratios else None
+                rows.append([mode, scene, f"median camera path ≤ {MAX_PATH_RATIO}× pose distance", fmt(med, 2, "×"),
+                             *verdict(med, MAX_PATH_RATIO, "×")])
+            t = compute_times(runs)
+            mx = max(t) if t else None
+            rows.append([mode, scene, f"compute (sample + evaluate + plan) < {MAX_COMPUTE_S:.0f} s every iteration",
+                         "–" if not t else f"max {mx:.2f} s, median {st.median(t):.2f} s", *verdict(mx, MAX_COMPUTE_S, " s")])
+        rows[first:] = sorted(rows[first:], key=lambda r: SCENES.index(r[1]))  # stable: by scene
+        for r in rows[first:]:
+            if r[3] != "–":
+                r[3] += short[r[1]]
+    met = sum(1 for r in rows if r[4] == "met")
+    return table(["mode", "scene", "target", "measured", "verdict", "margin"], rows), met, len(rows)
+
+
+# ----------------------------------------------------------------------------------- document
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="?", default="runs/results", help="run directory root (default runs/results)")
+    ap.add_argument("--out", default="docs/RESULTS.md", help="file to write ('-' for stdout)")
+    ap.add_argument("--configs", default="configs", help="configs directory (ablations/*.yaml)")
+    ap.add_argument("--seeds", default="1 2 3 4 5 6")
+    a = ap.parse_args()
+    seeds = [int(s) for s in a.seeds.split()]
+
+    abl = ablation_modes(a.configs)
+    modes = MAIN_MODES + [m for m, _, _ in abl]
+    all_runs, pending = {}, []
+    for mode in modes:
+        by_scene, unfinished, missing = load_runs(a.runs, mode, seeds)
+        all_runs[mode] = by_scene
+        pending += [f"{mode}: {u}" for u in unfinished] + [f"{mode}: {m} (no run)" for m in missing]
+    n_runs = sum(len(v) for by in all_runs.values() for v in by.values())
+    mtimes = [r["_mtime"] for by in all_runs.values() for v in by.values() for r in v]
+    when = (f"{time.strftime('%Y-%m-%d', time.localtime(min(mtimes)))} to "
+            f"{time.strftime('%Y-%m-%d', time.localtime(max(mtimes)))}") if mtimes else "never (no finished runs)"
+    off_protocol = protocol_note(all_runs)
+    seeds_txt = ", ".join(str(s) for s in seeds)
+
+    L = []
+    w = L.append
+    w("# Exploration results beside the paper's Table 1")
+    w("")
+    w("<!-- Generated by scripts/summarize_results.py from the runs under "
+      f"{a.runs}/; edit the script, not this file. -->")
+    w("")
+    w("## Protocol")
+    w("")
+    w("Reproduce everything on this page with one command, `bash scripts/results.sh` (it needs a built "
+      "`nbv`, `./build/apps/nbv/nbv` or `$NBV`, and python3). It explores both scenes with seeds "
+      f"{seeds_txt} in each mode, at most 2 runs at a time, into `{a.runs}/<mode>/<scene>_seed<N>/`, "
+      "skips a run whose directory already holds a finished run (summary.json status not `running`) of "
+      "the same effective configuration (`--force` redoes it), and then runs this script, which "
+      "rewrites this file from the run directories alone (`bash scripts/results.sh --summarize-only` "
+      "does only that).")
+    w("")
+    w("The protocol follows the paper's Table 1: six runs per scene (seeds 1-6"
+      + ("" if seeds == [1, 2, 3, 4, 5, 6] else f"; this page was made with seeds {seeds_txt}") + "), 40 mm voxels, 150 "
+      "candidate views per iteration, stop when the best score falls below 0.1 %. These values come from "
+      "the configuration files; this script checks each run's recorded configuration against them and "
+      "lists any run that departs. Modes:")
+    w("")
+    w("- `paper`: `--config configs/paper.yaml`, the paper's algorithm as closely as the simulated world "
+      "allows (the file's comments say what it keeps from the default and why).")
+    w("- `default`: `--config configs/default.yaml`, the product's defaults, with the departures from "
+      "the paper that the ablations below measure.")
+    if abl:
+        w(f"- {len(abl)} ablations, every `configs/ablations/*.yaml`: the default with one departure "
+          "switched off or on (each file's first comment line says which), each measured on its own "
+          "with the same scenes and seeds.")
+    else:
+        w("- ablations: every `configs/ablations/*.yaml` (none exist yet).")
+    w("")
+    if off_protocol:
+        w("**Runs that depart from the protocol** (read from each run's recorded configuration):")
+        w("")
+        for b in off_protocol:
+            w(f"- {b}")
+    elif n_runs:
+        w(f"Every one of the {n_runs} runs summarised here recorded 40 mm, 150 candidates and threshold 0.001 "
+          "in its configuration.")
+    w("")
+    w("What the columns mean (docs/RUN_OUTPUT.md defines every field):")
+    w("")
+    w("- **views**: views visited, the poses the arm moved to (the paper's Table 1 \"iterations\"). "
+      "**iterations**: loop iterations; one more than views when the loop decided to stop before "
+      "moving (`stop.visit_final_view: false`, or the last planning failed).")
+    w("- **pose distance**: Table 1's \"agglomerated distance between the visited poses\": the sum of the "
+      "straight-line distances between successive camera optical centres of the visited views, from the "
+      "start pose on. **camera path**: the length the camera's optical centre travelled along every "
+      "executed, interpolated path; **path / pose** is their ratio per run.")
+    w("- **observable known**: known voxels over the voxels the coverage oracle found observable (the "
+      "true scene sensed, noise off, from 400 random collision-free reachable poses). **views to 95 % / "
+      "99 %**: visited views until the observable known fraction first reached that level (0: the start "
+      "frame already did), mean ± sd over the runs that reached it, with how many did.")
+    w("- **precision / recall**: of the chosen views' predictions, over the visited views of a run: voxels "
+      "both predicted (expected) and revealed, over the voxels predicted (precision) or revealed (recall).")
+    w("- **collisions**: states of the executed paths in which the arm touched the true scene (the "
+      "simulator's ground-truth check, beside the planner's own on the map).")
+    w("- **compute s / iteration**: sample + evaluate + plan of each iteration (moving and integrating "
+      "are the robot's time), median and maximum over all iterations. The machine has "
+      f"{os.cpu_count()} cores and runs 2 explorations at once, each using every core for its threaded "
+      "stages, so these times include waiting for a core.")
+    w("- mean ± sd: sample standard deviation over the runs, as the paper's.")
+    w("")
+    w(f"Runs measured {when}.")
+    if pending:
+        w("")
+        w(f"**Not included** ({len(pending)}): " + "; ".join(pending[:40]) + (" …" if len(pending) > 40 else "") + ".")
+    w("")
+    for mode in MAIN_MODES:
+        w(f"## Mode `{mode}` (`{MODE_CONFIG[mode]}`)")
+        w("")
+        w(table1(all_runs[mode]))
+        w("")
+        w(details(all_runs[mode]))
+        w("")
+    w("Paper: Santos et al. 2020, Table 1 (real UR10e, six runs per scene).")
+    w("")
+    t, met, total = targets(all_runs, len(seeds))
+    w("## Targets")
+    w("")
+    w(f"{met} of {total} met. Views and pose distance compare the mean over the seeds; the margin is "
+      "positive-sense (\"by\" = met with that much to spare).")
+    w("")
+    w(t)
+    w("")
+    w("## Ablations")
+    w("")
+    if abl:
+        w("Each configuration is the default with one change; Δ is against the `default` mode's mean.")
+    else:
+        w("No `configs/ablations/*.yaml` exist yet; the table shows the default alone.")
+    w("")
+    w(ablations(all_runs, abl))
+    w("")
+    w("## Every run")
+    w("")
+    w(per_run(all_runs))
+    w("")
+    text = "\n".join(L)
+    if a.out == "-":
+        sys.stdout.write(text)
+    else:
+        os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
+        tmp = a.out + ".tmp"
+        with open(tmp, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, a.out)
+        print(f"wrote {a.out}: {n_runs} runs, {met} of {total} targets met"
+              + (f", {len(pending)} runs not included" if pending else ""))
+
+
+if __name__ == "__main__":
+    main()

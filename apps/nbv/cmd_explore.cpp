@@ -46,9 +46,10 @@ class ProgressPrinter : public exploration::ExplorationObserver {
   }
   void onFinish(const exploration::RunSummary& s, const map::OccupancyMap&) override {
     if (tty_) std::printf("\n");
-    std::printf("finished: %s after %d iterations, known %.1f%%, camera travelled %.2f m, %.1f s\n",
-                exploration::toString(s.stop_reason), s.iterations, 100 * s.final_stats.knownFraction(),
-                s.camera_distance_m, s.total_time_s);
+    std::printf("finished: %s after %d views (%d iterations), known %.1f%%, pose distance %.2f m, "
+                "camera path %.2f m, %.1f s\n",
+                exploration::toString(s.stop_reason), s.views, s.iterations, 100 * s.final_stats.knownFraction(),
+                s.pose_distance_m, s.camera_path_m, s.total_time_s);
     std::fflush(stdout);
   }
 

@@ -1,3 +1,3 @@
 nbv_add_module(scoring
-  SOURCES src/score.cpp
+  SOURCES src/score.cpp src/visibility.cpp
   PUBLIC_DEPS nbv::evaluation nbv::map)

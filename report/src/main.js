@@ -44,18 +44,36 @@ function buildHeader(data) {
   const badge = $('status-badge');
   badge.textContent = s.status === 'failed' ? `failed${s.error ? ': ' + s.error : ''}` : (s.status ?? 'unknown');
   badge.className = `badge ${s.status === 'failed' ? 'failed' : 'ok'}`;
+  const pct = (v) => (typeof v === 'number' ? `${fmtNum(100 * v)} %` : null);
+  const withUnit = (v, unit) => (typeof v === 'number' ? `${fmtNum(v, 4)} ${unit}` : null);
+  // views_to_X is null when the level was never reached (or no coverage oracle judged the run).
+  const hasOracle = typeof s.observable_known_fraction === 'number';
+  const viewsTo = (v) => (typeof v === 'number' ? v : (hasOracle && v === null ? 'not reached' : null));
   const figs = [
     ['scene', s.scene], ['seed', s.seed], ['resolution', s.resolution_m !== undefined ? `${fmtNum(s.resolution_m * 1000)} mm` : null],
-    ['iterations', s.iterations], ['stop reason', s.stop_reason],
-    ['known', s.known_fraction !== undefined ? `${fmtNum(100 * s.known_fraction)} %` : null],
-    ['observable known', s.observable_known_fraction !== undefined ? `${fmtNum(100 * s.observable_known_fraction)} %` : null],
-    ['observable voxels', s.observable_voxels], ['camera distance', s.camera_distance_m !== undefined ? `${fmtNum(s.camera_distance_m)} m` : null],
-    ['joint distance', s.joint_distance_rad !== undefined ? `${fmtNum(s.joint_distance_rad)} rad` : null],
-    ['camera rotation', s.camera_rotation_rad !== undefined ? `${fmtNum(s.camera_rotation_rad)} rad` : null],
+    ['iterations', s.iterations], ['views', s.views], ['stop reason', s.stop_reason],
+    ['final best score', s.final_best_score],
+    ['known', pct(s.known_fraction)], ['observable known', pct(s.observable_known_fraction)],
+    ['observable voxels', s.observable_voxels],
+    ['views to 95 %', viewsTo(s.views_to_95)], ['views to 99 %', viewsTo(s.views_to_99)],
+    ['pose distance', withUnit(s.pose_distance_m, 'm')], ['camera path', withUnit(s.camera_path_m, 'm')],
+    ['joint distance', withUnit(s.joint_distance_rad, 'rad')], ['camera rotation', withUnit(s.camera_rotation_rad, 'rad')],
+    ['prediction precision', pct(s.precision)], ['prediction recall', pct(s.recall)],
     ['planning failures', s.planning_failures], ['collisions', s.collisions],
     ['total time', s.total_time_s !== undefined ? `${fmtNum(s.total_time_s)} s` : null], ['stop threshold', s.threshold],
     ['volume', s.exploration_volume_m3 !== undefined ? `${fmtNum(s.exploration_volume_m3)} m³` : null],
   ];
+  // What each figure means (hover).
+  const hints = {
+    iterations: 'loop iterations, including a last one that decided to stop before moving',
+    views: 'views visited: the poses the arm moved to (the paper\'s Table 1 "iterations")',
+    'pose distance': 'sum of straight-line distances between successive visited camera poses, from the start pose (Table 1)',
+    'camera path': 'distance the camera optical centre travelled along the executed paths',
+    'views to 95 %': 'views visited until 95 % of the observable voxels were known (0: the start frame reached it)',
+    'views to 99 %': 'views visited until 99 % of the observable voxels were known (0: the start frame reached it)',
+    'prediction precision': 'over the visited views: voxels predicted and revealed / voxels predicted',
+    'prediction recall': 'over the visited views: voxels predicted and revealed / voxels revealed',
+  };
   const box = $('figures');
   for (const [k, v] of figs) {
     if (v === null || v === undefined) continue;
@@ -65,6 +83,7 @@ function buildHeader(data) {
     d.children[0].textContent = k;
     d.children[1].textContent = typeof v === 'number' ? fmtNum(v, 4) : String(v);
     d.dataset.key = k;
+    if (hints[k]) d.title = hints[k];
     box.appendChild(d);
   }
   const body = $('params-body');
@@ -585,7 +604,8 @@ async function main() {
     if (it) {
       const c = it.chosen !== null && it.chosen !== undefined ? it.candidates[it.chosen] : null;
       text = `${it.candidates.length} candidates, ${it.clusters.length} clusters; ` +
-        (c ? `chosen #${it.chosen}: score ${fmtNum(c.score)}, n_first ${fmtNum(c.n_first)}, n_posterior ${fmtNum(c.n_posterior)}; `
+        (c ? `chosen #${it.chosen}${it.visited === false ? ' (not visited)' : ''}: score ${fmtNum(c.score)}, ` +
+          `n_first ${fmtNum(c.n_first)}, n_posterior ${fmtNum(c.n_posterior)}; `
           : 'no view chosen; ') +
         `expected ${it.expected_d.length.toLocaleString('en-US')}, revealed ${it.realized_d.length.toLocaleString('en-US')} voxels`;
     } else {

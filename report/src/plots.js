@@ -106,8 +106,8 @@ const num = (v) => (typeof v === 'number' && Number.isFinite(v) ? v : NaN);
 
 /**
  * Builds all plots from the per-iteration rows and returns setIteration(i) that moves the cursors.
- * rows: [{iteration, known_fraction, observable_known_fraction, camera_distance_m, best_score,
- * predicted_voxels, realized_voxels, sample_ms, eval_ms, plan_ms, move_ms, integrate_ms}]
+ * rows: [{iteration, known_fraction, observable_known_fraction, pose_distance_m, camera_path_m, best_score,
+ * predicted_voxels, realized_voxels, precision, recall, sample_ms, eval_ms, plan_ms, move_ms, integrate_ms}]
  */
 export function buildPlots(container, rows, { threshold = null } = {}) {
   container.innerHTML = '';
@@ -116,7 +116,7 @@ export function buildPlots(container, rows, { threshold = null } = {}) {
   const xDom = [Math.min(0, ...it), Math.max(1, ...it)];
   const cursors = [];
 
-  // Known fraction vs iteration and vs camera distance.
+  // Known fraction vs iteration and vs distance.
   const kf = rows.map((r) => num(r.known_fraction)), okf = rows.map((r) => num(r.observable_known_fraction));
   const fracLegend = [{ name: 'known', color: '#4da3ff' }, { name: 'observable known', color: '#f0a030' }];
   {
@@ -126,14 +126,47 @@ export function buildPlots(container, rows, { threshold = null } = {}) {
     line(f.svg, f.sx, f.sy, it, okf, '#f0a030', 'observable', false, it);
     cursors.push({ f, x: (i) => i });
   }
+  // Known fraction vs distance, the x axis selectable: the paper's Table 1 distance (straight
+  // lines between the visited poses) or the path the camera travelled. Both charts are built; the
+  // selector shows one.
   {
-    const cd = rows.map((r) => num(r.camera_distance_m));
-    const finite = cd.filter(Number.isFinite);
-    const f = frame(container, { id: 'plot-known-dist', title: 'Known fraction vs camera distance', xLabel: 'camera distance travelled [m]',
-      yLabel: 'fraction', xDomain: [0, Math.max(0.1, ...finite)], yDomain: [0, 1], legend: fracLegend });
-    line(f.svg, f.sx, f.sy, cd, kf, '#4da3ff', 'known', false, it);
-    line(f.svg, f.sx, f.sy, cd, okf, '#f0a030', 'observable', false, it);
-    cursors.push({ f, x: (i) => cd[it.indexOf(i)] });
+    const dists = [
+      ['pose_distance_m', 'pose distance', 'distance between visited poses, cumulative [m]'],
+      ['camera_path_m', 'camera path', 'camera path travelled, cumulative [m]'],
+    ].map(([key, name, label]) => ({ key, name, label, xs: rows.map((r) => num(r[key])) }))
+      .filter((d) => d.xs.some(Number.isFinite));
+    if (dists.length > 0) {
+      const group = document.createElement('div');
+      group.id = 'plot-known-dist';
+      group.className = 'plot-group';
+      container.appendChild(group);
+      const bar = document.createElement('label');
+      bar.className = 'plot-select';
+      bar.textContent = 'distance axis: ';
+      const sel = document.createElement('select');
+      sel.id = 'dist-axis';
+      for (const d of dists) {
+        const o = document.createElement('option');
+        o.value = d.key;
+        o.textContent = d.name;
+        sel.appendChild(o);
+      }
+      bar.appendChild(sel);
+      group.appendChild(bar);
+      const boxes = {};
+      for (const d of dists) {
+        const finite = d.xs.filter(Number.isFinite);
+        const f = frame(group, { id: `plot-known-${d.key}`, title: `Known fraction vs ${d.name}`, xLabel: d.label,
+          yLabel: 'fraction', xDomain: [0, Math.max(0.1, ...finite)], yDomain: [0, 1], legend: fracLegend });
+        line(f.svg, f.sx, f.sy, d.xs, kf, '#4da3ff', 'known', false, it);
+        line(f.svg, f.sx, f.sy, d.xs, okf, '#f0a030', 'observable', false, it);
+        cursors.push({ f, x: (i) => d.xs[it.indexOf(i)] });
+        boxes[d.key] = f.box;
+      }
+      const show = () => { for (const [k, b] of Object.entries(boxes)) b.style.display = k === sel.value ? '' : 'none'; };
+      sel.addEventListener('change', show);
+      show();
+    }
   }
   // Best score with the stop threshold (log scale when the scores span decades).
   {
@@ -162,6 +195,18 @@ export function buildPlots(container, rows, { threshold = null } = {}) {
     line(f.svg, f.sx, f.sy, it, pv, '#3d6bff', 'predicted', false, it);
     line(f.svg, f.sx, f.sy, it, rv, '#d25bff', 'realized', false, it);
     cursors.push({ f, x: (i) => i });
+  }
+  // Precision and recall of the chosen view's prediction (visited iterations only).
+  {
+    const pr = rows.map((r) => num(r.precision)), rc = rows.map((r) => num(r.recall));
+    if (pr.some(Number.isFinite) || rc.some(Number.isFinite)) {
+      const f = frame(container, { id: 'plot-prediction', title: 'Prediction precision and recall of the chosen view', xLabel: 'iteration',
+        yLabel: 'fraction', xDomain: xDom, yDomain: [0, 1], integerX: true,
+        legend: [{ name: 'precision (revealed / predicted)', color: '#3d6bff' }, { name: 'recall (predicted / revealed)', color: '#d25bff' }] });
+      line(f.svg, f.sx, f.sy, it, pr, '#3d6bff', 'precision', false, it);
+      line(f.svg, f.sx, f.sy, it, rc, '#d25bff', 'recall', false, it);
+      cursors.push({ f, x: (i) => i });
+    }
   }
   // Time per stage (stacked bars).
   {

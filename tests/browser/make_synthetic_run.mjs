@@ -76,7 +76,10 @@ const reveal = (viewDir, spread) => {
 reveal([-1, 0, 0.3], 0.2);
 const initial = rle(map);
 const perIteration = [];
-let camDist = 0, cam = [0.3, 0.17, 1.2];
+// The synthetic camera moves in straight lines, so its path equals the pose distance; a 1.3x
+// detour factor keeps the two figures apart as in a real run.
+let poseDist = 0, camPath = 0, cam = [0.3, 0.17, 1.2];
+let hits = 0, nExpected = 0, nRealized = 0;
 for (let it = 0; it < nIter; ++it) {
   const ang = (it / nIter) * 2 * Math.PI * 1.3;
   const dir = [-Math.cos(ang), Math.sin(ang), 0.2 + 0.6 * rnd()];
@@ -99,27 +102,45 @@ for (let it = 0; it < nIter; ++it) {
   const expected = newly.filter((n) => noise[n] > 0.2);
   const pathPts = [];
   for (let s = 0; s <= 20; ++s) pathPts.push(cam.map((v, a) => Number((v + (goal[a] - v) * s / 20).toFixed(4))));
-  camDist += Math.hypot(...goal.map((v, a) => v - cam[a]));
+  const step = Math.hypot(...goal.map((v, a) => v - cam[a]));
+  poseDist += step;
+  camPath += 1.3 * step;
+  hits += expected.length; nExpected += expected.length; nRealized += newly.length;  // expected is a subset of newly
   cam = goal;
   let known = 0, obs = 0, obsKnown = 0;
   for (let n = 0; n < count; ++n) { if (map[n]) ++known; if (truth[n]) { ++obs; if (map[n]) ++obsKnown; } }
   const file = { iteration: it, clusters: [0, 1, 2, 3, 4, 5].map((id) => ({ id, size: 1000, centroid: [0.4 * id + 0.2, 0, 0.5], volume_m3: 0.01 })),
-    cluster_labels_rle: rle(labels), candidates: cands, chosen, best_score: cands[chosen].score, expected_voxels: expected, realized_voxels: newly,
+    cluster_labels_rle: rle(labels), candidates: cands, chosen, visited: true, best_score: cands[chosen].score,
+    pose_distance_m: step, camera_path_m: 1.3 * step, joint_distance_rad: 0.5, expected_voxels: expected, realized_voxels: newly,
     joint_path: pathPts.map(() => [0, 0, 0, 0, 0, 0]), camera_path: pathPts,
     sensing_poses: [{ position: goal, quaternion: cands[chosen].quaternion }], map_after_rle: rle(map) };
   fs.writeFileSync(path.join(outDir, 'iterations', `iter_${String(it).padStart(3, '0')}.json`), JSON.stringify(file));
-  perIteration.push({ iteration: it, best_score: cands[chosen].score, n_candidates: nCand, n_reachable: nCand, predicted_voxels: expected.length,
-    realized_voxels: newly.length, known_fraction: known / count, observable_known_fraction: obsKnown / obs, camera_distance_m: camDist,
+  perIteration.push({ iteration: it, visited: true, best_score: cands[chosen].score, n_candidates: nCand, n_reachable: nCand,
+    predicted_voxels: expected.length, realized_voxels: newly.length,
+    precision: expected.length ? 1 : null, recall: newly.length ? expected.length / newly.length : null,
+    known_fraction: known / count, observable_known_fraction: obsKnown / obs,
+    pose_distance_m: poseDist, camera_path_m: camPath, joint_distance_rad: 0.5 * (it + 1),
     sample_ms: 40, eval_ms: 300, plan_ms: 200, move_ms: 10, integrate_ms: 50, plan_attempts: 1, frames_integrated: 1 });
 }
 let obs = 0; for (let n = 0; n < count; ++n) if (truth[n]) ++obs;
+// views_to_90/95/99 as the run writer computes them (every synthetic iteration is a visited view).
+function viewsTo(rows) {
+  const out = {};
+  for (const level of [90, 95, 99]) {
+    const n = rows.findIndex((r) => r.observable_known_fraction >= level / 100);
+    out[`views_to_${level}`] = n < 0 ? null : n + 1;
+  }
+  return out;
+}
 const last = perIteration[perIteration.length - 1];
 fs.writeFileSync(path.join(outDir, 'summary.json'), JSON.stringify({
   format: 'nbv-run/1', status: 'ok', error: null, scene: 'shelf_cabinet', scene_file: sceneFile, seed: 1, resolution_m: res,
   exploration_volume: { min: evMin, max: evMax }, exploration_volume_m3: 3.531, filter_volume: { min: [0.45, -0.925, 0.02], max: [2.05, 0.925, 1.395] },
-  grid: { resolution_m: res, min_index: minIndex, dims, count }, iterations: nIter, stop_reason: 'max_iterations',
+  grid: { resolution_m: res, min_index: minIndex, dims, count }, iterations: nIter, views: nIter, stop_reason: 'max_iterations',
+  final_best_score: last.best_score,
   known_fraction: last.known_fraction, observable_known_fraction: last.observable_known_fraction, observable_voxels: obs,
-  camera_distance_m: camDist, joint_distance_rad: 10, camera_rotation_rad: 8, planning_failures: 0, collisions: 0, total_time_s: 30, threshold: 0.001,
+  pose_distance_m: poseDist, camera_path_m: camPath, joint_distance_rad: last.joint_distance_rad, camera_rotation_rad: 8,
+  ...viewsTo(perIteration), precision: nExpected ? hits / nExpected : null, recall: nRealized ? hits / nRealized : null, planning_failures: 0, collisions: 0, total_time_s: 30, threshold: 0.001,
   config: { synthetic: true }, initial_map_rle: initial, start_camera_pose: { position: [0.3, 0.17, 1.2], quaternion: [1, 0, 0, 0] },
   per_iteration: perIteration }));
 console.log(`wrote ${outDir}`);

@@ -4,7 +4,9 @@
 //   2. the WebGL canvas draws (its pixels are not all one colour);
 //   3. moving the iteration slider changes what is drawn;
 //   4. the plots hold one point per iteration of the run (count read from summary.json here);
-//   5. hovering the chosen NBV shows its score, n_first and n_posterior.
+//   5. hovering the chosen NBV shows its score, n_first and n_posterior;
+//   6. the header shows views and both distances (pose distance, camera path) the summary has,
+//      and the coverage-vs-distance plot has one point per row on either distance axis.
 // Writes SCREENSHOT (a PNG of the whole page) as a test artifact.
 // usage: node report_browser_test.mjs NPM_DIR RUN_DIR SCREENSHOT [CHROMIUM]
 import fs from 'node:fs';
@@ -119,6 +121,8 @@ try {
       predicted: count('#plot-voxels .series.predicted circle.pt'),
       realized: count('#plot-voxels .series.realized circle.pt'),
       bars: count('#plot-time g.bar'),
+      precision: count('#plot-prediction .series.precision circle.pt'),
+      recall: count('#plot-prediction .series.recall circle.pt'),
       header: document.querySelector('.figure[data-key="iterations"] .v')?.textContent ?? null,
     };
   });
@@ -131,6 +135,7 @@ try {
     known: has('known_fraction'), observable: has('observable_known_fraction'),
     score: rows ? has('best_score') : iterFiles, predicted: rows ? has('predicted_voxels') : iterFiles,
     realized: rows ? has('realized_voxels') : iterFiles, bars: rows ? rows.length : null,
+    precision: rows ? has('precision') : null, recall: rows ? has('recall') : null,
   };
   check(rows === null || rows.length === summary.iterations, `summary.json is consistent (${perIteration} rows, iterations ${summary.iterations})`);
   check(expected.known === null || expected.known === summary.iterations, `every per_iteration row has known_fraction`);
@@ -139,6 +144,33 @@ try {
     check(plots[k] === n, `plot ${k} has ${plots[k]} points for ${n} iterations`);
   }
   check(plots.header === String(summary.iterations), `the header shows ${summary.iterations} iterations (got ${plots.header})`);
+
+  // Views and both distances in the header; coverage vs either distance, switched by the selector.
+  const header = await page.evaluate(() => Object.fromEntries([...document.querySelectorAll('.figure')]
+    .map((d) => [d.dataset.key, d.querySelector('.v').textContent])));
+  if (typeof summary.views === 'number') check(header.views === String(summary.views), `the header shows ${summary.views} views (got ${header.views})`);
+  for (const [key, label] of [['pose_distance_m', 'pose distance'], ['camera_path_m', 'camera path']]) {
+    if (typeof summary[key] !== 'number') continue;
+    const shown = parseFloat(header[label] ?? 'NaN');
+    check(Math.abs(shown - summary[key]) <= 0.001 * Math.max(1, Math.abs(summary[key])),
+      `the header shows ${label} ${summary[key]} m (got ${header[label]})`);
+    if (!rows) continue;
+    const n = has(key);
+    const visible = await page.evaluate((k) => {
+      const sel = document.getElementById('dist-axis');
+      if (!sel) return null;
+      sel.value = k;
+      sel.dispatchEvent(new Event('change', { bubbles: true }));
+      const box = document.getElementById(`plot-known-${k}`);
+      if (!box || box.style.display === 'none') return null;
+      return box.querySelectorAll('.series.known circle.pt').length;
+    }, key);
+    check(visible === n, `the ${label} axis shows ${visible} points for ${n} rows`);
+  }
+  await page.evaluate(() => {
+    const sel = document.getElementById('dist-axis');
+    if (sel) { sel.selectedIndex = 0; sel.dispatchEvent(new Event('change', { bubbles: true })); }
+  });
 
   // Hover the chosen NBV of iteration 0: the tooltip names its score, n_first, n_posterior.
   if (iterFiles > 0) {

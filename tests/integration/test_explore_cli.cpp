@@ -4,12 +4,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "nbv/io/run_writer.hpp"
 #include "nbv/map/occupancy_map.hpp"
@@ -77,41 +80,115 @@ TEST_F(ExploreSmallScene, FinishesWithoutCollisionAndWritesEveryFile) {
   EXPECT_EQ(s["format"], "nbv-run/1");
   EXPECT_EQ(s["status"], "ok");
   EXPECT_EQ(s["collisions"], 0);
-  for (const char* key : {"scene", "seed", "resolution_m", "exploration_volume_m3", "iterations", "stop_reason",
-                          "known_fraction", "observable_known_fraction", "camera_distance_m", "planning_failures",
-                          "collisions", "total_time_s", "per_iteration", "grid", "initial_map_rle", "config"})
+  for (const char* key : {"scene", "seed", "resolution_m", "exploration_volume_m3", "iterations", "views",
+                          "stop_reason", "final_best_score", "known_fraction", "observable_known_fraction",
+                          "pose_distance_m", "camera_path_m", "joint_distance_rad", "views_to_90", "views_to_95",
+                          "views_to_99", "precision", "recall", "planning_failures", "collisions", "total_time_s",
+                          "per_iteration", "grid", "initial_map_rle", "start_camera_pose", "config"})
     EXPECT_TRUE(s.contains(key)) << key;
+  EXPECT_FALSE(s.contains("camera_distance_m"));
   EXPECT_EQ(s["seed"], 7);
   EXPECT_NEAR(s["exploration_volume_m3"].get<double>(), 0.24, 1e-9);
   const int iterations = s["iterations"];
   ASSERT_GE(iterations, 1);
   ASSERT_EQ(s["per_iteration"].size(), static_cast<std::size_t>(iterations));
   for (const auto& row : s["per_iteration"])
-    for (const char* key : {"best_score", "n_candidates", "n_reachable", "predicted_voxels", "realized_voxels",
-                            "sample_ms", "eval_ms", "plan_ms", "integrate_ms"})
+    for (const char* key : {"visited", "best_score", "n_candidates", "n_reachable", "predicted_voxels",
+                            "realized_voxels", "precision", "recall", "pose_distance_m", "camera_path_m",
+                            "joint_distance_rad", "sample_ms", "eval_ms", "plan_ms", "integrate_ms"})
       EXPECT_TRUE(row.contains(key)) << key;
   // The first view of a mostly unknown volume must reveal something, and the map must grow.
   EXPECT_GT(s["per_iteration"][0]["realized_voxels"].get<int>(), 0);
   EXPECT_GT(s["known_fraction"].get<double>(), 0.3);
   EXPECT_GT(s["observable_known_fraction"].get<double>(), 0.5);
   EXPECT_LE(s["observable_known_fraction"].get<double>(), 1.0);
-  EXPECT_GT(s["camera_distance_m"].get<double>(), 0.0);
+  // Both distances: the straight lines between visited poses never exceed the path travelled.
+  const double pose_m = s["pose_distance_m"], path_m = s["camera_path_m"];
+  EXPECT_GT(pose_m, 0.0);
+  EXPECT_LE(pose_m, path_m + 1e-9);
+  const int views = s["views"];
+  ASSERT_GE(views, 1);
+  EXPECT_LE(views, iterations);
+  EXPECT_GE(views, iterations - 1);  // at most a last iteration that decided to stop before moving
+  int visited_rows = 0;
+  for (const auto& row : s["per_iteration"]) visited_rows += row["visited"].get<bool>() ? 1 : 0;
+  EXPECT_EQ(visited_rows, views);
+  const json& last_row = s["per_iteration"].back();
+  EXPECT_NEAR(last_row["pose_distance_m"].get<double>(), pose_m, 1e-9);
+  EXPECT_NEAR(last_row["camera_path_m"].get<double>(), path_m, 1e-9);
 
-  // iterations.csv: a header and one row per iteration.
+  // views_to_X, recomputed from the per-iteration observable known fraction (visited rows only).
+  for (const auto& [key, level] : {std::pair<const char*, double>{"views_to_90", 0.90}, {"views_to_95", 0.95},
+                                   {"views_to_99", 0.99}}) {
+    json expect = nullptr;
+    int seen = 0;
+    for (const auto& row : s["per_iteration"]) {
+      if (!row["visited"].get<bool>()) continue;
+      ++seen;
+      if (row["observable_known_fraction"].get<double>() >= level) {
+        expect = seen;
+        break;
+      }
+    }
+    // 0 when the start frame already got there (then the first visited row is there too).
+    if (s[key] == 0) {
+      EXPECT_FALSE(expect.is_null()) << key;
+    } else {
+      EXPECT_EQ(s[key], expect) << key;
+    }
+  }
+
+  // iterations.csv: a header and one row per iteration, with the new columns.
   std::ifstream csv(out_ / "iterations.csv");
-  std::string line;
-  int lines = 0;
+  std::string line, header;
+  std::getline(csv, header);
+  for (const char* col : {"visited", "pose_distance_m", "camera_path_m", "joint_distance_rad", "precision", "recall"})
+    EXPECT_NE(("," + header + ",").find(std::string(",") + col + ","), std::string::npos) << col;
+  EXPECT_EQ(header.find("camera_distance_m"), std::string::npos);
+  int lines = 1;
   while (std::getline(csv, line)) ++lines;
   EXPECT_EQ(lines, iterations + 1);
+  // Prediction precision / recall of the run, recomputed from the iteration files' voxel sets.
+  std::size_t hits = 0, n_expected = 0, n_realized = 0;
   for (int i = 0; i < iterations; ++i) {
     char name[32];
     std::snprintf(name, sizeof(name), "iter_%03d.json", i);
     const json it = readJson(out_ / "iterations" / name);
     EXPECT_FALSE(it["candidates"].empty());
-    EXPECT_FALSE(it["chosen"].is_null());
+    // Valid candidates only: the sampler redraws poses whose goal fails the planner's collision
+    // check, so no candidate is ruled out for its goal and none fails to plan for it.
+    const json& sm = it["sampling"];
+    EXPECT_EQ(sm["kept"].get<std::size_t>(), it["candidates"].size());
+    EXPECT_EQ(sm["attempts"].get<std::size_t>(),
+              sm["kept"].get<std::size_t>() + sm["unreachable"].get<std::size_t>() +
+                  sm["implausible"].get<std::size_t>() + sm["out_of_hemisphere"].get<std::size_t>() +
+                  sm["too_close"].get<std::size_t>() + sm["too_low"].get<std::size_t>() +
+                  sm["goal_in_collision"].get<std::size_t>());
+    EXPECT_EQ(sm["goal_in_collision"], s["per_iteration"][static_cast<std::size_t>(i)]["goals_in_collision"]);
+    for (const json& c : it["candidates"]) {
+      EXPECT_NE(c["plan_status"], "goal_in_collision");
+      EXPECT_NE(c["plan_status"], "invalid_goal");
+    }
+    EXPECT_EQ(it["visited"], s["per_iteration"][static_cast<std::size_t>(i)]["visited"]);
+    // A visited view was chosen; only a last iteration that stopped before moving may have none.
+    if (it["visited"].get<bool>() || i + 1 < iterations) {
+      EXPECT_FALSE(it["chosen"].is_null()) << i;
+    }
+    if (it["visited"].get<bool>()) {
+      const auto e = it["expected_voxels"].get<std::vector<std::size_t>>();
+      const auto r = it["realized_voxels"].get<std::vector<std::size_t>>();
+      const std::set<std::size_t> es(e.begin(), e.end()), rs(r.begin(), r.end());
+      for (std::size_t v : es) hits += rs.count(v);
+      n_expected += es.size();
+      n_realized += rs.size();
+    }
     const std::size_t count = s["grid"]["count"];
     EXPECT_EQ(nbv::io::runLengthDecode(it["map_after_rle"].get<std::vector<std::int64_t>>()).size(), count);
   }
+  ASSERT_GT(n_expected, 0u);
+  ASSERT_GT(n_realized, 0u);
+  EXPECT_NEAR(s["precision"].get<double>(), double(hits) / double(n_expected), 1e-12);
+  EXPECT_NEAR(s["recall"].get<double>(), double(hits) / double(n_realized), 1e-12);
   // final.bt is a valid OctoMap file that our validating loader accepts.
   nbv::map::MapConfig mc;
   mc.resolution_m = s["resolution_m"];
@@ -119,11 +196,30 @@ TEST_F(ExploreSmallScene, FinishesWithoutCollisionAndWritesEveryFile) {
   auto m = nbv::map::loadOccupancyMap((out_ / "final.bt").string(), mc, vol);
   EXPECT_NEAR(m->stats().knownFraction(), s["known_fraction"].get<double>(), 0.02);
   EXPECT_TRUE(fs::exists(out_ / "config.yaml"));
-  // poses.csv: a header and the visited view of every iteration.
+  // poses.csv: a header and every visited view. Table 1's distance is the sum of the straight
+  // lines between them, from the start camera pose on.
   std::ifstream poses(out_ / "poses.csv");
+  std::getline(poses, header);
+  EXPECT_EQ(header.rfind("iteration,x,y,z,", 0), 0u) << header;
+  const auto start = s["start_camera_pose"]["position"].get<std::vector<double>>();
+  ASSERT_EQ(start.size(), 3u);
+  double px = start[0], py = start[1], pz = start[2], sum = 0;
   int pose_lines = 0;
-  while (std::getline(poses, line)) ++pose_lines;
-  EXPECT_EQ(pose_lines, iterations + 1);
+  while (std::getline(poses, line)) {
+    ++pose_lines;
+    std::stringstream ss(line);
+    std::string cell;
+    double xyz[3];
+    std::getline(ss, cell, ',');  // iteration
+    for (double& c : xyz) {
+      std::getline(ss, cell, ',');
+      c = std::stod(cell);
+    }
+    sum += std::sqrt((xyz[0] - px) * (xyz[0] - px) + (xyz[1] - py) * (xyz[1] - py) + (xyz[2] - pz) * (xyz[2] - pz));
+    px = xyz[0], py = xyz[1], pz = xyz[2];
+  }
+  EXPECT_EQ(pose_lines, views);
+  EXPECT_NEAR(pose_m, sum, 1e-9 * views) << "pose_distance_m is not the sum of the straight lines of poses.csv";
 }
 
 TEST_F(ExploreSmallScene, SameSeedSameRun) {
@@ -135,7 +231,9 @@ TEST_F(ExploreSmallScene, SameSeedSameRun) {
   ASSERT_EQ(a["iterations"], b["iterations"]);
   EXPECT_EQ(a["stop_reason"], b["stop_reason"]);
   EXPECT_EQ(a["known_fraction"], b["known_fraction"]);
-  EXPECT_EQ(a["camera_distance_m"], b["camera_distance_m"]);
+  EXPECT_EQ(a["views"], b["views"]);
+  EXPECT_EQ(a["pose_distance_m"], b["pose_distance_m"]);
+  EXPECT_EQ(a["camera_path_m"], b["camera_path_m"]);
   for (std::size_t i = 0; i < a["per_iteration"].size(); ++i) {
     EXPECT_EQ(a["per_iteration"][i]["best_score"], b["per_iteration"][i]["best_score"]) << i;
     EXPECT_EQ(a["per_iteration"][i]["realized_voxels"], b["per_iteration"][i]["realized_voxels"]) << i;

@@ -199,6 +199,7 @@ struct Walker {
               else
                 ++out.n_first;
               out.expected_voxels.push_back(dda.idx);
+              out.expected_posterior.push_back(seen_unknown ? 1 : 0);
               if (record_target) out.registered_by_target.push_back(*record_target);
             }
             seen_unknown = true;

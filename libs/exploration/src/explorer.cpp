@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <unordered_set>
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/rng.hpp"
@@ -42,6 +41,9 @@ double rotationAngle(const Isometry3& a, const Isometry3& b) {
 
 }  // namespace
 
+// The loop of the paper's Fig. 1 as stages: sample -> evaluate -> rank -> plan -> move (sensing
+// on the way) -> decide. Each stage reads and writes the iteration's record; decide() holds every
+// stop rule, and run() has the one exit path.
 struct Explorer::Impl {
   ExplorationConfig cfg;
   const robot::RobotModel& robot;
@@ -49,9 +51,13 @@ struct Explorer::Impl {
   ArmInterface& arm;
   std::unique_ptr<map::OccupancyMap> map;
   std::unique_ptr<evaluation::ViewEvaluator> evaluator;
+  std::unique_ptr<scoring::Scorer> scorer;
   planning::MotionPlanner planner;
+  scoring::VisibilityWeights visibility;
   map::InnerOuterVolume inner_outer;
   Rng root;
+  Vec3 last_view_W = Vec3::Zero();     // camera position of the last visited view (or the start)
+  std::vector<std::size_t> revealed;   // realised voxels per visited view, for the stall rule
 
   Impl(ExplorationConfig c, const robot::RobotModel& r, const Aabb& volume, CameraInterface& cam,
        ArmInterface& a)
@@ -61,7 +67,9 @@ struct Explorer::Impl {
         arm(a),
         map(map::makeOccupancyMap(cfg.map, volume)),
         evaluator(evaluation::makeEvaluator(cfg.evaluation, cfg.camera)),
+        scorer(scoring::makeScorer(cfg.scoring)),
         planner(r, cfg.planning),
+        visibility(map->explorationGrid(), cfg.learning),
         root(cfg.seed) {}
 
   /// Captures one frame and integrates it; returns the integration time.
@@ -81,17 +89,7 @@ struct Explorer::Impl {
   RunSummary run(ExplorationObserver* obs) {
     RunSummary summary;
     Stopwatch total;
-    int iteration = 0;
-    auto finish = [&](StopReason reason, std::string error = {}) {
-      summary.stop_reason = reason;
-      summary.error = std::move(error);
-      summary.iterations = iteration;
-      summary.total_time_s = total.elapsedS();
-      summary.final_stats = map->stats();
-      if (obs) obs->onFinish(summary, *map);
-      return summary;
-    };
-
+    StopReason reason = StopReason::None;
     try {
       senseOnce();
       // Eq. 2's denominator is fixed for the run (paper 3.6: "computed before the exploration
@@ -99,127 +97,176 @@ struct Explorer::Impl {
       // ignore the outer weight altogether, so it is taken after the first frame at the start
       // pose, the state the first decision is made in.
       inner_outer = map::computeInnerOuter(*map);
-      if (obs) obs->onStart(*map, robot.cameraPose(arm.joints()));
+      const Isometry3 T_start = robot.cameraPose(arm.joints());
+      last_view_W = T_start.translation();
+      if (obs) obs->onStart(*map, T_start);
 
-      std::vector<std::size_t> revealed;  // realised voxels per iteration, for the stall rule
-      for (; iteration < cfg.stop.max_iterations; ++iteration) {
-        IterationRecord rec;
-        rec.iteration = iteration;
+      while (reason == StopReason::None) {
         std::vector<map::VoxelIndex> unknown = map->unknownVoxels();
-        if (unknown.empty()) return finish(StopReason::NoUnknownVoxels);
-
-        // Sample (paper 3.3).
-        if (obs) obs->onStage(iteration, "sample");
-        Stopwatch sw;
-        rec.clusters = map::clusterUnknown(unknown, map->explorationGrid());
-        const VectorX q_now = arm.joints();
-        Rng sample_rng = root.fork(kSamplingStream).fork(static_cast<std::uint64_t>(iteration));
-        views::SamplingResult sampled =
-            views::sampleViews(*map, rec.clusters, robot, cfg.camera, q_now, cfg.sampling, sample_rng);
-        rec.sampling = sampled.stats;
-        rec.sample_ms = sw.elapsedMs();
-        if (sampled.candidates.empty()) {
-          rec.stats_after = map->stats();
-          if (obs) obs->onIteration(rec, *map);
-          ++iteration;
-          return finish(StopReason::NoCandidates);
+        if (unknown.empty()) {
+          reason = StopReason::NoUnknownVoxels;
+          break;
         }
-
-        // Evaluate and score (paper 3.5, 3.6).
-        if (obs) obs->onStage(iteration, "evaluate");
-        sw.reset();
-        std::vector<Isometry3> poses;
-        poses.reserve(sampled.candidates.size());
-        for (const auto& c : sampled.candidates) poses.push_back(c.T_W_C);
-        const evaluation::EvaluationContext ctx(*map);
-        std::vector<evaluation::ViewEvaluation> evals =
-            evaluation::evaluateAll(*evaluator, ctx, poses, cfg.evaluation.threads);
-        rec.candidates.resize(evals.size());
-        for (std::size_t i = 0; i < evals.size(); ++i) {
-          rec.candidates[i].candidate = sampled.candidates[i];
-          rec.candidates[i].n_first = evals[i].n_first;
-          rec.candidates[i].n_posterior = evals[i].n_posterior;
-          rec.candidates[i].score = scoring::score(evals[i], inner_outer, map->resolution(), cfg.scoring);
+        if (summary.iterations >= cfg.stop.max_iterations) {
+          reason = StopReason::MaxIterations;
+          break;
         }
-        rec.eval_ms = sw.elapsedMs();
-        std::vector<std::size_t> order(rec.candidates.size());
-        std::iota(order.begin(), order.end(), 0);
-        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-          return rec.candidates[a].score > rec.candidates[b].score;
-        });
-        rec.best_score = rec.candidates[order.front()].score;
-
-        // Plan to the best, then the next best (paper Fig. 1). A goal the planner's own collision
-        // check rejects can never be planned to, so it is ruled out first (microseconds each)
-        // instead of spending a planning attempt on it.
-        if (obs) obs->onStage(iteration, "plan");
-        sw.reset();
-        const planning::CollisionChecker checker(robot, *map, cfg.planning.collision);
-        std::vector<std::size_t> feasible;
-        for (std::size_t ci : order) {
-          if (checker.isValid(rec.candidates[ci].candidate.joints)) feasible.push_back(ci);
-          else rec.candidates[ci].plan_status = "goal_in_collision";
-        }
-        rec.goals_in_collision = order.size() - feasible.size();
-        planning::PlanResult plan;
-        const int attempts = std::min<int>(cfg.stop.max_plan_attempts, static_cast<int>(feasible.size()));
-        for (int k = 0; k < attempts; ++k) {
-          const std::size_t ci = feasible[static_cast<std::size_t>(k)];
-          const std::uint64_t plan_seed =
-              root.fork(kPlanningStream).fork(static_cast<std::uint64_t>(iteration) * 1000 + k).seed();
-          plan = planner.plan(checker, q_now, rec.candidates[ci].candidate.joints, plan_seed);
-          ++rec.plan_attempts;
-          rec.candidates[ci].plan_status = planning::toString(plan.status);
-          if (plan.status == planning::PlanStatus::Success) {
-            rec.chosen = ci;
-            break;
-          }
-          ++rec.plan_failures;
-          spdlog::debug("iteration {}: plan to candidate {} failed: {} {}", iteration, ci,
-                        planning::toString(plan.status), plan.message);
-        }
-        rec.plan_ms = sw.elapsedMs();
-        summary.planning_failures += rec.plan_failures;
-        if (!rec.chosen) {
-          rec.stats_after = map->stats();
-          if (obs) obs->onIteration(rec, *map);
-          ++iteration;
-          return finish(StopReason::AllPlansFailed);
-        }
-        rec.expected_voxels = std::move(evals[*rec.chosen].expected_voxels);
-
-        // Move while sensing (paper 4.1), then sense at the goal.
-        if (obs) obs->onStage(iteration, "move");
-        move(plan.interpolated, unknown, rec);
-        summary.camera_distance_m += rec.camera_distance_m;
-        summary.joint_distance_rad += rec.joint_distance_rad;
-        summary.camera_rotation_rad += rec.camera_rotation_rad;
-        rec.stats_after = map->stats();
+        IterationRecord rec;
+        rec.iteration = summary.iterations;
+        reason = iterate(rec, unknown, obs);
+        accumulate(summary, rec);
         if (obs) obs->onIteration(rec, *map);
-
-        if (rec.best_score < cfg.stop.score_threshold) {
-          ++iteration;
-          return finish(StopReason::ScoreBelowThreshold);
-        }
-        revealed.push_back(rec.realized_voxels.size());
-        const auto n = static_cast<std::size_t>(cfg.stop.stall_iterations);
-        if (n > 0 && revealed.size() >= n) {
-          const std::size_t recent = std::accumulate(revealed.end() - static_cast<std::ptrdiff_t>(n), revealed.end(), std::size_t{0});
-          if (double(recent) < cfg.stop.stall_fraction * double(map->explorationGrid().count())) {
-            ++iteration;
-            return finish(StopReason::NoProgress);
-          }
-        }
       }
-      return finish(StopReason::MaxIterations);
     } catch (const InputError&) {
       throw;
     } catch (const std::exception& e) {
-      spdlog::error("exploration failed in iteration {}: {}", iteration, e.what());
-      return finish(StopReason::Error, e.what());
+      spdlog::error("exploration failed in iteration {}: {}", summary.iterations, e.what());
+      reason = StopReason::Error;
+      summary.error = e.what();
     }
+    summary.stop_reason = reason;
+    summary.total_time_s = total.elapsedS();
+    summary.final_stats = map->stats();
+    if (obs) obs->onFinish(summary, *map);
+    return summary;
   }
 
+  static void accumulate(RunSummary& s, const IterationRecord& rec) {
+    ++s.iterations;
+    s.views += rec.visited ? 1 : 0;
+    s.final_best_score = rec.best_score;
+    s.pose_distance_m += rec.pose_distance_m;
+    s.camera_path_m += rec.camera_path_m;
+    s.joint_distance_rad += rec.joint_distance_rad;
+    s.camera_rotation_rad += rec.camera_rotation_rad;
+    s.planning_failures += rec.plan_failures;
+  }
+
+  /// One iteration of Fig. 1; returns the stop decision (None: go on). A RunError thrown by a
+  /// stage ends the run through run()'s handler with what was recorded so far.
+  StopReason iterate(IterationRecord& rec, const std::vector<map::VoxelIndex>& unknown, ExplorationObserver* obs) {
+    const VectorX q_now = arm.joints();
+    const Isometry3 T_now = robot.cameraPose(q_now);
+    // One collision snapshot per iteration: the sampler's goal check and the planner agree.
+    if (obs) obs->onStage(rec.iteration, "sample");
+    Stopwatch sw;
+    const planning::CollisionChecker checker(robot, *map, cfg.planning.collision);
+    const views::SamplingResult sampled = sample(rec, unknown, checker, q_now);
+    rec.sample_ms = sw.elapsedMs();
+    if (sampled.candidates.empty()) return StopReason::NoCandidates;
+
+    if (obs) obs->onStage(rec.iteration, "evaluate");
+    sw.reset();
+    std::vector<evaluation::ViewEvaluation> evals = evaluate(sampled);
+    const std::vector<std::size_t> order = rank(rec, sampled, evals, T_now);
+    rec.eval_ms = sw.elapsedMs();
+    if (const StopReason r = decide(rec, /*after_move=*/false); r != StopReason::None) return r;
+
+    if (obs) obs->onStage(rec.iteration, "plan");
+    sw.reset();
+    planning::PlanResult plan = planBest(rec, order, checker, q_now);
+    rec.plan_ms = sw.elapsedMs();
+    if (!rec.chosen) return StopReason::AllPlansFailed;
+    rec.expected_voxels = std::move(evals[*rec.chosen].expected_voxels);
+
+    if (obs) obs->onStage(rec.iteration, "move");
+    move(plan.interpolated, unknown, rec);
+    rec.missed_voxels = visibility.recordVisit(rec.expected_voxels, *map, last_view_W);
+    return decide(rec, /*after_move=*/true);
+  }
+
+  /// Sample (paper 3.3, Eq. 1): clusters of the unknown voxels, then candidates whose goal passes
+  /// the planner's own collision check, so that every candidate can be ranked and planned to.
+  views::SamplingResult sample(IterationRecord& rec, const std::vector<map::VoxelIndex>& unknown,
+                               const planning::CollisionChecker& checker, const VectorX& q_now) {
+    rec.clusters = map::clusterUnknown(unknown, map->explorationGrid());
+    Rng sample_rng = root.fork(kSamplingStream).fork(static_cast<std::uint64_t>(rec.iteration));
+    views::SamplingResult sampled =
+        views::sampleViews(*map, rec.clusters, robot, cfg.camera, q_now, cfg.sampling, sample_rng,
+                           [&checker](const VectorX& q) { return checker.isValid(q); });
+    rec.sampling = sampled.stats;
+    rec.goals_in_collision = sampled.stats.goal_in_collision;
+    return sampled;
+  }
+
+  /// Evaluate (paper 3.5, Algorithm 1), every candidate in parallel.
+  std::vector<evaluation::ViewEvaluation> evaluate(const views::SamplingResult& sampled) const {
+    std::vector<Isometry3> poses;
+    poses.reserve(sampled.candidates.size());
+    for (const auto& c : sampled.candidates) poses.push_back(c.T_W_C);
+    const evaluation::EvaluationContext ctx(*map);
+    return evaluation::evaluateAll(*evaluator, ctx, poses, cfg.evaluation.threads);
+  }
+
+  /// Rank (paper 3.6, Eq. 2, with the learnt visibility weights and the optional travel cost):
+  /// fills every candidate's score and utility and the iteration's best score; returns the
+  /// candidates in descending utility (stable: ties keep sampling order).
+  std::vector<std::size_t> rank(IterationRecord& rec, const views::SamplingResult& sampled,
+                                const std::vector<evaluation::ViewEvaluation>& evals, const Isometry3& T_now) const {
+    rec.candidates.resize(evals.size());
+    rec.best_score = 0;
+    for (std::size_t i = 0; i < evals.size(); ++i) {
+      CandidateRecord& c = rec.candidates[i];
+      c.candidate = sampled.candidates[i];
+      c.n_first = evals[i].n_first;
+      c.n_posterior = evals[i].n_posterior;
+      c.score = scorer->score(visibility.gain(evals[i], c.candidate.T_W_C.translation()), inner_outer,
+                              map->resolution());
+      c.travel_m = (c.candidate.T_W_C.translation() - T_now.translation()).norm();
+      c.utility = c.score * scoring::travelDiscount(c.travel_m, cfg.scoring.travel_cost_per_m);
+      rec.best_score = std::max(rec.best_score, c.score);
+    }
+    std::vector<std::size_t> order(rec.candidates.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return rec.candidates[a].utility > rec.candidates[b].utility;
+    });
+    return order;
+  }
+
+  /// Plan to the best, then the next best (paper Fig. 1), up to max_plan_attempts; sets
+  /// rec.chosen on success.
+  planning::PlanResult planBest(IterationRecord& rec, const std::vector<std::size_t>& order,
+                                const planning::CollisionChecker& checker, const VectorX& q_now) const {
+    planning::PlanResult plan;
+    const int attempts = std::min<int>(cfg.stop.max_plan_attempts, static_cast<int>(order.size()));
+    for (int k = 0; k < attempts; ++k) {
+      const std::size_t ci = order[static_cast<std::size_t>(k)];
+      const std::uint64_t plan_seed =
+          root.fork(kPlanningStream).fork(static_cast<std::uint64_t>(rec.iteration) * 1000 + k).seed();
+      plan = planner.plan(checker, q_now, rec.candidates[ci].candidate.joints, plan_seed);
+      ++rec.plan_attempts;
+      rec.candidates[ci].plan_status = planning::toString(plan.status);
+      if (plan.ok()) {
+        rec.chosen = ci;
+        return plan;
+      }
+      ++rec.plan_failures;
+      spdlog::debug("iteration {}: plan to candidate {} failed: {} {}", rec.iteration, ci,
+                    planning::toString(plan.status), plan.message);
+    }
+    return plan;
+  }
+
+  /// Every stop rule of the loop (paper 3.6 and the documented departures in StopConfig).
+  /// Before the move only the threshold can stop, and only when the final view is not visited.
+  StopReason decide(const IterationRecord& rec, bool after_move) {
+    const bool below = rec.best_score < cfg.stop.score_threshold;
+    if (!after_move) return below && !cfg.stop.visit_final_view ? StopReason::ScoreBelowThreshold : StopReason::None;
+    if (below) return StopReason::ScoreBelowThreshold;
+    revealed.push_back(rec.realized_voxels.size());
+    const auto n = static_cast<std::size_t>(cfg.stop.stall_iterations);
+    if (n > 0 && revealed.size() >= n) {
+      const std::size_t recent =
+          std::accumulate(revealed.end() - static_cast<std::ptrdiff_t>(n), revealed.end(), std::size_t{0});
+      if (double(recent) < cfg.stop.stall_fraction * double(map->explorationGrid().count()))
+        return StopReason::NoProgress;
+    }
+    return StopReason::None;
+  }
+
+  /// Move while sensing (paper 4.1): a frame whenever the camera has moved or turned far enough
+  /// since the last one, and always at the goal; then the voxels this revealed.
   void move(const std::vector<VectorX>& path, const std::vector<map::VoxelIndex>& unknown_before,
             IterationRecord& rec) {
     Stopwatch sw;
@@ -234,7 +281,7 @@ struct Explorer::Impl {
     auto at_waypoint = [&](std::size_t i) {
       const Isometry3 T = robot.cameraPose(path[i]);
       if (i > 0) {
-        rec.camera_distance_m += (T.translation() - prev.translation()).norm();
+        rec.camera_path_m += (T.translation() - prev.translation()).norm();
         rec.camera_rotation_rad += rotationAngle(prev, T);
         rec.joint_distance_rad += (path[i] - prev_q).norm();
         rec.camera_path.push_back(T.translation());
@@ -253,6 +300,10 @@ struct Explorer::Impl {
     };
     const ExecutionResult exec = arm.followPath(path, at_waypoint);
     if (!exec.completed) throw RunError("arm stopped at waypoint " + std::to_string(exec.reached) + ": " + exec.message);
+    rec.visited = true;
+    const Vec3 view_W = robot.cameraPose(path.back()).translation();
+    rec.pose_distance_m = (view_W - last_view_W).norm();
+    last_view_W = view_W;
     rec.integrate_ms = integrate_ms;
     rec.move_ms = sw.elapsedMs() - integrate_ms;
     for (const auto& idx : unknown_before)

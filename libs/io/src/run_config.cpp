@@ -10,7 +10,7 @@ using nlohmann::json;
 namespace {
 
 const std::vector<std::string> kSections = {"seed",    "map",  "camera", "sampling", "evaluation", "scoring",
-                                            "planning", "stop", "sensing", "noise",   "oracle"};
+                                            "planning", "stop", "sensing", "learning", "noise", "oracle"};
 
 RunConfig parse(const YamlReader& r) {
   r.rejectUnknownKeys(kSections);
@@ -25,6 +25,7 @@ RunConfig parse(const YamlReader& r) {
   if (auto s = r.optionalChild("planning")) e.planning = planning::loadPlannerConfig(*s);
   if (auto s = r.optionalChild("stop")) e.stop = exploration::loadStopConfig(*s);
   if (auto s = r.optionalChild("sensing")) e.sensing = exploration::loadSensingConfig(*s);
+  if (auto s = r.optionalChild("learning")) e.learning = scoring::loadVisibilityLearningConfig(*s);
   if (auto s = r.optionalChild("noise")) c.noise = sensor_sim::loadDepthNoise(*s);
   if (auto s = r.optionalChild("oracle")) {
     // `enabled` belongs to the run, the rest to the oracle itself.
@@ -113,12 +114,21 @@ json toJson(const RunConfig& c) {
                    {"threads", s.threads}};
   j["evaluation"] = {{"type", e.evaluation.type}, {"pixel_stride", e.evaluation.pixel_stride},
                      {"threads", e.evaluation.threads}};
-  j["scoring"] = {{"type", e.scoring.type}, {"w", e.scoring.w}};
+  j["scoring"] = {{"type", e.scoring.type}, {"w", e.scoring.w}, {"travel_cost_per_m", e.scoring.travel_cost_per_m}};
   j["planning"] = {{"time_limit_s", p.time_limit_s},
                    {"range_rad", p.range_rad},
                    {"validity_resolution", p.validity_resolution},
                    {"interpolation_step_rad", p.interpolation_step_rad},
                    {"simplify", p.simplify},
+                   {"planner", p.planner},
+                   {"try_direct", p.try_direct},
+                   {"shortcut_rounds_max", p.shortcut_rounds_max},
+                   {"shortcut_tolerance", p.shortcut_tolerance},
+                   {"shortcut_time_limit_s", p.shortcut_time_limit_s},
+                   {"camera_line", p.camera_line.enabled},
+                   {"camera_line_step_m", p.camera_line.step_m},
+                   {"camera_line_step_rad", p.camera_line.step_rad},
+                   {"camera_line_max_joint_step_rad", p.camera_line.max_joint_step_rad},
                    {"padding_m", p.collision.padding_m},
                    {"unknown_is_obstacle", p.collision.unknown_is_obstacle},
                    {"backend", p.collision.backend},
@@ -128,10 +138,13 @@ json toJson(const RunConfig& c) {
                {"max_iterations", e.stop.max_iterations},
                {"max_plan_attempts", e.stop.max_plan_attempts},
                {"stall_iterations", e.stop.stall_iterations},
-               {"stall_fraction", e.stop.stall_fraction}};
+               {"stall_fraction", e.stop.stall_fraction},
+               {"visit_final_view", e.stop.visit_final_view}};
   j["sensing"] = {{"step_distance_m", e.sensing.step_distance_m},
                   {"step_angle_deg", e.sensing.step_angle_deg},
                   {"sense_while_moving", e.sensing.sense_while_moving}};
+  j["learning"] = {{"enabled", e.learning.enabled}, {"miss_discount", e.learning.miss_discount},
+                   {"miss_cone_deg", e.learning.miss_cone_deg}};
   j["noise"] = {{"enabled", c.noise.enabled}, {"a_m", c.noise.a_m}, {"b_per_m", c.noise.b_per_m}, {"c_m", c.noise.c_m}};
   j["oracle"] = {{"enabled", c.oracle_enabled},
                  {"n_poses", c.oracle.n_poses},

@@ -1,5 +1,6 @@
 #include "nbv/io/run_writer.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -73,13 +74,47 @@ json linearIndices(const map::VoxelGrid& grid, const std::vector<map::VoxelIndex
   return idx;
 }
 
-const char* kCsvColumns[] = {"iteration", "best_score", "n_candidates", "n_reachable", "predicted_voxels",
-                             "realized_voxels", "known_fraction", "observable_known_fraction",
-                             "camera_distance_m", "sample_ms", "eval_ms", "plan_ms", "move_ms",
+// iterations.csv and summary.json per_iteration: the same figures, in this order. Distances are
+// cumulative from the start pose (the row's value is the total after that iteration).
+const char* kCsvColumns[] = {"iteration", "visited", "best_score", "n_candidates", "n_reachable",
+                             "predicted_voxels", "realized_voxels", "precision", "recall", "known_fraction",
+                             "observable_known_fraction", "pose_distance_m", "camera_path_m",
+                             "joint_distance_rad", "sample_ms", "eval_ms", "plan_ms", "move_ms",
                              "integrate_ms", "plan_attempts", "plan_failures", "goals_in_collision",
                              "frames_integrated"};
 
+json optional(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+json optional(const std::optional<int>& v) { return v ? json(*v) : json(nullptr); }
+
+std::vector<std::size_t> sortedLinear(const map::VoxelGrid& grid, const std::vector<map::VoxelIndex>& voxels) {
+  std::vector<std::size_t> idx;
+  idx.reserve(voxels.size());
+  for (const auto& v : voxels)
+    if (grid.contains(v)) idx.push_back(grid.linear(v));
+  std::sort(idx.begin(), idx.end());
+  idx.erase(std::unique(idx.begin(), idx.end()), idx.end());
+  return idx;
+}
+
 }  // namespace
+
+PredictionStats predictionStats(const map::VoxelGrid& grid, const std::vector<map::VoxelIndex>& expected,
+                                const std::vector<map::VoxelIndex>& realized) {
+  const auto e = sortedLinear(grid, expected), r = sortedLinear(grid, realized);
+  PredictionStats p;
+  p.expected = e.size();
+  p.realized = r.size();
+  for (std::size_t a = 0, b = 0; a < e.size() && b < r.size();) {
+    if (e[a] < r[b]) {
+      ++a;
+    } else if (r[b] < e[a]) {
+      ++b;
+    } else {
+      ++p.hits, ++a, ++b;
+    }
+  }
+  return p;
+}
 
 RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges)
     : out_dir_(std::move(out_dir)), meta_(std::move(meta)), judges_(std::move(judges)) {
@@ -88,10 +123,12 @@ RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges)
   if (ec) throw InputError(out_dir_, "--out", "cannot create directory: " + ec.message());
   summary_ = {{"format", "nbv-run/1"},       {"status", "running"},        {"error", nullptr},
               {"scene", meta_.scene},        {"scene_file", meta_.scene_file}, {"seed", meta_.seed},
-              {"config", meta_.config},      {"iterations", 0},            {"stop_reason", "none"},
+              {"config", meta_.config},      {"iterations", 0},            {"views", 0},
+              {"stop_reason", "none"},       {"final_best_score", nullptr},
               {"collisions", 0},             {"planning_failures", 0},     {"per_iteration", json::array()}};
   if (meta_.config.contains("stop")) summary_["threshold"] = meta_.config["stop"]["score_threshold"];
   if (meta_.config.contains("map")) summary_["resolution_m"] = meta_.config["map"]["resolution_m"];
+  writeTotals();
   if (!meta_.config_yaml.empty()) {
     std::ofstream cfg(fs::path(out_dir_) / "config.yaml");
     cfg << meta_.config_yaml;
@@ -114,8 +151,31 @@ void RunWriter::onStart(const map::OccupancyMap& map, const Isometry3& T_W_C) {
   summary_["observable_voxels"] = judges_.observable_voxels;
   const auto st = map.stats();
   summary_["known_fraction"] = st.knownFraction();
-  if (judges_.observable_known_fraction) summary_["observable_known_fraction"] = judges_.observable_known_fraction(map);
+  if (judges_.observable_known_fraction) {
+    start_observable_known_ = judges_.observable_known_fraction(map);
+    summary_["observable_known_fraction"] = *start_observable_known_;
+    updateViewsTo(*start_observable_known_, 0);
+  }
+  writeTotals();
   writeSummary();
+}
+
+void RunWriter::updateViewsTo(double observable_known_fraction, int views) {
+  for (int l = 0; l < 3; ++l)
+    if (!views_to_[l] && observable_known_fraction >= kViewsToLevels[l]) views_to_[l] = views;
+}
+
+void RunWriter::writeTotals() {
+  summary_["views"] = views_;
+  summary_["pose_distance_m"] = pose_distance_m_;
+  summary_["camera_path_m"] = camera_path_m_;
+  summary_["joint_distance_rad"] = joint_distance_rad_;
+  summary_["camera_rotation_rad"] = camera_rotation_rad_;
+  PredictionStats p;
+  p.hits = hits_, p.expected = expected_, p.realized = realized_;
+  summary_["precision"] = optional(p.precision());
+  summary_["recall"] = optional(p.recall());
+  for (int l = 0; l < 3; ++l) summary_[kViewsToKeys[l]] = optional(views_to_[l]);
 }
 
 void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::OccupancyMap& map) {
@@ -139,16 +199,26 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
     cj["n_first"] = c.n_first;
     cj["n_posterior"] = c.n_posterior;
     cj["joints"] = vec(c.candidate.joints);
+    cj["utility"] = c.utility;
+    cj["travel_m"] = c.travel_m;
     cj["plan_status"] = c.plan_status;
     it["candidates"].push_back(cj);
   }
   it["chosen"] = rec.chosen ? json(*rec.chosen) : json(nullptr);
+  it["visited"] = rec.visited;
   it["best_score"] = rec.best_score;
+  it["pose_distance_m"] = rec.pose_distance_m;
+  it["camera_path_m"] = rec.camera_path_m;
+  it["joint_distance_rad"] = rec.joint_distance_rad;
   it["sampling"] = {{"attempts", rec.sampling.attempts},
                     {"unreachable", rec.sampling.unreachable},
                     {"implausible", rec.sampling.implausible},
                     {"out_of_hemisphere", rec.sampling.out_of_hemisphere},
-                    {"too_close", rec.sampling.too_close}};
+                    {"too_close", rec.sampling.too_close},
+                    {"too_low", rec.sampling.too_low},
+                    {"goal_in_collision", rec.sampling.goal_in_collision},
+                    {"kept", rec.candidates.size()}};
+  it["missed_voxels"] = rec.missed_voxels;
   it["expected_voxels"] = linearIndices(grid, rec.expected_voxels);
   it["realized_voxels"] = linearIndices(grid, rec.realized_voxels);
   it["joint_path"] = json::array();
@@ -162,38 +232,63 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
   std::snprintf(name, sizeof(name), "iter_%03d.json", rec.iteration);
   writeJsonFile((fs::path(out_dir_) / "iterations" / name).string(), it);
 
-  if (rec.chosen) {
-    // poses.csv: the visited view of every iteration, one row each, header on the first.
+  if (rec.chosen && rec.visited) {
+    // poses.csv: the visited views (Table 1's poses), one row each, header on the first: the
+    // camera pose the arm reached (the last sensing frame, at the path's end) and its joints,
+    // which are the chosen candidate's up to IK precision.
     const fs::path poses = fs::path(out_dir_) / "poses.csv";
-    const bool fresh = rec.iteration == 0 || !fs::exists(poses);
+    const bool fresh = views_ == 0 || !fs::exists(poses);
     std::ofstream pc(poses, fresh ? std::ios::trunc : std::ios::app);
     const auto& c = rec.candidates[*rec.chosen];
+    const Isometry3& T = rec.sensing_poses.empty() ? c.candidate.T_W_C : rec.sensing_poses.back();
+    const VectorX& joints = rec.joint_path.empty() ? c.candidate.joints : rec.joint_path.back();
     if (fresh) {
       pc << "iteration,x,y,z,qw,qx,qy,qz,score";
-      for (Eigen::Index j = 0; j < c.candidate.joints.size(); ++j) pc << ",q" << j + 1;
+      for (Eigen::Index j = 0; j < joints.size(); ++j) pc << ",q" << j + 1;
       pc << "\n";
     }
-    const Quat q(c.candidate.T_W_C.rotation());
-    const Vec3 t = c.candidate.T_W_C.translation();
+    const Quat q(T.rotation());
+    const Vec3 t = T.translation();
     pc << rec.iteration << "," << json(t.x()).dump() << "," << json(t.y()).dump() << "," << json(t.z()).dump() << ","
        << json(q.w()).dump() << "," << json(q.x()).dump() << "," << json(q.y()).dump() << "," << json(q.z()).dump()
        << "," << json(c.score).dump();
-    for (Eigen::Index j = 0; j < c.candidate.joints.size(); ++j) pc << "," << json(c.candidate.joints[j]).dump();
+    for (Eigen::Index j = 0; j < joints.size(); ++j) pc << "," << json(joints[j]).dump();
     pc << "\n";
   }
-  camera_distance_m_ += rec.camera_distance_m;
+  // The judge once per iteration: the same value goes into the row and the summary.
+  const bool judged = static_cast<bool>(judges_.observable_known_fraction);
+  const double observable = judged ? judges_.observable_known_fraction(map) : 0.0;
+  if (rec.visited) {
+    ++views_;
+    if (judged) updateViewsTo(observable, views_);
+  }
+  pose_distance_m_ += rec.pose_distance_m;
+  camera_path_m_ += rec.camera_path_m;
+  joint_distance_rad_ += rec.joint_distance_rad;
+  camera_rotation_rad_ += rec.camera_rotation_rad;
+  // The prediction is judged only where the view was visited (otherwise nothing was realised).
+  const PredictionStats pred = predictionStats(grid, rec.expected_voxels, rec.realized_voxels);
+  if (rec.visited) {
+    hits_ += pred.hits;
+    expected_ += pred.expected;
+    realized_ += pred.realized;
+  }
   const auto st = map.stats();
   json row = {{"iteration", rec.iteration},
+              {"visited", rec.visited},
               {"best_score", rec.best_score},
               // Poses drawn, and those kept because IK reached them and they see unknown space.
               {"n_candidates", rec.sampling.attempts},
               {"n_reachable", rec.candidates.size()},
               {"predicted_voxels", rec.expected_voxels.size()},
               {"realized_voxels", rec.realized_voxels.size()},
+              {"precision", rec.visited ? optional(pred.precision()) : json(nullptr)},
+              {"recall", rec.visited ? optional(pred.recall()) : json(nullptr)},
               {"known_fraction", st.knownFraction()},
-              {"observable_known_fraction",
-               judges_.observable_known_fraction ? json(judges_.observable_known_fraction(map)) : json(nullptr)},
-              {"camera_distance_m", camera_distance_m_},
+              {"observable_known_fraction", judged ? json(observable) : json(nullptr)},
+              {"pose_distance_m", pose_distance_m_},
+              {"camera_path_m", camera_path_m_},
+              {"joint_distance_rad", joint_distance_rad_},
               {"sample_ms", rec.sample_ms},
               {"eval_ms", rec.eval_ms},
               {"plan_ms", rec.plan_ms},
@@ -206,11 +301,12 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
   rows_.push_back(row);
   summary_["per_iteration"].push_back(row);
   summary_["iterations"] = rows_.size();
+  summary_["final_best_score"] = rec.best_score;
   summary_["known_fraction"] = st.knownFraction();
   summary_["observable_known_fraction"] = row["observable_known_fraction"];
-  summary_["camera_distance_m"] = camera_distance_m_;
   summary_["planning_failures"] = summary_["planning_failures"].get<int>() + rec.plan_failures;
   if (judges_.collisions) summary_["collisions"] = judges_.collisions();
+  writeTotals();
   writeSummary();
   writeCsv();
 }
@@ -221,9 +317,14 @@ void RunWriter::onFinish(const exploration::RunSummary& s, const map::OccupancyM
   summary_["iterations"] = s.iterations;
   summary_["stop_reason"] = exploration::toString(s.stop_reason);
   summary_["known_fraction"] = s.final_stats.knownFraction();
-  summary_["camera_distance_m"] = s.camera_distance_m;
-  summary_["joint_distance_rad"] = s.joint_distance_rad;
-  summary_["camera_rotation_rad"] = s.camera_rotation_rad;
+  // The loop's totals (they equal the sums of the records' figures).
+  views_ = s.views;
+  pose_distance_m_ = s.pose_distance_m;
+  camera_path_m_ = s.camera_path_m;
+  joint_distance_rad_ = s.joint_distance_rad;
+  camera_rotation_rad_ = s.camera_rotation_rad;
+  writeTotals();
+  summary_["final_best_score"] = s.final_best_score;
   summary_["planning_failures"] = s.planning_failures;
   summary_["total_time_s"] = s.total_time_s;
   summary_["known_volume_m3"] = s.final_stats.knownVolume();
@@ -268,7 +369,10 @@ void RunWriter::writeCsv() const {
       first = false;
       const json& v = row[c];
       if (v.is_null()) continue;
-      out << v.dump();
+      if (v.is_boolean())
+        out << (v.get<bool>() ? 1 : 0);
+      else
+        out << v.dump();
     }
     out << "\n";
   }

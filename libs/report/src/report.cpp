@@ -210,7 +210,10 @@ ReportInfo writeReport(const std::string& run_dir, const std::string& out_html, 
                               chosen.get<long long>() >= static_cast<long long>(cands.size())))
       throw InputError(f, "chosen", "index " + chosen.dump() + " outside the " + std::to_string(cands.size()) + " candidates");
     out["chosen"] = chosen;
+    out["visited"] = j.value("visited", json());  // null in runs written before it existed
     out["best_score"] = j.value("best_score", json());
+    out["pose_distance_m"] = j.value("pose_distance_m", json());
+    out["camera_path_m"] = j.value("camera_path_m", json());
     out["expected_d"] = deltaEncodeIndices(j.value("expected_voxels", json::array()), grid.count, f, "expected_voxels");
     out["realized_d"] = deltaEncodeIndices(j.value("realized_voxels", json::array()), grid.count, f, "realized_voxels");
     json path = json::array();

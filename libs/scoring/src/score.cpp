@@ -16,20 +16,22 @@ void checkW(double w) {
 
 Eq2Scorer::Eq2Scorer(double w) : w_(w) { checkW(w); }
 
-double Eq2Scorer::score(const evaluation::ViewEvaluation& e, const map::InnerOuterVolume& v,
-                        double resolution_m) const {
+Gain countGain(const evaluation::ViewEvaluation& e) {
+  return {static_cast<double>(e.n_first), static_cast<double>(e.n_posterior)};
+}
+
+double Eq2Scorer::score(const Gain& g, const map::InnerOuterVolume& v, double resolution_m) const {
   const double den = v.outer_m3 + w_ * v.inner_m3;
   if (den <= 0.0) return 0.0;
   const double res3 = resolution_m * resolution_m * resolution_m;
-  return (static_cast<double>(e.n_first) + w_ * static_cast<double>(e.n_posterior)) * res3 / den;
+  return (g.first + w_ * g.posterior) * res3 / den;
 }
 
-double VolumeScorer::score(const evaluation::ViewEvaluation& e, const map::InnerOuterVolume& v,
-                           double resolution_m) const {
+double VolumeScorer::score(const Gain& g, const map::InnerOuterVolume& v, double resolution_m) const {
   const double den = v.outer_m3 + v.inner_m3;
   if (den <= 0.0) return 0.0;
   const double res3 = resolution_m * resolution_m * resolution_m;
-  return static_cast<double>(e.expected()) * res3 / den;
+  return (g.first + g.posterior) * res3 / den;
 }
 
 std::unique_ptr<Scorer> makeScorer(const ScoringConfig& c) {
@@ -43,13 +45,20 @@ double score(const evaluation::ViewEvaluation& e, const map::InnerOuterVolume& v
   return makeScorer(config)->score(e, v, resolution_m);
 }
 
+double travelDiscount(double distance_m, double travel_cost_per_m) {
+  return travel_cost_per_m > 0 ? std::exp(-travel_cost_per_m * distance_m) : 1.0;
+}
+
 ScoringConfig loadScoringConfig(const YamlReader& r) {
-  r.rejectUnknownKeys({"type", "w"});
+  r.rejectUnknownKeys({"type", "w", "travel_cost_per_m"});
   ScoringConfig c;
   c.type = r.get<std::string>("type", c.type);
   if (c.type != "eq2" && c.type != "volume") r.fail("type", "unknown scoring type '" + c.type + "' (eq2, volume)");
   c.w = r.get<double>("w", c.w);
   if (!(c.w >= 0.0 && c.w <= 1.0)) r.fail("w", "must be in [0, 1], got " + std::to_string(c.w));
+  c.travel_cost_per_m = r.get<double>("travel_cost_per_m", c.travel_cost_per_m);
+  if (!(c.travel_cost_per_m >= 0.0) || !std::isfinite(c.travel_cost_per_m))
+    r.fail("travel_cost_per_m", "must be a finite number >= 0, got " + std::to_string(c.travel_cost_per_m));
   return c;
 }
 

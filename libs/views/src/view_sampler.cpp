@@ -66,7 +66,7 @@ Isometry3 lookAtPose(const Vec3& position_W, const Vec3& target_W, Rng& rng) {
 
 namespace {
 
-enum class Outcome { Kept, OutOfHemisphere, TooLow, TooClose, Implausible, Unreachable };
+enum class Outcome { Kept, OutOfHemisphere, TooLow, TooClose, Implausible, Unreachable, GoalInCollision };
 
 /// True when some unknown centre lies in the frustum; tries the target cluster first since the
 /// camera looks at its centroid (early exit).
@@ -83,7 +83,8 @@ bool plausible(const sensor::Frustum& fr, const std::vector<Vec3>& cluster_centr
 
 SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::Cluster>& clusters,
                            const robot::RobotModel& robot, const sensor::CameraIntrinsics& camera,
-                           const VectorX& current_joints, const SamplingConfig& cfg, Rng& rng) {
+                           const VectorX& current_joints, const SamplingConfig& cfg, Rng& rng,
+                           const GoalCheck& goal_valid) {
   cfg.validate("sampling");
   SamplingResult res;
   const std::size_t nc = clusters.size();
@@ -156,13 +157,19 @@ SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::
           a.outcome = Outcome::Implausible;
           return;
         }
-        std::optional<VectorX> q = robot.inverseKinematics(T, current_joints, r, ik);
-        if (!q) {
+        const std::vector<VectorX> solutions = robot.inverseKinematicsAll(T, current_joints, r, ik);
+        if (solutions.empty()) {
           a.outcome = Outcome::Unreachable;
           return;
         }
-        a.outcome = Outcome::Kept;
-        a.cand = Candidate{T, *q, static_cast<int>(c)};
+        // Nearest first: the first valid solution is the shortest move among the valid ones.
+        for (const VectorX& q : solutions) {
+          if (goal_valid && !goal_valid(q)) continue;
+          a.outcome = Outcome::Kept;
+          a.cand = Candidate{T, q, static_cast<int>(c)};
+          return;
+        }
+        a.outcome = Outcome::GoalInCollision;
       });
       for (Attempt& a : att) {
         ++res.stats.attempts;
@@ -176,6 +183,7 @@ SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::
           case Outcome::TooClose: ++res.stats.too_close; break;
           case Outcome::Implausible: ++res.stats.implausible; break;
           case Outcome::Unreachable: ++res.stats.unreachable; break;
+          case Outcome::GoalInCollision: ++res.stats.goal_in_collision; break;
         }
         if (kept == ppc) break;
       }

@@ -1,11 +1,16 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
 
 #include "nbv/core/error.hpp"
 #include "nbv/io/run_config.hpp"
 #include "nbv/io/run_writer.hpp"
+#include "nbv/map/occupancy_map.hpp"
 
 using namespace nbv;
 
@@ -63,4 +68,232 @@ TEST(RunWriter, FailureBeforeTheLoopLeavesAValidSummary) {
   EXPECT_EQ(j["status"], "failed");
   EXPECT_EQ(j["stop_reason"], "error");
   EXPECT_EQ(j["error"], "bad input: x");
+}
+
+namespace {
+
+std::vector<std::map<std::string, std::string>> readCsv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::string cell;
+    std::stringstream ss(s);
+    while (std::getline(ss, cell, ',')) out.push_back(cell);
+    if (!s.empty() && s.back() == ',') out.push_back("");
+    return out;
+  };
+  if (std::getline(in, line)) header = split(line);
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t c = 0; c < header.size(); ++c) row[header[c]] = c < cells.size() ? cells[c] : "";
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+/// |a & b| by brute force over sets of (i, j, k), for checking the writer's sorted merge.
+std::size_t intersectionCount(const std::vector<map::VoxelIndex>& a, const std::vector<map::VoxelIndex>& b) {
+  std::set<std::array<int, 3>> sa, sb;
+  for (const auto& v : a) sa.insert({v.x(), v.y(), v.z()});
+  for (const auto& v : b) sb.insert({v.x(), v.y(), v.z()});
+  std::size_t n = 0;
+  for (const auto& v : sa) n += sb.count(v);
+  return n;
+}
+
+exploration::IterationRecord record(int iteration, bool visited, double pose_m, double path_m, double joint_rad,
+                                    std::vector<map::VoxelIndex> expected, std::vector<map::VoxelIndex> realized) {
+  exploration::IterationRecord r;
+  r.iteration = iteration;
+  exploration::CandidateRecord c;
+  c.candidate.T_W_C.translation() = Vec3(0.1 * iteration, 0.5, 1.5);
+  c.candidate.joints = VectorX::Zero(6);
+  c.score = 0.1 / (iteration + 1);
+  r.candidates.push_back(c);
+  r.chosen = 0;
+  r.best_score = c.score;
+  r.visited = visited;
+  r.pose_distance_m = pose_m;
+  r.camera_path_m = path_m;
+  r.joint_distance_rad = joint_rad;
+  r.expected_voxels = std::move(expected);
+  r.realized_voxels = std::move(realized);
+  if (visited) {
+    // The pose the arm reached: the candidate's up to IK precision (here 1 cm off, to tell them apart).
+    Isometry3 reached = c.candidate.T_W_C;
+    reached.translation().z() += 0.01;
+    r.sensing_poses = {reached};
+    r.joint_path = {VectorX::Constant(6, 0.5)};
+  }
+  return r;
+}
+
+}  // namespace
+
+// The writer's new figures against independent hand computations: cumulative distances,
+// visited, per-iteration and per-run prediction precision / recall, and views_to_90/95/99 from a
+// scripted judge that counts only visited views.
+TEST(RunWriter, DistancesPredictionAndViewsToLevels) {
+  const auto dir = std::filesystem::temp_directory_path() / "nbv_test_io_writer_figures";
+  std::filesystem::remove_all(dir);
+  map::MapConfig mc;
+  mc.resolution_m = 0.1;
+  const auto map = map::makeOccupancyMap(mc, Aabb{Vec3(0, 0, 0), Vec3(1, 1, 1)});
+  ASSERT_EQ(map->explorationGrid().dims, map::VoxelIndex(10, 10, 10));
+
+  double okf = 0.5;  // what the fake judge says of the map now
+  io::RunJudges judges;
+  judges.observable_known_fraction = [&okf](const map::OccupancyMap&) { return okf; };
+  judges.collisions = [] { return 0; };
+  judges.observable_voxels = 100;
+  io::RunWriter w(dir.string(), io::RunMetadata{}, judges);
+  w.onStart(*map, Isometry3::Identity());
+  EXPECT_TRUE(w.summary()["views_to_90"].is_null());
+
+  using V = map::VoxelIndex;
+  const V a(1, 1, 1), b(2, 1, 1), c(3, 1, 1), d(4, 1, 1), e(5, 1, 1), f(6, 1, 1), x(7, 1, 1), outside(20, 1, 1);
+  // Iteration 0: 4 expected (one duplicate, one outside the grid ignored), 3 realised, 2 shared.
+  const std::vector<V> exp0{a, b, c, d, d, outside}, real0{b, c, e};
+  // Iteration 1: 1 expected, nothing realised. Iteration 2: nothing expected, 1 realised.
+  // Iteration 3: not visited (the loop stopped before moving); its prediction is not judged.
+  const std::vector<exploration::IterationRecord> recs = {
+      record(0, true, 1.0, 1.5, 2.0, exp0, real0),
+      record(1, true, 0.5, 0.75, 1.0, {f}, {}),
+      record(2, true, 0.25, 0.5, 0.5, {}, {x}),
+      record(3, false, 0.0, 0.0, 0.0, {a, e}, {}),
+  };
+  const double okfs[] = {0.92, 0.93, 0.97, 0.995};
+  for (std::size_t i = 0; i < recs.size(); ++i) {
+    okf = okfs[i];
+    w.onIteration(recs[i], *map);
+  }
+  exploration::RunSummary s;
+  s.iterations = 4;
+  s.views = 3;
+  s.stop_reason = exploration::StopReason::ScoreBelowThreshold;
+  s.final_best_score = 0.025;
+  s.pose_distance_m = 1.75;
+  s.camera_path_m = 2.75;
+  s.joint_distance_rad = 3.5;
+  s.final_stats = map->stats();
+  w.onFinish(s, *map);
+
+  std::ifstream in(dir / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["iterations"], 4);
+  EXPECT_EQ(j["views"], 3);
+  EXPECT_DOUBLE_EQ(j["pose_distance_m"].get<double>(), 1.75);
+  EXPECT_DOUBLE_EQ(j["camera_path_m"].get<double>(), 2.75);
+  EXPECT_DOUBLE_EQ(j["joint_distance_rad"].get<double>(), 3.5);
+  EXPECT_DOUBLE_EQ(j["final_best_score"].get<double>(), 0.025);
+  EXPECT_FALSE(j.contains("camera_distance_m"));
+  // 90 % after the first view, 95 % after the third; 99.5 % came with an iteration that did not
+  // move (a judge artefact here), which is no view: 99 % never reached.
+  EXPECT_EQ(j["views_to_90"], 1);
+  EXPECT_EQ(j["views_to_95"], 3);
+  EXPECT_TRUE(j["views_to_99"].is_null());
+  // Hand computation over the visited iterations: shared 2 + 0 + 0; expected 4 + 1 + 0 (the
+  // duplicate and the voxel outside the grid do not count); realised 3 + 0 + 1.
+  EXPECT_EQ(intersectionCount(exp0, real0), 2u);
+  EXPECT_DOUBLE_EQ(j["precision"].get<double>(), 2.0 / 5.0);
+  EXPECT_DOUBLE_EQ(j["recall"].get<double>(), 2.0 / 4.0);
+
+  const auto& rows = j["per_iteration"];
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_DOUBLE_EQ(rows[0]["precision"].get<double>(), 2.0 / 4.0);
+  EXPECT_DOUBLE_EQ(rows[0]["recall"].get<double>(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(rows[1]["precision"].get<double>(), 0.0);
+  EXPECT_TRUE(rows[1]["recall"].is_null());
+  EXPECT_TRUE(rows[2]["precision"].is_null());
+  EXPECT_DOUBLE_EQ(rows[2]["recall"].get<double>(), 0.0);
+  EXPECT_TRUE(rows[3]["precision"].is_null());
+  EXPECT_TRUE(rows[3]["recall"].is_null());
+  const double pose_cum[] = {1.0, 1.5, 1.75, 1.75}, path_cum[] = {1.5, 2.25, 2.75, 2.75},
+               joint_cum[] = {2.0, 3.0, 3.5, 3.5};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(rows[i]["visited"], i < 3) << i;
+    EXPECT_DOUBLE_EQ(rows[i]["pose_distance_m"].get<double>(), pose_cum[i]) << i;
+    EXPECT_DOUBLE_EQ(rows[i]["camera_path_m"].get<double>(), path_cum[i]) << i;
+    EXPECT_DOUBLE_EQ(rows[i]["joint_distance_rad"].get<double>(), joint_cum[i]) << i;
+    EXPECT_FALSE(rows[i].contains("camera_distance_m")) << i;
+  }
+
+  // iterations.csv: the same figures; visited as 0/1, a missing precision / recall empty.
+  const auto csv = readCsv(dir / "iterations.csv");
+  ASSERT_EQ(csv.size(), 4u);
+  EXPECT_EQ(csv[0].count("camera_distance_m"), 0u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(csv[i].at("visited"), i < 3 ? "1" : "0") << i;
+    EXPECT_DOUBLE_EQ(std::stod(csv[i].at("pose_distance_m")), pose_cum[i]) << i;
+    EXPECT_DOUBLE_EQ(std::stod(csv[i].at("camera_path_m")), path_cum[i]) << i;
+    EXPECT_DOUBLE_EQ(std::stod(csv[i].at("joint_distance_rad")), joint_cum[i]) << i;
+  }
+  EXPECT_DOUBLE_EQ(std::stod(csv[0].at("precision")), 0.5);
+  EXPECT_DOUBLE_EQ(std::stod(csv[0].at("recall")), 2.0 / 3.0);
+  EXPECT_EQ(csv[1].at("recall"), "");
+  EXPECT_EQ(csv[2].at("precision"), "");
+  EXPECT_EQ(csv[3].at("precision"), "");
+  EXPECT_EQ(csv[3].at("recall"), "");
+
+  // poses.csv: only the three visited views, at the pose the arm reached (the last sensing frame).
+  std::ifstream poses(dir / "poses.csv");
+  std::string line;
+  std::vector<std::string> pose_rows;
+  while (std::getline(poses, line)) pose_rows.push_back(line);
+  ASSERT_EQ(pose_rows.size(), 1u + 3u);
+  EXPECT_EQ(pose_rows[0].rfind("iteration,x,y,z,qw,qx,qy,qz,score,q1,", 0), 0u) << pose_rows[0];
+  {
+    std::stringstream ss(pose_rows[2]);
+    std::vector<std::string> cells;
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 9u + 6u);
+    EXPECT_EQ(cells[0], "1");
+    EXPECT_DOUBLE_EQ(std::stod(cells[1]), 0.1);
+    EXPECT_DOUBLE_EQ(std::stod(cells[3]), 1.51);
+    EXPECT_DOUBLE_EQ(std::stod(cells[9]), 0.5);
+  }
+  // The iteration files say whether the view was visited and what it cost.
+  std::ifstream it3(dir / "iterations" / "iter_003.json");
+  const auto j3 = nlohmann::json::parse(it3);
+  EXPECT_EQ(j3["visited"], false);
+  EXPECT_DOUBLE_EQ(j3["pose_distance_m"].get<double>(), 0.0);
+}
+
+// A start frame that already reaches every level: views_to_X = 0 before any view.
+TEST(RunWriter, ViewsToLevelsAreZeroWhenTheStartFrameReachesThem) {
+  const auto dir = std::filesystem::temp_directory_path() / "nbv_test_io_writer_start";
+  std::filesystem::remove_all(dir);
+  map::MapConfig mc;
+  mc.resolution_m = 0.1;
+  const auto map = map::makeOccupancyMap(mc, Aabb{Vec3(0, 0, 0), Vec3(1, 1, 1)});
+  io::RunJudges judges;
+  judges.observable_known_fraction = [](const map::OccupancyMap&) { return 0.991; };
+  io::RunWriter w(dir.string(), io::RunMetadata{}, judges);
+  w.onStart(*map, Isometry3::Identity());
+  w.onIteration(record(0, true, 1.0, 1.0, 1.0, {}, {}), *map);
+  for (const char* k : {"views_to_90", "views_to_95", "views_to_99"}) EXPECT_EQ(w.summary()[k], 0) << k;
+  // No prediction and nothing realised: precision and recall undefined.
+  EXPECT_TRUE(w.summary()["precision"].is_null());
+  EXPECT_TRUE(w.summary()["recall"].is_null());
+}
+
+// Without the coverage judge (a real robot) the levels are never known: null.
+TEST(RunWriter, ViewsToLevelsAreNullWithoutTheJudge) {
+  const auto dir = std::filesystem::temp_directory_path() / "nbv_test_io_writer_nojudge";
+  std::filesystem::remove_all(dir);
+  map::MapConfig mc;
+  mc.resolution_m = 0.1;
+  const auto map = map::makeOccupancyMap(mc, Aabb{Vec3(0, 0, 0), Vec3(1, 1, 1)});
+  io::RunWriter w(dir.string(), io::RunMetadata{}, io::RunJudges{});
+  w.onStart(*map, Isometry3::Identity());
+  w.onIteration(record(0, true, 1.0, 1.0, 1.0, {map::VoxelIndex(1, 1, 1)}, {map::VoxelIndex(1, 1, 1)}), *map);
+  for (const char* k : {"views_to_90", "views_to_95", "views_to_99"}) EXPECT_TRUE(w.summary()[k].is_null()) << k;
+  EXPECT_TRUE(w.summary()["per_iteration"][0]["observable_known_fraction"].is_null());
+  EXPECT_DOUBLE_EQ(w.summary()["precision"].get<double>(), 1.0);
 }

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "../evaluation/synthetic_world.hpp"
 #include "nbv/scoring/score.hpp"
+#include "nbv/scoring/visibility.hpp"
 
 using namespace nbv;
 using namespace nbv::scoring;
@@ -86,4 +88,102 @@ TEST(ScoringConfig, LoadsAndRejects) {
   bad.w = 2;
   EXPECT_THROW(makeScorer(bad), InputError);
   EXPECT_EQ(makeScorer(ScoringConfig{})->name(), "eq2");
+}
+
+TEST(ScoringConfig, TravelCostLoadsAndDiscounts) {
+  const auto c = loadScoringConfig(YamlReader::fromString("travel_cost_per_m: 0.5\n", "s.yaml"));
+  EXPECT_EQ(c.travel_cost_per_m, 0.5);
+  EXPECT_THROW(loadScoringConfig(YamlReader::fromString("travel_cost_per_m: -1\n", "s.yaml")), InputError);
+  EXPECT_THROW(loadScoringConfig(YamlReader::fromString("travel_cost_per_m: .nan\n", "s.yaml")), InputError);
+  EXPECT_EQ(travelDiscount(3.0, 0.0), 1.0);  // off: rank by score alone
+  EXPECT_DOUBLE_EQ(travelDiscount(2.0, 0.5), std::exp(-1.0));
+  EXPECT_GT(travelDiscount(1.0, 0.5), travelDiscount(2.0, 0.5));
+}
+
+TEST(Visibility, MissedVoxelsAreDiscountedPerMiss) {
+  // A view through the middle of an empty volume: every voxel it expects stays unknown (nothing
+  // was integrated), so each visit is one miss for all of them.
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  const Isometry3 T = evaltest::lookAt(Vec3(-0.35, 0.02, 0.52), Vec3(0.6, 0.0, 0.5));
+  auto m = evaltest::emptyMap(0.05);
+  const evaluation::VoxelSortingEvaluator ev(cam);
+  const evaluation::EvaluationContext ctx(*m);
+  const evaluation::ViewEvaluation e = ev.evaluate(ctx, T);
+  ASSERT_GT(e.n_first, 0u);
+  ASSERT_GT(e.n_posterior, 0u);
+  ASSERT_EQ(e.expected_posterior.size(), e.expected_voxels.size());
+  // The flags say the same as the counts.
+  std::size_t posterior = 0;
+  for (auto f : e.expected_posterior) posterior += f;
+  EXPECT_EQ(posterior, e.n_posterior);
+
+  VisibilityLearningConfig lc;
+  lc.miss_discount = 0.5;
+  VisibilityWeights w(m->explorationGrid(), lc);
+  const Vec3 cam_W = T.translation();
+  Gain g = w.gain(e, cam_W);
+  EXPECT_EQ(g.first, double(e.n_first));  // nothing learnt yet: the plain counts
+  EXPECT_EQ(g.posterior, double(e.n_posterior));
+  // Half of the expected voxels were "expected by a visited view": one miss each.
+  std::vector<map::VoxelIndex> half(e.expected_voxels.begin(),
+                                    e.expected_voxels.begin() + static_cast<std::ptrdiff_t>(e.expected_voxels.size() / 2));
+  EXPECT_EQ(w.recordVisit(half, *m, cam_W), half.size());
+  EXPECT_EQ(w.discountedVoxels(), half.size());
+  double first = 0, post = 0;
+  for (std::size_t i = 0; i < e.expected_voxels.size(); ++i) {
+    const double wi = i < half.size() ? 0.5 : 1.0;
+    (e.expected_posterior[i] ? post : first) += wi;
+  }
+  g = w.gain(e, cam_W);
+  EXPECT_DOUBLE_EQ(g.first, first);
+  EXPECT_DOUBLE_EQ(g.posterior, post);
+  w.recordVisit(half, *m, cam_W);  // a second miss: a quarter
+  EXPECT_EQ(w.misses(half.front()), 2);
+  EXPECT_DOUBLE_EQ(w.weight(half.front(), cam_W), 0.25);
+  EXPECT_DOUBLE_EQ(w.weight(e.expected_voxels.back(), cam_W), 1.0);
+  EXPECT_EQ(w.discountedVoxels(), half.size());
+  // "Cannot be seen that way": from a camera whose direction to the voxel is outside the
+  // 30-degree cone of the misses the voxel weighs 1 again; just inside it, it is discounted.
+  const Vec3 v = m->explorationGrid().center(half.front());
+  const Vec3 d = (v - cam_W).normalized();
+  const Vec3 side = d.unitOrthogonal();
+  const double r = (v - cam_W).norm();
+  const auto from = [&](double deg) {
+    const double a = deg * M_PI / 180.0;
+    return Vec3(v - r * (std::cos(a) * d + std::sin(a) * side));
+  };
+  EXPECT_DOUBLE_EQ(w.weight(half.front(), from(25)), 0.25);
+  EXPECT_DOUBLE_EQ(w.weight(half.front(), from(35)), 1.0);
+  EXPECT_DOUBLE_EQ(w.weight(half.front(), from(90)), 1.0);
+  lc.miss_cone_deg = 180;  // every direction
+  VisibilityWeights all(m->explorationGrid(), lc);
+  all.recordVisit(half, *m, cam_W);
+  EXPECT_DOUBLE_EQ(all.weight(half.front(), from(90)), 0.5);
+
+  // Voxels that became known are not misses: after scanning a wall behind the volume, the voxels
+  // in front of it are free.
+  auto m2 = evaltest::emptyMap(0.05);
+  m2->integrate(evaltest::renderBoxes(T, {Aabb{Vec3(1.25, -2, -1), Vec3(1.3, 2, 2)}}));
+  VisibilityWeights w2(m2->explorationGrid(), lc);
+  std::size_t still_unknown = 0;
+  for (const auto& v : e.expected_voxels) still_unknown += m2->state(v) == map::VoxelState::Unknown;
+  EXPECT_LT(still_unknown, e.expected_voxels.size());
+  EXPECT_EQ(w2.recordVisit(e.expected_voxels, *m2, cam_W), still_unknown);
+
+  // Disabled: weights stay 1 whatever was recorded (paper mode).
+  lc.enabled = false;
+  VisibilityWeights off(m->explorationGrid(), lc);
+  EXPECT_EQ(off.recordVisit(e.expected_voxels, *m, cam_W), 0u);
+  EXPECT_EQ(off.gain(e, cam_W).first, double(e.n_first));
+}
+
+TEST(Visibility, ConfigLoadsAndRejects) {
+  const auto c = loadVisibilityLearningConfig(YamlReader::fromString("enabled: false\nmiss_discount: 0\n", "l.yaml"));
+  EXPECT_FALSE(c.enabled);
+  EXPECT_EQ(c.miss_discount, 0.0);
+  EXPECT_THROW(loadVisibilityLearningConfig(YamlReader::fromString("miss_discount: 1\n", "l.yaml")), InputError);
+  EXPECT_THROW(loadVisibilityLearningConfig(YamlReader::fromString("miss_discount: -0.1\n", "l.yaml")), InputError);
+  EXPECT_THROW(loadVisibilityLearningConfig(YamlReader::fromString("discount: 0.1\n", "l.yaml")), InputError);
+  EXPECT_THROW(loadVisibilityLearningConfig(YamlReader::fromString("miss_cone_deg: 0\n", "l.yaml")), InputError);
+  EXPECT_THROW(loadVisibilityLearningConfig(YamlReader::fromString("miss_cone_deg: 181\n", "l.yaml")), InputError);
 }

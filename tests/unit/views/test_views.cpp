@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdio>
 
 #include "nbv/core/data_path.hpp"
@@ -219,6 +220,44 @@ TEST(Sampling, NoClustersNoCandidatesAndBudgetIsRespected) {
   const SamplingResult r = sampleViews(*w.map, w.clusters, w.robot, cam, w.q0, cfg, rng);
   EXPECT_TRUE(r.candidates.empty());
   EXPECT_EQ(r.stats.attempts, 6u);
+}
+
+TEST(Sampling, GoalCheckRejectsAreRedrawnAndCounted) {
+  World& w = world();
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  SamplingConfig cfg;
+  cfg.n_candidates = 12;
+  // An arbitrary rule independent of the sampler: the wrist-1 joint must be negative. Poses whose
+  // every IK solution breaks it are rejected; the others use a solution that keeps it.
+  std::atomic<std::size_t> calls{0};
+  const GoalCheck check = [&calls](const VectorX& q) {
+    ++calls;
+    return q[3] < 0.0;
+  };
+  Rng rng(4);
+  const SamplingResult unchecked = sampleViews(*w.map, w.clusters, w.robot, cam, w.q0, cfg, rng);
+  Rng rng2(4);
+  const SamplingResult r = sampleViews(*w.map, w.clusters, w.robot, cam, w.q0, cfg, rng2, check);
+  ASSERT_FALSE(r.candidates.empty());
+  EXPECT_GT(calls.load(), 0u);
+  for (const Candidate& c : r.candidates) {
+    EXPECT_LT(c.joints[3], 0.0);
+    EXPECT_LT((w.robot.cameraPose(c.joints).translation() - c.T_W_C.translation()).norm(), 1e-5);
+  }
+  // Every cluster still gets its Eq. 1 quota where the budget allows it: rejects are redrawn.
+  std::size_t quota = 0;
+  for (int q : r.stats.quota_per_cluster) quota += static_cast<std::size_t>(q);
+  EXPECT_EQ(r.candidates.size(), std::min(quota, unchecked.candidates.size()));
+  // Each attempt counts once, under exactly one reason.
+  const auto& st = r.stats;
+  EXPECT_EQ(st.attempts, r.candidates.size() + st.unreachable + st.implausible + st.out_of_hemisphere +
+                             st.too_close + st.too_low + st.goal_in_collision);
+  // A check that rejects everything leaves no candidate and counts every reachable pose.
+  Rng rng3(4);
+  const SamplingResult none =
+      sampleViews(*w.map, w.clusters, w.robot, cam, w.q0, cfg, rng3, [](const VectorX&) { return false; });
+  EXPECT_TRUE(none.candidates.empty());
+  EXPECT_GT(none.stats.goal_in_collision, 0u);
 }
 
 TEST(SamplingConfig, LoadsAndRejects) {

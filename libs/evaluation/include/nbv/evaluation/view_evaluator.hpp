@@ -24,6 +24,9 @@ struct ViewEvaluation {
   std::size_t n_first = 0, n_posterior = 0;
   /// The voxels counted in n_first + n_posterior, each once, in the order they were registered.
   std::vector<map::VoxelIndex> expected_voxels;
+  /// Parallel to expected_voxels: 1 where the voxel was counted in n_posterior, 0 in n_first (so a
+  /// scorer can weight single voxels, e.g. by the learnt visibility of the exploration loop).
+  std::vector<std::uint8_t> expected_posterior;
   /// Audit trail, filled only when VoxelSortingEvaluator::setRecordRayTargets(true): for each
   /// expected voxel, the target voxel of the ray that registered it.
   std::vector<map::VoxelIndex> registered_by_target;

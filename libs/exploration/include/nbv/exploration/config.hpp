@@ -10,6 +10,7 @@
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/planning/motion_planner.hpp"
 #include "nbv/scoring/score.hpp"
+#include "nbv/scoring/visibility.hpp"
 #include "nbv/sensor/camera.hpp"
 #include "nbv/views/view_sampler.hpp"
 
@@ -29,6 +30,11 @@ struct StopConfig {
   /// itself lists lack of progress as a common termination criterion (sec. 1). 0 disables.
   int stall_iterations = 3;
   double stall_fraction = 0.001;
+  /// Paper 3.6: the best pose is "still visited since it was evaluated but will be the last"
+  /// when its score is under the threshold (true, configs/paper.yaml). Beyond the paper (false,
+  /// the default): a view predicted to reveal less than the threshold is not worth the motion, so
+  /// the loop stops without moving there.
+  bool visit_final_view = false;
 };
 
 /// Sensing while the arm moves (paper 4.1): a frame whenever the camera has moved this far or
@@ -50,6 +56,7 @@ struct ExplorationConfig {
   planning::PlannerConfig planning;
   StopConfig stop;
   SensingConfig sensing;
+  scoring::VisibilityLearningConfig learning;
 };
 
 /// Reads the `stop:` and `sensing:` sections (InputError naming the key on bad values).

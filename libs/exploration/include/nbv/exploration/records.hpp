@@ -29,6 +29,9 @@ struct CandidateRecord {
   views::Candidate candidate;
   std::size_t n_first = 0, n_posterior = 0;
   double score = 0;
+  /// What the candidates are ranked by: score x scoring::travelDiscount (= score without travel cost).
+  double utility = 0;
+  double travel_m = 0;  ///< straight line from the camera position at the iteration's start
   /// "not_tried", "goal_in_collision", or the planner's status for the attempts made.
   std::string plan_status = "not_tried";
 };
@@ -40,25 +43,43 @@ struct IterationRecord {
   std::vector<CandidateRecord> candidates;   ///< in sampling order
   views::SamplingStats sampling;
   std::optional<std::size_t> chosen;         ///< index into candidates
+  /// Best score among the candidates (all of them valid goals): the stop rule's value.
   double best_score = 0;
   std::vector<map::VoxelIndex> expected_voxels;  ///< of the chosen view
+  /// Expected voxels of the visited view still unknown after the move (VisibilityWeights misses).
+  std::size_t missed_voxels = 0;
   std::vector<map::VoxelIndex> realized_voxels;  ///< unknown before the move, known after
   std::vector<VectorX> joint_path;           ///< executed, interpolated
   std::vector<Vec3> camera_path;             ///< camera optical centre along joint_path
   std::vector<Isometry3> sensing_poses;      ///< frames integrated during the move
   int plan_attempts = 0, plan_failures = 0;
-  std::size_t goals_in_collision = 0;        ///< candidates whose goal configuration is not valid
-  double camera_distance_m = 0, joint_distance_rad = 0, camera_rotation_rad = 0;
+  /// Sampled poses whose goal configuration failed the planner's collision check (never
+  /// candidates: the sampler keeps drawing in their place).
+  std::size_t goals_in_collision = 0;
+  /// True when the chosen view was visited (the move ran); false for an iteration that ended in
+  /// a stop decision before moving (StopConfig::visit_final_view = false) or in a failure.
+  bool visited = false;
+  /// Table 1's distance (paper 4.3): straight line between the camera optical centre of the
+  /// previous visited view (the start pose for the first) and this one's; 0 when not visited.
+  double pose_distance_m = 0;
+  /// What the camera's optical centre travelled along the executed, interpolated path.
+  double camera_path_m = 0;
+  double joint_distance_rad = 0, camera_rotation_rad = 0;
   double sample_ms = 0, eval_ms = 0, plan_ms = 0, move_ms = 0, integrate_ms = 0;
   map::VolumeStats stats_after;
 };
 
 /// Totals of a run.
 struct RunSummary {
-  int iterations = 0;
+  int iterations = 0;  ///< loop iterations (records emitted), including a final one with no move
+  int views = 0;       ///< views visited (Table 1's "iterations": the poses the arm moved to)
   StopReason stop_reason = StopReason::None;
   std::string error;
-  double camera_distance_m = 0, joint_distance_rad = 0, camera_rotation_rad = 0;
+  /// Best score among the valid candidates of the last iteration (the stop rule's value).
+  double final_best_score = 0;
+  double pose_distance_m = 0;  ///< sum of IterationRecord::pose_distance_m (Table 1's distance)
+  double camera_path_m = 0;    ///< sum of IterationRecord::camera_path_m
+  double joint_distance_rad = 0, camera_rotation_rad = 0;
   int planning_failures = 0;
   double total_time_s = 0;
   map::VolumeStats final_stats;

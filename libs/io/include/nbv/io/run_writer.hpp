@@ -4,6 +4,7 @@
 // on an error still leaves a valid summary.json saying so.
 
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -50,8 +51,38 @@ class RunWriter : public exploration::ExplorationObserver {
   RunJudges judges_;
   nlohmann::json summary_;
   std::vector<nlohmann::json> rows_;
-  double camera_distance_m_ = 0;
+  // Running totals over the records seen so far (onFinish replaces the distances by the loop's).
+  int views_ = 0;                          ///< visited iterations
+  double pose_distance_m_ = 0, camera_path_m_ = 0, joint_distance_rad_ = 0, camera_rotation_rad_ = 0;
+  /// Prediction of the visited iterations: sums of |expected & realized|, |expected|, |realized|.
+  std::size_t hits_ = 0, expected_ = 0, realized_ = 0;
+  /// Observable known fraction the start frame reached (nullopt without the judge).
+  std::optional<double> start_observable_known_;
+  /// views_to_90/95/99: views visited until the observable known fraction first reached
+  /// kViewsToLevels[i]; nullopt while not reached.
+  std::optional<int> views_to_[3];
+  void updateViewsTo(double observable_known_fraction, int views);
+  void writeTotals();
 };
+
+/// The observable known fractions views_to_90/95/99 refer to.
+inline constexpr double kViewsToLevels[3] = {0.90, 0.95, 0.99};
+inline constexpr const char* kViewsToKeys[3] = {"views_to_90", "views_to_95", "views_to_99"};
+
+/// Precision and recall of one prediction, on exploration-grid linear indices: precision =
+/// |expected & realized| / |expected|, recall = |expected & realized| / |realized| (each nullopt
+/// when its denominator is 0). Duplicates and voxels outside the grid are ignored.
+struct PredictionStats {
+  std::size_t expected = 0, realized = 0, hits = 0;
+  std::optional<double> precision() const {
+    return expected ? std::optional<double>(double(hits) / double(expected)) : std::nullopt;
+  }
+  std::optional<double> recall() const {
+    return realized ? std::optional<double>(double(hits) / double(realized)) : std::nullopt;
+  }
+};
+PredictionStats predictionStats(const map::VoxelGrid& grid, const std::vector<map::VoxelIndex>& expected,
+                                const std::vector<map::VoxelIndex>& realized);
 
 /// Run-length encoding used by the run files: [value0, count0, value1, count1, ...].
 std::vector<std::int64_t> runLengthEncode(const std::vector<std::int64_t>& values);

@@ -16,17 +16,37 @@ struct ScoringConfig {
   /// "eq2": Eq. 2; "volume": expected volume over the whole unknown volume, every voxel weighted 1.
   std::string type = "eq2";
   double w = 0.5;  ///< weight of posterior voxels in Eq. 2, in [0, 1]
+  /// Beyond the paper: candidates are ranked by score x exp(-travel_cost_per_m x d), d the
+  /// straight-line distance from the current camera position to the candidate's (nbvplanner's
+  /// gain x exp(-lambda x distance), with Table 1's distance). 0 ranks by score alone, as the
+  /// paper does. The stop rule always uses the score, never the discounted utility.
+  double travel_cost_per_m = 0.0;
 };
+
+/// exp(-travel_cost_per_m x distance_m): the factor a candidate's score is ranked with.
+double travelDiscount(double distance_m, double travel_cost_per_m);
 
 /// Reads a `scoring:` section; unknown keys, unknown types and w outside [0, 1] are InputErrors.
 ScoringConfig loadScoringConfig(const YamlReader& section);
 
-/// A gain: maps one evaluation to a comparable score. Thread safety: const, stateless.
+/// Voxel counts of one view, possibly weighted per voxel (VisibilityWeights): `first` and
+/// `posterior` are the n_first / n_posterior of Eq. 2 when every weight is 1.
+struct Gain {
+  double first = 0, posterior = 0;
+};
+
+/// The plain counts of an evaluation (every voxel weighted 1, as in the paper).
+Gain countGain(const evaluation::ViewEvaluation& e);
+
+/// A gain: maps one view's (weighted) counts to a comparable score. Thread safety: const, stateless.
 class Scorer {
  public:
   virtual ~Scorer();
-  virtual double score(const evaluation::ViewEvaluation& e, const map::InnerOuterVolume& v,
-                       double resolution_m) const = 0;
+  virtual double score(const Gain& g, const map::InnerOuterVolume& v, double resolution_m) const = 0;
+  /// score(countGain(e), v, resolution_m).
+  double score(const evaluation::ViewEvaluation& e, const map::InnerOuterVolume& v, double resolution_m) const {
+    return score(countGain(e), v, resolution_m);
+  }
   virtual std::string name() const = 0;
 };
 
@@ -35,7 +55,8 @@ class Scorer {
 class Eq2Scorer final : public Scorer {
  public:
   explicit Eq2Scorer(double w);
-  double score(const evaluation::ViewEvaluation& e, const map::InnerOuterVolume& v, double resolution_m) const override;
+  using Scorer::score;
+  double score(const Gain& g, const map::InnerOuterVolume& v, double resolution_m) const override;
   std::string name() const override { return "eq2"; }
 
  private:
@@ -46,7 +67,8 @@ class Eq2Scorer final : public Scorer {
 /// of the unknown volume expected to become known, with no discount for uncertain voxels.
 class VolumeScorer final : public Scorer {
  public:
-  double score(const evaluation::ViewEvaluation& e, const map::InnerOuterVolume& v, double resolution_m) const override;
+  using Scorer::score;
+  double score(const Gain& g, const map::InnerOuterVolume& v, double resolution_m) const override;
   std::string name() const override { return "volume"; }
 };
 

@@ -3,6 +3,7 @@
 // reach, each looking at the centroid of an unknown-voxel cluster, kept when the arm can reach the
 // exact camera pose and the view sees at least one unknown voxel.
 
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -47,10 +48,12 @@ struct Candidate {
 };
 
 /// Why attempts were rejected (each attempt counts once, for the first failing test in the
-/// order hemisphere, height, distance, plausibility, reach).
+/// order hemisphere, height, distance, plausibility, reach, goal validity).
 struct SamplingStats {
   std::size_t attempts = 0, unreachable = 0, implausible = 0, out_of_hemisphere = 0, too_close = 0,
               too_low = 0;
+  /// Reachable poses none of whose IK solutions passed the goal check (GoalCheck).
+  std::size_t goal_in_collision = 0;
   std::vector<int> quota_per_cluster;  ///< Eq. 1: max(1, round(N / N_clusters)) each
   std::vector<int> kept_per_cluster;
 };
@@ -67,11 +70,19 @@ int posesPerCluster(int n_poses, std::size_t n_clusters);
 /// vector r, x = y x z. Draws r from rng until z x r is not degenerate.
 Isometry3 lookAtPose(const Vec3& position_W, const Vec3& target_W, Rng& rng);
 
-/// Samples up to posesPerCluster() candidates for each cluster. Attempt k of cluster c uses
-/// rng-derived stream (c, k), and attempts are judged in order, so the same rng state gives the
-/// same candidates for any thread count. Advances `rng` by one draw.
+/// Accepts or rejects a goal configuration (the planner's own collision check, so that every
+/// candidate can be planned to). Called concurrently: it must be thread-safe.
+using GoalCheck = std::function<bool(const VectorX& q)>;
+
+/// Samples up to posesPerCluster() candidates for each cluster (Eq. 1), drawing until each
+/// cluster's quota is met or its attempt budget is spent. A pose counts only when some IK
+/// solution passes `goal_valid` (empty: every solution passes); the candidate's joints are the
+/// valid solution nearest to `current_joints` (RobotModel::inverseKinematicsAll). Attempt k of
+/// cluster c uses rng-derived stream (c, k), and attempts are judged in order, so the same rng
+/// state gives the same candidates for any thread count. Advances `rng` by one draw.
 SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::Cluster>& clusters,
                            const robot::RobotModel& robot, const sensor::CameraIntrinsics& camera,
-                           const VectorX& current_joints, const SamplingConfig& cfg, Rng& rng);
+                           const VectorX& current_joints, const SamplingConfig& cfg, Rng& rng,
+                           const GoalCheck& goal_valid = {});
 
 }  // namespace nbv::views

@@ -1,0 +1,77 @@
+#pragma once
+// Learning what cannot be seen (beyond the paper). Eq. 2 counts every unknown voxel a ray can
+// reach, also where a real sensor returns nothing: open space with no surface behind it within
+// range, voxels grazed by a ray whose beam is stopped by the surface next to them, the inside of
+// a surface seen edge-on. Such voxels stay unknown however often they are "expected", so a view
+// aimed at them keeps its score while revealing nothing, and the stop threshold is never reached.
+//
+// The rule: when a visited view expected a voxel and the voxel is still unknown after the move
+// (all the frames taken along the path and at the goal are in the map), that is evidence that it
+// cannot be seen *that way*: from that direction. The miss is recorded with the direction from the
+// view's camera to the voxel. In every later evaluation, a voxel expected from a camera whose
+// direction to it lies within `miss_cone_deg` of k recorded misses weighs miss_discount^k; seen
+// from a new direction it weighs 1 again. A voxel that becomes known leaves the unknown set and no
+// longer matters. Unknown voxels stay obstacles to the planner whatever their weight: only the
+// gain is discounted, never safety.
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "nbv/core/yaml.hpp"
+#include "nbv/map/occupancy_map.hpp"
+#include "nbv/scoring/score.hpp"
+
+namespace nbv::scoring {
+
+/// `learning:` section (beyond the paper; configs/paper.yaml turns it off).
+struct VisibilityLearningConfig {
+  bool enabled = true;
+  /// Weight factor per miss, in [0, 1). 0: a voxel a visited view expected and did not reveal
+  /// counts for nothing afterwards; 0.5 halves its weight per miss.
+  double miss_discount = 0.25;
+  /// Half-angle of the cone of directions a miss discounts (degrees, in (0, 180]; 180: every
+  /// direction, i.e. the voxel itself is discounted).
+  double miss_cone_deg = 30.0;
+
+  void validate(const std::string& where) const;
+};
+
+/// Reads a `learning:` section; unknown keys and bad values are InputErrors naming the key.
+VisibilityLearningConfig loadVisibilityLearningConfig(const YamlReader& section);
+
+/// Per-voxel weights of the exploration grid, learnt from visited views (rule above). With
+/// learning disabled every weight is 1 and gain() equals countGain(). Not thread-safe to update;
+/// gain() and weight() are const and may be called concurrently.
+class VisibilityWeights {
+ public:
+  VisibilityWeights(const map::VoxelGrid& exploration_grid, VisibilityLearningConfig config);
+
+  /// Records the outcome of a view visited with its camera at `camera_W`: each of `expected` (the
+  /// view's expected voxels, taken before the move) that is unknown in `map` now gets one more
+  /// miss in the direction camera -> voxel. Returns how many did.
+  std::size_t recordVisit(const std::vector<map::VoxelIndex>& expected, const map::OccupancyMap& map,
+                          const Vec3& camera_W);
+
+  /// The counts of a view with its camera at `camera_W`, each expected voxel weighted
+  /// (ViewEvaluation::expected_posterior tells first from posterior).
+  Gain gain(const evaluation::ViewEvaluation& e, const Vec3& camera_W) const;
+  /// Weight of one exploration voxel seen from `camera_W` (1 outside the grid).
+  double weight(const map::VoxelIndex& idx, const Vec3& camera_W) const;
+  /// Misses recorded for one voxel, from any direction.
+  int misses(const map::VoxelIndex& idx) const;
+  /// Voxels with at least one miss.
+  std::size_t discountedVoxels() const { return discounted_; }
+  const VisibilityLearningConfig& config() const { return cfg_; }
+
+ private:
+  map::VoxelGrid grid_;
+  VisibilityLearningConfig cfg_;
+  double cos_cone_ = 0;
+  // Miss directions (unit, camera -> voxel) of the voxels with misses only: a few per voxel and
+  // few voxels, so sparse storage keeps memory independent of the grid size.
+  std::unordered_map<std::uint32_t, std::vector<Vec3f>> misses_;
+  std::size_t discounted_ = 0;
+};
+
+}  // namespace nbv::scoring

@@ -1,0 +1,85 @@
+#include "nbv/scoring/visibility.hpp"
+
+#include <cmath>
+
+#include "nbv/core/error.hpp"
+
+namespace nbv::scoring {
+
+void VisibilityLearningConfig::validate(const std::string& where) const {
+  if (!(miss_discount >= 0.0 && miss_discount < 1.0))
+    throw InputError(where, "miss_discount", "must be in [0, 1), got " + std::to_string(miss_discount));
+  if (!(miss_cone_deg > 0.0 && miss_cone_deg <= 180.0))
+    throw InputError(where, "miss_cone_deg", "must be in (0, 180], got " + std::to_string(miss_cone_deg));
+}
+
+VisibilityLearningConfig loadVisibilityLearningConfig(const YamlReader& r) {
+  r.rejectUnknownKeys({"enabled", "miss_discount", "miss_cone_deg"});
+  VisibilityLearningConfig c;
+  c.enabled = r.get("enabled", c.enabled);
+  c.miss_discount = r.get("miss_discount", c.miss_discount);
+  if (!(c.miss_discount >= 0.0 && c.miss_discount < 1.0))
+    r.fail("miss_discount", "must be in [0, 1), got " + std::to_string(c.miss_discount));
+  c.miss_cone_deg = r.get("miss_cone_deg", c.miss_cone_deg);
+  if (!(c.miss_cone_deg > 0.0 && c.miss_cone_deg <= 180.0))
+    r.fail("miss_cone_deg", "must be in (0, 180], got " + std::to_string(c.miss_cone_deg));
+  return c;
+}
+
+VisibilityWeights::VisibilityWeights(const map::VoxelGrid& exploration_grid, VisibilityLearningConfig config)
+    : grid_(exploration_grid), cfg_(config) {
+  cfg_.validate("learning");
+  cos_cone_ = std::cos(cfg_.miss_cone_deg * M_PI / 180.0);
+}
+
+namespace {
+Vec3f direction(const map::VoxelGrid& g, const map::VoxelIndex& v, const Vec3& camera_W) {
+  const Vec3 d = g.center(v) - camera_W;
+  const double n = d.norm();
+  return n > 0 ? Vec3f((d / n).cast<float>()) : Vec3f(0, 0, 1);
+}
+}  // namespace
+
+std::size_t VisibilityWeights::recordVisit(const std::vector<map::VoxelIndex>& expected, const map::OccupancyMap& map,
+                                           const Vec3& camera_W) {
+  if (!cfg_.enabled) return 0;
+  std::size_t n = 0;
+  for (const map::VoxelIndex& v : expected) {
+    if (!grid_.contains(v) || map.state(v) != map::VoxelState::Unknown) continue;
+    std::vector<Vec3f>& dirs = misses_[static_cast<std::uint32_t>(grid_.linear(v))];
+    if (dirs.empty()) ++discounted_;
+    // Beyond a handful of misses the weight is ~0 anyway; the cap bounds memory and time.
+    if (dirs.size() < 16) dirs.push_back(direction(grid_, v, camera_W));
+    ++n;
+  }
+  return n;
+}
+
+double VisibilityWeights::weight(const map::VoxelIndex& idx, const Vec3& camera_W) const {
+  if (!cfg_.enabled || misses_.empty() || !grid_.contains(idx)) return 1.0;
+  const auto it = misses_.find(static_cast<std::uint32_t>(grid_.linear(idx)));
+  if (it == misses_.end()) return 1.0;
+  const Vec3f d = direction(grid_, idx, camera_W);
+  double w = 1.0;
+  for (const Vec3f& m : it->second)
+    if (static_cast<double>(m.dot(d)) >= cos_cone_) w *= cfg_.miss_discount;
+  return w;
+}
+
+int VisibilityWeights::misses(const map::VoxelIndex& idx) const {
+  if (!cfg_.enabled || !grid_.contains(idx)) return 0;
+  const auto it = misses_.find(static_cast<std::uint32_t>(grid_.linear(idx)));
+  return it == misses_.end() ? 0 : static_cast<int>(it->second.size());
+}
+
+Gain VisibilityWeights::gain(const evaluation::ViewEvaluation& e, const Vec3& camera_W) const {
+  if (!cfg_.enabled || misses_.empty()) return countGain(e);
+  if (e.expected_posterior.size() != e.expected_voxels.size())
+    throw std::logic_error("VisibilityWeights::gain: evaluation without expected_posterior flags");
+  Gain g;
+  for (std::size_t i = 0; i < e.expected_voxels.size(); ++i)
+    (e.expected_posterior[i] ? g.posterior : g.first) += weight(e.expected_voxels[i], camera_W);
+  return g;
+}
+
+}  // namespace nbv::scoring
