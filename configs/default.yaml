@@ -72,6 +72,7 @@ planning:
   camera_line_step_m: 0.01  #   IK every 1 cm and every camera_line_step_rad of rotation
   camera_line_step_rad: 0.03
   camera_line_max_joint_step_rad: 0.3  # a larger joint change between two poses is a branch jump
+  camera_line_around_base: true  # else the curve around the base axis (radius, azimuth, height linear)
   padding_m: 0.02
   unknown_is_obstacle: true # unknown voxels of the exploration volume are obstacles
   backend: fast             # fast (own check, proven equal to FCL) or fcl

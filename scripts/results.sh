@@ -9,7 +9,9 @@
 #                           [--modes "paper default ..."] [--summarize-only]
 #   --force           redo runs that are already finished
 #   --jobs N          runs at a time (default 2: the machine has 2 cores)
-#   --seeds "..."     seeds (default 1 2 3 4 5 6)
+#   --seeds "..."     seeds of the paper and default modes (default 1 2 3 4 5 6)
+#   --ablation-seeds "..."  seeds of the ablation modes (default 1 2 3: each ablation changes one
+#                     departure, and three seeds per scene keep the whole page within ~35 min)
 #   --out DIR         run directories go to DIR/<mode>/<scene>_seed<N>/ (default runs/results)
 #   --modes "..."     only these modes (paper, default, ablation_<file stem>); the summary still
 #                     covers every mode with runs on disk
@@ -24,6 +26,7 @@ cd "$(dirname "$0")/.."
 
 OUT=runs/results
 SEEDS="1 2 3 4 5 6"
+ABL_SEEDS="1 2 3"
 JOBS=2
 FORCE=0
 ONLY=""
@@ -34,6 +37,7 @@ while [[ $# -gt 0 ]]; do
     --force) FORCE=1 ;;
     --jobs) JOBS=$2; shift ;;
     --seeds) SEEDS=$2; shift ;;
+    --ablation-seeds) ABL_SEEDS=$2; shift ;;
     --out) OUT=$2; shift ;;
     --modes) ONLY=$2; shift ;;
     --summarize-only) SUMMARIZE_ONLY=1 ;;
@@ -68,7 +72,9 @@ if [[ $SUMMARIZE_ONLY == 0 ]]; then
       exit 2
     fi
     # Seeds outermost so that an interrupted invocation has covered every mode and scene a bit.
-    for seed in $SEEDS; do
+    mode_seeds=$SEEDS
+    [[ $mode == ablation_* ]] && mode_seeds=$ABL_SEEDS
+    for seed in $mode_seeds; do
       for scene in $SCENES; do
         echo "$mode $cfg $scene $seed" >>"$jobs_file"
       done
@@ -104,4 +110,4 @@ if [[ $SUMMARIZE_ONLY == 0 ]]; then
   xargs -P "$JOBS" -L 1 bash -c 'run_one "$@"' _ <"$jobs_file"
 fi
 
-python3 scripts/summarize_results.py "$OUT" --seeds "$SEEDS" --out "$DOC"
+python3 scripts/summarize_results.py "$OUT" --seeds "$SEEDS" --ablation-seeds "$ABL_SEEDS" --out "$DOC"

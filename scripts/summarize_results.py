@@ -313,14 +313,16 @@ def main():
     ap.add_argument("--out", default="docs/RESULTS.md", help="file to write ('-' for stdout)")
     ap.add_argument("--configs", default="configs", help="configs directory (ablations/*.yaml)")
     ap.add_argument("--seeds", default="1 2 3 4 5 6")
+    ap.add_argument("--ablation-seeds", default="1 2 3", help="seeds of the ablation modes")
     a = ap.parse_args()
     seeds = [int(s) for s in a.seeds.split()]
+    abl_seeds = [int(s) for s in a.ablation_seeds.split()]
 
     abl = ablation_modes(a.configs)
     modes = MAIN_MODES + [m for m, _, _ in abl]
     all_runs, pending = {}, []
     for mode in modes:
-        by_scene, unfinished, missing = load_runs(a.runs, mode, seeds)
+        by_scene, unfinished, missing = load_runs(a.runs, mode, abl_seeds if mode.startswith("ablation_") else seeds)
         all_runs[mode] = by_scene
         pending += [f"{mode}: {u}" for u in unfinished] + [f"{mode}: {m} (no run)" for m in missing]
     n_runs = sum(len(v) for by in all_runs.values() for v in by.values())
@@ -360,7 +362,9 @@ def main():
     if abl:
         w(f"- {len(abl)} ablations, every `configs/ablations/*.yaml`: the default with one departure "
           "switched off or on (each file's first comment line says which), each measured on its own "
-          "with the same scenes and seeds.")
+          f"with the same scenes and seeds {', '.join(str(x) for x in abl_seeds)} (fewer than the main modes' "
+          "to keep the page's runs within the time of one session; compare an ablation with the "
+          "default's runs of the same seeds, in the per-run table).")
     else:
         w("- ablations: every `configs/ablations/*.yaml` (none exist yet).")
     w("")

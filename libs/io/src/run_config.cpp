@@ -129,6 +129,7 @@ json toJson(const RunConfig& c) {
                    {"camera_line_step_m", p.camera_line.step_m},
                    {"camera_line_step_rad", p.camera_line.step_rad},
                    {"camera_line_max_joint_step_rad", p.camera_line.max_joint_step_rad},
+                   {"camera_line_around_base", p.camera_line.around_base},
                    {"padding_m", p.collision.padding_m},
                    {"unknown_is_obstacle", p.collision.unknown_is_obstacle},
                    {"backend", p.collision.backend},

@@ -17,13 +17,63 @@ void CameraLineConfig::validate(const std::string& where) const {
   positive("camera_line_max_joint_step_rad", max_joint_step_rad);
 }
 
+namespace {
+
+/// Camera position at t in [0, 1] between a and b. Straight: the segment. Around the base: in
+/// cylindrical coordinates about the base's z axis (radius, azimuth the short way round, height
+/// each linear in t), the way an arm naturally swings, which keeps the camera away from the base
+/// axis where the straight chord between two views on either side would pass the shoulder
+/// singularity or the robot itself.
+Vec3 positionAt(const Vec3& a_B, const Vec3& b_B, double t, bool around_base) {
+  if (!around_base) return (1 - t) * a_B + t * b_B;
+  const double ra = a_B.head<2>().norm(), rb = b_B.head<2>().norm();
+  const double ta = std::atan2(a_B.y(), a_B.x());
+  double dt = std::atan2(b_B.y(), b_B.x()) - ta;
+  dt = std::remainder(dt, 2 * M_PI);
+  const double r = (1 - t) * ra + t * rb, th = ta + t * dt;
+  return Vec3(r * std::cos(th), r * std::sin(th), (1 - t) * a_B.z() + t * b_B.z());
+}
+
+/// Length of that curve, for the number of poses along it.
+double curveLength(const Vec3& a_B, const Vec3& b_B, bool around_base) {
+  if (!around_base) return (b_B - a_B).norm();
+  double len = 0;
+  Vec3 prev = a_B;
+  for (int i = 1; i <= 64; ++i) {
+    const Vec3 p = positionAt(a_B, b_B, i / 64.0, true);
+    len += (p - prev).norm();
+    prev = p;
+  }
+  return len;
+}
+
+std::optional<std::vector<VectorX>> followCurve(const robot::RobotModel& robot, const CollisionChecker& checker,
+                                                const VectorX& start, const VectorX& goal,
+                                                double interpolation_step_rad, const CameraLineConfig& cfg,
+                                                bool around_base);
+
+}  // namespace
+
 std::optional<std::vector<VectorX>> cameraLinePath(const robot::RobotModel& robot, const CollisionChecker& checker,
                                                    const VectorX& start, const VectorX& goal,
                                                    double interpolation_step_rad, const CameraLineConfig& cfg) {
+  if (auto p = followCurve(robot, checker, start, goal, interpolation_step_rad, cfg, false)) return p;
+  if (cfg.around_base) return followCurve(robot, checker, start, goal, interpolation_step_rad, cfg, true);
+  return std::nullopt;
+}
+
+namespace {
+
+std::optional<std::vector<VectorX>> followCurve(const robot::RobotModel& robot, const CollisionChecker& checker,
+                                                const VectorX& start, const VectorX& goal,
+                                                double interpolation_step_rad, const CameraLineConfig& cfg,
+                                                bool around_base) {
   const Isometry3 A = robot.cameraPose(start);
   const Isometry3 B = robot.cameraPose(goal);
+  const Isometry3 T_B_W = robot.T_W_B().inverse();
+  const Vec3 a_B = T_B_W * A.translation(), b_B = T_B_W * B.translation();
   const Quat qa(A.rotation()), qb(B.rotation());
-  const double dist = (B.translation() - A.translation()).norm();
+  const double dist = curveLength(a_B, b_B, around_base);
   const double angle = qa.angularDistance(qb);
   const int n = std::max(1, static_cast<int>(std::ceil(std::max(dist / cfg.step_m, angle / cfg.step_rad))));
 
@@ -38,7 +88,7 @@ std::optional<std::vector<VectorX>> cameraLinePath(const robot::RobotModel& robo
     const double t = static_cast<double>(k) / n;
     // The last pose is the goal's own: solved like the others, so the line may end in the branch
     // it followed rather than in `goal`'s, with the camera at the same pose.
-    const Isometry3 T = k == n ? B : makeIsometry((1 - t) * A.translation() + t * B.translation(), qa.slerp(t, qb));
+    const Isometry3 T = k == n ? B : makeIsometry(robot.T_W_B() * positionAt(a_B, b_B, t, around_base), qa.slerp(t, qb));
     std::optional<VectorX> s = robot.inverseKinematics(T, line.back(), rng, ik);
     if (!s) return std::nullopt;
     VectorX q = std::move(*s);
@@ -61,5 +111,7 @@ std::optional<std::vector<VectorX>> cameraLinePath(const robot::RobotModel& robo
   }
   return dense;
 }
+
+}  // namespace
 
 }  // namespace nbv::planning

@@ -63,6 +63,7 @@ PlannerConfig loadPlannerConfig(const YamlReader& r) {
   r.rejectUnknownKeys({"time_limit_s", "range_rad", "validity_resolution", "interpolation_step_rad", "simplify",
                        "planner", "try_direct", "shortcut_rounds_max", "shortcut_tolerance", "shortcut_time_limit_s",
                        "camera_line", "camera_line_step_m", "camera_line_step_rad", "camera_line_max_joint_step_rad",
+                       "camera_line_around_base",
                        "padding_m", "unknown_is_obstacle", "backend", "self_padding_m", "mounting_plane"});
   PlannerConfig c;
   c.time_limit_s = r.get("time_limit_s", c.time_limit_s);
@@ -79,6 +80,7 @@ PlannerConfig loadPlannerConfig(const YamlReader& r) {
   c.camera_line.step_m = r.get("camera_line_step_m", c.camera_line.step_m);
   c.camera_line.step_rad = r.get("camera_line_step_rad", c.camera_line.step_rad);
   c.camera_line.max_joint_step_rad = r.get("camera_line_max_joint_step_rad", c.camera_line.max_joint_step_rad);
+  c.camera_line.around_base = r.get("camera_line_around_base", c.camera_line.around_base);
   c.collision.padding_m = r.get("padding_m", c.collision.padding_m);
   c.collision.unknown_is_obstacle = r.get("unknown_is_obstacle", c.collision.unknown_is_obstacle);
   c.collision.backend = r.get("backend", c.collision.backend);

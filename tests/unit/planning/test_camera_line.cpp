@@ -91,7 +91,7 @@ TEST(CameraLine, StaysInItsBranchAndRefusesAnObstacleOnTheLine) {
   // A start with the camera far out from the base axis, and a goal 1.5 rad round the base: the
   // camera's arc and its chord are ~0.2 m apart in the middle. A block of occupied voxels on the
   // chord's middle blocks the line but neither end state.
-  int blocked_lines = 0;
+  int blocked_lines = 0, around_base = 0;
   for (int trial = 0; trial < 50 && blocked_lines < 3; ++trial) {
     const VectorX start = outstretched(w, rng);
     ASSERT_EQ(start.size(), 6);
@@ -109,8 +109,16 @@ TEST(CameraLine, StaysInItsBranchAndRefusesAnObstacleOnTheLine) {
     cc.unknown_is_obstacle = false;
     const planning::CollisionChecker blocked(w.robot, *m, cc);
     if (!blocked.isValid(start) || !blocked.isValid(goal)) continue;
-    EXPECT_FALSE(planning::cameraLinePath(w.robot, blocked, start, goal, 0.02, planning::CameraLineConfig{}));
+    planning::CameraLineConfig straight_only;
+    straight_only.around_base = false;
+    EXPECT_FALSE(planning::cameraLinePath(w.robot, blocked, start, goal, 0.02, straight_only));
+    // The curve around the base swings the camera outside the chord, past the block.
+    if (const auto around = planning::cameraLinePath(w.robot, blocked, start, goal, 0.02, planning::CameraLineConfig{})) {
+      for (const VectorX& q : *around) ASSERT_TRUE(blocked.isValid(q));
+      ++around_base;
+    }
     ++blocked_lines;
   }
   EXPECT_GE(blocked_lines, 3);
+  EXPECT_GE(around_base, 1);
 }

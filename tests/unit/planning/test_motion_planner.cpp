@@ -364,6 +364,7 @@ TEST(PlannerConfigYaml, PlannerChoiceAndShortcutKeys) {
   EXPECT_EQ(from_file.camera_line.step_m, d.camera_line.step_m);
   EXPECT_EQ(from_file.camera_line.step_rad, d.camera_line.step_rad);
   EXPECT_EQ(from_file.camera_line.max_joint_step_rad, d.camera_line.max_joint_step_rad);
+  EXPECT_EQ(from_file.camera_line.around_base, d.camera_line.around_base);
   EXPECT_EQ(from_file.collision.padding_m, d.collision.padding_m);
   EXPECT_EQ(from_file.collision.unknown_is_obstacle, d.collision.unknown_is_obstacle);
   EXPECT_EQ(from_file.collision.backend, d.collision.backend);

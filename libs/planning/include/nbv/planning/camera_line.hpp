@@ -28,12 +28,15 @@ struct CameraLineConfig {
   /// the nearest IK solution jumped branch (a singularity on the way): the line is given up
   /// rather than followed through a flip of the wrist.
   double max_joint_step_rad = 0.3;
+  /// When the straight line cannot be followed, try the curve around the base axis (radius,
+  /// azimuth and height linear): the way the arm swings, still far shorter than a joint-space arc.
+  bool around_base = true;
 
   void validate(const std::string& where) const;
 };
 
 /// The dense joint path that moves the camera along the straight line from cameraPose(start)
-/// to cameraPose(goal), with no joint moving more than interpolation_step_rad between two states
+/// to cameraPose(goal) (else, with around_base, along the curve around the base axis), with no joint moving more than interpolation_step_rad between two states
 /// and every state valid for `checker`; nullopt when no such path exists (a pose on the line out
 /// of reach, a branch jump, a collision). The path ends at `goal` when the line arrives in its IK
 /// branch, else at the configuration of the branch the line followed, which places the camera at
