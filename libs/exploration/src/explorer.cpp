@@ -58,6 +58,7 @@ struct Explorer::Impl {
   Rng root;
   Vec3 last_view_W = Vec3::Zero();     // camera position of the last visited view (or the start)
   std::vector<std::size_t> revealed;   // realised voxels per visited view, for the stall rule
+  std::vector<VectorX> last_path;      // the last executed joint path (retreatPath)
 
   Impl(ExplorationConfig c, const robot::RobotModel& r, const Aabb& volume, CameraInterface& cam,
        ArmInterface& a)
@@ -225,20 +226,32 @@ struct Explorer::Impl {
   }
 
   /// Plan to the best, then the next best (paper Fig. 1), up to max_plan_attempts; sets
-  /// rec.chosen on success.
+  /// rec.chosen on success. When the frames of the last move made the arm's own configuration
+  /// invalid in the new map (a surface first seen within the padding of a link, typically the
+  /// floor outside the exploration volume), every plan would fail on its start: the arm then
+  /// leaves the way it came, back along the last executed path to its latest state that is
+  /// valid in this map, and plans from there (rec.retreat_states).
   planning::PlanResult planBest(IterationRecord& rec, const std::vector<std::size_t>& order,
                                 const planning::CollisionChecker& checker, const VectorX& q_now) const {
+    const std::vector<VectorX> retreat = retreatPath(checker, q_now);
+    const VectorX& q_from = retreat.empty() ? q_now : retreat.back();
     planning::PlanResult plan;
     const int attempts = std::min<int>(cfg.stop.max_plan_attempts, static_cast<int>(order.size()));
     for (int k = 0; k < attempts; ++k) {
       const std::size_t ci = order[static_cast<std::size_t>(k)];
       const std::uint64_t plan_seed =
           root.fork(kPlanningStream).fork(static_cast<std::uint64_t>(rec.iteration) * 1000 + k).seed();
-      plan = planner.plan(checker, q_now, rec.candidates[ci].candidate.joints, plan_seed);
+      plan = planner.plan(checker, q_from, rec.candidates[ci].candidate.joints, plan_seed);
       ++rec.plan_attempts;
       rec.candidates[ci].plan_status = planning::toString(plan.status);
       if (plan.ok()) {
         rec.chosen = ci;
+        if (!retreat.empty()) {
+          rec.retreat_states = retreat.size() - 1;
+          std::vector<VectorX> path = retreat;
+          path.insert(path.end(), plan.interpolated.begin() + 1, plan.interpolated.end());
+          plan.interpolated = std::move(path);
+        }
         return plan;
       }
       ++rec.plan_failures;
@@ -246,6 +259,19 @@ struct Explorer::Impl {
                     planning::toString(plan.status), plan.message);
     }
     return plan;
+  }
+
+  /// Empty when q_now is valid (or nothing was executed yet); else the last executed path from
+  /// q_now backwards to its latest state valid for `checker`, q_now first (empty when none is).
+  std::vector<VectorX> retreatPath(const planning::CollisionChecker& checker, const VectorX& q_now) const {
+    if (last_path.empty() || checker.isValid(q_now)) return {};
+    for (std::size_t i = last_path.size() - 1; i-- > 0;) {
+      if (!checker.isValid(last_path[i])) continue;
+      std::vector<VectorX> back(last_path.rbegin(), last_path.rbegin() + static_cast<std::ptrdiff_t>(last_path.size() - i));
+      back.front() = q_now;  // the arm's reported configuration, which the path starts from
+      return back;
+    }
+    return {};
   }
 
   /// Every stop rule of the loop (paper 3.6 and the documented departures in StopConfig).
@@ -301,6 +327,7 @@ struct Explorer::Impl {
     const ExecutionResult exec = arm.followPath(path, at_waypoint);
     if (!exec.completed) throw RunError("arm stopped at waypoint " + std::to_string(exec.reached) + ": " + exec.message);
     rec.visited = true;
+    last_path = path;
     const Vec3 view_W = robot.cameraPose(path.back()).translation();
     rec.pose_distance_m = (view_W - last_view_W).norm();
     last_view_W = view_W;

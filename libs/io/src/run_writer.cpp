@@ -219,6 +219,7 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
                     {"goal_in_collision", rec.sampling.goal_in_collision},
                     {"kept", rec.candidates.size()}};
   it["missed_voxels"] = rec.missed_voxels;
+  it["retreat_states"] = rec.retreat_states;
   it["expected_voxels"] = linearIndices(grid, rec.expected_voxels);
   it["realized_voxels"] = linearIndices(grid, rec.realized_voxels);
   it["joint_path"] = json::array();

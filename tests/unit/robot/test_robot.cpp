@@ -1,6 +1,8 @@
 // Tests of nbv::robot against the shipped UR10e description.
 #include <gtest/gtest.h>
 
+#include "../../common/expect_input_error.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -116,17 +118,7 @@ std::string readFile(const std::string& f) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-/// Expects an InputError whose message contains every string in `parts`.
-template <typename F>
-void expectInputError(F&& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
-  }
-}
+using test::expectInputError;
 
 }  // namespace
 

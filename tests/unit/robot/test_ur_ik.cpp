@@ -2,6 +2,8 @@
 // on both solvers, against the shipped UR10e description.
 #include <gtest/gtest.h>
 
+#include "../../common/expect_input_error.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -91,16 +93,7 @@ const std::string kGoodKinematics =
     "  dh: {d1: 0.1807, a2: -0.6127, a3: -0.57155, d4: 0.17415, d5: 0.11985, d6: 0.11655}\n"
     "  base_link_to_dh0: {position: [0, 0, 0], rpy_deg: [0, 0, 180]}\n";
 
-template <typename F>
-void expectInputError(F&& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
-  }
-}
+using test::expectInputError;
 
 }  // namespace
 

@@ -53,6 +53,9 @@ struct IterationRecord {
   std::vector<Vec3> camera_path;             ///< camera optical centre along joint_path
   std::vector<Isometry3> sensing_poses;      ///< frames integrated during the move
   int plan_attempts = 0, plan_failures = 0;
+  /// States of the executed path spent leaving the way the arm came, because its configuration
+  /// at the start of the iteration was invalid in the new map (0: none; Explorer planBest).
+  std::size_t retreat_states = 0;
   /// Sampled poses whose goal configuration failed the planner's collision check (never
   /// candidates: the sampler keeps drawing in their place).
   std::size_t goals_in_collision = 0;
