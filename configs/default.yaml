@@ -54,7 +54,7 @@ evaluation:
 scoring:
   type: eq2                 # eq2 or volume
   w: 0.5                    # weight of posterior voxels (the authors' value)
-  travel_cost_per_m: 0.5    # beyond the paper: rank by score x exp(-this x distance); 0 = off
+  travel_cost_per_m: 0      # beyond the paper: rank by score x exp(-this x distance); 0 = off
 
 # nbv::planning::PlannerConfig and CollisionConfig (libs/planning/include/nbv/planning/).
 planning:
@@ -100,7 +100,7 @@ sensing:
 learning:
   enabled: true
   miss_discount: 0.25
-  miss_cone_deg: 180        # 180: from every direction
+  miss_cone_deg: 30
 
 # nbv::sensor_sim::DepthNoise (simulator only): sigma(z) = a + b (z - c)^2, Nguyen et al. 2012.
 noise:

@@ -119,7 +119,6 @@ TEST(Visibility, MissedVoxelsAreDiscountedPerMiss) {
 
   VisibilityLearningConfig lc;
   lc.miss_discount = 0.5;
-  lc.miss_cone_deg = 30;
   VisibilityWeights w(m->explorationGrid(), lc);
   const Vec3 cam_W = T.translation();
   Gain g = w.gain(e, cam_W);

@@ -19,10 +19,8 @@ struct ScoringConfig {
   /// Beyond the paper: candidates are ranked by score x exp(-travel_cost_per_m x d), d the
   /// straight-line distance from the current camera position to the candidate's (nbvplanner's
   /// gain x exp(-lambda x distance), with Table 1's distance). 0 ranks by score alone, as the
-  /// paper does. The stop rule always uses the score, never the discounted utility. 0.5 /m by
-  /// default: on the Table 1 protocol it cut the pose distance by 2-2.4 m per run for the same
-  /// number of views (docs/RESULTS.md, ablation no_travel_cost).
-  double travel_cost_per_m = 0.5;
+  /// paper does. The stop rule always uses the score, never the discounted utility.
+  double travel_cost_per_m = 0.0;
 };
 
 /// exp(-travel_cost_per_m x distance_m): the factor a candidate's score is ranked with.

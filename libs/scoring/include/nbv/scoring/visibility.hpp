@@ -31,10 +31,8 @@ struct VisibilityLearningConfig {
   /// counts for nothing afterwards; 0.5 halves its weight per miss.
   double miss_discount = 0.25;
   /// Half-angle of the cone of directions a miss discounts (degrees, in (0, 180]; 180: every
-  /// direction, i.e. the voxel itself is discounted). 180 by default: measured on the Table 1
-  /// protocol (docs/RESULTS.md, ablation learning_cone_30), a 30-degree cone kept ~1 point more
-  /// of the observable volume but needed 1.5 more views and 1-2.7 m more per run.
-  double miss_cone_deg = 180.0;
+  /// direction, i.e. the voxel itself is discounted).
+  double miss_cone_deg = 30.0;
 
   void validate(const std::string& where) const;
 };
