@@ -234,7 +234,10 @@ def ablations(all_runs, abl):
         by_scene = all_runs.get(mode, {})
         for scene in SCENES:
             runs = by_scene.get(scene, [])
-            bv, bp = mean_sd(vals(base.get(scene, []), "views"))[0], mean_sd(vals(base.get(scene, []), "pose_distance_m"))[0]
+            # Against the default's runs of the same seeds: the ablations may use fewer seeds.
+            seeds = {r["_seed"] for r in runs}
+            same = [r for r in base.get(scene, []) if r["_seed"] in seeds]
+            bv, bp = mean_sd(vals(same, "views"))[0], mean_sd(vals(same, "pose_distance_m"))[0]
             v, p = mean_sd(vals(runs, "views"))[0], mean_sd(vals(runs, "pose_distance_m"))[0]
             dv = f"{v - bv:+.2f}" if mode != "default" and v is not None and bv is not None else ""
             dp = f"{p - bp:+.3f}" if mode != "default" and p is not None and bp is not None else ""
@@ -425,7 +428,7 @@ def main():
     w("## Ablations")
     w("")
     if abl:
-        w("Each configuration is the default with one change; Δ is against the `default` mode's mean.")
+        w("Each configuration is the default with one change; Δ is against the mean of the `default` mode's runs with the same seeds.")
     else:
         w("No `configs/ablations/*.yaml` exist yet; the table shows the default alone.")
     w("")
