@@ -186,7 +186,6 @@ struct Explorer::Impl {
         views::sampleViews(*map, rec.clusters, robot, cfg.camera, q_now, cfg.sampling, sample_rng,
                            [&checker](const VectorX& q) { return checker.isValid(q); });
     rec.sampling = sampled.stats;
-    rec.goals_in_collision = sampled.stats.goal_in_collision;
     return sampled;
   }
 

@@ -297,7 +297,7 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
               {"integrate_ms", rec.integrate_ms},
               {"plan_attempts", rec.plan_attempts},
               {"plan_failures", rec.plan_failures},
-              {"goals_in_collision", rec.goals_in_collision},
+              {"goals_in_collision", rec.sampling.goal_in_collision},
               {"frames_integrated", rec.sensing_poses.size()}};
   rows_.push_back(row);
   summary_["per_iteration"].push_back(row);

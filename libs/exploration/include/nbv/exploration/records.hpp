@@ -56,9 +56,6 @@ struct IterationRecord {
   /// States of the executed path spent leaving the way the arm came, because its configuration
   /// at the start of the iteration was invalid in the new map (0: none; Explorer planBest).
   std::size_t retreat_states = 0;
-  /// Sampled poses whose goal configuration failed the planner's collision check (never
-  /// candidates: the sampler keeps drawing in their place).
-  std::size_t goals_in_collision = 0;
   /// True when the chosen view was visited (the move ran); false for an iteration that ended in
   /// a stop decision before moving (StopConfig::visit_final_view = false) or in a failure.
   bool visited = false;
