@@ -1,7 +1,9 @@
+find_package(TBB REQUIRED)
 nbv_add_module(core
   SOURCES src/types.cpp src/error.cpp src/rng.cpp src/parallel.cpp src/yaml.cpp src/ply.cpp
           src/data_path.cpp
-  PUBLIC_DEPS Eigen3::Eigen yaml-cpp Threads::Threads)
+  PUBLIC_DEPS Eigen3::Eigen yaml-cpp Threads::Threads
+  PRIVATE_DEPS TBB::tbb)
 target_compile_definitions(nbv_core PRIVATE
   NBV_SOURCE_DATA_DIR="${NBV_SOURCE_DATA_DIR}"
   NBV_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/share/nbv")

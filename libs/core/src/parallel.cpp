@@ -1,11 +1,11 @@
 #include "nbv/core/parallel.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
 #include <thread>
-#include <vector>
 
 namespace nbv {
 
@@ -21,28 +21,15 @@ void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::
     for (std::size_t i = 0; i < n; ++i) fn(i);
     return;
   }
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr first_error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= n) return;
-      try {
-        fn(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!first_error) first_error = std::current_exception();
-        next.store(n);
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(t - 1);
-  for (unsigned k = 1; k < t; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
-  if (first_error) std::rethrow_exception(first_error);
+  // An arena caps the concurrency at `t` while borrowing TBB's global workers; grain 1 keeps the
+  // dynamic load balancing of uneven items (candidate views differ by 10x in cost). TBB cancels
+  // the rest of the range on an exception and rethrows it here.
+  tbb::task_arena arena(static_cast<int>(t));
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) fn(i);
+    });
+  });
 }
 
 }  // namespace nbv
