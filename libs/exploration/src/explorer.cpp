@@ -3,13 +3,14 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <numeric>
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/rng.hpp"
 #include "nbv/core/timer.hpp"
 #include "nbv/map/clusters.hpp"
+#include "nbv/exploration/stages.hpp"
 #include "nbv/planning/collision_checker.hpp"
 
 namespace nbv::exploration {
@@ -23,6 +24,9 @@ const char* toString(StopReason r) {
     case StopReason::NoUnknownVoxels: return "no_unknown_voxels";
     case StopReason::AllPlansFailed: return "all_plans_failed";
     case StopReason::NoProgress: return "no_progress";
+    case StopReason::SensorFailure: return "sensor_failure";
+    case StopReason::ArmFailure: return "arm_failure";
+    case StopReason::Interrupted: return "interrupted";
     case StopReason::Error: return "error";
   }
   return "unknown";
@@ -35,15 +39,19 @@ namespace {
 constexpr std::uint64_t kSamplingStream = 1;
 constexpr std::uint64_t kPlanningStream = 2;
 
-double rotationAngle(const Isometry3& a, const Isometry3& b) {
-  return Eigen::AngleAxisd(a.rotation().transpose() * b.rotation()).angle();
-}
+// The camera gave no frame kSenseAttempts times in a row.
+struct SensorFailure : RunError {
+  using RunError::RunError;
+};
+
+// requestStop() was seen at a stage boundary: the iteration in progress is dropped.
+struct Interrupt {};
 
 }  // namespace
 
 // The loop of the paper's Fig. 1 as stages: sample -> evaluate -> rank -> plan -> move (sensing
-// on the way) -> decide. Each stage reads and writes the iteration's record; decide() holds every
-// stop rule, and run() has the one exit path.
+// on the way) -> decide. The decisions are the units of stages.hpp; this composes them with the
+// camera, the arm and the map, and keeps the loop's state (LoopState) between iterations.
 struct Explorer::Impl {
   ExplorationConfig cfg;
   const robot::RobotModel& robot;
@@ -54,11 +62,11 @@ struct Explorer::Impl {
   std::unique_ptr<scoring::Scorer> scorer;
   planning::MotionPlanner planner;
   scoring::VisibilityWeights visibility;
-  map::InnerOuterVolume inner_outer;
+  StopRule stop_rule;
   Rng root;
-  Vec3 last_view_W = Vec3::Zero();     // camera position of the last visited view (or the start)
-  std::vector<std::size_t> revealed;   // realised voxels per visited view, for the stall rule
-  std::vector<VectorX> last_path;      // the last executed joint path (retreatPath)
+  LoopState st;  // its revealed and misses live in stop_rule and visibility; state() gathers them
+  Stopwatch total;
+  std::atomic<bool> stop_requested{false};
 
   Impl(ExplorationConfig c, const robot::RobotModel& r, const Aabb& volume, CameraInterface& cam,
        ArmInterface& a)
@@ -71,12 +79,22 @@ struct Explorer::Impl {
         scorer(scoring::makeScorer(cfg.scoring)),
         planner(r, cfg.planning),
         visibility(map->explorationGrid(), cfg.learning),
+        stop_rule(cfg.stop, map->explorationGrid().count()),
         root(cfg.seed) {}
 
-  /// Captures one frame and integrates it; returns the integration time.
+  void checkStop() const {
+    if (stop_requested.load(std::memory_order_relaxed)) throw Interrupt{};
+  }
+
+  /// Captures one frame and integrates it; returns the integration time. A camera with no frame
+  /// is asked again, kSenseAttempts times in all.
   double senseOnce() {
-    std::optional<PointCloud> cloud = camera.capture();
-    if (!cloud) throw RunError("camera produced no frame");
+    std::optional<PointCloud> cloud;
+    for (int attempt = 0; attempt < kSenseAttempts && !cloud; ++attempt) {
+      cloud = camera.capture();
+      if (!cloud) spdlog::warn("camera produced no frame (attempt {} of {})", attempt + 1, kSenseAttempts);
+    }
+    if (!cloud) throw SensorFailure("camera produced no frame " + std::to_string(kSenseAttempts) + " times in a row");
     Stopwatch sw;
     try {
       map->integrate(*cloud);
@@ -87,52 +105,70 @@ struct Explorer::Impl {
     return sw.elapsedMs();
   }
 
-  RunSummary run(ExplorationObserver* obs) {
-    RunSummary summary;
-    Stopwatch total;
-    StopReason reason = StopReason::None;
+  /// Runs `body`, turning a failure of the world into its stop reason (InputError propagates).
+  template <typename F>
+  StopReason guarded(const char* what, F&& body) {
     try {
+      return body();
+    } catch (const Interrupt&) {
+      return StopReason::Interrupted;
+    } catch (const InputError&) {
+      throw;
+    } catch (const SensorFailure& e) {
+      return fail(what, e, StopReason::SensorFailure);
+    } catch (const std::exception& e) {
+      return fail(what, e, StopReason::Error);
+    }
+  }
+
+  StopReason fail(const char* what, const std::exception& e, StopReason reason) {
+    spdlog::error("exploration failed in {} {}: {}", what, st.summary.iterations, e.what());
+    st.summary.error = e.what();
+    return reason;
+  }
+
+  StopReason start(ExplorationObserver* obs) {
+    total.reset();
+    return guarded("start", [&] {
       senseOnce();
       // Eq. 2's denominator is fixed for the run (paper 3.6: "computed before the exploration
       // begins"). Before any frame every voxel is inner, which would make the normalisation
       // ignore the outer weight altogether, so it is taken after the first frame at the start
       // pose, the state the first decision is made in.
-      inner_outer = map::computeInnerOuter(*map);
+      st.inner_outer = map::computeInnerOuter(*map);
       const Isometry3 T_start = robot.cameraPose(arm.joints());
-      last_view_W = T_start.translation();
+      st.last_view_W = T_start.translation();
       if (obs) obs->onStart(*map, T_start);
+      return StopReason::None;
+    });
+  }
 
-      while (reason == StopReason::None) {
-        std::vector<map::VoxelIndex> unknown = map->unknownVoxels();
-        if (unknown.empty()) {
-          reason = StopReason::NoUnknownVoxels;
-          break;
-        }
-        if (summary.iterations >= cfg.stop.max_iterations) {
-          reason = StopReason::MaxIterations;
-          break;
-        }
-        IterationRecord rec;
-        rec.iteration = summary.iterations;
-        reason = iterate(rec, unknown, obs);
-        accumulate(summary, rec);
-        if (obs) obs->onIteration(rec, *map);
-      }
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::exception& e) {
-      spdlog::error("exploration failed in iteration {}: {}", summary.iterations, e.what());
-      reason = StopReason::Error;
-      summary.error = e.what();
-    }
+  StopReason step(ExplorationObserver* obs) {
+    return guarded("iteration", [&] {
+      checkStop();
+      std::vector<map::VoxelIndex> unknown = map->unknownVoxels();
+      if (const StopReason r = stop_rule.beforeIteration(unknown.size(), st.summary.iterations); r != StopReason::None)
+        return r;
+      IterationRecord rec;
+      rec.iteration = st.summary.iterations;
+      const StopReason reason = iterate(rec, unknown, obs);
+      accumulate(rec);
+      if (obs) obs->onIteration(rec, *map);
+      return reason;
+    });
+  }
+
+  RunSummary finish(StopReason reason, ExplorationObserver* obs) {
+    RunSummary summary = st.summary;
     summary.stop_reason = reason;
-    summary.total_time_s = total.elapsedS();
+    summary.total_time_s += total.elapsedS();
     summary.final_stats = map->stats();
     if (obs) obs->onFinish(summary, *map);
     return summary;
   }
 
-  static void accumulate(RunSummary& s, const IterationRecord& rec) {
+  void accumulate(const IterationRecord& rec) {
+    RunSummary& s = st.summary;
     ++s.iterations;
     s.views += rec.visited ? 1 : 0;
     s.final_best_score = rec.best_score;
@@ -144,7 +180,7 @@ struct Explorer::Impl {
   }
 
   /// One iteration of Fig. 1; returns the stop decision (None: go on). A RunError thrown by a
-  /// stage ends the run through run()'s handler with what was recorded so far.
+  /// stage ends the run with what was recorded so far; requestStop() drops the iteration.
   StopReason iterate(IterationRecord& rec, const std::vector<map::VoxelIndex>& unknown, ExplorationObserver* obs) {
     const VectorX q_now = arm.joints();
     const Isometry3 T_now = robot.cameraPose(q_now);
@@ -155,13 +191,17 @@ struct Explorer::Impl {
     const views::SamplingResult sampled = sample(rec, unknown, checker, q_now);
     rec.sample_ms = sw.elapsedMs();
     if (sampled.candidates.empty()) return StopReason::NoCandidates;
+    checkStop();
 
     if (obs) obs->onStage(rec.iteration, "evaluate");
     sw.reset();
     std::vector<evaluation::ViewEvaluation> evals = evaluate(sampled);
-    const std::vector<std::size_t> order = rank(rec, sampled, evals, T_now);
+    const RankInputs in{*scorer, visibility, st.inner_outer, map->resolution(), T_now.translation(),
+                        cfg.scoring.travel_cost_per_m};
+    const std::vector<std::size_t> order = rankCandidates(rec, sampled.candidates, evals, in);
     rec.eval_ms = sw.elapsedMs();
-    if (const StopReason r = decide(rec, /*after_move=*/false); r != StopReason::None) return r;
+    if (const StopReason r = stop_rule.beforeMove(rec); r != StopReason::None) return r;
+    checkStop();
 
     if (obs) obs->onStage(rec.iteration, "plan");
     sw.reset();
@@ -169,11 +209,21 @@ struct Explorer::Impl {
     rec.plan_ms = sw.elapsedMs();
     if (!rec.chosen) return StopReason::AllPlansFailed;
     rec.expected_voxels = std::move(evals[*rec.chosen].expected_voxels);
+    checkStop();
 
     if (obs) obs->onStage(rec.iteration, "move");
-    move(plan.interpolated, unknown, rec);
-    rec.missed_voxels = visibility.recordVisit(rec.expected_voxels, *map, last_view_W);
-    return decide(rec, /*after_move=*/true);
+    if (!move(plan.interpolated, unknown, rec)) return armFault(rec);
+    st.consecutive_arm_faults = 0;
+    rec.missed_voxels = visibility.recordVisit(rec.expected_voxels, *map, st.last_view_W);
+    return stop_rule.afterMove(rec);
+  }
+
+  /// The arm stopped short: the frames it took on the way are in the map and the view counts as
+  /// not visited. The next iteration plans from where the arm is; kArmFaultLimit in a row stop.
+  StopReason armFault(IterationRecord& rec) {
+    ++st.consecutive_arm_faults;
+    spdlog::warn("iteration {}: {}", rec.iteration, rec.fault);
+    return st.consecutive_arm_faults >= kArmFaultLimit ? StopReason::ArmFailure : StopReason::None;
   }
 
   /// Sample (paper 3.3, Eq. 1): clusters of the unknown voxels, then candidates whose goal passes
@@ -198,41 +248,14 @@ struct Explorer::Impl {
     return evaluation::evaluateAll(*evaluator, ctx, poses, cfg.evaluation.threads);
   }
 
-  /// Rank (paper 3.6, Eq. 2, with the learnt visibility weights and the optional travel cost):
-  /// fills every candidate's score and utility and the iteration's best score; returns the
-  /// candidates in descending utility (stable: ties keep sampling order).
-  std::vector<std::size_t> rank(IterationRecord& rec, const views::SamplingResult& sampled,
-                                const std::vector<evaluation::ViewEvaluation>& evals, const Isometry3& T_now) const {
-    rec.candidates.resize(evals.size());
-    rec.best_score = 0;
-    for (std::size_t i = 0; i < evals.size(); ++i) {
-      CandidateRecord& c = rec.candidates[i];
-      c.candidate = sampled.candidates[i];
-      c.n_first = evals[i].n_first;
-      c.n_posterior = evals[i].n_posterior;
-      c.score = scorer->score(visibility.gain(evals[i], c.candidate.T_W_C.translation()), inner_outer,
-                              map->resolution());
-      c.travel_m = (c.candidate.T_W_C.translation() - T_now.translation()).norm();
-      c.utility = c.score * scoring::travelDiscount(c.travel_m, cfg.scoring.travel_cost_per_m);
-      rec.best_score = std::max(rec.best_score, c.score);
-    }
-    std::vector<std::size_t> order(rec.candidates.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return rec.candidates[a].utility > rec.candidates[b].utility;
-    });
-    return order;
-  }
-
   /// Plan to the best, then the next best (paper Fig. 1), up to max_plan_attempts; sets
   /// rec.chosen on success. When the frames of the last move made the arm's own configuration
-  /// invalid in the new map (a surface first seen within the padding of a link, typically the
-  /// floor outside the exploration volume), every plan would fail on its start: the arm then
-  /// leaves the way it came, back along the last executed path to its latest state that is
-  /// valid in this map, and plans from there (rec.retreat_states).
+  /// invalid in the new map (typically the floor outside the exploration volume, first seen within
+  /// a link's padding), the plan starts with a retreat back along the last path (retreatPath).
   planning::PlanResult planBest(IterationRecord& rec, const std::vector<std::size_t>& order,
                                 const planning::CollisionChecker& checker, const VectorX& q_now) const {
-    const std::vector<VectorX> retreat = retreatPath(checker, q_now);
+    const std::vector<VectorX> retreat =
+        retreatPath(st.last_path, q_now, [&checker](const VectorX& q) { return checker.isValid(q); });
     const VectorX& q_from = retreat.empty() ? q_now : retreat.back();
     planning::PlanResult plan;
     const int attempts = std::min<int>(cfg.stop.max_plan_attempts, static_cast<int>(order.size()));
@@ -260,80 +283,67 @@ struct Explorer::Impl {
     return plan;
   }
 
-  /// Empty when q_now is valid (or nothing was executed yet); else the last executed path from
-  /// q_now backwards to its latest state valid for `checker`, q_now first (empty when none is).
-  std::vector<VectorX> retreatPath(const planning::CollisionChecker& checker, const VectorX& q_now) const {
-    if (last_path.empty() || checker.isValid(q_now)) return {};
-    for (std::size_t i = last_path.size() - 1; i-- > 0;) {
-      if (!checker.isValid(last_path[i])) continue;
-      std::vector<VectorX> back(last_path.rbegin(), last_path.rbegin() + static_cast<std::ptrdiff_t>(last_path.size() - i));
-      back.front() = q_now;  // the arm's reported configuration, which the path starts from
-      return back;
-    }
-    return {};
-  }
-
-  /// Every stop rule of the loop (paper 3.6 and the documented departures in StopConfig).
-  /// Before the move only the threshold can stop, and only when the final view is not visited.
-  StopReason decide(const IterationRecord& rec, bool after_move) {
-    const bool below = rec.best_score < cfg.stop.score_threshold;
-    if (!after_move) return below && !cfg.stop.visit_final_view ? StopReason::ScoreBelowThreshold : StopReason::None;
-    if (below) return StopReason::ScoreBelowThreshold;
-    revealed.push_back(rec.realized_voxels.size());
-    const auto n = static_cast<std::size_t>(cfg.stop.stall_iterations);
-    if (n > 0 && revealed.size() >= n) {
-      const std::size_t recent =
-          std::accumulate(revealed.end() - static_cast<std::ptrdiff_t>(n), revealed.end(), std::size_t{0});
-      if (double(recent) < cfg.stop.stall_fraction * double(map->explorationGrid().count()))
-        return StopReason::NoProgress;
-    }
-    return StopReason::None;
-  }
-
-  /// Move while sensing (paper 4.1): a frame whenever the camera has moved or turned far enough
-  /// since the last one, and always at the goal; then the voxels this revealed.
-  void move(const std::vector<VectorX>& path, const std::vector<map::VoxelIndex>& unknown_before,
+  /// Move while sensing (paper 4.1, SensingSchedule), then the voxels this revealed. Returns false
+  /// when the arm stopped short (rec.fault says where); what it did travel is still recorded.
+  bool move(const std::vector<VectorX>& path, const std::vector<map::VoxelIndex>& unknown_before,
             IterationRecord& rec) {
     Stopwatch sw;
     double integrate_ms = 0;
-    const double step_angle = cfg.sensing.step_angle_deg * M_PI / 180.0;
-    Isometry3 last_sensed = robot.cameraPose(path.front());
-    Isometry3 prev = last_sensed;
-    VectorX prev_q = path.front();
+    const Isometry3 T_first = robot.cameraPose(path.front());
+    SensingSchedule schedule(cfg.sensing, T_first);
     rec.joint_path = path;
     rec.camera_path.reserve(path.size());
-    rec.camera_path.push_back(prev.translation());
+    PathMeter meter(rec, path.front(), T_first);
     auto at_waypoint = [&](std::size_t i) {
       const Isometry3 T = robot.cameraPose(path[i]);
-      if (i > 0) {
-        rec.camera_path_m += (T.translation() - prev.translation()).norm();
-        rec.camera_rotation_rad += rotationAngle(prev, T);
-        rec.joint_distance_rad += (path[i] - prev_q).norm();
-        rec.camera_path.push_back(T.translation());
-      }
-      prev = T;
-      prev_q = path[i];
-      const bool at_goal = i + 1 == path.size();
-      const bool due = cfg.sensing.sense_while_moving &&
-                       ((T.translation() - last_sensed.translation()).norm() >= cfg.sensing.step_distance_m ||
-                        rotationAngle(last_sensed, T) >= step_angle);
-      if (at_goal || due) {
+      if (i > 0) meter.add(path[i], T);
+      if (schedule.due(T, i + 1 == path.size())) {
         integrate_ms += senseOnce();
         rec.sensing_poses.push_back(T);
-        last_sensed = T;
+        schedule.sensed(T);
       }
     };
     const ExecutionResult exec = arm.followPath(path, at_waypoint);
-    if (!exec.completed) throw RunError("arm stopped at waypoint " + std::to_string(exec.reached) + ": " + exec.message);
-    rec.visited = true;
-    last_path = path;
-    const Vec3 view_W = robot.cameraPose(path.back()).translation();
-    rec.pose_distance_m = (view_W - last_view_W).norm();
-    last_view_W = view_W;
     rec.integrate_ms = integrate_ms;
     rec.move_ms = sw.elapsedMs() - integrate_ms;
+    st.last_path = path;
+    if (!exec.completed) {
+      st.last_path.resize(std::min(path.size(), exec.reached + 1));  // what the arm did travel
+      rec.joint_path = st.last_path;
+      rec.fault = "arm stopped at waypoint " + std::to_string(exec.reached) + " of " +
+                  std::to_string(path.size() - 1) + ": " + exec.message + "; replanning from there";
+      return false;
+    }
+    rec.visited = true;
+    rec.arm_deviation_rad = (arm.joints() - path.back()).cwiseAbs().maxCoeff();
+    const Vec3 view_W = robot.cameraPose(path.back()).translation();
+    rec.pose_distance_m = (view_W - st.last_view_W).norm();
+    st.last_view_W = view_W;
     for (const auto& idx : unknown_before)
       if (map->state(idx) != map::VoxelState::Unknown) rec.realized_voxels.push_back(idx);
+    return true;
+  }
+
+  LoopState state() const {
+    LoopState s = st;
+    s.revealed = stop_rule.revealed();
+    s.misses = visibility.missDirections();
+    return s;
+  }
+
+  void resume(LoopState s, std::unique_ptr<map::OccupancyMap> m, ExplorationObserver* obs) {
+    if (!m) throw InputError("resume: no map");
+    if (m->resolution() != map->resolution() || !(m->explorationGrid().min_index == map->explorationGrid().min_index) ||
+        !(m->explorationGrid().dims == map->explorationGrid().dims))
+      throw InputError("resume: the saved map's resolution or exploration volume differs from the run's config");
+    total.reset();
+    map = std::move(m);
+    visibility.restoreMisses(std::move(s.misses));
+    stop_rule.restoreRevealed(std::move(s.revealed));
+    st = std::move(s);
+    st.misses.clear();
+    st.revealed.clear();
+    if (obs) obs->onStart(*map, robot.cameraPose(arm.joints()));
   }
 };
 
@@ -343,7 +353,22 @@ Explorer::Explorer(ExplorationConfig config, const robot::RobotModel& robot, con
 
 Explorer::~Explorer() = default;
 
-RunSummary Explorer::run(ExplorationObserver* observer) { return impl_->run(observer); }
+RunSummary Explorer::run(ExplorationObserver* observer) {
+  StopReason reason = start(observer);
+  while (reason == StopReason::None) reason = step(observer);
+  return finish(reason, observer);
+}
+
+StopReason Explorer::start(ExplorationObserver* observer) { return impl_->start(observer); }
+StopReason Explorer::step(ExplorationObserver* observer) { return impl_->step(observer); }
+RunSummary Explorer::finish(StopReason reason, ExplorationObserver* observer) {
+  return impl_->finish(reason, observer);
+}
+void Explorer::requestStop() noexcept { impl_->stop_requested.store(true, std::memory_order_relaxed); }
+LoopState Explorer::state() const { return impl_->state(); }
+void Explorer::resume(LoopState state, std::unique_ptr<map::OccupancyMap> map, ExplorationObserver* observer) {
+  impl_->resume(std::move(state), std::move(map), observer);
+}
 
 const map::OccupancyMap& Explorer::map() const { return *impl_->map; }
 

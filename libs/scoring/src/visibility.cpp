@@ -82,4 +82,13 @@ Gain VisibilityWeights::gain(const evaluation::ViewEvaluation& e, const Vec3& ca
   return g;
 }
 
+void VisibilityWeights::restoreMisses(MissMap misses) {
+  for (const auto& [linear, dirs] : misses) {
+    if (linear >= grid_.count()) throw InputError("visibility misses: voxel " + std::to_string(linear) + " outside the grid");
+    if (dirs.empty()) throw InputError("visibility misses: voxel " + std::to_string(linear) + " has no direction");
+  }
+  misses_ = std::move(misses);
+  discounted_ = misses_.size();
+}
+
 }  // namespace nbv::scoring

@@ -11,6 +11,7 @@
 #include "nbv/exploration/interfaces.hpp"
 #include "nbv/exploration/records.hpp"
 #include "nbv/robot/robot_model.hpp"
+#include "nbv/scoring/visibility.hpp"
 
 namespace nbv::exploration {
 
@@ -27,17 +28,56 @@ class ExplorationObserver {
   virtual void onFinish(const RunSummary& /*summary*/, const map::OccupancyMap& /*map*/) {}
 };
 
-/// Runs one exploration. Not thread-safe; one run per object.
+/// The loop's own state after a completed iteration. With the map at that point it is everything
+/// a run needs to continue exactly as it would have without the break: the random streams are
+/// forked per iteration from the seed (Rng::fork), so they need no saving. Resumable runs and a ROS
+/// action's preemption save it (io::saveCheckpoint).
+struct LoopState {
+  RunSummary summary;                 ///< totals of the completed iterations
+  map::InnerOuterVolume inner_outer;  ///< Eq. 2's denominator, fixed after the first frame
+  Vec3 last_view_W = Vec3::Zero();    ///< camera position of the last visited view (or the start)
+  std::vector<std::size_t> revealed;  ///< StopRule's memory
+  std::vector<VectorX> last_path;     ///< the last executed joint path (retreatPath)
+  scoring::VisibilityWeights::MissMap misses;  ///< the learnt visibility (VisibilityWeights)
+  int consecutive_arm_faults = 0;
+};
+
+/// Runs one exploration. run() does it all; start(), step() and finish() are the same loop one
+/// iteration at a time for front ends that interleave it with their own work (a ROS action server
+/// publishing feedback, a run saved after each iteration). Not thread-safe, one run per object,
+/// except requestStop(), which may be called from any thread or a signal handler.
 class Explorer {
  public:
   Explorer(ExplorationConfig config, const robot::RobotModel& robot, const Aabb& exploration_volume,
            CameraInterface& camera, ArmInterface& arm);
   ~Explorer();
 
-  /// Runs to a stop condition. Failures of the world (a camera with no frame, a planner error)
-  /// end the run with StopReason::Error and the message in RunSummary::error; what was recorded so
-  /// far has already gone to the observer. InputError (bad config) propagates.
+  /// Runs to a stop condition: start(), step() until it returns a reason, finish(). Failures of
+  /// the world (a planner error, a camera that keeps giving no frame) end the run with a named
+  /// StopReason and the message in RunSummary::error; what was recorded so far has already gone to
+  /// the observer. InputError (bad config) propagates.
   RunSummary run(ExplorationObserver* observer = nullptr);
+
+  /// Takes the first frame at the start configuration and fixes Eq. 2's denominator. Returns
+  /// StopReason::None, or the reason the run cannot begin (sensor failure, error).
+  StopReason start(ExplorationObserver* observer = nullptr);
+  /// One iteration of Fig. 1. Returns StopReason::None to go on. An iteration cut short by
+  /// requestStop() (checked between stages, never during a map update or a motion) is not
+  /// recorded and is redone by a resumed run.
+  StopReason step(ExplorationObserver* observer = nullptr);
+  /// Completes the summary (stop reason, time, final statistics) and tells the observer.
+  RunSummary finish(StopReason reason, ExplorationObserver* observer = nullptr);
+
+  /// Asks the loop to stop at its next safe point with StopReason::Interrupted. Lock-free and
+  /// async-signal-safe.
+  void requestStop() noexcept;
+
+  /// The state after the last completed iteration (or after start()).
+  LoopState state() const;
+  /// Continues a saved run instead of start(): `map` is the map saved with `state` (same
+  /// resolution and exploration volume as the config's; InputError otherwise). The arm and the
+  /// camera must be where they were when the state was saved.
+  void resume(LoopState state, std::unique_ptr<map::OccupancyMap> map, ExplorationObserver* observer = nullptr);
 
   const map::OccupancyMap& map() const;
 

@@ -12,6 +12,11 @@
 
 namespace nbv::exploration {
 
+/// Frames asked for in a row before a camera that gives none ends the run (SensorFailure).
+constexpr int kSenseAttempts = 3;
+/// Moves in a row that the arm may stop short of before the run ends (ArmFailure).
+constexpr int kArmFaultLimit = 2;
+
 enum class StopReason {
   None,                 ///< still running
   ScoreBelowThreshold,  ///< best score under the threshold; that pose was still visited
@@ -20,6 +25,9 @@ enum class StopReason {
   NoUnknownVoxels,
   AllPlansFailed,       ///< every candidate tried failed to plan
   NoProgress,           ///< the last iterations revealed (almost) nothing (StopConfig::stall_*)
+  SensorFailure,        ///< the camera gave no frame, kSenseAttempts times in a row
+  ArmFailure,           ///< the arm stopped short of its goal kArmFaultLimit times in a row
+  Interrupted,          ///< Explorer::requestStop (SIGINT/SIGTERM, a preempted action)
   Error,
 };
 const char* toString(StopReason r);
@@ -56,6 +64,12 @@ struct IterationRecord {
   /// States of the executed path spent leaving the way the arm came, because its configuration
   /// at the start of the iteration was invalid in the new map (0: none; Explorer planBest).
   std::size_t retreat_states = 0;
+  /// A fault of the world met in this iteration and what the loop did about it, e.g. "arm stopped
+  /// at waypoint 12 of 40: ...; replanning from there"; empty when none.
+  std::string fault;
+  /// After the move: the largest joint difference between the configuration the arm reports and
+  /// the path's last waypoint (radians). The next iteration plans from the reported one.
+  double arm_deviation_rad = 0;
   /// True when the chosen view was visited (the move ran); false for an iteration that ended in
   /// a stop decision before moving (StopConfig::visit_final_view = false) or in a failure.
   bool visited = false;

@@ -64,13 +64,20 @@ class VisibilityWeights {
   std::size_t discountedVoxels() const { return discounted_; }
   const VisibilityLearningConfig& config() const { return cfg_; }
 
+  /// Miss directions (unit, camera -> voxel) by exploration-grid linear index: the learnt state,
+  /// saved with a run so that a resumed run weighs voxels as the uninterrupted one would.
+  using MissMap = std::unordered_map<std::uint32_t, std::vector<Vec3f>>;
+  const MissMap& missDirections() const { return misses_; }
+  /// Replaces the learnt state; InputError for an index outside the grid or an empty entry.
+  void restoreMisses(MissMap misses);
+
  private:
   map::VoxelGrid grid_;
   VisibilityLearningConfig cfg_;
   double cos_cone_ = 0;
   // Miss directions (unit, camera -> voxel) of the voxels with misses only: a few per voxel and
   // few voxels, so sparse storage keeps memory independent of the grid size.
-  std::unordered_map<std::uint32_t, std::vector<Vec3f>> misses_;
+  MissMap misses_;
   std::size_t discounted_ = 0;
 };
 

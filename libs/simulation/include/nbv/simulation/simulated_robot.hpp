@@ -49,6 +49,9 @@ class SimulatedCamera : public exploration::CameraInterface {
                   const exploration::ArmInterface& arm, std::uint64_t seed);
   std::optional<PointCloud> capture() override;
   std::size_t framesCaptured() const { return frames_; }
+  /// Continues the noise streams after `frames` frames (a resumed run: frame k's noise depends
+  /// only on the seed and k, so the resumed camera draws what the uninterrupted one would have).
+  void resumeAfter(std::size_t frames) { frames_ = frames; }
 
  private:
   const sensor_sim::DepthRenderer& renderer_;

@@ -1,0 +1,444 @@
+// The whole loop on the real map, sampler, evaluator and planner, with the simulator's camera and
+// arm behind wrappers that inject faults. A small camera and 80 mm voxels keep each run to a
+// fraction of a second; every stop reason is reached by a test that asserts it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "nbv/exploration/explorer.hpp"
+#include "nbv/exploration/stages.hpp"
+#include "nbv/judge/collision_judge.hpp"
+#include "nbv/scene/ray_caster.hpp"
+#include "nbv/scene/scene.hpp"
+#include "nbv/sensor_sim/depth_renderer.hpp"
+#include "nbv/simulation/simulated_robot.hpp"
+
+namespace nbv::exploration {
+namespace {
+
+ExplorationConfig smallConfig() {
+  ExplorationConfig c;
+  c.seed = 7;
+  c.map.resolution_m = 0.08;
+  c.camera = sensor::CameraIntrinsics::fromFov(160, 120, 58.0, 45.0);
+  c.sampling.n_candidates = 30;
+  c.stop.max_iterations = 4;
+  c.stop.score_threshold = 0.0;  // never below: the other rules decide
+  c.stop.stall_iterations = 0;
+  c.planning.time_limit_s = 1.0;
+  return c;
+}
+
+// The built-in shelf scene with the simulator's arm and camera (threads as configured).
+struct World {
+  explicit World(const ExplorationConfig& c, unsigned render_threads = 0)
+      : sc(scene::loadScene("shelf_cabinet")),
+        robot(robot::loadRobotConfig(sc.robot.robot_file), sc.robot.T_W_B),
+        caster(sc),
+        renderer(caster, c.camera, sensor_sim::DepthNoise{}, render_threads),
+        judge(sc, robot),
+        q0(Eigen::Map<const VectorX>(sc.robot.start_joints.data(), static_cast<Eigen::Index>(sc.robot.start_joints.size()))) {}
+  scene::Scene sc;
+  robot::RobotModel robot;
+  scene::RayCaster caster;
+  sensor_sim::DepthRenderer renderer;
+  judge::CollisionJudge judge;
+  VectorX q0;
+};
+
+// Camera faults by frame number (0 = the first frame at the start pose).
+class FaultyCamera : public CameraInterface {
+ public:
+  enum class Fault { None, NoFrame, Empty, AllNaN, OriginOutside };
+  explicit FaultyCamera(CameraInterface& inner) : inner_(inner) {}
+  std::function<Fault(int)> fault = [](int) { return Fault::None; };
+  int calls = 0;
+  std::optional<PointCloud> capture() override {
+    const Fault f = fault(calls++);
+    if (f == Fault::NoFrame) return std::nullopt;  // the inner camera is not asked: no frame taken
+    std::optional<PointCloud> cloud = inner_.capture();
+    if (f == Fault::Empty) cloud->points_W.clear();
+    if (f == Fault::AllNaN)
+      for (auto& p : cloud->points_W) p = Vec3f::Constant(std::numeric_limits<float>::quiet_NaN());
+    if (f == Fault::OriginOutside) cloud->origin_W = Vec3(100, 100, 100);
+    return cloud;
+  }
+
+ private:
+  CameraInterface& inner_;
+};
+
+// Arm faults by move number: stop at a waypoint, or report a configuration off the one reached.
+class FaultyArm : public ArmInterface {
+ public:
+  explicit FaultyArm(simulation::SimulatedArm& inner) : inner_(inner) {}
+  std::function<std::optional<std::size_t>(int)> stop_at = [](int) { return std::nullopt; };
+  double report_offset_rad = 0;
+  int moves = 0;
+  std::vector<std::vector<VectorX>> paths;  // as commanded
+  VectorX joints() const override {
+    VectorX q = inner_.joints();
+    q[0] += report_offset_rad;
+    return q;
+  }
+  ExecutionResult followPath(const std::vector<VectorX>& path, const std::function<void(std::size_t)>& at) override {
+    paths.push_back(path);
+    const std::optional<std::size_t> k = stop_at(moves++);
+    if (!k || *k + 1 >= path.size()) return inner_.followPath(path, at);
+    const std::vector<VectorX> part(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(*k + 1));
+    inner_.followPath(part, at);
+    return {false, *k, "controller aborted"};
+  }
+
+ private:
+  simulation::SimulatedArm& inner_;
+};
+
+// Records what the loop reports.
+struct Recorder : ExplorationObserver {
+  std::vector<IterationRecord> records;
+  std::vector<std::string> stages;
+  std::function<void(const std::string&)> on_stage;
+  std::function<void(const IterationRecord&)> on_iteration;
+  void onStage(int, const char* s) override {
+    stages.push_back(s);
+    if (on_stage) on_stage(s);
+  }
+  void onIteration(const IterationRecord& r, const map::OccupancyMap&) override {
+    records.push_back(r);
+    if (on_iteration) on_iteration(r);
+  }
+};
+
+// One run of the loop on a World, with hooks for the faults.
+struct LoopRun {
+  explicit LoopRun(ExplorationConfig c, unsigned render_threads = 0)
+      : cfg(std::move(c)),
+        world(cfg, render_threads),
+        sim_arm(world.robot, world.q0, &world.judge),
+        sim_camera(world.renderer, world.robot, sim_arm, 99),
+        camera(sim_camera),
+        arm(sim_arm),
+        explorer(cfg, world.robot, world.sc.exploration_volume, camera, arm) {}
+  RunSummary go() { return explorer.run(&rec); }
+  ExplorationConfig cfg;
+  World world;
+  simulation::SimulatedArm sim_arm;
+  simulation::SimulatedCamera sim_camera;
+  FaultyCamera camera;
+  FaultyArm arm;
+  Explorer explorer;
+  Recorder rec;
+};
+
+// Every filter-volume voxel's log-odds (nullopt: unknown): two maps agree exactly or not at all.
+std::vector<std::optional<float>> logOdds(const map::OccupancyMap& m) {
+  std::vector<std::optional<float>> v(m.filterGrid().count());
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = m.logOdds(m.filterGrid().fromLinear(i));
+  return v;
+}
+
+void expectSameRecords(const std::vector<IterationRecord>& a, const std::vector<IterationRecord>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].chosen, b[i].chosen) << "iteration " << i;
+    EXPECT_EQ(a[i].best_score, b[i].best_score) << "iteration " << i;
+    ASSERT_EQ(a[i].candidates.size(), b[i].candidates.size()) << "iteration " << i;
+    for (std::size_t k = 0; k < a[i].candidates.size(); ++k) {
+      EXPECT_EQ(a[i].candidates[k].score, b[i].candidates[k].score);
+      EXPECT_TRUE(a[i].candidates[k].candidate.joints == b[i].candidates[k].candidate.joints);
+    }
+    EXPECT_EQ(a[i].joint_path, b[i].joint_path) << "iteration " << i;
+    EXPECT_EQ(a[i].realized_voxels, b[i].realized_voxels) << "iteration " << i;
+  }
+}
+
+TEST(Explorer, ReachesTheIterationBudgetWithFramesAtTheSensingSteps) {
+  LoopRun r(smallConfig());
+  const RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::MaxIterations) << s.error;
+  ASSERT_EQ(r.rec.records.size(), 4u);
+  EXPECT_EQ(s.views, 4);
+  EXPECT_TRUE(r.sim_arm.collisions().empty());
+  std::size_t frames = 1;  // the start frame
+  for (const IterationRecord& it : r.rec.records) {
+    ASSERT_TRUE(it.visited);
+    ASSERT_FALSE(it.joint_path.empty());
+    // Independent of SensingSchedule: walk the executed path and take a frame whenever the camera
+    // moved 0.1 m or turned 10 degrees since the last one, and at the goal.
+    std::vector<Isometry3> expected;
+    Isometry3 last = r.world.robot.cameraPose(it.joint_path.front());
+    for (std::size_t i = 1; i < it.joint_path.size(); ++i) {
+      const Isometry3 T = r.world.robot.cameraPose(it.joint_path[i]);
+      const double turned = Eigen::AngleAxisd(last.rotation().transpose() * T.rotation()).angle();
+      if (i + 1 == it.joint_path.size() || (T.translation() - last.translation()).norm() >= 0.1 ||
+          turned >= 10.0 * M_PI / 180.0) {
+        expected.push_back(T);
+        last = T;
+      }
+    }
+    ASSERT_EQ(it.sensing_poses.size(), expected.size()) << "iteration " << it.iteration;
+    for (std::size_t k = 0; k < expected.size(); ++k)
+      EXPECT_TRUE(it.sensing_poses[k].isApprox(expected[k], 1e-12));
+    frames += it.sensing_poses.size();
+    // The counted path matches the executed one.
+    double path_m = 0;
+    for (std::size_t i = 1; i < it.camera_path.size(); ++i) path_m += (it.camera_path[i] - it.camera_path[i - 1]).norm();
+    EXPECT_NEAR(it.camera_path_m, path_m, 1e-9);
+  }
+  EXPECT_EQ(r.sim_camera.framesCaptured(), frames);
+  EXPECT_EQ(r.rec.stages.front(), "sample");
+}
+
+TEST(Explorer, SameRunForAnyThreadCount) {
+  ExplorationConfig one = smallConfig();
+  one.stop.max_iterations = 3;
+  one.map.threads = one.sampling.threads = one.evaluation.threads = 1;
+  ExplorationConfig two = one;
+  two.map.threads = two.sampling.threads = two.evaluation.threads = 2;
+  LoopRun a(one, 1), b(two, 2);
+  const RunSummary sa = a.go(), sb = b.go();
+  EXPECT_EQ(sa.stop_reason, sb.stop_reason);
+  EXPECT_EQ(sa.pose_distance_m, sb.pose_distance_m);
+  expectSameRecords(a.rec.records, b.rec.records);
+  EXPECT_EQ(logOdds(a.explorer.map()), logOdds(b.explorer.map()));
+}
+
+TEST(Explorer, ResumedRunReachesTheSameMapAsAnUninterruptedOne) {
+  ExplorationConfig c = smallConfig();
+  c.learning.miss_cone_deg = 180;  // misses matter from every direction: the learnt state is used
+  LoopRun whole(c);
+  const RunSummary sw = whole.go();
+  ASSERT_EQ(sw.stop_reason, StopReason::MaxIterations) << sw.error;
+
+  // First part: stop after two iterations, keep the state and the map as a file (exact log-odds).
+  LoopRun first(c);
+  first.rec.on_iteration = [&](const IterationRecord& it) {
+    if (it.iteration == 1) first.explorer.requestStop();
+  };
+  const RunSummary s1 = first.go();
+  ASSERT_EQ(s1.stop_reason, StopReason::Interrupted);
+  ASSERT_EQ(s1.iterations, 2);
+  const LoopState state = first.explorer.state();
+  const std::string ot = (std::filesystem::temp_directory_path() / "nbv_test_resume.ot").string();
+  first.explorer.map().save(ot);
+
+  // Second part: a fresh process's objects, the arm and camera where the first part left them.
+  World w(c);
+  simulation::SimulatedArm arm(w.robot, first.sim_arm.joints(), &w.judge);
+  simulation::SimulatedCamera cam(w.renderer, w.robot, arm, 99);
+  cam.resumeAfter(first.sim_camera.framesCaptured());
+  Explorer resumed(c, w.robot, w.sc.exploration_volume, cam, arm);
+  Recorder rec;
+  resumed.resume(state, map::loadOccupancyMap(ot, c.map, w.sc.exploration_volume), &rec);
+  StopReason reason = StopReason::None;
+  while (reason == StopReason::None) reason = resumed.step(&rec);
+  const RunSummary s2 = resumed.finish(reason, &rec);
+  std::remove(ot.c_str());
+
+  EXPECT_EQ(s2.stop_reason, StopReason::MaxIterations);
+  EXPECT_EQ(s2.iterations, sw.iterations);
+  EXPECT_EQ(s2.views, sw.views);
+  EXPECT_DOUBLE_EQ(s2.pose_distance_m, sw.pose_distance_m);
+  std::vector<IterationRecord> joined = first.rec.records;
+  joined.insert(joined.end(), rec.records.begin(), rec.records.end());
+  expectSameRecords(joined, whole.rec.records);
+  EXPECT_EQ(logOdds(resumed.map()), logOdds(whole.explorer.map()));
+}
+
+TEST(Explorer, InterruptMidIterationDropsThatIteration) {
+  LoopRun r(smallConfig());
+  r.rec.on_stage = [&](const std::string& s) {
+    if (s == "plan" && r.rec.records.size() == 1) r.explorer.requestStop();
+  };
+  const RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::Interrupted);
+  EXPECT_EQ(s.iterations, 1);
+  EXPECT_EQ(r.arm.moves, 1);  // the arm was never commanded in the dropped iteration
+}
+
+TEST(Explorer, AFrameMissingOnceIsAskedForAgain) {
+  LoopRun clean(smallConfig());
+  clean.go();
+  LoopRun r(smallConfig());
+  r.camera.fault = [](int call) { return call == 3 ? FaultyCamera::Fault::NoFrame : FaultyCamera::Fault::None; };
+  const RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::MaxIterations) << s.error;
+  // The retried frame is the one the camera would have given: the same run.
+  expectSameRecords(r.rec.records, clean.rec.records);
+  EXPECT_EQ(logOdds(r.explorer.map()), logOdds(clean.explorer.map()));
+}
+
+TEST(Explorer, ACameraThatStopsGivingFramesEndsTheRunNamed) {
+  LoopRun r(smallConfig());
+  r.camera.fault = [](int call) { return call >= 5 ? FaultyCamera::Fault::NoFrame : FaultyCamera::Fault::None; };
+  const RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::SensorFailure);
+  EXPECT_NE(s.error.find("no frame"), std::string::npos) << s.error;
+  EXPECT_EQ(r.camera.calls, 5 + kSenseAttempts);
+  LoopRun at_start(smallConfig());
+  at_start.camera.fault = [](int) { return FaultyCamera::Fault::NoFrame; };
+  EXPECT_EQ(at_start.go().stop_reason, StopReason::SensorFailure);
+  EXPECT_TRUE(at_start.rec.records.empty());
+}
+
+TEST(Explorer, EmptyAndAllNaNFramesChangeNothingAndTheRunGoesOn) {
+  for (const auto fault : {FaultyCamera::Fault::Empty, FaultyCamera::Fault::AllNaN}) {
+    LoopRun r(smallConfig());
+    r.camera.fault = [&](int call) { return call >= 1 && call <= 4 ? fault : FaultyCamera::Fault::None; };
+    const RunSummary s = r.go();
+    EXPECT_EQ(s.stop_reason, StopReason::MaxIterations) << s.error;
+    EXPECT_EQ(s.iterations, 4);
+  }
+}
+
+TEST(Explorer, AFrameTheMapRejectsIsAnError) {
+  LoopRun r(smallConfig());
+  r.camera.fault = [](int call) { return call == 2 ? FaultyCamera::Fault::OriginOutside : FaultyCamera::Fault::None; };
+  const RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::Error);
+  EXPECT_NE(s.error.find("frame rejected by the map"), std::string::npos) << s.error;
+}
+
+TEST(Explorer, AnArmThatStopsHalfWayIsReplannedFromWhereItIs) {
+  LoopRun r(smallConfig());
+  r.arm.stop_at = [](int move) { return move == 1 ? std::optional<std::size_t>(3) : std::nullopt; };
+  const RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::MaxIterations) << s.error;
+  ASSERT_GE(r.rec.records.size(), 3u);
+  const IterationRecord& cut = r.rec.records[1];
+  EXPECT_FALSE(cut.visited);
+  EXPECT_NE(cut.fault.find("waypoint 3"), std::string::npos) << cut.fault;
+  EXPECT_EQ(cut.pose_distance_m, 0.0);
+  ASSERT_EQ(cut.joint_path.size(), 4u);  // what the arm did travel
+  EXPECT_EQ(s.views, 3);
+  // The next plan starts where the arm stopped.
+  EXPECT_TRUE(r.arm.paths[2].front().isApprox(r.arm.paths[1][3], 1e-12));
+}
+
+TEST(Explorer, AnArmThatKeepsStoppingEndsTheRunNamed) {
+  LoopRun r(smallConfig());
+  r.arm.stop_at = [](int) { return std::optional<std::size_t>(1); };
+  const RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::ArmFailure);
+  EXPECT_EQ(s.iterations, kArmFaultLimit);
+  EXPECT_EQ(s.views, 0);
+}
+
+TEST(Explorer, AnArmReportingAnotherConfigurationIsPlannedFromWhatItReports) {
+  LoopRun r(smallConfig());
+  const double off = 5.0 * M_PI / 180.0;
+  r.rec.on_iteration = [&](const IterationRecord&) { r.arm.report_offset_rad = off; };
+  const RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::MaxIterations) << s.error;
+  ASSERT_EQ(r.rec.records.size(), 4u);
+  EXPECT_EQ(r.rec.records[0].arm_deviation_rad, 0.0);
+  for (std::size_t m = 1; m < r.arm.paths.size(); ++m) {
+    VectorX expected_start = r.arm.paths[m - 1].back();
+    expected_start[0] += off;
+    EXPECT_TRUE(r.arm.paths[m].front().isApprox(expected_start, 1e-12)) << "move " << m;
+  }
+  EXPECT_NEAR(r.rec.records[1].arm_deviation_rad, off, 1e-12);
+  EXPECT_TRUE(r.sim_arm.collisions().empty());
+}
+
+TEST(Explorer, ThresholdStopsBeforeMovingUnlessTheFinalViewIsVisited) {
+  ExplorationConfig c = smallConfig();
+  c.stop.score_threshold = 1.0;  // above any Eq. 2 score
+  LoopRun r(c);
+  RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::ScoreBelowThreshold);
+  EXPECT_EQ(s.iterations, 1);
+  EXPECT_EQ(s.views, 0);
+  EXPECT_EQ(r.arm.moves, 0);
+  c.stop.visit_final_view = true;
+  LoopRun v(c);
+  s = v.go();
+  EXPECT_EQ(s.stop_reason, StopReason::ScoreBelowThreshold);
+  EXPECT_EQ(s.views, 1);
+}
+
+TEST(Explorer, StallStopsWhenViewsRevealTooLittle) {
+  ExplorationConfig c = smallConfig();
+  c.stop.stall_iterations = 1;
+  c.stop.stall_fraction = 1.0;  // no view reveals the whole volume
+  LoopRun r(c);
+  const RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::NoProgress);
+  EXPECT_EQ(s.views, 1);
+}
+
+TEST(Explorer, NoCandidatesWhenNoPoseIsHighEnough) {
+  ExplorationConfig c = smallConfig();
+  c.sampling.min_height_m = 50.0;
+  LoopRun r(c);
+  const RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::NoCandidates);
+  ASSERT_EQ(r.rec.records.size(), 1u);
+  EXPECT_GT(r.rec.records[0].sampling.too_low, 0u);
+  EXPECT_EQ(r.arm.moves, 0);
+}
+
+TEST(Explorer, AllPlansFailedWhenThePlannerFindsNothingAndTriesTheNextCandidates) {
+  ExplorationConfig c = smallConfig();
+  c.planning.try_direct = false;
+  c.planning.camera_line.enabled = false;
+  c.planning.time_limit_s = 1e-9;  // the sampling planner gets no time
+  c.stop.max_plan_attempts = 3;
+  LoopRun r(c);
+  const RunSummary s = r.go();
+  EXPECT_EQ(s.stop_reason, StopReason::AllPlansFailed);
+  ASSERT_EQ(r.rec.records.size(), 1u);
+  const IterationRecord& it = r.rec.records[0];
+  EXPECT_EQ(it.plan_attempts, 3);  // the best, then the next best twice
+  EXPECT_EQ(it.plan_failures, 3);
+  EXPECT_FALSE(it.chosen);
+  int tried = 0;
+  for (const auto& cand : it.candidates) tried += cand.plan_status != "not_tried";
+  EXPECT_EQ(tried, 3);
+  EXPECT_EQ(r.arm.moves, 0);
+}
+
+// A camera that sees nothing but free space: every ray ends on a far wall behind the volume.
+class WallCamera : public CameraInterface {
+ public:
+  WallCamera(const robot::RobotModel& robot, const ArmInterface& arm) : robot_(robot), arm_(arm) {}
+  std::optional<PointCloud> capture() override {
+    const Isometry3 T = robot_.cameraPose(arm_.joints());
+    PointCloud c;
+    c.origin_W = T.translation();
+    for (int u = -60; u <= 60; ++u)
+      for (int v = -60; v <= 60; ++v)
+        c.points_W.push_back((T * Vec3(0.0625 * u, 0.0625 * v, 1.5)).cast<float>());
+    return c;
+  }
+
+ private:
+  const robot::RobotModel& robot_;
+  const ArmInterface& arm_;
+};
+
+TEST(Explorer, StopsWhenNothingIsUnknown) {
+  ExplorationConfig c = smallConfig();
+  c.map.filter_scale = 4;  // the filter volume holds the camera and the wall
+  World w(c);
+  simulation::SimulatedArm arm(w.robot, w.q0, &w.judge);
+  WallCamera cam(w.robot, arm);
+  // A box 0.6 m ahead (the camera outside it whatever the view direction), which the first
+  // frame's rays cross completely before they end on the wall at 1.5 m.
+  const Isometry3 T = w.robot.cameraPose(w.q0);
+  const Vec3 centre = T * Vec3(0, 0, 0.6);
+  const Aabb box{centre - Vec3::Constant(0.25), centre + Vec3::Constant(0.25)};
+  Explorer e(c, w.robot, box, cam, arm);
+  const RunSummary s = e.run();
+  EXPECT_EQ(s.stop_reason, StopReason::NoUnknownVoxels) << s.error;
+  EXPECT_LE(s.iterations, 1);  // a corner voxel may need a second look from the first goal
+  EXPECT_EQ(s.final_stats.unknown, 0u);
+}
+
+}  // namespace
+}  // namespace nbv::exploration

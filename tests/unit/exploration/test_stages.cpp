@@ -1,0 +1,185 @@
+// Each stage of the loop alone, on hand-built inputs with hand-computed expectations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "nbv/core/error.hpp"
+#include "nbv/exploration/stages.hpp"
+
+namespace nbv::exploration {
+namespace {
+
+// A scorer whose value is the first count, so the expected ranking can be read off the inputs.
+class FirstCountScorer final : public scoring::Scorer {
+ public:
+  using Scorer::score;
+  double score(const scoring::Gain& g, const map::InnerOuterVolume&, double) const override { return g.first; }
+  std::string name() const override { return "first"; }
+};
+
+views::Candidate candidateAt(double x) {
+  views::Candidate c;
+  c.T_W_C.translation() = Vec3(x, 0, 0);
+  return c;
+}
+
+evaluation::ViewEvaluation evalWith(std::size_t n_first, std::size_t n_posterior = 0) {
+  evaluation::ViewEvaluation e;
+  e.n_first = n_first;
+  e.n_posterior = n_posterior;
+  for (std::size_t i = 0; i < n_first + n_posterior; ++i) {
+    e.expected_voxels.push_back(map::VoxelIndex(int(i), 0, 0));
+    e.expected_posterior.push_back(i >= n_first ? 1 : 0);
+  }
+  return e;
+}
+
+struct RankFixture : ::testing::Test {
+  map::VoxelGrid grid = map::VoxelGrid::covering(Aabb{Vec3::Zero(), Vec3::Constant(1.0)}, 0.1);
+  scoring::VisibilityWeights weights{grid, scoring::VisibilityLearningConfig{}};
+  FirstCountScorer scorer;
+};
+
+TEST_F(RankFixture, OrdersByScoreAndKeepsSamplingOrderOnTies) {
+  const std::vector<views::Candidate> cands = {candidateAt(0), candidateAt(1), candidateAt(2), candidateAt(3)};
+  const std::vector<evaluation::ViewEvaluation> evals = {evalWith(5), evalWith(9), evalWith(5), evalWith(1)};
+  IterationRecord rec;
+  const RankInputs in{scorer, weights, {}, 0.1, Vec3::Zero(), 0.0};
+  const std::vector<std::size_t> order = rankCandidates(rec, cands, evals, in);
+  EXPECT_EQ(order, (std::vector<std::size_t>{1, 0, 2, 3}));
+  EXPECT_EQ(rec.best_score, 9.0);
+  ASSERT_EQ(rec.candidates.size(), 4u);
+  EXPECT_EQ(rec.candidates[2].n_first, 5u);
+  EXPECT_DOUBLE_EQ(rec.candidates[3].travel_m, 3.0);
+  EXPECT_EQ(rec.candidates[3].utility, rec.candidates[3].score);  // no travel cost: utility = score
+}
+
+TEST_F(RankFixture, TravelCostReordersUtilityButNotTheStopValue) {
+  // Scores 10 at 4 m and 8 at 0 m; with 0.5 /m the near one wins: 8 > 10 e^-2 = 1.35.
+  const std::vector<views::Candidate> cands = {candidateAt(4), candidateAt(0)};
+  const std::vector<evaluation::ViewEvaluation> evals = {evalWith(10), evalWith(8)};
+  IterationRecord rec;
+  const RankInputs in{scorer, weights, {}, 0.1, Vec3::Zero(), 0.5};
+  const std::vector<std::size_t> order = rankCandidates(rec, cands, evals, in);
+  EXPECT_EQ(order, (std::vector<std::size_t>{1, 0}));
+  EXPECT_NEAR(rec.candidates[0].utility, 10 * std::exp(-2.0), 1e-12);
+  EXPECT_EQ(rec.best_score, 10.0);  // the stop rule sees the score, never the discounted utility
+}
+
+TEST_F(RankFixture, MismatchedInputsAreAnError) {
+  IterationRecord rec;
+  const RankInputs in{scorer, weights, {}, 0.1, Vec3::Zero(), 0.0};
+  EXPECT_THROW(rankCandidates(rec, {candidateAt(0)}, {}, in), InputError);
+}
+
+IterationRecord withScore(double best, std::size_t realised = 0) {
+  IterationRecord rec;
+  rec.best_score = best;
+  rec.realized_voxels.assign(realised, map::VoxelIndex(0, 0, 0));
+  return rec;
+}
+
+TEST(StopRule, ThresholdBeforeTheMoveOnlyWhenTheFinalViewIsNotVisited) {
+  StopConfig c;
+  c.score_threshold = 0.01;
+  c.visit_final_view = false;
+  EXPECT_EQ(StopRule(c, 1000).beforeMove(withScore(0.005)), StopReason::ScoreBelowThreshold);
+  EXPECT_EQ(StopRule(c, 1000).beforeMove(withScore(0.01)), StopReason::None);  // "under" is strict
+  c.visit_final_view = true;
+  EXPECT_EQ(StopRule(c, 1000).beforeMove(withScore(0.005)), StopReason::None);
+  StopRule after(c, 1000);
+  EXPECT_EQ(after.afterMove(withScore(0.005, 50)), StopReason::ScoreBelowThreshold);
+}
+
+TEST(StopRule, StallNeedsTheLastNViewsTogetherUnderTheFraction) {
+  StopConfig c;
+  c.score_threshold = 0.0;
+  c.stall_iterations = 3;
+  c.stall_fraction = 0.01;  // of 1000 voxels: fewer than 10 revealed by the last 3 views stalls
+  StopRule rule(c, 1000);
+  EXPECT_EQ(rule.afterMove(withScore(1, 2)), StopReason::None);  // fewer than 3 views so far
+  EXPECT_EQ(rule.afterMove(withScore(1, 3)), StopReason::None);
+  EXPECT_EQ(rule.afterMove(withScore(1, 5)), StopReason::None);  // 2 + 3 + 5 = 10, not < 10
+  EXPECT_EQ(rule.afterMove(withScore(1, 1)), StopReason::NoProgress);  // 3 + 5 + 1 = 9
+  EXPECT_EQ(rule.revealed(), (std::vector<std::size_t>{2, 3, 5, 1}));
+  c.stall_iterations = 0;  // disabled
+  StopRule off(c, 1000);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(off.afterMove(withScore(1, 0)), StopReason::None);
+}
+
+TEST(StopRule, RestoredMemoryContinuesTheStallWindow) {
+  StopConfig c;
+  c.score_threshold = 0.0;
+  c.stall_iterations = 2;
+  c.stall_fraction = 0.01;
+  StopRule rule(c, 1000);
+  rule.restoreRevealed({100, 4});
+  EXPECT_EQ(rule.afterMove(withScore(1, 5)), StopReason::NoProgress);  // 4 + 5 < 10
+}
+
+TEST(StopRule, UnknownSetAndBudgetBeforeAnIteration) {
+  StopConfig c;
+  c.max_iterations = 3;
+  const StopRule rule(c, 1000);
+  EXPECT_EQ(rule.beforeIteration(0, 0), StopReason::NoUnknownVoxels);
+  EXPECT_EQ(rule.beforeIteration(10, 3), StopReason::MaxIterations);
+  EXPECT_EQ(rule.beforeIteration(10, 2), StopReason::None);
+}
+
+Isometry3 poseAt(double x, double yaw_deg = 0) {
+  Isometry3 T = Isometry3::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Vec3::UnitZ()).toRotationMatrix();
+  T.translation() = Vec3(x, 0, 0);
+  return T;
+}
+
+TEST(SensingSchedule, FramesAtTheDistanceAndAngleStepsAndAlwaysAtTheGoal) {
+  SensingConfig c;
+  c.step_distance_m = 0.1;
+  c.step_angle_deg = 10;
+  SensingSchedule s(c, poseAt(0));
+  EXPECT_FALSE(s.due(poseAt(0.09), false));
+  EXPECT_TRUE(s.due(poseAt(0.1), false));
+  EXPECT_FALSE(s.due(poseAt(0, 9.9), false));
+  EXPECT_TRUE(s.due(poseAt(0, 10.1), false));
+  EXPECT_TRUE(s.due(poseAt(0), true));
+  s.sensed(poseAt(0.1));
+  EXPECT_FALSE(s.due(poseAt(0.15), false));  // measured from the last frame, not the start
+  c.sense_while_moving = false;
+  const SensingSchedule goal_only(c, poseAt(0));
+  EXPECT_FALSE(goal_only.due(poseAt(5, 90), false));
+  EXPECT_TRUE(goal_only.due(poseAt(5, 90), true));
+}
+
+TEST(PathMeter, SumsTranslationRotationAndJointSteps) {
+  IterationRecord rec;
+  VectorX q0 = VectorX::Zero(2), q1(2), q2(2);
+  q1 << 3, 4;
+  q2 << 3, 5;
+  PathMeter m(rec, q0, poseAt(0));
+  m.add(q1, poseAt(0.3, 90));
+  m.add(q2, poseAt(0.1, 90));
+  EXPECT_NEAR(rec.camera_path_m, 0.5, 1e-12);
+  EXPECT_NEAR(rec.camera_rotation_rad, M_PI / 2, 1e-12);
+  EXPECT_NEAR(rec.joint_distance_rad, 6.0, 1e-12);
+  ASSERT_EQ(rec.camera_path.size(), 3u);
+  EXPECT_NEAR(rec.camera_path[1].x(), 0.3, 1e-12);
+}
+
+TEST(RetreatPath, WalksBackToTheLatestValidState) {
+  std::vector<VectorX> path;
+  for (int i = 0; i < 5; ++i) path.push_back(VectorX::Constant(1, double(i)));
+  const VectorX q_now = VectorX::Constant(1, 4.01);  // reported a little off the goal
+  auto valid_below_2 = [](const VectorX& q) { return q[0] < 2.5; };
+  const std::vector<VectorX> back = retreatPath(path, q_now, valid_below_2);
+  ASSERT_EQ(back.size(), 3u);  // q_now, path[3], path[2]
+  EXPECT_EQ(back[0][0], 4.01);
+  EXPECT_EQ(back[1][0], 3.0);
+  EXPECT_EQ(back[2][0], 2.0);
+  EXPECT_TRUE(retreatPath(path, q_now, [](const VectorX&) { return true; }).empty());   // start valid
+  EXPECT_TRUE(retreatPath(path, q_now, [](const VectorX&) { return false; }).empty());  // none valid
+  EXPECT_TRUE(retreatPath({}, q_now, valid_below_2).empty());                           // first move
+}
+
+}  // namespace
+}  // namespace nbv::exploration
