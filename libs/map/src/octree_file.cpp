@@ -30,17 +30,7 @@ class StreamChecker {
   /// then the inner children's nodes in child order.
   std::size_t binaryNodes() {
     std::size_t nodes = 1;  // the root
-    struct Frame { unsigned depth; unsigned pending; };
-    std::vector<Frame> stack;
-    stack.push_back({0, 1});  // one root node to read
-    while (!stack.empty()) {
-      Frame& f = stack.back();
-      if (f.pending == 0) {
-        stack.pop_back();
-        continue;
-      }
-      --f.pending;
-      const unsigned depth = f.depth;
+    walk([&](unsigned depth) {
       if (pos_ + 2 > b_.size()) fail("node stream truncated at byte " + std::to_string(b_.size()));
       const auto c14 = static_cast<unsigned char>(b_[pos_]), c58 = static_cast<unsigned char>(b_[pos_ + 1]);
       pos_ += 2;
@@ -53,19 +43,46 @@ class StreamChecker {
           if (b0 && b1) ++inner;
         }
       }
-      if ((c14 || c58) && depth >= kTreeDepth)
-        fail("node at depth " + std::to_string(depth) + " has children (tree depth is at most 16)");
-      if (inner > 0) stack.push_back({depth + 1, inner});
-    }
+      checkDepth(c14 || c58, depth);
+      return inner;
+    });
     return nodes;
   }
 
   /// .ot: per node a float log-odds and one byte of child-exists bits, then the children in order.
   std::size_t textNodes() {
     std::size_t nodes = 0;
-    struct Frame { unsigned depth; unsigned pending; };
+    walk([&](unsigned depth) {
+      if (pos_ + sizeof(float) + 1 > b_.size()) fail("node stream truncated at byte " + std::to_string(b_.size()));
+      float v;
+      std::memcpy(&v, b_.data() + pos_, sizeof(float));
+      if (!std::isfinite(v)) fail("node " + std::to_string(nodes) + " has a non-finite log-odds value");
+      const auto children = static_cast<unsigned char>(b_[pos_ + sizeof(float)]);
+      pos_ += sizeof(float) + 1;
+      ++nodes;
+      checkDepth(children != 0, depth);
+      unsigned n = 0;
+      for (unsigned i = 0; i < 8; ++i) n += (children >> i) & 1u;
+      return n;
+    });
+    return nodes;
+  }
+
+  std::size_t pos() const { return pos_; }
+  [[noreturn]] void fail(const std::string& why) const { throw InputError(file_, "", "invalid octree file: " + why); }
+
+ private:
+  // Depth-first over the node stream with an explicit stack (a hostile file must not recurse
+  // OctoMap-style into a stack overflow): read_node(depth) consumes one node and returns how many
+  // child nodes follow it in the stream.
+  template <typename ReadNode>
+  void walk(ReadNode&& read_node) {
+    struct Frame {
+      unsigned depth;
+      unsigned pending;
+    };
     std::vector<Frame> stack;
-    stack.push_back({0, 1});
+    stack.push_back({0, 1});  // one root node to read
     while (!stack.empty()) {
       Frame& f = stack.back();
       if (f.pending == 0) {
@@ -74,26 +91,16 @@ class StreamChecker {
       }
       --f.pending;
       const unsigned depth = f.depth;
-      if (pos_ + sizeof(float) + 1 > b_.size()) fail("node stream truncated at byte " + std::to_string(b_.size()));
-      float v;
-      std::memcpy(&v, b_.data() + pos_, sizeof(float));
-      if (!std::isfinite(v)) fail("node " + std::to_string(nodes) + " has a non-finite log-odds value");
-      const auto children = static_cast<unsigned char>(b_[pos_ + sizeof(float)]);
-      pos_ += sizeof(float) + 1;
-      ++nodes;
-      if (children && depth >= kTreeDepth)
-        fail("node at depth " + std::to_string(depth) + " has children (tree depth is at most 16)");
-      unsigned n = 0;
-      for (unsigned i = 0; i < 8; ++i) n += (children >> i) & 1u;
-      if (n > 0) stack.push_back({depth + 1, n});
+      const unsigned children = read_node(depth);  // may grow the stack: f is not used after this
+      if (children > 0) stack.push_back({depth + 1, children});
     }
-    return nodes;
   }
 
-  std::size_t pos() const { return pos_; }
-  [[noreturn]] void fail(const std::string& why) const { throw InputError(file_, "", "invalid octree file: " + why); }
+  void checkDepth(bool has_children, unsigned depth) const {
+    if (has_children && depth >= kTreeDepth)
+      fail("node at depth " + std::to_string(depth) + " has children (tree depth is at most 16)");
+  }
 
- private:
   const std::string& b_;
   std::size_t pos_;
   const std::string& file_;
