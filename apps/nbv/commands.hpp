@@ -9,6 +9,7 @@ namespace nbv::cli {
 enum ExitCode : int { kOk = 0, kRunFailed = 1, kBadInput = 2 };
 
 void registerScenes(CLI::App& app);
+void registerGenerateScene(CLI::App& app);
 void registerRender(CLI::App& app);
 void registerBenchMap(CLI::App& bench);
 void registerEvaluate(CLI::App& app);

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   auto* bench = app.add_subcommand("bench", "side-by-side benchmarks against library baselines");
   bench->require_subcommand(1);
   nbv::cli::registerScenes(app);
+  nbv::cli::registerGenerateScene(app);
   nbv::cli::registerRender(app);
   nbv::cli::registerBenchMap(*bench);
   nbv::cli::registerEvaluate(app);

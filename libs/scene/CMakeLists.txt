@@ -1,6 +1,6 @@
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
 nbv_add_module(scene
-  SOURCES src/scene.cpp src/primitives.cpp src/mesh_io.cpp src/ray_caster.cpp
+  SOURCES src/scene.cpp src/primitives.cpp src/mesh_io.cpp src/ray_caster.cpp src/generate.cpp
   PUBLIC_DEPS nbv::core
   PRIVATE_DEPS embree assimp::assimp)

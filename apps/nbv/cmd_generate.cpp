@@ -1,0 +1,44 @@
+// `nbv generate-scene`: a seeded random clutter scene as a scene file (scene::generateClutterScene).
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "commands.hpp"
+#include "nbv/core/error.hpp"
+#include "nbv/scene/generate.hpp"
+#include "nbv/scene/scene.hpp"
+
+namespace nbv::cli {
+
+void registerGenerateScene(CLI::App& app) {
+  auto* cmd = app.add_subcommand("generate-scene", "write a seeded random clutter scene (objects on a table) as a scene file");
+  struct Options {
+    std::uint64_t seed = 1;
+    int objects = 8;
+    bool no_meshes = false;
+    std::string out;
+  };
+  auto o = std::make_shared<Options>();
+  cmd->add_option("--seed", o->seed, "random seed (the same seed gives the same file)");
+  cmd->add_option("--objects", o->objects, "objects on the table (1-30)")->capture_default_str();
+  cmd->add_flag("--no-meshes", o->no_meshes, "primitives only (no bottle mesh)");
+  cmd->add_option("--out", o->out, "scene YAML to write")->required();
+  cmd->callback([o] {
+    try {
+      scene::ClutterOptions opts;
+      opts.objects = o->objects;
+      opts.meshes = !o->no_meshes;
+      const std::string text = scene::generateClutterScene(o->seed, opts);
+      std::ofstream f(o->out);
+      if (!(f << text) || !(f.flush())) throw InputError(o->out, "", "cannot write the scene file");
+      f.close();
+      const scene::Scene s = scene::loadScene(o->out);  // the file must read back through the loader
+      std::printf("wrote %s (%zu triangles)\n", o->out.c_str(), s.triangleCount());
+    } catch (const InputError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      throw CLI::RuntimeError(kBadInput);
+    }
+  });
+}
+
+}  // namespace nbv::cli
