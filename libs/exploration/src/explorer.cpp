@@ -152,6 +152,7 @@ struct Explorer::Impl {
       IterationRecord rec;
       rec.iteration = st.summary.iterations;
       const StopReason reason = iterate(rec, unknown, obs);
+      rec.stats_after = map->stats();
       accumulate(rec);
       if (obs) obs->onIteration(rec, *map);
       return reason;

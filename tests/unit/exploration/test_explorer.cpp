@@ -191,6 +191,10 @@ TEST(Explorer, ReachesTheIterationBudgetWithFramesAtTheSensingSteps) {
     EXPECT_NEAR(it.camera_path_m, path_m, 1e-9);
   }
   EXPECT_EQ(r.sim_camera.framesCaptured(), frames);
+  const map::VolumeStats last = r.rec.records.back().stats_after;
+  EXPECT_EQ(last.known(), s.final_stats.known());  // the record carries the map's state after it
+  EXPECT_GT(last.known(), r.rec.records.front().stats_after.known() / 2);
+  EXPECT_GT(r.rec.records.front().stats_after.known(), 0u);
   EXPECT_EQ(r.rec.stages.front(), "sample");
 }
 
