@@ -1,16 +1,21 @@
 // `nbv explore`: the product's main job. Wires the simulator (scene, camera, arm, judges) to the
 // exploration loop and the run writer; no algorithm lives here.
 #include <spdlog/spdlog.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "commands.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/core/timer.hpp"
 #include "nbv/exploration/explorer.hpp"
+#include "nbv/io/checkpoint.hpp"
 #include "nbv/io/run_config.hpp"
 #include "nbv/io/run_writer.hpp"
 #include "nbv/judge/collision_judge.hpp"
@@ -71,29 +76,104 @@ struct ExploreOptions {
   std::string config;
   std::optional<std::uint64_t> seed;
   std::string out;
+  std::string resume;
   bool quiet = false;
   bool no_oracle = false;
   bool no_report = false;
   bool print_config = false;
 };
 
+// SIGINT/SIGTERM: the first asks the loop to stop at its next safe point (between stages, never
+// during a map update or a motion), the second exits at once. A signal handler can reach nothing
+// but process-wide state, so this is the CLI's only global; the library has none.
+std::atomic<exploration::Explorer*> g_explorer{nullptr};
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void onStopSignal(int sig) {
+  if (g_signal != 0) _exit(128 + sig);
+  g_signal = sig;
+  if (exploration::Explorer* e = g_explorer.load()) e->requestStop();
+}
+
+/// Installs the handlers for its lifetime and points them at one explorer.
+class StopSignals {
+ public:
+  explicit StopSignals(exploration::Explorer& e) {
+    g_signal = 0;
+    g_explorer.store(&e);
+    struct sigaction sa {};
+    sa.sa_handler = onStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+    g_explorer.store(nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  /// 128 + the signal that stopped the run (130 SIGINT, 143 SIGTERM), 0 when none did.
+  static int exitCode() { return g_signal ? 128 + g_signal : 0; }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+/// What --resume reads from an interrupted (or killed) run directory.
+struct ResumeInput {
+  io::RunConfig config;
+  std::string scene_file;
+  io::Checkpoint checkpoint;
+};
+
+ResumeInput readResume(const std::string& dir) {
+  const std::string summary_file = (std::filesystem::path(dir) / "summary.json").string();
+  std::ifstream in(summary_file);
+  if (!in) throw InputError(summary_file, "", "not a run directory to resume (no summary.json)");
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(summary_file, "", std::string("not valid JSON: ") + e.what());
+  }
+  const std::string status = summary.value("status", "");
+  if (status != "running" && status != "interrupted")
+    throw InputError(summary_file, "status", "the run is '" + status + "', only an interrupted or killed run resumes");
+  ResumeInput r;
+  r.config = io::loadRunConfig((std::filesystem::path(dir) / "config.yaml").string());
+  r.scene_file = summary.value("scene_file", "");
+  if (r.scene_file.empty()) throw InputError(summary_file, "scene_file", "missing");
+  r.checkpoint = io::loadCheckpoint(dir);
+  return r;
+}
+
 int runExplore(const ExploreOptions& o) {
   const bool tty = !o.quiet && isatty(fileno(stdout));
   if (o.quiet) spdlog::set_level(spdlog::level::err);
   Stopwatch setup;
+  const bool resuming = !o.resume.empty();
 
   // Bad input is reported before anything is written, except that a given --out still gets a
-  // summary.json saying what was wrong.
-  const std::string out_dir = o.out.empty() ? "runs/explore" : o.out;
+  // summary.json saying what was wrong (never the run being resumed: it keeps what it had).
+  const std::string out_dir = resuming ? o.resume : o.out.empty() ? "runs/explore" : o.out;
   std::unique_ptr<io::RunWriter> writer;
   try {
-    io::RunConfig cfg = o.config.empty() ? io::parseRunConfig("", "defaults") : io::loadRunConfig(o.config);
+    if (resuming && (!o.config.empty() || o.seed || !o.out.empty() || o.scene != scene::kDefaultScene))
+      throw InputError("--resume", "", "continues the run with its own scene, config, seed and directory; "
+                                       "drop --scene, --config, --seed and --out");
+    std::optional<ResumeInput> resume;
+    if (resuming) resume = readResume(o.resume);
+    io::RunConfig cfg = resume            ? resume->config
+                        : o.config.empty() ? io::parseRunConfig("", "defaults")
+                                           : io::loadRunConfig(o.config);
     if (o.seed) cfg.exploration.seed = *o.seed;
     if (o.print_config) {
       std::cout << io::toYaml(cfg);
       return kOk;
     }
-    const scene::Scene sc = scene::loadScene(o.scene);
+    const scene::Scene sc = scene::loadScene(resume ? resume->scene_file : o.scene);
     const robot::RobotModel robot(robot::loadRobotConfig(sc.robot.robot_file), sc.robot.T_W_B);
     scene::checkStartJoints(sc, robot.dof());
     const VectorX q0 = Eigen::Map<const VectorX>(sc.robot.start_joints.data(), robot.dof());
@@ -116,26 +196,71 @@ int runExplore(const ExploreOptions& o) {
                     oracle->posesUsed(), sw.elapsedS());
     }
 
-    simulation::SimulatedArm arm(robot, q0, &judge);
+    // The simulator's own state in a checkpoint: where the arm is, how many frames the camera
+    // took (its noise is seeded per frame) and the collisions the judge saw before.
+    VectorX q_start = q0;
+    std::size_t frames_before = 0;
+    int collisions_before = 0;
+    if (resume) {
+      const nlohmann::json& fe = resume->checkpoint.front_end;
+      try {
+        const auto q = fe.at("arm_joints").get<std::vector<double>>();
+        if (static_cast<int>(q.size()) != robot.dof()) throw InputError("arm_joints has the wrong size");
+        q_start = Eigen::Map<const VectorX>(q.data(), robot.dof());
+        frames_before = fe.at("frames_captured").get<std::size_t>();
+        collisions_before = fe.at("collisions").get<int>();
+      } catch (const std::exception& e) {
+        throw InputError(o.resume, "checkpoint/state.json front_end", e.what());
+      }
+    }
+    simulation::SimulatedArm arm(robot, q_start, &judge);
     simulation::SimulatedCamera camera(renderer, robot, arm, Rng(cfg.exploration.seed).fork(99).seed());
+    camera.resumeAfter(frames_before);
 
     io::RunMetadata meta{sc.name, sc.file, cfg.exploration.seed, io::toJson(cfg), io::toYaml(cfg)};
     io::RunJudges judges;
-    judges.collisions = [&arm] { return static_cast<int>(arm.collisions().size()); };
+    judges.collisions = [&arm, collisions_before] { return collisions_before + static_cast<int>(arm.collisions().size()); };
     if (oracle) {
       judges.observable_known_fraction = [&oracle](const map::OccupancyMap& m) {
         return oracle->observableKnownFraction(m);
       };
       judges.observable_voxels = oracle->observableCount();
     }
-    writer = std::make_unique<io::RunWriter>(out_dir, meta, judges);
+    writer = resume ? std::make_unique<io::RunWriter>(out_dir, meta, judges, resume->checkpoint.writer)
+                    : std::make_unique<io::RunWriter>(out_dir, meta, judges);
 
     exploration::Explorer explorer(cfg.exploration, robot, sc.exploration_volume, camera, arm);
     ProgressPrinter progress(tty);
     std::vector<exploration::ExplorationObserver*> observers{writer.get()};
     if (!o.quiet) observers.push_back(&progress);
     exploration::ObserverList all(observers);
-    const exploration::RunSummary summary = explorer.run(&all);
+    auto checkpoint = [&] {
+      const VectorX q = arm.joints();
+      const nlohmann::json front_end = {{"arm_joints", std::vector<double>(q.data(), q.data() + q.size())},
+                                        {"frames_captured", camera.framesCaptured()},
+                                        {"collisions", judges.collisions()}};
+      io::saveCheckpoint(out_dir, explorer.state(), explorer.map(), front_end, writer->state());
+    };
+
+    exploration::StopReason reason = exploration::StopReason::None;
+    exploration::RunSummary summary;
+    {
+      const StopSignals signals(explorer);
+      if (resume) {
+        explorer.resume(resume->checkpoint.loop,
+                        map::loadOccupancyMap(resume->checkpoint.map_file, cfg.exploration.map, sc.exploration_volume));
+        if (!o.quiet) std::printf("resumed %s after iteration %d\n", out_dir.c_str(), resume->checkpoint.loop.summary.iterations);
+      } else {
+        reason = explorer.start(&all);
+      }
+      // After every completed iteration the run can be resumed from disk (--resume).
+      if (reason == exploration::StopReason::None) checkpoint();
+      while (reason == exploration::StopReason::None) {
+        reason = explorer.step(&all);
+        if (reason == exploration::StopReason::None || reason == exploration::StopReason::Interrupted) checkpoint();
+      }
+      summary = explorer.finish(reason, &all);
+    }
 
     // One line per contiguous run of colliding states, not one per state.
     const auto& hits = arm.collisions();
@@ -154,20 +279,26 @@ int runExplore(const ExploreOptions& o) {
       }
     }
     if (!o.quiet) std::printf("wrote %s\n", out_dir.c_str());
-    const bool failed = summary.stop_reason == exploration::StopReason::Error || !arm.collisions().empty();
+    if (summary.stop_reason == exploration::StopReason::Interrupted) {
+      if (!o.quiet) std::printf("interrupted: resume with nbv explore --resume %s\n", out_dir.c_str());
+      return StopSignals::exitCode() ? StopSignals::exitCode() : kRunFailed;
+    }
+    const bool failed = summary.stop_reason == exploration::StopReason::Error ||
+                        summary.stop_reason == exploration::StopReason::SensorFailure ||
+                        summary.stop_reason == exploration::StopReason::ArmFailure || judges.collisions() > 0;
     return failed ? kRunFailed : kOk;
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     try {
       // An explicit --out always ends with a summary.json saying what went wrong.
       if (!writer && !o.out.empty()) writer = std::make_unique<io::RunWriter>(out_dir, io::RunMetadata{}, io::RunJudges{});
-      if (writer) writer->writeFailure(std::string("bad input: ") + e.what());
+      if (writer && !resuming) writer->writeFailure(std::string("bad input: ") + e.what());
     } catch (const std::exception&) {
     }
     return kBadInput;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
-    if (writer) writer->writeFailure(e.what());
+    if (writer && !resuming) writer->writeFailure(e.what());
     return kRunFailed;
   }
 }
@@ -181,6 +312,8 @@ void registerExplore(CLI::App& app) {
   cmd->add_option("--config", opts->config, "run configuration YAML (see configs/default.yaml)");
   cmd->add_option("--seed", opts->seed, "random seed (overrides the config's seed)");
   cmd->add_option("--out", opts->out, "output directory (default runs/explore)");
+  cmd->add_option("--resume", opts->resume,
+                  "continue an interrupted run directory from its last completed iteration (its own scene, config and seed)");
   cmd->add_flag("--quiet", opts->quiet, "print nothing but errors");
   cmd->add_flag("--no-oracle", opts->no_oracle, "skip the coverage oracle (no observable_known_fraction)");
   cmd->add_flag("--no-report", opts->no_report, "do not write report.html");

@@ -327,12 +327,13 @@ struct Explorer::Impl {
 
   LoopState state() const {
     LoopState s = st;
+    s.summary.total_time_s += total.elapsedS();
     s.revealed = stop_rule.revealed();
     s.misses = visibility.missDirections();
     return s;
   }
 
-  void resume(LoopState s, std::unique_ptr<map::OccupancyMap> m, ExplorationObserver* obs) {
+  void resume(LoopState s, std::unique_ptr<map::OccupancyMap> m) {
     if (!m) throw InputError("resume: no map");
     if (m->resolution() != map->resolution() || !(m->explorationGrid().min_index == map->explorationGrid().min_index) ||
         !(m->explorationGrid().dims == map->explorationGrid().dims))
@@ -344,7 +345,6 @@ struct Explorer::Impl {
     st = std::move(s);
     st.misses.clear();
     st.revealed.clear();
-    if (obs) obs->onStart(*map, robot.cameraPose(arm.joints()));
   }
 };
 
@@ -367,8 +367,8 @@ RunSummary Explorer::finish(StopReason reason, ExplorationObserver* observer) {
 }
 void Explorer::requestStop() noexcept { impl_->stop_requested.store(true, std::memory_order_relaxed); }
 LoopState Explorer::state() const { return impl_->state(); }
-void Explorer::resume(LoopState state, std::unique_ptr<map::OccupancyMap> map, ExplorationObserver* observer) {
-  impl_->resume(std::move(state), std::move(map), observer);
+void Explorer::resume(LoopState state, std::unique_ptr<map::OccupancyMap> map) {
+  impl_->resume(std::move(state), std::move(map));
 }
 
 const map::OccupancyMap& Explorer::map() const { return *impl_->map; }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "nbv/core/error.hpp"
 
@@ -33,16 +34,21 @@ std::vector<std::int64_t> runLengthDecode(const std::vector<std::int64_t>& rle) 
   return out;
 }
 
-void writeJsonFile(const std::string& path, const json& j) {
+void writeFileAtomic(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   {
-    std::ofstream out(tmp);
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw InputError(path, "", "cannot open for writing");
-    out << j.dump(1) << "\n";
+    out << text;
+    out.flush();
     if (!out) throw InputError(path, "", "write failed");
   }
-  fs::rename(tmp, path);
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw InputError(path, "", "cannot replace the file: " + ec.message());
 }
+
+void writeJsonFile(const std::string& path, const json& j) { writeFileAtomic(path, j.dump(1) + "\n"); }
 
 namespace {
 
@@ -129,11 +135,64 @@ RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges)
   if (meta_.config.contains("stop")) summary_["threshold"] = meta_.config["stop"]["score_threshold"];
   if (meta_.config.contains("map")) summary_["resolution_m"] = meta_.config["map"]["resolution_m"];
   writeTotals();
-  if (!meta_.config_yaml.empty()) {
-    std::ofstream cfg(fs::path(out_dir_) / "config.yaml");
-    cfg << meta_.config_yaml;
-  }
+  if (!meta_.config_yaml.empty()) writeFileAtomic((fs::path(out_dir_) / "config.yaml").string(), meta_.config_yaml);
   writeSummary();
+}
+
+namespace {
+json optionalInt(const std::optional<int>& v) { return v ? json(*v) : json(nullptr); }
+}  // namespace
+
+json RunWriter::state() const {
+  json views_to = json::array();
+  for (const auto& v : views_to_) views_to.push_back(optionalInt(v));
+  return {{"summary", summary_},
+          {"pose_lines", pose_lines_},
+          {"views", views_},
+          {"pose_distance_m", pose_distance_m_},
+          {"camera_path_m", camera_path_m_},
+          {"joint_distance_rad", joint_distance_rad_},
+          {"camera_rotation_rad", camera_rotation_rad_},
+          {"hits", hits_},
+          {"expected", expected_},
+          {"realized", realized_},
+          {"start_observable_known", start_observable_known_ ? json(*start_observable_known_) : json(nullptr)},
+          {"views_to", views_to}};
+}
+
+RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges, const json& st)
+    : out_dir_(std::move(out_dir)), meta_(std::move(meta)), judges_(std::move(judges)) {
+  try {
+    summary_ = st.at("summary");
+    pose_lines_ = st.at("pose_lines").get<std::vector<std::string>>();
+    views_ = st.at("views").get<int>();
+    pose_distance_m_ = st.at("pose_distance_m").get<double>();
+    camera_path_m_ = st.at("camera_path_m").get<double>();
+    joint_distance_rad_ = st.at("joint_distance_rad").get<double>();
+    camera_rotation_rad_ = st.at("camera_rotation_rad").get<double>();
+    hits_ = st.at("hits").get<std::size_t>();
+    expected_ = st.at("expected").get<std::size_t>();
+    realized_ = st.at("realized").get<std::size_t>();
+    if (!st.at("start_observable_known").is_null()) start_observable_known_ = st.at("start_observable_known").get<double>();
+    for (int l = 0; l < 3; ++l)
+      if (!st.at("views_to").at(l).is_null()) views_to_[l] = st.at("views_to").at(l).get<int>();
+    for (const json& row : summary_.at("per_iteration")) rows_.push_back(row);
+  } catch (const json::exception& e) {
+    throw InputError(out_dir_, "checkpoint/state.json writer", std::string("not a run writer state: ") + e.what());
+  }
+  // Iteration files of records after the checkpoint (a crash after they were written) go.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fs::path(out_dir_) / "iterations", ec)) {
+    int n = -1;
+    if (std::sscanf(e.path().filename().string().c_str(), "iter_%d.json", &n) == 1 && n >= static_cast<int>(rows_.size()))
+      fs::remove(e.path(), ec);
+  }
+  summary_["status"] = "running";
+  summary_["stop_reason"] = "none";
+  summary_["error"] = nullptr;
+  writeSummary();
+  writeCsv();
+  writePoses();
 }
 
 void RunWriter::onStart(const map::OccupancyMap& map, const Isometry3& T_W_C) {
@@ -220,6 +279,8 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
                     {"kept", rec.candidates.size()}};
   it["missed_voxels"] = rec.missed_voxels;
   it["retreat_states"] = rec.retreat_states;
+  it["fault"] = rec.fault.empty() ? json(nullptr) : json(rec.fault);
+  it["arm_deviation_rad"] = rec.arm_deviation_rad;
   it["expected_voxels"] = linearIndices(grid, rec.expected_voxels);
   it["realized_voxels"] = linearIndices(grid, rec.realized_voxels);
   it["joint_path"] = json::array();
@@ -237,24 +298,21 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
     // poses.csv: the visited views (Table 1's poses), one row each, header on the first: the
     // camera pose the arm reached (the last sensing frame, at the path's end) and its joints,
     // which are the chosen candidate's up to IK precision.
-    const fs::path poses = fs::path(out_dir_) / "poses.csv";
-    const bool fresh = views_ == 0 || !fs::exists(poses);
-    std::ofstream pc(poses, fresh ? std::ios::trunc : std::ios::app);
     const auto& c = rec.candidates[*rec.chosen];
     const Isometry3& T = rec.sensing_poses.empty() ? c.candidate.T_W_C : rec.sensing_poses.back();
     const VectorX& joints = rec.joint_path.empty() ? c.candidate.joints : rec.joint_path.back();
-    if (fresh) {
-      pc << "iteration,x,y,z,qw,qx,qy,qz,score";
-      for (Eigen::Index j = 0; j < joints.size(); ++j) pc << ",q" << j + 1;
-      pc << "\n";
+    if (pose_lines_.empty()) {
+      std::string header = "iteration,x,y,z,qw,qx,qy,qz,score";
+      for (Eigen::Index j = 0; j < joints.size(); ++j) header += ",q" + std::to_string(j + 1);
+      pose_lines_.push_back(header);
     }
     const Quat q(T.rotation());
     const Vec3 t = T.translation();
-    pc << rec.iteration << "," << json(t.x()).dump() << "," << json(t.y()).dump() << "," << json(t.z()).dump() << ","
-       << json(q.w()).dump() << "," << json(q.x()).dump() << "," << json(q.y()).dump() << "," << json(q.z()).dump()
-       << "," << json(c.score).dump();
-    for (Eigen::Index j = 0; j < joints.size(); ++j) pc << "," << json(joints[j]).dump();
-    pc << "\n";
+    std::string line = std::to_string(rec.iteration);
+    for (double v : {t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z(), c.score}) line += "," + json(v).dump();
+    for (Eigen::Index j = 0; j < joints.size(); ++j) line += "," + json(joints[j]).dump();
+    pose_lines_.push_back(line);
+    writePoses();
   }
   // The judge once per iteration: the same value goes into the row and the summary.
   const bool judged = static_cast<bool>(judges_.observable_known_fraction);
@@ -313,7 +371,10 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
 }
 
 void RunWriter::onFinish(const exploration::RunSummary& s, const map::OccupancyMap& map) {
-  summary_["status"] = s.stop_reason == exploration::StopReason::Error ? "failed" : "ok";
+  const bool failed = s.stop_reason == exploration::StopReason::Error ||
+                      s.stop_reason == exploration::StopReason::SensorFailure ||
+                      s.stop_reason == exploration::StopReason::ArmFailure;
+  summary_["status"] = failed ? "failed" : s.stop_reason == exploration::StopReason::Interrupted ? "interrupted" : "ok";
   summary_["error"] = s.error.empty() ? json(nullptr) : json(s.error);
   summary_["iterations"] = s.iterations;
   summary_["stop_reason"] = exploration::toString(s.stop_reason);
@@ -337,7 +398,10 @@ void RunWriter::onFinish(const exploration::RunSummary& s, const map::OccupancyM
     if (summary_["error"].is_null()) summary_["error"] = "the arm collided with the scene";
   }
   try {
-    map.save((fs::path(out_dir_) / "final.bt").string());
+    // Through a temporary that keeps the .bt extension (save picks the format by it).
+    const fs::path tmp = fs::path(out_dir_) / "final.tmp.bt", bt = fs::path(out_dir_) / "final.bt";
+    map.save(tmp.string());
+    fs::rename(tmp, bt);
   } catch (const std::exception& e) {
     summary_["status"] = "failed";
     summary_["error"] = std::string("could not write final.bt: ") + e.what();
@@ -356,7 +420,7 @@ void RunWriter::writeFailure(const std::string& message) {
 void RunWriter::writeSummary() const { writeJsonFile((fs::path(out_dir_) / "summary.json").string(), summary_); }
 
 void RunWriter::writeCsv() const {
-  std::ofstream out(fs::path(out_dir_) / "iterations.csv");
+  std::ostringstream out;
   bool first = true;
   for (const char* c : kCsvColumns) {
     out << (first ? "" : ",") << c;
@@ -377,6 +441,14 @@ void RunWriter::writeCsv() const {
     }
     out << "\n";
   }
+  writeFileAtomic((fs::path(out_dir_) / "iterations.csv").string(), out.str());
+}
+
+void RunWriter::writePoses() const {
+  if (pose_lines_.empty()) return;
+  std::string text;
+  for (const auto& l : pose_lines_) text += l + "\n";
+  writeFileAtomic((fs::path(out_dir_) / "poses.csv").string(), text);
 }
 
 }  // namespace nbv::io

@@ -238,7 +238,7 @@ TEST(Explorer, ResumedRunReachesTheSameMapAsAnUninterruptedOne) {
   cam.resumeAfter(first.sim_camera.framesCaptured());
   Explorer resumed(c, w.robot, w.sc.exploration_volume, cam, arm);
   Recorder rec;
-  resumed.resume(state, map::loadOccupancyMap(ot, c.map, w.sc.exploration_volume), &rec);
+  resumed.resume(state, map::loadOccupancyMap(ot, c.map, w.sc.exploration_volume));
   StopReason reason = StopReason::None;
   while (reason == StopReason::None) reason = resumed.step(&rec);
   const RunSummary s2 = resumed.finish(reason, &rec);

@@ -1,1 +1,1 @@
-nbv_add_test(test_io SOURCES test_io.cpp DEPS nbv::io)
+nbv_add_test(test_io SOURCES test_io.cpp test_checkpoint.cpp DEPS nbv::io)

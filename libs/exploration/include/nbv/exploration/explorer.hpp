@@ -74,10 +74,10 @@ class Explorer {
 
   /// The state after the last completed iteration (or after start()).
   LoopState state() const;
-  /// Continues a saved run instead of start(): `map` is the map saved with `state` (same
-  /// resolution and exploration volume as the config's; InputError otherwise). The arm and the
-  /// camera must be where they were when the state was saved.
-  void resume(LoopState state, std::unique_ptr<map::OccupancyMap> map, ExplorationObserver* observer = nullptr);
+  /// Continues a saved run instead of start() (no onStart: the observer resumes too): `map` is the
+  /// map saved with `state` (same resolution and exploration volume as the config's; InputError
+  /// otherwise). The arm and the camera must be where they were when the state was saved.
+  void resume(LoopState state, std::unique_ptr<map::OccupancyMap> map);
 
   const map::OccupancyMap& map() const;
 

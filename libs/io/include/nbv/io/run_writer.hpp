@@ -1,7 +1,9 @@
 #pragma once
-// Writes a run directory as the loop goes (docs/RUN_OUTPUT.md): summary.json and iterations.csv
-// rewritten after every iteration, iterations/iter_NNN.json, final.bt at the end. A run that stops
-// on an error still leaves a valid summary.json saying so.
+// Writes a run directory as the loop goes (docs/RUN_OUTPUT.md): summary.json, iterations.csv and
+// poses.csv rewritten after every iteration, iterations/iter_NNN.json, final.bt at the end. Every
+// file is written to a temporary beside it and renamed, so a crash at any point leaves each file
+// either the old complete one or the new complete one. A run that stops on an error still leaves
+// a valid summary.json saying so.
 
 #include <functional>
 #include <optional>
@@ -33,6 +35,13 @@ class RunWriter : public exploration::ExplorationObserver {
  public:
   /// Creates out_dir (and iterations/); InputError naming it when it cannot be created.
   RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges);
+  /// Continues the run directory of an interrupted run from `state` (a state() of the writer that
+  /// wrote it, saved in its checkpoint): the records after that state are dropped and the files
+  /// are rewritten as the run goes on. InputError when `state` is not a writer state.
+  RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges, const nlohmann::json& state);
+
+  /// Everything the writer has accumulated, for a checkpoint (see the resuming constructor).
+  nlohmann::json state() const;
 
   void onStart(const map::OccupancyMap& map, const Isometry3& T_W_C) override;
   void onIteration(const exploration::IterationRecord& record, const map::OccupancyMap& map) override;
@@ -46,11 +55,13 @@ class RunWriter : public exploration::ExplorationObserver {
  private:
   void writeSummary() const;
   void writeCsv() const;
+  void writePoses() const;
   std::string out_dir_;
   RunMetadata meta_;
   RunJudges judges_;
   nlohmann::json summary_;
   std::vector<nlohmann::json> rows_;
+  std::vector<std::string> pose_lines_;  ///< poses.csv, header first once a view was visited
   // Running totals over the records seen so far (onFinish replaces the distances by the loop's).
   int views_ = 0;                          ///< visited iterations
   double pose_distance_m_ = 0, camera_path_m_ = 0, joint_distance_rad_ = 0, camera_rotation_rad_ = 0;
@@ -90,5 +101,7 @@ std::vector<std::int64_t> runLengthDecode(const std::vector<std::int64_t>& rle);
 
 /// Writes JSON to path atomically (temp file + rename), so a reader never sees half a file.
 void writeJsonFile(const std::string& path, const nlohmann::json& j);
+/// Writes text to path atomically (temp file beside it + rename); InputError naming path on failure.
+void writeFileAtomic(const std::string& path, const std::string& text);
 
 }  // namespace nbv::io

@@ -1,0 +1,211 @@
+// SIGINT/SIGTERM on a running `nbv explore`: the run stops at a safe point, keeps every file
+// complete (status "interrupted", final.bt, iterations.csv, report.html), exits 130/143, and
+// `nbv explore --resume` finishes it into exactly the run an uninterrupted process makes.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string kSrc = NBV_SOURCE_DIR;
+const std::string kNbv = NBV_BINARY;
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("nbv_resume_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+std::vector<std::string> exploreArgs(const fs::path& out) {
+  return {kNbv, "explore", "--scene", kSrc + "/tests/data/scene_small.yaml", "--config",
+          kSrc + "/tests/data/config_fast.yaml", "--seed", "5", "--quiet", "--out", out.string()};
+}
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int waitExit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int runToEnd(const std::vector<std::string>& args, const fs::path& log) { return waitExit(spawn(args, log)); }
+
+// Sends `sig` once the run has written iteration `k`'s file; false when the run ended first.
+bool signalAfterIteration(pid_t pid, const fs::path& out, int k, int sig) {
+  char name[32];
+  std::snprintf(name, sizeof name, "iter_%03d.json", k);
+  for (int i = 0; i < 6000; ++i) {
+    if (fs::exists(out / "iterations" / name)) {
+      kill(pid, sig);
+      return true;
+    }
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// summary.json without what depends on the clock.
+json untimed(json j) {
+  const std::regex timing("(time|_s$|_ms$)");
+  if (j.is_object()) {
+    json out = json::object();
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (!std::regex_search(it.key(), timing)) out[it.key()] = untimed(it.value());
+    return out;
+  }
+  if (j.is_array()) {
+    json out = json::array();
+    for (const auto& v : j) out.push_back(untimed(v));
+    return out;
+  }
+  return j;
+}
+
+class InterruptResume : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    whole_ = freshDir("whole");
+    auto args = exploreArgs(whole_);
+    args.push_back("--no-report");
+    ASSERT_EQ(runToEnd(args, whole_.string() + ".log"), 0) << readFile(whole_.string() + ".log");
+  }
+  static fs::path whole_;
+
+  void expectSameRunAsWhole(const fs::path& dir) {
+    EXPECT_EQ(readFile(dir / "final.bt"), readFile(whole_ / "final.bt"));
+    EXPECT_EQ(readFile(dir / "poses.csv"), readFile(whole_ / "poses.csv"));
+    const json a = untimed(readJson(dir / "summary.json")), b = untimed(readJson(whole_ / "summary.json"));
+    EXPECT_EQ(a, b) << "summary.json differs (timings excluded)";
+    const int iterations = b["iterations"].get<int>();
+    for (int i = 0; i < iterations; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "iter_%03d.json", i);
+      EXPECT_EQ(readJson(dir / "iterations" / name), readJson(whole_ / "iterations" / name)) << name;
+    }
+  }
+};
+fs::path InterruptResume::whole_;
+
+TEST_F(InterruptResume, SigintKeepsACompleteRunDirectoryAndResumesIntoTheSameRun) {
+  const fs::path out = freshDir("int");
+  const pid_t pid = spawn(exploreArgs(out), out.string() + ".log");
+  ASSERT_TRUE(signalAfterIteration(pid, out, 1, SIGINT)) << "the run ended before iteration 1";
+  EXPECT_EQ(waitExit(pid), 130) << readFile(out.string() + ".log");
+
+  const json s = readJson(out / "summary.json");
+  EXPECT_EQ(s["status"], "interrupted");
+  EXPECT_EQ(s["stop_reason"], "interrupted");
+  const int done = s["iterations"].get<int>();
+  EXPECT_GE(done, 2);
+  EXPECT_TRUE(fs::exists(out / "final.bt"));
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  // iterations.csv holds the header and one row per iteration done; no temporary is left.
+  std::ifstream csv(out / "iterations.csv");
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, done + 1);
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+
+  ASSERT_EQ(runToEnd({kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}, out.string() + ".resume.log"), 0)
+      << readFile(out.string() + ".resume.log");
+  expectSameRunAsWhole(out);
+}
+
+TEST_F(InterruptResume, SigtermExits143AndResumesTooEvenTwice) {
+  const fs::path out = freshDir("term");
+  pid_t pid = spawn(exploreArgs(out), out.string() + ".log");
+  ASSERT_TRUE(signalAfterIteration(pid, out, 0, SIGTERM));
+  EXPECT_EQ(waitExit(pid), 143) << readFile(out.string() + ".log");
+  EXPECT_EQ(readJson(out / "summary.json")["status"], "interrupted");
+  // Interrupt the resumed run as well, then finish it.
+  const int first = readJson(out / "summary.json")["iterations"].get<int>();
+  pid = spawn({kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}, out.string() + ".r1.log");
+  signalAfterIteration(pid, out, first + 1, SIGTERM);
+  // A signal that lands while the last iteration's decision is already "stop" finds nothing left
+  // to interrupt: the run finishes (0). Otherwise it stops (143) and a second resume finishes it.
+  const int code = waitExit(pid);
+  ASSERT_TRUE(code == 0 || code == 143) << code << "\n" << readFile(out.string() + ".r1.log");
+  if (code == 143)
+    ASSERT_EQ(runToEnd({kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}, out.string() + ".r2.log"), 0)
+        << readFile(out.string() + ".r2.log");
+  expectSameRunAsWhole(out);
+}
+
+TEST_F(InterruptResume, AKilledRunLeavesCompleteFilesAndResumesFromItsLastCheckpoint) {
+  // SIGKILL at an arbitrary point (no handler runs), and a second SIGINT (exits at once): each
+  // file is either the old or the new complete one, and the run resumes from its checkpoint.
+  for (const bool twice : {false, true}) {
+    const fs::path out = freshDir(twice ? "twice" : "kill");
+    const pid_t pid = spawn(exploreArgs(out), out.string() + ".log");
+    ASSERT_TRUE(signalAfterIteration(pid, out, 1, twice ? SIGINT : SIGKILL));
+    if (twice) kill(pid, SIGINT);
+    const int code = waitExit(pid);
+    EXPECT_EQ(code, twice ? 130 : 128 + SIGKILL);
+    const json s = readJson(out / "summary.json");  // parses: never half written
+    if (s["status"] == "running") {
+      EXPECT_NO_THROW(readJson(out / "checkpoint" / "state.json"));
+      ASSERT_EQ(runToEnd({kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}, out.string() + ".r.log"), 0)
+          << readFile(out.string() + ".r.log");
+      expectSameRunAsWhole(out);
+    } else {
+      EXPECT_EQ(s["status"], "interrupted");  // the first SIGINT's stop completed before the second came
+    }
+  }
+}
+
+TEST_F(InterruptResume, AFinishedRunIsNotResumedAndResumeTakesNoOtherRunOptions) {
+  EXPECT_EQ(runToEnd({kNbv, "explore", "--resume", whole_.string(), "--quiet"}, whole_.string() + ".again.log"), 2);
+  EXPECT_NE(readFile(whole_.string() + ".again.log").find("only an interrupted or killed run resumes"), std::string::npos);
+  EXPECT_EQ(runToEnd({kNbv, "explore", "--resume", whole_.string(), "--seed", "3"}, whole_.string() + ".opt.log"), 2);
+  EXPECT_NE(readFile(whole_.string() + ".opt.log").find("--resume"), std::string::npos);
+  const fs::path none = freshDir("none");
+  fs::create_directories(none);
+  EXPECT_EQ(runToEnd({kNbv, "explore", "--resume", none.string()}, none.string() + ".log"), 2);
+  EXPECT_FALSE(fs::exists(none / "summary.json"));  // nothing written into a directory that was not a run
+}
+
+}  // namespace
