@@ -34,3 +34,19 @@ function(nbv_add_test NAME)
   gtest_discover_tests(${NAME} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60
     ENVIRONMENT "NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}")
 endfunction()
+
+# A test category that cannot be built here: a status line on a developer's machine, an error in
+# CI (CI=true or -DNBV_REQUIRE_ALL_TESTS=ON), so the suite can never go green without it.
+if(NOT DEFINED NBV_REQUIRE_ALL_TESTS)
+  if("$ENV{CI}" STREQUAL "true" OR "$ENV{CI}" STREQUAL "1")
+    set(NBV_REQUIRE_ALL_TESTS ON)
+  else()
+    set(NBV_REQUIRE_ALL_TESTS OFF)
+  endif()
+endif()
+function(nbv_test_unavailable WHAT WHY)
+  if(NBV_REQUIRE_ALL_TESTS)
+    message(FATAL_ERROR "${WHAT}: ${WHY}; CI requires every test category (scripts/setup.sh installs the dependencies)")
+  endif()
+  message(STATUS "${WHAT}: skipped, ${WHY}")
+endfunction()

@@ -3,12 +3,16 @@
 #   - the hand-made fixture run (tests/browser/fixture/run), always; fast;
 #   - a real `nbv explore` run, once the CLI has the explore command (a ctest fixture runs it first).
 if(NOT TARGET nbv_report)
-  message(STATUS "browser tests: skipped until the report module exists")
+  nbv_test_unavailable("browser tests" "the report module is not built")
   return()
 endif()
 find_program(NBV_CHROMIUM NAMES chromium chromium-browser PATHS /usr/bin)
 if(NOT NBV_CHROMIUM)
-  message(STATUS "browser tests: skipped, chromium not found (scripts/setup.sh installs it)")
+  nbv_test_unavailable("browser tests" "chromium not found")
+  return()
+endif()
+if(NOT NBV_NODE)
+  nbv_test_unavailable("browser tests" "node not found")
   return()
 endif()
 
@@ -29,7 +33,9 @@ add_test(NAME browser_report_fixture
   COMMAND ${NBV_NODE} ${_test} ${NBV_REPORT_NPM_DIR} ${_out}/fixture_run ${_out}/report_fixture.png ${NBV_CHROMIUM})
 set_tests_properties(browser_report_fixture PROPERTIES FIXTURES_REQUIRED nbv_browser_fixture LABELS browser TIMEOUT 240)
 
-if(TARGET nbv)
+if(NOT TARGET nbv)
+  nbv_test_unavailable("browser test of a real run" "the nbv CLI is not built (NBV_BUILD_APPS=OFF)")
+else()
   # A real exploration run, when the CLI has `explore`.
   if(EXISTS ${PROJECT_SOURCE_DIR}/apps/nbv/cmd_explore.cpp)
     # The integration test's small scene and fast config when they exist, else the default scene.

@@ -9,4 +9,6 @@ if(TARGET nbv)
   nbv_set_warnings(test_integration)
   gtest_discover_tests(test_integration PROPERTIES LABELS integration TIMEOUT 900
                        ENVIRONMENT "NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}")
+else()
+  nbv_test_unavailable("integration tests" "the nbv CLI is not built (NBV_BUILD_APPS=OFF)")
 endif()
