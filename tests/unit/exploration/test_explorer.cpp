@@ -3,6 +3,7 @@
 // fraction of a second; every stop reason is reached by a test that asserts it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -35,8 +36,8 @@ ExplorationConfig smallConfig() {
 
 // The built-in shelf scene with the simulator's arm and camera (threads as configured).
 struct World {
-  explicit World(const ExplorationConfig& c, unsigned render_threads = 0)
-      : sc(scene::loadScene("shelf_cabinet")),
+  explicit World(const ExplorationConfig& c, unsigned render_threads = 0, const std::string& scene = "shelf_cabinet")
+      : sc(scene::loadScene(scene)),
         robot(robot::loadRobotConfig(sc.robot.robot_file), sc.robot.T_W_B),
         caster(sc),
         renderer(caster, c.camera, sensor_sim::DepthNoise{}, render_threads),
@@ -116,9 +117,9 @@ struct Recorder : ExplorationObserver {
 
 // One run of the loop on a World, with hooks for the faults.
 struct LoopRun {
-  explicit LoopRun(ExplorationConfig c, unsigned render_threads = 0)
+  explicit LoopRun(ExplorationConfig c, unsigned render_threads = 0, const std::string& scene = "shelf_cabinet")
       : cfg(std::move(c)),
-        world(cfg, render_threads),
+        world(cfg, render_threads, scene),
         sim_arm(world.robot, world.q0, &world.judge),
         sim_camera(world.renderer, world.robot, sim_arm, 99),
         camera(sim_camera),
@@ -405,6 +406,41 @@ TEST(Explorer, AllPlansFailedWhenThePlannerFindsNothingAndTriesTheNextCandidates
   for (const auto& cand : it.candidates) tried += cand.plan_status != "not_tried";
   EXPECT_EQ(tried, 3);
   EXPECT_EQ(r.arm.moves, 0);
+}
+
+TEST(Explorer, APlanThatFailsFallsBackToTheNextBestCandidateInOrder) {
+  // The sampling planner gets no time, so only goals the direct joint segment reaches can be
+  // planned to: the loop must walk down the ranking until one is.
+  ExplorationConfig c = smallConfig();
+  c.planning.camera_line.enabled = false;
+  c.planning.time_limit_s = 1e-9;
+  c.stop.max_plan_attempts = 30;
+  c.stop.max_iterations = 6;
+  c.seed = 2;  // two of its six iterations need the fallback (seed 7 needs none)
+  LoopRun r(c);
+  r.go();
+  int fallbacks = 0;
+  for (const IterationRecord& it : r.rec.records) {
+    if (!it.chosen || it.plan_failures == 0) continue;
+    ++fallbacks;
+    // The ranking, computed here: utility descending, ties in sampling order.
+    std::vector<std::size_t> order(it.candidates.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      const double ua = it.candidates[a].utility, ub = it.candidates[b].utility;
+      return ua != ub ? ua > ub : a < b;
+    });
+    const auto k = static_cast<std::size_t>(it.plan_failures);
+    EXPECT_EQ(it.plan_attempts, it.plan_failures + 1);
+    for (std::size_t i = 0; i < k; ++i) {
+      EXPECT_NE(it.candidates[order[i]].plan_status, "not_tried") << "rank " << i << " was skipped";
+      EXPECT_NE(it.candidates[order[i]].plan_status, "success") << "rank " << i;
+    }
+    EXPECT_EQ(*it.chosen, order[k]);  // the first that planned, in ranking order
+    EXPECT_EQ(it.candidates[order[k]].plan_status, "success");
+    for (std::size_t i = k + 1; i < order.size(); ++i) EXPECT_EQ(it.candidates[order[i]].plan_status, "not_tried");
+  }
+  EXPECT_GT(fallbacks, 0) << "no iteration needed the fallback; the test does not test it";
 }
 
 // A camera that sees nothing but free space: every ray ends on a far wall behind the volume.
