@@ -183,18 +183,24 @@ TEST(Report, MeshFromTheSceneFileOrANote) {
   const fs::path dir = copyFixture("mesh");
   ReportInfo info = writeReport(dir.string());
   json data = embeddedData(readText(dir / "report.html"));
-  if (info.mesh_included) {
-    // The fixture scene is one 0.2 m cube: 12 triangles, vertices at +-0.1 m (1000 in 0.1 mm).
-    EXPECT_EQ(data["mesh"]["triangles"], 12);
-    int max_x = 0;
-    for (const auto& v : data["mesh"]["meshes"][0]["positions_e4"]) max_x = std::max(max_x, v.get<int>());
-    EXPECT_EQ(max_x, 2000);  // z reaches 0.2 m
-  } else {
-    // The scene module could not load it (e.g. the robot file is missing): the report says so.
-    EXPECT_TRUE(data["mesh"].is_null());
-    ASSERT_FALSE(info.notes.empty());
-    EXPECT_NE(info.notes.back().find("mesh omitted"), std::string::npos);
-  }
+  // The fixture scene is one 0.2 m cube: 12 triangles, vertices at +-0.1 m (1000 in 0.1 mm).
+  ASSERT_TRUE(info.mesh_included) << (info.notes.empty() ? "" : info.notes.back());
+  EXPECT_EQ(data["mesh"]["triangles"], 12);
+  int max_x = 0;
+  for (const auto& v : data["mesh"]["meshes"][0]["positions_e4"]) max_x = std::max(max_x, v.get<int>());
+  EXPECT_EQ(max_x, 2000);  // z reaches 0.2 m
+
+  // A scene the scene module cannot load (its robot file is missing): no mesh, a note says so.
+  std::string text = readText(dir / "scene.yaml");
+  text.replace(text.find("robots/ur10e.yaml"), std::string("robots/ur10e.yaml").size(), "robots/missing_arm.yaml");
+  { std::ofstream(dir / "scene.yaml") << text; }
+  info = writeReport(dir.string());
+  data = embeddedData(readText(dir / "report.html"));
+  EXPECT_FALSE(info.mesh_included);
+  EXPECT_TRUE(data["mesh"].is_null());
+  ASSERT_FALSE(info.notes.empty());
+  EXPECT_NE(info.notes.back().find("mesh omitted"), std::string::npos) << info.notes.back();
+
   // A scene that cannot be found: no mesh, a note naming the problem, still a report.
   json s = readJson(dir / "summary.json");
   s["scene_file"] = "/nonexistent/scene.yaml";
