@@ -194,7 +194,17 @@ TEST_F(ExploreSmallScene, FinishesWithoutCollisionAndWritesEveryFile) {
   mc.resolution_m = s["resolution_m"];
   nbv::Aabb vol{nbv::Vec3(0.7, -0.4, 0.4), nbv::Vec3(1.3, 0.4, 0.9)};
   auto m = nbv::map::loadOccupancyMap((out_ / "final.bt").string(), mc, vol);
-  EXPECT_NEAR(m->stats().knownFraction(), s["known_fraction"].get<double>(), 0.02);
+  // final.bt holds exactly the map the summary describes: the same known fraction, and voxel for
+  // voxel the states of the last iteration's map (nothing changes the map after it).
+  EXPECT_EQ(m->stats().knownFraction(), s["known_fraction"].get<double>());
+  const json last = readJson(out_ / "iterations" / ("iter_" + std::string(iterations < 10 ? "00" : "0") +
+                                                    std::to_string(iterations - 1) + ".json"));
+  const auto states = nbv::io::runLengthDecode(last["map_after_rle"].get<std::vector<std::int64_t>>());
+  ASSERT_EQ(states.size(), m->explorationStates().size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < states.size(); ++i)
+    differ += states[i] != static_cast<std::int64_t>(m->explorationStates()[i]);
+  EXPECT_EQ(differ, 0u) << "final.bt and the last map_after_rle differ";
   EXPECT_TRUE(fs::exists(out_ / "config.yaml"));
   // poses.csv: a header and every visited view. Table 1's distance is the sum of the straight
   // lines between them, from the start camera pose on.
