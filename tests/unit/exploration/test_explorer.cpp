@@ -253,6 +253,15 @@ TEST(Explorer, ResumedRunReachesTheSameMapAsAnUninterruptedOne) {
   joined.insert(joined.end(), rec.records.begin(), rec.records.end());
   expectSameRecords(joined, whole.rec.records);
   EXPECT_EQ(logOdds(resumed.map()), logOdds(whole.explorer.map()));
+  // And the loop's own state ends the same: nothing of it was lost across the break.
+  const LoopState a = resumed.state(), b = whole.explorer.state();
+  EXPECT_EQ(a.revealed, b.revealed);
+  EXPECT_EQ(a.misses, b.misses);
+  EXPECT_EQ(a.last_path, b.last_path);
+  EXPECT_EQ(a.last_view_W, b.last_view_W);
+  EXPECT_EQ(a.inner_outer.inner, b.inner_outer.inner);
+  EXPECT_EQ(a.inner_outer.outer_m3, b.inner_outer.outer_m3);
+  EXPECT_EQ(a.summary.camera_path_m, b.summary.camera_path_m);
 }
 
 TEST(Explorer, InterruptMidIterationDropsThatIteration) {
