@@ -116,7 +116,32 @@ std::shared_ptr<fcl::CollisionGeometryd> makeGeometry(const CollisionShape& s) {
   throw std::logic_error("unknown collision shape type");
 }
 
+/// True when the shape occupies the same space at both poses (to 1e-9 m): a sphere's centre, a
+/// capsule's two cap centres (in either order), a box's frame.
+bool samePlacement(const CollisionShape& s, const Isometry3& T_a, const Isometry3& T_b) {
+  constexpr double eps = 1e-9;
+  switch (s.type) {
+    case CollisionShape::Type::Sphere:
+      return (T_a.translation() - T_b.translation()).norm() < eps;
+    case CollisionShape::Type::Capsule: {
+      const Vec3 h(0, 0, 0.5 * s.length_m);
+      const Vec3 a = T_a * (-h), b = T_a * h, a0 = T_b * (-h), b0 = T_b * h;
+      return ((a - a0).norm() < eps && (b - b0).norm() < eps) || ((a - b0).norm() < eps && (b - a0).norm() < eps);
+    }
+    case CollisionShape::Type::Box:
+      return (T_a.translation() - T_b.translation()).norm() < eps && (T_a.linear() - T_b.linear()).norm() < eps;
+  }
+  return false;
+}
+
 }  // namespace
+
+CollisionShape CollisionShape::padded(double pad_m) const {
+  CollisionShape p = *this;
+  p.radius_m = radius_m + pad_m;
+  if (type == Type::Box) p.size_m = size_m.array() + 2 * pad_m;
+  return p;
+}
 
 struct RobotModel::Impl {
   std::uint64_t id = nextModelId();  ///< never reused, keys the per-thread chain copy
@@ -128,6 +153,7 @@ struct RobotModel::Impl {
   std::vector<std::string> link_names;       ///< links carrying shapes, chain order
   std::vector<int> link_segment;             ///< segment index of link_names[i]; -1 = base link
   std::vector<int> shape_link;               ///< shape k belongs to link_names[shape_link[k]]
+  std::vector<int> moving_shapes;            ///< see RobotModel::movingShapes()
   std::vector<std::shared_ptr<const fcl::CollisionGeometryd>> geometries;  ///< immutable, per shape
   std::vector<std::pair<int, int>> pairs;
   IkSolver ik_solver = IkSolver::Kdl;
@@ -484,6 +510,24 @@ RobotModel::RobotModel(const RobotConfig& config, const Isometry3& T_W_B) : impl
     }
   }
 
+  // Static shapes: placed the same after moving each joint alone from mid-range.
+  const VectorX lo = m.urdf.lower, hi = m.urdf.upper;
+  const VectorX mid = 0.5 * (lo + hi);
+  const std::vector<Isometry3> ref = m.linkPoses(mid);
+  std::vector<bool> moves(m.urdf.shapes.size(), false);
+  for (Eigen::Index j = 0; j < mid.size(); ++j) {
+    VectorX q = mid;
+    q[j] += std::min(1.0, 0.5 * (hi[j] - lo[j]));
+    const std::vector<Isometry3> p = m.linkPoses(q);
+    for (std::size_t k = 0; k < m.urdf.shapes.size(); ++k) {
+      const std::size_t l = static_cast<std::size_t>(m.shape_link[k]);
+      const CollisionShape& cs = m.urdf.shapes[k];
+      if (!samePlacement(cs, p[l] * cs.T_L_S, ref[l] * cs.T_L_S)) moves[k] = true;
+    }
+  }
+  for (std::size_t k = 0; k < moves.size(); ++k)
+    if (moves[k]) m.moving_shapes.push_back(static_cast<int>(k));
+
   // Reach bound: KDL segments built as in kdl_parser rotate about an axis through their own
   // translation, so each segment's translation p_s is constant in its parent frame and the tip is
   // sum_s R_<s(q) p_s. Everything up to the first movable joint is a fixed point (the shoulder);
@@ -584,6 +628,8 @@ std::vector<Isometry3> RobotModel::linkPoses(const VectorX& q) const {
 
 const std::vector<std::string>& RobotModel::linkNames() const { return impl_->link_names; }
 const std::vector<CollisionShape>& RobotModel::collisionShapes() const { return impl_->urdf.shapes; }
+const std::vector<int>& RobotModel::shapeLinks() const { return impl_->shape_link; }
+const std::vector<int>& RobotModel::movingShapes() const { return impl_->moving_shapes; }
 const std::vector<std::pair<int, int>>& RobotModel::selfCollisionPairs() const { return impl_->pairs; }
 
 bool RobotModel::selfCollides(const VectorX& q) const {

@@ -24,6 +24,12 @@ struct CollisionShape {
   double radius_m = 0;           ///< sphere, capsule
   double length_m = 0;           ///< capsule: distance between the two cap centres
   Vec3 size_m = Vec3::Zero();    ///< box: full extents
+
+  /// This shape grown by pad_m: the one padding rule of every collision test (the planner's map
+  /// and self tests, its FCL reference, the judge). Sphere and capsule radii grow by pad_m, box
+  /// full extents by 2 * pad_m (a box stays a box, with sharp corners: a slight superset of the
+  /// Minkowski sum); the capsule length and the shape frame are unchanged.
+  CollisionShape padded(double pad_m) const;
 };
 
 /// Inverse-kinematics options. The tolerances apply to every solver; the restart and iteration
@@ -126,11 +132,22 @@ class RobotModel {
   const std::vector<std::string>& linkNames() const;
   /// Collision shapes of all links (link names match linkNames()).
   const std::vector<CollisionShape>& collisionShapes() const;
+  /// The linkNames() index of each shape of collisionShapes() (same order).
+  const std::vector<int>& shapeLinks() const;
+  /// Indices into collisionShapes(), ascending, of the shapes that move: those whose placed
+  /// geometry changes when some joint moves alone (from mid-range, by min(1, half its range)).
+  /// The others (the base; on the UR10e also the shoulder capsule, coaxial with joint 1) occupy
+  /// the same space in every state, so every test against the environment (the planner's map and
+  /// mounting-plane tests, the judge) leaves them out: a base resting on an observed floor would
+  /// otherwise invalidate every state.
+  const std::vector<int>& movingShapes() const;
   /// Pairs (i, j), i < j, of linkNames() indices that may collide. Rule (docs/ROBOT.md): links 0
   /// or 1 movable joints apart are never checked; links 2 joints apart are checked unless their
   /// shapes already overlap at q = 0; links 3 or more joints apart are always checked.
   const std::vector<std::pair<int, int>>& selfCollisionPairs() const;
-  /// True when the shapes of any pair in selfCollisionPairs() intersect at configuration q.
+  /// True when the shapes of any pair in selfCollisionPairs() intersect at configuration q, by
+  /// FCL: the independent reference the planner's exact self-collision test is proven against
+  /// (tests/unit/planning); planning itself never calls it.
   bool selfCollides(const VectorX& q) const;
 
   /// An upper bound of the camera's distance from the base origin over all configurations, for
