@@ -4,6 +4,8 @@
 // sit behind this interface: "octomap" (octomap::OcTree, the reference) and "fast" (our dense
 // grid, the default). No OctoMap type appears in this header (DESIGN.md example 8).
 
+#include <cstdint>
+#include <iosfwd>
 #include <memory>
 #include <optional>
 #include <string>
@@ -130,5 +132,13 @@ std::unique_ptr<OccupancyMap> makeOccupancyMap(const MapConfig& config, const Aa
 /// config's.
 std::unique_ptr<OccupancyMap> loadOccupancyMap(const std::string& file, const MapConfig& config,
                                                const Aabb& exploration_volume);
+
+/// Writes the flagged voxels of `grid` (one flag per linear index; nonzero = occupied) to `out`
+/// as an OctoMap binary tree (.bt stream): occupied leaves at the clamping maximum, every other
+/// voxel absent, pruned. Keys come from OctoMap's own coordToKey at the voxel centres. OctoMap's
+/// file format is the interface, so no OctoMap type appears here; a consumer that needs an
+/// octomap::OcTree (the planner's FCL reference) reads it back with OcTree::readBinary.
+/// std::invalid_argument when `occupied` does not have one flag per voxel.
+void writeOctreeBinary(std::ostream& out, const VoxelGrid& grid, const std::vector<std::uint8_t>& occupied);
 
 }  // namespace nbv::map
