@@ -96,65 +96,26 @@ CollisionJudge::CollisionJudge(const scene::Scene& scene, const robot::RobotMode
     m.meshes.push_back(std::move(mesh));
   }
 
-  // Static shapes (placed geometry independent of every joint) are skipped, as in the planner's
-  // checker; see the header.
-  const auto& names = robot.linkNames();
-  const VectorX lo = robot.lowerLimits(), hi = robot.upperLimits();
-  const VectorX mid = 0.5 * (lo + hi);
-  std::vector<std::vector<Isometry3>> probes{robot.linkPoses(mid)};
-  for (int j = 0; j < robot.dof(); ++j) {
-    VectorX q = mid;
-    q[j] += std::min(1.0, 0.5 * (hi[j] - lo[j]));
-    probes.push_back(robot.linkPoses(q));
-  }
-  auto isStatic = [&](const robot::CollisionShape& cs, std::size_t link) {
-    constexpr double eps = 1e-9;
-    const Isometry3 T0 = probes[0][link] * cs.T_L_S;
-    for (std::size_t k = 1; k < probes.size(); ++k) {
-      const Isometry3 T = probes[k][link] * cs.T_L_S;
-      switch (cs.type) {
-        case robot::CollisionShape::Type::Sphere:
-          if ((T.translation() - T0.translation()).norm() > eps) return false;
-          break;
-        case robot::CollisionShape::Type::Capsule: {
-          const Vec3 h(0, 0, 0.5 * cs.length_m);
-          const Vec3 a = T * h, b = T * (-h), a0 = T0 * h, b0 = T0 * (-h);
-          if (!(((a - a0).norm() < eps && (b - b0).norm() < eps) || ((a - b0).norm() < eps && (b - a0).norm() < eps)))
-            return false;
-          break;
-        }
-        case robot::CollisionShape::Type::Box:
-          if ((T.matrix() - T0.matrix()).norm() > eps) return false;
-          break;
-      }
-    }
-    return true;
-  };
-
-  for (const robot::CollisionShape& cs : robot.collisionShapes()) {
-    int link = -1;
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == cs.link) link = static_cast<int>(i);
-    if (link < 0) throw std::logic_error("CollisionJudge: shape on unknown link " + cs.link);
-    if (isStatic(cs, static_cast<std::size_t>(link))) continue;
+  // Static shapes are skipped and shapes padded by the robot's rules, as in the planner's checker.
+  const std::vector<robot::CollisionShape>& shapes = robot.collisionShapes();
+  for (int k : robot.movingShapes()) {
+    const robot::CollisionShape cs = shapes[static_cast<std::size_t>(k)].padded(padding_m);
     Shape s;
-    s.link = link;
+    s.link = robot.shapeLinks()[static_cast<std::size_t>(k)];
     s.T_L_S = cs.T_L_S;
     switch (cs.type) {
       case robot::CollisionShape::Type::Sphere:
-        s.geometry = std::make_shared<fcl::Sphere<double>>(cs.radius_m + padding_m);
-        s.local_half = Vec3::Constant(cs.radius_m + padding_m);
+        s.geometry = std::make_shared<fcl::Sphere<double>>(cs.radius_m);
+        s.local_half = Vec3::Constant(cs.radius_m);
         break;
       case robot::CollisionShape::Type::Capsule:
-        s.geometry = std::make_shared<fcl::Capsule<double>>(cs.radius_m + padding_m, cs.length_m);
-        s.local_half = Vec3(cs.radius_m + padding_m, cs.radius_m + padding_m, 0.5 * cs.length_m + cs.radius_m + padding_m);
+        s.geometry = std::make_shared<fcl::Capsule<double>>(cs.radius_m, cs.length_m);
+        s.local_half = Vec3(cs.radius_m, cs.radius_m, 0.5 * cs.length_m + cs.radius_m);
         break;
-      case robot::CollisionShape::Type::Box: {
-        const Vec3 full = cs.size_m.array() + 2 * padding_m;
-        s.geometry = std::make_shared<fcl::Box<double>>(full.x(), full.y(), full.z());
-        s.local_half = 0.5 * full;
+      case robot::CollisionShape::Type::Box:
+        s.geometry = std::make_shared<fcl::Box<double>>(cs.size_m.x(), cs.size_m.y(), cs.size_m.z());
+        s.local_half = 0.5 * cs.size_m;
         break;
-      }
     }
     s.geometry->computeLocalAABB();
     m.shapes.push_back(std::move(s));

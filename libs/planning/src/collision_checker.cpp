@@ -1,16 +1,10 @@
 #include "nbv/planning/collision_checker.hpp"
 
-#include <fcl/geometry/octree/octree.h>
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/collision.h>
-#include <octomap/OcTree.h>
-
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
+#include "fcl_map_reference.hpp"
 #include "geometry.hpp"
 #include "nbv/core/error.hpp"
 
@@ -49,39 +43,16 @@ std::string CollisionInfo::describe() const {
 
 namespace {
 
-/// A shape in its link frame, unpadded.
-struct LinkShape {
-  robot::CollisionShape::Type type;
-  int link = 0;
-  Isometry3 T_L_S;
-  double radius = 0, length = 0;
-  Vec3 half = Vec3::Zero();
-};
+/// The map engine `backend` names, resolved once at construction: the per-state path branches on
+/// an enum, never on the string.
+enum class MapEngine { Fast, FclReference };
 
-WorldShape place(const LinkShape& s, const Isometry3& T_W_L, double pad) {
-  WorldShape w;
-  const Isometry3 T_W_S = T_W_L * s.T_L_S;
-  switch (s.type) {
-    case robot::CollisionShape::Type::Sphere:
-      w.type = WorldShape::Type::Sphere;
-      w.a = T_W_S.translation();
-      w.radius = s.radius + pad;
-      break;
-    case robot::CollisionShape::Type::Capsule:
-      w.type = WorldShape::Type::Capsule;
-      w.a = T_W_S * Vec3(0, 0, -0.5 * s.length);
-      w.b = T_W_S * Vec3(0, 0, 0.5 * s.length);
-      w.radius = s.radius + pad;
-      break;
-    case robot::CollisionShape::Type::Box:
-      w.type = WorldShape::Type::Box;
-      w.a = T_W_S.translation();
-      w.R = T_W_S.linear();
-      w.half = s.half.array() + pad;
-      break;
-  }
-  geom::computeAabb(w);
-  return w;
+MapEngine mapEngine(const std::string& backend) {
+  static const std::pair<const char*, MapEngine> kEngines[] = {{"fast", MapEngine::Fast},
+                                                               {"fcl", MapEngine::FclReference}};
+  for (const auto& [name, engine] : kEngines)
+    if (backend == name) return engine;
+  throw std::logic_error("CollisionChecker: unvalidated backend " + backend);
 }
 
 }  // namespace
@@ -89,21 +60,22 @@ WorldShape place(const LinkShape& s, const Isometry3& T_W_L, double pad) {
 struct CollisionChecker::Impl {
   const robot::RobotModel* robot = nullptr;
   CollisionConfig config;
-  std::vector<LinkShape> shapes;
-  std::vector<int> map_shapes;                 ///< indices into shapes, moving links only
-  std::vector<std::vector<int>> link_shapes;   ///< per link index, its shapes
+  MapEngine engine = MapEngine::Fast;
+  /// The robot's moving shapes (robot.movingShapes()), padded by padding_m, and their links.
+  std::vector<robot::CollisionShape> map_shapes;
+  std::vector<int> map_links;
+  /// Per link index, its shapes padded by self_padding_m (static ones included).
+  std::vector<std::vector<robot::CollisionShape>> self_shapes;
   std::vector<std::pair<int, int>> self_pairs;
 
-  // Fast backend: obstacle flags of the filter grid and their 3-D prefix sums, which answer
+  // Fast engine: obstacle flags of the filter grid and their 3-D prefix sums, which answer
   // "any obstacle in this voxel box?" in O(1) before any exact test.
   map::VoxelGrid grid;
   std::vector<std::uint8_t> obstacle;
   std::vector<std::uint32_t> prefix;
   std::size_t obstacle_count = 0;
 
-  // FCL backend.
-  std::shared_ptr<fcl::OcTree<double>> octree;
-  std::vector<std::shared_ptr<fcl::CollisionGeometry<double>>> fcl_shapes;  ///< per map_shapes entry
+  std::unique_ptr<FclMapReference> fcl;  ///< MapEngine::FclReference only
 
   std::size_t pidx(int x, int y, int z) const {
     return static_cast<std::size_t>(x) +
@@ -119,7 +91,6 @@ struct CollisionChecker::Impl {
                            prefix[pidx(x0, y1, z0)] + prefix[pidx(x1, y0, z0)] - prefix[pidx(x0, y0, z0)];
     return static_cast<std::uint32_t>(v);
   }
-
   void buildSnapshot(const map::OccupancyMap& map) {
     grid = map.filterGrid();
     const map::VoxelGrid& ex = map.explorationGrid();
@@ -152,43 +123,7 @@ struct CollisionChecker::Impl {
         }
   }
 
-  void buildOctree() {
-    // occupied = obstacle voxel; absent = free, which is how FCL reads an octree. All nodes get
-    // the clamping maximum, far above the occupancy threshold FCL copies from the tree.
-    auto tree = std::make_shared<octomap::OcTree>(grid.resolution_m);
-    const float lo = tree->getClampingThresMaxLog();
-    for (std::size_t i = 0; i < obstacle.size(); ++i) {
-      if (!obstacle[i]) continue;
-      const map::VoxelIndex idx = grid.fromLinear(i);
-      const octomap::OcTreeKey key(static_cast<octomap::key_type>(idx.x() + 32768),
-                                   static_cast<octomap::key_type>(idx.y() + 32768),
-                                   static_cast<octomap::key_type>(idx.z() + 32768));
-      tree->setNodeValue(key, lo, true);
-    }
-    tree->updateInnerOccupancy();
-    tree->prune();
-    octree = std::make_shared<fcl::OcTree<double>>(std::shared_ptr<const octomap::OcTree>(tree));
-    const double pad = config.padding_m;
-    for (int si : map_shapes) {
-      const LinkShape& s = shapes[static_cast<std::size_t>(si)];
-      switch (s.type) {
-        case robot::CollisionShape::Type::Sphere:
-          fcl_shapes.push_back(std::make_shared<fcl::Sphere<double>>(s.radius + pad));
-          break;
-        case robot::CollisionShape::Type::Capsule:
-          fcl_shapes.push_back(std::make_shared<fcl::Capsule<double>>(s.radius + pad, s.length));
-          break;
-        case robot::CollisionShape::Type::Box: {
-          const Vec3 full = 2.0 * (s.half.array() + pad).matrix();
-          fcl_shapes.push_back(std::make_shared<fcl::Box<double>>(full.x(), full.y(), full.z()));
-          break;
-        }
-      }
-      fcl_shapes.back()->computeLocalAABB();
-    }
-  }
-
-  /// Fast backend: the first obstacle voxel overlapping a placed shape.
+  /// Fast engine: the first obstacle voxel overlapping a placed shape.
   std::optional<map::VoxelIndex> fastHit(const WorldShape& s) const {
     const double res = grid.resolution_m;
     Vec3i lo, hi;
@@ -224,14 +159,6 @@ struct CollisionChecker::Impl {
     return std::nullopt;
   }
 
-  bool fclHit(std::size_t k, const WorldShape& s, const Isometry3& T_W_S) const {
-    (void)s;
-    fcl::CollisionRequest<double> request;  // one contact, no contact details: a boolean query
-    fcl::CollisionResult<double> result;
-    fcl::collide(octree.get(), fcl::Transform3<double>::Identity(), fcl_shapes[k].get(), T_W_S, request, result);
-    return result.isCollision();
-  }
-
   bool withinLimits(const VectorX& q) const {
     const VectorX& lo = robot->lowerLimits();
     const VectorX& hi = robot->upperLimits();
@@ -246,7 +173,6 @@ struct CollisionChecker::Impl {
                                   " entries, the robot has " + std::to_string(robot->dof()) + " joints");
   }
 
-  /// Map part; fills info when given.
   /// Lowest point of a placed (padded) shape along the unit normal n.
   static double lowestAlong(const WorldShape& w, const Vec3& n) {
     switch (w.type) {
@@ -266,11 +192,10 @@ struct CollisionChecker::Impl {
     const Vec3 n = robot->T_W_B().linear().col(2);
     const double d = n.dot(robot->T_W_B().translation());
     for (std::size_t k = map_shapes.size(); k-- > 0;) {
-      const LinkShape& ls = shapes[static_cast<std::size_t>(map_shapes[k])];
-      if (lowestAlong(place(ls, poses[static_cast<std::size_t>(ls.link)], config.padding_m), n) < d) {
+      if (lowestAlong(geom::place(map_shapes[k], poses[static_cast<std::size_t>(map_links[k])]), n) < d) {
         if (info) {
           info->kind = CollisionInfo::Kind::Mount;
-          info->link = robot->linkNames()[static_cast<std::size_t>(ls.link)];
+          info->link = robot->linkNames()[static_cast<std::size_t>(map_links[k])];
         }
         return true;
       }
@@ -278,26 +203,31 @@ struct CollisionChecker::Impl {
     return false;
   }
 
+  /// Map part; fills info when given. The engine was resolved at construction: one branch per
+  /// call picks the loop instantiated for it.
   bool mapCollision(const std::vector<Isometry3>& poses, CollisionInfo* info) const {
     if (obstacle_count == 0) return false;
+    if (engine == MapEngine::FclReference)
+      return firstMapHit(poses, info, [&](std::size_t k, const WorldShape&, const Isometry3& T_W_L) {
+        return fcl->collides(k, T_W_L * map_shapes[k].T_L_S);
+      });
+    return firstMapHit(poses, info, [&](std::size_t, const WorldShape& w, const Isometry3&) {
+      const std::optional<map::VoxelIndex> v = fastHit(w);
+      if (v && info) info->voxel = *v;
+      return v.has_value();
+    });
+  }
+
+  /// hit(k, placed shape, link pose) -> bool, over the moving shapes.
+  template <typename Hit>
+  bool firstMapHit(const std::vector<Isometry3>& poses, CollisionInfo* info, const Hit& hit) const {
     // Distal links first: the camera and wrist are the parts that reach into the scene.
     for (std::size_t k = map_shapes.size(); k-- > 0;) {
-      const LinkShape& ls = shapes[static_cast<std::size_t>(map_shapes[k])];
-      const Isometry3& T_W_L = poses[static_cast<std::size_t>(ls.link)];
-      const WorldShape w = place(ls, T_W_L, config.padding_m);
-      if (config.backend == "fcl") {
-        if (fclHit(k, w, T_W_L * ls.T_L_S)) {
-          if (info) {
-            info->kind = CollisionInfo::Kind::Map;
-            info->link = robot->linkNames()[static_cast<std::size_t>(ls.link)];
-          }
-          return true;
-        }
-      } else if (auto v = fastHit(w)) {
+      const Isometry3& T_W_L = poses[static_cast<std::size_t>(map_links[k])];
+      if (hit(k, geom::place(map_shapes[k], T_W_L), T_W_L)) {
         if (info) {
           info->kind = CollisionInfo::Kind::Map;
-          info->link = robot->linkNames()[static_cast<std::size_t>(ls.link)];
-          info->voxel = *v;
+          info->link = robot->linkNames()[static_cast<std::size_t>(map_links[k])];
         }
         return true;
       }
@@ -306,12 +236,11 @@ struct CollisionChecker::Impl {
   }
 
   bool selfCollision(const std::vector<Isometry3>& poses, CollisionInfo* info) const {
-    const double pad = config.self_padding_m;
     for (const auto& [i, j] : self_pairs) {
-      for (int si : link_shapes[static_cast<std::size_t>(i)]) {
-        const WorldShape a = place(shapes[static_cast<std::size_t>(si)], poses[static_cast<std::size_t>(i)], pad);
-        for (int sj : link_shapes[static_cast<std::size_t>(j)]) {
-          const WorldShape b = place(shapes[static_cast<std::size_t>(sj)], poses[static_cast<std::size_t>(j)], pad);
+      for (const robot::CollisionShape& si : self_shapes[static_cast<std::size_t>(i)]) {
+        const WorldShape a = geom::place(si, poses[static_cast<std::size_t>(i)]);
+        for (const robot::CollisionShape& sj : self_shapes[static_cast<std::size_t>(j)]) {
+          const WorldShape b = geom::place(sj, poses[static_cast<std::size_t>(j)]);
           // AABB rejection first: most pairs are far apart.
           if ((a.aabb_max.array() < b.aabb_min.array()).any() || (b.aabb_max.array() < a.aabb_min.array()).any())
             continue;
@@ -337,61 +266,23 @@ CollisionChecker::CollisionChecker(const robot::RobotModel& robot, const map::Oc
   Impl& m = *impl_;
   m.robot = &robot;
   m.config = config;
+  m.engine = mapEngine(config.backend);
 
-  const auto& names = robot.linkNames();
-  m.link_shapes.resize(names.size());
-  for (const robot::CollisionShape& cs : robot.collisionShapes()) {
-    int link = -1;
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == cs.link) link = static_cast<int>(i);
-    if (link < 0) throw std::logic_error("CollisionChecker: shape on unknown link " + cs.link);
-    LinkShape s;
-    s.type = cs.type;
-    s.link = link;
-    s.T_L_S = cs.T_L_S;
-    s.radius = cs.radius_m;
-    s.length = cs.length_m;
-    s.half = 0.5 * cs.size_m;
-    m.link_shapes[static_cast<std::size_t>(link)].push_back(static_cast<int>(m.shapes.size()));
-    m.shapes.push_back(s);
+  // The arm's geometry rules are the robot's: which shapes move, the padding, the pairs.
+  const std::vector<robot::CollisionShape>& shapes = robot.collisionShapes();
+  const std::vector<int>& links = robot.shapeLinks();
+  m.self_shapes.resize(robot.linkNames().size());
+  for (std::size_t k = 0; k < shapes.size(); ++k)
+    m.self_shapes[static_cast<std::size_t>(links[k])].push_back(shapes[k].padded(config.self_padding_m));
+  for (int k : robot.movingShapes()) {
+    m.map_shapes.push_back(shapes[static_cast<std::size_t>(k)].padded(config.padding_m));
+    m.map_links.push_back(links[static_cast<std::size_t>(k)]);
   }
   m.self_pairs = robot.selfCollisionPairs();
 
-  // A shape is static when its placed geometry does not change as any joint moves on its own:
-  // the base's, and a shoulder capsule coaxial with the first joint. Such a shape occupies the
-  // same space in every state, so a map collision there would invalidate every state.
-  const VectorX lo = robot.lowerLimits(), hi = robot.upperLimits();
-  const VectorX mid = 0.5 * (lo + hi);
-  const std::vector<Isometry3> ref = robot.linkPoses(mid);
-  std::vector<bool> moves(m.shapes.size(), false);
-  auto same = [](const WorldShape& a, const WorldShape& b) {
-    constexpr double eps = 1e-9;
-    switch (a.type) {
-      case WorldShape::Type::Sphere:
-        return (a.a - b.a).norm() < eps;
-      case WorldShape::Type::Capsule:
-        return ((a.a - b.a).norm() < eps && (a.b - b.b).norm() < eps) ||
-               ((a.a - b.b).norm() < eps && (a.b - b.a).norm() < eps);
-      case WorldShape::Type::Box:
-        return (a.a - b.a).norm() < eps && (a.R - b.R).norm() < eps;
-    }
-    return false;
-  };
-  for (int j = 0; j < robot.dof(); ++j) {
-    VectorX q = mid;
-    q[j] += std::min(1.0, 0.5 * (hi[j] - lo[j]));
-    const std::vector<Isometry3> p = robot.linkPoses(q);
-    for (std::size_t i = 0; i < m.shapes.size(); ++i) {
-      const std::size_t l = static_cast<std::size_t>(m.shapes[i].link);
-      if (!same(place(m.shapes[i], p[l], 0.0), place(m.shapes[i], ref[l], 0.0))) moves[i] = true;
-    }
-  }
-  for (std::size_t i = 0; i < m.shapes.size(); ++i)
-    if (moves[i]) m.map_shapes.push_back(static_cast<int>(i));
-
   m.buildSnapshot(map);
-  if (m.config.backend == "fcl") {
-    m.buildOctree();
+  if (m.engine == MapEngine::FclReference) {
+    m.fcl = std::make_unique<FclMapReference>(m.grid, m.obstacle, m.map_shapes);
     m.obstacle.clear();
     m.obstacle.shrink_to_fit();
   } else {

@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "nbv/core/types.hpp"
+#include "nbv/robot/robot_model.hpp"
 
 namespace nbv::planning::geom {
 
@@ -43,6 +44,34 @@ inline void computeAabb(WorldShape& s) {
       break;
     }
   }
+}
+
+/// A link's shape placed in the world at link pose T_W_L, with its AABB. Pass the shape already
+/// padded (robot::CollisionShape::padded): the checker pads once at construction, not per state.
+inline WorldShape place(const robot::CollisionShape& s, const Isometry3& T_W_L) {
+  WorldShape w;
+  const Isometry3 T_W_S = T_W_L * s.T_L_S;
+  switch (s.type) {
+    case robot::CollisionShape::Type::Sphere:
+      w.type = WorldShape::Type::Sphere;
+      w.a = T_W_S.translation();
+      w.radius = s.radius_m;
+      break;
+    case robot::CollisionShape::Type::Capsule:
+      w.type = WorldShape::Type::Capsule;
+      w.a = T_W_S * Vec3(0, 0, -0.5 * s.length_m);
+      w.b = T_W_S * Vec3(0, 0, 0.5 * s.length_m);
+      w.radius = s.radius_m;
+      break;
+    case robot::CollisionShape::Type::Box:
+      w.type = WorldShape::Type::Box;
+      w.a = T_W_S.translation();
+      w.R = T_W_S.linear();
+      w.half = 0.5 * s.size_m;
+      break;
+  }
+  computeAabb(w);
+  return w;
 }
 
 /// Squared distance from a point to a closed AABB (0 inside).

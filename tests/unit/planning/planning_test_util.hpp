@@ -1,7 +1,7 @@
 #pragma once
 // Small deterministic worlds for the planning and judge tests: the UR10e model, maps built from
-// synthetic clouds, and the arm's padded shapes placed in the world (via the planner's own exact
-// primitive tests, which test_geometry proves against FCL).
+// synthetic clouds, and the arm's padded shapes placed in the world by the checker's own placement
+// (its exact primitive tests are proven against FCL in test_geometry).
 
 #include <vector>
 
@@ -81,38 +81,14 @@ inline scene::TriangleMesh boxMesh(const std::string& name, const Vec3& center, 
   return m;
 }
 
-/// The arm's shapes at q with padding, in the world (all links, static ones included).
+/// The arm's shapes at q with padding, in the world (all links, static ones included), placed
+/// and padded exactly as the checker does (geom::place, robot::CollisionShape::padded).
 inline std::vector<planning::geom::WorldShape> placedShapes(const robot::RobotModel& robot, const VectorX& q, double pad) {
-  using planning::geom::WorldShape;
   const std::vector<Isometry3> poses = robot.linkPoses(q);
-  std::vector<WorldShape> out;
-  for (const auto& cs : robot.collisionShapes()) {
-    std::size_t l = 0;
-    while (robot.linkNames()[l] != cs.link) ++l;
-    const Isometry3 T = poses[l] * cs.T_L_S;
-    WorldShape w;
-    switch (cs.type) {
-      case robot::CollisionShape::Type::Sphere:
-        w.type = WorldShape::Type::Sphere;
-        w.a = T.translation();
-        w.radius = cs.radius_m + pad;
-        break;
-      case robot::CollisionShape::Type::Capsule:
-        w.type = WorldShape::Type::Capsule;
-        w.a = T * Vec3(0, 0, -0.5 * cs.length_m);
-        w.b = T * Vec3(0, 0, 0.5 * cs.length_m);
-        w.radius = cs.radius_m + pad;
-        break;
-      case robot::CollisionShape::Type::Box:
-        w.type = WorldShape::Type::Box;
-        w.a = T.translation();
-        w.R = T.linear();
-        w.half = (0.5 * cs.size_m).array() + pad;
-        break;
-    }
-    planning::geom::computeAabb(w);
-    out.push_back(w);
-  }
+  std::vector<planning::geom::WorldShape> out;
+  for (std::size_t k = 0; k < robot.collisionShapes().size(); ++k)
+    out.push_back(planning::geom::place(robot.collisionShapes()[k].padded(pad),
+                                        poses[static_cast<std::size_t>(robot.shapeLinks()[k])]));
   return out;
 }
 

@@ -15,11 +15,12 @@ namespace nbv::judge {
 
 /// Checks arm states against the TRUE scene meshes (not the map) with FCL: one BVHModel<OBBRSS>
 /// per scene mesh vs the robot's collision shapes (sphere, capsule, box), padded by padding_m
-/// (radii + padding, box extents + 2 * padding; none by default). Meshes are surfaces: a shape
+/// (robot::CollisionShape::padded; none by default). Meshes are surfaces: a shape
 /// lying entirely inside a closed mesh without touching a triangle is not reported (a real arm
 /// cannot get there without crossing the surface, which every interpolated state is checked for).
-/// Shapes whose placed geometry does not depend on the joints (the base, a shoulder capsule
-/// coaxial with joint 1) are skipped, as in the planner's checker. Thread safety: const members may be called concurrently. The robot must outlive it.
+/// Only robot.movingShapes() are tested: shapes whose placed geometry does not depend on the joints
+/// (the base, a shoulder capsule coaxial with joint 1) are skipped, as in the planner's checker.
+/// Thread safety: const members may be called concurrently. The robot must outlive it.
 class CollisionJudge {
  public:
   CollisionJudge(const scene::Scene& scene, const robot::RobotModel& robot, double padding_m = 0.0);

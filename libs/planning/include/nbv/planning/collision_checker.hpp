@@ -1,9 +1,10 @@
 #pragma once
 // State validity for the planner: the arm's collision shapes against the occupancy map, plus
-// self-collision. Two backends give the same verdicts (proven in tests/unit/planning): "fast", our
-// exact primitive-vs-voxel test on a dense snapshot of the map, and "fcl", FCL's shape-vs-OcTree
-// collision. No FCL, OctoMap or OMPL type appears here (DESIGN.md example 8). Semantics are
-// documented in docs/PLANNING.md.
+// self-collision. The engine is "fast", our exact primitive-vs-voxel test on a dense snapshot of
+// the map. "fcl" (FCL's shape-vs-OcTree collision) is the independent reference it is proven equal
+// to (tests/unit/planning), chosen once at construction, never per state. The arm's geometry rules
+// (moving shapes, padding, self-collision pairs) are the robot's. No FCL, OctoMap or OMPL type
+// appears here (DESIGN.md example 8). Semantics are documented in docs/PLANNING.md.
 
 #include <memory>
 #include <optional>
@@ -27,7 +28,8 @@ struct CollisionConfig {
   /// everything outside the filter volume, are free (nothing is known there, and treating them as
   /// obstacles would wall the arm in).
   bool unknown_is_obstacle = true;
-  /// "fast" (our exact check on a dense snapshot of the map) or "fcl" (fcl::OcTree).
+  /// "fast" (our exact check on a dense snapshot of the map, the engine) or "fcl" (fcl::OcTree, the
+  /// reference for tests and benchmarks); resolved once when a checker is built.
   std::string backend = "fast";
   /// Padding of the shapes in the self-collision test. 0: the URDF shapes as they are (the robot's
   /// selfCollisionPairs() already excludes links that touch at rest).
@@ -47,16 +49,16 @@ struct CollisionInfo {
   Kind kind = Kind::Map;
   std::string link;                     ///< the colliding link (Limits: empty)
   std::string other_link;               ///< Self: the other link
-  std::optional<map::VoxelIndex> voxel; ///< Map, fast backend: the first obstacle voxel hit
+  std::optional<map::VoxelIndex> voxel; ///< Map, fast engine: the first obstacle voxel hit
   std::string describe() const;
 };
 
 /// Arm (and camera body, a collision shape on the tool link) vs the map's occupied voxels (and,
 /// optionally, the unknown voxels of the exploration volume), plus self-collision between the
-/// non-adjacent link pairs of robot.selfCollisionPairs(). Shapes whose placed geometry does not
-/// depend on the joints (the base; on the UR10e also the shoulder capsule, coaxial with joint 1)
-/// are left out of the map test: they occupy the same space in every state, and a base resting on
-/// an observed floor would otherwise invalidate every state.
+/// non-adjacent link pairs of robot.selfCollisionPairs(). Only robot.movingShapes() enter the map
+/// and mounting-plane tests: the others (the base; on the UR10e also the shoulder capsule, coaxial
+/// with joint 1) occupy the same space in every state. Shapes are padded by
+/// robot::CollisionShape::padded (padding_m for the map, self_padding_m for self-collision).
 ///
 /// The checker takes a snapshot of the map at construction; later integrate() calls are not seen.
 /// Thread safety: const members may be called concurrently. The robot model must outlive it.
@@ -75,7 +77,7 @@ class CollisionChecker {
   /// The first collision found (limits, mounting plane, then map link by link, then self),
   /// nullopt when valid.
   std::optional<CollisionInfo> firstCollision(const VectorX& q) const;
-  /// Only the map part (no limits, no mounting plane, no self-collision): for backend comparisons.
+  /// Only the map part (no limits, no mounting plane, no self-collision): for engine comparisons.
   bool mapCollides(const VectorX& q) const;
   /// Only the self-collision part.
   bool selfCollides(const VectorX& q) const;
