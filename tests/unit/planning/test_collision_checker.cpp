@@ -1,6 +1,9 @@
 // CollisionChecker: the fast backend gives FCL's verdicts on a realistic map, unknown/outside
 // semantics, padding, self-collision, config loading.
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <sstream>
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
@@ -248,6 +251,29 @@ TEST(CheckerSemantics, StaticBaseIgnored) {
   VectorX q(6);
   q << 0.0, -1.5708, 0.0, -1.5708, 0.0, 0.0;
   EXPECT_TRUE(checker.isValid(q)) << checker.firstCollision(q)->describe();
+}
+
+// The FCL reference's tree: map::writeOctreeBinary read back by OctoMap holds exactly the flagged
+// voxels, each at the key OctoMap's coordToKey gives its centre (the grid's index convention).
+TEST(MapOctree, BinaryStreamHoldsExactlyTheFlaggedVoxels) {
+  const map::VoxelGrid grid = map::VoxelGrid::covering(Aabb{Vec3(-0.3, 0.1, -0.2), Vec3(0.2, 0.5, 0.25)}, 0.04);
+  std::vector<std::uint8_t> flags(grid.count(), 0);
+  Rng rng(3);
+  for (auto& f : flags) f = rng.uniform() < 0.3;
+  std::stringstream bt;
+  map::writeOctreeBinary(bt, grid, flags);
+  octomap::OcTree tree(0.1);
+  ASSERT_TRUE(tree.readBinary(bt));
+  EXPECT_EQ(tree.getResolution(), grid.resolution_m);
+  for (std::size_t i = 0; i < grid.count(); ++i) {
+    const Vec3 c = grid.center(grid.fromLinear(i));
+    const octomap::OcTreeKey key = tree.coordToKey(c.x(), c.y(), c.z());
+    const octomap::point3d back = tree.keyToCoord(key);
+    EXPECT_NEAR((Vec3(back.x(), back.y(), back.z()) - c).norm(), 0.0, 1e-6);
+    const octomap::OcTreeNode* n = tree.search(key);
+    EXPECT_EQ(n != nullptr && tree.isNodeOccupied(n), flags[i] != 0) << i;
+  }
+  EXPECT_THROW(map::writeOctreeBinary(bt, grid, std::vector<std::uint8_t>(3, 1)), std::invalid_argument);
 }
 
 TEST(PlannerConfigYaml, LoadsAndRejects) {

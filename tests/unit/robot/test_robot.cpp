@@ -393,6 +393,41 @@ TEST(RobotModel, SelfCollisionRule) {
   EXPECT_TRUE(robot.selfCollides((VectorX(6) << 0, -1.0, 3.1, 0, 0, 0).finished()));
 }
 
+// The static-shape rule: on the UR10e the base and the shoulder (coaxial with joint 1) never move;
+// every other shape does, wherever the base is placed.
+TEST(RobotModel, MovingShapesLeaveOutBaseAndShoulder) {
+  for (const Isometry3& T_W_B : {Isometry3(Isometry3::Identity()),
+                                 Isometry3(Eigen::Translation3d(0.3, -0.2, 0.8) * Eigen::AngleAxisd(0.7, Vec3::UnitX()))}) {
+    const RobotModel robot = loadUr10e(T_W_B);
+    const auto& shapes = robot.collisionShapes();
+    ASSERT_EQ(robot.shapeLinks().size(), shapes.size());
+    std::vector<bool> moving(shapes.size(), false);
+    for (int k : robot.movingShapes()) moving[static_cast<std::size_t>(k)] = true;
+    for (std::size_t k = 0; k < shapes.size(); ++k) {
+      EXPECT_EQ(robot.linkNames()[static_cast<std::size_t>(robot.shapeLinks()[k])], shapes[k].link);
+      const bool fixed = shapes[k].link == "base_link" || shapes[k].link == "shoulder_link";
+      EXPECT_EQ(moving[k], !fixed) << shapes[k].link;
+    }
+    EXPECT_TRUE(std::is_sorted(robot.movingShapes().begin(), robot.movingShapes().end()));
+  }
+}
+
+TEST(CollisionShape, PaddedGrowsRadiiAndBoxExtents) {
+  CollisionShape c;
+  c.type = CollisionShape::Type::Capsule;
+  c.radius_m = 0.05;
+  c.length_m = 0.4;
+  const CollisionShape cp = c.padded(0.02);
+  EXPECT_DOUBLE_EQ(cp.radius_m, 0.07);
+  EXPECT_DOUBLE_EQ(cp.length_m, 0.4);
+  CollisionShape b;
+  b.type = CollisionShape::Type::Box;
+  b.size_m = Vec3(0.1, 0.2, 0.3);
+  const CollisionShape bp = b.padded(0.02);
+  EXPECT_TRUE(bp.size_m.isApprox(Vec3(0.14, 0.24, 0.34)));
+  EXPECT_EQ(bp.T_L_S.matrix(), b.T_L_S.matrix());
+}
+
 TEST(RobotModel, StartConfigurationLooksForwardDown) {
   const RobotModel robot = loadUr10e();
   const VectorX q = startJoints();
