@@ -24,7 +24,8 @@ void writeOctreeBinary(std::ostream& out, const VoxelGrid& grid, const std::vect
       throw std::invalid_argument("writeOctreeBinary: voxel centre outside OctoMap's key range");
     tree.setNodeValue(key, occupied_log_odds, true);
   }
-  tree.updateInnerOccupancy();
+  // No updateInnerOccupancy(): the stream holds the structure and the leaves only, and a reader
+  // derives inner nodes from their children.
   tree.prune();
   // The header prints the resolution with the stream's precision: all digits, so a reader gets
   // exactly this grid's voxel size back.
