@@ -11,7 +11,7 @@
 #include "nbv/core/error.hpp"
 #include "nbv/core/timer.hpp"
 #include "nbv/exploration/explorer.hpp"
-#include "nbv/io/run_config.hpp"
+#include "nbv/simulation/run_config.hpp"
 #include "nbv/io/run_writer.hpp"
 #include "nbv/judge/collision_judge.hpp"
 #include "nbv/robot/robot_model.hpp"
@@ -87,10 +87,10 @@ int runExplore(const ExploreOptions& o) {
   const std::string out_dir = o.out.empty() ? "runs/explore" : o.out;
   std::unique_ptr<io::RunWriter> writer;
   try {
-    io::RunConfig cfg = o.config.empty() ? io::parseRunConfig("", "defaults") : io::loadRunConfig(o.config);
+    simulation::RunConfig cfg = o.config.empty() ? simulation::parseRunConfig("", "defaults") : simulation::loadRunConfig(o.config);
     if (o.seed) cfg.exploration.seed = *o.seed;
     if (o.print_config) {
-      std::cout << io::toYaml(cfg);
+      std::cout << simulation::toYaml(cfg);
       return kOk;
     }
     const scene::Scene sc = scene::loadScene(o.scene);
@@ -119,7 +119,7 @@ int runExplore(const ExploreOptions& o) {
     simulation::SimulatedArm arm(robot, q0, &judge);
     simulation::SimulatedCamera camera(renderer, robot, arm, Rng(cfg.exploration.seed).fork(99).seed());
 
-    io::RunMetadata meta{sc.name, sc.file, cfg.exploration.seed, io::toJson(cfg), io::toYaml(cfg)};
+    io::RunMetadata meta{sc.name, sc.file, cfg.exploration.seed, simulation::toJson(cfg), simulation::toYaml(cfg)};
     io::RunJudges judges;
     judges.collisions = [&arm] { return static_cast<int>(arm.collisions().size()); };
     if (oracle) {

@@ -1,4 +1,4 @@
 nbv_add_module(simulation
-  SOURCES src/simulated_robot.cpp src/coverage_oracle.cpp
-  PUBLIC_DEPS nbv::exploration nbv::views nbv::sensor_sim nbv::judge nbv::robot nbv::map
+  SOURCES src/simulated_robot.cpp src/coverage_oracle.cpp src/run_config.cpp
+  PUBLIC_DEPS nbv::exploration nbv::io nbv::views nbv::sensor_sim nbv::judge nbv::robot nbv::map
   PRIVATE_DEPS spdlog::spdlog)

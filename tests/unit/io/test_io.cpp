@@ -8,31 +8,31 @@
 #include <sstream>
 
 #include "nbv/core/error.hpp"
-#include "nbv/io/run_config.hpp"
+#include "nbv/simulation/run_config.hpp"
 #include "nbv/io/run_writer.hpp"
 #include "nbv/map/occupancy_map.hpp"
 
 using namespace nbv;
 
 TEST(RunConfig, DefaultFileSaysExactlyTheStructDefaults) {
-  const io::RunConfig from_file = io::loadRunConfig(std::string(NBV_SOURCE_DIR) + "/configs/default.yaml");
-  const io::RunConfig defaults = io::parseRunConfig("", "empty");
-  EXPECT_EQ(io::toJson(from_file).dump(1), io::toJson(defaults).dump(1));
+  const simulation::RunConfig from_file = simulation::loadRunConfig(std::string(NBV_SOURCE_DIR) + "/configs/default.yaml");
+  const simulation::RunConfig defaults = simulation::parseRunConfig("", "empty");
+  EXPECT_EQ(simulation::toJson(from_file).dump(1), simulation::toJson(defaults).dump(1));
 }
 
 TEST(RunConfig, EffectiveYamlReadsBackToTheSameConfig) {
-  io::RunConfig c = io::parseRunConfig("seed: 9\nmap: {resolution_m: 0.02}\nsampling: {n_candidates: 20}\n", "x.yaml");
+  simulation::RunConfig c = simulation::parseRunConfig("seed: 9\nmap: {resolution_m: 0.02}\nsampling: {n_candidates: 20}\n", "x.yaml");
   EXPECT_EQ(c.exploration.seed, 9u);
   EXPECT_EQ(c.exploration.map.resolution_m, 0.02);
   EXPECT_EQ(c.exploration.sampling.n_candidates, 20);
-  const io::RunConfig back = io::parseRunConfig(io::toYaml(c), "effective.yaml");
-  EXPECT_EQ(io::toJson(back).dump(), io::toJson(c).dump());
+  const simulation::RunConfig back = simulation::parseRunConfig(simulation::toYaml(c), "effective.yaml");
+  EXPECT_EQ(simulation::toJson(back).dump(), simulation::toJson(c).dump());
 }
 
 TEST(RunConfig, ErrorsNameFileAndKey) {
   auto expectError = [](const std::string& yaml, const std::string& needle) {
     try {
-      io::parseRunConfig(yaml, "run.yaml");
+      simulation::parseRunConfig(yaml, "run.yaml");
       ADD_FAILURE() << "no error for " << yaml;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();

@@ -1,4 +1,4 @@
-#include "nbv/io/run_config.hpp"
+#include "nbv/io/engine_config.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,13 +9,14 @@ using nlohmann::json;
 
 namespace {
 
-const std::vector<std::string> kSections = {"seed",    "map",  "camera", "sampling", "evaluation", "scoring",
-                                            "planning", "stop", "sensing", "learning", "noise", "oracle"};
+const std::vector<std::string> kSections = {"seed",     "map",  "camera",  "sampling", "evaluation",
+                                            "scoring",  "planning", "stop", "sensing", "learning"};
 
-RunConfig parse(const YamlReader& r) {
-  r.rejectUnknownKeys(kSections);
-  RunConfig c;
-  auto& e = c.exploration;
+exploration::ExplorationConfig parse(const YamlReader& r, const std::vector<std::string>& front_end_sections) {
+  std::vector<std::string> allowed = kSections;
+  allowed.insert(allowed.end(), front_end_sections.begin(), front_end_sections.end());
+  r.rejectUnknownKeys(allowed);
+  exploration::ExplorationConfig e;
   e.seed = r.get<std::uint64_t>("seed", e.seed);
   if (auto s = r.optionalChild("map")) e.map = map::loadMapConfig(*s);
   if (auto s = r.optionalChild("camera")) e.camera = sensor::loadIntrinsics(*s);
@@ -26,15 +27,7 @@ RunConfig parse(const YamlReader& r) {
   if (auto s = r.optionalChild("stop")) e.stop = exploration::loadStopConfig(*s);
   if (auto s = r.optionalChild("sensing")) e.sensing = exploration::loadSensingConfig(*s);
   if (auto s = r.optionalChild("learning")) e.learning = scoring::loadVisibilityLearningConfig(*s);
-  if (auto s = r.optionalChild("noise")) c.noise = sensor_sim::loadDepthNoise(*s);
-  if (auto s = r.optionalChild("oracle")) {
-    // `enabled` belongs to the run, the rest to the oracle itself.
-    c.oracle_enabled = s->get("enabled", c.oracle_enabled);
-    YAML::Node rest = YAML::Clone(s->node());
-    rest.remove("enabled");
-    c.oracle = simulation::loadOracleConfig(YamlReader(rest, s->file(), s->path()));
-  }
-  return c;
+  return e;
 }
 
 json vec3(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
@@ -73,14 +66,18 @@ void emit(YAML::Emitter& out, const json& j) {
 
 }  // namespace
 
-RunConfig loadRunConfig(const std::string& file) { return parse(YamlReader::fromFile(file)); }
+const std::vector<std::string>& engineSections() { return kSections; }
 
-RunConfig parseRunConfig(const std::string& yaml_text, const std::string& name) {
-  return parse(YamlReader::fromString(yaml_text, name));
+exploration::ExplorationConfig readExplorationConfig(const YamlReader& top,
+                                                     const std::vector<std::string>& front_end_sections) {
+  return parse(top, front_end_sections);
 }
 
-json toJson(const RunConfig& c) {
-  const auto& e = c.exploration;
+exploration::ExplorationConfig loadExplorationConfig(const std::string& file) {
+  return parse(YamlReader::fromFile(file), {});
+}
+
+json toJson(const exploration::ExplorationConfig& e) {
   const auto& m = e.map;
   const auto& cam = e.camera;
   const auto& s = e.sampling;
@@ -146,18 +143,13 @@ json toJson(const RunConfig& c) {
                   {"sense_while_moving", e.sensing.sense_while_moving}};
   j["learning"] = {{"enabled", e.learning.enabled}, {"miss_discount", e.learning.miss_discount},
                    {"miss_cone_deg", e.learning.miss_cone_deg}};
-  j["noise"] = {{"enabled", c.noise.enabled}, {"a_m", c.noise.a_m}, {"b_per_m", c.noise.b_per_m}, {"c_m", c.noise.c_m}};
-  j["oracle"] = {{"enabled", c.oracle_enabled},
-                 {"n_poses", c.oracle.n_poses},
-                 {"max_attempts", c.oracle.max_attempts},
-                 {"min_reach_m", c.oracle.min_reach_m},
-                 {"front_hemisphere", c.oracle.front_hemisphere},
-                 {"seed", c.oracle.seed}};
   return j;
 }
 
-std::string toYaml(const RunConfig& c) {
-  json j = toJson(c);
+std::string toYaml(const exploration::ExplorationConfig& c) { return toYaml(toJson(c), kSections); }
+
+std::string toYaml(const json& config, const std::vector<std::string>& section_order) {
+  json j = config;
   // Keys whose "none" means "derive it" are left out rather than written as null, so the file
   // reads back through the same loaders.
   for (auto& [section, body] : j.items()) {
@@ -169,7 +161,7 @@ std::string toYaml(const RunConfig& c) {
   }
   YAML::Emitter out;
   out << YAML::BeginMap;
-  for (const auto& key : kSections) {
+  for (const auto& key : section_order) {
     if (!j.contains(key)) continue;
     out << YAML::Key << key << YAML::Value;
     emit(out, j[key]);

@@ -1,7 +1,6 @@
 #pragma once
-// One YAML file holds every parameter of a run (configs/default.yaml lists them all with their
-// defaults). Top-level sections: seed, map, camera, sampling, evaluation, scoring, planning, stop,
-// sensing, and for the simulator noise and oracle. Unknown keys anywhere are errors naming the key.
+// The simulator's run config: the engine's sections (nbv/io/engine_config.hpp) plus the
+// simulated camera's noise (`noise:`) and the coverage oracle (`oracle:`), in one file.
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -10,14 +9,14 @@
 #include "nbv/sensor_sim/depth_renderer.hpp"
 #include "nbv/simulation/coverage_oracle.hpp"
 
-namespace nbv::io {
+namespace nbv::simulation {
 
 /// Everything `nbv explore` needs besides the scene.
 struct RunConfig {
   exploration::ExplorationConfig exploration;
   sensor_sim::DepthNoise noise;          ///< simulated camera noise (section `noise:`)
   bool oracle_enabled = true;            ///< compute observable_known_fraction (section `oracle:`)
-  simulation::OracleConfig oracle;
+  OracleConfig oracle;
 };
 
 /// Parses a run config file; sections left out keep their defaults.
@@ -29,4 +28,4 @@ RunConfig parseRunConfig(const std::string& yaml_text, const std::string& name);
 nlohmann::json toJson(const RunConfig& config);
 std::string toYaml(const RunConfig& config);
 
-}  // namespace nbv::io
+}  // namespace nbv::simulation
