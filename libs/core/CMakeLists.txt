@@ -1,7 +1,8 @@
 nbv_add_module(core
-  SOURCES src/types.cpp src/error.cpp src/rng.cpp src/parallel.cpp src/yaml.cpp src/ply.cpp
+  SOURCES src/types.cpp src/error.cpp src/rng.cpp src/parallel.cpp src/yaml.cpp src/config.cpp src/ply.cpp
           src/data_path.cpp
-  PUBLIC_DEPS Eigen3::Eigen yaml-cpp Threads::Threads)
+  PUBLIC_DEPS Eigen3::Eigen Threads::Threads
+  PRIVATE_DEPS yaml-cpp)
 target_compile_definitions(nbv_core PRIVATE
   NBV_SOURCE_DATA_DIR="${NBV_SOURCE_DATA_DIR}"
   NBV_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/share/nbv")

@@ -5,7 +5,7 @@ find_package(octomap REQUIRED)
 find_package(fcl REQUIRED)
 
 nbv_add_module(planning
-  SOURCES src/camera_line.cpp src/collision_checker.cpp src/motion_planner.cpp
+  SOURCES src/camera_line.cpp src/collision_checker.cpp src/motion_planner.cpp src/config.cpp
   PUBLIC_DEPS nbv::map nbv::robot
   PRIVATE_DEPS fcl ${OMPL_LIBRARIES} ${OCTOMAP_LIBRARIES} spdlog::spdlog)
 target_include_directories(nbv_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})

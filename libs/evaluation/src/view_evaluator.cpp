@@ -372,18 +372,6 @@ bool occludedOnSegment(const map::OccupancyMap& map, const Vec3& origin_W, const
   return occluded;
 }
 
-EvaluationConfig loadEvaluationConfig(const YamlReader& r) {
-  EvaluationConfig c;
-  r.rejectUnknownKeys({"type", "pixel_stride", "threads"});
-  c.type = r.get<std::string>("type", c.type);
-  if (c.type != "voxel_sorting" && c.type != "per_pixel")
-    r.fail("type", "unknown evaluator '" + c.type + "' (voxel_sorting, per_pixel)");
-  c.pixel_stride = r.get<int>("pixel_stride", c.pixel_stride);
-  if (c.pixel_stride < 1) r.fail("pixel_stride", "must be >= 1, got " + std::to_string(c.pixel_stride));
-  c.threads = r.get<unsigned>("threads", c.threads);
-  return c;
-}
-
 std::unique_ptr<ViewEvaluator> makeEvaluator(const EvaluationConfig& config, const sensor::CameraIntrinsics& camera) {
   if (config.type == "voxel_sorting") return std::make_unique<VoxelSortingEvaluator>(camera);
   if (config.type == "per_pixel") return std::make_unique<PerPixelEvaluator>(camera, config.pixel_stride);

@@ -337,9 +337,17 @@ struct Explorer::Impl {
   }
 };
 
+namespace {
+/// A config built in code is checked like one read from a file (same messages, "config: stop: ...").
+ExplorationConfig validated(ExplorationConfig c) {
+  c.validate("config");
+  return c;
+}
+}  // namespace
+
 Explorer::Explorer(ExplorationConfig config, const robot::RobotModel& robot, const Aabb& exploration_volume,
                    CameraInterface& camera, ArmInterface& arm)
-    : impl_(std::make_unique<Impl>(std::move(config), robot, exploration_volume, camera, arm)) {}
+    : impl_(std::make_unique<Impl>(validated(std::move(config)), robot, exploration_volume, camera, arm)) {}
 
 Explorer::~Explorer() = default;
 

@@ -39,56 +39,11 @@ std::string num(double v) {
   s << v;
   return s.str();
 }
-void requireProbability(const std::string& where, const std::string& key, double v) {
-  if (!std::isfinite(v) || v <= 0.0 || v >= 1.0)
-    throw InputError(where, key, "must be a probability in (0, 1), got " + num(v));
-}
 }  // namespace
 
-void MapConfig::validate(const std::string& where) const {
-  if (backend != "fast" && backend != "octomap")
-    throw InputError(where, "backend", "must be 'fast' or 'octomap', got '" + backend + "'");
-  if (!std::isfinite(resolution_m) || resolution_m < 0.001 || resolution_m > 10.0)
-    throw InputError(where, "resolution_m", "must be in [0.001, 10] m, got " + num(resolution_m));
-  if (!std::isfinite(filter_scale) || filter_scale < 1.0 || filter_scale > 10.0)
-    throw InputError(where, "filter_scale", "must be in [1, 10], got " + num(filter_scale));
-  requireProbability(where, "prob_hit", prob_hit);
-  requireProbability(where, "prob_miss", prob_miss);
-  requireProbability(where, "clamp_min", clamp_min);
-  requireProbability(where, "clamp_max", clamp_max);
-  requireProbability(where, "occupancy_threshold", occupancy_threshold);
-  if (prob_hit <= 0.5) throw InputError(where, "prob_hit", "must be > 0.5, got " + num(prob_hit));
-  if (prob_miss >= 0.5) throw InputError(where, "prob_miss", "must be < 0.5, got " + num(prob_miss));
-  if (clamp_min >= clamp_max)
-    throw InputError(where, "clamp_min", "must be below clamp_max (" + num(clamp_max) + "), got " + num(clamp_min));
-  if (occupancy_threshold < clamp_min || occupancy_threshold > clamp_max)
-    throw InputError(where, "occupancy_threshold",
-                     "must lie within [clamp_min, clamp_max], got " + num(occupancy_threshold));
-  if (max_range_m && (!std::isfinite(*max_range_m) || *max_range_m <= 0.0))
-    throw InputError(where, "max_range_m", "must be > 0 when set, got " + num(*max_range_m));
-  if (!std::isfinite(absurd_range_m) || absurd_range_m <= 0.0)
-    throw InputError(where, "absurd_range_m", "must be > 0, got " + num(absurd_range_m));
-  if (threads > 256) throw InputError(where, "threads", "must be at most 256, got " + num(threads));
-}
+void MapConfig::validate(const std::string& where) const { config::validate(*this, where); }
 
-MapConfig loadMapConfig(const YamlReader& r) {
-  r.rejectUnknownKeys({"backend", "resolution_m", "filter_scale", "prob_hit", "prob_miss", "clamp_min",
-                       "clamp_max", "occupancy_threshold", "max_range_m", "absurd_range_m", "threads"});
-  MapConfig c;
-  c.backend = r.get("backend", c.backend);
-  c.resolution_m = r.get("resolution_m", c.resolution_m);
-  c.filter_scale = r.get("filter_scale", c.filter_scale);
-  c.prob_hit = r.get("prob_hit", c.prob_hit);
-  c.prob_miss = r.get("prob_miss", c.prob_miss);
-  c.clamp_min = r.get("clamp_min", c.clamp_min);
-  c.clamp_max = r.get("clamp_max", c.clamp_max);
-  c.occupancy_threshold = r.get("occupancy_threshold", c.occupancy_threshold);
-  if (r.has("max_range_m")) c.max_range_m = r.require<double>("max_range_m");
-  c.absurd_range_m = r.get("absurd_range_m", c.absurd_range_m);
-  c.threads = r.get("threads", c.threads);
-  c.validate(r.file() + (r.path().empty() ? "" : ": " + r.path()));
-  return c;
-}
+MapConfig loadMapConfig(const YamlReader& r) { return config::load<MapConfig>(r); }
 
 OccupancyMap::OccupancyMap(const MapConfig& config, const Aabb& exploration_volume)
     : config_(config), exploration_volume_(exploration_volume) {

@@ -8,15 +8,6 @@
 
 namespace nbv::planning {
 
-void CameraLineConfig::validate(const std::string& where) const {
-  auto positive = [&](const char* key, double v) {
-    if (!(v > 0) || !std::isfinite(v)) throw InputError(where, key, "must be > 0, got " + std::to_string(v));
-  };
-  positive("camera_line_step_m", step_m);
-  positive("camera_line_step_rad", step_rad);
-  positive("camera_line_max_joint_step_rad", max_joint_step_rad);
-}
-
 namespace {
 
 /// Camera position at t in [0, 1] between a and b. Straight: the segment. Around the base: in

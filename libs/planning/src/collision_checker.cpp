@@ -18,15 +18,6 @@ namespace nbv::planning {
 
 using geom::WorldShape;
 
-void CollisionConfig::validate(const std::string& where) const {
-  if (!(padding_m >= 0) || !std::isfinite(padding_m))
-    throw InputError(where, "padding_m", "must be finite and >= 0, got " + std::to_string(padding_m));
-  if (!(self_padding_m >= 0) || !std::isfinite(self_padding_m))
-    throw InputError(where, "self_padding_m", "must be finite and >= 0, got " + std::to_string(self_padding_m));
-  if (backend != "fast" && backend != "fcl")
-    throw InputError(where, "backend", "must be \"fast\" or \"fcl\", got \"" + backend + "\"");
-}
-
 std::string CollisionInfo::describe() const {
   std::ostringstream s;
   switch (kind) {

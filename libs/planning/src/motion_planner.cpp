@@ -35,61 +35,6 @@ namespace nbv::planning {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-void PlannerConfig::validate(const std::string& where) const {
-  auto bad = [&](const std::string& key, double v, const std::string& what) {
-    std::ostringstream s;
-    s << what << ", got " << v;
-    throw InputError(where, key, s.str());
-  };
-  if (!(time_limit_s > 0) || !std::isfinite(time_limit_s)) bad("time_limit_s", time_limit_s, "must be > 0");
-  if (!(range_rad >= 0) || !std::isfinite(range_rad)) bad("range_rad", range_rad, "must be >= 0 (0 = OMPL default)");
-  if (!(validity_resolution > 0 && validity_resolution <= 1))
-    bad("validity_resolution", validity_resolution, "must be in (0, 1]");
-  if (!(interpolation_step_rad > 0) || !std::isfinite(interpolation_step_rad))
-    bad("interpolation_step_rad", interpolation_step_rad, "must be > 0");
-  if (planner != "rrt_connect" && planner != "rrt_star" && planner != "bit_star")
-    throw InputError(where, "planner",
-                     "must be \"rrt_connect\", \"rrt_star\" or \"bit_star\", got \"" + planner + "\"");
-  if (shortcut_rounds_max < 0) bad("shortcut_rounds_max", shortcut_rounds_max, "must be >= 0 (0 = one simplifyMax)");
-  if (!(shortcut_tolerance >= 0 && shortcut_tolerance < 1))
-    bad("shortcut_tolerance", shortcut_tolerance, "must be in [0, 1)");
-  if (!(shortcut_time_limit_s > 0) || !std::isfinite(shortcut_time_limit_s))
-    bad("shortcut_time_limit_s", shortcut_time_limit_s, "must be > 0");
-  camera_line.validate(where);
-  collision.validate(where);
-}
-
-PlannerConfig loadPlannerConfig(const YamlReader& r) {
-  r.rejectUnknownKeys({"time_limit_s", "range_rad", "validity_resolution", "interpolation_step_rad", "simplify",
-                       "planner", "try_direct", "shortcut_rounds_max", "shortcut_tolerance", "shortcut_time_limit_s",
-                       "camera_line", "camera_line_step_m", "camera_line_step_rad", "camera_line_max_joint_step_rad",
-                       "camera_line_around_base",
-                       "padding_m", "unknown_is_obstacle", "backend", "self_padding_m", "mounting_plane"});
-  PlannerConfig c;
-  c.time_limit_s = r.get("time_limit_s", c.time_limit_s);
-  c.range_rad = r.get("range_rad", c.range_rad);
-  c.validity_resolution = r.get("validity_resolution", c.validity_resolution);
-  c.interpolation_step_rad = r.get("interpolation_step_rad", c.interpolation_step_rad);
-  c.simplify = r.get("simplify", c.simplify);
-  c.planner = r.get("planner", c.planner);
-  c.try_direct = r.get("try_direct", c.try_direct);
-  c.shortcut_rounds_max = r.get("shortcut_rounds_max", c.shortcut_rounds_max);
-  c.shortcut_tolerance = r.get("shortcut_tolerance", c.shortcut_tolerance);
-  c.shortcut_time_limit_s = r.get("shortcut_time_limit_s", c.shortcut_time_limit_s);
-  c.camera_line.enabled = r.get("camera_line", c.camera_line.enabled);
-  c.camera_line.step_m = r.get("camera_line_step_m", c.camera_line.step_m);
-  c.camera_line.step_rad = r.get("camera_line_step_rad", c.camera_line.step_rad);
-  c.camera_line.max_joint_step_rad = r.get("camera_line_max_joint_step_rad", c.camera_line.max_joint_step_rad);
-  c.camera_line.around_base = r.get("camera_line_around_base", c.camera_line.around_base);
-  c.collision.padding_m = r.get("padding_m", c.collision.padding_m);
-  c.collision.unknown_is_obstacle = r.get("unknown_is_obstacle", c.collision.unknown_is_obstacle);
-  c.collision.backend = r.get("backend", c.collision.backend);
-  c.collision.self_padding_m = r.get("self_padding_m", c.collision.self_padding_m);
-  c.collision.mounting_plane = r.get("mounting_plane", c.collision.mounting_plane);
-  c.validate(r.file() + ": " + (r.path().empty() ? std::string("planning") : r.path()));
-  return c;
-}
-
 const char* toString(PlanStatus s) {
   switch (s) {
     case PlanStatus::Success: return "success";

@@ -106,18 +106,14 @@ TriangleMesh readPrimitive(const YamlReader& r) {
     m = detail::makeOpenBox(size, wall, bottom);
   } else if (type == "open_prism") {
     r.rejectUnknownKeys(withPose({"base_m", "height_m", "wall_thickness_m", "bottom_thickness_m"}));
-    const YAML::Node base = r.node()["base_m"];
-    if (!base || !base.IsSequence() || base.size() < 3)
-      r.fail("base_m", "expected a list of at least 3 [x, y] points");
+    const std::vector<std::vector<double>> base = r.has("base_m") && r.isSequence("base_m")
+                                                      ? r.requireDoubleRows("base_m")
+                                                      : std::vector<std::vector<double>>{};
+    if (base.size() < 3) r.fail("base_m", "expected a list of at least 3 [x, y] points");
     std::vector<Eigen::Vector2d> poly;
     for (std::size_t i = 0; i < base.size(); ++i) {
-      const std::string field = "base_m[" + std::to_string(i) + "]";
-      if (!base[i].IsSequence() || base[i].size() != 2) r.fail(field, "expected [x, y]");
-      double x = 0, y = 0;
-      if (!YAML::convert<double>::decode(base[i][0], x) || !YAML::convert<double>::decode(base[i][1], y) ||
-          !std::isfinite(x) || !std::isfinite(y))
-        r.fail(field, "expected two finite numbers");
-      poly.emplace_back(x, y);
+      if (base[i].size() != 2) r.fail("base_m[" + std::to_string(i) + "]", "expected [x, y]");
+      poly.emplace_back(base[i][0], base[i][1]);
     }
     // Accept either winding; the mesh builder wants counter-clockwise.
     double area2 = 0;
@@ -150,7 +146,7 @@ TriangleMesh readMesh(const YamlReader& r, const fs::path& scene_dir) {
   TriangleMesh m = detail::readMeshFile(path.lexically_normal().string(), r.file(), r.keyPath("file"));
   Vec3 scale = Vec3::Ones();
   if (r.has("scale")) {
-    if (r.node()["scale"].IsSequence()) {
+    if (r.isSequence("scale")) {
       scale = r.requireVec3("scale");
     } else {
       scale = Vec3::Constant(r.require<double>("scale"));

@@ -49,17 +49,8 @@ double travelDiscount(double distance_m, double travel_cost_per_m) {
   return travel_cost_per_m > 0 ? std::exp(-travel_cost_per_m * distance_m) : 1.0;
 }
 
-ScoringConfig loadScoringConfig(const YamlReader& r) {
-  r.rejectUnknownKeys({"type", "w", "travel_cost_per_m"});
-  ScoringConfig c;
-  c.type = r.get<std::string>("type", c.type);
-  if (c.type != "eq2" && c.type != "volume") r.fail("type", "unknown scoring type '" + c.type + "' (eq2, volume)");
-  c.w = r.get<double>("w", c.w);
-  if (!(c.w >= 0.0 && c.w <= 1.0)) r.fail("w", "must be in [0, 1], got " + std::to_string(c.w));
-  c.travel_cost_per_m = r.get<double>("travel_cost_per_m", c.travel_cost_per_m);
-  if (!(c.travel_cost_per_m >= 0.0) || !std::isfinite(c.travel_cost_per_m))
-    r.fail("travel_cost_per_m", "must be a finite number >= 0, got " + std::to_string(c.travel_cost_per_m));
-  return c;
-}
+void ScoringConfig::validate(const std::string& where) const { config::validate(*this, where); }
+
+ScoringConfig loadScoringConfig(const YamlReader& r) { return config::load<ScoringConfig>(r); }
 
 }  // namespace nbv::scoring

@@ -6,24 +6,10 @@
 
 namespace nbv::scoring {
 
-void VisibilityLearningConfig::validate(const std::string& where) const {
-  if (!(miss_discount >= 0.0 && miss_discount < 1.0))
-    throw InputError(where, "miss_discount", "must be in [0, 1), got " + std::to_string(miss_discount));
-  if (!(miss_cone_deg > 0.0 && miss_cone_deg <= 180.0))
-    throw InputError(where, "miss_cone_deg", "must be in (0, 180], got " + std::to_string(miss_cone_deg));
-}
+void VisibilityLearningConfig::validate(const std::string& where) const { config::validate(*this, where); }
 
 VisibilityLearningConfig loadVisibilityLearningConfig(const YamlReader& r) {
-  r.rejectUnknownKeys({"enabled", "miss_discount", "miss_cone_deg"});
-  VisibilityLearningConfig c;
-  c.enabled = r.get("enabled", c.enabled);
-  c.miss_discount = r.get("miss_discount", c.miss_discount);
-  if (!(c.miss_discount >= 0.0 && c.miss_discount < 1.0))
-    r.fail("miss_discount", "must be in [0, 1), got " + std::to_string(c.miss_discount));
-  c.miss_cone_deg = r.get("miss_cone_deg", c.miss_cone_deg);
-  if (!(c.miss_cone_deg > 0.0 && c.miss_cone_deg <= 180.0))
-    r.fail("miss_cone_deg", "must be in (0, 180], got " + std::to_string(c.miss_cone_deg));
-  return c;
+  return config::load<VisibilityLearningConfig>(r);
 }
 
 VisibilityWeights::VisibilityWeights(const map::VoxelGrid& exploration_grid, VisibilityLearningConfig config)

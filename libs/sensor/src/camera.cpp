@@ -44,22 +44,13 @@ std::optional<Eigen::Vector2d> CameraIntrinsics::project(const Vec3& p_C) const 
 double CameraIntrinsics::hfovRad() const { return std::atan(cx / fx) + std::atan((width - cx) / fx); }
 double CameraIntrinsics::vfovRad() const { return std::atan(cy / fy) + std::atan((height - cy) / fy); }
 
-void CameraIntrinsics::validate(const std::string& where) const {
-  auto bad = [&](const std::string& field, const std::string& msg) { throw InputError(where, field, msg); };
-  if (width <= 0) bad("width", "must be > 0, got " + std::to_string(width));
-  if (height <= 0) bad("height", "must be > 0, got " + std::to_string(height));
-  if (!(fx > 0) || !std::isfinite(fx)) bad("fx", "must be > 0, got " + num(fx));
-  if (!(fy > 0) || !std::isfinite(fy)) bad("fy", "must be > 0, got " + num(fy));
-  if (!std::isfinite(cx)) bad("cx", "must be finite, got " + num(cx));
-  if (!std::isfinite(cy)) bad("cy", "must be finite, got " + num(cy));
-  if (!(min_range_m > 0) || !std::isfinite(min_range_m)) bad("min_range_m", "must be > 0, got " + num(min_range_m));
-  if (!(max_range_m > min_range_m) || !std::isfinite(max_range_m))
-    bad("max_range_m", "must be finite and > min_range_m (" + num(min_range_m) + "), got " + num(max_range_m));
-}
+void CameraIntrinsics::validate(const std::string& where) const { config::validate(*this, where); }
 
 CameraIntrinsics loadIntrinsics(const YamlReader& r) {
-  r.rejectUnknownKeys({"width", "height", "fx", "fy", "cx", "cy", "hfov_deg", "vfov_deg", "min_range_m",
-                       "max_range_m"});
+  // The declared fields, or the field of view in place of the focal lengths.
+  std::vector<std::string> keys = config::keysOf(CameraIntrinsics{});
+  keys.insert(keys.end(), {"hfov_deg", "vfov_deg"});
+  r.rejectUnknownKeys(keys);
   const CameraIntrinsics d = CameraIntrinsics::defaults();
   const int w = r.get<int>("width", d.width);
   const int h = r.get<int>("height", d.height);
@@ -87,7 +78,7 @@ CameraIntrinsics loadIntrinsics(const YamlReader& r) {
     if (!(vfov > 0 && vfov < 180)) r.fail("vfov_deg", "must be in (0, 180), got " + num(vfov));
     c = CameraIntrinsics::fromFov(w, h, hfov, vfov, min_r, max_r);
   }
-  c.validate(r.file() + (r.path().empty() ? "" : ": " + r.path()));
+  c.validate(r.where());
   return c;
 }
 

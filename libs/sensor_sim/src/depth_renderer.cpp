@@ -8,17 +8,9 @@
 
 namespace nbv::sensor_sim {
 
-DepthNoise loadDepthNoise(const YamlReader& r) {
-  r.rejectUnknownKeys({"enabled", "a_m", "b_per_m", "c_m"});
-  DepthNoise n;
-  n.enabled = r.get<bool>("enabled", n.enabled);
-  n.a_m = r.get<double>("a_m", n.a_m);
-  n.b_per_m = r.get<double>("b_per_m", n.b_per_m);
-  n.c_m = r.get<double>("c_m", n.c_m);
-  if (n.a_m < 0) r.fail("a_m", "must be >= 0, got " + std::to_string(n.a_m));
-  if (n.b_per_m < 0) r.fail("b_per_m", "must be >= 0, got " + std::to_string(n.b_per_m));
-  return n;
-}
+void DepthNoise::validate(const std::string& where) const { config::validate(*this, where); }
+
+DepthNoise loadDepthNoise(const YamlReader& r) { return config::load<DepthNoise>(r); }
 
 std::size_t DepthImage::validCount() const {
   return static_cast<std::size_t>(std::count_if(depth_m.begin(), depth_m.end(), [](float d) { return d > 0; }));
@@ -28,6 +20,7 @@ DepthRenderer::DepthRenderer(const scene::RayCaster& caster, sensor::CameraIntri
                              DepthNoise noise, unsigned threads)
     : caster_(caster), intr_(std::move(intrinsics)), noise_(noise), threads_(threads) {
   intr_.validate("camera");
+  noise_.validate("noise");
   const std::size_t n = static_cast<std::size_t>(intr_.width) * intr_.height;
   unit_rays_C_.resize(n);
   ray_z_.resize(n);

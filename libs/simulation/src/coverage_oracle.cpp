@@ -11,26 +11,16 @@
 
 namespace nbv::simulation {
 
-OracleConfig loadOracleConfig(const YamlReader& r) {
-  r.rejectUnknownKeys({"n_poses", "max_attempts", "min_reach_m", "front_hemisphere", "seed"});
-  OracleConfig c;
-  c.n_poses = r.get("n_poses", c.n_poses);
-  c.max_attempts = r.get("max_attempts", c.max_attempts);
-  c.min_reach_m = r.get("min_reach_m", c.min_reach_m);
-  c.front_hemisphere = r.get("front_hemisphere", c.front_hemisphere);
-  c.seed = r.get("seed", c.seed);
-  if (c.n_poses < 1) r.fail("n_poses", "must be at least 1");
-  if (c.max_attempts < c.n_poses) r.fail("max_attempts", "must be at least n_poses");
-  if (c.min_reach_m < 0) r.fail("min_reach_m", "must not be negative");
-  return c;
-}
+void OracleConfig::validate(const std::string& where) const { config::validate(*this, where); }
 
+OracleConfig loadOracleConfig(const YamlReader& r) { return config::load<OracleConfig>(r); }
 
 CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const robot::RobotModel& robot,
                                        const judge::CollisionJudge& judge,
                                        const sensor::CameraIntrinsics& camera,
                                        const map::MapConfig& map_config, const Aabb& volume,
                                        const OracleConfig& cfg) {
+  cfg.validate("oracle");
   map::MapConfig mc = map_config;
   mc.backend = "fast";
   auto truth = map::makeOccupancyMap(mc, volume);

@@ -7,39 +7,9 @@
 
 namespace nbv::views {
 
-void SamplingConfig::validate(const std::string& where) const {
-  auto bad = [&](const std::string& key, const std::string& msg) { throw InputError(where, key, msg); };
-  if (n_candidates < 1) bad("n_candidates", "must be >= 1, got " + std::to_string(n_candidates));
-  if (max_attempts_per_candidate < 1)
-    bad("max_attempts_per_candidate", "must be >= 1, got " + std::to_string(max_attempts_per_candidate));
-  if (!(min_reach_m >= 0)) bad("min_reach_m", "must be >= 0, got " + std::to_string(min_reach_m));
-  if (max_reach_m && !(*max_reach_m > min_reach_m))
-    bad("max_reach_m", "must exceed min_reach_m, got " + std::to_string(*max_reach_m));
-  if (front_direction_W && !(front_direction_W->norm() > 1e-9)) bad("front_direction_W", "must not be zero");
-  if (min_distance_to_target_m && !(*min_distance_to_target_m >= 0))
-    bad("min_distance_to_target_m", "must be >= 0");
-  if (ik_max_restarts < 0) bad("ik_max_restarts", "must be >= 0");
-}
+void SamplingConfig::validate(const std::string& where) const { config::validate(*this, where); }
 
-SamplingConfig loadSamplingConfig(const YamlReader& r) {
-  r.rejectUnknownKeys({"n_candidates", "max_attempts_per_candidate", "front_hemisphere", "front_direction_W",
-                       "shoulder_offset_B", "min_reach_m", "max_reach_m", "min_height_m",
-                       "min_distance_to_target_m", "ik_max_restarts", "threads"});
-  SamplingConfig c;
-  c.n_candidates = r.get<int>("n_candidates", c.n_candidates);
-  c.max_attempts_per_candidate = r.get<int>("max_attempts_per_candidate", c.max_attempts_per_candidate);
-  c.front_hemisphere = r.get<bool>("front_hemisphere", c.front_hemisphere);
-  if (r.has("front_direction_W")) c.front_direction_W = r.requireVec3("front_direction_W");
-  c.shoulder_offset_B = r.getVec3("shoulder_offset_B", c.shoulder_offset_B);
-  c.min_reach_m = r.get<double>("min_reach_m", c.min_reach_m);
-  if (r.has("max_reach_m")) c.max_reach_m = r.require<double>("max_reach_m");
-  c.min_height_m = r.get<double>("min_height_m", c.min_height_m);
-  if (r.has("min_distance_to_target_m")) c.min_distance_to_target_m = r.require<double>("min_distance_to_target_m");
-  c.ik_max_restarts = r.get<int>("ik_max_restarts", c.ik_max_restarts);
-  c.threads = r.get<unsigned>("threads", c.threads);
-  c.validate(r.file() + (r.path().empty() ? "" : ": " + r.path()));
-  return c;
-}
+SamplingConfig loadSamplingConfig(const YamlReader& r) { return config::load<SamplingConfig>(r); }
 
 int posesPerCluster(int n_poses, std::size_t n_clusters) {
   if (n_clusters == 0) return 0;

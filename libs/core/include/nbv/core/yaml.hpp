@@ -6,10 +6,13 @@
 //   cfg.resolution_m = r.get("resolution_m", cfg.resolution_m);   // optional, default kept
 //   auto sub = r.child("camera");                                  // nested map, path "camera"
 //   r.rejectUnknownKeys({"resolution_m", "camera"});
-// Every numeric value read through get/require is checked to be finite.
+// Every numeric value read through get/require is checked to be finite. A key given twice in one
+// map, and a key given with no value (`resolution_m:` or `~`), are errors when the file is parsed:
+// a forgotten number never becomes the default. Config structs are read through their
+// declaration (nbv/core/config.hpp) rather than key by key. yaml-cpp stays inside yaml.cpp.
 
-#include <yaml-cpp/yaml.h>
-
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,8 +25,6 @@ namespace nbv {
 /// A YAML map node that knows which file and key path it came from, for error messages.
 class YamlReader {
  public:
-  YamlReader(YAML::Node node, std::string file, std::string path);
-
   /// Parses a file; throws InputError naming it when it is missing or not valid YAML.
   static YamlReader fromFile(const std::string& file);
   /// Parses a string (tests, embedded defaults); `name` stands in for the file in messages.
@@ -44,6 +45,8 @@ class YamlReader {
   std::optional<YamlReader> optionalChild(const std::string& key) const;
   /// Elements of a sequence at key, each as a reader with path "key[i]"; empty when absent.
   std::vector<YamlReader> sequence(const std::string& key) const;
+  /// True when the value at key is a list (for keys that take a number or a list).
+  bool isSequence(const std::string& key) const;
 
   /// Vec3 from a 3-element sequence [x, y, z].
   Vec3 requireVec3(const std::string& key) const;
@@ -52,7 +55,11 @@ class YamlReader {
   }
   /// A numeric sequence of any length.
   std::vector<double> requireDoubles(const std::string& key) const;
+  /// A list of numeric lists ([[x, y], ...]); errors name the row as "key[i]".
+  std::vector<std::vector<double>> requireDoubleRows(const std::string& key) const;
 
+  /// The keys of this map, in file order.
+  std::vector<std::string> keys() const;
   /// InputError naming the first key not in `allowed`.
   void rejectUnknownKeys(const std::vector<std::string>& allowed) const;
 
@@ -62,10 +69,13 @@ class YamlReader {
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
   std::string keyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  const YAML::Node& node() const { return node_; }
+  /// "<file>: <path>" (or the file alone at the top level): the `where` of a section's errors.
+  std::string where() const { return path_.empty() ? file_ : file_ + ": " + path_; }
 
  private:
-  YAML::Node node_;
+  struct Node;  ///< the yaml-cpp node (yaml.cpp)
+  YamlReader(std::shared_ptr<const Node> node, std::string file, std::string path);
+  std::shared_ptr<const Node> node_;
   std::string file_;
   std::string path_;
 };

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "nbv/core/types.hpp"
-#include "nbv/core/yaml.hpp"
+#include "nbv/core/config.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/sensor/camera.hpp"
 
@@ -84,7 +84,22 @@ struct EvaluationConfig {
   std::string type = "voxel_sorting";  ///< "voxel_sorting" (Algorithm 1) or "per_pixel"
   int pixel_stride = 1;                ///< per_pixel only: one ray every `pixel_stride` pixels per axis
   unsigned threads = 0;                ///< evaluateAll threads, 0 = all cores
+
+  /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
+  void validate(const std::string& where) const;
 };
+
+/// The `evaluation:` section, one line per field (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, EvaluationConfig& c) {
+  using config::Check;
+  v("type", c.type, "voxel_sorting (Algorithm 1) or per_pixel (one ray per pixel, the reference)",
+    Check::oneOf({"voxel_sorting", "per_pixel"}));
+  v("pixel_stride", c.pixel_stride, "per_pixel only: one ray every this many pixels per axis", Check::atLeast(1));
+  v("threads", c.threads, "evaluateAll threads, 0 = all cores");
+}
+/// Errors in a file name the key path ("evaluation.type").
+constexpr config::ErrorStyle errorStyle(const EvaluationConfig*) { return config::ErrorStyle::KeyPath; }
 
 /// Reads an `evaluation:` section; unknown keys and bad values are InputErrors.
 EvaluationConfig loadEvaluationConfig(const YamlReader& section);

@@ -35,7 +35,29 @@ struct StopConfig {
   /// the default): a view predicted to reveal less than the threshold is not worth the motion, so
   /// the loop stops without moving there.
   bool visit_final_view = false;
+
+  /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
+  void validate(const std::string& where) const;
 };
+
+/// The `stop:` section, one line per field (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, StopConfig& c) {
+  using config::Check;
+  v("score_threshold", c.score_threshold, "stop after a best view whose Eq. 2 score is below this (paper: 0.1%)",
+    Check::range(0, 1));
+  v("max_iterations", c.max_iterations, "iterations at most", Check::atLeast(1));
+  v("max_plan_attempts", c.max_plan_attempts, "candidates tried in score order when planning fails (paper Fig. 1)",
+    Check::atLeast(1));
+  v("stall_iterations", c.stall_iterations,
+    "stop (no_progress) when this many iterations together revealed less than stall_fraction; 0 disables",
+    Check::atLeast(0));
+  v("stall_fraction", c.stall_fraction, "fraction of the exploration volume, see stall_iterations",
+    Check::range(0, 1));
+  v("visit_final_view", c.visit_final_view, "still visit the best view under the threshold (paper 3.6)");
+}
+/// Errors in a file name the key path ("stop.max_iterations").
+constexpr config::ErrorStyle errorStyle(const StopConfig*) { return config::ErrorStyle::KeyPath; }
 
 /// Sensing while the arm moves (paper 4.1): a frame whenever the camera has moved this far or
 /// turned this much since the last frame, and always at the goal.
@@ -43,7 +65,21 @@ struct SensingConfig {
   double step_distance_m = 0.10;
   double step_angle_deg = 10.0;
   bool sense_while_moving = true;
+
+  /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
+  void validate(const std::string& where) const;
 };
+
+/// The `sensing:` section, one line per field (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, SensingConfig& c) {
+  using config::Check;
+  v("step_distance_m", c.step_distance_m, "a frame every this many metres of camera travel", Check::above(0));
+  v("step_angle_deg", c.step_angle_deg, "...or this many degrees of camera rotation", Check::above(0));
+  v("sense_while_moving", c.sense_while_moving, "integrate frames along the path, not only at the goal (paper 4.1)");
+}
+/// Errors in a file name the key path ("sensing.step_distance_m").
+constexpr config::ErrorStyle errorStyle(const SensingConfig*) { return config::ErrorStyle::KeyPath; }
 
 /// The whole loop's configuration.
 struct ExplorationConfig {
@@ -57,7 +93,26 @@ struct ExplorationConfig {
   StopConfig stop;
   SensingConfig sensing;
   scoring::VisibilityLearningConfig learning;
+
+  /// Every section's validation; errors read "<where>: <section>: <key>: ...".
+  void validate(const std::string& where) const;
 };
+
+/// The engine's top level of a run config file: the seed, then one section per component, in
+/// file order (nbv/io/engine_config.hpp reads and writes it).
+template <class V>
+void declare(V& v, ExplorationConfig& c) {
+  v("seed", c.seed, "seed of every random draw of the run (sampling, planning, sensor noise)");
+  v.section("map", c.map);
+  v.section("camera", c.camera, sensor::loadIntrinsics);  // also accepts the fov form
+  v.section("sampling", c.sampling);
+  v.section("evaluation", c.evaluation);
+  v.section("scoring", c.scoring);
+  v.section("planning", c.planning);
+  v.section("stop", c.stop);
+  v.section("sensing", c.sensing);
+  v.section("learning", c.learning);
+}
 
 /// Reads the `stop:` and `sensing:` sections (InputError naming the key on bad values).
 StopConfig loadStopConfig(const YamlReader& section);

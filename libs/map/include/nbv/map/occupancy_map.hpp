@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "nbv/core/point_cloud.hpp"
-#include "nbv/core/yaml.hpp"
+#include "nbv/core/config.hpp"
 #include "nbv/map/voxel_grid.hpp"
 
 namespace nbv::map {
@@ -35,8 +35,37 @@ struct MapConfig {
   double absurd_range_m = 100.0;
   unsigned threads = 0;            ///< fast backend integration threads (0 = all cores)
 
+  /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
   void validate(const std::string& where) const;
 };
+
+/// The `map:` section, one line per field (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, MapConfig& c) {
+  using config::Check;
+  const Check probability = Check::range(0, 1, true, true);
+  v("backend", c.backend, "fast (dense grid) or octomap (octomap::OcTree reference)",
+    Check::oneOf({"fast", "octomap"}));
+  v("resolution_m", c.resolution_m, "voxel side, m (paper Table 1)", Check::range(0.001, 10));
+  v("filter_scale", c.filter_scale, "filter volume side / exploration volume side (paper Fig. 3)",
+    Check::range(1, 10));
+  v("prob_hit", c.prob_hit, "hit probability (OctoMap's default)", probability);
+  v("prob_miss", c.prob_miss, "miss probability", probability);
+  v("clamp_min", c.clamp_min, "lower clamping probability", probability);
+  v("clamp_max", c.clamp_max, "upper clamping probability", probability);
+  v("occupancy_threshold", c.occupancy_threshold, "occupied above this probability", probability);
+  v("max_range_m", c.max_range_m, "rays longer than this are cut (free only); none = no limit",
+    Check::above(0).finite());
+  v("absurd_range_m", c.absurd_range_m, "points farther than this from the sensor are dropped as invalid",
+    Check::above(0).finite());
+  v("threads", c.threads, "integration threads, 0 = all cores", Check::atMost(256));
+  v.rule("prob_hit", c.prob_hit > 0.5, "must be > 0.5, got " + config::num(c.prob_hit));
+  v.rule("prob_miss", c.prob_miss < 0.5, "must be < 0.5, got " + config::num(c.prob_miss));
+  v.rule("clamp_min", c.clamp_min < c.clamp_max,
+         "must be below clamp_max (" + config::num(c.clamp_max) + "), got " + config::num(c.clamp_min));
+  v.rule("occupancy_threshold", c.occupancy_threshold >= c.clamp_min && c.occupancy_threshold <= c.clamp_max,
+         "must lie within [clamp_min, clamp_max], got " + config::num(c.occupancy_threshold));
+}
 
 /// Reads a `map:` section; unknown keys and bad values are InputErrors naming the key.
 MapConfig loadMapConfig(const YamlReader& section);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "nbv/core/config.hpp"
 #include "nbv/core/types.hpp"
 #include "nbv/planning/collision_checker.hpp"
 #include "nbv/robot/robot_model.hpp"
@@ -34,6 +35,19 @@ struct CameraLineConfig {
 
   void validate(const std::string& where) const;
 };
+
+/// The camera line's keys, flat in the `planning:` section (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, CameraLineConfig& c) {
+  using config::Check;
+  v("camera_line", c.enabled, "try the straight camera line before joint-space planning");
+  v("camera_line_step_m", c.step_m, "line poses every this many metres of camera travel", Check::above(0).finite());
+  v("camera_line_step_rad", c.step_rad, "...and every this many radians of camera rotation", Check::above(0).finite());
+  v("camera_line_max_joint_step_rad", c.max_joint_step_rad,
+    "largest joint change between two line poses (more: an IK branch jump, the line is given up)",
+    Check::above(0).finite());
+  v("camera_line_around_base", c.around_base, "when the straight line fails, try the curve around the base axis");
+}
 
 /// The dense joint path that moves the camera along the straight line from cameraPose(start)
 /// to cameraPose(goal) (else, with around_base, along the curve around the base axis), with no joint moving more than interpolation_step_rad between two states

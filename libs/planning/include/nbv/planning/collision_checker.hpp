@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "nbv/core/types.hpp"
-#include "nbv/core/yaml.hpp"
+#include "nbv/core/config.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/robot/robot_model.hpp"
 
@@ -40,6 +40,19 @@ struct CollisionConfig {
 
   void validate(const std::string& where) const;
 };
+
+/// The collision keys, flat in the `planning:` section (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, CollisionConfig& c) {
+  using config::Check;
+  v("padding_m", c.padding_m, "safety padding of every link shape for the map check, m", Check::atLeast(0).finite());
+  v("unknown_is_obstacle", c.unknown_is_obstacle, "unknown voxels of the exploration volume are obstacles");
+  v("backend", c.backend, "fast (exact check on a dense map snapshot) or fcl (fcl::OcTree)",
+    Check::oneOf({"fast", "fcl"}));
+  v("self_padding_m", c.self_padding_m, "padding of the shapes in the self-collision test, m",
+    Check::atLeast(0).finite());
+  v("mounting_plane", c.mounting_plane, "no moving link may go below the plane the robot is mounted on");
+}
 
 /// What made a state invalid (for diagnostics and plan messages).
 struct CollisionInfo {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "nbv/core/types.hpp"
-#include "nbv/core/yaml.hpp"
+#include "nbv/core/config.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/planning/camera_line.hpp"
 #include "nbv/planning/collision_checker.hpp"
@@ -60,6 +60,30 @@ struct PlannerConfig {
 
   void validate(const std::string& where) const;
 };
+
+/// The `planning:` section: the planner's keys, then the camera line's and the collision
+/// checker's, flat in the same section (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, PlannerConfig& c) {
+  using config::Check;
+  v("time_limit_s", c.time_limit_s, "wall-clock limit of the sampling planner per plan, s", Check::above(0).finite());
+  v("range_rad", c.range_rad, "planner range (L2 in joint space); 0 = OMPL default", Check::atLeast(0).finite());
+  v("validity_resolution", c.validity_resolution, "motion-check resolution, fraction of the joint space's extent",
+    Check::range(0, 1, true, false));
+  v("interpolation_step_rad", c.interpolation_step_rad, "largest joint step between two checked path states",
+    Check::above(0).finite());
+  v("simplify", c.simplify, "shorten the planner's path");
+  v("planner", c.planner, "rrt_connect (reproducible), rrt_star or bit_star (run for all of time_limit_s)",
+    Check::oneOf({"rrt_connect", "rrt_star", "bit_star"}));
+  v("try_direct", c.try_direct, "try the straight joint-space segment before the planner");
+  v("shortcut_rounds_max", c.shortcut_rounds_max, "shortcutting rounds; 0 = one simplifyMax", Check::atLeast(0));
+  v("shortcut_tolerance", c.shortcut_tolerance, "a round shortening the path by less than this fraction ends it",
+    Check::range(0, 1, false, true));
+  v("shortcut_time_limit_s", c.shortcut_time_limit_s, "safety net on the shortcutting's wall-clock time, s",
+    Check::above(0).finite());
+  declare(v, c.camera_line);
+  declare(v, c.collision);
+}
 
 /// Reads a `planning:` section; unknown keys and bad values are InputErrors naming the key.
 PlannerConfig loadPlannerConfig(const YamlReader& section);

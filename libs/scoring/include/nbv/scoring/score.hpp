@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "nbv/core/yaml.hpp"
+#include "nbv/core/config.hpp"
 #include "nbv/evaluation/view_evaluator.hpp"
 #include "nbv/map/clusters.hpp"
 
@@ -21,7 +21,24 @@ struct ScoringConfig {
   /// gain x exp(-lambda x distance), with Table 1's distance). 0 ranks by score alone, as the
   /// paper does. The stop rule always uses the score, never the discounted utility.
   double travel_cost_per_m = 0.0;
+
+  /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
+  void validate(const std::string& where) const;
 };
+
+/// The `scoring:` section, one line per field (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, ScoringConfig& c) {
+  using config::Check;
+  v("type", c.type, "eq2 (paper Eq. 2) or volume (expected unknown volume, every voxel weighted 1)",
+    Check::oneOf({"eq2", "volume"}));
+  v("w", c.w, "weight of posterior voxels in Eq. 2", Check::range(0, 1));
+  v("travel_cost_per_m", c.travel_cost_per_m,
+    "rank by score x exp(-this x distance to the candidate); 0 = by score alone (paper)",
+    Check::atLeast(0).finite());
+}
+/// Errors in a file name the key path ("scoring.w").
+constexpr config::ErrorStyle errorStyle(const ScoringConfig*) { return config::ErrorStyle::KeyPath; }
 
 /// exp(-travel_cost_per_m x distance_m): the factor a candidate's score is ranked with.
 double travelDiscount(double distance_m, double travel_cost_per_m);

@@ -18,7 +18,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "nbv/core/yaml.hpp"
+#include "nbv/core/config.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/scoring/score.hpp"
 
@@ -36,6 +36,18 @@ struct VisibilityLearningConfig {
 
   void validate(const std::string& where) const;
 };
+
+/// The `learning:` section, one line per field (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, VisibilityLearningConfig& c) {
+  using config::Check;
+  v("enabled", c.enabled, "learn from visited views where the prediction missed");
+  v("miss_discount", c.miss_discount, "weight factor per miss", Check::range(0, 1, false, true));
+  v("miss_cone_deg", c.miss_cone_deg, "half-angle of the cone of directions a miss discounts, degrees",
+    Check::range(0, 180, true, false));
+}
+/// Errors in a file name the key path ("learning.miss_discount").
+constexpr config::ErrorStyle errorStyle(const VisibilityLearningConfig*) { return config::ErrorStyle::KeyPath; }
 
 /// Reads a `learning:` section; unknown keys and bad values are InputErrors naming the key.
 VisibilityLearningConfig loadVisibilityLearningConfig(const YamlReader& section);

@@ -3,10 +3,11 @@
 // (REP-103: z forward, x right, y down). Range limits are on depth (z in C), as a structured-light
 // sensor reports it.
 
+#include <cmath>
 #include <optional>
 
 #include "nbv/core/types.hpp"
-#include "nbv/core/yaml.hpp"
+#include "nbv/core/config.hpp"
 
 namespace nbv::sensor {
 
@@ -35,6 +36,23 @@ struct CameraIntrinsics {
   /// Throws InputError naming the field when a value is unusable (non-positive size, fx, range...).
   void validate(const std::string& where) const;
 };
+
+/// The intrinsics as the file states them (the `camera:` section). The reader also accepts
+/// hfov_deg/vfov_deg in place of fx/fy/cx/cy (loadIntrinsics); the dump writes the focal lengths.
+template <class V>
+void declare(V& v, CameraIntrinsics& c) {
+  using config::Check;
+  v("width", c.width, "image width, pixels", Check::above(0));
+  v("height", c.height, "image height, pixels", Check::above(0));
+  v("fx", c.fx, "focal length x, pixels", Check::above(0).finite());
+  v("fy", c.fy, "focal length y, pixels", Check::above(0).finite());
+  v("cx", c.cx, "principal point x, pixels (default: image centre)", Check().finite());
+  v("cy", c.cy, "principal point y, pixels (default: image centre)", Check().finite());
+  v("min_range_m", c.min_range_m, "nearest valid depth, m (also Algorithm 1's near plane)", Check::above(0).finite());
+  v("max_range_m", c.max_range_m, "farthest valid depth, m");
+  v.rule("max_range_m", c.max_range_m > c.min_range_m && std::isfinite(c.max_range_m),
+         "must be finite and > min_range_m (" + config::num(c.min_range_m) + "), got " + config::num(c.max_range_m));
+}
 
 /// Reads a `camera:` section: width, height, then either fx/fy/cx/cy or hfov_deg/vfov_deg,
 /// min_range_m, max_range_m. Unknown keys are errors.

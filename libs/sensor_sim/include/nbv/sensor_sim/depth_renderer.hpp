@@ -7,7 +7,7 @@
 
 #include "nbv/core/point_cloud.hpp"
 #include "nbv/core/rng.hpp"
-#include "nbv/core/yaml.hpp"
+#include "nbv/core/config.hpp"
 #include "nbv/scene/ray_caster.hpp"
 #include "nbv/sensor/camera.hpp"
 
@@ -20,7 +20,22 @@ struct DepthNoise {
   double b_per_m = 0.0019;
   double c_m = 0.4;
   double sigma(double z_m) const { return a_m + b_per_m * (z_m - c_m) * (z_m - c_m); }
+
+  /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
+  void validate(const std::string& where) const;
 };
+
+/// The `noise:` section, one line per field (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, DepthNoise& c) {
+  using config::Check;
+  v("enabled", c.enabled, "simulate the Kinect's axial depth noise");
+  v("a_m", c.a_m, "sigma(z) = a_m + b_per_m (z - c_m)^2, m", Check::atLeast(0));
+  v("b_per_m", c.b_per_m, "see a_m, 1/m", Check::atLeast(0));
+  v("c_m", c.c_m, "see a_m, m");
+}
+/// Errors in a file name the key path ("noise.a_m").
+constexpr config::ErrorStyle errorStyle(const DepthNoise*) { return config::ErrorStyle::KeyPath; }
 
 /// Reads a `noise:` section (enabled, a_m, b_per_m, c_m).
 DepthNoise loadDepthNoise(const YamlReader& section);

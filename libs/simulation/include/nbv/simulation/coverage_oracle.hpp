@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "nbv/core/config.hpp"
 #include "nbv/judge/collision_judge.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/robot/robot_model.hpp"
@@ -22,7 +23,24 @@ struct OracleConfig {
   double min_reach_m = 0.3;          ///< camera distance from the shoulder, lower bound
   bool front_hemisphere = true;      ///< same restriction as the view sampler
   std::uint64_t seed = 12345;        ///< fixed: the oracle is the same for every run seed
+
+  /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
+  void validate(const std::string& where) const;
 };
+
+/// The oracle's keys of the `oracle:` section (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, OracleConfig& c) {
+  using config::Check;
+  v("n_poses", c.n_poses, "reachable, collision-free camera poses to sense from", Check::atLeast(1));
+  v("max_attempts", c.max_attempts, "sampling budget");
+  v("min_reach_m", c.min_reach_m, "camera distance from the shoulder, lower bound", Check::atLeast(0));
+  v("front_hemisphere", c.front_hemisphere, "same restriction as the view sampler");
+  v("seed", c.seed, "fixed: the oracle is the same for every run seed");
+  v.rule("max_attempts", c.max_attempts >= c.n_poses, "must be at least n_poses (" + std::to_string(c.n_poses) + ")");
+}
+/// Errors in a file name the key path ("oracle.n_poses").
+constexpr config::ErrorStyle errorStyle(const OracleConfig*) { return config::ErrorStyle::KeyPath; }
 
 OracleConfig loadOracleConfig(const YamlReader& section);
 

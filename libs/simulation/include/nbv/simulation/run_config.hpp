@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "nbv/core/config.hpp"
 #include "nbv/exploration/config.hpp"
 #include "nbv/sensor_sim/depth_renderer.hpp"
 #include "nbv/simulation/coverage_oracle.hpp"
@@ -18,6 +19,28 @@ struct RunConfig {
   bool oracle_enabled = true;            ///< compute observable_known_fraction (section `oracle:`)
   OracleConfig oracle;
 };
+
+/// The `oracle:` section: whether the run uses the oracle, then the oracle's own keys. Refers to
+/// a RunConfig's fields (the section spans two of them).
+struct OracleSection {
+  bool& enabled;
+  OracleConfig& config;
+};
+template <class V>
+void declare(V& v, OracleSection& s) {
+  v("enabled", s.enabled, "compute observable_known_fraction (ground truth; off: faster)");
+  declare(v, s.config);
+}
+constexpr config::ErrorStyle errorStyle(const OracleSection*) { return config::ErrorStyle::KeyPath; }
+
+/// The whole file: the engine's top level, then the simulator's sections.
+template <class V>
+void declare(V& v, RunConfig& c) {
+  declare(v, c.exploration);
+  v.section("noise", c.noise);
+  OracleSection oracle{c.oracle_enabled, c.oracle};
+  v.section("oracle", oracle);
+}
 
 /// Parses a run config file; sections left out keep their defaults.
 RunConfig loadRunConfig(const std::string& file);

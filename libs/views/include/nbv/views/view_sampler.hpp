@@ -9,7 +9,7 @@
 
 #include "nbv/core/rng.hpp"
 #include "nbv/core/types.hpp"
-#include "nbv/core/yaml.hpp"
+#include "nbv/core/config.hpp"
 #include "nbv/map/clusters.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/robot/robot_model.hpp"
@@ -36,6 +36,28 @@ struct SamplingConfig {
 
   void validate(const std::string& where) const;
 };
+
+/// The `sampling:` section (paper 3.3), one line per field (nbv/core/config.hpp).
+template <class V>
+void declare(V& v, SamplingConfig& c) {
+  using config::Check;
+  v("n_candidates", c.n_candidates, "N of Eq. 1: candidate views per iteration", Check::atLeast(1));
+  v("max_attempts_per_candidate", c.max_attempts_per_candidate, "a cluster with quota q gets q x this attempts",
+    Check::atLeast(1));
+  v("front_hemisphere", c.front_hemisphere, "keep views in front of the arm (paper 3.3)");
+  v("front_direction_W", c.front_direction_W,
+    "front direction; none = horizontal, shoulder to the volume's centre", Check::nonZero());
+  v("shoulder_offset_B", c.shoulder_offset_B, "reach-shell centre in the base frame, m");
+  v("min_reach_m", c.min_reach_m, "camera distance from the shoulder, lower bound", Check::atLeast(0));
+  v("max_reach_m", c.max_reach_m, "camera distance from the shoulder, upper bound; none = the robot's reach");
+  v("min_height_m", c.min_height_m, "world z the camera must stay above (floor, table)");
+  v("min_distance_to_target_m", c.min_distance_to_target_m,
+    "camera to cluster centroid, lower bound; none = the camera's min range", Check::atLeast(0));
+  v("ik_max_restarts", c.ik_max_restarts, "random IK restarts after the seeded attempt", Check::atLeast(0));
+  v("threads", c.threads, "0 = all cores; results do not depend on it");
+  v.rule("max_reach_m", !c.max_reach_m || *c.max_reach_m > c.min_reach_m,
+         "must exceed min_reach_m, got " + config::num(c.max_reach_m.value_or(0)));
+}
 
 /// Reads a `sampling:` section; unknown keys and bad values are InputErrors naming the key.
 SamplingConfig loadSamplingConfig(const YamlReader& section);

@@ -1,0 +1,104 @@
+#include "nbv/core/config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace nbv::config {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+Check Check::above(double lo) {
+  Check c;
+  c.kind_ = Kind::Range;
+  c.lo_ = lo;
+  c.has_lo_ = c.lo_open_ = true;
+  return c;
+}
+
+Check Check::atLeast(double lo) {
+  Check c = above(lo);
+  c.lo_open_ = false;
+  return c;
+}
+
+Check Check::atMost(double hi) {
+  Check c;
+  c.kind_ = Kind::Range;
+  c.hi_ = hi;
+  c.has_hi_ = true;
+  return c;
+}
+
+Check Check::range(double lo, double hi, bool lo_open, bool hi_open) {
+  Check c;
+  c.kind_ = Kind::Range;
+  c.lo_ = lo;
+  c.hi_ = hi;
+  c.has_lo_ = c.has_hi_ = true;
+  c.lo_open_ = lo_open;
+  c.hi_open_ = hi_open;
+  return c;
+}
+
+Check Check::oneOf(std::vector<std::string> allowed) {
+  Check c;
+  c.kind_ = Kind::OneOf;
+  c.allowed_ = std::move(allowed);
+  return c;
+}
+
+Check Check::nonZero() {
+  Check c;
+  c.kind_ = Kind::NonZero;
+  return c;
+}
+
+Check Check::finite() const {
+  Check c = *this;
+  c.finite_ = true;
+  return c;
+}
+
+std::string Check::operator()(double v) const {
+  if (kind_ != Kind::Range && !finite_) return {};
+  const bool lo_ok = !has_lo_ || (lo_open_ ? v > lo_ : v >= lo_);
+  const bool hi_ok = !has_hi_ || (hi_open_ ? v < hi_ : v <= hi_);
+  const bool finite_ok = !finite_ || std::isfinite(v);
+  if (lo_ok && hi_ok && finite_ok) return {};
+  std::string rule;
+  if (has_lo_ && has_hi_)
+    rule = "must be in " + std::string(lo_open_ ? "(" : "[") + num(lo_) + ", " + num(hi_) + (hi_open_ ? ")" : "]");
+  else if (has_lo_)
+    rule = std::string("must be ") + (lo_open_ ? "> " : ">= ") + num(lo_);
+  else if (has_hi_)
+    rule = "must be at most " + num(hi_);
+  if (finite_) rule = rule.empty() ? "must be finite" : rule + " and finite";
+  return rule + ", got " + num(v);
+}
+
+std::string Check::operator()(const std::string& v) const {
+  if (kind_ != Kind::OneOf) return {};
+  std::string list;
+  for (const auto& a : allowed_) {
+    if (a == v) return {};
+    list += (list.empty() ? "" : ", ") + a;
+  }
+  return "must be one of " + list + ", got '" + v + "'";
+}
+
+std::string Check::operator()(const Vec3& v) const {
+  if (kind_ == Kind::NonZero && !(v.norm() > 1e-9)) return "must not be zero";
+  if (kind_ == Kind::Range) {
+    for (int i = 0; i < 3; ++i) {
+      const std::string m = (*this)(v[i]);
+      if (!m.empty()) return "element " + std::to_string(i) + " " + m;
+    }
+  }
+  return {};
+}
+
+}  // namespace nbv::config
