@@ -9,12 +9,12 @@
 #include "commands.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/core/timer.hpp"
-#include "nbv/core/yaml.hpp"
 #include "nbv/evaluation/view_evaluator.hpp"
 #include "nbv/map/clusters.hpp"
 #include "nbv/robot/robot_model.hpp"
 #include "nbv/scene/scene.hpp"
 #include "nbv/scoring/score.hpp"
+#include "nbv/simulation/run_config.hpp"
 
 namespace nbv::cli {
 namespace {
@@ -28,8 +28,9 @@ struct EvaluateOptions {
   bool json = false;
 };
 
-/// The sections of a run config this command uses (map, camera, evaluation, scoring); the other
-/// sections belong to `nbv explore` and are left to it.
+/// The sections of a run config this command uses (map, camera, evaluation, scoring). The file
+/// is read whole by the same loader as `nbv explore`, so a misspelt or empty key anywhere in it is
+/// the same error here.
 struct EvalSettings {
   map::MapConfig map;
   sensor::CameraIntrinsics camera = sensor::CameraIntrinsics::defaults();
@@ -40,11 +41,11 @@ struct EvalSettings {
 EvalSettings loadSettings(const std::string& file) {
   EvalSettings s;
   if (file.empty()) return s;
-  const YamlReader r = YamlReader::fromFile(file);
-  if (auto c = r.optionalChild("map")) s.map = map::loadMapConfig(*c);
-  if (auto c = r.optionalChild("camera")) s.camera = sensor::loadIntrinsics(*c);
-  if (auto c = r.optionalChild("evaluation")) s.evaluation = evaluation::loadEvaluationConfig(*c);
-  if (auto c = r.optionalChild("scoring")) s.scoring = scoring::loadScoringConfig(*c);
+  const exploration::ExplorationConfig e = simulation::loadRunConfig(file).exploration;
+  s.map = e.map;
+  s.camera = e.camera;
+  s.evaluation = e.evaluation;
+  s.scoring = e.scoring;
   return s;
 }
 

@@ -271,3 +271,26 @@ TEST(ExploreBadInput, BadValueAndMissingSceneAreExitTwo) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("/nonexistent/scene.yaml"), std::string::npos) << r.output;
 }
+
+// Issue 12: `nbv evaluate` reads its config through the same loader as explore, so a misspelt
+// top-level key or an empty value is exit 2 naming the key (it used to read four sections on its
+// own and ignore the rest). The config is read before the map, so no map is needed here.
+TEST(EvaluateBadInput, ConfigIsReadLikeExplore) {
+  const fs::path dir = freshDir("evalcfg");
+  fs::create_directories(dir);
+  const fs::path cfg = dir / "bad.yaml";
+  const std::string args = "evaluate --scene " + kSrc + "/tests/data/scene_small.yaml --map " +
+                           (dir / "none.bt").string() + " --pose 0 0 1 1 0 0 0 --config " + cfg.string();
+  std::ofstream(cfg) << "mapp:\n  resolution_m: 0.02\n";
+  Result r = run(args);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("mapp: unknown key"), std::string::npos) << r.output;
+  std::ofstream(cfg) << "map:\n  resolution_m:\n";
+  r = run(args);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("map.resolution_m: no value given"), std::string::npos) << r.output;
+  std::ofstream(cfg) << "noise: {a_m: 0}\noracle: {enabled: false}\n";  // explore's sections are fine
+  r = run(args);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("none.bt"), std::string::npos) << r.output;
+}

@@ -1,9 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
 #include <set>
 
+#include "nbv/core/config.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
 #include "nbv/core/point_cloud.hpp"
@@ -83,4 +88,128 @@ TEST(Ply, RoundTrip) {
   EXPECT_EQ(back[1], pts[1]);
   std::remove(path.c_str());
   EXPECT_THROW(readPlyPoints(path), InputError);
+}
+
+namespace {
+
+/// The error text of `f`, or "" when it does not throw InputError.
+template <typename F>
+std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// Issue 12: a key with no value used to read as absent, i.e. silently as the default.
+TEST(Yaml, EmptyAndNullValuesAreErrorsNamingFileAndKey) {
+  for (const std::string text : {"map:\n  resolution_m:\n", "map:\n  resolution_m: ~\n", "map: {resolution_m: null}\n"}) {
+    const std::string e = errorOf([&] { YamlReader::fromString(text, "run.yaml"); });
+    EXPECT_NE(e.find("run.yaml: map.resolution_m: no value given"), std::string::npos) << text << " -> " << e;
+  }
+  EXPECT_NE(errorOf([] { YamlReader::fromString("noise:\n", "run.yaml"); }).find("run.yaml: noise: no value"),
+            std::string::npos);
+  EXPECT_NE(errorOf([] { YamlReader::fromString("v: [1, , 3]\n", "run.yaml"); }).find("v[1]"), std::string::npos);
+  // An empty document is still an empty map (every default), and strings that say null are fine.
+  EXPECT_TRUE(YamlReader::fromString("", "empty.yaml").keys().empty());
+  EXPECT_EQ(YamlReader::fromString("name: 'null'\n", "x.yaml").require<std::string>("name"), "null");
+}
+
+TEST(Yaml, DuplicateKeysAreErrorsNamingFileKeyAndLine) {
+  const std::string top = errorOf([] { YamlReader::fromString("seed: 1\nseed: 2\n", "run.yaml"); });
+  EXPECT_NE(top.find("run.yaml: seed: key given twice"), std::string::npos) << top;
+  EXPECT_NE(top.find("line 2"), std::string::npos) << top;
+  const std::string nested =
+      errorOf([] { YamlReader::fromString("map:\n  prob_hit: 0.7\n  prob_hit: 0.8\n", "run.yaml"); });
+  EXPECT_NE(nested.find("run.yaml: map.prob_hit: key given twice"), std::string::npos) << nested;
+  const std::string in_list = errorOf([] { YamlReader::fromString("l:\n  - {a: 1, a: 2}\n", "s.yaml"); });
+  EXPECT_NE(in_list.find("l[0].a"), std::string::npos) << in_list;
+  // The same key in two different maps is fine.
+  EXPECT_NO_THROW(YamlReader::fromString("a: {x: 1}\nb: {x: 2}\n", "ok.yaml"));
+}
+
+TEST(Yaml, DuplicateAndEmptyKeysInAFileNameTheFile) {
+  const std::string path = (std::filesystem::temp_directory_path() / "nbv_test_core_dup.yaml").string();
+  std::ofstream(path) << "map:\n  resolution_m: 0.02\n  resolution_m: 0.04\n";
+  EXPECT_NE(errorOf([&] { YamlReader::fromFile(path); }).find(path + ": map.resolution_m"), std::string::npos);
+  std::ofstream(path) << "map:\n  resolution_m:\n";
+  EXPECT_NE(errorOf([&] { YamlReader::fromFile(path); }).find(path + ": map.resolution_m"), std::string::npos);
+  std::remove(path.c_str());
+}
+
+namespace {
+
+/// A config struct declared the way every module declares its own.
+struct Toy {
+  double gain = 0.5;
+  int count = 3;
+  std::string mode = "a";
+  std::optional<double> limit;
+  Vec3 axis = Vec3::UnitZ();
+  bool flag = false;
+};
+template <class V>
+void declare(V& v, Toy& c) {
+  using config::Check;
+  v("gain", c.gain, "a fraction", Check::range(0, 1));
+  v("count", c.count, "how many", Check::atLeast(1));
+  v("mode", c.mode, "a or b", Check::oneOf({"a", "b"}));
+  v("limit", c.limit, "none = no limit", Check::above(0).finite());
+  v("axis", c.axis, "a direction", Check::nonZero());
+  v("flag", c.flag, "a switch");
+  v.rule("count", c.count <= 10 || c.mode == "b", "must be at most 10 in mode a");
+}
+constexpr config::ErrorStyle errorStyle(const Toy*) { return config::ErrorStyle::KeyPath; }
+
+}  // namespace
+
+TEST(ConfigDeclaration, ReadsEveryDeclaredKeyAndKeepsDefaults) {
+  EXPECT_EQ(config::keysOf(Toy{}), (std::vector<std::string>{"gain", "count", "mode", "limit", "axis", "flag"}));
+  const Toy d = config::load<Toy>(YamlReader::fromString("", "t.yaml"));
+  EXPECT_EQ(d.gain, 0.5);
+  EXPECT_FALSE(d.limit);
+  const Toy t = config::load<Toy>(
+      YamlReader::fromString("gain: 0.25\ncount: 7\nmode: b\nlimit: 2\naxis: [1, 0, 0]\nflag: true\n", "t.yaml"));
+  EXPECT_EQ(t.gain, 0.25);
+  EXPECT_EQ(t.count, 7);
+  EXPECT_EQ(t.mode, "b");
+  EXPECT_EQ(t.limit, 2.0);
+  EXPECT_EQ(t.axis, Vec3::UnitX());
+  EXPECT_TRUE(t.flag);
+}
+
+TEST(ConfigDeclaration, ReadingRejectsUnknownKeysAndBadValuesNamingTheKeyPath) {
+  auto readError = [](const std::string& body) {
+    const YamlReader top = YamlReader::fromString("toy:\n" + body, "t.yaml");
+    return errorOf([&] { config::load<Toy>(top.child("toy")); });
+  };
+  EXPECT_NE(readError("  gian: 0.1\n").find("t.yaml: toy.gian: unknown key"), std::string::npos);
+  EXPECT_NE(readError("  gain: 2\n").find("t.yaml: toy.gain: must be in [0, 1], got 2"), std::string::npos);
+  EXPECT_NE(readError("  count: 0\n").find("toy.count: must be >= 1"), std::string::npos);
+  EXPECT_NE(readError("  mode: c\n").find("toy.mode: must be one of a, b, got 'c'"), std::string::npos);
+  EXPECT_NE(readError("  limit: -1\n").find("toy.limit"), std::string::npos);
+  EXPECT_NE(readError("  axis: [0, 0, 0]\n").find("toy.axis: must not be zero"), std::string::npos);
+  EXPECT_NE(readError("  count: 11\n").find("toy.count: must be at most 10 in mode a"), std::string::npos);
+  EXPECT_NE(readError("  count: 2.5\n").find("toy.count: expected an integer"), std::string::npos);
+}
+
+TEST(ConfigDeclaration, ValidateChecksAStructBuiltInCode) {
+  Toy t;
+  EXPECT_NO_THROW(config::validate(t, "toy"));
+  t.gain = std::nan("");
+  EXPECT_NE(errorOf([&] { config::validate(t, "toy"); }).find("toy: gain: must be in [0, 1], got nan"),
+            std::string::npos);
+  t.gain = 0.5;
+  t.limit = std::numeric_limits<double>::infinity();
+  EXPECT_NE(errorOf([&] { config::validate(t, "toy"); }).find("toy: limit: must be > 0 and finite"),
+            std::string::npos);
+  t.limit.reset();
+  t.count = 20;
+  EXPECT_NE(errorOf([&] { config::validate(t, "toy"); }).find("toy: count: must be at most 10"), std::string::npos);
+  t.mode = "b";
+  EXPECT_NO_THROW(config::validate(t, "toy"));
 }

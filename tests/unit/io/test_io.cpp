@@ -9,6 +9,7 @@
 
 #include "nbv/core/error.hpp"
 #include "nbv/simulation/run_config.hpp"
+#include "nbv/io/engine_config.hpp"
 #include "nbv/io/run_writer.hpp"
 #include "nbv/map/occupancy_map.hpp"
 
@@ -46,6 +47,89 @@ TEST(RunConfig, ErrorsNameFileAndKey) {
   expectError("oracle: {n_poses: 0}\n", "oracle.n_poses");
   expectError("seed: -3\n", "seed");
   expectError("noise: {enabled: maybe}\n", "noise.enabled");
+}
+
+// Issue 12: an empty value, or a key given twice, is an error naming the file and the key --
+// never a run at the default.
+TEST(RunConfig, EmptyNullAndDuplicateKeysAreErrors) {
+  auto errorOf = [](const std::string& yaml) {
+    try {
+      simulation::parseRunConfig(yaml, "run.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(errorOf("map:\n  resolution_m:\n").find("run.yaml: map.resolution_m"), std::string::npos);
+  EXPECT_NE(errorOf("stop:\n  max_iterations: ~\n").find("run.yaml: stop.max_iterations"), std::string::npos);
+  EXPECT_NE(errorOf("oracle:\n").find("run.yaml: oracle"), std::string::npos);
+  EXPECT_NE(errorOf("map:\n  resolution_m: 0.02\n  resolution_m: 0.04\n").find("run.yaml: map.resolution_m: key given twice"),
+            std::string::npos);
+  EXPECT_NE(errorOf("seed: 1\nseed: 2\n").find("run.yaml: seed: key given twice"), std::string::npos);
+  EXPECT_NE(errorOf("planning: {padding_m: 0.01}\nplanning: {padding_m: 0.02}\n").find("planning"),
+            std::string::npos);
+}
+
+// The declarations: one list of keys serves the reader, the dump and the unknown-key check.
+TEST(RunConfig, DumpAndReaderUseTheSameKeys) {
+  const simulation::RunConfig d;
+  const nlohmann::json j = simulation::toJson(d);
+  EXPECT_EQ(config::keysOf(d), (std::vector<std::string>{"seed", "map", "camera", "sampling", "evaluation", "scoring",
+                                                         "planning", "stop", "sensing", "learning", "noise", "oracle"}));
+  EXPECT_EQ(config::keysOf(d.exploration.planning).size(), j["planning"].size());
+  EXPECT_EQ(config::keysOf(d.exploration.map).size(), j["map"].size());
+  // Every dumped key reads back; a key only the dump knew would be an unknown-key error here.
+  for (const auto& [section, body] : j.items()) {
+    if (!body.is_object()) continue;
+    for (const auto& [key, value] : body.items()) {
+      if (value.is_null()) continue;
+      nlohmann::json one;
+      one[section][key] = value;
+      if (section == "camera") one[section] = body;  // fx/fy/cx/cy are read as a group
+      EXPECT_NO_THROW(simulation::parseRunConfig(io::toYaml(one, {section}), "one.yaml")) << section << "." << key;
+    }
+  }
+  // The engine alone (a front end without the simulator) rejects the simulator's sections.
+  EXPECT_THROW(io::readExplorationConfig(YamlReader::fromString("noise: {a_m: 0}\n", "e.yaml")), InputError);
+  EXPECT_NO_THROW(io::readExplorationConfig(YamlReader::fromString("noise: {a_m: 0}\n", "e.yaml"), {"noise"}));
+}
+
+// Issue 13: validation used to live in some loaders only, so a struct built in code was never
+// checked; now validate() runs the same declaration (same key, same rule).
+TEST(RunConfig, ValidateChecksStructsBuiltInCode) {
+  auto errorOf = [](auto&& config) {
+    try {
+      config.validate("cfg");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  exploration::StopConfig stop;
+  EXPECT_EQ(errorOf(stop), "");
+  stop.score_threshold = 2;
+  EXPECT_NE(errorOf(stop).find("cfg: score_threshold: must be in [0, 1], got 2"), std::string::npos) << errorOf(stop);
+  exploration::SensingConfig sensing;
+  sensing.step_angle_deg = 0;
+  EXPECT_NE(errorOf(sensing).find("cfg: step_angle_deg"), std::string::npos);
+  evaluation::EvaluationConfig ev;
+  ev.type = "voxel_sortin";
+  EXPECT_NE(errorOf(ev).find("cfg: type"), std::string::npos);
+  scoring::ScoringConfig sc;
+  sc.w = -0.1;
+  EXPECT_NE(errorOf(sc).find("cfg: w"), std::string::npos);
+  sensor_sim::DepthNoise noise;
+  noise.b_per_m = -1;
+  EXPECT_NE(errorOf(noise).find("cfg: b_per_m"), std::string::npos);
+  simulation::OracleConfig oracle;
+  oracle.max_attempts = oracle.n_poses - 1;
+  EXPECT_NE(errorOf(oracle).find("cfg: max_attempts"), std::string::npos);
+  exploration::ExplorationConfig e;
+  e.stop.max_plan_attempts = 0;
+  EXPECT_NE(errorOf(e).find("cfg: stop: max_plan_attempts"), std::string::npos) << errorOf(e);
+  exploration::ExplorationConfig e2;
+  e2.planning.collision.padding_m = -1;
+  EXPECT_NE(errorOf(e2).find("cfg: planning: padding_m"), std::string::npos) << errorOf(e2);
 }
 
 TEST(RunLength, RoundTripAndBadInput) {
