@@ -63,31 +63,41 @@ Check Check::finite() const {
   return c;
 }
 
+std::string Check::describe() const {
+  std::string rule;
+  switch (kind_) {
+    case Kind::Any: break;
+    case Kind::NonZero: return "not zero";
+    case Kind::OneOf:
+      for (const auto& a : allowed_) rule += (rule.empty() ? "one of " : ", ") + a;
+      return rule;
+    case Kind::Range:
+      if (has_lo_ && has_hi_)
+        rule = "in " + std::string(lo_open_ ? "(" : "[") + num(lo_) + ", " + num(hi_) + (hi_open_ ? ")" : "]");
+      else if (has_lo_)
+        rule = std::string(lo_open_ ? "> " : ">= ") + num(lo_);
+      else if (has_hi_)
+        rule = "at most " + num(hi_);
+      break;
+  }
+  if (finite_) rule = rule.empty() ? "finite" : rule + " and finite";
+  return rule;
+}
+
 std::string Check::operator()(double v) const {
   if (kind_ != Kind::Range && !finite_) return {};
   const bool lo_ok = !has_lo_ || (lo_open_ ? v > lo_ : v >= lo_);
   const bool hi_ok = !has_hi_ || (hi_open_ ? v < hi_ : v <= hi_);
   const bool finite_ok = !finite_ || std::isfinite(v);
   if (lo_ok && hi_ok && finite_ok) return {};
-  std::string rule;
-  if (has_lo_ && has_hi_)
-    rule = "must be in " + std::string(lo_open_ ? "(" : "[") + num(lo_) + ", " + num(hi_) + (hi_open_ ? ")" : "]");
-  else if (has_lo_)
-    rule = std::string("must be ") + (lo_open_ ? "> " : ">= ") + num(lo_);
-  else if (has_hi_)
-    rule = "must be at most " + num(hi_);
-  if (finite_) rule = rule.empty() ? "must be finite" : rule + " and finite";
-  return rule + ", got " + num(v);
+  return "must be " + describe() + ", got " + num(v);
 }
 
 std::string Check::operator()(const std::string& v) const {
   if (kind_ != Kind::OneOf) return {};
-  std::string list;
-  for (const auto& a : allowed_) {
+  for (const auto& a : allowed_)
     if (a == v) return {};
-    list += (list.empty() ? "" : ", ") + a;
-  }
-  return "must be one of " + list + ", got '" + v + "'";
+  return "must be " + describe() + ", got '" + v + "'";
 }
 
 std::string Check::operator()(const Vec3& v) const {

@@ -36,7 +36,10 @@ void emit(YAML::Emitter& out, const json& j) {
 
 }  // namespace
 
-std::vector<std::string> engineSections() { return config::keysOf(exploration::ExplorationConfig{}); }
+std::vector<std::string> engineSections() {
+  const exploration::ExplorationConfig defaults;
+  return config::keysOf(defaults);
+}
 
 exploration::ExplorationConfig readExplorationConfig(const YamlReader& top,
                                                      const std::vector<std::string>& front_end_sections) {
@@ -56,6 +59,20 @@ exploration::ExplorationConfig loadExplorationConfig(const std::string& file) {
 json toJson(const exploration::ExplorationConfig& c) { return configToJson(c); }
 
 std::string toYaml(const exploration::ExplorationConfig& c) { return configToYaml(c); }
+
+std::string keyReference(const std::vector<DocWriter::Row>& rows) {
+  std::string out;
+  std::string section = "\x01";
+  for (const auto& r : rows) {
+    if (r.section != section) {
+      section = r.section;
+      out += "\n## " + (section.empty() ? std::string("top level") : "`" + section + ":`") + "\n\n";
+      out += "| key | default | allowed | meaning |\n|---|---|---|---|\n";
+    }
+    out += "| `" + r.key + "` | " + r.default_value + " | " + r.check + " | " + r.doc + " |\n";
+  }
+  return out;
+}
 
 std::string toYaml(const json& config, const std::vector<std::string>& section_order) {
   json j = config;

@@ -48,7 +48,8 @@ void CameraIntrinsics::validate(const std::string& where) const { config::valida
 
 CameraIntrinsics loadIntrinsics(const YamlReader& r) {
   // The declared fields, or the field of view in place of the focal lengths.
-  std::vector<std::string> keys = config::keysOf(CameraIntrinsics{});
+  const CameraIntrinsics fields;
+  std::vector<std::string> keys = config::keysOf(fields);
   keys.insert(keys.end(), {"hfov_deg", "vfov_deg"});
   r.rejectUnknownKeys(keys);
   const CameraIntrinsics d = CameraIntrinsics::defaults();

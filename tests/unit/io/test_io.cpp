@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -130,6 +131,24 @@ TEST(RunConfig, ValidateChecksStructsBuiltInCode) {
   exploration::ExplorationConfig e2;
   e2.planning.collision.padding_m = -1;
   EXPECT_NE(errorOf(e2).find("cfg: planning: padding_m"), std::string::npos) << errorOf(e2);
+}
+
+// docs/CONFIG.md is generated from the declarations' doc strings; rerun this test with
+// NBV_WRITE_DOCS=1 to rewrite it after changing a declaration.
+TEST(RunConfig, KeyReferenceIsGeneratedFromTheDeclarations) {
+  const simulation::RunConfig defaults;
+  const std::string text =
+      "# Run config keys\n\nGenerated from the config declarations (`declare(V&, Config&)` next to each struct) by\n"
+      "tests/unit/io (`NBV_WRITE_DOCS=1 test_io --gtest_filter=RunConfig.KeyReference*`); configs/default.yaml\n"
+      "is the same with its defaults as a file. Keys left out keep their defaults; unknown, empty and\n"
+      "repeated keys are errors.\n" +
+      io::configKeyReference(defaults);
+  const std::string path = std::string(NBV_SOURCE_DIR) + "/docs/CONFIG.md";
+  if (std::getenv("NBV_WRITE_DOCS")) std::ofstream(path) << text;
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(), text) << "docs/CONFIG.md is out of date: rerun with NBV_WRITE_DOCS=1";
 }
 
 TEST(RunLength, RoundTripAndBadInput) {

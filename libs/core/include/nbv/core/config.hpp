@@ -43,6 +43,9 @@ class Check {
   /// requires only that.
   Check finite() const;
 
+  /// The rule in words ("in [0, 1]", "> 0, finite", "one of a, b"); empty for a default Check.
+  std::string describe() const;
+
   /// The failure message, empty when the value passes. NaN fails every numeric check.
   std::string operator()(double v) const;
   std::string operator()(const std::string& v) const;
@@ -113,9 +116,10 @@ struct KeyLister {
 };
 
 template <typename S>
-std::vector<std::string> keysOf(S config) {
+std::vector<std::string> keysOf(const S& config) {
   KeyLister k;
-  declare(k, config);
+  S copy = config;  // declarations take a mutable struct (one form serves the reader too)
+  declare(k, copy);
   return k.keys;
 }
 

@@ -61,6 +61,44 @@ std::string configToYaml(const S& config) {
   return toYaml(configToJson(config), config::keysOf(config));
 }
 
+/// Doc visitor: one row per declared key (section, key, default, check, doc string).
+class DocWriter {
+ public:
+  struct Row {
+    std::string section, key, default_value, check, doc;
+  };
+  template <typename T>
+  void operator()(const char* key, const T& value, const char* doc, const config::Check& check = {}) {
+    nlohmann::json one;
+    JsonWriter w(one);
+    w(key, value, doc, check);
+    const std::string d = one[key].is_null() ? "none" : one[key].dump();
+    rows_.push_back({section_, key, d, check.describe(), doc});
+  }
+  void rule(const char*, bool, const std::string&) {}
+  template <typename S, typename... Loader>
+  void section(const char* key, S& sub, Loader&&...) {
+    const std::string outer = section_;
+    section_ = key;
+    declare(*this, sub);
+    section_ = outer;
+  }
+  const std::vector<Row>& rows() const { return rows_; }
+
+ private:
+  std::string section_;
+  std::vector<Row> rows_;
+};
+
+/// Markdown reference of every key: one table per section, from the declarations' doc strings.
+std::string keyReference(const std::vector<DocWriter::Row>& rows);
+template <typename S>
+std::string configKeyReference(S config) {
+  DocWriter w;
+  declare(w, config);
+  return keyReference(w.rows());
+}
+
 /// The engine's top-level keys of a run config, in file order.
 std::vector<std::string> engineSections();
 

@@ -44,7 +44,7 @@ void declare(V& v, CameraIntrinsics& c) {
   using config::Check;
   v("width", c.width, "image width, pixels", Check::above(0));
   v("height", c.height, "image height, pixels", Check::above(0));
-  v("fx", c.fx, "focal length x, pixels", Check::above(0).finite());
+  v("fx", c.fx, "focal length x, pixels (or give hfov_deg and vfov_deg, degrees, for fx/fy/cx/cy)", Check::above(0).finite());
   v("fy", c.fy, "focal length y, pixels", Check::above(0).finite());
   v("cx", c.cx, "principal point x, pixels (default: image centre)", Check().finite());
   v("cy", c.cy, "principal point y, pixels (default: image centre)", Check().finite());
