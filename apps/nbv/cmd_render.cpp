@@ -12,6 +12,7 @@
 #include "nbv/core/error.hpp"
 #include "nbv/core/point_cloud.hpp"
 #include "nbv/core/timer.hpp"
+#include "nbv/io/engine_config.hpp"
 #include "nbv/robot/robot_model.hpp"
 #include "nbv/scene/ray_caster.hpp"
 #include "nbv/scene/scene.hpp"
@@ -117,10 +118,8 @@ void run(const RenderArgs& a) {
   j["T_W_C"] = {{"position", {T_W_C.translation().x(), T_W_C.translation().y(), T_W_C.translation().z()}},
                 {"quaternion_wxyz", {qc.w(), qc.x(), qc.y(), qc.z()}},
                 {"text", formatPose(T_W_C)}};
-  j["intrinsics"] = {{"width", intr.width},         {"height", intr.height},           {"fx", intr.fx},
-                     {"fy", intr.fy},               {"cx", intr.cx},                   {"cy", intr.cy},
-                     {"min_range_m", intr.min_range_m}, {"max_range_m", intr.max_range_m}};
-  j["noise"] = {{"enabled", noise.enabled}, {"a_m", noise.a_m}, {"b_per_m", noise.b_per_m}, {"c_m", noise.c_m}};
+  j["intrinsics"] = io::configToJson(intr);
+  j["noise"] = io::configToJson(noise);
   j["seed"] = a.seed;
   j["points"] = frame.cloud.size();
   j["points_in_exploration_volume"] = inside;
