@@ -16,7 +16,7 @@
 #include "nbv/core/timer.hpp"
 #include "nbv/exploration/explorer.hpp"
 #include "nbv/io/checkpoint.hpp"
-#include "nbv/io/run_config.hpp"
+#include "nbv/simulation/run_config.hpp"
 #include "nbv/io/run_writer.hpp"
 #include "nbv/judge/collision_judge.hpp"
 #include "nbv/robot/robot_model.hpp"
@@ -123,7 +123,7 @@ class StopSignals {
 
 /// What --resume reads from an interrupted (or killed) run directory.
 struct ResumeInput {
-  io::RunConfig config;
+  simulation::RunConfig config;
   std::string scene_file;
   io::Checkpoint checkpoint;
 };
@@ -142,7 +142,7 @@ ResumeInput readResume(const std::string& dir) {
   if (status != "running" && status != "interrupted")
     throw InputError(summary_file, "status", "the run is '" + status + "', only an interrupted or killed run resumes");
   ResumeInput r;
-  r.config = io::loadRunConfig((std::filesystem::path(dir) / "config.yaml").string());
+  r.config = simulation::loadRunConfig((std::filesystem::path(dir) / "config.yaml").string());
   r.scene_file = summary.value("scene_file", "");
   if (r.scene_file.empty()) throw InputError(summary_file, "scene_file", "missing");
   r.checkpoint = io::loadCheckpoint(dir);
@@ -165,12 +165,12 @@ int runExplore(const ExploreOptions& o) {
                                        "drop --scene, --config, --seed and --out");
     std::optional<ResumeInput> resume;
     if (resuming) resume = readResume(o.resume);
-    io::RunConfig cfg = resume            ? resume->config
-                        : o.config.empty() ? io::parseRunConfig("", "defaults")
-                                           : io::loadRunConfig(o.config);
+    simulation::RunConfig cfg = resume            ? resume->config
+                                : o.config.empty() ? simulation::parseRunConfig("", "defaults")
+                                                   : simulation::loadRunConfig(o.config);
     if (o.seed) cfg.exploration.seed = *o.seed;
     if (o.print_config) {
-      std::cout << io::toYaml(cfg);
+      std::cout << simulation::toYaml(cfg);
       return kOk;
     }
     const scene::Scene sc = scene::loadScene(resume ? resume->scene_file : o.scene);
@@ -217,7 +217,7 @@ int runExplore(const ExploreOptions& o) {
     simulation::SimulatedCamera camera(renderer, robot, arm, Rng(cfg.exploration.seed).fork(99).seed());
     camera.resumeAfter(frames_before);
 
-    io::RunMetadata meta{sc.name, sc.file, cfg.exploration.seed, io::toJson(cfg), io::toYaml(cfg)};
+    io::RunMetadata meta{sc.name, sc.file, cfg.exploration.seed, simulation::toJson(cfg), simulation::toYaml(cfg)};
     io::RunJudges judges;
     judges.collisions = [&arm, collisions_before] { return collisions_before + static_cast<int>(arm.collisions().size()); };
     if (oracle) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -8,31 +9,32 @@
 #include <sstream>
 
 #include "nbv/core/error.hpp"
-#include "nbv/io/run_config.hpp"
+#include "nbv/simulation/run_config.hpp"
+#include "nbv/io/engine_config.hpp"
 #include "nbv/io/run_writer.hpp"
 #include "nbv/map/occupancy_map.hpp"
 
 using namespace nbv;
 
 TEST(RunConfig, DefaultFileSaysExactlyTheStructDefaults) {
-  const io::RunConfig from_file = io::loadRunConfig(std::string(NBV_SOURCE_DIR) + "/configs/default.yaml");
-  const io::RunConfig defaults = io::parseRunConfig("", "empty");
-  EXPECT_EQ(io::toJson(from_file).dump(1), io::toJson(defaults).dump(1));
+  const simulation::RunConfig from_file = simulation::loadRunConfig(std::string(NBV_SOURCE_DIR) + "/configs/default.yaml");
+  const simulation::RunConfig defaults = simulation::parseRunConfig("", "empty");
+  EXPECT_EQ(simulation::toJson(from_file).dump(1), simulation::toJson(defaults).dump(1));
 }
 
 TEST(RunConfig, EffectiveYamlReadsBackToTheSameConfig) {
-  io::RunConfig c = io::parseRunConfig("seed: 9\nmap: {resolution_m: 0.02}\nsampling: {n_candidates: 20}\n", "x.yaml");
+  simulation::RunConfig c = simulation::parseRunConfig("seed: 9\nmap: {resolution_m: 0.02}\nsampling: {n_candidates: 20}\n", "x.yaml");
   EXPECT_EQ(c.exploration.seed, 9u);
   EXPECT_EQ(c.exploration.map.resolution_m, 0.02);
   EXPECT_EQ(c.exploration.sampling.n_candidates, 20);
-  const io::RunConfig back = io::parseRunConfig(io::toYaml(c), "effective.yaml");
-  EXPECT_EQ(io::toJson(back).dump(), io::toJson(c).dump());
+  const simulation::RunConfig back = simulation::parseRunConfig(simulation::toYaml(c), "effective.yaml");
+  EXPECT_EQ(simulation::toJson(back).dump(), simulation::toJson(c).dump());
 }
 
 TEST(RunConfig, ErrorsNameFileAndKey) {
   auto expectError = [](const std::string& yaml, const std::string& needle) {
     try {
-      io::parseRunConfig(yaml, "run.yaml");
+      simulation::parseRunConfig(yaml, "run.yaml");
       ADD_FAILURE() << "no error for " << yaml;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
@@ -46,6 +48,107 @@ TEST(RunConfig, ErrorsNameFileAndKey) {
   expectError("oracle: {n_poses: 0}\n", "oracle.n_poses");
   expectError("seed: -3\n", "seed");
   expectError("noise: {enabled: maybe}\n", "noise.enabled");
+}
+
+// Issue 12: an empty value, or a key given twice, is an error naming the file and the key --
+// never a run at the default.
+TEST(RunConfig, EmptyNullAndDuplicateKeysAreErrors) {
+  auto errorOf = [](const std::string& yaml) {
+    try {
+      simulation::parseRunConfig(yaml, "run.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(errorOf("map:\n  resolution_m:\n").find("run.yaml: map.resolution_m"), std::string::npos);
+  EXPECT_NE(errorOf("stop:\n  max_iterations: ~\n").find("run.yaml: stop.max_iterations"), std::string::npos);
+  EXPECT_NE(errorOf("oracle:\n").find("run.yaml: oracle"), std::string::npos);
+  EXPECT_NE(errorOf("map:\n  resolution_m: 0.02\n  resolution_m: 0.04\n").find("run.yaml: map.resolution_m: key given twice"),
+            std::string::npos);
+  EXPECT_NE(errorOf("seed: 1\nseed: 2\n").find("run.yaml: seed: key given twice"), std::string::npos);
+  EXPECT_NE(errorOf("planning: {padding_m: 0.01}\nplanning: {padding_m: 0.02}\n").find("planning"),
+            std::string::npos);
+}
+
+// The declarations: one list of keys serves the reader, the dump and the unknown-key check.
+TEST(RunConfig, DumpAndReaderUseTheSameKeys) {
+  const simulation::RunConfig d;
+  const nlohmann::json j = simulation::toJson(d);
+  EXPECT_EQ(config::keysOf(d), (std::vector<std::string>{"seed", "map", "camera", "sampling", "evaluation", "scoring",
+                                                         "planning", "stop", "sensing", "learning", "noise", "oracle"}));
+  EXPECT_EQ(config::keysOf(d.exploration.planning).size(), j["planning"].size());
+  EXPECT_EQ(config::keysOf(d.exploration.map).size(), j["map"].size());
+  // Every dumped key reads back; a key only the dump knew would be an unknown-key error here.
+  for (const auto& [section, body] : j.items()) {
+    if (!body.is_object()) continue;
+    for (const auto& [key, value] : body.items()) {
+      if (value.is_null()) continue;
+      nlohmann::json one;
+      one[section][key] = value;
+      if (section == "camera") one[section] = body;  // fx/fy/cx/cy are read as a group
+      EXPECT_NO_THROW(simulation::parseRunConfig(io::toYaml(one, {section}), "one.yaml")) << section << "." << key;
+    }
+  }
+  // The engine alone (a front end without the simulator) rejects the simulator's sections.
+  EXPECT_THROW(io::readExplorationConfig(YamlReader::fromString("noise: {a_m: 0}\n", "e.yaml")), InputError);
+  EXPECT_NO_THROW(io::readExplorationConfig(YamlReader::fromString("noise: {a_m: 0}\n", "e.yaml"), {"noise"}));
+}
+
+// Issue 13: validation used to live in some loaders only, so a struct built in code was never
+// checked; now validate() runs the same declaration (same key, same rule).
+TEST(RunConfig, ValidateChecksStructsBuiltInCode) {
+  auto errorOf = [](auto&& config) {
+    try {
+      config.validate("cfg");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  exploration::StopConfig stop;
+  EXPECT_EQ(errorOf(stop), "");
+  stop.score_threshold = 2;
+  EXPECT_NE(errorOf(stop).find("cfg: score_threshold: must be in [0, 1], got 2"), std::string::npos) << errorOf(stop);
+  exploration::SensingConfig sensing;
+  sensing.step_angle_deg = 0;
+  EXPECT_NE(errorOf(sensing).find("cfg: step_angle_deg"), std::string::npos);
+  evaluation::EvaluationConfig ev;
+  ev.type = "voxel_sortin";
+  EXPECT_NE(errorOf(ev).find("cfg: type"), std::string::npos);
+  scoring::ScoringConfig sc;
+  sc.w = -0.1;
+  EXPECT_NE(errorOf(sc).find("cfg: w"), std::string::npos);
+  sensor_sim::DepthNoise noise;
+  noise.b_per_m = -1;
+  EXPECT_NE(errorOf(noise).find("cfg: b_per_m"), std::string::npos);
+  simulation::OracleConfig oracle;
+  oracle.max_attempts = oracle.n_poses - 1;
+  EXPECT_NE(errorOf(oracle).find("cfg: max_attempts"), std::string::npos);
+  exploration::ExplorationConfig e;
+  e.stop.max_plan_attempts = 0;
+  EXPECT_NE(errorOf(e).find("cfg: stop: max_plan_attempts"), std::string::npos) << errorOf(e);
+  exploration::ExplorationConfig e2;
+  e2.planning.collision.padding_m = -1;
+  EXPECT_NE(errorOf(e2).find("cfg: planning: padding_m"), std::string::npos) << errorOf(e2);
+}
+
+// docs/CONFIG.md is generated from the declarations' doc strings; rerun this test with
+// NBV_WRITE_DOCS=1 to rewrite it after changing a declaration.
+TEST(RunConfig, KeyReferenceIsGeneratedFromTheDeclarations) {
+  const simulation::RunConfig defaults;
+  const std::string text =
+      "# Run config keys\n\nGenerated from the config declarations (`declare(V&, Config&)` next to each struct) by\n"
+      "tests/unit/io (`NBV_WRITE_DOCS=1 test_io --gtest_filter=RunConfig.KeyReference*`); configs/default.yaml\n"
+      "is the same with its defaults as a file. Keys left out keep their defaults; unknown, empty and\n"
+      "repeated keys are errors.\n" +
+      io::configKeyReference(defaults);
+  const std::string path = std::string(NBV_SOURCE_DIR) + "/docs/CONFIG.md";
+  if (std::getenv("NBV_WRITE_DOCS")) std::ofstream(path) << text;
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(), text) << "docs/CONFIG.md is out of date: rerun with NBV_WRITE_DOCS=1";
 }
 
 TEST(RunLength, RoundTripAndBadInput) {
