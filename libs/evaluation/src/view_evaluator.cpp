@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -38,6 +39,10 @@ EvaluationContext::EvaluationContext(const map::OccupancyMap& map)
   }
   // Occupied voxels of the filter volume outside the exploration grid (they occlude, paper 3.5).
   const map::VoxelGrid& f = map.filterGrid();
+  walk_grid_ = f;
+  walk_grid_.min_index -= VoxelIndex::Constant(2);
+  walk_grid_.dims += VoxelIndex::Constant(4);
+  if (dense_) walk_codes_.assign(walk_grid_.count(), kWalkNothing);
   VoxelIndex lo = VoxelIndex::Constant(std::numeric_limits<int>::max());
   VoxelIndex hi = VoxelIndex::Constant(std::numeric_limits<int>::min());
   bool any = false;
@@ -45,9 +50,11 @@ EvaluationContext::EvaluationContext(const map::OccupancyMap& map)
     for (int y = 0; y < f.dims.y(); ++y) {
       const std::size_t row = static_cast<std::size_t>(f.dims.x()) *
                               (static_cast<std::size_t>(y) + static_cast<std::size_t>(f.dims.y()) * static_cast<std::size_t>(z));
+      const std::size_t walk_row = dense_ ? walk_grid_.linear(f.min_index + VoxelIndex(0, y, z)) : 0;
       for (int x = 0; x < f.dims.x(); ++x) {
         const VoxelIndex idx = f.min_index + VoxelIndex(x, y, z);
         const VoxelState st = dense_ ? dense_[row + static_cast<std::size_t>(x)] : map.state(idx);
+        if (st == VoxelState::Occupied && dense_) walk_codes_[walk_row + static_cast<std::size_t>(x)] = kWalkOccupied;
         if (st != VoxelState::Occupied || g.contains(idx)) continue;
         lo = lo.cwiseMin(idx);
         hi = hi.cwiseMax(idx);
@@ -55,6 +62,8 @@ EvaluationContext::EvaluationContext(const map::OccupancyMap& map)
       }
     }
   if (any) outside_occluders_ = Aabb{lo.cast<double>() * f.resolution_m, (hi + VoxelIndex::Ones()).cast<double>() * f.resolution_m};
+  if (dense_)
+    for (std::uint32_t e : unknown_linear_) walk_codes_[walk_grid_.linear(g.fromLinear(e))] = kWalkUnknown;
 }
 
 namespace {
@@ -111,29 +120,92 @@ void radixSort(std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& tmp
   }
 }
 
+/// Walk policy of Algorithm 1: every unknown exploration voxel passed is marked visited, and the
+/// walk goes on past occupied voxels (marking, no longer registering).
+struct MarkVisitedWalkOn {
+  static constexpr bool kMarkVisited = true;
+};
+/// Walk policy of the per-pixel reference: nothing is marked, the walk stops at the first occupied
+/// voxel.
+struct StopAtOccupied {
+  static constexpr bool kMarkVisited = false;
+};
+
+/// What a walk carries along, advanced by the walker's axis selector: the linear index on the
+/// context's walk grid, the exploration-grid linear index (exact whenever the voxel is in the
+/// exploration grid), the voxel key packed in 21-bit fields, and the depth of the voxel's centre
+/// (accumulated step by step, as it always was, so depths round the same).
+struct EvalCursor {
+  static constexpr std::int64_t kKeyBias = std::int64_t(1) << 20;
+  std::int64_t wl, el, key;
+  double depth;
+  std::int64_t dwl[4], del[4], dkey[4];
+  double ddepth[4];
+  void advance(int sel) {
+    wl += dwl[sel];
+    el += del[sel];
+    key += dkey[sel];
+    depth += ddepth[sel];
+  }
+  VoxelIndex voxel() const {
+    constexpr std::int64_t m = (std::int64_t(1) << 21) - 1;
+    return VoxelIndex(static_cast<int>((key & m) - kKeyBias), static_cast<int>(((key >> 21) & m) - kKeyBias),
+                      static_cast<int>(((key >> 42) & m) - kKeyBias));
+  }
+};
+
+/// Voxel source: the context's walk codes (maps with dense states).
+struct WalkCodes {
+  const std::uint8_t* codes;
+  std::uint64_t n;
+  std::uint8_t operator()(const EvalCursor& c) const {
+    return static_cast<std::uint64_t>(c.wl) < n ? codes[c.wl] : EvaluationContext::kWalkNothing;
+  }
+};
+
+/// Voxel source: map.state(idx) per voxel of the filter volume (backends without dense states, and
+/// the benchmark of Algorithm 1 on octomap::OcTree).
+struct StateQueries {
+  const map::OccupancyMap* map;
+  const map::VoxelGrid* filter;
+  const map::VoxelGrid* exploration;
+  std::uint8_t operator()(const EvalCursor& c) const {
+    const VoxelIndex v = c.voxel();
+    // Outside the filter volume a voxel is unknown, neither counted nor occluding.
+    if (!filter->contains(v)) return EvaluationContext::kWalkNothing;
+    const VoxelState st = map->state(v);
+    if (st == VoxelState::Occupied) return EvaluationContext::kWalkOccupied;
+    // (unknown outside the exploration volume: ignored)
+    return st == VoxelState::Unknown && exploration->contains(v) ? EvaluationContext::kWalkUnknown
+                                                                  : EvaluationContext::kWalkNothing;
+  }
+};
+
+WalkCodes walkCodes(const EvaluationContext& ctx) { return WalkCodes{ctx.walkCodes().data(), ctx.walkCodes().size()}; }
+StateQueries stateQueries(const EvaluationContext& ctx) {
+  return StateQueries{&ctx.map(), &ctx.filterGrid(), &ctx.explorationGrid()};
+}
+
 /// Geometry shared by the walks of one evaluation.
 struct Walker {
   double res;
-  VoxelIndex fmin, emin;
-  unsigned fdx, fdy, fdz, edx, edy, edz;
-  Aabb fbox, ebox;
+  Aabb ebox;
   std::optional<Aabb> occ_box;
   Vec3 o, zc;
   double min_r, max_r;
+  std::int64_t wsx, wsxy, esx, esxy;
+  VoxelIndex wmin, emin;
 
   Walker(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam, const Isometry3& T_W_C) {
-    const map::VoxelGrid& f = ctx.filterGrid();
+    const map::VoxelGrid& w = ctx.walkGrid();
     const map::VoxelGrid& e = ctx.explorationGrid();
-    res = f.resolution_m;
-    fmin = f.min_index;
+    res = e.resolution_m;
+    wmin = w.min_index;
     emin = e.min_index;
-    fdx = static_cast<unsigned>(f.dims.x());
-    fdy = static_cast<unsigned>(f.dims.y());
-    fdz = static_cast<unsigned>(f.dims.z());
-    edx = static_cast<unsigned>(e.dims.x());
-    edy = static_cast<unsigned>(e.dims.y());
-    edz = static_cast<unsigned>(e.dims.z());
-    fbox = f.bounds();
+    wsx = w.dims.x();
+    wsxy = wsx * w.dims.y();
+    esx = e.dims.x();
+    esxy = esx * e.dims.y();
     ebox = e.bounds();
     occ_box = ctx.outsideOccluderBox();
     o = T_W_C.translation();
@@ -143,12 +215,14 @@ struct Walker {
   }
 
   /// One ray from the camera origin along unit `dir` up to depth max_range (Algorithm 1 inner
-  /// loop). mark_visited: Algorithm 1 marks every unknown voxel passed; stop_at_occupied: the
-  /// per-pixel reference stops, Algorithm 1 walks on marking the occluded voxels.
-  template <typename StateAt>
-  void walk(const Vec3& dir, const StateAt& state_at, std::vector<std::uint32_t>& stamp,
-            std::uint32_t base, bool mark_visited, bool stop_at_occupied, ViewEvaluation& out,
-            const VoxelIndex* record_target = nullptr) const {
+  /// loop, or the per-pixel reference: see the Mode policies). With MarkVisitedWalkOn and
+  /// `cut_t` finite, the walk ends at parameter cut_t once it is occluded: beyond it every voxel's
+  /// centre is further from the camera than the ray's target, so it was sorted before the target
+  /// and its visited mark can no longer change which rays are cast.
+  template <typename Mode, typename Source>
+  void walk(const Vec3& dir, const Source& source, std::vector<std::uint32_t>& stamp, std::uint32_t base,
+            ViewEvaluation& out, const VoxelIndex* record_target = nullptr,
+            double cut_t = std::numeric_limits<double>::infinity()) const {
     ++out.rays_cast;  // counted even when the ray misses the exploration grid
     const double dz = dir.dot(zc);
     if (dz <= 0) return;
@@ -161,62 +235,64 @@ struct Walker {
       detail::clipToBox(o, dir, *occ_box, u0, u1);
       if (u0 <= u1) t0 = std::min(t0, u0);
     }
-    detail::Dda dda(o, dir, t0, t1, res);
-    bool occluded = false, seen_unknown = false;
+    VoxelIndex start;
+    map::ray::Ray r = map::ray::startAt(o, dir, t0, res, start);
+    EvalCursor c;
+    {
+      const VoxelIndex wr = start - wmin, er = start - emin;
+      c.wl = wr.x() + wsx * wr.y() + wsxy * wr.z();
+      c.el = er.x() + esx * er.y() + esxy * er.z();
+      c.key = (start.x() + EvalCursor::kKeyBias) + ((start.y() + EvalCursor::kKeyBias) << 21) +
+              (std::int64_t(start.z() + EvalCursor::kKeyBias) << 42);
+      c.depth = ((start.cast<double>().array() + 0.5).matrix() * res - o).dot(zc);
+      const std::int64_t ws[3] = {1, wsx, wsxy}, es[3] = {1, esx, esxy};
+      const std::int64_t ks[3] = {1, std::int64_t(1) << 21, std::int64_t(1) << 42};
+      for (int sel = 0; sel < 4; ++sel) {
+        const int a = map::ray::kAxisOfSelector[sel], st = r.step[a];
+        c.dwl[sel] = st * ws[a];
+        c.del[sel] = st * es[a];
+        c.dkey[sel] = st * ks[a];
+        c.ddepth[sel] = res * st * zc[a];
+      }
+    }
+    bool seen_unknown = false;
     std::size_t steps = 0;
-    // Coordinates relative to both grids, linear indices and the centre's depth are carried along
-    // incrementally: one voxel step changes one axis by +-1.
-    VoxelIndex f = dda.idx - fmin, e = dda.idx - emin;
-    const std::ptrdiff_t fstride[3] = {1, static_cast<std::ptrdiff_t>(fdx),
-                                       static_cast<std::ptrdiff_t>(fdx) * static_cast<std::ptrdiff_t>(fdy)};
-    const std::ptrdiff_t estride[3] = {1, static_cast<std::ptrdiff_t>(edx),
-                                       static_cast<std::ptrdiff_t>(edx) * static_cast<std::ptrdiff_t>(edy)};
-    std::ptrdiff_t fl = f.x() + fstride[1] * f.y() + fstride[2] * f.z();
-    std::ptrdiff_t el = e.x() + estride[1] * e.y() + estride[2] * e.z();
-    double depth = ((dda.idx.cast<double>().array() + 0.5).matrix() * res - o).dot(zc);
-    double ddepth[3];
-    for (int a = 0; a < 3; ++a) ddepth[a] = res * dda.step[a] * zc[a];
-    for (;;) {
+    // Until the first occupied voxel: register unknown voxels in the depth range.
+    auto clear = [&](const EvalCursor& v) {
       ++steps;
-      const bool in_filter = static_cast<unsigned>(f.x()) < fdx && static_cast<unsigned>(f.y()) < fdy &&
-                             static_cast<unsigned>(f.z()) < fdz;
-      // Outside the filter volume a voxel is unknown, neither counted nor occluding.
-      if (in_filter) {
-        const VoxelState st = state_at(dda.idx, static_cast<std::size_t>(fl));
-        if (st == VoxelState::Occupied) {
-          if (stop_at_occupied) break;
-          occluded = true;
-        } else if (st == VoxelState::Unknown && static_cast<unsigned>(e.x()) < edx &&
-                   static_cast<unsigned>(e.y()) < edy && static_cast<unsigned>(e.z()) < edz) {
-          // (unknown outside the exploration volume: ignored)
-          std::uint32_t& s = stamp[static_cast<std::size_t>(el)];
-          if (mark_visited && s < base) s = base;
-          if (!occluded && depth > min_r && depth <= max_r) {
-            if (s != base + 1) {
-              s = base + 1;
-              if (seen_unknown)
-                ++out.n_posterior;
-              else
-                ++out.n_first;
-              out.expected_voxels.push_back(dda.idx);
-              out.expected_posterior.push_back(seen_unknown ? 1 : 0);
-              if (record_target) out.registered_by_target.push_back(*record_target);
-            }
-            seen_unknown = true;
+      const std::uint8_t code = source(v);
+      if (code == EvaluationContext::kWalkOccupied) return false;
+      if (code == EvaluationContext::kWalkUnknown) {
+        std::uint32_t& s = stamp[static_cast<std::size_t>(v.el)];
+        if (Mode::kMarkVisited && s < base) s = base;
+        if (v.depth > min_r && v.depth <= max_r) {
+          if (s != base + 1) {
+            s = base + 1;
+            if (seen_unknown)
+              ++out.n_posterior;
+            else
+              ++out.n_first;
+            out.expected_voxels.push_back(v.voxel());
+            out.expected_posterior.push_back(seen_unknown ? 1 : 0);
+            if (record_target) out.registered_by_target.push_back(*record_target);
           }
+          seen_unknown = true;
         }
       }
-      const int a = dda.t_max.x() < dda.t_max.y() ? (dda.t_max.x() < dda.t_max.z() ? 0 : 2)
-                                                  : (dda.t_max.y() < dda.t_max.z() ? 1 : 2);
-      if (dda.t_max[a] > dda.t_end) break;
-      const int st = dda.step[a];
-      dda.idx[a] += st;
-      dda.t_max[a] += dda.t_delta[a];
-      f[a] += st;
-      e[a] += st;
-      fl += st * fstride[a];
-      el += st * estride[a];
-      depth += ddepth[a];
+      return true;
+    };
+    using map::ray::Bound;
+    if (clear(c)) map::ray::walk<Bound::Entry>(r, t1, c, clear);
+    // Stopped at an occupied voxel (or at t1, then the walk below ends at once).
+    if (Mode::kMarkVisited) {
+      map::ray::walk<Bound::Entry>(r, std::min(t1, cut_t), c, [&](const EvalCursor& v) {
+        ++steps;
+        if (source(v) == EvaluationContext::kWalkUnknown) {
+          std::uint32_t& s = stamp[static_cast<std::size_t>(v.el)];
+          if (s < base) s = base;
+        }
+        return true;
+      });
     }
     out.ray_steps += steps;
   }
@@ -234,9 +310,9 @@ struct FrustumBounds {
   }
 };
 
-template <typename StateAt>
+template <typename Source>
 ViewEvaluation voxelSorting(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam,
-                            const Isometry3& T_W_C, const StateAt& state_at, bool record_targets) {
+                            const Isometry3& T_W_C, const Source& source, bool record_targets) {
   ViewEvaluation out;
   Scratch& s = threadScratch();
   const std::uint32_t base = s.begin(ctx.explorationGrid().count());
@@ -272,13 +348,22 @@ ViewEvaluation voxelSorting(const EvaluationContext& ctx, const sensor::CameraIn
   // Step 3: one ray per voxel not yet visited.
   const Walker w(ctx, cam, T_W_C);
   const map::VoxelGrid& eg = ctx.explorationGrid();
+  // Once a ray is occluded it only marks voxels visited, which matters only for voxels sorted
+  // after its target, i.e. not further away. A voxel entered at ray parameter t has its centre at
+  // distance >= t - half_diagonal, so past target distance + half_diagonal (+ a margin far above
+  // the float rounding of the sort keys) nothing the ray could mark is still to come.
+  const double half_diagonal = 0.5 * std::sqrt(3.0) * eg.resolution_m;
   for (std::uint64_t k : s.keys) {
     const std::uint32_t lin = static_cast<std::uint32_t>(k & 0xffffffffu);
     if (s.stamp[lin] >= base) continue;
     const VoxelIndex target = eg.fromLinear(lin);
     const Vec3 dir = (eg.center(target) - w.o).normalized();
-    w.walk(dir, state_at, s.stamp, base, /*mark_visited=*/true, /*stop_at_occupied=*/false, out,
-           record_targets ? &target : nullptr);
+    const std::uint32_t d2_bits = ~static_cast<std::uint32_t>(k >> 32);
+    float d2;
+    std::memcpy(&d2, &d2_bits, sizeof d2);
+    const double d = std::sqrt(static_cast<double>(d2));
+    w.walk<MarkVisitedWalkOn>(dir, source, s.stamp, base, out, record_targets ? &target : nullptr,
+                              d + half_diagonal + 1e-4 + 1e-5 * d);
     if (s.stamp[lin] < base) s.stamp[lin] = base;  // rounding guard: never revisit a target
   }
   return out;
@@ -291,12 +376,9 @@ VoxelSortingEvaluator::VoxelSortingEvaluator(const sensor::CameraIntrinsics& cam
 }
 
 ViewEvaluation VoxelSortingEvaluator::evaluate(const EvaluationContext& ctx, const Isometry3& T_W_C) const {
-  const map::VoxelState* dense = ctx.denseStates();
-  if (dense && !force_state_queries_)
-    return voxelSorting(ctx, camera_, T_W_C, [dense](const VoxelIndex&, std::size_t fl) { return dense[fl]; }, record_targets_);
-  const map::OccupancyMap& m = ctx.map();
-  return voxelSorting(ctx, camera_, T_W_C, [&m](const VoxelIndex& idx, std::size_t) { return m.state(idx); },
-                      record_targets_);
+  if (!ctx.walkCodes().empty() && !force_state_queries_)
+    return voxelSorting(ctx, camera_, T_W_C, walkCodes(ctx), record_targets_);
+  return voxelSorting(ctx, camera_, T_W_C, stateQueries(ctx), record_targets_);
 }
 
 PerPixelEvaluator::PerPixelEvaluator(const sensor::CameraIntrinsics& camera, int pixel_stride)
@@ -315,16 +397,13 @@ ViewEvaluation PerPixelEvaluator::evaluate(const EvaluationContext& ctx, const I
   const Walker w(ctx, camera_, T_W_C);
   const Mat3 R = T_W_C.linear();
   out.frustum_voxels = 0;
-  auto run = [&](const auto& state_at) {
-    for (const Vec3& r : rays_C_)
-      w.walk((R * r).normalized(), state_at, s.stamp, base, /*mark_visited=*/false, /*stop_at_occupied=*/true, out);
+  auto run = [&](const auto& source) {
+    for (const Vec3& r : rays_C_) w.walk<StopAtOccupied>((R * r).normalized(), source, s.stamp, base, out);
   };
-  if (const map::VoxelState* dense = ctx.denseStates()) {
-    run([dense](const VoxelIndex&, std::size_t fl) { return dense[fl]; });
-  } else {
-    const map::OccupancyMap& m = ctx.map();
-    run([&m](const VoxelIndex& idx, std::size_t) { return m.state(idx); });
-  }
+  if (!ctx.walkCodes().empty())
+    run(walkCodes(ctx));
+  else
+    run(stateQueries(ctx));
   return out;
 }
 

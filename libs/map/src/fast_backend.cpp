@@ -1,13 +1,12 @@
 // The default backend: a dense float log-odds grid over the point-cloud filter volume that
 // reproduces octomap::OcTree::insertPointCloud (discretize off) voxel for voxel.
 //
-// Per scan: (1) mark every endpoint voxel "occupied this scan"; (2) walk every ray with a copy of
-// OcTreeBaseImpl::computeRayKeys's 3D DDA and mark unmarked voxels "free this scan" (idempotent
+// Per scan: (1) mark every endpoint voxel "occupied this scan"; (2) walk every ray with
+// OcTreeBaseImpl::computeRayKeys's 3D DDA (ray::walkBatch of nbv/map/ray_walker.hpp, started by
+// ray::startOctoMap) and mark unmarked voxels "free this scan" (idempotent
 // byte writes, so rays run on several threads without locks); (3) apply one update per marked voxel
 // and clear its mark. That is computeUpdate's set semantics (free keys deduplicated, endpoints
 // removed from the free set) without hash sets.
-#include <immintrin.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -17,6 +16,7 @@
 #include "internal.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
+#include "nbv/map/ray_walker.hpp"
 
 namespace nbv::map::detail {
 namespace {
@@ -97,7 +97,7 @@ class FastMap final : public MapBackend {
 
  private:
   // Marks live on the filter grid padded by kPad voxels per side. Every point lies in the filter
-  // volume (an origin outside it takes walkFromOutside), so their voxels are inside the filter
+  // volume (an origin outside it is walked on 3D keys, see startRay), so their voxels are inside the filter
   // grid or one layer beyond it, and
   // OctoMap's walk between them strays at most one voxel from the segment: the padded box holds
   // every key it produces without a per-step bounds test. (The walk still checks its linear
@@ -105,7 +105,7 @@ class FastMap final : public MapBackend {
   static constexpr int kPad = 2;
 
   /// OctoMap key component (coordToKey: floor(resolution_factor * coord)) as a voxel index.
-  int keyOf(float coord) const { return static_cast<int>(std::floor(inv_res_ * static_cast<double>(coord))); }
+  int keyOf(float coord) const { return ray::keyOf(coord, inv_res_); }
   bool insidePadded(const int p[3]) const {
     return p[0] >= 0 && p[1] >= 0 && p[2] >= 0 && p[0] < pdims_.x() && p[1] < pdims_.y() && p[2] < pdims_.z();
   }
@@ -119,27 +119,17 @@ class FastMap final : public MapBackend {
     }
   }
 
-  /// State of one ray of OcTreeBaseImpl::computeRayKeys's DDA after its initialisation phase.
-  struct RayState {
-    double t[3], d[3], len;
-    std::int64_t li, end_li;
-    std::int64_t dsel[4];  // linear step by selector: 1 -> x, 2 -> y, 0 -> z
-  };
-  /// computeRayKeys's initialisation from `o` to `e` (float points); marks the origin's key (the
-  /// first free key). False when the ray has no further keys.
-  bool initRay(const float o[3], const float e[3], RayState& r, std::vector<std::uint32_t>& touched);
-  /// computeRayKeys's incremental phase on 3D keys for a ray whose origin lies outside the padded
-  /// grid; marks the keys inside it.
-  void walkFromOutside(const int cur[3], const int end[3], const int step[3], double t[3], const double d[3],
-                       double len, std::vector<std::uint32_t>& touched);
-  /// computeRayKeys's incremental phase for one ray, marking every key it returns.
-  void walkScalar(RayState& r, std::vector<std::uint32_t>& touched);
-  /// The rays end[b..e) from o (or their max-range ends), two at a time in the lanes of SSE2
-  /// registers: each lane runs exactly the scalar operations, the two dependency chains overlap.
+  /// computeRayKeys's initialisation from `o` to `e` (float points) into `r`; marks the origin's
+  /// key (the first free key). A ray whose origin lies outside the padded grid is walked here on
+  /// 3D keys. False when the ray has no (further) keys for the batch walk.
+  bool startRay(const float o[3], const float e[3], ray::LinearRay& r, std::vector<std::uint32_t>& touched);
+  /// The rays end[b..e) from o (or their max-range ends), marking every key they return:
+  /// ray::walkBatch with `lanes` lanes (4 in the AVX2 build of walkRaysAvx2, 2 with SSE2).
+  template <int lanes>
   void walkRays(const float o[3], const float* ends, std::size_t b, std::size_t e,
                 std::vector<std::uint32_t>& touched);
-  /// Four rays at a time in AVX2 lanes, everything but the marks in vector registers. Used when
-  /// the CPU has AVX2 (checked at run time; the build targets baseline x86-64).
+  /// walkRays<4> compiled for AVX2; used when the CPU has it (checked at run time; the build
+  /// targets baseline x86-64).
   void walkRaysAvx2(const float o[3], const float* ends, std::size_t b, std::size_t e,
                     std::vector<std::uint32_t>& touched);
 
@@ -160,253 +150,51 @@ class FastMap final : public MapBackend {
   bool use_avx2_ = cpuHasAvx2();
 };
 
-bool FastMap::initRay(const float o[3], const float e[3], RayState& r, std::vector<std::uint32_t>& touched) {
-  const double res = config_.resolution_m;
-  int cur[3], end[3];
-  for (int a = 0; a < 3; ++a) {
-    cur[a] = keyOf(o[a]);
-    end[a] = keyOf(e[a]);
-  }
-  if (cur[0] == end[0] && cur[1] == end[1] && cur[2] == end[2]) return false;  // same cell: empty ray
-
-  // Initialisation exactly as OctoMap: float direction and length, double tMax/tDelta.
-  float dir[3] = {e[0] - o[0], e[1] - o[1], e[2] - o[2]};
-  const float length = static_cast<float>(octoNorm(dir[0], dir[1], dir[2]));
-  for (float& d : dir) d /= length;
-  int step[3];
-  for (int a = 0; a < 3; ++a) {
-    step[a] = dir[a] > 0.0f ? 1 : (dir[a] < 0.0f ? -1 : 0);
-    if (step[a] != 0) {
-      double border = (static_cast<double>(cur[a]) + 0.5) * res;  // keyToCoord
-      border += static_cast<float>(step[a] * res * 0.5);
-      r.t[a] = (border - static_cast<double>(o[a])) / static_cast<double>(dir[a]);
-      r.d[a] = res / static_cast<double>(std::fabs(dir[a]));
-    } else {
-      r.t[a] = std::numeric_limits<double>::max();
-      r.d[a] = std::numeric_limits<double>::max();
-    }
-  }
-  r.len = static_cast<double>(length);
+bool FastMap::startRay(const float o[3], const float e[3], ray::LinearRay& r, std::vector<std::uint32_t>& touched) {
+  ray::OctoMapRay om;
+  if (!ray::startOctoMap(o, e, config_.resolution_m, inv_res_, om)) return false;  // same cell: empty ray
   int pc[3], pe[3];
   for (int a = 0; a < 3; ++a) {
-    pc[a] = cur[a] - pmin_[a];
-    pe[a] = end[a] - pmin_[a];
+    pc[a] = om.key[a] - pmin_[a];
+    pe[a] = om.end[a] - pmin_[a];
   }
   if (!insidePadded(pc)) {
-    // The camera is outside the filter volume (an arm moving behind its base): the linear-index
-    // walks assume a start inside the padded grid, so this ray takes the exact 3D-key walk.
-    walkFromOutside(cur, end, step, r.t, r.d, r.len, touched);
+    // The camera is outside the filter volume (an arm moving behind its base): the linear index
+    // assumes a start inside the padded grid, so this ray walks on 3D keys, marking only the keys
+    // that fall in the padded grid (OctoMap would create nodes outside that no query of ours reads).
+    ray::KeyCursor c(VoxelIndex(om.key[0], om.key[1], om.key[2]), om.ray);
+    ray::walk<ray::Bound::Exit>(om.ray, om.length, c, [&](const ray::KeyCursor& k) {
+      if (k.key[0] == om.end[0] && k.key[1] == om.end[1] && k.key[2] == om.end[2]) return false;
+      const int p[3] = {k.key[0] - pmin_[0], k.key[1] - pmin_[1], k.key[2] - pmin_[2]};
+      if (insidePadded(p)) mark(plin(p), touched);
+      return true;
+    });
     return false;
   }
-  r.li = plin(pc);
+  r.ray = om.ray;
+  r.length = om.length;
+  r.cursor = ray::LinearCursor(plin(pc), om.ray, pstride_[1], pstride_[2]);
   r.end_li = insidePadded(pe) ? plin(pe) : -1;
-  r.dsel[0] = step[2] * pstride_[2];
-  r.dsel[1] = step[0] * pstride_[0];
-  r.dsel[2] = step[1] * pstride_[1];
-  r.dsel[3] = 0;
-  mark(r.li, touched);  // the origin's key is the first free key
+  mark(r.cursor.li, touched);  // the origin's key is the first free key
   return true;
 }
 
-void FastMap::walkFromOutside(const int cur_in[3], const int end[3], const int step[3], double t[3],
-                              const double d[3], double len, std::vector<std::uint32_t>& touched) {
-  // OcTreeBaseImpl::computeRayKeys's incremental phase on 3D keys, marking only the keys that fall
-  // in the padded grid (those outside are not stored; OctoMap would create nodes there that no
-  // query of ours reads).
-  int cur[3] = {cur_in[0], cur_in[1], cur_in[2]};
-  for (;;) {
-    int dim;
-    if (t[0] < t[1]) dim = t[0] < t[2] ? 0 : 2;
-    else dim = t[1] < t[2] ? 1 : 2;
-    cur[dim] += step[dim];
-    t[dim] += d[dim];
-    if (cur[0] == end[0] && cur[1] == end[1] && cur[2] == end[2]) return;
-    if (std::min(std::min(t[0], t[1]), t[2]) > len) return;
-    const int p[3] = {cur[0] - pmin_[0], cur[1] - pmin_[1], cur[2] - pmin_[2]};
-    if (insidePadded(p)) mark(plin(p), touched);
-  }
-}
-
-// OctoMap's "find minimum tMax" without branches (same comparisons, same tie-breaking): x if
-// t0 < t1 && t0 < t2, y if !(t0 < t1) && t1 < t2, else z. As a branch it mispredicts.
-void FastMap::walkScalar(RayState& r, std::vector<std::uint32_t>& touched) {
-  const std::uint64_t pn = pn_;
-  __m128d T0 = _mm_set_sd(r.t[0]), T1 = _mm_set_sd(r.t[1]), T2 = _mm_set_sd(r.t[2]);
-  const __m128d D0 = _mm_set_sd(r.d[0]), D1 = _mm_set_sd(r.d[1]), D2 = _mm_set_sd(r.d[2]);
-  const __m128d L = _mm_set_sd(r.len);
-  const __m128d ones = _mm_castsi128_pd(_mm_set1_epi32(-1));
-  std::int64_t li = r.li;
-  for (;;) {
-    const __m128d lt01 = _mm_cmplt_sd(T0, T1), lt02 = _mm_cmplt_sd(T0, T2), lt12 = _mm_cmplt_sd(T1, T2);
-    const __m128d m0 = _mm_and_pd(lt01, lt02);
-    const __m128d m1 = _mm_andnot_pd(lt01, lt12);
-    const __m128d m2 = _mm_andnot_pd(_mm_or_pd(m0, m1), ones);
-    const int bits = (_mm_movemask_pd(m0) & 1) | ((_mm_movemask_pd(m1) & 1) << 1);
-    T0 = _mm_add_sd(T0, _mm_and_pd(m0, D0));
-    T1 = _mm_add_sd(T1, _mm_and_pd(m1, D1));
-    T2 = _mm_add_sd(T2, _mm_and_pd(m2, D2));
-    li += r.dsel[bits];
-    if (static_cast<std::uint64_t>(li) >= pn) return;
-    if (li == r.end_li) return;  // reached the endpoint's key
-    // Border distance beyond the ray length: OctoMap's guard against discretisation error.
-    if (_mm_comigt_sd(_mm_min_sd(_mm_min_sd(T0, T1), T2), L)) return;
-    mark(li, touched);
-  }
-}
-
-void FastMap::walkRays(const float o[3], const float* ends, std::size_t b, std::size_t e,
-                       std::vector<std::uint32_t>& touched) {
+template <int lanes>
+inline __attribute__((always_inline)) void FastMap::walkRays(const float o[3], const float* ends, std::size_t b,
+                                                             std::size_t e, std::vector<std::uint32_t>& touched) {
   std::size_t next = b;
-  auto fetch = [&](RayState& r) {
-    while (next < e) {
-      if (initRay(o, ends + 3 * next++, r, touched)) return true;
-    }
-    return false;
-  };
-  RayState ra, rb;
-  if (!fetch(ra)) return;
-  if (!fetch(rb)) {
-    walkScalar(ra, touched);
-    return;
-  }
-  const std::uint64_t pn = pn_;
-  const __m128d ones = _mm_castsi128_pd(_mm_set1_epi32(-1));
-  // Lane 0 holds ray a, lane 1 ray b.
-  __m128d T0 = _mm_set_pd(rb.t[0], ra.t[0]), T1 = _mm_set_pd(rb.t[1], ra.t[1]), T2 = _mm_set_pd(rb.t[2], ra.t[2]);
-  __m128d D0 = _mm_set_pd(rb.d[0], ra.d[0]), D1 = _mm_set_pd(rb.d[1], ra.d[1]), D2 = _mm_set_pd(rb.d[2], ra.d[2]);
-  __m128d L = _mm_set_pd(rb.len, ra.len);
-  std::int64_t la = ra.li, lb = rb.li;
-  for (;;) {
-    const __m128d lt01 = _mm_cmplt_pd(T0, T1), lt02 = _mm_cmplt_pd(T0, T2), lt12 = _mm_cmplt_pd(T1, T2);
-    const __m128d m0 = _mm_and_pd(lt01, lt02);
-    const __m128d m1 = _mm_andnot_pd(lt01, lt12);
-    const __m128d m2 = _mm_andnot_pd(_mm_or_pd(m0, m1), ones);
-    const int b0 = _mm_movemask_pd(m0), b1 = _mm_movemask_pd(m1);
-    T0 = _mm_add_pd(T0, _mm_and_pd(m0, D0));
-    T1 = _mm_add_pd(T1, _mm_and_pd(m1, D1));
-    T2 = _mm_add_pd(T2, _mm_and_pd(m2, D2));
-    la += ra.dsel[(b0 & 1) | ((b1 & 1) << 1)];
-    lb += rb.dsel[((b0 >> 1) & 1) | (b1 & 2)];
-    const int over = _mm_movemask_pd(_mm_cmpgt_pd(_mm_min_pd(_mm_min_pd(T0, T1), T2), L));
-    // Same exit tests as the scalar walk, in the same order; a lane that exits gets the next ray.
-    const bool end_a = static_cast<std::uint64_t>(la) >= pn || la == ra.end_li || (over & 1);
-    const bool end_b = static_cast<std::uint64_t>(lb) >= pn || lb == rb.end_li || (over & 2);
-    if (!(end_a | end_b)) {
-      mark(la, touched);
-      mark(lb, touched);
-      continue;
-    }
-    if (!end_a) mark(la, touched);
-    if (!end_b) mark(lb, touched);
-    double t0[2], t1[2], t2[2];
-    _mm_storeu_pd(t0, T0);
-    _mm_storeu_pd(t1, T1);
-    _mm_storeu_pd(t2, T2);
-    if (end_a) {
-      if (!fetch(ra)) {  // no rays left: finish b alone
-        if (!end_b) {
-          rb.t[0] = t0[1], rb.t[1] = t1[1], rb.t[2] = t2[1], rb.li = lb;
-          walkScalar(rb, touched);
-        }
-        return;
-      }
-      t0[0] = ra.t[0], t1[0] = ra.t[1], t2[0] = ra.t[2];
-      la = ra.li;
-    }
-    if (end_b) {
-      if (!fetch(rb)) {
-        ra.t[0] = t0[0], ra.t[1] = t1[0], ra.t[2] = t2[0], ra.li = la;
-        walkScalar(ra, touched);
-        return;
-      }
-      t0[1] = rb.t[0], t1[1] = rb.t[1], t2[1] = rb.t[2];
-      lb = rb.li;
-    }
-    T0 = _mm_loadu_pd(t0);
-    T1 = _mm_loadu_pd(t1);
-    T2 = _mm_loadu_pd(t2);
-    D0 = _mm_set_pd(rb.d[0], ra.d[0]);
-    D1 = _mm_set_pd(rb.d[1], ra.d[1]);
-    D2 = _mm_set_pd(rb.d[2], ra.d[2]);
-    L = _mm_set_pd(rb.len, ra.len);
-  }
+  ray::walkBatch<lanes>(
+      [&](ray::LinearRay& r) {
+        while (next < e)
+          if (startRay(o, ends + 3 * next++, r, touched)) return true;
+        return false;
+      },
+      static_cast<std::int64_t>(pn_), [&](std::int64_t li) { mark(li, touched); });
 }
 
 __attribute__((target("avx2"))) void FastMap::walkRaysAvx2(const float o[3], const float* ends, std::size_t b,
                                                              std::size_t e, std::vector<std::uint32_t>& touched) {
-  std::size_t next = b;
-  // Lane state in memory for refills; the loop keeps it in registers.
-  alignas(32) double t0[4], t1[4], t2[4], d0[4], d1[4], d2[4], len[4];
-  alignas(32) std::int64_t li[4], end_li[4], sx[4], sy[4], sz[4];
-  auto load = [&](int k, const RayState& r) {
-    t0[k] = r.t[0], t1[k] = r.t[1], t2[k] = r.t[2];
-    d0[k] = r.d[0], d1[k] = r.d[1], d2[k] = r.d[2];
-    len[k] = r.len;
-    li[k] = r.li, end_li[k] = r.end_li;
-    sx[k] = r.dsel[1], sy[k] = r.dsel[2], sz[k] = r.dsel[0];
-  };
-  int alive = 0;
-  RayState r;
-  auto fetch = [&](int k) {
-    while (next < e) {
-      if (initRay(o, ends + 3 * next++, r, touched)) {
-        load(k, r);
-        alive |= 1 << k;
-        return;
-      }
-    }
-    alive &= ~(1 << k);
-    // A dead lane keeps harmless finite values and is never marked.
-    t0[k] = t1[k] = t2[k] = 0.0;
-    d0[k] = d1[k] = d2[k] = 1.0;
-    len[k] = 0.0;
-    li[k] = 0, end_li[k] = -1, sx[k] = sy[k] = sz[k] = 0;
-  };
-  for (int k = 0; k < 4; ++k) fetch(k);
-  if (!alive) return;
-  const __m256d ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-  const __m256i pn_minus_1 = _mm256_set1_epi64x(static_cast<std::int64_t>(pn_) - 1), zero = _mm256_setzero_si256();
-  for (;;) {
-    __m256d T0 = _mm256_load_pd(t0), T1 = _mm256_load_pd(t1), T2 = _mm256_load_pd(t2);
-    const __m256d D0 = _mm256_load_pd(d0), D1 = _mm256_load_pd(d1), D2 = _mm256_load_pd(d2);
-    const __m256d L = _mm256_load_pd(len);
-    __m256i LI = _mm256_load_si256(reinterpret_cast<const __m256i*>(li));
-    const __m256i END = _mm256_load_si256(reinterpret_cast<const __m256i*>(end_li));
-    const __m256i SX = _mm256_load_si256(reinterpret_cast<const __m256i*>(sx));
-    const __m256i SY = _mm256_load_si256(reinterpret_cast<const __m256i*>(sy));
-    const __m256i SZ = _mm256_load_si256(reinterpret_cast<const __m256i*>(sz));
-    int exits;
-    for (;;) {
-      const __m256d lt01 = _mm256_cmp_pd(T0, T1, _CMP_LT_OQ), lt02 = _mm256_cmp_pd(T0, T2, _CMP_LT_OQ),
-                    lt12 = _mm256_cmp_pd(T1, T2, _CMP_LT_OQ);
-      const __m256d m0 = _mm256_and_pd(lt01, lt02);
-      const __m256d m1 = _mm256_andnot_pd(lt01, lt12);
-      const __m256d m2 = _mm256_andnot_pd(_mm256_or_pd(m0, m1), ones);
-      T0 = _mm256_add_pd(T0, _mm256_and_pd(m0, D0));
-      T1 = _mm256_add_pd(T1, _mm256_and_pd(m1, D1));
-      T2 = _mm256_add_pd(T2, _mm256_and_pd(m2, D2));
-      const __m256i dl = _mm256_or_si256(
-          _mm256_or_si256(_mm256_and_si256(_mm256_castpd_si256(m0), SX), _mm256_and_si256(_mm256_castpd_si256(m1), SY)),
-          _mm256_and_si256(_mm256_castpd_si256(m2), SZ));
-      LI = _mm256_add_epi64(LI, dl);
-      const __m256d over = _mm256_cmp_pd(_mm256_min_pd(_mm256_min_pd(T0, T1), T2), L, _CMP_GT_OQ);
-      const __m256i stop = _mm256_or_si256(
-          _mm256_or_si256(_mm256_cmpeq_epi64(LI, END), _mm256_castpd_si256(over)),
-          _mm256_or_si256(_mm256_cmpgt_epi64(LI, pn_minus_1), _mm256_cmpgt_epi64(zero, LI)));
-      exits = _mm256_movemask_pd(_mm256_castsi256_pd(stop)) & alive;
-      _mm256_store_si256(reinterpret_cast<__m256i*>(li), LI);
-      const int markable = alive & ~exits;
-      for (int k = 0; k < 4; ++k)
-        if (markable & (1 << k)) mark(li[k], touched);
-      if (exits) break;
-    }
-    _mm256_store_pd(t0, T0);
-    _mm256_store_pd(t1, T1);
-    _mm256_store_pd(t2, T2);
-    for (int k = 0; k < 4; ++k)
-      if (exits & (1 << k)) fetch(k);
-    if (!alive) return;
-  }
+  walkRays<4>(o, ends, b, e, touched);
 }
 
 IntegrationStats FastMap::integrate(const PointCloud& cloud) {
@@ -461,7 +249,7 @@ IntegrationStats FastMap::integrate(const PointCloud& cloud) {
     touched.clear();
     const std::size_t b = c * kRaysPerChunk, e = std::min(np, (c + 1) * kRaysPerChunk);
     if (use_avx2_) walkRaysAvx2(o, scan.xyz.data(), b, e, touched);
-    else walkRays(o, scan.xyz.data(), b, e, touched);
+    else walkRays<2>(o, scan.xyz.data(), b, e, touched);
   });
 
   // (3) one update per marked voxel; a duplicate entry finds its mark already cleared. Entries in

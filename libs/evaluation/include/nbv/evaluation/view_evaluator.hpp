@@ -61,11 +61,22 @@ class EvaluationContext {
   /// (nullopt when there is none). Before a ray enters the exploration grid nothing can be
   /// counted, only occluded, so walks start where the ray first meets this box or the grid.
   const std::optional<Aabb>& outsideOccluderBox() const { return outside_occluders_; }
+  /// What a walk needs of each voxel, one byte per voxel of walkGrid() (kWalk* values), built only
+  /// when the map has dense states (empty otherwise): the walks read it on a linear index.
+  const std::vector<std::uint8_t>& walkCodes() const { return walk_codes_; }
+  /// The filter grid padded by two voxels per side: a walk clipped to the filter volume starts and
+  /// ends at most one voxel beyond it.
+  const map::VoxelGrid& walkGrid() const { return walk_grid_; }
+  static constexpr std::uint8_t kWalkNothing = 0;   ///< free, outside the filter volume, or unknown outside the exploration volume
+  static constexpr std::uint8_t kWalkOccupied = 1;  ///< occupied voxel of the filter volume
+  static constexpr std::uint8_t kWalkUnknown = 2;   ///< unknown voxel of the exploration volume
 
  private:
   const map::OccupancyMap* map_;
   const map::VoxelState* dense_;
   std::optional<Aabb> outside_occluders_;
+  map::VoxelGrid walk_grid_;
+  std::vector<std::uint8_t> walk_codes_;
   std::vector<std::uint32_t> unknown_linear_;
   std::vector<float> cx_, cy_, cz_;
 };

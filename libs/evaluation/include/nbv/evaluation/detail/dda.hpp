@@ -1,11 +1,13 @@
 #pragma once
-// 3D DDA (Amanatides & Woo 1987) on the world-aligned grid of voxel_grid.hpp: voxel k covers
-// [k res, (k + 1) res). Header-only so the evaluators' inner loops inline it.
+// Step-at-a-time access to the project's ray walker (nbv/map/ray_walker.hpp) on the world-aligned
+// grid of voxel_grid.hpp, for tests, audits and walkSegment. The evaluators' loops use the walker
+// directly.
 
+#include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "nbv/core/types.hpp"
+#include "nbv/map/ray_walker.hpp"
 #include "nbv/map/voxel_grid.hpp"
 
 namespace nbv::evaluation::detail {
@@ -13,39 +15,18 @@ namespace nbv::evaluation::detail {
 /// Walks the voxels a ray origin + t dir (dir a unit vector) passes for t in [t_start, t_end].
 struct Dda {
   map::VoxelIndex idx;
-  Eigen::Vector3i step;
-  Vec3 t_max, t_delta;
+  map::ray::Ray ray;
   double t_end;
 
-  Dda(const Vec3& origin, const Vec3& dir, double t_start, double t_end_, double res) : t_end(t_end_) {
-    const Vec3 p = origin + t_start * dir;
-    constexpr double inf = std::numeric_limits<double>::infinity();
-    const double inv = 1.0 / res;  // same rounding as VoxelGrid::indexOf (OctoMap's coordToKey)
-    for (int a = 0; a < 3; ++a) {
-      idx[a] = static_cast<int>(std::floor(inv * p[a]));
-      if (dir[a] > 0) {
-        step[a] = 1;
-        t_delta[a] = res / dir[a];
-        t_max[a] = t_start + ((idx[a] + 1) * res - p[a]) / dir[a];
-      } else if (dir[a] < 0) {
-        step[a] = -1;
-        t_delta[a] = -res / dir[a];
-        t_max[a] = t_start + (idx[a] * res - p[a]) / dir[a];
-      } else {
-        step[a] = 0;
-        t_delta[a] = inf;
-        t_max[a] = inf;
-      }
-    }
-  }
+  Dda(const Vec3& origin, const Vec3& dir, double t_start, double t_end_, double res)
+      : ray(map::ray::startAt(origin, dir, t_start, res, idx)), t_end(t_end_) {}
 
   /// Moves to the next voxel; false when its entry point lies beyond t_end.
   bool next() {
-    int a = t_max.x() < t_max.y() ? (t_max.x() < t_max.z() ? 0 : 2) : (t_max.y() < t_max.z() ? 1 : 2);
-    if (t_max[a] > t_end) return false;
-    idx[a] += step[a];
-    t_max[a] += t_delta[a];
-    return true;
+    map::ray::KeyCursor c(idx, ray);
+    const bool moved = map::ray::stepOnce<map::ray::Bound::Entry>(ray, t_end, c);
+    idx = c.key;
+    return moved;
   }
 };
 
@@ -82,14 +63,16 @@ std::size_t walkSegment(const Vec3& a, const Vec3& b, double resolution, Visit&&
     visit(last);
     return 1;
   }
-  detail::Dda dda(a, d / len, 0.0, len + resolution, resolution);
-  std::size_t n = 0;
-  for (;;) {
+  map::VoxelIndex start;
+  map::ray::Ray r = map::ray::startAt(a, d / len, 0.0, resolution, start);
+  std::size_t n = 1;
+  if (!visit(static_cast<const map::VoxelIndex&>(start)) || start == last) return n;
+  map::ray::KeyCursor c(start, r);
+  map::ray::walk<map::ray::Bound::Entry>(r, len + resolution, c, [&](const map::ray::KeyCursor& k) {
     ++n;
-    if (!visit(static_cast<const map::VoxelIndex&>(dda.idx))) return n;
-    if (dda.idx == last) return n;
-    if (!dda.next()) return n;
-  }
+    return visit(static_cast<const map::VoxelIndex&>(k.key)) && k.key != last;
+  });
+  return n;
 }
 
 }  // namespace nbv::evaluation
