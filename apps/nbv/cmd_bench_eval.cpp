@@ -54,10 +54,16 @@ double median(std::vector<double> v) {
 
 struct ImplResult {
   std::string impl;
-  double ms_per_pose = 0, steps_per_pose = 0;
+  double ms_per_pose = 0, steps_per_pose = 0, rays_per_pose = 0;
   std::size_t poses = 0;
   bool agrees = true;  // same expected set as voxel_sorting (octomap impl only)
 };
+
+/// Work of one timed call: ray-traversal steps and rays (for the touch bound: voxels, no rays).
+struct Work {
+  std::size_t steps = 0, rays = 0;
+};
+Work workOf(const evaluation::ViewEvaluation& e) { return Work{e.ray_steps, e.rays_cast}; }
 
 template <typename Fn>
 ImplResult timePoses(const std::string& impl, std::size_t n, const Fn& fn) {
@@ -65,15 +71,18 @@ ImplResult timePoses(const std::string& impl, std::size_t n, const Fn& fn) {
   r.impl = impl;
   r.poses = n;
   std::vector<double> ms;
-  double steps = 0;
+  double steps = 0, rays = 0;
   if (n > 0) fn(0);  // warm-up: thread-local scratch, caches
   for (std::size_t i = 0; i < n; ++i) {
     const double t0 = threadCpuMs();
-    steps += static_cast<double>(fn(i));
+    const Work w = fn(i);
     ms.push_back(threadCpuMs() - t0);
+    steps += static_cast<double>(w.steps);
+    rays += static_cast<double>(w.rays);
   }
   r.ms_per_pose = median(ms);
   r.steps_per_pose = n ? steps / static_cast<double>(n) : 0;
+  r.rays_per_pose = n ? rays / static_cast<double>(n) : 0;
   return r;
 }
 
@@ -141,23 +150,23 @@ void run(const BenchEvalOptions& o) {
       res_rows.push_back(timePoses("voxel_sorting", poses.size(), [&](std::size_t i) {
         const auto e = vs.evaluate(cf, poses[i]);
         expected[i] = e.expected();
-        return e.ray_steps;
+        return workOf(e);
       }));
       bool agree = true;
       res_rows.push_back(timePoses("voxel_sorting_octomap", poses.size(), [&](std::size_t i) {
         const auto e = vs.evaluate(co, poses[i]);
         agree = agree && e.expected() == expected[i];
-        return e.ray_steps;
+        return workOf(e);
       }));
       res_rows.back().agrees = agree;
       const std::size_t npp = o.per_pixel_poses > 0 ? std::min<std::size_t>(poses.size(), o.per_pixel_poses) : poses.size();
-      res_rows.push_back(timePoses("per_pixel", npp, [&](std::size_t i) { return pp.evaluate(cf, poses[i]).ray_steps; }));
+      res_rows.push_back(timePoses("per_pixel", npp, [&](std::size_t i) { return workOf(pp.evaluate(cf, poses[i])); }));
       res_rows.push_back(timePoses("voxel_touch_bound", poses.size(), [&](std::size_t i) {
         sink += evaluation::frustumTouchBound(fast->explorationGrid(), cam, poses[i]);
-        return fast->explorationGrid().count();
+        return Work{fast->explorationGrid().count(), 0};
       }));
       // Voxel sorting on exactly the per-pixel subset, for an apples-to-apples ratio.
-      const ImplResult vs_sub = timePoses("voxel_sorting", npp, [&](std::size_t i) { return vs.evaluate(cf, poses[i]).ray_steps; });
+      const ImplResult vs_sub = timePoses("voxel_sorting", npp, [&](std::size_t i) { return workOf(vs.evaluate(cf, poses[i])); });
 
       // A whole iteration: clusters, sampling and the evaluation of every candidate, all cores.
       std::vector<double> it_ms, it_cpu_ms;
@@ -180,7 +189,8 @@ void run(const BenchEvalOptions& o) {
       if (o.json) {
         for (const ImplResult& r : res_rows) {
           nlohmann::json j{{"case", "evaluate"}, {"resolution_m", res}, {"map", kind}, {"impl", r.impl},
-                           {"ms_per_pose", r.ms_per_pose}, {"steps_per_pose", r.steps_per_pose}, {"poses", r.poses}};
+                           {"ms_per_pose", r.ms_per_pose}, {"steps_per_pose", r.steps_per_pose},
+                           {"rays_per_pose", r.rays_per_pose}, {"poses", r.poses}};
           if (r.impl == "voxel_sorting_octomap") j["matches_voxel_sorting"] = r.agrees;
           std::cout << j.dump() << "\n";
         }
@@ -194,9 +204,10 @@ void run(const BenchEvalOptions& o) {
                     res_rows[3].ms_per_pose, res_rows[2].ms_per_pose / vs_sub.ms_per_pose,
                     res_rows[1].ms_per_pose / res_rows[0].ms_per_pose, res_rows[0].ms_per_pose / res_rows[3].ms_per_pose,
                     iteration_ms, agree ? "" : "  (octomap result differs!)");
-        std::printf("       steps/pose: voxel_sort %.0f, per_pixel %.0f; touch bound voxels %.0f; iteration CPU %.1f ms\n",
-                    res_rows[0].steps_per_pose, res_rows[2].steps_per_pose, res_rows[3].steps_per_pose,
-                    iteration_cpu_ms);
+        std::printf("       steps/pose: voxel_sort %.0f (%.0f rays), per_pixel %.0f; touch bound voxels %.0f; iteration "
+                    "CPU %.1f ms\n",
+                    res_rows[0].steps_per_pose, res_rows[0].rays_per_pose, res_rows[2].steps_per_pose,
+                    res_rows[3].steps_per_pose, iteration_cpu_ms);
       }
       std::fflush(stdout);
     }

@@ -72,12 +72,22 @@ namespace {
 /// >= 2 * epoch when voxel e was visited in the current evaluation and == 2 * epoch + 1 when it
 /// was also registered as expected-to-be-known; a new evaluation only increments the epoch, so
 /// each candidate costs O(frustum voxels + ray steps), not O(grid).
+/// The walks write without branches: stamp has kSpareSlots extra slots at the end that take the
+/// writes of steps on other voxels (in turn, so consecutive steps do not wait for each other's
+/// store), and registrations are appended to reg_key / reg_post (sized ahead for
+/// the longest possible ray) and become the ViewEvaluation's vectors at the end.
 struct Scratch {
+  static constexpr std::size_t kSpareSlots = 8;
   std::vector<std::uint32_t> stamp;
   std::uint32_t epoch = 0;
   std::vector<std::uint64_t> keys, tmp;
+  std::vector<std::int64_t> reg_key;  // EvalCursor::key of each registered voxel, in order
+  std::vector<std::uint8_t> reg_post;  // 1: posterior, 0: first
+  std::size_t n_reg = 0;
 
-  std::uint32_t begin(std::size_t n) {
+  std::uint32_t begin(std::size_t n_voxels) {
+    const std::size_t n = n_voxels + kSpareSlots;
+    n_reg = 0;
     if (stamp.size() != n) {
       stamp.assign(n, 0);
       epoch = 0;
@@ -93,6 +103,14 @@ struct Scratch {
 Scratch& threadScratch() {
   thread_local Scratch s;
   return s;
+}
+
+/// Makes room for `more` registrations after the current ones.
+void reserveRegistrations(Scratch& s, std::size_t more) {
+  if (s.reg_key.size() < s.n_reg + more) {
+    s.reg_key.resize(2 * (s.n_reg + more));
+    s.reg_post.resize(2 * (s.n_reg + more));
+  }
 }
 
 /// LSD radix sort of 64-bit keys, 8-bit digits, skipping digits shared by all keys.
@@ -195,6 +213,7 @@ struct Walker {
   double min_r, max_r;
   std::int64_t wsx, wsxy, esx, esxy;
   VoxelIndex wmin, emin;
+  std::size_t max_steps;  // voxels a walk can enter within the walk grid (+ its start)
 
   Walker(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam, const Isometry3& T_W_C) {
     const map::VoxelGrid& w = ctx.walkGrid();
@@ -204,6 +223,7 @@ struct Walker {
     emin = e.min_index;
     wsx = w.dims.x();
     wsxy = wsx * w.dims.y();
+    max_steps = static_cast<std::size_t>(w.dims.sum()) + 4;
     esx = e.dims.x();
     esxy = esx * e.dims.y();
     ebox = e.bounds();
@@ -220,8 +240,7 @@ struct Walker {
   /// centre is further from the camera than the ray's target, so it was sorted before the target
   /// and its visited mark can no longer change which rays are cast.
   template <typename Mode, typename Source>
-  void walk(const Vec3& dir, const Source& source, std::vector<std::uint32_t>& stamp, std::uint32_t base,
-            ViewEvaluation& out, const VoxelIndex* record_target = nullptr,
+  void walk(const Vec3& dir, const Source& source, Scratch& s, std::uint32_t base, ViewEvaluation& out,
             double cut_t = std::numeric_limits<double>::infinity()) const {
     ++out.rays_cast;  // counted even when the ray misses the exploration grid
     const double dz = dir.dot(zc);
@@ -257,46 +276,63 @@ struct Walker {
     }
     bool seen_unknown = false;
     std::size_t steps = 0;
-    // Until the first occupied voxel: register unknown voxels in the depth range.
+    const std::size_t spare = s.stamp.size() - Scratch::kSpareSlots;
+    std::uint32_t* stamp = s.stamp.data();
+    reserveRegistrations(s, max_steps);
+    std::int64_t* reg_key = s.reg_key.data();
+    std::uint8_t* reg_post = s.reg_post.data();
+    std::size_t n_reg = s.n_reg;
+    // Until the first occupied voxel: unknown voxels in the depth range are registered unless
+    // registered before (stamp base + 1); with Mode::kMarkVisited every unknown voxel is marked
+    // visited (stamp >= base). Written without branches but the walk's end: which voxel is
+    // unknown, visible or new follows the scene, not a pattern the branch predictor could learn.
     auto clear = [&](const EvalCursor& v) {
       ++steps;
       const std::uint8_t code = source(v);
       if (code == EvaluationContext::kWalkOccupied) return false;
-      if (code == EvaluationContext::kWalkUnknown) {
-        std::uint32_t& s = stamp[static_cast<std::size_t>(v.el)];
-        if (Mode::kMarkVisited && s < base) s = base;
-        if (v.depth > min_r && v.depth <= max_r) {
-          if (s != base + 1) {
-            s = base + 1;
-            if (seen_unknown)
-              ++out.n_posterior;
-            else
-              ++out.n_first;
-            out.expected_voxels.push_back(v.voxel());
-            out.expected_posterior.push_back(seen_unknown ? 1 : 0);
-            if (record_target) out.registered_by_target.push_back(*record_target);
-          }
-          seen_unknown = true;
-        }
-      }
+      const bool unknown = code == EvaluationContext::kWalkUnknown;
+      const std::size_t si = unknown ? static_cast<std::size_t>(v.el) : spare + (steps & (Scratch::kSpareSlots - 1));
+      const std::uint32_t st = stamp[si];
+      const bool in_range = unknown & (v.depth > min_r) & (v.depth <= max_r);
+      const bool fresh = in_range & (st != base + 1);
+      const std::uint32_t marked = Mode::kMarkVisited ? std::max(st, base) : st;
+      stamp[si] = in_range ? base + 1 : marked;
+      reg_key[n_reg] = v.key;
+      reg_post[n_reg] = seen_unknown;
+      n_reg += fresh;
+      seen_unknown |= in_range;
       return true;
     };
     using map::ray::Bound;
     if (clear(c)) map::ray::walk<Bound::Entry>(r, t1, c, clear);
+    s.n_reg = n_reg;
     // Stopped at an occupied voxel (or at t1, then the walk below ends at once).
     if (Mode::kMarkVisited) {
       map::ray::walk<Bound::Entry>(r, std::min(t1, cut_t), c, [&](const EvalCursor& v) {
         ++steps;
-        if (source(v) == EvaluationContext::kWalkUnknown) {
-          std::uint32_t& s = stamp[static_cast<std::size_t>(v.el)];
-          if (s < base) s = base;
-        }
+        const std::size_t si = source(v) == EvaluationContext::kWalkUnknown
+                                   ? static_cast<std::size_t>(v.el)
+                                   : spare + (steps & (Scratch::kSpareSlots - 1));
+        stamp[si] = std::max(stamp[si], base);
         return true;
       });
     }
     out.ray_steps += steps;
   }
 };
+
+/// Moves the registrations of one evaluation into `out`.
+void takeRegistrations(const Scratch& s, ViewEvaluation& out) {
+  out.expected_voxels.reserve(s.n_reg);
+  out.expected_posterior.assign(s.reg_post.begin(), s.reg_post.begin() + static_cast<std::ptrdiff_t>(s.n_reg));
+  for (std::size_t i = 0; i < s.n_reg; ++i) {
+    EvalCursor c;
+    c.key = s.reg_key[i];
+    out.expected_voxels.push_back(c.voxel());
+    out.n_posterior += s.reg_post[i];
+  }
+  out.n_first = s.n_reg - out.n_posterior;
+}
 
 /// Image-plane bounds at z = 1 (pixel edges 0 and width / height).
 struct FrustumBounds {
@@ -305,8 +341,9 @@ struct FrustumBounds {
       : xmin(static_cast<float>(-c.cx / c.fx)), xmax(static_cast<float>((c.width - c.cx) / c.fx)),
         ymin(static_cast<float>(-c.cy / c.fy)), ymax(static_cast<float>((c.height - c.cy) / c.fy)),
         zmin(static_cast<float>(c.min_range_m)), zmax(static_cast<float>(c.max_range_m)) {}
+  /// Without branches (the selection loop would mispredict at every frustum edge).
   bool inside(float x, float y, float z) const {
-    return z >= zmin && z <= zmax && x >= xmin * z && x <= xmax * z && y >= ymin * z && y <= ymax * z;
+    return (z >= zmin) & (z <= zmax) & (x >= xmin * z) & (x <= xmax * z) & (y >= ymin * z) & (y <= ymax * z);
   }
 };
 
@@ -329,19 +366,23 @@ ViewEvaluation voxelSorting(const EvaluationContext& ctx, const sensor::CameraIn
   const float* Y = ctx.cy().data();
   const float* Z = ctx.cz().data();
   const std::uint32_t* L = ctx.unknownLinear().data();
-  s.keys.clear();
+  // Every key is written, the count advances only for centres inside (no branch per voxel).
+  if (s.keys.size() < n + 1) s.keys.resize(n + 1);
+  std::uint64_t* keys = s.keys.data();
+  std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const float px = R(0, 0) * X[i] + R(0, 1) * Y[i] + R(0, 2) * Z[i] + t.x();
     const float py = R(1, 0) * X[i] + R(1, 1) * Y[i] + R(1, 2) * Z[i] + t.y();
     const float pz = R(2, 0) * X[i] + R(2, 1) * Y[i] + R(2, 2) * Z[i] + t.z();
-    if (!fb.inside(px, py, pz)) continue;
     const float dx = X[i] - o.x(), dy = Y[i] - o.y(), dzw = Z[i] - o.z();
     const float d2 = dx * dx + dy * dy + dzw * dzw;
     std::uint32_t bits;
     std::memcpy(&bits, &d2, sizeof bits);
-    s.keys.push_back((static_cast<std::uint64_t>(~bits) << 32) | L[i]);
+    keys[m] = (static_cast<std::uint64_t>(~bits) << 32) | L[i];
+    m += fb.inside(px, py, pz);
   }
-  out.frustum_voxels = s.keys.size();
+  s.keys.resize(m);  // shrinking keeps the capacity for the next evaluation
+  out.frustum_voxels = m;
   // Step 2: furthest first.
   radixSort(s.keys, s.tmp);
 
@@ -362,10 +403,12 @@ ViewEvaluation voxelSorting(const EvaluationContext& ctx, const sensor::CameraIn
     float d2;
     std::memcpy(&d2, &d2_bits, sizeof d2);
     const double d = std::sqrt(static_cast<double>(d2));
-    w.walk<MarkVisitedWalkOn>(dir, source, s.stamp, base, out, record_targets ? &target : nullptr,
-                              d + half_diagonal + 1e-4 + 1e-5 * d);
+    const std::size_t n_before = s.n_reg;
+    w.walk<MarkVisitedWalkOn>(dir, source, s, base, out, d + half_diagonal + 1e-4 + 1e-5 * d);
+    if (record_targets) out.registered_by_target.insert(out.registered_by_target.end(), s.n_reg - n_before, target);
     if (s.stamp[lin] < base) s.stamp[lin] = base;  // rounding guard: never revisit a target
   }
+  takeRegistrations(s, out);
   return out;
 }
 
@@ -398,12 +441,13 @@ ViewEvaluation PerPixelEvaluator::evaluate(const EvaluationContext& ctx, const I
   const Mat3 R = T_W_C.linear();
   out.frustum_voxels = 0;
   auto run = [&](const auto& source) {
-    for (const Vec3& r : rays_C_) w.walk<StopAtOccupied>((R * r).normalized(), source, s.stamp, base, out);
+    for (const Vec3& r : rays_C_) w.walk<StopAtOccupied>((R * r).normalized(), source, s, base, out);
   };
   if (!ctx.walkCodes().empty())
     run(walkCodes(ctx));
   else
     run(stateQueries(ctx));
+  takeRegistrations(s, out);
   return out;
 }
 
