@@ -213,7 +213,6 @@ struct Walker {
   double min_r, max_r;
   std::int64_t wsx, wsxy, esx, esxy;
   VoxelIndex wmin, emin;
-  std::size_t max_steps;  // voxels a walk can enter within the walk grid (+ its start)
 
   Walker(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam, const Isometry3& T_W_C) {
     const map::VoxelGrid& w = ctx.walkGrid();
@@ -223,7 +222,6 @@ struct Walker {
     emin = e.min_index;
     wsx = w.dims.x();
     wsxy = wsx * w.dims.y();
-    max_steps = static_cast<std::size_t>(w.dims.sum()) + 4;
     esx = e.dims.x();
     esxy = esx * e.dims.y();
     ebox = e.bounds();
@@ -278,7 +276,9 @@ struct Walker {
     std::size_t steps = 0;
     const std::size_t spare = s.stamp.size() - Scratch::kSpareSlots;
     std::uint32_t* stamp = s.stamp.data();
-    reserveRegistrations(s, max_steps);
+    // Room for one registration per voxel the walk can enter before t1: along axis a the entries
+    // are res / |dir[a]| apart.
+    reserveRegistrations(s, 4 + static_cast<std::size_t>((t1 - t0) * dir.cwiseAbs().sum() / res) + 3);
     std::int64_t* reg_key = s.reg_key.data();
     std::uint8_t* reg_post = s.reg_post.data();
     std::size_t n_reg = s.n_reg;
