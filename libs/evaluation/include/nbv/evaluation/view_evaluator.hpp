@@ -118,8 +118,11 @@ std::unique_ptr<ViewEvaluator> makeEvaluator(const EvaluationConfig& config,
 ///     comes first, and ends where it leaves the exploration grid.
 ///     Every unknown exploration voxel passed is marked visited (no ray of its own); those with
 ///     centre depth in (min_range, max_range] are registered in passing order (first / posterior)
-///     unless registered before. After an occupied voxel (any voxel of the filter volume) the rest
-///     of the ray is still walked, marking voxels visited but not registering them.
+///     unless registered before. After an occupied voxel (any voxel of the filter volume) the ray
+///     is still walked, marking voxels visited but not registering them, up to where every voxel
+///     left on it lies further from the camera than the ray's target (those were sorted before the
+///     target, so their marks could no longer change which rays are cast).
+/// The walks use the project's one ray walker (nbv/map/ray_walker.hpp).
 /// Reads the map's dense states when it has them, else map.state(idx) (same algorithm).
 class VoxelSortingEvaluator final : public ViewEvaluator {
  public:
