@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "nbv/core/types.hpp"
 #include "nbv/map/voxel_grid.hpp"
@@ -195,11 +196,19 @@ template <>
 struct Lanes<2> {
   typedef double D __attribute__((vector_size(16)));
   typedef std::int64_t I __attribute__((vector_size(16)));
+  /// Bit k set when lane k of the mask is set (movmskpd).
+  static __attribute__((always_inline)) int bits(I m) { return __builtin_ia32_movmskpd(reinterpret_cast<D>(m)); }
 };
 template <>
 struct Lanes<4> {
   typedef double D __attribute__((vector_size(32)));
   typedef std::int64_t I __attribute__((vector_size(32)));
+  /// Same, from the two halves (one vextractf128 and two vmovmskpd under AVX).
+  static __attribute__((always_inline)) int bits(I m) {
+    const D d = reinterpret_cast<D>(m);
+    return __builtin_ia32_movmskpd(__builtin_shufflevector(d, d, 0, 1)) |
+           (__builtin_ia32_movmskpd(__builtin_shufflevector(d, d, 2, 3)) << 2);
+  }
 };
 }  // namespace detail
 
@@ -234,7 +243,7 @@ __attribute__((always_inline)) inline void walkBatch(Next&& next, std::int64_t n
     len[k] = 0.0;
     li[k] = 0, end_li[k] = -1, sx[k] = sy[k] = sz[k] = 0;
   };
-  auto load = [](auto& v, const auto* p) { std::memcpy(&v, p, sizeof v); };
+  auto load = [](auto& v, const auto* p) { v = *reinterpret_cast<const std::remove_reference_t<decltype(v)>*>(p); };
   for (int k = 0; k < lanes; ++k) fetch(k);
   if (!alive) return;
   const std::int64_t n_minus_1 = n - 1;
@@ -254,18 +263,16 @@ __attribute__((always_inline)) inline void walkBatch(Next&& next, std::int64_t n
       const D m01 = T0 < T1 ? T0 : T1;
       const D tmin = m01 < T2 ? m01 : T2;
       const I stop = (LI == END) | (tmin > L) | (LI > n_minus_1) | (LI < 0);
-      exits = 0;
-      for (int k = 0; k < lanes; ++k) exits |= static_cast<unsigned>(stop[k] & 1) << k;
-      exits &= alive;
-      std::memcpy(li, &LI, sizeof LI);
+      exits = static_cast<unsigned>(detail::Lanes<lanes>::bits(stop)) & alive;
+      *reinterpret_cast<I*>(li) = LI;
       const unsigned visitable = alive & ~exits;
       for (int k = 0; k < lanes; ++k)
         if (visitable & (1u << k)) visit(li[k]);
       if (exits) break;
     }
-    std::memcpy(t0, &T0, sizeof T0);
-    std::memcpy(t1, &T1, sizeof T1);
-    std::memcpy(t2, &T2, sizeof T2);
+    *reinterpret_cast<D*>(t0) = T0;
+    *reinterpret_cast<D*>(t1) = T1;
+    *reinterpret_cast<D*>(t2) = T2;
     for (int k = 0; k < lanes; ++k)
       if (exits & (1u << k)) fetch(k);
     if (!alive) return;
