@@ -10,6 +10,7 @@ PACKAGES=(
   liboctomap-dev libompl-dev libfcl-dev libccd-dev libboost-dev libboost-serialization-dev
   libboost-filesystem-dev libboost-system-dev libboost-program-options-dev libtbb-dev libpng-dev
   zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-dev
 )
 # Browser tests (the report) need chromium and npm. The image may already carry a Node.js build
 # that conflicts with Debian's npm package, so Debian's is installed only when npm is absent.

@@ -55,6 +55,24 @@ std::vector<Vec3f> readPlyPoints(const std::string& path) {
   }
   if (properties < 3) throw InputError(path, "header", "vertex needs float x, y, z");
   if (count > (1u << 30)) throw InputError(path, "element vertex", "absurd vertex count");
+  // The count is checked against the bytes that follow before anything is allocated: a short file
+  // claiming a billion vertices must not cost gigabytes (fuzz_ply: out-of-memory). An ASCII
+  // value takes at least one digit and one separator.
+  if (count > 0) {
+    const std::streamoff header_end = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+    std::streamoff remaining = 0;
+    if (header_end >= 0) {
+      in.seekg(0, std::ios::end);
+      remaining = static_cast<std::streamoff>(in.tellg()) - header_end;
+      in.seekg(header_end);
+    }
+    const std::size_t values = count * static_cast<std::size_t>(properties);
+    const std::size_t needed = binary ? values * 4 : values * 2 - 1;
+    if (static_cast<std::size_t>(remaining) < needed)
+      throw InputError(path, "element vertex", std::to_string(count) + " vertices need at least " +
+                                                   std::to_string(needed) + " bytes, the file has " +
+                                                   std::to_string(remaining) + " after the header");
+  }
   std::vector<Vec3f> points(count);
   std::vector<float> row(static_cast<std::size_t>(properties));
   for (std::size_t i = 0; i < count; ++i) {

@@ -152,6 +152,8 @@ Vec3 YamlReader::requireVec3(const std::string& key) const {
 void YamlReader::rejectUnknownKeys(const std::vector<std::string>& allowed) const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
+    // A complex key ("? [a, b]: 1") has no name; as<std::string>() would throw a yaml-cpp type.
+    if (!kv.first.IsScalar()) throw InputError(file_, path_, "a key must be a plain name, got a map or sequence as a key");
     const std::string k = kv.first.as<std::string>();
     bool ok = false;
     for (const auto& a : allowed) ok = ok || a == k;

@@ -79,7 +79,16 @@ Grid readGrid(const json& summary, const std::string& file) {
   const auto& res = g.value("resolution_m", summary.value("resolution_m", json()));
   if (!res.is_number() || !(res.get<double>() > 0)) throw InputError(file, "grid.resolution_m", "expected a positive number, got " + res.dump());
   grid.resolution_m = res.get<double>();
-  const long long product = grid.dims[0] * grid.dims[1] * grid.dims[2];
+  // The map module's own limit (a filter volume of at most 2^31 voxels) bounds every grid a run can
+  // write; checking it axis by axis keeps the product from overflowing (fuzz_report: UBSan) and a
+  // claimed grid from allocating terabytes (fuzz_report: out-of-memory).
+  const long long kMaxVoxels = 1LL << 31;
+  for (int a = 0; a < 3; ++a)
+    if (grid.dims[a] > kMaxVoxels)
+      throw InputError(file, "grid.dims[" + std::to_string(a) + "]", std::to_string(grid.dims[a]) + " is over the 2^31 voxels a map can hold");
+  const long long product = grid.dims[0] * grid.dims[1] > kMaxVoxels ? kMaxVoxels + 1 : grid.dims[0] * grid.dims[1] * grid.dims[2];
+  if (product > kMaxVoxels)
+    throw InputError(file, "grid.dims", dims.dump() + " is over the 2^31 voxels a map can hold");
   const long long count = requireInt(g, "count", file + ": grid", 1);
   if (count != product)
     throw InputError(file, "grid.count", std::to_string(count) + " is not dims[0]*dims[1]*dims[2] = " + std::to_string(product));
@@ -145,11 +154,17 @@ ReportInfo writeReport(const std::string& run_dir, const std::string& out_html) 
   return writeReport(run_dir, out_html, ReportOptions{});
 }
 
-ReportInfo writeReport(const std::string& run_dir, const std::string& out_html, const ReportOptions& options) {
+namespace {
+
+/// writeReport's work; `reading` is kept at the file being read, for the error message of a JSON
+/// value of the wrong type (nlohmann's value() and get() throw their own exceptions).
+ReportInfo buildReport(const std::string& run_dir, const std::string& out_html, const ReportOptions& options,
+                       std::string& reading) {
   const fs::path dir = fs::absolute(run_dir);
   if (!fs::is_directory(dir)) throw InputError(run_dir, "", "run directory not found");
   const fs::path summary_file = dir / "summary.json";
   const std::string sfile = summary_file.string();
+  reading = sfile;
   json summary = readJsonFile(summary_file);
   if (!summary.is_object()) throw InputError(sfile, "", "expected a JSON object");
   const std::string format = summary.value("format", std::string());
@@ -178,6 +193,7 @@ ReportInfo writeReport(const std::string& run_dir, const std::string& out_html, 
       break;
     }
     const std::string f = file.string();
+    reading = f;
     const json j = readJsonFile(file);
     if (!j.is_object()) throw InputError(f, "", "expected a JSON object");
     json out;
@@ -306,6 +322,18 @@ ReportInfo writeReport(const std::string& run_dir, const std::string& out_html, 
   info.html_file = out.string();
   info.html_bytes = html.size();
   return info;
+}
+
+}  // namespace
+
+ReportInfo writeReport(const std::string& run_dir, const std::string& out_html, const ReportOptions& options) {
+  std::string reading = run_dir;
+  try {
+    return buildReport(run_dir, out_html, options, reading);
+  } catch (const json::exception& e) {
+    // e.g. "format": 1 or a cluster that is not an object (fuzz_report: uncaught type_error).
+    throw InputError(reading, "", std::string("a value has the wrong JSON type: ") + e.what());
+  }
 }
 
 }  // namespace nbv::report

@@ -74,6 +74,18 @@ TEST(Yaml, ErrorsNameFileAndKeyPath) {
   EXPECT_THROW(YamlReader::fromString("a: [1,", "bad.yaml"), InputError);
 }
 
+// Regression of tests/fuzz/corpus/run_config/crash_complex_key: a YAML complex key ("? [a]") used
+// to escape as a yaml-cpp exception from rejectUnknownKeys instead of an InputError.
+TEST(Yaml, ComplexKeyIsAnInputError) {
+  const YamlReader r = YamlReader::fromString("? [a]\n: 1\n", "complex.yaml");
+  try {
+    r.rejectUnknownKeys({"a"});
+    ADD_FAILURE() << "a sequence as a key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("complex.yaml"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Ply, RoundTrip) {
   const std::string path = (std::filesystem::temp_directory_path() / "nbv_test_core.ply").string();
   std::vector<Vec3f> pts = {Vec3f(1, 2, 3), Vec3f(-1, 0.5f, 7)};
@@ -83,4 +95,31 @@ TEST(Ply, RoundTrip) {
   EXPECT_EQ(back[1], pts[1]);
   std::remove(path.c_str());
   EXPECT_THROW(readPlyPoints(path), InputError);
+}
+
+// Regression of tests/fuzz/corpus/ply/crash_huge_vertex_count: a header claiming more vertices
+// than the file can hold is an InputError before anything is allocated (it was a 12 GB malloc).
+TEST(Ply, VertexCountBeyondTheFileIsRejected) {
+  const std::string path = (std::filesystem::temp_directory_path() / "nbv_test_core_count.ply").string();
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex %s\nproperty float x\nproperty float y\n"
+                             "property float z\nend_header\n";
+  auto write = [&](const std::string& count, const std::string& body) {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::fprintf(f, header.c_str(), count.c_str());
+    std::fputs(body.c_str(), f);
+    std::fclose(f);
+  };
+  write("1000000000", "1 2 3\n");
+  try {
+    readPlyPoints(path);
+    ADD_FAILURE() << "a billion vertices in 6 bytes were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("element vertex"), std::string::npos) << e.what();
+  }
+  write("1", "1 2 3");  // the shortest body that holds one vertex still reads
+  const auto one = readPlyPoints(path);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0], Vec3f(1, 2, 3));
+  std::remove(path.c_str());
 }
