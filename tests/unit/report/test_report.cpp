@@ -283,6 +283,43 @@ TEST(Report, BadInputNamesFileAndField) {
   }
 }
 
+// Regressions of tests/fuzz/corpus/report/crash_*: each escaped as something other than an
+// InputError (an uncaught nlohmann type_error, a signed overflow, a terabyte allocation).
+TEST(Report, FuzzFindingsAreInputErrors) {
+  const auto expectError = [](const fs::path& dir, const std::string& file_part, const std::string& field_part) {
+    try {
+      writeReport(dir.string());
+      ADD_FAILURE() << "no error for " << field_part;
+    } catch (const nbv::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(file_part), std::string::npos) << what;
+      EXPECT_NE(what.find(field_part), std::string::npos) << what;
+    }
+  };
+  {
+    const fs::path dir = copyFixture("fuzz1");
+    json s = readJson(dir / "summary.json");
+    s["format"] = 1;
+    writeJson(dir / "summary.json", s);
+    expectError(dir, "summary.json", "wrong JSON type");
+  }
+  {
+    const fs::path dir = copyFixture("fuzz2");
+    json it = readJson(dir / "iterations" / "iter_001.json");
+    it["clusters"] = json::array({1});
+    writeJson(dir / "iterations" / "iter_001.json", it);
+    expectError(dir, "iter_001.json", "wrong JSON type");
+  }
+  for (const json& dims : {json::array({1LL << 40, 1LL << 40, 1LL << 40}), json::array({100000, 100000, 100})}) {
+    const fs::path dir = copyFixture("fuzz3");
+    json s = readJson(dir / "summary.json");
+    s["grid"]["dims"] = dims;
+    s["grid"]["count"] = dims[0].get<long long>() * (dims[1].get<long long>() % 1000000);
+    writeJson(dir / "summary.json", s);
+    expectError(dir, "summary.json", "2^31 voxels");
+  }
+}
+
 TEST(Report, MapBudgetKeepsEveryKthMap) {
   const fs::path dir = copyFixture("budget");
   ReportOptions opt;
