@@ -84,7 +84,11 @@ bool YamlReader::isSequence(const std::string& key) const { return has(key) && n
 std::vector<std::string> YamlReader::keys() const {
   std::vector<std::string> out;
   if (node_->node.IsMap())
-    for (const auto& kv : node_->node) out.push_back(kv.first.Scalar());
+    for (const auto& kv : node_->node) {
+      // A complex key ("? [a, b]: 1") has no name to check against the allowed ones.
+      if (!kv.first.IsScalar()) throw InputError(file_, path_, "a key must be a plain name, got a map or sequence as a key");
+      out.push_back(kv.first.Scalar());
+    }
   return out;
 }
 
