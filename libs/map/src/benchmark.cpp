@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "internal.hpp"
+#include "octree_keys.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/core/timer.hpp"
 #include "nbv/map/clusters.hpp"
@@ -48,9 +49,7 @@ std::unique_ptr<octomap::OcTree> makeTree(const MapConfig& c) {
 
 VoxelState treeState(const octomap::OcTree& t, const VoxelIndex& v) {
   const octomap::OcTreeNode* n =
-      t.search(octomap::OcTreeKey(static_cast<octomap::key_type>(v.x() + 32768),
-                                  static_cast<octomap::key_type>(v.y() + 32768),
-                                  static_cast<octomap::key_type>(v.z() + 32768)));
+      t.search(detail::toKey(v, detail::keyOffset(t)));
   if (!n) return VoxelState::Unknown;
   return t.isNodeOccupied(n) ? VoxelState::Occupied : VoxelState::Free;
 }

@@ -6,18 +6,12 @@
 #include <sstream>
 
 #include "internal.hpp"
+#include "octree_keys.hpp"
 #include "nbv/core/error.hpp"
 
 namespace nbv::map::detail {
 namespace {
 
-constexpr int kKeyOffset = 32768;  // octomap tree_max_val at depth 16
-
-octomap::OcTreeKey toKey(const VoxelIndex& i) {
-  return octomap::OcTreeKey(static_cast<octomap::key_type>(i.x() + kKeyOffset),
-                            static_cast<octomap::key_type>(i.y() + kKeyOffset),
-                            static_cast<octomap::key_type>(i.z() + kKeyOffset));
-}
 
 void configureTree(octomap::OcTree& t, const MapConfig& c) {
   t.setProbHit(c.prob_hit);
@@ -76,14 +70,14 @@ class OctomapMap final : public MapBackend {
 
   VoxelState state(const VoxelIndex& idx) const override {
     if (!filter_grid_.contains(idx)) return VoxelState::Unknown;
-    const octomap::OcTreeNode* n = tree_.search(toKey(idx));
+    const octomap::OcTreeNode* n = tree_.search(toKey(idx, key_offset_));
     if (!n) return VoxelState::Unknown;
     return tree_.isNodeOccupied(n) ? VoxelState::Occupied : VoxelState::Free;
   }
 
   std::optional<float> logOdds(const VoxelIndex& idx) const override {
     if (!filter_grid_.contains(idx)) return std::nullopt;
-    const octomap::OcTreeNode* n = tree_.search(toKey(idx));
+    const octomap::OcTreeNode* n = tree_.search(toKey(idx, key_offset_));
     if (!n) return std::nullopt;
     return n->getLogOdds();
   }
@@ -106,7 +100,7 @@ class OctomapMap final : public MapBackend {
 
   void loadVoxel(const VoxelIndex& idx, float log_odds) override {
     if (!filter_grid_.contains(idx)) return;
-    tree_.setNodeValue(toKey(idx), log_odds, true);
+    tree_.setNodeValue(toKey(idx, key_offset_), log_odds, true);
   }
 
   void finishLoad() override {
@@ -123,14 +117,14 @@ class OctomapMap final : public MapBackend {
   void refreshChanged() {
     for (auto it = tree_.changedKeysBegin(); it != tree_.changedKeysEnd(); ++it) {
       const octomap::OcTreeKey& k = it->first;
-      const VoxelIndex idx(static_cast<int>(k[0]) - kKeyOffset, static_cast<int>(k[1]) - kKeyOffset,
-                           static_cast<int>(k[2]) - kKeyOffset);
+      const VoxelIndex idx = toIndex(k, key_offset_);
       if (exploration_grid_.contains(idx)) expl_states_[exploration_grid_.linear(idx)] = state(idx);
     }
     tree_.resetChangeDetection();
   }
 
   octomap::OcTree tree_;
+  int key_offset_ = keyOffset(tree_);  // after tree_: members initialise in declaration order
   std::vector<VoxelState> expl_states_;
 };
 
@@ -145,7 +139,8 @@ void writeVoxelsAsOctree(const std::vector<std::pair<VoxelIndex, float>>& voxels
   isBinaryOctreePath(path);
   octomap::OcTree tree(config.resolution_m);
   configureTree(tree, config);
-  for (const auto& [idx, lo] : voxels) tree.setNodeValue(toKey(idx), lo, true);
+  const int offset = keyOffset(tree);
+  for (const auto& [idx, lo] : voxels) tree.setNodeValue(toKey(idx, offset), lo, true);
   tree.updateInnerOccupancy();
   tree.prune();
   writeTree(tree, path);

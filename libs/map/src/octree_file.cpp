@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "internal.hpp"
+#include "octree_keys.hpp"
 #include "nbv/core/error.hpp"
 
 namespace nbv::map {
@@ -222,13 +223,14 @@ std::unique_ptr<OccupancyMap> loadOccupancyMap(const std::string& file, const Ma
   // Pruned leaves cover 2^(16 - depth) finest voxels per axis: expand, clipped to the filter grid.
   const VoxelGrid& fg = map->filterGrid();
   const VoxelIndex gmin = fg.min_index, gmax = fg.min_index + fg.dims - VoxelIndex::Ones();
+  const int offset = detail::keyOffset(*tree);
   for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
     const float lo = it->getLogOdds();
     const octomap::OcTreeKey k = it.getIndexKey();  // the leaf's smallest key
     const int side = 1 << (16 - it.getDepth());
     VoxelIndex a, b;
     for (int d = 0; d < 3; ++d) {
-      const int base = int(k[d]) - 32768;
+      const int base = int(k[d]) - offset;
       const int lo_i = base - (base & (side - 1)) ;
       a[d] = std::max(lo_i, gmin[d]);
       b[d] = std::min(lo_i + side - 1, gmax[d]);
