@@ -280,7 +280,21 @@ TEST(TouchBound, CountsFrustumCentres) {
   auto m = evaltest::emptyMap(0.05);
   const Isometry3 T = lookAt(Vec3(-0.4, 0, 0.5), Vec3(0.5, 0, 0.5));
   const EvaluationContext ctx(*m);
-  EXPECT_EQ(frustumTouchBound(m->explorationGrid(), cam, T), VoxelSortingEvaluator(cam).evaluate(ctx, T).frustum_voxels);
+  const std::size_t bound = frustumTouchBound(m->explorationGrid(), cam, T);
+  EXPECT_EQ(bound, VoxelSortingEvaluator(cam).evaluate(ctx, T).frustum_voxels);
+  // Independently of FrustumBounds: project every centre with the camera model in double. Centres
+  // within float rounding of the frustum's faces may fall either way, so a few may differ.
+  const map::VoxelGrid& g = m->explorationGrid();
+  const Isometry3 T_C_W = T.inverse();
+  std::size_t projected = 0;
+  for (std::size_t i = 0; i < g.count(); ++i) {
+    const Vec3 p_C = T_C_W * g.center(g.fromLinear(i));
+    if (p_C.z() < cam.min_range_m || p_C.z() > cam.max_range_m) continue;
+    const auto uv = cam.project(p_C);
+    projected += uv && uv->x() >= 0 && uv->x() <= cam.width && uv->y() >= 0 && uv->y() <= cam.height;
+  }
+  ASSERT_GT(projected, 1000u);
+  EXPECT_NEAR(double(bound), double(projected), 0.002 * double(projected));
 }
 
 TEST(EvaluationConfig, LoadsAndRejects) {

@@ -104,7 +104,17 @@ TEST_F(CheckerTest, FastEqualsFcl) {
       CollisionChecker fast(*robot_, *map_, cf);
       cf.backend = "fcl";
       CollisionChecker fcl(*robot_, *map_, cf);
-      EXPECT_EQ(fast.obstacleVoxelCount(), fcl.obstacleVoxelCount());
+      // Counted here from the map's own states: occupied anywhere in the filter volume, unknown
+      // only inside the exploration volume (beyond it the map never looks).
+      std::size_t expected_obstacles = 0;
+      for (std::size_t i = 0; i < map_->filterGrid().count(); ++i) {
+        const map::VoxelIndex idx = map_->filterGrid().fromLinear(i);
+        const map::VoxelState s = map_->state(idx);
+        expected_obstacles += s == map::VoxelState::Occupied ||
+                              (unknown && s == map::VoxelState::Unknown && map_->explorationGrid().contains(idx));
+      }
+      EXPECT_EQ(fast.obstacleVoxelCount(), expected_obstacles);
+      EXPECT_EQ(fcl.obstacleVoxelCount(), expected_obstacles);
       const Agreement a = compare(fast, fcl, qs);
       EXPECT_EQ(a.differ, 0) << "unknown_is_obstacle=" << unknown << " padding=" << pad;
       // Both verdicts must be well represented for the comparison to mean anything.
