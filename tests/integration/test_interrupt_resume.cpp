@@ -31,9 +31,24 @@ fs::path freshDir(const std::string& name) {
   return d;
 }
 
+// The end-to-end tests' fast settings, with the stop rules that could end the run early switched
+// off: the run always takes kIterations iterations, so a signal sent after iteration 0 or 1
+// always lands while the loop is still running, never in a run that is already finishing.
+constexpr int kIterations = 5;
+
+fs::path configFile() {
+  static const fs::path f = [] {
+    const fs::path p = fs::temp_directory_path() / ("nbv_resume_" + std::to_string(::getpid()) + "_config.yaml");
+    std::ofstream(p) << "seed: 7\nsampling:\n  n_candidates: 40\nstop:\n  max_iterations: " << kIterations
+                     << "\n  score_threshold: 0.0\n  stall_iterations: 0\noracle:\n  n_poses: 40\n";
+    return p;
+  }();
+  return f;
+}
+
 std::vector<std::string> exploreArgs(const fs::path& out) {
   return {kNbv, "explore", "--scene", kSrc + "/tests/data/scene_small.yaml", "--config",
-          kSrc + "/tests/data/config_fast.yaml", "--seed", "5", "--quiet", "--out", out.string()};
+          configFile().string(), "--seed", "5", "--quiet", "--out", out.string()};
 }
 
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
@@ -111,6 +126,7 @@ class InterruptResume : public ::testing::Test {
     auto args = exploreArgs(whole_);
     args.push_back("--no-report");
     ASSERT_EQ(runToEnd(args, whole_.string() + ".log"), 0) << readFile(whole_.string() + ".log");
+    ASSERT_EQ(readJson(whole_ / "summary.json")["iterations"], kIterations);
   }
   static fs::path whole_;
 
@@ -164,14 +180,11 @@ TEST_F(InterruptResume, SigtermExits143AndResumesTooEvenTwice) {
   // Interrupt the resumed run as well, then finish it.
   const int first = readJson(out / "summary.json")["iterations"].get<int>();
   pid = spawn({kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}, out.string() + ".r1.log");
-  signalAfterIteration(pid, out, first + 1, SIGTERM);
-  // A signal that lands while the last iteration's decision is already "stop" finds nothing left
-  // to interrupt: the run finishes (0). Otherwise it stops (143) and a second resume finishes it.
-  const int code = waitExit(pid);
-  ASSERT_TRUE(code == 0 || code == 143) << code << "\n" << readFile(out.string() + ".r1.log");
-  if (code == 143)
-    ASSERT_EQ(runToEnd({kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}, out.string() + ".r2.log"), 0)
-        << readFile(out.string() + ".r2.log");
+  ASSERT_LT(first + 2, kIterations);
+  ASSERT_TRUE(signalAfterIteration(pid, out, first, SIGTERM));
+  EXPECT_EQ(waitExit(pid), 143) << readFile(out.string() + ".r1.log");
+  ASSERT_EQ(runToEnd({kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}, out.string() + ".r2.log"), 0)
+      << readFile(out.string() + ".r2.log");
   expectSameRunAsWhole(out);
 }
 
