@@ -242,17 +242,19 @@ TEST(Report, PartialRunDegradesWithNotes) {
   EXPECT_TRUE(missing_map);
 }
 
+/// writeReport(dir) must fail with an InputError whose message holds both parts.
+static void expectError(const fs::path& dir, const std::string& file_part, const std::string& field_part) {
+  try {
+    writeReport(dir.string());
+    ADD_FAILURE() << "no error for " << field_part;
+  } catch (const nbv::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file_part), std::string::npos) << what;
+    EXPECT_NE(what.find(field_part), std::string::npos) << what;
+  }
+}
+
 TEST(Report, BadInputNamesFileAndField) {
-  const auto expectError = [](const fs::path& dir, const std::string& file_part, const std::string& field_part) {
-    try {
-      writeReport(dir.string());
-      ADD_FAILURE() << "no error for " << field_part;
-    } catch (const nbv::InputError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(file_part), std::string::npos) << what;
-      EXPECT_NE(what.find(field_part), std::string::npos) << what;
-    }
-  };
   expectError("/nonexistent/run", "/nonexistent/run", "not found");
   {
     const fs::path dir = copyFixture("bad1");
@@ -292,16 +294,6 @@ TEST(Report, BadInputNamesFileAndField) {
 // Regressions of tests/fuzz/corpus/report/crash_*: each escaped as something other than an
 // InputError (an uncaught nlohmann type_error, a signed overflow, a terabyte allocation).
 TEST(Report, FuzzFindingsAreInputErrors) {
-  const auto expectError = [](const fs::path& dir, const std::string& file_part, const std::string& field_part) {
-    try {
-      writeReport(dir.string());
-      ADD_FAILURE() << "no error for " << field_part;
-    } catch (const nbv::InputError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(file_part), std::string::npos) << what;
-      EXPECT_NE(what.find(field_part), std::string::npos) << what;
-    }
-  };
   {
     const fs::path dir = copyFixture("fuzz1");
     json s = readJson(dir / "summary.json");
