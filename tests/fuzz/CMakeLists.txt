@@ -27,7 +27,7 @@ endfunction()
 
 add_custom_target(nbv_fuzzers)
 nbv_add_fuzzer(scene_yaml nbv::scene)
-nbv_add_fuzzer(run_config nbv::io)
+nbv_add_fuzzer(run_config nbv::simulation)
 nbv_add_fuzzer(octree_file nbv::map)
 nbv_add_fuzzer(ply nbv::core)
 nbv_add_fuzzer(map_points nbv::map)
