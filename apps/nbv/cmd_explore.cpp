@@ -253,11 +253,12 @@ int runExplore(const ExploreOptions& o) {
       } else {
         reason = explorer.start(&all);
       }
-      // After every completed iteration the run can be resumed from disk (--resume).
+      // After every completed iteration the run can be resumed from disk (--resume). An interrupted
+      // step completed nothing, so the checkpoint before it is already the run's state.
       if (reason == exploration::StopReason::None) checkpoint();
       while (reason == exploration::StopReason::None) {
         reason = explorer.step(&all);
-        if (reason == exploration::StopReason::None || reason == exploration::StopReason::Interrupted) checkpoint();
+        if (reason == exploration::StopReason::None) checkpoint();
       }
       summary = explorer.finish(reason, &all);
     }
@@ -283,9 +284,7 @@ int runExplore(const ExploreOptions& o) {
       if (!o.quiet) std::printf("interrupted: resume with nbv explore --resume %s\n", out_dir.c_str());
       return StopSignals::exitCode() ? StopSignals::exitCode() : kRunFailed;
     }
-    const bool failed = summary.stop_reason == exploration::StopReason::Error ||
-                        summary.stop_reason == exploration::StopReason::SensorFailure ||
-                        summary.stop_reason == exploration::StopReason::ArmFailure || judges.collisions() > 0;
+    const bool failed = exploration::isFailure(summary.stop_reason) || judges.collisions() > 0;
     return failed ? kRunFailed : kOk;
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";

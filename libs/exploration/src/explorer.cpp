@@ -32,6 +32,10 @@ const char* toString(StopReason r) {
   return "unknown";
 }
 
+bool isFailure(StopReason r) {
+  return r == StopReason::Error || r == StopReason::SensorFailure || r == StopReason::ArmFailure;
+}
+
 namespace {
 
 // Stream ids for Rng::fork, so that each consumer of randomness has its own reproducible stream

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "json_values.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/io/run_writer.hpp"
 
@@ -16,7 +17,7 @@ namespace {
 
 constexpr const char* kFormat = "nbv-checkpoint/1";
 
-json vec(const VectorX& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
+using detail::vec;
 
 template <typename T>
 T field(const json& j, const char* key, const std::string& file) {
@@ -48,7 +49,7 @@ json toJson(const exploration::LoopState& s) {
                       {"outer", s.inner_outer.outer},
                       {"inner_m3", s.inner_outer.inner_m3},
                       {"outer_m3", s.inner_outer.outer_m3}};
-  j["last_view_W"] = {s.last_view_W.x(), s.last_view_W.y(), s.last_view_W.z()};
+  j["last_view_W"] = vec(s.last_view_W);
   j["revealed"] = s.revealed;
   j["last_path"] = json::array();
   for (const VectorX& q : s.last_path) j["last_path"].push_back(vec(q));

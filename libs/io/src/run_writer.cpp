@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "json_values.hpp"
 #include "nbv/core/error.hpp"
 
 namespace nbv::io {
@@ -52,12 +53,7 @@ void writeJsonFile(const std::string& path, const json& j) { writeFileAtomic(pat
 
 namespace {
 
-json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
-json vec(const VectorX& v) {
-  json a = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
+using detail::vec;
 json pose(const Isometry3& T) {
   const Quat q(T.rotation());
   return {{"position", vec(Vec3(T.translation()))}, {"quaternion", json::array({q.w(), q.x(), q.y(), q.z()})}};
@@ -139,13 +135,9 @@ RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges)
   writeSummary();
 }
 
-namespace {
-json optionalInt(const std::optional<int>& v) { return v ? json(*v) : json(nullptr); }
-}  // namespace
-
 json RunWriter::state() const {
   json views_to = json::array();
-  for (const auto& v : views_to_) views_to.push_back(optionalInt(v));
+  for (const auto& v : views_to_) views_to.push_back(optional(v));
   return {{"summary", summary_},
           {"pose_lines", pose_lines_},
           {"views", views_},
@@ -371,10 +363,9 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
 }
 
 void RunWriter::onFinish(const exploration::RunSummary& s, const map::OccupancyMap& map) {
-  const bool failed = s.stop_reason == exploration::StopReason::Error ||
-                      s.stop_reason == exploration::StopReason::SensorFailure ||
-                      s.stop_reason == exploration::StopReason::ArmFailure;
-  summary_["status"] = failed ? "failed" : s.stop_reason == exploration::StopReason::Interrupted ? "interrupted" : "ok";
+  summary_["status"] = exploration::isFailure(s.stop_reason)                   ? "failed"
+                       : s.stop_reason == exploration::StopReason::Interrupted ? "interrupted"
+                                                                               : "ok";
   summary_["error"] = s.error.empty() ? json(nullptr) : json(s.error);
   summary_["iterations"] = s.iterations;
   summary_["stop_reason"] = exploration::toString(s.stop_reason);

@@ -31,6 +31,9 @@ enum class StopReason {
   Error,
 };
 const char* toString(StopReason r);
+/// True for the reasons that mean the world failed the run (error, sensor or arm failure), as
+/// opposed to a decision of the loop or an interruption: summary status "failed", exit code 1.
+bool isFailure(StopReason r);
 
 /// One evaluated candidate view.
 struct CandidateRecord {
