@@ -20,6 +20,7 @@ map:
   absurd_range_m: 100       # points farther than this from the sensor are dropped as invalid
   threads: 0                # integration threads, 0 = all cores
   dense_budget_mb: 128      # flat filter-grid arrays up to this size (MiB), sparse 8^3 blocks beyond
+  discretize: true          # beyond the paper: one ray per distinct endpoint voxel, to its centre (insertPointCloud's)
 
 # nbv::sensor::CameraIntrinsics (libs/sensor/include/nbv/sensor/camera.hpp): give either
 # hfov_deg/vfov_deg or fx/fy/cx/cy.

@@ -18,6 +18,11 @@ stop:
 scoring:
   travel_cost_per_m: 0
 
+# One ray per point into the OctoMap, as insertPointCloud does by default (the default casts one
+# ray per distinct endpoint voxel: map.discretize).
+map:
+  discretize: false
+
 # No learning of what cannot be seen: every unknown voxel counts as Eq. 2 says.
 learning:
   enabled: false

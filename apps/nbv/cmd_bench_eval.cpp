@@ -127,6 +127,7 @@ void run(const BenchEvalOptions& o) {
       map::MapConfig mc;
       mc.resolution_m = res;
       mc.threads = o.threads;
+      mc.discretize = false;  // the same mid map as the tables of docs/BENCHMARKS.md
       mc.backend = "fast";
       auto fast = map::makeOccupancyMap(mc, sc.exploration_volume);
       mc.backend = "octomap";

@@ -61,17 +61,22 @@ void run(const BenchMapOptions& o) {
               formatPose(T_W_C).c_str());
   std::printf("%-13s %6s %-19s %12s %10s %11s %10s\n", "case", "res_m", "impl", "median", "vs_octomap", "agreement",
               "cpu_ms");
-  double base = 0, base_cpu = 0;
+  // Each implementation against OctoMap in the same mode: fast_discretize against
+  // insertPointCloud with discretize on, everything else against discretize off.
+  double base = 0, base_cpu = 0, disc_base = 0, disc_base_cpu = 0;
   for (const auto& r : rows) {
     if (r.impl == "octomap" || r.impl == "octomap_search") base = r.median, base_cpu = r.cpu_median_ms;
+    if (r.impl == "octomap_discretize") disc_base = r.median, disc_base_cpu = r.cpu_median_ms;
+    const bool disc = r.impl == "fast_discretize";
+    const double b = disc ? disc_base : base, b_cpu = disc ? disc_base_cpu : base_cpu;
     const char* unit = r.case_name == "integrate" ? "ms" : "ns/voxel";
     char ratio[32] = "";
-    if (r.case_name != "cluster" && r.median > 0) std::snprintf(ratio, sizeof ratio, "%.1fx", base / r.median);
+    if (r.case_name != "cluster" && r.median > 0) std::snprintf(ratio, sizeof ratio, "%.1fx", b / r.median);
     char agree[32] = "";
     if (r.agreement) std::snprintf(agree, sizeof agree, "%.6f", *r.agreement);
     char cpu[48] = "";
     if (r.case_name == "integrate" && r.cpu_median_ms > 0)
-      std::snprintf(cpu, sizeof cpu, "%.1f (%.1fx)", r.cpu_median_ms, base_cpu / r.cpu_median_ms);
+      std::snprintf(cpu, sizeof cpu, "%.1f (%.1fx)", r.cpu_median_ms, b_cpu / r.cpu_median_ms);
     std::printf("%-13s %6.3f %-19s %9.3f %-2s %10s %11s %s\n", r.case_name.c_str(), r.resolution_m, r.impl.c_str(),
                 r.median, unit, ratio, agree, cpu);
   }

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "nbv/core/atomic_file.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/scene/generate.hpp"
 #include "nbv/simulation/run_config.hpp"
@@ -226,12 +227,7 @@ void run(const BenchScaleOptions& o) {
            {"cases", rows},
            {"fits", fits(rows)}};
     if (o.json_file.empty()) return;
-    const std::string tmp = o.json_file + ".tmp";
-    {
-      std::ofstream out(tmp);
-      if (!(out << doc.dump(2) << "\n")) throw InputError(o.json_file, "", "cannot write");
-    }
-    fs::rename(tmp, o.json_file);
+    writeFileAtomically(o.json_file, doc.dump(2) + "\n");
   };
   for (const auto& spec : o.cases) {
     rows.push_back(runCase(o, spec, work, base, scene_files));

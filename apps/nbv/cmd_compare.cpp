@@ -18,6 +18,7 @@
 #include "nbv/compare/grid.hpp"
 #include "nbv/compare/results.hpp"
 #include "nbv/compare/strategies.hpp"
+#include "nbv/core/atomic_file.hpp"
 #include "nbv/core/data_path.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/report/compare_page.hpp"
@@ -135,7 +136,7 @@ int runCompare(const CompareOptions& o) {
   for (const auto& s : strategies) configs[s.name] = strategyConfig(s, base_file);
   const fs::path out_dir = fs::absolute(o.out);
   for (const auto& s : strategies)
-    compare::writeTextFile((out_dir / "configs" / (s.name + ".yaml")).string(), simulation::toYaml(configs[s.name]));
+    writeFileAtomically((out_dir / "configs" / (s.name + ".yaml")).string(), simulation::toYaml(configs[s.name]));
 
   std::vector<std::string> scene_labels, strategy_names;
   for (const auto& s : scenes) scene_labels.push_back(s.label);
@@ -202,8 +203,8 @@ int runCompare(const CompareOptions& o) {
   std::vector<compare::RunResult> results;
   for (const auto& r : grid) results.push_back(compare::readRunResult(r.dir, r.scene, r.strategy, r.seed));
   const std::string title = "nbv compare: " + o.scenes + " (seeds " + o.seeds + ")";
-  compare::writeTextFile((out_dir / "results.csv").string(), compare::resultsCsv(results));
-  compare::writeTextFile((out_dir / "summary.md").string(),
+  writeFileAtomically((out_dir / "results.csv").string(), compare::resultsCsv(results));
+  writeFileAtomically((out_dir / "summary.md").string(),
                          compare::summaryMarkdown(results, scene_labels, strategy_names, title));
   report::writeComparePage(compare::comparePageData(results, scene_labels, strategy_names, title).dump(),
                            (out_dir / "compare.html").string());

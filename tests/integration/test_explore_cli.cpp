@@ -284,7 +284,8 @@ TEST_F(ExploreSmallScene, ACachedOracleGivesTheSameRunAndNoCacheWritesNothing) {
   const Result a = run(small + " --out " + first.string());
   ASSERT_EQ(a.code, 0) << a.output;
   EXPECT_EQ(a.output.find("cached)"), std::string::npos) << a.output;
-  ASSERT_EQ(std::distance(fs::directory_iterator(cache), fs::directory_iterator()), 1);
+  // The oracle and its lock file (loadOrComputeOracle), nothing else.
+  ASSERT_EQ(std::distance(fs::directory_iterator(cache), fs::directory_iterator()), 2);
   const Result b = run(small + " --out " + second.string());
   ASSERT_EQ(b.code, 0) << b.output;
   EXPECT_NE(b.output.find("cached)"), std::string::npos) << b.output;

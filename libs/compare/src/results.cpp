@@ -305,18 +305,6 @@ json curveJson(const BandCurve& c) {
 
 }  // namespace
 
-void writeTextFile(const std::string& file, const std::string& text) {
-  const fs::path path(file);
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    o << text;
-    if (!o) throw InputError(file, "", "cannot write");
-  }
-  fs::rename(tmp, path);
-}
-
 json comparePageData(const std::vector<RunResult>& results, const std::vector<std::string>& scenes,
                      const std::vector<std::string>& strategies, const std::string& title) {
   json data = {{"format", "nbv-compare/1"}, {"title", title}, {"strategies", strategies}, {"scenes", json::array()}};

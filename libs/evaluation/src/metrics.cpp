@@ -371,8 +371,10 @@ std::size_t castRays(const EvaluationContext& ctx, const sensor::CameraIntrinsic
 }  // namespace
 
 MetricEvaluator::MetricEvaluator(Metric metric, const sensor::CameraIntrinsics& camera, int pixel_stride)
-    : metric_(metric), camera_(camera), counts_(camera, pixel_stride) {
+    : metric_(metric), camera_(camera), counts_(camera) {
   camera_.validate("evaluation camera");
+  if (pixel_stride < 1)
+    throw InputError("", "evaluation.pixel_stride", "must be >= 1, got " + std::to_string(pixel_stride));
   for (int v = 0; v < camera_.height; v += pixel_stride)
     for (int u = 0; u < camera_.width; u += pixel_stride) rays_C_.push_back(camera_.pixelRay(u + 0.5, v + 0.5));
 }
@@ -424,6 +426,7 @@ ViewEvaluation MetricEvaluator::evaluate(const EvaluationContext& ctx, const Iso
   std::size_t steps = 0;
   out.metric = metricValue(ctx, T_W_C, &steps);
   out.ray_steps += steps;
+  out.rays_cast += rays_C_.size();  // Algorithm 1's rays and the metric's
   return out;
 }
 

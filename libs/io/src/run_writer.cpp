@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "json_values.hpp"
+#include "nbv/core/atomic_file.hpp"
 #include "nbv/core/error.hpp"
 
 namespace nbv::io {
@@ -35,21 +36,7 @@ std::vector<std::int64_t> runLengthDecode(const std::vector<std::int64_t>& rle) 
   return out;
 }
 
-void writeFileAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, "", "cannot open for writing");
-    out << text;
-    out.flush();
-    if (!out) throw InputError(path, "", "write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw InputError(path, "", "cannot replace the file: " + ec.message());
-}
-
-void writeJsonFile(const std::string& path, const json& j) { writeFileAtomic(path, j.dump(1) + "\n"); }
+void writeJsonFile(const std::string& path, const json& j) { writeFileAtomically(path, j.dump(1) + "\n"); }
 
 namespace {
 
@@ -131,7 +118,7 @@ RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges)
   if (meta_.config.contains("stop")) summary_["threshold"] = meta_.config["stop"]["score_threshold"];
   if (meta_.config.contains("map")) summary_["resolution_m"] = meta_.config["map"]["resolution_m"];
   writeTotals();
-  if (!meta_.config_yaml.empty()) writeFileAtomic((fs::path(out_dir_) / "config.yaml").string(), meta_.config_yaml);
+  if (!meta_.config_yaml.empty()) writeFileAtomically((fs::path(out_dir_) / "config.yaml").string(), meta_.config_yaml);
   writeSummary();
 }
 
@@ -435,14 +422,14 @@ void RunWriter::writeCsv() const {
     }
     out << "\n";
   }
-  writeFileAtomic((fs::path(out_dir_) / "iterations.csv").string(), out.str());
+  writeFileAtomically((fs::path(out_dir_) / "iterations.csv").string(), out.str());
 }
 
 void RunWriter::writePoses() const {
   if (pose_lines_.empty()) return;
   std::string text;
   for (const auto& l : pose_lines_) text += l + "\n";
-  writeFileAtomic((fs::path(out_dir_) / "poses.csv").string(), text);
+  writeFileAtomically((fs::path(out_dir_) / "poses.csv").string(), text);
 }
 
 }  // namespace nbv::io

@@ -73,6 +73,7 @@ std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& v
     MapConfig cfg;
     cfg.resolution_m = res;
     cfg.threads = opt.threads;
+    cfg.discretize = false;  // "fast" is the exact one; fast_discretize below
     cfg.validate("bench");
     auto probe = makeOccupancyMap(cfg, volume);
     const detail::PreparedScan scan = detail::prepareScan(cloud, cfg, probe->filterVolume());
@@ -83,15 +84,19 @@ std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& v
     probe.reset();
 
     MapBenchRow oct = row("integrate", res, "octomap"), disc = row("integrate", res, "octomap_discretize"),
-                fast = row("integrate", res, "fast");
+                fast = row("integrate", res, "fast"), fast_disc = row("integrate", res, "fast_discretize");
     // One map per implementation, warmed up by a first insertion and cleared before every timed
     // one: fresh multi-megabyte buffers would add page faults (about 10 us per 4 KiB page on this
     // VM) to both sides, which an exploration loop reusing its map does not pay.
     std::unique_ptr<octomap::OcTree> ref = makeTree(cfg), ref_disc = makeTree(cfg);
     std::unique_ptr<OccupancyMap> fmap = makeOccupancyMap(cfg, volume);
+    MapConfig cfg_disc = cfg;
+    cfg_disc.discretize = true;
+    std::unique_ptr<OccupancyMap> fmap_disc = makeOccupancyMap(cfg_disc, volume);
     ref->insertPointCloud(pc, origin, -1.0, false, false);
     ref_disc->insertPointCloud(pc, origin, -1.0, false, true);
     fmap->integrate(cloud);
+    fmap_disc->integrate(cloud);
     for (int r = 0; r < opt.repeat; ++r) {
       // Interleaved so that load from other processes hits all three alike.
       ref->clear();
@@ -114,12 +119,22 @@ std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& v
       fmap->integrate(cloud);
       fast.samples.push_back(sw.elapsedMs());
       fast.cpu_samples.push_back(cpuMs() - c0);
+
+      fmap_disc->clear();
+      c0 = cpuMs();
+      sw.reset();
+      fmap_disc->integrate(cloud);
+      fast_disc.samples.push_back(sw.elapsedMs());
+      fast_disc.cpu_samples.push_back(cpuMs() - c0);
     }
     const VoxelGrid& g = fmap->explorationGrid();
     oct.agreement = 1.0;
     disc.agreement = agreementWith(*ref, g, [&](std::size_t, const VoxelIndex& v) { return treeState(*ref_disc, v); });
     fast.agreement = agreementWith(*ref, g, [&](std::size_t i, const VoxelIndex&) { return fmap->explorationStates()[i]; });
-    for (MapBenchRow* r : {&oct, &disc, &fast}) {
+    fast_disc.agreement =
+        agreementWith(*ref_disc, g, [&](std::size_t i, const VoxelIndex&) { return fmap_disc->explorationStates()[i]; });
+    fmap_disc.reset();
+    for (MapBenchRow* r : {&oct, &disc, &fast, &fast_disc}) {
       r->median = median(r->samples);
       r->cpu_median_ms = median(r->cpu_samples);
       r->voxels = g.count();

@@ -1,6 +1,9 @@
 // The default backend: a float log-odds grid over the point-cloud filter volume (flat arrays, or
 // sparse blocks beyond map.dense_budget_mb: VoxelStore) that reproduces
-// octomap::OcTree::insertPointCloud (discretize off) voxel for voxel.
+// octomap::OcTree::insertPointCloud voxel for voxel, with map.discretize as its `discretize`.
+//
+// With discretize on, the scan first becomes computeDiscreteUpdate's: one point per distinct
+// endpoint key, at the key's centre, in first-occurrence order; the rest is the same.
 //
 // Per scan: (1) mark every endpoint voxel "occupied this scan"; (2) walk every ray with
 // OcTreeBaseImpl::computeRayKeys's 3D DDA (ray::walkBatch of nbv/map/ray_walker.hpp, started by
@@ -9,6 +12,7 @@
 // and clear its mark. That is computeUpdate's set semantics (free keys deduplicated, endpoints
 // removed from the free set) without hash sets.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -22,7 +26,7 @@
 namespace nbv::map::detail {
 namespace {
 
-constexpr std::uint8_t kMarkFree = 1, kMarkOccupied = 2;
+constexpr std::uint8_t kMarkFree = 1, kMarkOccupied = 2, kMarkEndpoint = 3;
 constexpr std::size_t kRaysPerChunk = 2048;
 
 /// AVX2 lanes unless the CPU lacks them or NBV_MAP_NO_AVX2 is set (tests run both paths).
@@ -269,6 +273,10 @@ class FastMap final : public MapBackend {
   void walkRaysAvx2(const float o[3], const float* ends, std::size_t b, std::size_t e,
                     std::vector<std::uint32_t>& touched);
 
+  /// computeDiscreteUpdate's point cloud, in place: the first point of each endpoint key, moved
+  /// to keyToCoord of that key (double, then float as point3d stores it).
+  void discretize(PreparedScan& scan);
+
   LogOddsParams lo_;
   std::size_t n_;
   VoxelStore store_;
@@ -281,6 +289,7 @@ class FastMap final : public MapBackend {
   std::vector<std::vector<std::uint32_t>> chunk_touched_;
   std::vector<std::uint32_t> occupied_;
   std::vector<std::uint8_t> is_full_;
+  std::vector<std::uint32_t> endpoint_marks_;
   PreparedScan scan_;
   bool use_avx2_ = cpuHasAvx2();
 };
@@ -332,10 +341,41 @@ __attribute__((target("avx2"))) void FastMap::walkRaysAvx2(const float o[3], con
   walkRays<4>(o, ends, b, e, touched);
 }
 
+void FastMap::discretize(PreparedScan& scan) {
+  const std::size_t np = scan.size();
+  float* xyz = scan.xyz.data();
+  const double res = config_.resolution_m;
+  std::vector<std::uint32_t>& marked = endpoint_marks_;
+  marked.clear();
+  // Keys outside the padded grid cannot be marked there; the filter keeps every point inside the
+  // filter volume, so this set stays empty unless rounding puts a point on the far face.
+  std::vector<std::array<int, 3>> outside;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < np; ++i) {
+    const float* p = xyz + 3 * i;
+    const std::array<int, 3> k = {keyOf(p[0]), keyOf(p[1]), keyOf(p[2])};
+    const int c[3] = {k[0] - pmin_.x(), k[1] - pmin_.y(), k[2] - pmin_.z()};
+    if (insidePadded(c)) {
+      const std::int64_t li = plin(c);
+      if (marks_[li].load(std::memory_order_relaxed) == kMarkEndpoint) continue;
+      marks_[li].store(kMarkEndpoint, std::memory_order_relaxed);
+      marked.push_back(static_cast<std::uint32_t>(li));
+    } else {
+      if (std::find(outside.begin(), outside.end(), k) != outside.end()) continue;
+      outside.push_back(k);
+    }
+    for (int a = 0; a < 3; ++a) xyz[3 * kept + a] = static_cast<float>((static_cast<double>(k[a]) + 0.5) * res);
+    ++kept;
+  }
+  for (std::uint32_t li : marked) marks_[li].store(0, std::memory_order_relaxed);
+  scan.xyz.resize(3 * kept);
+}
+
 IntegrationStats FastMap::integrate(const PointCloud& cloud) {
   if (cloud.empty()) return IntegrationStats{};
   prepareScan(cloud, config_, filter_volume_, scan_);
   PreparedScan& scan = scan_;
+  if (config_.discretize) discretize(scan);
   const std::size_t np = scan.size();
   if (np == 0) return scan.stats;
   const float* o = scan.origin;

@@ -1,4 +1,4 @@
-// The reference backend: octomap::OcTree with insertPointCloud (discretize off).
+// The reference backend: octomap::OcTree with insertPointCloud (discretize = map.discretize).
 #include <octomap/OcTree.h>
 
 #include <algorithm>
@@ -63,7 +63,8 @@ class OctomapMap final : public MapBackend {
     for (std::size_t i = 0; i < scan.size(); ++i)
       pc.push_back(scan.xyz[3 * i], scan.xyz[3 * i + 1], scan.xyz[3 * i + 2]);
     const octomap::point3d origin(scan.origin[0], scan.origin[1], scan.origin[2]);
-    tree_.insertPointCloud(pc, origin, config_.max_range_m ? *config_.max_range_m : -1.0, false, false);
+    tree_.insertPointCloud(pc, origin, config_.max_range_m ? *config_.max_range_m : -1.0, false,
+                           config_.discretize);
     refreshChanged();
     return scan.stats;
   }

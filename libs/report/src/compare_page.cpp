@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "encode.hpp"
+#include "nbv/core/atomic_file.hpp"
 #include "nbv/core/error.hpp"
 #include "report_assets.hpp"
 
@@ -19,8 +20,8 @@ void writeComparePage(const std::string& data_json, const std::string& out_html)
     throw InputError(out_html, "format", "the page data is not nbv-compare/1");
   const std::string title = data.value("title", std::string("nbv compare"));
   // The compact dump, not the caller's text: the same data gives the same bytes.
-  detail::writeFileAtomically(std::filesystem::absolute(out_html),
-                              detail::fillTemplate(detail::compareTemplate(), title, detail::gzip(data.dump())));
+  writeFileAtomically(std::filesystem::absolute(out_html).string(),
+                      detail::fillTemplate(detail::compareTemplate(), title, detail::gzip(data.dump())));
 }
 
 }  // namespace nbv::report

@@ -180,18 +180,6 @@ std::string fillTemplate(std::string_view page_template, const std::string& titl
   return html;
 }
 
-void writeFileAtomically(const std::filesystem::path& file, const std::string& text) {
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    if (!o) throw InputError(file.string(), "", "cannot write");
-    o.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!o) throw InputError(file.string(), "", "write failed");
-  }
-  std::filesystem::rename(tmp, file);
-}
-
 double roundTo(double x, int decimals) {
   // Dividing the rounded integer (rather than multiplying by a step) gives the double nearest the
   // decimal, so the JSON shows 0.3, not 0.30000000000000004.

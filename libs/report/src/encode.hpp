@@ -89,10 +89,6 @@ std::string htmlEscape(const std::string& s);
 /// JSON text, put in as base64) filled in.
 std::string fillTemplate(std::string_view page_template, const std::string& title, const std::string& gzipped_data);
 
-/// Writes `text` to `file` (creating its directory) through a temporary beside it and a rename,
-/// so a browser never opens a half-written page. Throws InputError naming the file.
-void writeFileAtomically(const std::filesystem::path& file, const std::string& text);
-
 /// x rounded to `decimals` decimal places (shorter numbers in the JSON; positions to 0.1 mm).
 double roundTo(double x, int decimals);
 

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "encode.hpp"
+#include "nbv/core/atomic_file.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/scene/scene.hpp"
 #include "report_assets.hpp"
@@ -322,7 +323,7 @@ ReportInfo buildReport(const std::string& run_dir, const std::string& out_html, 
 
   const std::string html = fillTemplate(reportTemplate(), title, packed);
   const fs::path out = out_html.empty() ? dir / "report.html" : fs::absolute(out_html);
-  writeFileAtomically(out, html);
+  writeFileAtomically(out.string(), html);  // a browser never opens a half-written page
   info.html_file = out.string();
   info.html_bytes = html.size();
   return info;

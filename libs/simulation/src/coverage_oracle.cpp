@@ -15,14 +15,21 @@ void OracleConfig::validate(const std::string& where) const { config::validate(*
 
 OracleConfig loadOracleConfig(const YamlReader& r) { return config::load<OracleConfig>(r); }
 
+map::MapConfig CoverageOracle::mapConfig(const map::MapConfig& run_map) {
+  map::MapConfig mc = run_map;
+  mc.backend = "fast";
+  mc.discretize = false;
+  mc.threads = 0;  // results do not depend on it
+  return mc;
+}
+
 CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const robot::RobotModel& robot,
                                        const judge::CollisionJudge& judge,
                                        const sensor::CameraIntrinsics& camera,
                                        const map::MapConfig& map_config, const Aabb& volume,
                                        const OracleConfig& cfg) {
   cfg.validate("oracle");
-  map::MapConfig mc = map_config;
-  mc.backend = "fast";
+  const map::MapConfig mc = mapConfig(map_config);
   auto truth = map::makeOccupancyMap(mc, volume);
   sensor_sim::DepthNoise no_noise;
   no_noise.enabled = false;

@@ -2,18 +2,21 @@
 
 #include <openssl/evp.h>
 #include <spdlog/spdlog.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/core/atomic_file.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/io/engine_config.hpp"
 
@@ -137,7 +140,7 @@ std::string oracleCacheKey(const OracleInputs& in) {
   h.pose("T_dh6_tip", r.kinematics.T_dh6_tip);
   h.number("judge_padding_m", in.judge_padding_m);
   h.text("camera", io::configToJson(in.camera).dump());
-  h.text("map", io::configToJson(in.map).dump());
+  h.text("map", io::configToJson(CoverageOracle::mapConfig(in.map)).dump());
   h.vec("volume_min", in.volume.min);
   h.vec("volume_max", in.volume.max);
   h.text("oracle", io::configToJson(in.oracle).dump());
@@ -183,27 +186,7 @@ void CoverageOracle::save(const std::string& file, const std::string& key) const
   const auto sum = h.digest();
   out.append(reinterpret_cast<const char*>(sum.data()), sum.size());
 
-  const fs::path target(file);
-  // A unique temporary name: two processes filling the same entry never write one file.
-  std::random_device rd;
-  const fs::path tmp = target.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(rd());
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    if (!o) throw InputError(tmp.string(), "", "cannot write");
-    o.write(out.data(), static_cast<std::streamsize>(out.size()));
-    o.close();
-    if (!o) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(tmp.string(), "", "write failed");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(target.string(), "", "cannot rename the temporary file into place: " + ec.message());
-  }
+  writeFileAtomically(file, out);
 }
 
 std::optional<CoverageOracle> CoverageOracle::load(const std::string& file, const std::string& key, std::string& why) {
@@ -270,11 +253,31 @@ CachedOracle loadOrComputeOracle(const std::string& key, const std::string& cach
     r.from_cache = true;
     return r;
   }
+  // Runs started together (nbv compare's children) would each compute the same oracle: the first
+  // holds an exclusive lock beside the file while it computes, the others wait for it and then
+  // read what it stored. The kernel drops the lock if its holder dies; without a lock file (a
+  // read-only cache) every run computes on its own, as before.
+  std::error_code ec;
+  fs::create_directories(cache_dir, ec);
+  const int lock_fd = ec ? -1 : ::open((r.file + ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  struct Unlock {
+    int fd;
+    ~Unlock() {
+      if (fd >= 0) ::close(fd);  // closing releases the flock
+    }
+  } unlock{lock_fd};
+  if (lock_fd >= 0) {
+    while (::flock(lock_fd, LOCK_EX) != 0 && errno == EINTR) {
+    }
+    if (auto cached = CoverageOracle::load(r.file, key, why)) {
+      r.oracle = std::move(*cached);
+      r.from_cache = true;
+      return r;
+    }
+  }
   if (why != "missing") spdlog::warn("coverage oracle cache: {} is unusable ({}); recomputing", r.file, why);
   r.oracle = compute();
   try {
-    std::error_code ec;
-    fs::create_directories(cache_dir, ec);
     if (ec) throw InputError(cache_dir, "", "cannot create the cache directory: " + ec.message());
     r.oracle.save(r.file, key);
   } catch (const InputError& e) {

@@ -143,8 +143,8 @@ TEST(Metrics, RearSideVoxelCountsEveryRayThatMeetsTheWallFromBehind) {
   const Isometry3 behind = lookAt(Vec3(1.3, 0.0, 0.5), Vec3(0.5, 0.0, 0.5));
   const ViewEvaluation e = rsv.evaluate(ctx, behind);
   EXPECT_EQ(e.metric.value_or(-1), 12.0);  // every one of the 12 rays
-  EXPECT_EQ(e.rays_cast, 12u);
-  EXPECT_GT(e.n_first, 0u);  // the per-pixel counts are filled too
+  EXPECT_EQ(e.rays_cast, 12u + VoxelSortingEvaluator(cam).evaluate(ctx, behind).rays_cast);  // the metric's and Algorithm 1's
+  EXPECT_GT(e.n_first, 0u);  // Algorithm 1's counts are filled too
   const Isometry3 front = lookAt(Vec3(-0.3, 0.0, 0.5), Vec3(0.5, 0.0, 0.5));
   EXPECT_EQ(rsv.evaluate(ctx, front).metric.value_or(-1), 0.0);
 }
@@ -178,11 +178,13 @@ TEST(Metrics, FrontierCountsDistinctFrontierVoxels) {
   EXPECT_EQ(metricOf(Metric::Frontier, *m2, kFront, 1), 0.0);
 }
 
-TEST(Metrics, CountsAreThePerPixelEvaluatorsAndThreadCountIndependent) {
+// The stop rule's counts are Algorithm 1's (the paper's and default's), whatever the stride of
+// the metric's rays.
+TEST(Metrics, CountsAreAlgorithm1sAndThreadCountIndependent) {
   Rng rng(3);
   auto m = evaltest::randomMap(rng, 4, 3);
   const auto cam = sensor::CameraIntrinsics::fromFov(64, 48, 58.0, 45.0);
-  const PerPixelEvaluator pp(cam, 2);
+  const VoxelSortingEvaluator pp(cam);
   std::vector<Isometry3> poses;
   for (int i = 0; i < 6; ++i) poses.push_back(evaltest::randomFrontPose(rng));
   for (const char* type : {"oa", "uv", "rsv", "rse", "pc", "vgaf", "ae", "frontier"}) {
@@ -195,6 +197,7 @@ TEST(Metrics, CountsAreThePerPixelEvaluatorsAndThreadCountIndependent) {
     const auto one = evaluateAll(*ev, ctx, poses, 1), two = evaluateAll(*ev, ctx, poses, 2);
     for (std::size_t i = 0; i < poses.size(); ++i) {
       const ViewEvaluation ref = pp.evaluate(ctx, poses[i]);
+      ASSERT_GT(ref.n_first, 0u) << type;
       EXPECT_EQ(one[i].n_first, ref.n_first) << type;
       EXPECT_EQ(one[i].n_posterior, ref.n_posterior) << type;
       EXPECT_EQ(one[i].expected_voxels, ref.expected_voxels) << type;

@@ -249,11 +249,13 @@ TEST(MapAgreement, FastEqualsOctomapOnSyntheticScans) {
   const std::vector<std::size_t> pose_ids = {0, 1, 2, 3, 4, 5};
 #endif
   for (double res : {0.04, 0.02}) {
-    for (int variant = 0; variant < 5; ++variant) {
-      // Variants 3 and 4: sparse blocks, without and with max range.
-      const bool max_range = variant == 1 || variant == 4;
-      MapConfig c = cfg(variant >= 3 ? "fast_sparse" : "fast", res);
+    for (int variant = 0; variant < 7; ++variant) {
+      // Variants 3 and 4: sparse blocks, without and with max range. Variants 5 and 6: OctoMap's
+      // discretize (computeDiscreteUpdate) on both sides, dense, then sparse with max range.
+      const bool max_range = variant == 1 || variant == 4 || variant == 6;
+      MapConfig c = cfg(variant == 3 || variant == 4 || variant == 6 ? "fast_sparse" : "fast", res);
       if (max_range) c.max_range_m = 1.1;
+      c.discretize = variant >= 5;
       // Variant 2: the SSE2 two-lane walk instead of the AVX2 one (chosen when the map is made).
       if (variant == 2) ::setenv("NBV_MAP_NO_AVX2", "1", 1);
       auto fast = makeOccupancyMap(c, kVolume);
@@ -274,6 +276,28 @@ TEST(MapAgreement, FastEqualsOctomapOnSyntheticScans) {
       EXPECT_GT(fast->stats().occupied, 50u);
     }
   }
+}
+
+// discretize is a different integration, not a relabelled one: the same occupied voxels (the
+// endpoint keys), fewer rays, so some voxels one ray per point carves stay unknown or differ.
+TEST(MapAgreement, DiscretizeKeepsTheEndpointsAndCastsFewerRays) {
+  const std::vector<Aabb> scene = {kBox, kWall, Aabb{Vec3(-0.99, -0.99, -0.99), Vec3(0.99, 0.99, -0.45)}};
+  const Isometry3 T = lookAt(Vec3(-0.9, 0.05, 0.3), Vec3(0, 0, 0));
+  Rng rng(7);
+  // Full camera resolution: several points per endpoint voxel, as a real frame has.
+  const PointCloud pc = renderBoxes(T, scene, 640, 480, 3.5, &rng);
+  MapConfig c = cfg("fast", 0.04);
+  c.discretize = false;
+  auto exact = makeOccupancyMap(c, kVolume);
+  c.discretize = true;
+  auto disc = makeOccupancyMap(c, kVolume);
+  exact->integrate(pc);
+  disc->integrate(pc);
+  const Agreement ag = compare(*disc, *exact);
+  EXPECT_EQ(ag.occupied_mismatch, 0u);
+  EXPECT_EQ(disc->stats().occupied, exact->stats().occupied);
+  EXPECT_LT(ag.state, 1.0);
+  EXPECT_GT(ag.state, 0.9);
 }
 
 TEST(MapClusters, TwoBlobsGiveTwoClustersWithTheirCentroids) {

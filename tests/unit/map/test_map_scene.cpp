@@ -27,10 +27,13 @@ TEST(MapAgreementScene, FastEqualsOctomapOnShelfCabinet) {
   const std::size_t n_poses = poses.size();
 #endif
   for (double res : {0.04, 0.02}) {
-    for (const bool sparse : {false, true}) {
+    for (const int variant : {0, 1, 2}) {
+      // 0 dense, 1 sparse, 2 dense with OctoMap's discretize on both sides.
+      const bool sparse = variant == 1;
       MapConfig cfg;
       cfg.resolution_m = res;
       cfg.backend = "fast";
+      cfg.discretize = variant == 2;
       if (sparse) cfg.dense_budget_mb = 0;  // the same map in sparse blocks
       auto fast = makeOccupancyMap(cfg, sc.exploration_volume);
       ASSERT_EQ(fast->denseFilterStates() == nullptr, sparse);
@@ -55,7 +58,7 @@ TEST(MapAgreementScene, FastEqualsOctomapOnShelfCabinet) {
       }
       const double frac = double(same) / double(g.count());
       std::printf("[agreement] res %.2f m%s: states %.7f, log-odds %.7f, occupied mismatches %zu of %zu voxels\n",
-                  res, sparse ? " (sparse)" : "", frac, double(same_lo) / double(g.count()), occ_mm, g.count());
+                  res, sparse ? " (sparse)" : cfg.discretize ? " (discretize)" : "", frac, double(same_lo) / double(g.count()), occ_mm, g.count());
       EXPECT_GE(frac, 0.999);
       EXPECT_EQ(occ_mm, 0u);
       EXPECT_GT(fast->stats().occupied, 100u);

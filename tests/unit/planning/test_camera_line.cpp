@@ -114,7 +114,7 @@ TEST(CameraLine, StaysInItsBranchAndRefusesAnObstacleOnTheLine) {
     EXPECT_FALSE(planning::cameraLinePath(w.robot, blocked, start, goal, 0.02, straight_only));
     // The curve around the base swings the camera outside the chord, past the block.
     if (const auto around = planning::cameraLinePath(w.robot, blocked, start, goal, 0.02, planning::CameraLineConfig{})) {
-      for (const VectorX& q : *around) ASSERT_TRUE(blocked.isValid(q));
+      for (const VectorX& q_line : *around) ASSERT_TRUE(blocked.isValid(q_line));
       ++around_base;
     }
     ++blocked_lines;

@@ -3,9 +3,13 @@
 // (80 mm voxels, a 64x48 camera, 12 poses) keeps each computation short.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
+#include <thread>
 
 #include "nbv/judge/collision_judge.hpp"
 #include "nbv/scene/ray_caster.hpp"
@@ -78,14 +82,41 @@ TEST(OracleCache, AMissComputesAndStoresAHitReadsTheSameOracleWithoutComputing) 
   ASSERT_FALSE(first.file.empty());
   EXPECT_TRUE(fs::exists(first.file));
   EXPECT_GT(first.oracle.observableCount(), 0u);
-  // Only the file itself is left: the temporary file was renamed into place.
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator()), 1);
+  // Only the file and its lock are left: the temporary file was renamed into place.
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir.path)) names.insert(e.path().string());
+  EXPECT_EQ(names, (std::set<std::string>{first.file, first.file + ".lock"}));
 
   const CachedOracle second = w.get(dir.path.string());
   EXPECT_EQ(w.computed, 1);
   EXPECT_TRUE(second.from_cache);
   EXPECT_EQ(second.file, first.file);
   expectSame(first.oracle, second.oracle);
+}
+
+// Two askers at once (as nbv compare's children are): the second waits on the lock and reads
+// what the first stored instead of computing it again.
+TEST(OracleCache, ConcurrentMissesComputeOnce) {
+  World& w = world();
+  const TempDir dir;
+  const std::string key = oracleCacheKey(w.in);
+  std::atomic<int> computed{0};
+  std::atomic<bool> first_inside{false};
+  auto slow = [&] {
+    ++computed;
+    first_inside = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the other asker arrives meanwhile
+    return CoverageOracle::compute(w.caster, w.robot, w.judge, w.in.camera, w.in.map, w.in.volume, w.in.oracle);
+  };
+  CachedOracle a, b;
+  std::thread t([&] { a = loadOrComputeOracle(key, dir.path.string(), slow); });
+  while (!first_inside) std::this_thread::yield();
+  b = loadOrComputeOracle(key, dir.path.string(), slow);
+  t.join();
+  EXPECT_EQ(computed.load(), 1);
+  EXPECT_FALSE(a.from_cache);
+  EXPECT_TRUE(b.from_cache);
+  expectSame(a.oracle, b.oracle);
 }
 
 TEST(OracleCache, AnEmptyDirectoryTurnsTheCacheOff) {
@@ -138,6 +169,23 @@ TEST(OracleCache, EveryInputChangesTheKey) {
 
   std::set<std::string> keys{base_key};
   for (const auto& [what, v] : variants) EXPECT_TRUE(keys.insert(oracleCacheKey(v)).second) << what;
+}
+
+// The run's integration mode, backend and thread count do not change what the oracle senses
+// into (CoverageOracle::mapConfig), so paper, default and every compare strategy share one oracle.
+TEST(OracleCache, InputsTheOracleDoesNotUseKeepTheKey) {
+  const OracleInputs base = world().in;
+  const std::string base_key = oracleCacheKey(base);
+  for (const auto& change : std::vector<std::function<void(OracleInputs&)>>{
+           [](OracleInputs& v) { v.map.discretize = !v.map.discretize; },
+           [](OracleInputs& v) { v.map.backend = "octomap"; },
+           [](OracleInputs& v) { v.map.threads = 1; }}) {
+    OracleInputs v = base;
+    change(v);
+    EXPECT_EQ(oracleCacheKey(v), base_key);
+  }
+  EXPECT_FALSE(CoverageOracle::mapConfig(base.map).discretize);
+  EXPECT_EQ(CoverageOracle::mapConfig(base.map).backend, "fast");
 }
 
 TEST(OracleCache, AChangedInputIsAMissNotTheOldOracle) {

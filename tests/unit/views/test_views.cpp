@@ -59,7 +59,9 @@ void expectValidCandidates(const World& w, const SamplingResult& r, const std::v
     EXPECT_GE(d, cfg.min_reach_m - 1e-9);
     EXPECT_LE(d, r_max + 1e-9);
     EXPECT_GE(p.z(), cfg.min_height_m);
-    if (cfg.front_hemisphere) EXPECT_GT(p.x(), 0.0) << "front = towards the volume = +x here";
+    if (cfg.front_hemisphere) {
+      EXPECT_GT(p.x(), 0.0) << "front = towards the volume = +x here";
+    }
     const Mat3 R = c.T_W_C.linear();
     EXPECT_NEAR((R.transpose() * R - Mat3::Identity()).norm(), 0.0, 1e-9);
     EXPECT_NEAR(R.determinant(), 1.0, 1e-9);

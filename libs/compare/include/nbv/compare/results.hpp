@@ -83,8 +83,4 @@ nlohmann::json comparePageData(const std::vector<RunResult>& results, const std:
 
 namespace nbv::compare {
 
-/// Writes text to file (creating its directory) through a temporary and a rename, so a reader
-/// never sees half a table. Throws InputError naming the file.
-void writeTextFile(const std::string& file, const std::string& text);
-
 }  // namespace nbv::compare

@@ -37,8 +37,10 @@
 //    them free). maxDist follows the reference.
 //
 // Every metric evaluator also fills n_first / n_posterior and expected_voxels exactly as
-// PerPixelEvaluator does with the same stride (it runs it), so the stop rule (the Eq. 2 score of
-// those counts under stop.score_threshold) keeps its meaning whatever ranks the views.
+// VoxelSortingEvaluator does (it runs Algorithm 1 for them), so the stop rule (the Eq. 2 score of
+// those counts under stop.score_threshold) is the paper's and default's, whatever ranks the views.
+// Algorithm 1 is about 20x cheaper than a second per-pixel walk, and it counts every unknown voxel
+// of the frustum, not only those a subsampled ray grid meets.
 
 #include <cstdint>
 #include <optional>
@@ -101,8 +103,8 @@ struct MapLayers {
 /// Builds the layers of `map` for `needs` (walk_grid: EvaluationContext::walkGrid()).
 MapLayers buildMapLayers(const map::OccupancyMap& map, const map::VoxelGrid& walk_grid, const ContextNeeds& needs);
 
-/// One metric, per-pixel ray casting (see the file comment); fills ViewEvaluation::metric and the
-/// per-pixel counts. Thread safety: evaluate() is const and may be called concurrently.
+/// One metric, per-pixel ray casting (see the file comment); fills ViewEvaluation::metric and
+/// Algorithm 1's counts. Thread safety: evaluate() is const and may be called concurrently.
 class MetricEvaluator final : public ViewEvaluator {
  public:
   MetricEvaluator(Metric metric, const sensor::CameraIntrinsics& camera, int pixel_stride = 1);
@@ -110,14 +112,14 @@ class MetricEvaluator final : public ViewEvaluator {
   std::string name() const override { return typeName(metric_); }
   ContextNeeds needs() const override;
   Metric metric() const { return metric_; }
-  /// The metric alone (no per-pixel counts), for tests and benchmarks; ray_steps / rays_cast
-  /// receive the metric walk's work when given.
+  /// The metric alone (no counts), for tests and benchmarks; ray_steps receives the metric
+  /// walk's DDA steps when given.
   double metricValue(const EvaluationContext& ctx, const Isometry3& T_W_C, std::size_t* ray_steps = nullptr) const;
 
  private:
   Metric metric_;
   sensor::CameraIntrinsics camera_;
-  PerPixelEvaluator counts_;
+  VoxelSortingEvaluator counts_;
   std::vector<Vec3> rays_C_;  // unnormalised pixel rays, z = 1 (PerPixelEvaluator's)
 };
 

@@ -99,9 +99,7 @@ PredictionStats predictionStats(const map::VoxelGrid& grid, const std::vector<ma
 std::vector<std::int64_t> runLengthEncode(const std::vector<std::int64_t>& values);
 std::vector<std::int64_t> runLengthDecode(const std::vector<std::int64_t>& rle);
 
-/// Writes JSON to path atomically (temp file + rename), so a reader never sees half a file.
+/// Writes JSON to path atomically (nbv::writeFileAtomically), so a reader never sees half a file.
 void writeJsonFile(const std::string& path, const nlohmann::json& j);
-/// Writes text to path atomically (temp file beside it + rename); InputError naming path on failure.
-void writeFileAtomic(const std::string& path, const std::string& text);
 
 }  // namespace nbv::io

@@ -16,7 +16,7 @@ namespace nbv::map {
 struct MapBenchRow {
   std::string case_name;  ///< "integrate", "unknown_scan" or "cluster"
   double resolution_m = 0;
-  std::string impl;       ///< "octomap", "octomap_discretize", "octomap_search" or "fast"
+  std::string impl;       ///< "octomap", "octomap_discretize", "octomap_search", "fast" or "fast_discretize"
   double median = 0;      ///< ms per frame (integrate) or ns per exploration voxel (the others)
   std::vector<double> samples;
   /// integrate only: median process CPU time in ms (all threads). On a loaded machine wall time
@@ -24,7 +24,7 @@ struct MapBenchRow {
   double cpu_median_ms = 0;
   std::vector<double> cpu_samples;
   /// integrate only: fraction of exploration-volume voxels whose state equals insertPointCloud's
-  /// (discretize off) on the same cloud.
+  /// on the same cloud, discretize off (fast_discretize: discretize on, its own reference).
   std::optional<double> agreement;
   std::size_t voxels = 0;  ///< exploration-volume voxels
 };

@@ -41,6 +41,13 @@ struct MapConfig {
   /// sensor saw something otherwise (same results; memory grows with what is seen). 128 MiB
   /// keeps shelf_cabinet dense at 20 mm and 40 mm (17 MiB, 2 MiB) and sparse at 10 mm (135 MiB).
   double dense_budget_mb = 128;
+  /// OcTree::insertPointCloud's `discretize`: one ray per distinct endpoint voxel, cast to the
+  /// voxel's centre (computeDiscreteUpdate), instead of one ray per point. The occupied voxels
+  /// are the same; free space is carved by fewer, slightly moved rays. Beyond the paper (whose
+  /// mode, configs/paper.yaml, casts every point): a 640x480 frame at 40 mm has about 100x fewer
+  /// endpoint voxels than points, so sensing while moving costs ~10x less for the same coverage
+  /// (docs/RESULTS.md measures it on and off).
+  bool discretize = true;
 
   /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
   void validate(const std::string& where) const;
@@ -69,6 +76,8 @@ void declare(V& v, MapConfig& c) {
   v("dense_budget_mb", c.dense_budget_mb,
     "fast backend: flat arrays over the filter grid up to this many MiB (5 bytes/voxel), sparse 8^3 blocks beyond",
     Check::atLeast(0).finite());
+  v("discretize", c.discretize,
+    "one ray per distinct endpoint voxel, to its centre (OctoMap's insertPointCloud discretize)");
   v.rule("prob_hit", c.prob_hit > 0.5, "must be > 0.5, got " + config::num(c.prob_hit));
   v.rule("prob_miss", c.prob_miss < 0.5, "must be < 0.5, got " + config::num(c.prob_miss));
   v.rule("clamp_min", c.clamp_min < c.clamp_max,
@@ -107,8 +116,9 @@ class OccupancyMap {
  public:
   virtual ~OccupancyMap() = default;
 
-  /// Inserts one scan (OctoMap insertPointCloud semantics, discretize off): every valid point
-  /// inside the filter volume casts a ray from origin_W; voxels on the ray are updated free, the
+  /// Inserts one scan (OctoMap insertPointCloud semantics, with MapConfig::discretize): every
+  /// valid point inside the filter volume (or, discretized, every distinct endpoint voxel's
+  /// centre) casts a ray from origin_W; voxels on the ray are updated free, the
   /// endpoint voxel occupied, and a voxel holding an endpoint is updated as occupied only. Each
   /// voxel is updated at most once per scan. An empty cloud is a no-op. Throws InputError when
   /// origin_W is not finite or lies outside the filter volume.

@@ -49,7 +49,13 @@ OracleConfig loadOracleConfig(const YamlReader& section);
 /// Observable voxels of an exploration volume.
 class CoverageOracle {
  public:
-  /// Senses the scene from cfg.n_poses random reachable poses looking into the volume.
+  /// The map configuration the oracle senses into for a run's `map`: the fast backend, one exact
+  /// ray per point (discretize off) and all cores. Every strategy of a comparison, whatever its
+  /// integration, is then judged against the same observable set (and shares one cached oracle).
+  static map::MapConfig mapConfig(const map::MapConfig& run_map);
+
+  /// Senses the scene from cfg.n_poses random reachable poses looking into the volume, into a map
+  /// of mapConfig(map_config).
   static CoverageOracle compute(const scene::RayCaster& caster, const robot::RobotModel& robot,
                                 const judge::CollisionJudge& judge,
                                 const sensor::CameraIntrinsics& camera, const map::MapConfig& map_config,

@@ -51,7 +51,9 @@ struct CachedOracle {
 /// The oracle for `key` from `cache_dir` when a valid file holds it, else compute() stored there
 /// (a directory that cannot be written only costs a warning). An empty cache_dir turns the cache
 /// off: compute() is called and nothing is written. A corrupt file (bad magic, size, checksum,
-/// key or counts) is logged as a warning and replaced by a fresh computation.
+/// key or counts) is logged as a warning and replaced by a fresh computation. Processes asking
+/// (or threads) asking for the same key at once compute it once: the others wait on a lock file
+/// beside it (flock) and then read it.
 CachedOracle loadOrComputeOracle(const std::string& key, const std::string& cache_dir,
                                  const std::function<CoverageOracle()>& compute);
 
