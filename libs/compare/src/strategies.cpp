@@ -13,17 +13,19 @@ namespace nbv::compare {
 
 namespace {
 
-/// The metrics cast one ray every 4 pixels per axis, as the reference harness casts a subsampled
-/// grid (its ray_resolution_x/y): at stride 1 a metric costs about twice per_pixel (it walks the
-/// rays twice), which put the grid at ~5.5 h on 2 cores (docs/COMPARE.md). per_pixel stays
-/// at stride 1: it is the full-resolution reference Algorithm 1 is measured against.
-constexpr const char* kMetricPixelStride = "4";
+/// Every per-pixel strategy (per_pixel and the metrics) casts one ray every 4 pixels per axis, as
+/// the reference harness casts a subsampled grid (its ray_resolution_x/y). At 40 mm the grid's
+/// spacing, 4 x 5.5 mm at the 3.5 m far plane, stays below a voxel's side, so no voxel face seen
+/// square-on falls between rays; at stride 1 per_pixel alone took a third of the grid's CPU
+/// (docs/COMPARE.md). per_pixel at stride 1, the full-resolution reference Algorithm 1 is measured
+/// against, stays `nbv explore`'s and `nbv bench eval`'s.
+constexpr const char* kPixelStride = "4";
 
 /// A per-pixel information-gain metric of Delmerico et al. 2018 ranked by its value alone.
 Strategy metric(const char* name, const char* description) {
   return {name,
           "",
-          {{"evaluation.type", name}, {"scoring.type", "metric"}, {"evaluation.pixel_stride", kMetricPixelStride}},
+          {{"evaluation.type", name}, {"scoring.type", "metric"}, {"evaluation.pixel_stride", kPixelStride}},
           description};
 }
 
@@ -33,7 +35,8 @@ const std::vector<Strategy>& strategies() {
   static const std::vector<Strategy> table = {
       {"paper", "configs/paper.yaml", {}, "Algorithm 1 with Eq. 2, the paper's algorithm (configs/paper.yaml itself)"},
       {"default", "", {}, "the base config (--config, configs/default.yaml): our best configuration"},
-      {"per_pixel", "", {{"evaluation.type", "per_pixel"}}, "per-pixel ray casting counting unknown voxels, scored by Eq. 2"},
+      {"per_pixel", "", {{"evaluation.type", "per_pixel"}, {"evaluation.pixel_stride", kPixelStride}},
+       "per-pixel ray casting counting unknown voxels, scored by Eq. 2"},
       metric("oa", "occlusion aware: unknown voxels weighted by the visibility along the ray (Delmerico et al. 2018)"),
       metric("uv", "unobserved voxel: unknown voxels the rays reach (Delmerico et al. 2018)"),
       metric("rsv", "rear side voxel: unknown voxels right behind an occupied one (Delmerico et al. 2018)"),

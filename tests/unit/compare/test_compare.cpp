@@ -79,9 +79,11 @@ TEST(CompareStrategies, Overlays) {
   EXPECT_TRUE(byName("paper").settings.empty());
   EXPECT_TRUE(byName("default").config_file.empty());
   EXPECT_TRUE(byName("default").settings.empty());
-  ASSERT_EQ(byName("per_pixel").settings.size(), 1u);
+  ASSERT_EQ(byName("per_pixel").settings.size(), 2u);
   EXPECT_EQ(byName("per_pixel").settings[0].key, "evaluation.type");
   EXPECT_EQ(byName("per_pixel").settings[0].value, "per_pixel");
+  EXPECT_EQ(byName("per_pixel").settings[1].key, "evaluation.pixel_stride");  // the metrics' ray grid
+  EXPECT_EQ(byName("per_pixel").settings[1].value, "4");
   for (const char* m : {"oa", "uv", "rsv", "rse", "pc", "vgaf", "ae", "frontier"}) {
     const Strategy& s = byName(m);
     EXPECT_TRUE(s.config_file.empty()) << m;
