@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <set>
 
 #include "internal.hpp"
 #include "nbv/core/error.hpp"
@@ -349,7 +350,7 @@ void FastMap::discretize(PreparedScan& scan) {
   marked.clear();
   // Keys outside the padded grid cannot be marked there; the filter keeps every point inside the
   // filter volume, so this set stays empty unless rounding puts a point on the far face.
-  std::vector<std::array<int, 3>> outside;
+  std::set<std::array<int, 3>> outside;
   std::size_t kept = 0;
   for (std::size_t i = 0; i < np; ++i) {
     const float* p = xyz + 3 * i;
@@ -361,8 +362,7 @@ void FastMap::discretize(PreparedScan& scan) {
       marks_[li].store(kMarkEndpoint, std::memory_order_relaxed);
       marked.push_back(static_cast<std::uint32_t>(li));
     } else {
-      if (std::find(outside.begin(), outside.end(), k) != outside.end()) continue;
-      outside.push_back(k);
+      if (!outside.insert(k).second) continue;
     }
     for (int a = 0; a < 3; ++a) xyz[3 * kept + a] = static_cast<float>((static_cast<double>(k[a]) + 0.5) * res);
     ++kept;
