@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "nbv/core/error.hpp"
+#include "nbv/core/parallel.hpp"
 #include "nbv/core/rng.hpp"
 #include "nbv/core/timer.hpp"
 #include "nbv/map/clusters.hpp"
@@ -211,7 +212,8 @@ struct Explorer::Impl {
 
     if (obs) obs->onStage(rec.iteration, "evaluate");
     sw.reset();
-    std::vector<evaluation::ViewEvaluation> evals = evaluate(sampled);
+    const evaluation::EvaluationContext ctx(*map, evaluator->needs());
+    const Evaluated ev = evaluate(sampled, ctx);
     const RankInputs in{*scorer,
                         visibility,
                         st.inner_outer,
@@ -220,7 +222,7 @@ struct Explorer::Impl {
                         cfg.scoring.travel_cost_per_m,
                         scoring::rankingOf(cfg.scoring),
                         root.fork(kRankingStream).fork(static_cast<std::uint64_t>(rec.iteration)).seed()};
-    const std::vector<std::size_t> order = rankCandidates(rec, sampled.candidates, evals, in);
+    const std::vector<std::size_t> order = rankCandidates(rec, sampled.candidates, ev.evals, ev.gains, in);
     rec.eval_ms = sw.elapsedMs();
     if (const StopReason r = stop_rule.beforeMove(rec); r != StopReason::None) return r;
     checkStop();
@@ -230,7 +232,12 @@ struct Explorer::Impl {
     planning::PlanResult plan = planBest(rec, order, checker, q_now);
     rec.plan_ms = sw.elapsedMs();
     if (!rec.chosen) return StopReason::AllPlansFailed;
-    rec.expected_voxels = std::move(evals[*rec.chosen].expected_voxels);
+    // The chosen view's voxel lists were dropped with the others': evaluate it again (same map,
+    // same pose, a deterministic evaluator: the same list) for the learning and the records.
+    sw.reset();
+    rec.expected_voxels =
+        std::move(evaluator->evaluate(ctx, sampled.candidates[*rec.chosen].T_W_C).expected_voxels);
+    rec.eval_ms += sw.elapsedMs();
     checkStop();
 
     if (obs) obs->onStage(rec.iteration, "move");
@@ -248,10 +255,11 @@ struct Explorer::Impl {
     const planning::CollisionChecker checker(robot, *map, cfg.planning.collision);
     const views::SamplingResult sampled = sample(p.record, unknown, checker, q_now);
     if (sampled.candidates.empty()) return p;
-    const std::vector<evaluation::ViewEvaluation> evals = evaluate(sampled);
+    const evaluation::EvaluationContext ctx(*map, evaluator->needs());
+    const Evaluated ev = evaluate(sampled, ctx);
     const RankInputs in{*scorer, visibility, st.inner_outer, map->resolution(),
                         robot.cameraPose(q_now).translation(), cfg.scoring.travel_cost_per_m};
-    p.order = rankCandidates(p.record, sampled.candidates, evals, in);
+    p.order = rankCandidates(p.record, sampled.candidates, ev.evals, ev.gains, in);
     return p;
   }
 
@@ -276,13 +284,31 @@ struct Explorer::Impl {
     return sampled;
   }
 
-  /// Evaluate (paper 3.5, Algorithm 1), every candidate in parallel.
-  std::vector<evaluation::ViewEvaluation> evaluate(const views::SamplingResult& sampled) const {
-    std::vector<Isometry3> poses;
-    poses.reserve(sampled.candidates.size());
-    for (const auto& c : sampled.candidates) poses.push_back(c.T_W_C);
-    const evaluation::EvaluationContext ctx(*map, evaluator->needs());
-    return evaluation::evaluateAll(*evaluator, ctx, poses, cfg.evaluation.threads);
+  /// Every candidate's evaluation (counts and metric) and Eq. 2 gain (with the learnt weights).
+  struct Evaluated {
+    std::vector<evaluation::ViewEvaluation> evals;
+    std::vector<scoring::Gain> gains;
+  };
+
+  /// Evaluate (paper 3.5, Algorithm 1), every candidate in parallel. Each evaluation's voxel
+  /// lists go as soon as its gain is taken: at 10 mm the lists of all ~2,700 candidates of an
+  /// iteration held together were 1.1 GB, most of the run's peak memory (docs/BENCHMARKS.md).
+  Evaluated evaluate(const views::SamplingResult& sampled, const evaluation::EvaluationContext& ctx) const {
+    const std::size_t n = sampled.candidates.size();
+    Evaluated out;
+    out.evals.resize(n);
+    out.gains.resize(n);
+    parallelFor(n, cfg.evaluation.threads, [&](std::size_t i) {
+      const Isometry3& T_W_C = sampled.candidates[i].T_W_C;
+      evaluation::ViewEvaluation e = evaluator->evaluate(ctx, T_W_C);
+      out.gains[i] = visibility.gain(e, T_W_C.translation());
+      // Swapped with empty vectors: `= {}` would clear them and keep their capacity.
+      std::vector<map::VoxelIndex>().swap(e.expected_voxels);
+      std::vector<std::uint8_t>().swap(e.expected_posterior);
+      std::vector<map::VoxelIndex>().swap(e.registered_by_target);
+      out.evals[i] = std::move(e);
+    });
+    return out;
   }
 
   /// Plan to the best, then the next best (paper Fig. 1), up to max_plan_attempts; sets

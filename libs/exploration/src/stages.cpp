@@ -16,6 +16,17 @@ std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<
   if (evals.size() != candidates.size())
     throw InputError("rankCandidates: " + std::to_string(evals.size()) + " evaluations for " +
                      std::to_string(candidates.size()) + " candidates");
+  std::vector<scoring::Gain> gains(evals.size());
+  for (std::size_t i = 0; i < evals.size(); ++i) gains[i] = in.visibility.gain(evals[i], candidates[i].T_W_C.translation());
+  return rankCandidates(rec, candidates, evals, gains, in);
+}
+
+std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<views::Candidate>& candidates,
+                                        const std::vector<evaluation::ViewEvaluation>& evals,
+                                        const std::vector<scoring::Gain>& gains, const RankInputs& in) {
+  if (evals.size() != candidates.size() || gains.size() != candidates.size())
+    throw InputError("rankCandidates: " + std::to_string(evals.size()) + " evaluations and " +
+                     std::to_string(gains.size()) + " gains for " + std::to_string(candidates.size()) + " candidates");
   rec.candidates.resize(evals.size());
   rec.best_score = 0;
   Rng random(in.random_seed);
@@ -25,7 +36,7 @@ std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<
     c.n_first = evals[i].n_first;
     c.n_posterior = evals[i].n_posterior;
     const Vec3 p_W = c.candidate.T_W_C.translation();
-    c.score = in.scorer.score(in.visibility.gain(evals[i], p_W), in.inner_outer, in.resolution_m);
+    c.score = in.scorer.score(gains[i], in.inner_outer, in.resolution_m);
     c.travel_m = (p_W - in.camera_now_W).norm();
     c.metric = evals[i].metric;
     switch (in.ranking) {

@@ -73,6 +73,31 @@ TEST_F(RankFixture, MismatchedInputsAreAnError) {
   EXPECT_THROW(rankCandidates(rec, {candidateAt(0)}, {}, in), InputError);
 }
 
+// The loop's form: gains taken while the lists existed, then evaluations without lists. It ranks
+// exactly as the lists' own form, and a gain per candidate is required.
+TEST_F(RankFixture, GivenGainsRankAsTheEvaluationsListsDo) {
+  const std::vector<views::Candidate> cands = {candidateAt(0), candidateAt(1), candidateAt(2), candidateAt(3)};
+  const std::vector<evaluation::ViewEvaluation> evals = {evalWith(5, 2), evalWith(9), evalWith(5), evalWith(1, 7)};
+  const RankInputs in{scorer, weights, {}, 0.1, Vec3::Zero(), 0.0};
+  IterationRecord from_lists, from_gains;
+  const auto order = rankCandidates(from_lists, cands, evals, in);
+  std::vector<scoring::Gain> gains;
+  std::vector<evaluation::ViewEvaluation> counts_only;
+  for (std::size_t i = 0; i < evals.size(); ++i) {
+    gains.push_back(weights.gain(evals[i], cands[i].T_W_C.translation()));
+    evaluation::ViewEvaluation e = evals[i];
+    e.expected_voxels.clear();
+    e.expected_posterior.clear();
+    counts_only.push_back(e);
+  }
+  EXPECT_EQ(rankCandidates(from_gains, cands, counts_only, gains, in), order);
+  ASSERT_EQ(from_gains.candidates.size(), from_lists.candidates.size());
+  for (std::size_t i = 0; i < cands.size(); ++i) EXPECT_EQ(from_gains.candidates[i].score, from_lists.candidates[i].score);
+  EXPECT_EQ(from_gains.best_score, 9.0);
+  gains.pop_back();
+  EXPECT_THROW(rankCandidates(from_gains, cands, counts_only, gains, in), InputError);
+}
+
 evaluation::ViewEvaluation withMetric(std::size_t n_first, double metric) {
   evaluation::ViewEvaluation e = evalWith(n_first);
   e.metric = metric;

@@ -50,6 +50,13 @@ struct RankInputs {
 std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<views::Candidate>& candidates,
                                         const std::vector<evaluation::ViewEvaluation>& evals,
                                         const RankInputs& in);
+/// Same, with each candidate's gain given: gains[i] = in.visibility.gain(evals[i], camera of
+/// candidate i), computed while the evaluation still held its voxel lists, so that `evals` need
+/// only the counts and the metric (the loop drops the lists as it goes; all candidates' lists at
+/// once were most of a fine-resolution run's memory). InputError when the sizes differ.
+std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<views::Candidate>& candidates,
+                                        const std::vector<evaluation::ViewEvaluation>& evals,
+                                        const std::vector<scoring::Gain>& gains, const RankInputs& in);
 
 /// Decide: every stop rule of the loop (paper 3.6 and the documented departures in StopConfig).
 /// It keeps the per-view revealed counts the stall rule needs, which are part of a run's state.
