@@ -97,35 +97,21 @@ std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& v
     ref_disc->insertPointCloud(pc, origin, -1.0, false, true);
     fmap->integrate(cloud);
     fmap_disc->integrate(cloud);
-    for (int r = 0; r < opt.repeat; ++r) {
-      // Interleaved so that load from other processes hits all three alike.
-      ref->clear();
-      double c0 = cpuMs();
+    // One timed insertion into a cleared map, as wall and process CPU time.
+    auto timed = [](MapBenchRow& row, const auto& clear, const auto& insert) {
+      clear();
+      const double c0 = cpuMs();
       Stopwatch sw;
-      ref->insertPointCloud(pc, origin, -1.0, false, false);
-      oct.samples.push_back(sw.elapsedMs());
-      oct.cpu_samples.push_back(cpuMs() - c0);
-
-      ref_disc->clear();
-      c0 = cpuMs();
-      sw.reset();
-      ref_disc->insertPointCloud(pc, origin, -1.0, false, true);
-      disc.samples.push_back(sw.elapsedMs());
-      disc.cpu_samples.push_back(cpuMs() - c0);
-
-      fmap->clear();
-      c0 = cpuMs();
-      sw.reset();
-      fmap->integrate(cloud);
-      fast.samples.push_back(sw.elapsedMs());
-      fast.cpu_samples.push_back(cpuMs() - c0);
-
-      fmap_disc->clear();
-      c0 = cpuMs();
-      sw.reset();
-      fmap_disc->integrate(cloud);
-      fast_disc.samples.push_back(sw.elapsedMs());
-      fast_disc.cpu_samples.push_back(cpuMs() - c0);
+      insert();
+      row.samples.push_back(sw.elapsedMs());
+      row.cpu_samples.push_back(cpuMs() - c0);
+    };
+    for (int r = 0; r < opt.repeat; ++r) {
+      // Interleaved so that load from other processes hits all four alike.
+      timed(oct, [&] { ref->clear(); }, [&] { ref->insertPointCloud(pc, origin, -1.0, false, false); });
+      timed(disc, [&] { ref_disc->clear(); }, [&] { ref_disc->insertPointCloud(pc, origin, -1.0, false, true); });
+      timed(fast, [&] { fmap->clear(); }, [&] { fmap->integrate(cloud); });
+      timed(fast_disc, [&] { fmap_disc->clear(); }, [&] { fmap_disc->integrate(cloud); });
     }
     const VoxelGrid& g = fmap->explorationGrid();
     oct.agreement = 1.0;
