@@ -20,7 +20,7 @@ PACKAGES+=(
   ros-core libroscpp-dev libactionlib-dev libtf2-ros-dev libtf2-eigen-dev libtf2-sensor-msgs-dev
   libtf2-geometry-msgs-dev libmessage-filters-dev librostest-dev python3-rostest catkin python3-catkin-pkg
   ros-message-generation ros-message-runtime ros-std-msgs ros-actionlib-msgs ros-geometry-msgs ros-sensor-msgs
-  ros-visualization-msgs ros-trajectory-msgs ros-rosgraph-msgs ros-tf2-msgs ros-std-srvs ros-nav-msgs
+  ros-visualization-msgs ros-trajectory-msgs libtrajectory-msgs-dev ros-rosgraph-msgs ros-tf2-msgs ros-std-srvs ros-nav-msgs
   libnav-msgs-dev librobot-state-publisher-dev ros-robot-state-publisher rviz librviz-dev xvfb python3-rospy
   python3-tf2-ros python3-actionlib
   python3-sensor-msgs python3-trajectory-msgs python3-visualization-msgs python3-std-srvs
