@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Configures and builds into build/ (Release). Extra arguments go to cmake's configure step.
+# Configures and builds into build/ (Release; NBV_BUILD_DIR=DIR for another). Extra arguments go to
+# cmake's configure step (a later -D overrides the Release build type).
 # NBV_BUILD_ROS=ON also builds the ROS 1 packages of ros/ (docs/ROS.md); catkin's generators need
 # Debian's python3 (with catkin_pkg), not whichever python3 is first on PATH.
 set -euo pipefail
@@ -11,5 +12,7 @@ if [ -n "${NBV_BUILD_ROS:-}" ]; then
   ROS_ARGS=(-DNBV_BUILD_ROS="$NBV_BUILD_ROS")
   if [ "$NBV_BUILD_ROS" = ON ]; then ROS_ARGS+=(-DPYTHON_EXECUTABLE=/usr/bin/python3); fi
 fi
+# CMake's file API records every CMake file configure reads (scripts/check_setup.py checks them).
+mkdir -p "$BUILD_DIR/.cmake/api/v1/query" && touch "$BUILD_DIR/.cmake/api/v1/query/cmakeFiles-v1"
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "${ROS_ARGS[@]}" "$@" >/dev/null
 cmake --build "$BUILD_DIR" -j "$JOBS"

@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Installs every Debian package nbv-explorer needs. Idempotent: when everything is present it
 # only checks and returns. Run as root (CI and the quick start do); otherwise it uses sudo.
+#   bash scripts/setup.sh --list    prints the list, one package a line, and installs nothing
+# This list is the one place that names the project's packages: scripts/check_setup.py (the set-up
+# guard, run by scripts/test.sh after each build) proves it complete against what the build read
+# and what the tests run; the README and docs point here and repeat none of it.
 set -euo pipefail
 
 PACKAGES=(
@@ -25,12 +29,18 @@ PACKAGES+=(
   python3-tf2-ros python3-actionlib
   python3-sensor-msgs python3-trajectory-msgs python3-visualization-msgs python3-std-srvs
 )
-# Browser tests (the report) need chromium and npm. The image may already carry a Node.js build
-# that conflicts with Debian's npm package, so Debian's is installed only when npm is absent.
-PACKAGES+=(chromium)
-if ! command -v npm >/dev/null 2>&1; then PACKAGES+=(nodejs npm); fi
+# Browser tests (the report) need chromium, node and npm. The image may already carry a Node.js
+# package that bundles npm and conflicts with Debian's npm package, so Debian's npm is added only
+# when npm is absent; nodejs (whichever build of it is installed) is always listed.
+PACKAGES+=(chromium nodejs)
+if ! command -v npm >/dev/null 2>&1; then PACKAGES+=(npm); fi
 # scripts/ros_screenshot.sh: xwd grabs the Xvfb screen with RViz, netpbm turns it into a PNG.
 PACKAGES+=(x11-apps netpbm)
+
+if [[ "${1:-}" == --list ]]; then
+  printf '%s\n' "${PACKAGES[@]}"
+  exit 0
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

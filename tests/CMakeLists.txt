@@ -11,3 +11,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/browser/CMakeLists.txt AND NOT NBV_SANITIZE)
   add_subdirectory(browser)
 endif()
+# The set-up guard's own test reads the Release build's records (not run under the sanitizers).
+if(NOT NBV_SANITIZE)
+  add_subdirectory(setup)
+endif()
