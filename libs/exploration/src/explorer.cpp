@@ -214,15 +214,8 @@ struct Explorer::Impl {
     sw.reset();
     const evaluation::EvaluationContext ctx(*map, evaluator->needs());
     const Evaluated ev = evaluate(sampled, ctx);
-    const RankInputs in{*scorer,
-                        visibility,
-                        st.inner_outer,
-                        map->resolution(),
-                        T_now.translation(),
-                        cfg.scoring.travel_cost_per_m,
-                        scoring::rankingOf(cfg.scoring),
-                        root.fork(kRankingStream).fork(static_cast<std::uint64_t>(rec.iteration)).seed()};
-    const std::vector<std::size_t> order = rankCandidates(rec, sampled.candidates, ev.evals, ev.gains, in);
+    const std::vector<std::size_t> order =
+        rankCandidates(rec, sampled.candidates, ev.evals, ev.gains, rankInputs(rec.iteration, T_now));
     rec.eval_ms = sw.elapsedMs();
     if (const StopReason r = stop_rule.beforeMove(rec); r != StopReason::None) return r;
     checkStop();
@@ -257,10 +250,23 @@ struct Explorer::Impl {
     if (sampled.candidates.empty()) return p;
     const evaluation::EvaluationContext ctx(*map, evaluator->needs());
     const Evaluated ev = evaluate(sampled, ctx);
-    const RankInputs in{*scorer, visibility, st.inner_outer, map->resolution(),
-                        robot.cameraPose(q_now).translation(), cfg.scoring.travel_cost_per_m};
-    p.order = rankCandidates(p.record, sampled.candidates, ev.evals, ev.gains, in);
+    p.order = rankCandidates(p.record, sampled.candidates, ev.evals, ev.gains,
+                             rankInputs(p.record.iteration, robot.cameraPose(q_now)));
     return p;
+  }
+
+  /// What iteration `iteration` ranks its candidates with, from the camera pose T_now: one
+  /// definition for step() and proposeViews(), so a proposal is ranked exactly as the step would
+  /// (the ranking mode and, for scoring.type random, the iteration's own random stream).
+  RankInputs rankInputs(int iteration, const Isometry3& T_now) const {
+    return RankInputs{*scorer,
+                      visibility,
+                      st.inner_outer,
+                      map->resolution(),
+                      T_now.translation(),
+                      cfg.scoring.travel_cost_per_m,
+                      scoring::rankingOf(cfg.scoring),
+                      root.fork(kRankingStream).fork(static_cast<std::uint64_t>(iteration)).seed()};
   }
 
   /// The arm stopped short: the frames it took on the way are in the map and the view counts as

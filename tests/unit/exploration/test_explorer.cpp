@@ -199,8 +199,16 @@ TEST(Explorer, ReachesTheIterationBudgetWithFramesAtTheSensingSteps) {
   EXPECT_EQ(r.rec.stages.front(), "sample");
 }
 
-TEST(Explorer, ProposedViewsAreTheNextStepsRankingAndChangeNothing) {
-  LoopRun r(smallConfig());
+// Under every scoring type (the ranking mode and the random stream included), a proposal ranks
+// exactly as the next step() does.
+class ProposedViews : public ::testing::TestWithParam<std::string> {};
+INSTANTIATE_TEST_SUITE_P(EveryScoringType, ProposedViews, ::testing::Values("eq2", "volume", "metric", "random"));
+
+TEST_P(ProposedViews, AreTheNextStepsRankingAndChangeNothing) {
+  ExplorationConfig c = smallConfig();
+  c.scoring.type = GetParam();
+  if (c.scoring.type == "metric") c.evaluation.type = "uv";  // ranks by the evaluator's metric
+  LoopRun r(c);
   ASSERT_EQ(r.explorer.start(&r.rec), StopReason::None);
   const ViewProposal p = r.explorer.proposeViews();
   const ViewProposal again = r.explorer.proposeViews();
@@ -217,11 +225,12 @@ TEST(Explorer, ProposedViewsAreTheNextStepsRankingAndChangeNothing) {
   ASSERT_EQ(stepped.candidates.size(), p.record.candidates.size());
   for (std::size_t k = 0; k < stepped.candidates.size(); ++k) {
     EXPECT_EQ(stepped.candidates[k].score, p.record.candidates[k].score) << k;
+    EXPECT_EQ(stepped.candidates[k].utility, p.record.candidates[k].utility) << k;
     EXPECT_TRUE(stepped.candidates[k].candidate.joints == p.record.candidates[k].candidate.joints) << k;
   }
   EXPECT_EQ(stepped.best_score, p.record.best_score);
   // A run with no proposal in between makes exactly the same iteration.
-  LoopRun plain(smallConfig());
+  LoopRun plain(c);
   ASSERT_EQ(plain.explorer.start(&plain.rec), StopReason::None);
   ASSERT_EQ(plain.explorer.step(&plain.rec), StopReason::None);
   expectSameRecords(r.rec.records, plain.rec.records);
