@@ -1,14 +1,23 @@
 #include "nbv/core/config.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace nbv::config {
 
 std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
+  // The fewest significant digits that read back to v (a stream's default 6 made 0.1000004 and
+  // 0.1 print alike in the messages that told them apart).
+  std::string text;
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::ostringstream s;
+    s.precision(digits);
+    s << v;
+    text = s.str();
+    if (!std::isfinite(v) || std::strtod(text.c_str(), nullptr) == v) break;
+  }
+  return text;
 }
 
 Check Check::above(double lo) {

@@ -25,6 +25,9 @@ void writeTree(octomap::OcTree& tree, const std::string& path) {
   const bool binary = isBinaryOctreePath(path);
   std::ofstream out(path, std::ios::binary);
   if (!out) throw InputError(path, "", "cannot open for writing");
+  // Both headers print the resolution with the stream's precision: all digits, so the file reads
+  // back at exactly the configured resolution_m (6 digits made 0.1000004 unreadable).
+  out.precision(17);
   // writeBinary converts to max likelihood and prunes: callers pass a tree they may modify.
   bool ok = false;
   if (binary) {

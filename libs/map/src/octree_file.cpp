@@ -193,9 +193,9 @@ std::unique_ptr<OccupancyMap> loadOccupancyMap(const std::string& file, const Ma
   const std::string bytes = ss.str();
   const detail::OctreeFileInfo info = detail::validateOctreeFile(bytes, file, binary);
   if (std::fabs(info.resolution - config.resolution_m) > 1e-6 * config.resolution_m)
-    throw InputError(file, "res", "file resolution " + std::to_string(info.resolution) +
+    throw InputError(file, "res", "file resolution " + config::num(info.resolution) +
                                       " m differs from the configured resolution_m " +
-                                      std::to_string(config.resolution_m));
+                                      config::num(config.resolution_m));
 
   std::unique_ptr<detail::MapBackend> map = config.backend == "octomap"
                                                 ? detail::makeOctomapBackend(config, exploration_volume)

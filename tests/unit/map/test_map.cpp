@@ -175,6 +175,32 @@ TEST_P(BothBackends, EndpointVoxelIsOccupiedOnlyAndUpdatedOncePerScan) {
   EXPECT_FLOAT_EQ(*map->logOdds(f), static_cast<float>(std::log(0.1192 / 0.8808)));
 }
 
+// A resolution with more significant digits than a stream prints by default reads back exactly:
+// the file's header carries every digit, and a file of another resolution is refused naming both.
+TEST_P(BothBackends, FilesKeepEveryDigitOfTheResolution) {
+  MapConfig c = cfg(GetParam());
+  c.resolution_m = 0.1000004;
+  auto map = makeOccupancyMap(c, kVolume);
+  Rng rng(3);
+  map->integrate(renderBoxes(lookAt(Vec3(-0.9, 0.1, 0.2), Vec3(0, 0, 0)), {kBox, kWall}, 80, 60, 3.5, &rng));
+  for (const std::string ext : {"bt", "ot"}) {
+    const std::string path = tmpPath("digits." + ext);
+    map->save(path);
+    std::unique_ptr<OccupancyMap> back;
+    ASSERT_NO_THROW(back = loadOccupancyMap(path, c, kVolume)) << ext;
+    EXPECT_EQ(back->explorationStates(), map->explorationStates()) << ext;
+    MapConfig other = c;
+    other.resolution_m = 0.1;
+    try {
+      loadOccupancyMap(path, other, kVolume);
+      ADD_FAILURE() << ext << ": a file of resolution 0.1000004 loaded at 0.1";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("0.1000004"), std::string::npos) << e.what();
+    }
+    std::remove(path.c_str());
+  }
+}
+
 TEST_P(BothBackends, FileRoundTrip) {
   auto map = makeOccupancyMap(cfg(GetParam()), kVolume);
   Rng rng(7);
