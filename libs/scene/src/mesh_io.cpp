@@ -39,6 +39,14 @@ TriangleMesh readMeshFile(const std::string& mesh_file, const std::string& scene
   }
   if (out.triangles.empty())
     throw InputError(scene_file, field, "mesh '" + mesh_file + "' contains no triangles");
+  // A NaN or infinite vertex would give the object a NaN judge box and NaN rays in the renderer:
+  // the object would silently never be seen or judged.
+  for (std::size_t v = 0; v < out.vertices_W.size(); ++v)
+    if (!out.vertices_W[v].allFinite())
+      throw InputError(scene_file, field,
+                       "mesh '" + mesh_file + "' vertex " + std::to_string(v) + " is not finite (" +
+                           std::to_string(out.vertices_W[v].x()) + ", " + std::to_string(out.vertices_W[v].y()) +
+                           ", " + std::to_string(out.vertices_W[v].z()) + ")");
   return out;
 }
 

@@ -190,6 +190,18 @@ TEST(SceneErrors, UnreadableMeshIsAnError) {
   EXPECT_TRUE(contains(e, "meshes[0].file")) << e;
 }
 
+// A mesh vertex that is NaN or infinite is refused naming the scene file, the field, the mesh file
+// and the vertex (it used to load, and the object was then never judged).
+TEST(SceneErrors, NonFiniteMeshVerticesAreRejected) {
+  TempDir dir;
+  for (const std::string bad : {"nan", "inf"}) {
+    dir.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv " + bad + " 0 1\nf 1 2 3\nf 1 2 4\n");
+    const std::string e = loadError(dir, kRobot + kVolume + "meshes:\n  - {file: bad.obj}\n");
+    EXPECT_NE(e.find("meshes[0].file"), std::string::npos) << e;
+    EXPECT_NE(e.find("bad.obj' vertex 3 is not finite"), std::string::npos) << e;
+  }
+}
+
 TEST(SceneErrors, UnknownPrimitiveType) {
   TempDir dir;
   std::string file;
