@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <regex>
 #include <set>
 
 #include "commands.hpp"
@@ -150,7 +151,49 @@ struct ResumeInput {
   simulation::RunConfig config;
   std::string scene_file;
   io::Checkpoint checkpoint;
+  nlohmann::json summary;  ///< summary.json as the interrupted run left it
 };
+
+/// The first key path (dotted) at which two JSON values differ, e.g. "sampling.n_candidates";
+/// nullopt when they are equal.
+std::optional<std::string> firstDifference(const nlohmann::json& a, const nlohmann::json& b, const std::string& at = "") {
+  if (a.is_object() && b.is_object()) {
+    for (const auto& [key, value] : a.items()) {
+      const std::string path = at.empty() ? key : at + "." + key;
+      if (!b.contains(key)) return path;
+      if (auto d = firstDifference(value, b.at(key), path)) return d;
+    }
+    for (const auto& [key, value] : b.items())
+      if (!a.contains(key)) return at.empty() ? key : at + "." + key;
+    return std::nullopt;
+  }
+  if (a != b) return at.empty() ? std::string("(whole value)") : at;
+  return std::nullopt;
+}
+
+/// A resumed run must be the run that began: the config.yaml it wrote at its start (which the
+/// user may have edited since) and the world must be what summary.json recorded then.
+void checkResumedRunIsUnchanged(const std::string& dir, const ResumeInput& r, const nlohmann::json& config_now,
+                                const std::string& world_now) {
+  const std::string config_file = (std::filesystem::path(dir) / "config.yaml").string();
+  const nlohmann::json& config_then = r.summary.value("config", nlohmann::json());
+  if (auto key = firstDifference(config_then, config_now)) {
+    auto at = [&](const nlohmann::json& j) {
+      const nlohmann::json::json_pointer ptr("/" + std::regex_replace(*key, std::regex("\\."), "/"));
+      return j.contains(ptr) ? j.at(ptr).dump() : std::string("(absent)");
+    };
+    throw InputError(config_file, *key, "changed since the run started (was " + at(config_then) + ", now " +
+                                            at(config_now) + "); --resume continues only the run as it began");
+  }
+  const std::string world_then = r.summary.value("world_sha256", "");
+  if (world_then.empty())
+    throw InputError((std::filesystem::path(dir) / "summary.json").string(), "world_sha256",
+                     "missing: the run records no digest of its scene and robot, so its world cannot be checked");
+  if (world_then != world_now)
+    throw InputError(r.scene_file, "", "the scene or its robot changed since the run started (world_sha256 " +
+                                          world_then.substr(0, 12) + "... then, " + world_now.substr(0, 12) +
+                                          "... now); --resume continues only the run as it began");
+}
 
 ResumeInput readResume(const std::string& dir) {
   const std::string summary_file = (std::filesystem::path(dir) / "summary.json").string();
@@ -170,6 +213,7 @@ ResumeInput readResume(const std::string& dir) {
   r.scene_file = summary.value("scene_file", "");
   if (r.scene_file.empty()) throw InputError(summary_file, "scene_file", "missing");
   r.checkpoint = io::loadCheckpoint(dir);
+  r.summary = std::move(summary);
   return r;
 }
 
@@ -187,6 +231,9 @@ int runExplore(const ExploreOptions& o) {
     if (resuming && (!o.config.empty() || o.seed || !o.out.empty() || o.scene != scene::kDefaultScene))
       throw InputError("--resume", "", "continues the run with its own scene, config, seed and directory; "
                                        "drop --scene, --config, --seed and --out");
+    // Coverage judged for half a run is no figure: a resumed run keeps the oracle choice it began with.
+    if (resuming && o.no_oracle)
+      throw InputError("--resume", "--no-oracle", "continues the run with its own coverage oracle choice; drop --no-oracle");
     std::optional<ResumeInput> resume;
     if (resuming) resume = readResume(o.resume);
     simulation::RunConfig cfg = resume            ? resume->config
@@ -204,6 +251,9 @@ int runExplore(const ExploreOptions& o) {
     const VectorX q0 = Eigen::Map<const VectorX>(sc.robot.start_joints.data(), robot.dof());
     if (!robot.withinLimits(q0)) throw InputError(sc.file, "robot.start_joints", "outside the joint limits");
 
+    const std::string world_digest = simulation::worldDigest(sc, robot_config);
+    if (resume) checkResumedRunIsUnchanged(o.resume, *resume, simulation::toJson(cfg), world_digest);
+
     const scene::RayCaster caster(sc);
     const sensor_sim::DepthRenderer renderer(caster, cfg.exploration.camera, cfg.noise);
     const judge::CollisionJudge judge(sc, robot);
@@ -211,7 +261,9 @@ int runExplore(const ExploreOptions& o) {
       throw InputError(sc.file, "robot.start_joints", "the start configuration collides with the scene (" + *link + ")");
 
     std::optional<simulation::CoverageOracle> oracle;
-    if (cfg.oracle_enabled && !o.no_oracle) {
+    // A resumed run was judged by the oracle when its start recorded observable voxels.
+    const bool use_oracle = resume ? resume->summary.value("observable_voxels", 0) > 0 : cfg.oracle_enabled && !o.no_oracle;
+    if (use_oracle) {
       Stopwatch sw;
       const std::string cache_dir = o.no_oracle_cache ? "" : o.cache_dir.empty() ? simulation::defaultCacheDir() : o.cache_dir;
       std::string key;
@@ -259,7 +311,8 @@ int runExplore(const ExploreOptions& o) {
     simulation::SimulatedCamera camera(renderer, robot, arm, Rng(cfg.exploration.seed).fork(99).seed());
     camera.resumeAfter(frames_before);
 
-    io::RunMetadata meta{sc.name, sc.file, cfg.exploration.seed, simulation::toJson(cfg), simulation::toYaml(cfg)};
+    io::RunMetadata meta{sc.name, sc.file, cfg.exploration.seed, simulation::toJson(cfg), simulation::toYaml(cfg),
+                         world_digest};
     io::RunJudges judges;
     judges.collisions = [&arm, collisions_before] { return collisions_before + static_cast<int>(arm.collisions().size()); };
     if (oracle) {
@@ -314,11 +367,15 @@ int runExplore(const ExploreOptions& o) {
       spdlog::error("ground-truth collision: {} touched {} for {} interpolated state(s) from waypoint {}", hits[i].link,
                     hits[i].object, n, hits[i].path_index);
     }
+    // A report that could not be written is in summary.json and the exit code, never silent.
+    bool report_failed = false;
     if (!o.no_report) {
       try {
         report::writeReport(out_dir);
       } catch (const std::exception& e) {
         spdlog::error("report: {}", e.what());
+        writer->writeReportFailure(e.what());
+        report_failed = true;
       }
     }
     if (!o.quiet) std::printf("wrote %s\n", out_dir.c_str());
@@ -326,7 +383,7 @@ int runExplore(const ExploreOptions& o) {
       if (!o.quiet) std::printf("interrupted: resume with nbv explore --resume %s\n", out_dir.c_str());
       return StopSignals::exitCode() ? StopSignals::exitCode() : kRunFailed;
     }
-    const bool failed = exploration::isFailure(summary.stop_reason) || judges.collisions() > 0;
+    const bool failed = exploration::isFailure(summary.stop_reason) || judges.collisions() > 0 || report_failed;
     return failed ? kRunFailed : kOk;
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -221,4 +221,64 @@ TEST_F(InterruptResume, AFinishedRunIsNotResumedAndResumeTakesNoOtherRunOptions)
   EXPECT_FALSE(fs::exists(none / "summary.json"));  // nothing written into a directory that was not a run
 }
 
+void writeFile(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+// --resume continues only the run that began: an edited config.yaml or scene (or its robot) is
+// refused naming what changed, and so is --no-oracle (coverage judged for half a run is no
+// figure); with everything restored the same directory resumes and finishes.
+TEST_F(InterruptResume, AnEditedConfigOrSceneOrNoOracleIsRefusedNamingWhatChanged) {
+  const fs::path out = freshDir("edited");
+  const fs::path scene = freshDir("edited_scene.yaml");
+  fs::copy_file(kSrc + "/tests/data/scene_small.yaml", scene);
+  std::vector<std::string> args = exploreArgs(out);
+  args[3] = scene.string();
+  const pid_t pid = spawn(args, out.string() + ".log");
+  ASSERT_TRUE(signalAfterIteration(pid, out, 0, SIGTERM));
+  ASSERT_EQ(waitExit(pid), 143) << readFile(out.string() + ".log");
+  const std::vector<std::string> resume = {kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"};
+  const std::string config = readFile(out / "config.yaml"), scene_text = readFile(scene);
+
+  const std::regex candidates("n_candidates: 40");
+  ASSERT_TRUE(std::regex_search(config, candidates));
+  writeFile(out / "config.yaml", std::regex_replace(config, candidates, "n_candidates: 41"));
+  EXPECT_EQ(runToEnd(resume, out.string() + ".c.log"), 2);
+  const std::string c_log = readFile(out.string() + ".c.log");
+  EXPECT_NE(c_log.find("sampling.n_candidates"), std::string::npos) << c_log;
+  EXPECT_NE(c_log.find("was 40, now 41"), std::string::npos) << c_log;
+  writeFile(out / "config.yaml", config);
+
+  const std::regex box("size_m: \\[0.2, 0.15, 0.2\\]");
+  ASSERT_TRUE(std::regex_search(scene_text, box));
+  writeFile(scene, std::regex_replace(scene_text, box, "size_m: [0.2, 0.15, 0.25]"));
+  EXPECT_EQ(runToEnd(resume, out.string() + ".s.log"), 2);
+  const std::string s_log = readFile(out.string() + ".s.log");
+  EXPECT_NE(s_log.find("the scene or its robot changed since the run started"), std::string::npos) << s_log;
+  EXPECT_NE(s_log.find(scene.string()), std::string::npos) << s_log;
+  writeFile(scene, scene_text);
+
+  std::vector<std::string> no_oracle = resume;
+  no_oracle.push_back("--no-oracle");
+  EXPECT_EQ(runToEnd(no_oracle, out.string() + ".o.log"), 2);
+  EXPECT_NE(readFile(out.string() + ".o.log").find("--no-oracle"), std::string::npos);
+
+  EXPECT_EQ(readJson(out / "summary.json")["status"], "interrupted");  // the refusals wrote nothing
+  ASSERT_EQ(runToEnd(resume, out.string() + ".r.log"), 0) << readFile(out.string() + ".r.log");
+  const json s = readJson(out / "summary.json");
+  EXPECT_EQ(s["status"], "ok");
+  EXPECT_GT(s["observable_voxels"].get<int>(), 0);
+  EXPECT_FALSE(s["observable_known_fraction"].is_null());
+}
+
+// A report that cannot be written is recorded in summary.json and makes the exit non-zero.
+TEST(ReportFailure, IsInTheSummaryAndTheExitCode) {
+  const fs::path out = freshDir("report_fails");
+  fs::create_directories(out / "report.html" / "in_the_way");  // the report's rename cannot replace it
+  std::vector<std::string> args = exploreArgs(out);
+  EXPECT_EQ(runToEnd(args, out.string() + ".log"), 1) << readFile(out.string() + ".log");
+  const json s = readJson(out / "summary.json");
+  EXPECT_EQ(s["status"], "ok");  // the run itself is complete
+  ASSERT_TRUE(s.contains("report_error"));
+  EXPECT_FALSE(s["report_error"].get<std::string>().empty());
+}
+
 }  // namespace

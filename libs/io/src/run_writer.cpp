@@ -117,6 +117,7 @@ RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges)
               {"collisions", 0},             {"planning_failures", 0},     {"per_iteration", json::array()}};
   if (meta_.config.contains("stop")) summary_["threshold"] = meta_.config["stop"]["score_threshold"];
   if (meta_.config.contains("map")) summary_["resolution_m"] = meta_.config["map"]["resolution_m"];
+  if (!meta_.world_digest.empty()) summary_["world_sha256"] = meta_.world_digest;
   writeTotals();
   if (!meta_.config_yaml.empty()) writeFileAtomically((fs::path(out_dir_) / "config.yaml").string(), meta_.config_yaml);
   writeSummary();
@@ -395,6 +396,11 @@ void RunWriter::writeFailure(const std::string& message) {
   summary_["status"] = "failed";
   summary_["error"] = message;
   summary_["stop_reason"] = "error";
+  writeSummary();
+}
+
+void RunWriter::writeReportFailure(const std::string& message) {
+  summary_["report_error"] = message;
   writeSummary();
 }
 

@@ -115,19 +115,13 @@ struct Cursor {
   }
 };
 
-}  // namespace
-
-std::string oracleCacheKey(const OracleInputs& in) {
-  if (!in.scene || !in.robot) throw std::logic_error("oracleCacheKey: scene and robot are required");
-  KeyHasher h;
-  h.text("format", "nbv-oracle-cache/1");
-  h.text("code", in.code_version);
-  for (const auto& m : in.scene->meshes) {
+/// The scene's triangles, the robot's base pose and every field (and file) of its description.
+void hashSceneAndRobot(KeyHasher& h, const scene::Scene& sc, const robot::RobotConfig& r) {
+  for (const auto& m : sc.meshes) {
     h.bytes("vertices", m.vertices_W.data(), m.vertices_W.size() * sizeof(Vec3f));
     h.bytes("triangles", m.triangles.data(), m.triangles.size() * sizeof(Eigen::Vector3i));
   }
-  h.pose("T_W_B", in.scene->robot.T_W_B);
-  const robot::RobotConfig& r = *in.robot;
+  h.pose("T_W_B", sc.robot.T_W_B);
   if (!r.file.empty()) h.fileContents("robot_yaml", r.file);
   if (!r.urdf_file.empty()) h.fileContents("urdf", r.urdf_file);
   h.text("base_link", r.base_link);
@@ -138,6 +132,26 @@ std::string oracleCacheKey(const OracleInputs& in) {
   for (double v : {dh.d1, dh.a2, dh.a3, dh.d4, dh.d5, dh.d6}) h.number("dh", v);
   h.pose("T_base_dh0", r.kinematics.T_base_dh0);
   h.pose("T_dh6_tip", r.kinematics.T_dh6_tip);
+}
+
+}  // namespace
+
+std::string worldDigest(const scene::Scene& sc, const robot::RobotConfig& robot) {
+  KeyHasher h;
+  h.text("format", "nbv-world/1");
+  hashSceneAndRobot(h, sc, robot);
+  for (double q : sc.robot.start_joints) h.number("start_joints", q);
+  h.vec("volume_min", sc.exploration_volume.min);
+  h.vec("volume_max", sc.exploration_volume.max);
+  return h.hex();
+}
+
+std::string oracleCacheKey(const OracleInputs& in) {
+  if (!in.scene || !in.robot) throw std::logic_error("oracleCacheKey: scene and robot are required");
+  KeyHasher h;
+  h.text("format", "nbv-oracle-cache/1");
+  h.text("code", in.code_version);
+  hashSceneAndRobot(h, *in.scene, *in.robot);
   h.number("judge_padding_m", in.judge_padding_m);
   h.text("camera", io::configToJson(in.camera).dump());
   h.text("map", io::configToJson(CoverageOracle::mapConfig(in.map)).dump());

@@ -21,6 +21,9 @@ struct RunMetadata {
   std::uint64_t seed = 0;
   nlohmann::json config;                 ///< toJson(RunConfig)
   std::string config_yaml;               ///< toYaml(RunConfig), written to config.yaml
+  /// Digest of the world the run explores (the simulator's simulation::worldDigest), written to
+  /// summary.json as world_sha256 so that a resume can refuse a changed world; empty: none.
+  std::string world_digest;
 };
 
 /// Optional judges beside the loop (the simulator has them, a real robot does not).
@@ -48,6 +51,9 @@ class RunWriter : public exploration::ExplorationObserver {
   void onFinish(const exploration::RunSummary& summary, const map::OccupancyMap& map) override;
   /// Records a failure that happened outside the loop (set-up, bad input) in summary.json.
   void writeFailure(const std::string& message);
+  /// Records in summary.json that report.html could not be written (report_error), after the
+  /// run finished; the run's own status stays what it was.
+  void writeReportFailure(const std::string& message);
 
   const nlohmann::json& summary() const { return summary_; }
   const std::string& outDir() const { return out_dir_; }

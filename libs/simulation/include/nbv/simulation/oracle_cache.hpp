@@ -34,6 +34,12 @@ struct OracleInputs {
 /// Hex SHA-256 of the inputs. Throws InputError when a file the robot names cannot be read.
 std::string oracleCacheKey(const OracleInputs& inputs);
 
+/// Hex SHA-256 of the simulated world a run explores: the scene's triangles, the robot's base pose
+/// and start joints, the exploration volume, and every field and file (YAML, URDF) of the robot's
+/// description. A run records it at its start, and `--resume` refuses a run whose world has changed
+/// since. Throws InputError when a file the robot names cannot be read.
+std::string worldDigest(const scene::Scene& scene, const robot::RobotConfig& robot);
+
 /// Where cached oracles live: $NBV_CACHE_DIR, else $XDG_CACHE_HOME/nbv-explorer, else
 /// $HOME/.cache/nbv-explorer; empty when none of these is set.
 std::string defaultCacheDir();
