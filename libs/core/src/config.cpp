@@ -7,10 +7,10 @@
 namespace nbv::config {
 
 std::string num(double v) {
-  // The fewest significant digits that read back to v (a stream's default 6 made 0.1000004 and
+  // A stream's default 6 significant digits, or more when 6 do not read back to v (6 made 0.1000004 and
   // 0.1 print alike in the messages that told them apart).
   std::string text;
-  for (int digits = 1; digits <= 17; ++digits) {
+  for (int digits = 6; digits <= 17; ++digits) {
     std::ostringstream s;
     s.precision(digits);
     s << v;

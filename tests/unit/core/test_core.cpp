@@ -179,13 +179,15 @@ constexpr config::ErrorStyle errorStyle(const Toy*) { return config::ErrorStyle:
 
 }  // namespace
 
-// Numbers in messages read back to the value they name: the fewest digits that do, never fewer.
+// Numbers in messages read back to the value they name: a stream's 6 digits, more only where needed.
 TEST(ConfigNum, PrintsTheShortestTextThatReadsBack) {
   EXPECT_EQ(config::num(0.1000004), "0.1000004");
   EXPECT_EQ(config::num(0.1), "0.1");
   EXPECT_EQ(config::num(0.04), "0.04");
   EXPECT_EQ(config::num(1e-9), "1e-09");
   EXPECT_EQ(config::num(3.5), "3.5");
+  EXPECT_EQ(config::num(10), "10");
+  EXPECT_EQ(config::num(180), "180");
   EXPECT_EQ(config::num(2147483648.0), "2147483648");
   EXPECT_EQ(config::num(0.1 + 0.2), "0.30000000000000004");
 }

@@ -67,7 +67,8 @@ class Check {
   std::vector<std::string> allowed_;
 };
 
-/// Shortest decimal text that reads back to the same double ("0.04", "1e-09").
+/// Decimal text that reads back to the same double: 6 significant digits (as a stream prints, "0.04",
+/// "1e-09", "10") or, where those do not read back, as many as it takes ("0.1000004").
 std::string num(double v);
 
 /// How a section's validation errors name a key when read from a file. Both forms are kept
