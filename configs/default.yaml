@@ -21,6 +21,7 @@ map:
   threads: 0                # integration threads, 0 = all cores
   dense_budget_mb: 128      # flat filter-grid arrays up to this size (MiB), sparse 8^3 blocks beyond
   discretize: true          # beyond the paper: one ray per distinct endpoint voxel, to its centre (insertPointCloud's)
+  far_points: carve         # beyond the paper: points outside the filter volume free their ray up to it (no endpoint); drop = paper Fig. 2
 
 # nbv::sensor::CameraIntrinsics (libs/sensor/include/nbv/sensor/camera.hpp): give either
 # hfov_deg/vfov_deg or fx/fy/cx/cy.

@@ -22,6 +22,7 @@ scoring:
 # ray per distinct endpoint voxel: map.discretize).
 map:
   discretize: false
+  far_points: drop          # paper Fig. 2: a point outside the filter volume is dropped with its ray
 
 # No learning of what cannot be seen: every unknown voxel counts as Eq. 2 says.
 learning:

@@ -1,7 +1,9 @@
 // Point clouds into both map backends ("fast" and "octomap") of a small volume. The bytes decode to
 // a map setup and a sequence of scans whose origins and points may be anywhere, NaN, infinite or
-// huge. Each scan goes into both maps; an InputError is an accepted rejection, but both backends
-// must make the same decision, and after every scan they must agree exactly on the state of every
+// huge. Points beyond the filter volume are carved (map.far_points: carve, the default) or, when
+// the setup says so, dropped; scans may carry no-return rays and be discretized. Each scan goes into
+// both maps; an InputError is an accepted rejection, but both backends must make the same
+// decision, and after every scan they must agree exactly on the state and log-odds of every
 // exploration voxel. Any disagreement aborts.
 #include <cmath>
 #include <cstdio>
@@ -51,6 +53,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   config.threads = 1;
   if (setup & 4) config.max_range_m = 0.05 + 0.05 * (in.byte() % 16);
   if (setup & 8) config.absurd_range_m = 0.1 + 0.1 * (in.byte() % 32);
+  // Bit 7: a mode byte follows: bit 0 far_points drop, bit 1 discretize, bit 2 no-return rays.
+  const std::uint8_t mode = (setup & 128) ? in.byte() : 0;
+  config.far_points = (mode & 1) ? "drop" : "carve";
+  config.discretize = (mode & 2) != 0;
   // The volume: 0.2-0.5 m sides, placed off the grid's origin by a fuzzed offset.
   const double off = (setup & 16) ? (in.byte() - 128) / 256.0 : 0.0;
   const double side = 0.2 + 0.1 * ((setup >> 5) & 3);
@@ -71,6 +77,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       nbv::Vec3f p;
       for (int a = 0; a < 3; ++a) p[a] = static_cast<float>(in.coord(centre[a]));
       cloud.points_W.push_back(p);
+    }
+    const int nr = (mode & 4) ? in.byte() : 0;
+    for (int i = 0; i < nr && !in.done(); ++i) {
+      nbv::Vec3f p;
+      for (int a = 0; a < 3; ++a) p[a] = static_cast<float>(in.coord(centre[a]));
+      cloud.no_return_W.push_back(p);
     }
     bool fast_ok = true, octo_ok = true;
     try {
@@ -94,9 +106,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::fprintf(stderr, "exploration grids differ: %zu vs %zu voxels\n", a.size(), b.size());
       std::abort();
     }
+    const nbv::map::VoxelGrid& g = fast->explorationGrid();
     for (std::size_t v = 0; v < a.size(); ++v) {
       if (a[v] != b[v]) {
         std::fprintf(stderr, "scan %d: voxel %zu: fast %d, octomap %d\n", scan, v, int(a[v]), int(b[v]));
+        std::abort();
+      }
+      const auto la = fast->logOdds(g.fromLinear(v)), lb = octo->logOdds(g.fromLinear(v));
+      if (la != lb) {
+        std::fprintf(stderr, "scan %d: voxel %zu: log-odds fast %g, octomap %g\n", scan, v, la ? double(*la) : -99.0,
+                     lb ? double(*lb) : -99.0);
         std::abort();
       }
     }

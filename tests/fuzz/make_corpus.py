@@ -124,6 +124,13 @@ def points():
            [fixed(1.9), fixed(-1.9), fixed(0)], [special(30), special(31), special(29)]]
     put("map_points", "specials", bytes([0x1c, 5, 3, 128 + 37]) + scan(o, odd + wall[:5]))
     put("map_points", "bad_origin", bytes([0]) + scan([special(2), fixed(0), fixed(0)], wall[:3]) + scan(o, wall[:3]))
+    # Setup bit 7: a mode byte (bit 0 far_points drop, bit 1 discretize, bit 2 no-return rays after
+    # each scan's points: a count, then the ends). A wall beyond the filter volume, no-return ends.
+    far = [[fixed(1.5), fixed(y / 10.0), fixed(z / 10.0)] for y in range(-3, 4) for z in range(-3, 4)]
+    nr = [[fixed(1.8), fixed(y / 5.0), fixed(0.3)] for y in range(-4, 5)]
+    for mode in (0, 1, 2, 6, 7):
+        put("map_points", "far_mode%d" % mode,
+            bytes([0x80, mode]) + scan(o, wall[:10] + far) + (bytes([len(nr)]) + b"".join(b"".join(p) for p in nr) if mode & 4 else b""))
 
 
 def report():

@@ -4,6 +4,9 @@
 //
 // With discretize on, the scan first becomes computeDiscreteUpdate's: one point per distinct
 // endpoint key, at the key's centre, in first-occurrence order; the rest is the same.
+// Free-only rays (far points under far_points: carve, no-return ends) are discretized among
+// themselves the same way, cut by the shared cutFreeRays, and walked with the points' rays: they
+// mark no endpoint, so step (2) frees their voxels only where no endpoint of the scan lies.
 //
 // Per scan: (1) mark every endpoint voxel "occupied this scan"; (2) walk every ray with
 // OcTreeBaseImpl::computeRayKeys's 3D DDA (ray::walkBatch of nbv/map/ray_walker.hpp, started by
@@ -277,6 +280,10 @@ class FastMap final : public MapBackend {
   /// computeDiscreteUpdate's point cloud, in place: the first point of each endpoint key, moved
   /// to keyToCoord of that key (double, then float as point3d stores it).
   void discretize(PreparedScan& scan);
+  /// The same rule on the free-only rays, among themselves: the first end of each key, moved to
+  /// that key's centre. Their keys lie mostly far outside the padded grid, so they are
+  /// deduplicated in an open-addressing table of exact keys instead of the marks.
+  void discretizeFree(PreparedScan& scan);
 
   LogOddsParams lo_;
   std::size_t n_;
@@ -291,6 +298,8 @@ class FastMap final : public MapBackend {
   std::vector<std::uint32_t> occupied_;
   std::vector<std::uint8_t> is_full_;
   std::vector<std::uint32_t> endpoint_marks_;
+  std::vector<std::array<int, 3>> free_keys_;  // discretizeFree's table (reused between scans)
+  std::vector<std::uint8_t> free_keys_used_;
   PreparedScan scan_;
   bool use_avx2_ = cpuHasAvx2();
 };
@@ -371,13 +380,54 @@ void FastMap::discretize(PreparedScan& scan) {
   scan.xyz.resize(3 * kept);
 }
 
+void FastMap::discretizeFree(PreparedScan& scan) {
+  const std::size_t nf = scan.freeSize();
+  if (nf == 0) return;
+  std::size_t cap = 16;
+  while (cap < 2 * nf) cap <<= 1;
+  free_keys_.resize(cap);
+  free_keys_used_.assign(cap, 0);
+  const std::size_t mask = cap - 1;
+  const double res = config_.resolution_m;
+  float* xyz = scan.free_xyz.data();
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < nf; ++i) {
+    const float* p = xyz + 3 * i;
+    const std::array<int, 3> k = {keyOf(p[0]), keyOf(p[1]), keyOf(p[2])};
+    std::uint64_t h = std::uint64_t(std::uint32_t(k[0])) * 0x9E3779B97F4A7C15ull ^
+                      std::uint64_t(std::uint32_t(k[1])) * 0xC2B2AE3D27D4EB4Full ^
+                      std::uint64_t(std::uint32_t(k[2])) * 0x165667B19E3779F9ull;
+    std::size_t slot = static_cast<std::size_t>(h ^ (h >> 29)) & mask;
+    bool seen = false;
+    while (free_keys_used_[slot]) {
+      if (free_keys_[slot] == k) {
+        seen = true;
+        break;
+      }
+      slot = (slot + 1) & mask;
+    }
+    if (seen) continue;
+    free_keys_used_[slot] = 1;
+    free_keys_[slot] = k;
+    for (int a = 0; a < 3; ++a) xyz[3 * kept + a] = static_cast<float>((static_cast<double>(k[a]) + 0.5) * res);
+    ++kept;
+  }
+  scan.free_xyz.resize(3 * kept);
+}
+
 IntegrationStats FastMap::integrate(const PointCloud& cloud) {
-  if (cloud.empty()) return IntegrationStats{};
+  if (!cloud.hasRays()) return IntegrationStats{};
   prepareScan(cloud, config_, filter_volume_, scan_);
   PreparedScan& scan = scan_;
-  if (config_.discretize) discretize(scan);
-  const std::size_t np = scan.size();
-  if (np == 0) return scan.stats;
+  if (config_.discretize) {
+    discretize(scan);
+    discretizeFree(scan);
+  }
+  // The free-only rays' ends lie on the filter volume's boundary or inside it once cut, so the
+  // padded-grid invariant of the walk holds for them too.
+  cutFreeRays(scan, config_, freeRayBox(filter_grid_));
+  const std::size_t np = scan.size(), nf = scan.freeSize();
+  if (np + nf == 0) return scan.stats;
   const float* o = scan.origin;
   const double maxr = config_.max_range_m ? *config_.max_range_m : -1.0;
 
@@ -417,12 +467,16 @@ IntegrationStats FastMap::integrate(const PointCloud& cloud) {
       for (int a = 0; a < 3; ++a) p[a] = o[a] + d[a] * mr;
     }
   }
-  const std::size_t chunks = (np + kRaysPerChunk - 1) / kRaysPerChunk;
+  // The free-only rays follow the points in one array: the walk treats every end alike, and
+  // their voxels are marked free only where step (1) left no endpoint mark.
+  scan.xyz.insert(scan.xyz.end(), scan.free_xyz.begin(), scan.free_xyz.end());
+  const std::size_t nr = np + nf;
+  const std::size_t chunks = (nr + kRaysPerChunk - 1) / kRaysPerChunk;
   chunk_touched_.resize(chunks);
   parallelFor(chunks, config_.threads, [&](std::size_t c) {
     std::vector<std::uint32_t>& touched = chunk_touched_[c];
     touched.clear();
-    const std::size_t b = c * kRaysPerChunk, e = std::min(np, (c + 1) * kRaysPerChunk);
+    const std::size_t b = c * kRaysPerChunk, e = std::min(nr, (c + 1) * kRaysPerChunk);
     if (use_avx2_) walkRaysAvx2(o, scan.xyz.data(), b, e, touched);
     else walkRays<2>(o, scan.xyz.data(), b, e, touched);
   });

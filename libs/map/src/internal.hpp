@@ -56,6 +56,11 @@ struct PreparedScan {
   float origin[3] = {0, 0, 0};
   std::vector<float> xyz;  ///< 3 floats per point
   std::size_t size() const { return xyz.size() / 3; }
+  /// Ends of the free-only rays, 3 floats each: points outside the filter volume (far_points:
+  /// carve), then no-return ends, as given (prepareScan), discretized by the backend when
+  /// MapConfig::discretize, then cut by cutFreeRays.
+  std::vector<float> free_xyz;
+  std::size_t freeSize() const { return free_xyz.size() / 3; }
   IntegrationStats stats;
 };
 
@@ -65,6 +70,22 @@ struct PreparedScan {
 PreparedScan prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& filter_volume);
 /// Same, into `scan`, reusing its buffer.
 void prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& filter_volume, PreparedScan& scan);
+
+/// Segment o -> p against `box` (slab test in double on the float coordinates): the parameter
+/// range [t0, t1] within [0, 1] where the segment is inside. False when it misses the box.
+bool segmentInBox(const float o[3], const float p[3], const Aabb& box, double& t0, double& t1);
+
+/// Where free-only rays are cut: the filter grid's voxels (not the filter volume, whose faces
+/// need not lie on voxel boundaries) grown by half a voxel. A ray cut there ends in the middle of
+/// the first voxel beyond the grid, so it frees every stored voxel it crosses, and its end key,
+/// which computeRayKeys leaves out, is one the map does not store.
+Aabb freeRayBox(const VoxelGrid& filter_grid);
+
+/// The free-only rays of `scan` cut where they leave `box` (freeRayBox) and at max_range_m
+/// (whichever comes first), in place: end = o + (p - o) * t in double, stored as float. A ray
+/// that misses the box is removed. Both backends call this same code, so their free-only
+/// segments are bit-identical and only the key walk (computeRayKeys / its copy) differs.
+void cutFreeRays(PreparedScan& scan, const MapConfig& config, const Aabb& box);
 
 /// OctoMap's float ray length test: (p - origin).norm() <= maxrange, norm in float squares.
 inline double octoNorm(float dx, float dy, float dz) {

@@ -113,6 +113,7 @@ PreparedScan prepareScan(const PointCloud& cloud, const MapConfig& config, const
 
 void prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& filter_volume, PreparedScan& scan) {
   scan.xyz.clear();
+  scan.free_xyz.clear();
   scan.stats = IntegrationStats{};
   const Vec3& o = cloud.origin_W;
   if (!o.allFinite()) {
@@ -136,21 +137,33 @@ void prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& f
   }
   IntegrationStats& st = scan.stats;
   st.points_in = cloud.size();
+  st.no_return_in = cloud.no_return_W.size();
   scan.xyz.reserve(cloud.size() * 3);
   const double absurd_sq = config.absurd_range_m * config.absurd_range_m;
   const double maxr = config.max_range_m ? *config.max_range_m : -1.0;
+  const bool carve = config.far_points == "carve";
+  auto valid = [&](const Vec3f& p) {
+    return p.allFinite() && (p.cast<double>() - of).squaredNorm() <= absurd_sq;
+  };
+  // Whether a free-only ray to p crosses the filter volume at all (only fails for an origin
+  // outside it); tested on the given point, so the counts do not depend on discretize.
+  auto crosses = [&](const Vec3f& p) {
+    double t0 = 0, t1 = 0;
+    return segmentInBox(scan.origin, p.data(), filter_volume, t0, t1);
+  };
   for (const Vec3f& p : cloud.points_W) {
-    if (!p.allFinite()) {
+    if (!valid(p)) {
       ++st.dropped_invalid;
       continue;
     }
     const Vec3 pd = p.cast<double>();
-    if ((pd - of).squaredNorm() > absurd_sq) {
-      ++st.dropped_invalid;
-      continue;
-    }
     if (!filter_volume.contains(pd)) {
-      ++st.dropped_outside_filter;
+      if (carve && crosses(p)) {
+        ++st.far_points_carved;
+        scan.free_xyz.insert(scan.free_xyz.end(), {p.x(), p.y(), p.z()});
+      } else {
+        ++st.dropped_outside_filter;
+      }
       continue;
     }
     if (maxr >= 0.0 && octoNorm(p.x() - scan.origin[0], p.y() - scan.origin[1], p.z() - scan.origin[2]) > maxr)
@@ -159,10 +172,69 @@ void prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& f
     scan.xyz.push_back(p.y());
     scan.xyz.push_back(p.z());
   }
+  for (const Vec3f& p : cloud.no_return_W) {
+    if (!valid(p)) {
+      ++st.dropped_invalid;
+      continue;
+    }
+    if (!crosses(p)) continue;  // never reaches the filter volume: nothing to free
+    ++st.no_return_used;
+    scan.free_xyz.insert(scan.free_xyz.end(), {p.x(), p.y(), p.z()});
+  }
   st.points_used = scan.size();
   if (st.dropped_invalid > 0)
-    spdlog::warn("map: dropped {} of {} points of a scan as invalid (NaN, infinite or farther than {} m)",
-                 st.dropped_invalid, st.points_in, config.absurd_range_m);
+    spdlog::warn("map: dropped {} of {} points and no-return rays of a scan as invalid (NaN, infinite or farther than {} m)",
+                 st.dropped_invalid, st.points_in + st.no_return_in, config.absurd_range_m);
+}
+
+bool segmentInBox(const float o[3], const float p[3], const Aabb& box, double& t0, double& t1) {
+  t0 = 0.0;
+  t1 = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    const double oa = o[a], d = double(p[a]) - oa;
+    if (d == 0.0) {
+      if (oa < box.min[a] || oa > box.max[a]) return false;
+      continue;
+    }
+    double ta = (box.min[a] - oa) / d, tb = (box.max[a] - oa) / d;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+Aabb freeRayBox(const VoxelGrid& g) {
+  const double r = g.resolution_m;
+  Aabb box;
+  for (int a = 0; a < 3; ++a) {
+    box.min[a] = (double(g.min_index[a]) - 0.5) * r;
+    box.max[a] = (double(g.min_index[a] + g.dims[a]) + 0.5) * r;
+  }
+  return box;
+}
+
+void cutFreeRays(PreparedScan& scan, const MapConfig& config, const Aabb& box) {
+  const float* o = scan.origin;
+  const double maxr = config.max_range_m ? *config.max_range_m : -1.0;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < scan.freeSize(); ++i) {
+    const float* p = &scan.free_xyz[3 * i];
+    double t0 = 0, t1 = 0;
+    if (!segmentInBox(o, p, box, t0, t1)) continue;
+    const double d[3] = {double(p[0]) - o[0], double(p[1]) - o[1], double(p[2]) - o[2]};
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (maxr >= 0.0 && len * t1 > maxr) {
+      t1 = maxr / len;
+      ++scan.stats.truncated_max_range;
+    }
+    float e[3];
+    for (int a = 0; a < 3; ++a) e[a] = static_cast<float>(double(o[a]) + d[a] * t1);
+    for (int a = 0; a < 3; ++a) scan.free_xyz[3 * kept + a] = e[a];
+    ++kept;
+  }
+  scan.free_xyz.resize(3 * kept);
 }
 
 bool isBinaryOctreePath(const std::string& path) {

@@ -55,16 +55,55 @@ class OctomapMap final : public MapBackend {
   }
 
   IntegrationStats integrate(const PointCloud& cloud) override {
-    if (cloud.empty()) return IntegrationStats{};
+    if (!cloud.hasRays()) return IntegrationStats{};
     PreparedScan scan = prepareScan(cloud, config_, filter_volume_);
-    if (scan.size() == 0) return scan.stats;
+    if (scan.size() == 0 && scan.freeSize() == 0) return scan.stats;
     octomap::Pointcloud pc;
     pc.reserve(scan.size());
     for (std::size_t i = 0; i < scan.size(); ++i)
       pc.push_back(scan.xyz[3 * i], scan.xyz[3 * i + 1], scan.xyz[3 * i + 2]);
     const octomap::point3d origin(scan.origin[0], scan.origin[1], scan.origin[2]);
-    tree_.insertPointCloud(pc, origin, config_.max_range_m ? *config_.max_range_m : -1.0, false,
-                           config_.discretize);
+    const double maxr = config_.max_range_m ? *config_.max_range_m : -1.0;
+    if (scan.freeSize() == 0) {
+      // No free-only ray: OctoMap's own insertPointCloud, untouched.
+      tree_.insertPointCloud(pc, origin, maxr, false, config_.discretize);
+      refreshChanged();
+      return scan.stats;
+    }
+    // insertPointCloud spelled out (OccupancyOcTreeBase.hxx), with the free-only rays added to its
+    // free set: computeUpdate / computeDiscreteUpdate on the points (disjoint sets), then each
+    // free-only ray's computeRayKeys without the keys of this scan's endpoints, then one update
+    // per key, free first, as insertPointCloud does.
+    octomap::KeySet free_cells, occupied_cells;
+    if (pc.size() > 0) {
+      if (config_.discretize) tree_.computeDiscreteUpdate(pc, origin, free_cells, occupied_cells, maxr);
+      else tree_.computeUpdate(pc, origin, free_cells, occupied_cells, maxr);
+    }
+    if (config_.discretize) {
+      // computeDiscreteUpdate's rule on the free-only rays among themselves: the first end of
+      // each key, moved to keyToCoord of that key; then they are cut like any free-only ray.
+      octomap::KeySet ends;
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < scan.freeSize(); ++i) {
+        const float* p = &scan.free_xyz[3 * i];
+        const octomap::OcTreeKey k = tree_.coordToKey(octomap::point3d(p[0], p[1], p[2]));
+        if (!ends.insert(k).second) continue;
+        const octomap::point3d c = tree_.keyToCoord(k);
+        for (int a = 0; a < 3; ++a) scan.free_xyz[3 * kept + a] = c(a);
+        ++kept;
+      }
+      scan.free_xyz.resize(3 * kept);
+    }
+    cutFreeRays(scan, config_, freeRayBox(filter_grid_));
+    octomap::KeyRay ray;
+    for (std::size_t i = 0; i < scan.freeSize(); ++i) {
+      const float* e = &scan.free_xyz[3 * i];
+      if (!tree_.computeRayKeys(origin, octomap::point3d(e[0], e[1], e[2]), ray)) continue;
+      for (const octomap::OcTreeKey& k : ray)
+        if (occupied_cells.find(k) == occupied_cells.end()) free_cells.insert(k);
+    }
+    for (const octomap::OcTreeKey& k : free_cells) tree_.updateNode(k, false, false);
+    for (const octomap::OcTreeKey& k : occupied_cells) tree_.updateNode(k, true, false);
     refreshChanged();
     return scan.stats;
   }

@@ -100,12 +100,97 @@ TEST_P(BothBackends, ClearForgetsEverything) {
 TEST_P(BothBackends, FilterVolumeEqualToExplorationVolumeLosesTheWallRays) {
   MapConfig c = cfg(GetParam());
   c.filter_scale = 1.0;
+  c.far_points = "drop";
   // Camera must be inside the (now smaller) filter volume.
   auto map = makeOccupancyMap(c, kVolume);
   const PointCloud pc = renderBoxes(lookAt(Vec3(-0.45, 0, 0), Vec3(0, 0, 0)), {kBox, kWall});
   const IntegrationStats st = map->integrate(pc);
   EXPECT_GT(st.dropped_outside_filter, 0u);
+  EXPECT_EQ(st.far_points_carved, 0u);
   EXPECT_EQ(map->stateAt(Vec3(0.45, 0.3, 0.0)), VoxelState::Unknown);  // paper Fig. 2a
+}
+
+// The same scan under far_points: carve: the rays to the wall beyond the filter volume free the
+// voxels up to the volume's boundary (OctoMap's max-range rule), and nothing beyond the
+// boundary or at the wall is updated.
+TEST_P(BothBackends, FarPointsCarveUpToTheFilterVolume) {
+  MapConfig c = cfg(GetParam());
+  c.filter_scale = 1.0;
+  ASSERT_EQ(c.far_points, "carve");  // the default
+  auto map = makeOccupancyMap(c, kVolume);
+  const PointCloud pc = renderBoxes(lookAt(Vec3(-0.45, 0, 0), Vec3(0, 0, 0)), {kBox, kWall});
+  const IntegrationStats st = map->integrate(pc);
+  EXPECT_GT(st.far_points_carved, 100u);
+  EXPECT_EQ(st.dropped_outside_filter, 0u);
+  EXPECT_EQ(st.points_used + st.far_points_carved, pc.size());
+  EXPECT_EQ(map->stateAt(Vec3(0.45, 0.3, 0.0)), VoxelState::Free);  // paper Fig. 2a's lost voxel
+  const float miss = static_cast<float>(std::log(c.prob_miss / (1 - c.prob_miss)));
+  EXPECT_FLOAT_EQ(*map->logOdds(map->explorationGrid().indexOf(Vec3(0.45, 0.3, 0.0))), miss);
+  // Only the box is occupied: the wall's points update no endpoint.
+  const VoxelGrid& g = map->filterGrid();
+  for (std::size_t i = 0; i < g.count(); ++i) {
+    const VoxelIndex v = g.fromLinear(i);
+    if (map->state(v) == VoxelState::Occupied) EXPECT_LT(g.center(v).x(), 0.35) << v.transpose();
+  }
+  // The outermost layer of the grid: its centres lie inside the volume, and the rays reach it.
+  EXPECT_EQ(map->stateAt(Vec3(0.49, 0.3, 0.0)), VoxelState::Free);
+}
+
+// A voxel that is some point's endpoint in a scan is never freed in that scan, also by a
+// free-only ray (far point or no-return) that crosses it; the ray frees the voxels before and
+// after it (OctoMap's computeUpdate: occupied keys are removed from the free set).
+TEST_P(BothBackends, FreeOnlyRaysNeverFreeThisScansEndpoints) {
+  for (const bool no_return : {false, true}) {
+    auto map = makeOccupancyMap(cfg(GetParam()), kVolume);
+    PointCloud pc;
+    pc.origin_W = Vec3(-0.3, 0.01, 0.01);
+    pc.points_W.push_back(Vec3f(0.1f, 0.01f, 0.01f));  // endpoint voxel V
+    // through V to beyond the filter volume ([-1, 1]^3)
+    (no_return ? pc.no_return_W : pc.points_W).push_back(Vec3f(2.5f, 0.01f, 0.01f));
+    const IntegrationStats st = map->integrate(pc);
+    EXPECT_EQ(st.far_points_carved, no_return ? 0u : 1u);
+    EXPECT_EQ(st.no_return_used, no_return ? 1u : 0u);
+    EXPECT_EQ(st.no_return_in, no_return ? 1u : 0u);
+    const MapConfig c = cfg(GetParam());
+    const float hit = static_cast<float>(std::log(c.prob_hit / (1 - c.prob_hit)));
+    const float miss = static_cast<float>(std::log(c.prob_miss / (1 - c.prob_miss)));
+    const VoxelGrid& g = map->filterGrid();
+    EXPECT_FLOAT_EQ(*map->logOdds(g.indexOf(Vec3(0.1, 0.01, 0.01))), hit) << no_return;
+    EXPECT_FLOAT_EQ(*map->logOdds(g.indexOf(Vec3(0.0, 0.01, 0.01))), miss) << no_return;
+    EXPECT_FLOAT_EQ(*map->logOdds(g.indexOf(Vec3(0.5, 0.01, 0.01))), miss) << no_return;
+    EXPECT_FLOAT_EQ(*map->logOdds(g.indexOf(Vec3(0.95, 0.01, 0.01))), miss) << no_return;
+    EXPECT_EQ(map->stats().occupied, 1u) << no_return;
+  }
+}
+
+// No-return rays: free-only, cut at the filter volume, the same in both far_points modes; NaN
+// and absurd ends are dropped and counted; a scan of no-return rays alone is integrated. (That
+// an empty no_return_W changes nothing is the agreement tests' and the other tests' business:
+// they integrate clouds without it.)
+TEST_P(BothBackends, NoReturnRaysFreeWithoutEndpoint) {
+  for (const std::string mode : {"carve", "drop"}) {
+    MapConfig c = cfg(GetParam());
+    c.far_points = mode;
+    auto map = makeOccupancyMap(c, kVolume);
+    PointCloud pc;
+    pc.origin_W = Vec3(-0.9, 0.0, 0.0);
+    pc.no_return_W.push_back(Vec3f(0.3f, 0.02f, 0.02f));  // inside the filter volume
+    pc.no_return_W.push_back(Vec3f(3.0f, 0.3f, 0.3f));    // beyond it
+    pc.no_return_W.push_back(Vec3f(std::numeric_limits<float>::quiet_NaN(), 0, 0));
+    pc.no_return_W.push_back(Vec3f(1e6f, 0, 0));
+    const IntegrationStats st = map->integrate(pc);
+    EXPECT_EQ(st.no_return_in, 4u) << mode;
+    EXPECT_EQ(st.no_return_used, 2u) << mode;
+    EXPECT_EQ(st.dropped_invalid, 2u) << mode;
+    EXPECT_EQ(st.points_used, 0u);
+    EXPECT_EQ(map->stats().occupied, 0u) << mode;
+    EXPECT_EQ(map->stateAt(Vec3(0.0, 0.01, 0.01)), VoxelState::Free) << mode;
+    // The ray's own end voxel is not updated (computeRayKeys excludes the end key).
+    EXPECT_EQ(map->stateAt(Vec3(0.3, 0.02, 0.02)), VoxelState::Unknown) << mode;
+    EXPECT_EQ(map->stateAt(Vec3(0.4, 0.03, 0.03)), VoxelState::Unknown) << mode;
+    EXPECT_EQ(map->state(map->filterGrid().indexOf(Vec3(0.9, 0.1385, 0.1385))), VoxelState::Free) << mode;
+
+  }
 }
 
 TEST_P(BothBackends, BadInput) {
@@ -124,8 +209,18 @@ TEST_P(BothBackends, BadInput) {
   pc.points_W.push_back(Vec3f(0, 0, 3.0f));  // outside the filter volume
   const IntegrationStats st = map->integrate(pc);
   EXPECT_EQ(st.dropped_invalid, 3u);
-  EXPECT_EQ(st.dropped_outside_filter, 1u);
+  EXPECT_EQ(st.dropped_outside_filter, 0u);
+  EXPECT_EQ(st.far_points_carved, 1u);  // far_points: carve (the default)
   EXPECT_EQ(st.points_used, good);
+  MapConfig drop = cfg(GetParam());
+  drop.far_points = "drop";
+  const IntegrationStats sd = makeOccupancyMap(drop, kVolume)->integrate(pc);
+  EXPECT_EQ(sd.dropped_outside_filter, 1u);
+  EXPECT_EQ(sd.far_points_carved, 0u);
+  PointCloud only_bad_returns;
+  only_bad_returns.origin_W = Vec3(std::nan(""), 0, 0);
+  only_bad_returns.no_return_W.push_back(Vec3f(0, 0, 0));  // a no-return ray alone is a scan
+  EXPECT_THROW(map->integrate(only_bad_returns), InputError);
 
   PointCloud bad = pc;
   bad.origin_W = Vec3(std::nan(""), 0, 0);
@@ -273,6 +368,78 @@ TEST(MapAgreement, FastEqualsOctomapOnSyntheticScans) {
       EXPECT_EQ(ag.state, 1.0) << "res " << res << " variant " << variant;
       EXPECT_EQ(ag.log_odds, 1.0) << "res " << res << " variant " << variant;
       EXPECT_EQ(ag.occupied_mismatch, 0u);
+      EXPECT_GT(fast->stats().occupied, 50u);
+    }
+  }
+}
+
+/// renderBoxes, plus a no-return end at `range` along every pixel ray that hits nothing within
+/// it (what a sensor with clear_to_max_range would send).
+PointCloud renderWithNoReturn(const Isometry3& T, const std::vector<Aabb>& boxes, int w, int h, double range,
+                              Rng* rng) {
+  PointCloud pc = renderBoxes(T, boxes, w, h, range, rng);
+  const double fx = 0.5 * w / std::tan(0.5 * 58.0 * M_PI / 180.0), fy = 0.5 * h / std::tan(0.5 * 45.0 * M_PI / 180.0);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const Vec3 d = (T.linear() * Vec3((u + 0.5 - 0.5 * w) / fx, (v + 0.5 - 0.5 * h) / fy, 1.0)).normalized();
+      double t = std::numeric_limits<double>::infinity();
+      for (const Aabb& b : boxes) t = std::min(t, test::rayBox(pc.origin_W, d, b));
+      if (t > range) pc.no_return_W.push_back((pc.origin_W + range * d).cast<float>());
+    }
+  return pc;
+}
+
+// Scans whose walls lie beyond the filter volume ([-1, 1]^3), with no-return rays: the fast map
+// equals octomap::OcTree (computeUpdate / computeDiscreteUpdate plus computeRayKeys on the cut
+// free-only rays) voxel for voxel, state and log-odds, in every storage, walk and discretize
+// variant, with and without max range, and under far_points: drop.
+TEST(MapAgreement, FastEqualsOctomapWithFarPointsAndNoReturnRays) {
+  const std::vector<Aabb> scene = {kBox, Aabb{Vec3(1.3, -3, -3), Vec3(1.4, 3, 3)},     // wall beyond +x
+                                   Aabb{Vec3(-3, 1.6, -3), Vec3(3, 1.7, 3)},           // wall beyond +y
+                                   Aabb{Vec3(-0.99, -0.99, -0.99), Vec3(0.99, 0.99, -0.45)},
+                                   Aabb{Vec3(-0.3, 0.2, -0.45), Vec3(-0.1, 0.4, 0.05)}};
+  const std::vector<Isometry3> poses = {lookAt(Vec3(-0.9, 0.05, 0.3), Vec3(0, 0, 0)),
+                                        lookAt(Vec3(-0.6, -0.8, 0.5), Vec3(0, 0.1, 0)),
+                                        lookAt(Vec3(0.6, -0.7, 0.5), Vec3(0.3, 0.3, -0.1)),
+                                        // outside the filter volume: rays enter it from beyond
+                                        lookAt(Vec3(-2.6, 0.3, 0.4), Vec3(0, 0, 0))};
+  for (double res : {0.04, 0.02}) {
+    for (int variant = 0; variant < 6; ++variant) {
+      // 0 dense; 1 sparse with max range; 2 discretize; 3 discretize, sparse, max range;
+      // 4 the SSE2 walk; 5 discretize under far_points: drop.
+      const bool max_range = variant == 1 || variant == 3;
+      MapConfig c = cfg(variant == 1 || variant == 3 ? "fast_sparse" : "fast", res);
+      if (max_range) c.max_range_m = 1.6;
+      c.discretize = variant == 2 || variant == 3 || variant == 5;
+      if (variant == 5) c.far_points = "drop";
+      if (variant == 4) ::setenv("NBV_MAP_NO_AVX2", "1", 1);
+      auto fast = makeOccupancyMap(c, kVolume);
+      ::unsetenv("NBV_MAP_NO_AVX2");
+      c.backend = "octomap";
+      auto ref = makeOccupancyMap(c, kVolume);
+      Rng rng(42);
+      std::size_t carved = 0, no_return = 0;
+      for (const Isometry3& T : poses) {
+        const PointCloud pc = renderWithNoReturn(T, scene, 160, 120, 3.0, &rng);
+        const IntegrationStats sf = fast->integrate(pc), sr = ref->integrate(pc);
+        EXPECT_EQ(sf.far_points_carved, sr.far_points_carved);
+        EXPECT_EQ(sf.dropped_outside_filter, sr.dropped_outside_filter);
+        carved += sf.far_points_carved;
+        no_return += sf.no_return_used;
+      }
+      const std::string what = "res " + std::to_string(res) + " variant " + std::to_string(variant);
+      if (variant == 5) EXPECT_EQ(carved, 0u) << what;
+      else EXPECT_GT(carved, 1000u) << what;
+      EXPECT_GT(no_return, 1000u) << what;
+      const Agreement ag = compare(*fast, *ref);
+      EXPECT_EQ(ag.state, 1.0) << what;
+      EXPECT_EQ(ag.log_odds, 1.0) << what;
+      EXPECT_EQ(ag.occupied_mismatch, 0u) << what;
+      // The whole filter grid too: the free-only rays end at its boundary.
+      const VoxelGrid& g = fast->filterGrid();
+      std::size_t diff = 0;
+      for (std::size_t i = 0; i < g.count(); ++i) diff += fast->logOdds(g.fromLinear(i)) != ref->logOdds(g.fromLinear(i));
+      EXPECT_EQ(diff, 0u) << what;
       EXPECT_GT(fast->stats().occupied, 50u);
     }
   }

@@ -13,9 +13,17 @@ namespace nbv {
 struct PointCloud {
   Vec3 origin_W = Vec3::Zero();
   std::vector<Vec3f> points_W;
+  /// End points of rays that returned nothing (no surface within the sensor's range), placed at
+  /// the sensor's maximum range along the pixel's ray, in the world frame. The map frees the
+  /// voxels along each ray (clipped to the filter volume) and updates no end point.
+  std::vector<Vec3f> no_return_W;
 
+  /// Measured points only (no_return_W is not counted).
   std::size_t size() const { return points_W.size(); }
+  /// No measured point (there may still be no-return rays: see hasRays()).
   bool empty() const { return points_W.empty(); }
+  /// True when the scan has anything for the map: a point or a no-return ray.
+  bool hasRays() const { return !points_W.empty() || !no_return_W.empty(); }
 };
 
 /// Writes points as a binary little-endian PLY (x y z float). Throws InputError naming the path

@@ -48,6 +48,13 @@ struct MapConfig {
   /// endpoint voxels than points, so sensing while moving costs ~10x less for the same coverage
   /// (docs/RESULTS.md measures it on and off).
   bool discretize = true;
+  /// What a valid point outside the filter volume does. "carve": its ray still frees the voxels
+  /// up to where it leaves the filter volume, with no occupied update at its end (OctoMap's rule
+  /// for a ray longer than maxrange in insertPointCloud). "drop": the point is dropped whole and
+  /// its ray carves nothing (paper Fig. 2, configs/paper.yaml). Carve is a departure: rays to a
+  /// background beyond the filter volume (a real cell's walls) would otherwise never carve the
+  /// free space in front of it, and the evaluator's predictions through it never come true.
+  std::string far_points = "carve";
 
   /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
   void validate(const std::string& where) const;
@@ -78,6 +85,9 @@ void declare(V& v, MapConfig& c) {
     Check::atLeast(0).finite());
   v("discretize", c.discretize,
     "one ray per distinct endpoint voxel, to its centre (OctoMap's insertPointCloud discretize)");
+  v("far_points", c.far_points,
+    "points outside the filter volume: carve (free ray up to the volume's boundary, no endpoint) or drop (paper Fig. 2)",
+    Check::oneOf({"carve", "drop"}));
   v.rule("prob_hit", c.prob_hit > 0.5, "must be > 0.5, got " + config::num(c.prob_hit));
   v.rule("prob_miss", c.prob_miss < 0.5, "must be < 0.5, got " + config::num(c.prob_miss));
   v.rule("clamp_min", c.clamp_min < c.clamp_max,
@@ -93,9 +103,18 @@ MapConfig loadMapConfig(const YamlReader& section);
 struct IntegrationStats {
   std::size_t points_in = 0;
   std::size_t points_used = 0;            ///< inside the filter volume and valid
-  std::size_t dropped_invalid = 0;        ///< NaN, infinite or beyond absurd_range_m
+  std::size_t dropped_invalid = 0;        ///< NaN, infinite or beyond absurd_range_m (points and no-return ends)
+  /// Valid points outside the filter volume that updated nothing: all of them under
+  /// far_points: drop; under carve, those whose ray misses the filter volume (origin outside it).
   std::size_t dropped_outside_filter = 0;
   std::size_t truncated_max_range = 0;    ///< rays cut at max_range_m (free space only)
+  /// Valid points outside the filter volume whose ray was carved (far_points: carve): free
+  /// space up to the filter volume's boundary, no endpoint. Counted before discretize.
+  std::size_t far_points_carved = 0;
+  std::size_t no_return_in = 0;           ///< PointCloud::no_return_W entries
+  /// No-return rays cast as free-only rays (valid, and crossing the filter volume); counted
+  /// before discretize.
+  std::size_t no_return_used = 0;
 };
 
 /// Voxel counts and volumes of the exploration volume.
@@ -120,8 +139,13 @@ class OccupancyMap {
   /// valid point inside the filter volume (or, discretized, every distinct endpoint voxel's
   /// centre) casts a ray from origin_W; voxels on the ray are updated free, the
   /// endpoint voxel occupied, and a voxel holding an endpoint is updated as occupied only. Each
-  /// voxel is updated at most once per scan. An empty cloud is a no-op. Throws InputError when
-  /// origin_W is not finite or lies outside the filter volume.
+  /// voxel is updated at most once per scan. Free-only rays (no endpoint update): every valid
+  /// point outside the filter volume under far_points: carve, and every no_return_W end; each is
+  /// cut where it leaves the filter volume (and at max_range_m), and the voxel holding its cut
+  /// end is not updated (OctoMap's max-range rule). With discretize, the free-only rays are
+  /// discretized among themselves first (one per distinct end voxel, to its centre), then cut.
+  /// A scan with no point and no no-return ray is a no-op. Throws InputError when origin_W is
+  /// not finite or farther than absurd_range_m from the filter volume.
   virtual IntegrationStats integrate(const PointCloud& cloud) = 0;
 
   /// State of any voxel; voxels outside the filter volume are Unknown.
