@@ -46,7 +46,7 @@ void run(const BenchMapOptions& o) {
   if (o.json) {
     for (const auto& r : rows) {
       nlohmann::json j{{"case", r.case_name}, {"resolution_m", r.resolution_m}, {"impl", r.impl}};
-      if (r.case_name == "integrate") {
+      if (r.case_name == "integrate" || r.case_name == "integrate_far") {
         j["ms"] = r.median;
         j["cpu_ms"] = r.cpu_median_ms;
         j["agreement"] = r.agreement.value_or(0.0);
@@ -59,25 +59,29 @@ void run(const BenchMapOptions& o) {
   }
   std::printf("scene %s, start view: %zu points, camera %s\n", sc.name.c_str(), frame.cloud.size(),
               formatPose(T_W_C).c_str());
-  std::printf("%-13s %6s %-19s %12s %10s %11s %10s\n", "case", "res_m", "impl", "median", "vs_octomap", "agreement",
+  std::printf("%-13s %6s %-24s %12s %10s %11s %10s\n", "case", "res_m", "impl", "median", "vs_octomap", "agreement",
               "cpu_ms");
   // Each implementation against OctoMap in the same mode: fast_discretize against
   // insertPointCloud with discretize on, everything else against discretize off.
+  // integrate_far: against the octomap backend under carve in the same discretize mode.
   double base = 0, base_cpu = 0, disc_base = 0, disc_base_cpu = 0;
   for (const auto& r : rows) {
-    if (r.impl == "octomap" || r.impl == "octomap_search") base = r.median, base_cpu = r.cpu_median_ms;
-    if (r.impl == "octomap_discretize") disc_base = r.median, disc_base_cpu = r.cpu_median_ms;
-    const bool disc = r.impl == "fast_discretize";
+    if (r.impl == "octomap" || r.impl == "octomap_search" || r.impl == "octomap_carve")
+      base = r.median, base_cpu = r.cpu_median_ms;
+    if (r.impl == "octomap_discretize" || r.impl == "octomap_carve_discretize")
+      disc_base = r.median, disc_base_cpu = r.cpu_median_ms;
+    const bool disc = r.impl == "fast_discretize" || r.impl == "fast_carve_discretize" || r.impl == "fast_drop_discretize";
     const double b = disc ? disc_base : base, b_cpu = disc ? disc_base_cpu : base_cpu;
-    const char* unit = r.case_name == "integrate" ? "ms" : "ns/voxel";
+    const bool integrate = r.case_name == "integrate" || r.case_name == "integrate_far";
+    const char* unit = integrate ? "ms" : "ns/voxel";
     char ratio[32] = "";
     if (r.case_name != "cluster" && r.median > 0) std::snprintf(ratio, sizeof ratio, "%.1fx", b / r.median);
     char agree[32] = "";
     if (r.agreement) std::snprintf(agree, sizeof agree, "%.6f", *r.agreement);
     char cpu[48] = "";
-    if (r.case_name == "integrate" && r.cpu_median_ms > 0)
+    if (integrate && r.cpu_median_ms > 0)
       std::snprintf(cpu, sizeof cpu, "%.1f (%.1fx)", r.cpu_median_ms, b_cpu / r.cpu_median_ms);
-    std::printf("%-13s %6.3f %-19s %9.3f %-2s %10s %11s %s\n", r.case_name.c_str(), r.resolution_m, r.impl.c_str(),
+    std::printf("%-13s %6.3f %-24s %9.3f %-2s %10s %11s %s\n", r.case_name.c_str(), r.resolution_m, r.impl.c_str(),
                 r.median, unit, ratio, agree, cpu);
   }
 }

@@ -74,6 +74,8 @@ std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& v
     cfg.resolution_m = res;
     cfg.threads = opt.threads;
     cfg.discretize = false;  // "fast" is the exact one; fast_discretize below
+    // These rows compare with insertPointCloud on the filtered cloud, which drops far points.
+    cfg.far_points = "drop";
     cfg.validate("bench");
     auto probe = makeOccupancyMap(cfg, volume);
     const detail::PreparedScan scan = detail::prepareScan(cloud, cfg, probe->filterVolume());
@@ -127,6 +129,63 @@ std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& v
       rows.push_back(*r);
     }
     ref_disc.reset();
+
+    // Far points (issue 21): the same cloud under far_points: carve, against the octomap backend
+    // (the reference: insertPointCloud's sets plus computeRayKeys on the cut free-only rays), and
+    // under drop, the time carving adds. Only when the cloud has points beyond the filter volume.
+    MapConfig carve_cfg = cfg;
+    carve_cfg.far_points = "carve";
+    if (detail::prepareScan(cloud, carve_cfg, fmap->filterVolume()).stats.far_points_carved > 0) {
+      struct Impl {
+        const char* name;
+        std::string backend, far;
+        bool discretize;
+        MapBenchRow row;
+        std::unique_ptr<OccupancyMap> map;
+      };
+      std::vector<Impl> impls;
+      for (const bool d : {false, true}) {
+        impls.push_back({d ? "octomap_carve_discretize" : "octomap_carve", "octomap", "carve", d, {}, nullptr});
+        impls.push_back({d ? "fast_drop_discretize" : "fast_drop", "fast", "drop", d, {}, nullptr});
+        impls.push_back({d ? "fast_carve_discretize" : "fast_carve", "fast", "carve", d, {}, nullptr});
+      }
+      for (Impl& im : impls) {
+        im.row = row("integrate_far", res, im.name);
+        MapConfig c = cfg;
+        c.backend = im.backend;
+        c.far_points = im.far;
+        c.discretize = im.discretize;
+        im.map = makeOccupancyMap(c, volume);
+        im.map->integrate(cloud);  // warm-up, as above
+      }
+      for (int r = 0; r < opt.repeat; ++r)
+        for (Impl& im : impls) timed(im.row, [&] { im.map->clear(); }, [&] { im.map->integrate(cloud); });
+      for (Impl& im : impls) {
+        // Agreement with the octomap backend in the same far_points and discretize mode: the
+        // carve rows against octomap_carve(_discretize), the drop rows against insertPointCloud.
+        const OccupancyMap* ref_map = nullptr;
+        for (const Impl& other : impls)
+          if (other.backend == "octomap" && other.discretize == im.discretize) ref_map = other.map.get();
+        if (im.far == "carve") {
+          std::size_t same = 0;
+          for (std::size_t i = 0; i < g.count(); ++i)
+            same += im.map->explorationStates()[i] == ref_map->explorationStates()[i] &&
+                    im.map->logOdds(g.fromLinear(i)) == ref_map->logOdds(g.fromLinear(i));
+          im.row.agreement = double(same) / double(g.count());
+        } else {
+          std::unique_ptr<octomap::OcTree> t = makeTree(cfg);
+          t->insertPointCloud(pc, origin, -1.0, false, im.discretize);
+          im.row.agreement =
+              agreementWith(*t, g, [&](std::size_t i, const VoxelIndex&) { return im.map->explorationStates()[i]; });
+        }
+      }
+      for (Impl& im : impls) {
+        im.row.median = median(im.row.samples);
+        im.row.cpu_median_ms = median(im.row.cpu_samples);
+        im.row.voxels = g.count();
+        rows.push_back(im.row);
+      }
+    }
 
     // Unknown extraction over the exploration volume, on the map both just built.
     MapBenchRow search = row("unknown_scan", res, "octomap_search"), scan_fast = row("unknown_scan", res, "fast"),

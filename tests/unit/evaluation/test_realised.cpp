@@ -2,6 +2,7 @@
 // scene from that view (noise off) and integrating it actually turns known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <set>
 
@@ -102,4 +103,66 @@ TEST(PredictedVsRealised, ShelfCabinetViews) {
   // Algorithm 1 predicts about as well as one ray per pixel.
   EXPECT_NEAR(vs_prec, pp_prec, 0.1);
   EXPECT_NEAR(vs_rec, pp_rec, 0.1);
+}
+
+namespace {
+
+/// shelf_cabinet with its room moved out: the back wall, the side walls and the ceiling stand
+/// just beyond the point-cloud filter volume, as a real cell's background does (issue 21).
+scene::Scene shelfCabinetWithFarWalls() {
+  return scene::loadScene(dataPath("tests/unit/evaluation/data/shelf_cabinet_far_walls.yaml"));
+}
+
+}  // namespace
+
+// Predicted vs realised with the background beyond the filter volume, in both far_points modes:
+// under carve the map frees what Algorithm 1 expects a ray to cross (its update rule and the
+// prediction rule are the same), under drop the rays to the walls free nothing and the
+// predictions through open space do not come true (docs/NBV.md).
+TEST(PredictedVsRealised, FarBackgroundInBothFarPointsModes) {
+  const scene::Scene sc = shelfCabinetWithFarWalls();
+  const scene::RayCaster caster(sc);
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  sensor_sim::DepthNoise noise;
+  noise.enabled = false;
+  const sensor_sim::DepthRenderer renderer(caster, cam, noise, 0);
+  const robot::RobotModel robot(robot::loadRobotConfig(sc.robot.robot_file), sc.robot.T_W_B);
+  VectorX q0(static_cast<Eigen::Index>(sc.robot.start_joints.size()));
+  for (std::size_t i = 0; i < sc.robot.start_joints.size(); ++i) q0[static_cast<Eigen::Index>(i)] = sc.robot.start_joints[i];
+  const Vec3 c = sc.exploration_volume.center();
+  const std::vector<Isometry3> views{robot.cameraPose(q0), evaltest::lookAt(Vec3(0.35, -0.7, 1.2), c),
+                                     evaltest::lookAt(Vec3(0.35, 0.7, 1.2), c), evaltest::lookAt(Vec3(0.3, 0.0, 0.5), c),
+                                     evaltest::lookAt(Vec3(0.6, 0.3, 1.6), c + Vec3(0.2, 0, -0.3))};
+  const evaluation::VoxelSortingEvaluator vs(cam);
+  double precision[2] = {0, 0}, recall[2] = {0, 0}, worst[2] = {1, 1};
+  for (int mode = 0; mode < 2; ++mode) {
+    map::MapConfig mc;
+    mc.resolution_m = 0.04;
+    mc.far_points = mode == 0 ? "carve" : "drop";
+    auto m = map::makeOccupancyMap(mc, sc.exploration_volume);
+    Figures total;
+    for (std::size_t k = 0; k < views.size(); ++k) {
+      const Figures f = predictAndObserve(*m, renderer, vs, views[k]);
+      std::printf("[ realised ] far walls, %s, view %zu: expected %zu, turned known %zu, both %zu: precision %.3f recall %.3f\n",
+                  mc.far_points.c_str(), k, f.expected, f.realised, f.both, f.expected ? double(f.both) / f.expected : 0.0,
+                  f.realised ? double(f.both) / f.realised : 0.0);
+      total.expected += f.expected;
+      total.realised += f.realised;
+      total.both += f.both;
+      worst[mode] = std::min(worst[mode], f.expected ? double(f.both) / double(f.expected) : 1.0);
+    }
+    precision[mode] = double(total.both) / double(total.expected);
+    recall[mode] = double(total.both) / double(total.realised);
+    std::printf("[ realised ] far walls, %s, all views: precision %.3f recall %.3f\n", mc.far_points.c_str(),
+                precision[mode], recall[mode]);
+  }
+  // carve: as good as the scene whose walls stand inside the filter volume (the test above;
+  // measured 0.653 / 0.871, worst view 0.564).
+  EXPECT_GT(precision[0], 0.6);
+  EXPECT_GT(recall[0], 0.8);
+  EXPECT_GT(worst[0], 0.5);
+  // drop: the rays to the walls carve nothing, so much of what is predicted stays unknown
+  // (measured 0.526 overall, 0.140 for the low front view, whose rays mostly go to the back wall).
+  EXPECT_LT(precision[1], precision[0] - 0.08);
+  EXPECT_LT(worst[1], 0.3);
 }

@@ -14,9 +14,12 @@ namespace nbv::map {
 
 /// One measured (case, resolution, implementation).
 struct MapBenchRow {
-  std::string case_name;  ///< "integrate", "unknown_scan" or "cluster"
+  std::string case_name;  ///< "integrate", "integrate_far", "unknown_scan" or "cluster"
   double resolution_m = 0;
-  std::string impl;       ///< "octomap", "octomap_discretize", "octomap_search", "fast" or "fast_discretize"
+  /// integrate: "octomap", "octomap_discretize", "fast" or "fast_discretize"; integrate_far:
+  /// "octomap_carve", "fast_carve", "fast_drop" and their "_discretize" forms; unknown_scan:
+  /// "octomap_search" or "fast"; cluster: "fast".
+  std::string impl;
   double median = 0;      ///< ms per frame (integrate) or ns per exploration voxel (the others)
   std::vector<double> samples;
   /// integrate only: median process CPU time in ms (all threads). On a loaded machine wall time
@@ -25,6 +28,8 @@ struct MapBenchRow {
   std::vector<double> cpu_samples;
   /// integrate only: fraction of exploration-volume voxels whose state equals insertPointCloud's
   /// on the same cloud, discretize off (fast_discretize: discretize on, its own reference).
+  /// integrate_far: *_carve rows, state and log-odds equal to the octomap backend's under carve in
+  /// the same discretize mode; fast_drop rows, state equal to insertPointCloud's.
   std::optional<double> agreement;
   std::size_t voxels = 0;  ///< exploration-volume voxels
 };
@@ -38,7 +43,10 @@ struct MapBenchOptions {
 /// Integrates `cloud` into fresh maps (fast backend vs OcTree::insertPointCloud with discretize
 /// off and on; the OctoMap runs get the same filtered cloud the map would use), then times unknown
 /// extraction over the exploration volume (fast explorationStates scan vs OcTree::search per key)
-/// and clustering. Medians over `repeat` runs.
+/// and clustering. Medians over `repeat` runs. The integrate rows run under far_points: drop (what
+/// insertPointCloud does with the filtered cloud); when the cloud has points beyond the filter
+/// volume, "integrate_far" rows time the same cloud under carve (fast and octomap backends) and
+/// drop (fast), with and without discretize.
 std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& exploration_volume,
                                           const MapBenchOptions& options);
 
