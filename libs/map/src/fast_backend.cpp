@@ -391,9 +391,15 @@ void FastMap::discretizeFree(PreparedScan& scan) {
   const double res = config_.resolution_m;
   float* xyz = scan.free_xyz.data();
   std::size_t kept = 0;
+  // Neighbouring pixels mostly share a key: the previous key is tested before the table.
+  std::array<int, 3> last = {0, 0, 0};
+  bool have_last = false;
   for (std::size_t i = 0; i < nf; ++i) {
     const float* p = xyz + 3 * i;
     const std::array<int, 3> k = {keyOf(p[0]), keyOf(p[1]), keyOf(p[2])};
+    if (have_last && k == last) continue;
+    last = k;
+    have_last = true;
     std::uint64_t h = std::uint64_t(std::uint32_t(k[0])) * 0x9E3779B97F4A7C15ull ^
                       std::uint64_t(std::uint32_t(k[1])) * 0xC2B2AE3D27D4EB4Full ^
                       std::uint64_t(std::uint32_t(k[2])) * 0x165667B19E3779F9ull;

@@ -147,9 +147,11 @@ void prepareScan(const PointCloud& cloud, const MapConfig& config, const Aabb& f
   };
   // Whether a free-only ray to p crosses the filter volume at all (only fails for an origin
   // outside it); tested on the given point, so the counts do not depend on discretize.
+  // (Always true from an origin inside it: no slab test per point then.)
+  const bool origin_inside = filter_volume.contains(of);
   auto crosses = [&](const Vec3f& p) {
     double t0 = 0, t1 = 0;
-    return segmentInBox(scan.origin, p.data(), filter_volume, t0, t1);
+    return origin_inside || segmentInBox(scan.origin, p.data(), filter_volume, t0, t1);
   };
   for (const Vec3f& p : cloud.points_W) {
     if (!valid(p)) {
