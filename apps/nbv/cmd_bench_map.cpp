@@ -57,8 +57,12 @@ void run(const BenchMapOptions& o) {
     }
     return;
   }
-  std::printf("scene %s, start view: %zu points, camera %s\n", sc.name.c_str(), frame.cloud.size(),
-              formatPose(T_W_C).c_str());
+  // How many of them lie beyond the filter volume (the integrate_far rows run only when some do).
+  map::MapConfig probe_cfg;
+  probe_cfg.resolution_m = o.resolutions.empty() ? 0.04 : o.resolutions.front();
+  const std::size_t far = map::makeOccupancyMap(probe_cfg, sc.exploration_volume)->integrate(frame.cloud).far_points_carved;
+  std::printf("scene %s, start view: %zu points (%zu beyond the filter volume), camera %s\n", sc.name.c_str(),
+              frame.cloud.size(), far, formatPose(T_W_C).c_str());
   std::printf("%-13s %6s %-24s %12s %10s %11s %10s\n", "case", "res_m", "impl", "median", "vs_octomap", "agreement",
               "cpu_ms");
   // Each implementation against OctoMap in the same mode: fast_discretize against
