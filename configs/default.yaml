@@ -32,6 +32,17 @@ camera:
   min_range_m: 0.3          # also the near plane of Algorithm 1
   max_range_m: 3.5
 
+# nbv::sensor::SensorConfig (libs/sensor/include/nbv/sensor/sensor_config.hpp): how frames become
+# the clouds the map integrates.
+sensor:
+  # A pixel with no return (nothing there, or beyond max range): ignore, or clear_to_max_range
+  # (free the voxels along its ray up to max_range_m). ignore, because on a real sensor black,
+  # specular and too-near surfaces return nothing too, and clearing along those rays would erase
+  # real obstacles; clear_to_max_range is for simulated or trusted sensors.
+  no_return: ignore
+  self_filter: true         # drop points on the arm's padded collision shapes (robot_self_filter)
+  self_filter_padding_m: 0.04  # >= half a 40 mm voxel's diagonal
+
 # nbv::views::SamplingConfig (libs/views/include/nbv/views/view_sampler.hpp), paper sec. 3.3.
 sampling:
   n_candidates: 150         # N of Eq. 1 (the paper's value)

@@ -205,7 +205,8 @@ int runExplore(const ExploreOptions& o) {
     if (!robot.withinLimits(q0)) throw InputError(sc.file, "robot.start_joints", "outside the joint limits");
 
     const scene::RayCaster caster(sc);
-    const sensor_sim::DepthRenderer renderer(caster, cfg.exploration.camera, cfg.noise);
+    const sensor_sim::DepthRenderer renderer(caster, cfg.exploration.camera, cfg.noise, 0,
+                                             cfg.exploration.sensor.clearsNoReturn());
     const judge::CollisionJudge judge(sc, robot);
     if (auto link = judge.collidingLink(q0))
       throw InputError(sc.file, "robot.start_joints", "the start configuration collides with the scene (" + *link + ")");

@@ -18,6 +18,7 @@
 #include "nbv/scene/scene.hpp"
 #include "nbv/sensor/camera.hpp"
 #include "nbv/sensor_sim/depth_renderer.hpp"
+#include "nbv/simulation/arm_geometry.hpp"
 
 namespace nbv::cli {
 
@@ -28,6 +29,7 @@ struct RenderArgs {
   std::vector<double> joints;
   std::vector<double> pose;
   bool no_noise = false;
+  bool no_arm = false;
   std::uint64_t seed = 1;
   unsigned threads = 0;
   std::string out;
@@ -61,6 +63,7 @@ void run(const RenderArgs& a) {
   Isometry3 T_W_C;
   std::string pose_source;
   std::vector<double> q_used;
+  std::optional<simulation::ArmGeometry> arm;  // the robot's own links, when the pose comes from joints
   if (!a.pose.empty()) {
     T_W_C = poseFromArgs(a.pose);
     pose_source = "pose";
@@ -83,6 +86,7 @@ void run(const RenderArgs& a) {
       throw InputError(pose_source == "joints" ? "" : sc.file, pose_source == "joints" ? "--joints" : "robot.start_joints",
                        "configuration '" + joinNumbers(q_used) + "' is outside the joint limits");
     T_W_C = model.cameraPose(q);
+    if (!a.no_arm) arm.emplace(model, q);
   }
 
   const sensor::CameraIntrinsics intr = sensor::CameraIntrinsics::defaults();
@@ -95,7 +99,7 @@ void run(const RenderArgs& a) {
   const sensor_sim::DepthRenderer renderer(caster, intr, noise, a.threads);
   Rng rng(a.seed);
   Stopwatch render_clock;
-  const sensor_sim::Frame frame = renderer.render(T_W_C, rng);
+  const sensor_sim::Frame frame = renderer.render(T_W_C, rng, arm ? &*arm : nullptr);
   const double render_ms = render_clock.elapsedMs();
 
   std::size_t inside = 0;
@@ -123,6 +127,8 @@ void run(const RenderArgs& a) {
   j["seed"] = a.seed;
   j["points"] = frame.cloud.size();
   j["points_in_exploration_volume"] = inside;
+  j["arm_rendered"] = arm.has_value();
+  j["arm_pixels"] = frame.geometry_pixels;
   j["exploration_volume"] = {{"min", {sc.exploration_volume.min.x(), sc.exploration_volume.min.y(), sc.exploration_volume.min.z()}},
                              {"max", {sc.exploration_volume.max.x(), sc.exploration_volume.max.y(), sc.exploration_volume.max.z()}},
                              {"volume_m3", sc.exploration_volume.volume()}};
@@ -132,7 +138,8 @@ void run(const RenderArgs& a) {
   js << j.dump(2) << "\n";
 
   std::cout << "scene " << sc.name << ", camera " << formatPose(T_W_C) << " (" << pose_source << ")\n"
-            << frame.cloud.size() << " points, " << inside << " inside the exploration volume, render "
+            << frame.cloud.size() << " points, " << inside << " inside the exploration volume, "
+            << frame.geometry_pixels << " pixels on the arm, render "
             << render_ms << " ms\nwrote " << (out / "cloud.ply").string() << ", depth.png, render.json\n";
 }
 
@@ -148,6 +155,8 @@ void registerRender(CLI::App& app) {
                 ->expected(7);
   j->excludes(p);
   cmd->add_flag("--no-noise", args->no_noise, "switch the axial depth noise off");
+  cmd->add_flag("--no-arm", args->no_arm, "leave the robot's own links out of the frame (they are rendered "
+                "at the joints unless --pose is given)");
   cmd->add_option("--seed", args->seed, "noise seed")->capture_default_str();
   cmd->add_option("--threads", args->threads, "render threads (0 = all cores)")->capture_default_str();
   cmd->add_option("--out", args->out, "output directory")->required();

@@ -11,6 +11,7 @@
 #include "nbv/core/rng.hpp"
 #include "nbv/core/timer.hpp"
 #include "nbv/map/clusters.hpp"
+#include "nbv/exploration/self_filter.hpp"
 #include "nbv/exploration/stages.hpp"
 #include "nbv/planning/collision_checker.hpp"
 
@@ -66,6 +67,7 @@ struct Explorer::Impl {
   std::unique_ptr<map::OccupancyMap> map;
   std::unique_ptr<evaluation::ViewEvaluator> evaluator;
   std::unique_ptr<scoring::Scorer> scorer;
+  std::optional<SelfFilter> self_filter;  // sensor.self_filter
   planning::MotionPlanner planner;
   scoring::VisibilityWeights visibility;
   StopRule stop_rule;
@@ -86,7 +88,9 @@ struct Explorer::Impl {
         planner(r, cfg.planning),
         visibility(map->explorationGrid(), cfg.learning),
         stop_rule(cfg.stop, map->explorationGrid().count()),
-        root(cfg.seed) {}
+        root(cfg.seed) {
+    if (cfg.sensor.self_filter) self_filter.emplace(robot, cfg.sensor.self_filter_padding_m);
+  }
 
   void checkStop() const {
     if (stop_requested.load(std::memory_order_relaxed)) throw Interrupt{};
@@ -96,6 +100,7 @@ struct Explorer::Impl {
   /// the map update, apart.
   struct SenseTimes {
     double capture_ms = 0, integrate_ms = 0;
+    std::size_t self_filtered = 0;  // points the self-filter removed
   };
 
   /// Captures one frame and integrates it. A camera with no frame is asked again, kSenseAttempts
@@ -103,6 +108,8 @@ struct Explorer::Impl {
   SenseTimes senseOnce() {
     SenseTimes t;
     std::optional<PointCloud> cloud;
+    // The frame's joint state for the self-filter: the arm stands still while the loop senses.
+    const VectorX q = arm.joints();
     Stopwatch capture;
     for (int attempt = 0; attempt < kSenseAttempts && !cloud; ++attempt) {
       cloud = camera.capture();
@@ -111,6 +118,7 @@ struct Explorer::Impl {
     t.capture_ms = capture.elapsedMs();
     if (!cloud) throw SensorFailure("camera produced no frame " + std::to_string(kSenseAttempts) + " times in a row");
     Stopwatch sw;
+    if (self_filter) t.self_filtered = self_filter->apply(*cloud, q);
     try {
       map->integrate(*cloud);
     } catch (const InputError& e) {
@@ -364,6 +372,7 @@ struct Explorer::Impl {
         const SenseTimes t = senseOnce();
         capture_ms += t.capture_ms;
         integrate_ms += t.integrate_ms;
+        rec.self_filtered_points += t.self_filtered;
         rec.sensing_poses.push_back(T);
         schedule.sensed(T);
       }

@@ -70,7 +70,7 @@ const char* kCsvColumns[] = {"iteration", "visited", "best_score", "n_candidates
                              "observable_known_fraction", "pose_distance_m", "camera_path_m",
                              "joint_distance_rad", "sample_ms", "eval_ms", "plan_ms", "move_ms",
                              "integrate_ms", "plan_attempts", "plan_failures", "goals_in_collision",
-                             "frames_integrated", "capture_ms"};
+                             "frames_integrated", "capture_ms", "self_filtered_points"};
 
 json optional(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 json optional(const std::optional<int>& v) { return v ? json(*v) : json(nullptr); }
@@ -259,6 +259,7 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
                     {"kept", rec.candidates.size()}};
   it["missed_voxels"] = rec.missed_voxels;
   it["retreat_states"] = rec.retreat_states;
+  it["self_filtered_points"] = rec.self_filtered_points;
   it["fault"] = rec.fault.empty() ? json(nullptr) : json(rec.fault);
   it["arm_deviation_rad"] = rec.arm_deviation_rad;
   it["expected_voxels"] = linearIndices(grid, rec.expected_voxels);
@@ -338,7 +339,8 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
               {"goals_in_collision", rec.sampling.goal_in_collision},
               {"frames_integrated", rec.sensing_poses.size()},
               // After the older columns, so readers that count columns keep working.
-              {"capture_ms", rec.capture_ms}};
+              {"capture_ms", rec.capture_ms},
+              {"self_filtered_points", rec.self_filtered_points}};
   rows_.push_back(row);
   summary_["per_iteration"].push_back(row);
   summary_["iterations"] = rows_.size();

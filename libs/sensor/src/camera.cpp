@@ -113,3 +113,9 @@ Aabb Frustum::boundingBox() const {
 }
 
 }  // namespace nbv::sensor
+
+#include "nbv/sensor/sensor_config.hpp"
+
+namespace nbv::sensor {
+void SensorConfig::validate(const std::string& where) const { config::validate(*this, where); }
+}  // namespace nbv::sensor

@@ -17,8 +17,9 @@ std::size_t DepthImage::validCount() const {
 }
 
 DepthRenderer::DepthRenderer(const scene::RayCaster& caster, sensor::CameraIntrinsics intrinsics,
-                             DepthNoise noise, unsigned threads)
-    : caster_(caster), intr_(std::move(intrinsics)), noise_(noise), threads_(threads) {
+                             DepthNoise noise, unsigned threads, bool clear_no_return)
+    : caster_(caster), intr_(std::move(intrinsics)), noise_(noise), threads_(threads),
+      clear_no_return_(clear_no_return) {
   intr_.validate("camera");
   noise_.validate("noise");
   const std::size_t n = static_cast<std::size_t>(intr_.width) * intr_.height;
@@ -37,7 +38,7 @@ DepthRenderer::DepthRenderer(const scene::RayCaster& caster, sensor::CameraIntri
   t_max_ = static_cast<float>(intr_.max_range_m * 1.001) / min_z;
 }
 
-Frame DepthRenderer::render(const Isometry3& T_W_C, Rng& rng) const {
+Frame DepthRenderer::render(const Isometry3& T_W_C, Rng& rng, const FrameGeometry* geometry) const {
   Frame f;
   f.T_W_C = T_W_C;
   f.depth.width = intr_.width;
@@ -53,6 +54,8 @@ Frame DepthRenderer::render(const Isometry3& T_W_C, Rng& rng) const {
   const float min_r = static_cast<float>(intr_.min_range_m), max_r = static_cast<float>(intr_.max_range_m);
   const int W = intr_.width;
   std::vector<std::vector<Vec3f>> row_points(static_cast<std::size_t>(intr_.height));
+  std::vector<std::vector<Vec3f>> row_no_return(clear_no_return_ ? static_cast<std::size_t>(intr_.height) : 0);
+  std::vector<std::size_t> row_geometry(geometry ? static_cast<std::size_t>(intr_.height) : 0, 0);
 
   parallelFor(static_cast<std::size_t>(intr_.height), threads_, [&](std::size_t v) {
     std::vector<Vec3f> dirs(W);
@@ -62,6 +65,11 @@ Frame DepthRenderer::render(const Isometry3& T_W_C, Rng& rng) const {
     // Cast from the optical centre (t = 0): surfaces nearer than min range give no return but
     // still hide what is behind them, as on the real sensor.
     caster_.castRays(T_W_C.translation(), dirs, 0.0, t_max_, t_hit, 1);
+    if (geometry) {
+      std::vector<unsigned char> hit(W, 0);
+      geometry->castRays(o, dirs.data(), dirs.size(), t_hit.data(), hit.data());
+      row_geometry[v] = static_cast<std::size_t>(std::count(hit.begin(), hit.end(), 1));
+    }
     Rng row_rng = frame_rng.fork(v);
     // One distribution per row keeps the second value of each polar-method pair (Rng::normal
     // builds a fresh distribution per call and throws it away).
@@ -70,10 +78,14 @@ Frame DepthRenderer::render(const Isometry3& T_W_C, Rng& rng) const {
     pts.reserve(W);
     for (int u = 0; u < W; ++u) {
       const float t = t_hit[u];
-      if (!std::isfinite(t)) continue;
       const float rz = ray_z_[row0 + u];
-      const float z = t * rz;
-      if (z < min_r || z > max_r) continue;
+      const float z = t * rz;  // +inf when nothing was hit
+      if (z > max_r) {
+        // No return: nothing there, or beyond range. A too-near surface (below) adds nothing.
+        if (clear_no_return_) row_no_return[v].push_back(o + dirs[u] * (max_r / rz));
+        continue;
+      }
+      if (z < min_r) continue;
       float z_meas = z;
       if (noise_.enabled) z_meas = static_cast<float>(z + noise_.sigma(z) * gauss(row_rng.engine()));
       if (!(z_meas > 0)) continue;
@@ -86,6 +98,8 @@ Frame DepthRenderer::render(const Isometry3& T_W_C, Rng& rng) const {
   for (const auto& r : row_points) total += r.size();
   f.cloud.points_W.reserve(total);
   for (const auto& r : row_points) f.cloud.points_W.insert(f.cloud.points_W.end(), r.begin(), r.end());
+  for (const auto& r : row_no_return) f.cloud.no_return_W.insert(f.cloud.no_return_W.end(), r.begin(), r.end());
+  for (const std::size_t g : row_geometry) f.geometry_pixels += g;
   return f;
 }
 

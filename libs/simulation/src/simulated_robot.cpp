@@ -1,5 +1,7 @@
 #include "nbv/simulation/simulated_robot.hpp"
 
+#include "nbv/simulation/arm_geometry.hpp"
+
 namespace nbv::simulation {
 
 SimulatedArm::SimulatedArm(const robot::RobotModel& robot, VectorX start_joints,
@@ -27,12 +29,17 @@ exploration::ExecutionResult SimulatedArm::followPath(const std::vector<VectorX>
 }
 
 SimulatedCamera::SimulatedCamera(const sensor_sim::DepthRenderer& renderer, const robot::RobotModel& robot,
-                                 const exploration::ArmInterface& arm, std::uint64_t seed)
-    : renderer_(renderer), robot_(robot), arm_(arm), rng_(seed) {}
+                                 const exploration::ArmInterface& arm, std::uint64_t seed, bool render_arm)
+    : renderer_(renderer), robot_(robot), arm_(arm), rng_(seed), render_arm_(render_arm) {}
 
 std::optional<PointCloud> SimulatedCamera::capture() {
   Rng frame_rng = rng_.fork(frames_++);
-  return renderer_.render(robot_.cameraPose(arm_.joints()), frame_rng).cloud;
+  const VectorX q = arm_.joints();
+  std::optional<ArmGeometry> arm;
+  if (render_arm_) arm.emplace(robot_, q);
+  sensor_sim::Frame f = renderer_.render(robot_.cameraPose(q), frame_rng, arm ? &*arm : nullptr);
+  last_arm_pixels_ = f.geometry_pixels;
+  return std::move(f.cloud);
 }
 
 }  // namespace nbv::simulation

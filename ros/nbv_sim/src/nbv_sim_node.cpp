@@ -153,7 +153,8 @@ class SimNode {
     const VectorX q0 = Eigen::Map<const VectorX>(scene_.robot.start_joints.data(), robot_.dof());
     if (!robot_.withinLimits(q0)) throw InputError(scene_.file, "robot.start_joints", "outside the joint limits");
     caster_ = std::make_unique<scene::RayCaster>(scene_);
-    renderer_ = std::make_unique<sensor_sim::DepthRenderer>(*caster_, cfg_.exploration.camera, cfg_.noise);
+    renderer_ = std::make_unique<sensor_sim::DepthRenderer>(*caster_, cfg_.exploration.camera, cfg_.noise, 0,
+                                                            cfg_.exploration.sensor.clearsNoReturn());
     judge_ = std::make_unique<judge::CollisionJudge>(scene_, robot_);
     if (auto link = judge_->collidingLink(q0))
       throw InputError(scene_.file, "robot.start_joints", "the start configuration collides with the scene (" + *link + ")");

@@ -80,7 +80,7 @@ TEST(RunConfig, EmptyNullAndDuplicateKeysAreErrors) {
 TEST(RunConfig, DumpAndReaderUseTheSameKeys) {
   const simulation::RunConfig d;
   const nlohmann::json j = simulation::toJson(d);
-  EXPECT_EQ(config::keysOf(d), (std::vector<std::string>{"seed", "map", "camera", "sampling", "evaluation", "scoring",
+  EXPECT_EQ(config::keysOf(d), (std::vector<std::string>{"seed", "map", "camera", "sensor", "sampling", "evaluation", "scoring",
                                                          "planning", "stop", "sensing", "learning", "noise", "oracle"}));
   EXPECT_EQ(config::keysOf(d.exploration.planning).size(), j["planning"].size());
   EXPECT_EQ(config::keysOf(d.exploration.map).size(), j["map"].size());

@@ -16,7 +16,7 @@ namespace {
 
 // The volumes stated in docs/SCENES.md (the first two are the paper's Table 1 values).
 const std::map<std::string, double> kDocumentedVolumes_m3 = {
-    {"shelf_cabinet", 3.531}, {"occluded_chair", 2.140}, {"bin_picking", 1.200}};
+    {"shelf_cabinet", 3.531}, {"occluded_chair", 2.140}, {"bin_picking", 1.200}, {"open_cell", 1.200}};
 
 class TempDir {
  public:

@@ -132,6 +132,92 @@ TEST(DepthRenderer, NoReturnGivesNoPoint) {
   }
 }
 
+namespace {
+/// The wall of wallAt(x_face), only where world y <= 0: the right half of the image of a camera
+/// looking along +x (image right is world -y); the left half sees nothing (sky).
+scene::Scene halfWallAt(double x_face) {
+  scene::Scene s = wallAt(x_face);
+  const float x = static_cast<float>(x_face);
+  s.meshes[0].vertices_W = {Vec3f(x, -10, -10), Vec3f(x, 0, -10), Vec3f(x, 0, 10), Vec3f(x, -10, 10)};
+  return s;
+}
+}  // namespace
+
+TEST(DepthRenderer, NoReturnRaysExactlyForTheNoHitPixelsAtMaxRange) {
+  const auto intr = sensor::CameraIntrinsics::fromFov(64, 48, 58.0, 45.0);
+  const Isometry3 T = lookingAlongX();
+  const scene::RayCaster rc(halfWallAt(2.0));
+  Rng a(5), b(5);
+  const Frame off = DepthRenderer(rc, intr, noiseOff(), 1).render(T, a);
+  EXPECT_TRUE(off.cloud.no_return_W.empty()) << "sensor.no_return: ignore adds no rays";
+  const Frame on = DepthRenderer(rc, intr, noiseOff(), 1, true).render(T, b);
+  // The returns are the same with or without the option.
+  ASSERT_EQ(on.cloud.points_W.size(), off.cloud.points_W.size());
+  ASSERT_GT(on.cloud.points_W.size(), 0u);
+  // One ray per pixel without a return, in pixel order, along that pixel's ray, at depth max range.
+  std::size_t k = 0;
+  for (int v = 0; v < intr.height; ++v)
+    for (int u = 0; u < intr.width; ++u) {
+      if (on.depth.at(u, v) > 0) continue;
+      ASSERT_LT(k, on.cloud.no_return_W.size());
+      const Vec3 p_C = T.inverse() * on.cloud.no_return_W[k++].cast<double>();
+      EXPECT_NEAR(p_C.z(), intr.max_range_m, 1e-4) << u << "," << v;
+      const Vec3 ray = intr.pixelRay(u, v);  // z = 1, as the renderer casts it
+      EXPECT_NEAR(p_C.x() / p_C.z(), ray.x(), 1e-5);
+      EXPECT_NEAR(p_C.y() / p_C.z(), ray.y(), 1e-5);
+    }
+  EXPECT_EQ(k, on.cloud.no_return_W.size());
+  EXPECT_EQ(on.cloud.no_return_W.size() + on.cloud.points_W.size(), std::size_t(intr.width) * intr.height);
+  // Every no-return ray is in the sky half (world y > 0), none behind the wall.
+  for (const auto& p : on.cloud.no_return_W) EXPECT_GT(p.y(), 0.0f);
+
+  Rng c(5);
+  {  // Beyond the far limit: every pixel, at max range (not at the wall behind it).
+    const scene::RayCaster far(wallAt(3.6));
+    const Frame f = DepthRenderer(far, intr, noiseOff(), 1, true).render(T, c);
+    EXPECT_EQ(f.cloud.points_W.size(), 0u);
+    ASSERT_EQ(f.cloud.no_return_W.size(), std::size_t(intr.width) * intr.height);
+    for (const auto& p : f.cloud.no_return_W) EXPECT_NEAR(p.x(), intr.max_range_m, 1e-4);
+  }
+  {  // Nearer than the near limit: the surface hides what is behind it; no ray is cleared.
+    const scene::RayCaster near(wallAt(0.25));
+    const Frame f = DepthRenderer(near, intr, noiseOff(), 1, true).render(T, c);
+    EXPECT_EQ(f.cloud.points_W.size(), 0u);
+    EXPECT_EQ(f.cloud.no_return_W.size(), 0u);
+  }
+}
+
+namespace {
+/// A plane x = x_face seen through a FrameGeometry (for the "nearer wins" rule).
+struct PlaneGeometry : FrameGeometry {
+  double x_face;
+  explicit PlaneGeometry(double x) : x_face(x) {}
+  void castRays(const Vec3f& o, const Vec3f* d, std::size_t n, float* t_hit, unsigned char* hit) const override {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (d[i].x() <= 0) continue;
+      const float t = static_cast<float>((x_face - o.x()) / d[i].x());
+      if (t > 0 && t < t_hit[i]) t_hit[i] = t, hit[i] = 1;
+    }
+  }
+};
+}  // namespace
+
+TEST(DepthRenderer, FrameGeometryIsCastWithTheSceneAndTheNearerWins) {
+  const auto intr = sensor::CameraIntrinsics::fromFov(64, 48, 58.0, 45.0);
+  const scene::RayCaster rc(wallAt(2.0));
+  const DepthRenderer r(rc, intr, noiseOff(), 2);
+  Rng a(1), b(1), c(1);
+  const PlaneGeometry nearer(1.0), behind(3.0);
+  const Frame f = r.render(lookingAlongX(), a, &nearer);
+  EXPECT_EQ(f.geometry_pixels, std::size_t(intr.width) * intr.height);
+  ASSERT_EQ(f.cloud.size(), std::size_t(intr.width) * intr.height);
+  for (const auto& p : f.cloud.points_W) ASSERT_NEAR(p.x(), 1.0, 1e-4);
+  const Frame g = r.render(lookingAlongX(), b, &behind);
+  EXPECT_EQ(g.geometry_pixels, 0u);
+  for (const auto& p : g.cloud.points_W) ASSERT_NEAR(p.x(), 2.0, 1e-4);
+  EXPECT_EQ(r.render(lookingAlongX(), c).geometry_pixels, 0u);
+}
+
 TEST(DepthRenderer, SameSeedSameCloudForAnyThreadCount) {
   const scene::Scene s = scene::loadScene("shelf_cabinet");
   const scene::RayCaster rc(s);

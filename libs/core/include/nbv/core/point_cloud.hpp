@@ -13,6 +13,10 @@ namespace nbv {
 struct PointCloud {
   Vec3 origin_W = Vec3::Zero();
   std::vector<Vec3f> points_W;
+  /// End points of rays that returned nothing (no surface within the sensor's range), placed at
+  /// the sensor's maximum range along the pixel's ray, in the world frame. The map frees the
+  /// voxels along each ray (clipped to the filter volume) and updates no end point.
+  std::vector<Vec3f> no_return_W;
 
   std::size_t size() const { return points_W.size(); }
   bool empty() const { return points_W.empty(); }

@@ -13,6 +13,7 @@
 #include "nbv/scoring/score.hpp"
 #include "nbv/scoring/visibility.hpp"
 #include "nbv/sensor/camera.hpp"
+#include "nbv/sensor/sensor_config.hpp"
 #include "nbv/views/view_sampler.hpp"
 
 namespace nbv::exploration {
@@ -87,6 +88,7 @@ struct ExplorationConfig {
   std::uint64_t seed = 1;
   map::MapConfig map;
   sensor::CameraIntrinsics camera = sensor::CameraIntrinsics::defaults();
+  sensor::SensorConfig sensor;  ///< no-return pixels and the self-filter (section `sensor:`)
   views::SamplingConfig sampling;
   evaluation::EvaluationConfig evaluation;
   scoring::ScoringConfig scoring;
@@ -106,6 +108,7 @@ void declare(V& v, ExplorationConfig& c) {
   v("seed", c.seed, "seed of every random draw of the run (sampling, planning, sensor noise)");
   v.section("map", c.map);
   v.section("camera", c.camera, sensor::loadIntrinsics);  // also accepts the fov form
+  v.section("sensor", c.sensor);
   v.section("sampling", c.sampling);
   v.section("evaluation", c.evaluation);
   v.section("scoring", c.scoring);

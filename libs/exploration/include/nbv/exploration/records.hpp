@@ -66,6 +66,9 @@ struct IterationRecord {
   std::vector<VectorX> joint_path;           ///< executed, interpolated
   std::vector<Vec3> camera_path;             ///< camera optical centre along joint_path
   std::vector<Isometry3> sensing_poses;      ///< frames integrated during the move
+  /// Points the self-filter (sensor.self_filter) removed from those frames: points on the arm's
+  /// padded collision shapes at each frame's joint state. 0 when the filter is off.
+  std::size_t self_filtered_points = 0;
   int plan_attempts = 0, plan_failures = 0;
   /// States of the executed path spent leaving the way the arm came, because its configuration
   /// at the start of the iteration was invalid in the new map (0: none; Explorer planBest).

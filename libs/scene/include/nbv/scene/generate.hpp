@@ -19,12 +19,31 @@ namespace nbv::scene {
 /// shelf_cabinet, outside the volume), closed by walls, with five tables (the table layout's one
 /// first) the objects are spread over; most of it is out of the arm's reach, as in a real cell the
 /// arm only partly covers.
-enum class ClutterLayout { Table, Room };
+///
+/// The open layout (issue 21) is a real cell: the table layout's exploration volume, start
+/// configuration and object footprint area, the objects on the table or on the floor (seeded),
+/// and the background where a real cell has it, beyond the point-cloud filter volume (twice the
+/// exploration volume's side: x -0.05-1.95, y -1.2-1.2 m): three walls (behind the objects and
+/// at both sides) each 3-6 m from the exploration volume's centre, or no walls at all, on a floor
+/// that reaches the walls (12 x 12 m without walls). OpenWalls picks the variant; `Near` is the
+/// same scene (same objects, same support) with its background moved inside the filter volume,
+/// the reference of issue 21's views target.
+enum class ClutterLayout { Table, Room, Open };
+
+/// The open layout's background.
+enum class OpenWalls {
+  Auto,  ///< drawn from the seed: no walls (one seed in three) or far walls
+  Far,   ///< three walls, each 3-6 m from the volume's centre (distances drawn from the seed)
+  None,  ///< floor only
+  Near,  ///< the table layout's background, inside the filter volume: its 3.4 x 2.3 m floor and a
+         ///< back wall at x = 1.88 m, 1.45 m tall (no side walls: they would be within reach)
+};
 
 struct ClutterOptions {
   int objects = 8;              ///< primitives and meshes on the table(s), 1-30 (room: 1-80)
   bool meshes = true;           ///< also lay out the bottle mesh (scenes/meshes/bottle.obj)
   ClutterLayout layout = ClutterLayout::Table;
+  OpenWalls walls = OpenWalls::Auto;  ///< open layout only
 };
 
 /// Scene-file YAML of the clutter scene for `seed`; the same seed gives the same text.

@@ -52,19 +52,42 @@ struct DepthImage {
 struct Frame {
   Isometry3 T_W_C;
   DepthImage depth;
-  PointCloud cloud;  ///< only pixels with a return; origin_W = camera optical centre
+  /// points_W: only pixels with a return; origin_W = camera optical centre; no_return_W: the
+  /// no-return pixels' rays when the renderer clears them (DepthRenderer's clear_no_return).
+  PointCloud cloud;
+  /// Pixels whose first surface was the FrameGeometry's (the robot's own links), whether or not
+  /// they gave a point (a link nearer than min range hides the scene but returns nothing).
+  std::size_t geometry_pixels = 0;
+};
+
+/// Geometry that changes from frame to frame, cast after the scene's static BVH in the same
+/// frame: the robot's own links at the frame's joint state (nbv::simulation::ArmGeometry). Keeps
+/// the scene's BVH untouched, so a moving arm costs no rebuild.
+class FrameGeometry {
+ public:
+  virtual ~FrameGeometry() = default;
+  /// For each of the n unit directions from origin_W: when the geometry is hit at a distance
+  /// t < t_hit[i], sets t_hit[i] = t and hit[i] = 1 (both left alone otherwise). Called
+  /// concurrently for different rows: must be const-safe.
+  virtual void castRays(const Vec3f& origin_W, const Vec3f* dirs_W, std::size_t n, float* t_hit,
+                        unsigned char* hit) const = 0;
 };
 
 /// Renders depth frames of a scene. Thread safety: render() is const; concurrent calls are safe
 /// when each passes its own Rng.
 class DepthRenderer {
  public:
+  /// clear_no_return: sensor.no_return is clear_to_max_range (nbv/sensor/sensor_config.hpp).
   DepthRenderer(const scene::RayCaster& caster, sensor::CameraIntrinsics intrinsics, DepthNoise noise,
-                unsigned threads = 0);
+                unsigned threads = 0, bool clear_no_return = false);
   /// Renders from camera pose T_W_C. Pixels whose true depth is outside [min_range, max_range]
-  /// or that hit nothing give no point. Noise is drawn per pixel from a stream derived from rng,
-  /// so the result does not depend on the thread count.
-  Frame render(const Isometry3& T_W_C, Rng& rng) const;
+  /// or that hit nothing give no point. With clear_no_return, each pixel that hit nothing or
+  /// whose surface lies beyond max range adds its ray's end at depth max_range_m (on the noise-free
+  /// ray) to cloud.no_return_W; a surface nearer than min range adds nothing (it hides what lies
+  /// behind it). Noise is drawn per pixel from a stream derived from rng, so the result does not
+  /// depend on the thread count. `geometry` (optional) is cast with the scene: the nearer wins.
+  Frame render(const Isometry3& T_W_C, Rng& rng, const FrameGeometry* geometry = nullptr) const;
+  bool clearsNoReturn() const { return clear_no_return_; }
   const sensor::CameraIntrinsics& intrinsics() const { return intr_; }
 
  private:
@@ -72,6 +95,7 @@ class DepthRenderer {
   sensor::CameraIntrinsics intr_;
   DepthNoise noise_;
   unsigned threads_;
+  bool clear_no_return_;
   std::vector<Vec3f> unit_rays_C_;  // per pixel, precomputed
   std::vector<float> ray_z_;        // z component of each unit ray (depth = t * z)
   float t_max_ = 0;                 // longest ray length that can still be within max range

@@ -43,12 +43,16 @@ class SimulatedArm : public exploration::ArmInterface {
 };
 
 /// Renders the scene from the arm's current camera pose; noise drawn from its own seeded stream.
+/// With render_arm (the default) the robot's own links at the arm's current joints are rendered
+/// too (ArmGeometry), as a real camera sees them looking down past the forearm or near the base.
 class SimulatedCamera : public exploration::CameraInterface {
  public:
   SimulatedCamera(const sensor_sim::DepthRenderer& renderer, const robot::RobotModel& robot,
-                  const exploration::ArmInterface& arm, std::uint64_t seed);
+                  const exploration::ArmInterface& arm, std::uint64_t seed, bool render_arm = true);
   std::optional<PointCloud> capture() override;
   std::size_t framesCaptured() const { return frames_; }
+  /// Pixels of the last frame whose first surface was the arm.
+  std::size_t lastArmPixels() const { return last_arm_pixels_; }
   /// Continues the noise streams after `frames` frames (a resumed run: frame k's noise depends
   /// only on the seed and k, so the resumed camera draws what the uninterrupted one would have).
   void resumeAfter(std::size_t frames) { frames_ = frames; }
@@ -58,7 +62,9 @@ class SimulatedCamera : public exploration::CameraInterface {
   const robot::RobotModel& robot_;
   const exploration::ArmInterface& arm_;
   Rng rng_;
+  bool render_arm_;
   std::size_t frames_ = 0;
+  std::size_t last_arm_pixels_ = 0;
 };
 
 }  // namespace nbv::simulation
