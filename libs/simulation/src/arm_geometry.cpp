@@ -1,5 +1,6 @@
 #include "nbv/simulation/arm_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -93,11 +94,30 @@ double ArmGeometry::rayShape(const robot::geom::WorldShape& s, const Vec3& o, co
 
 void ArmGeometry::castRays(const Vec3f& origin_W, const Vec3f* dirs_W, std::size_t n, float* t_hit,
                            unsigned char* hit) const {
+  if (n == 0) return;
   const Vec3 o = origin_W.cast<double>();
-  // Shapes around the camera are left out once per frame, not per ray.
+  // The cone around the rays (a row of pixels is a fan; its first and last rays give the axis,
+  // the widest ray the half angle): a shape whose bounding sphere lies outside it is not cast at
+  // all, so a frame that does not see the arm costs a few tests per row.
+  Vec3 axis = Vec3::Zero();
+  for (std::size_t i = 0; i < n; i += std::max<std::size_t>(1, n - 1)) axis += dirs_W[i].cast<double>().normalized();
+  if (axis.norm() < 1e-9) axis = dirs_W[0].cast<double>();
+  axis.normalize();
+  double cos_half = 1.0;
+  for (std::size_t i = 0; i < n; ++i) cos_half = std::min(cos_half, axis.dot(dirs_W[i].cast<double>().normalized()));
+  const double half = std::acos(std::clamp(cos_half, -1.0, 1.0));
   std::vector<const robot::geom::WorldShape*> visible;
-  for (const auto& s : shapes_)
-    if (!robot::geom::shapeAabbOverlap(s, o, o)) visible.push_back(&s);
+  for (const auto& s : shapes_) {
+    // Shapes around the camera are left out (a camera cannot see the inside of its own link).
+    if (robot::geom::shapeAabbOverlap(s, o, o)) continue;
+    const Vec3 c = 0.5 * (s.aabb_min + s.aabb_max) - o;
+    const double r = 0.5 * (s.aabb_max - s.aabb_min).norm(), dist = c.norm();
+    if (dist > r) {
+      const double ang = std::acos(std::clamp(axis.dot(c / dist), -1.0, 1.0));
+      if (ang > half + std::asin(r / dist) + 1e-6) continue;
+    }
+    visible.push_back(&s);
+  }
   if (visible.empty()) return;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 u = dirs_W[i].cast<double>().normalized();

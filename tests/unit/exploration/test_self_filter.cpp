@@ -58,9 +58,21 @@ std::optional<VectorX> poseSeeingTheArm(const Arm& w, const sensor_sim::DepthRen
     Rng noise(1);
     const sensor_sim::Frame with = r.render(w.robot.cameraPose(q), noise, &arm);
     if (with.geometry_pixels < min_points) continue;
-    const SelfFilter on_links(w.robot, 0.005);
-    PointCloud c = with.cloud;
-    if (on_links.apply(c, q) >= min_points) return q;
+    // Points on the links (within 5 mm of the unpadded shapes), counted here rather than by the
+    // filter under test.
+    std::vector<robot::geom::WorldShape> near_links;
+    const std::vector<Isometry3> poses = w.robot.linkPoses(q);
+    for (std::size_t k = 0; k < w.robot.collisionShapes().size(); ++k)
+      near_links.push_back(robot::geom::place(w.robot.collisionShapes()[k].padded(0.005),
+                                              poses[static_cast<std::size_t>(w.robot.shapeLinks()[k])]));
+    std::size_t on = 0;
+    for (const auto& p : with.cloud.points_W)
+      for (const auto& s : near_links)
+        if (robot::geom::shapeAabbOverlap(s, p.cast<double>(), p.cast<double>())) {
+          ++on;
+          break;
+        }
+    if (on >= min_points) return q;
   }
   return std::nullopt;
 }

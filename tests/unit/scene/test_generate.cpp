@@ -86,4 +86,82 @@ TEST(GenerateScene, RoomIsARoomSizeCellWithObjectsOnItsTables) {
 }
 
 }  // namespace
+
+namespace {
+Aabb boundsOf(const TriangleMesh& m) {
+  Aabb b{Vec3::Constant(1e9), Vec3::Constant(-1e9)};
+  for (const Vec3f& v : m.vertices_W) {
+    b.min = b.min.cwiseMin(v.cast<double>());
+    b.max = b.max.cwiseMax(v.cast<double>());
+  }
+  return b;
+}
+}  // namespace
+
+TEST(GenerateScene, OpenLayoutPutsTheBackgroundBeyondTheFilterVolumeOrNowhere) {
+  // The filter volume: the exploration volume's side x 2 about its centre (map.filter_scale).
+  const auto openScene = [](std::uint64_t seed, OpenWalls walls) {
+    ClutterOptions o;
+    o.layout = ClutterLayout::Open;
+    o.walls = walls;
+    return loadText(generateClutterScene(seed, o), "nbv_open_" + std::to_string(seed));
+  };
+  int none = 0, far = 0, on_floor = 0, on_table = 0;
+  for (std::uint64_t seed = 1; seed <= 9; ++seed) {
+    const Scene s = openScene(seed, OpenWalls::Auto);
+    EXPECT_EQ(s.name, "open_" + std::to_string(seed));
+    const Vec3 c = s.exploration_volume.center(), half = s.exploration_volume.max - c;
+    const Aabb filter{c - 2 * half, c + 2 * half};
+    const robot::RobotModel robot(robot::loadRobotConfig(s.robot.robot_file), s.robot.T_W_B);
+    const judge::CollisionJudge judge(s, robot);
+    EXPECT_FALSE(judge.collidingLink(Eigen::Map<const VectorX>(s.robot.start_joints.data(), robot.dof())));
+    int walls = 0;
+    bool table = false;
+    for (const TriangleMesh& m : s.meshes) {
+      const Aabb b = boundsOf(m);
+      if (m.name.rfind("wall_", 0) == 0) {
+        ++walls;
+        // The wall's inner face is 3-6 m from the volume's centre, and outside the filter volume.
+        const double d = m.name == "wall_back" ? b.min.x() - c.x() : m.name == "wall_left" ? b.min.y() - c.y() : c.y() - b.max.y();
+        EXPECT_GE(d, 3.0 - 1e-3) << m.name;
+        EXPECT_LE(d, 6.0 + 1e-3) << m.name;
+        EXPECT_FALSE((b.max.array() >= filter.min.array()).all() && (b.min.array() <= filter.max.array()).all())
+            << m.name << " reaches into the filter volume";
+      }
+      if (m.name == "table_top") table = true;
+      if (m.name.rfind("object_", 0) == 0) {
+        EXPECT_TRUE((b.min.array() >= s.exploration_volume.min.array() - 1e-3).all()) << m.name << " " << b.min.transpose() << " rounding of the file's 3 decimals at most";
+        EXPECT_TRUE((b.max.array() <= s.exploration_volume.max.array() + 1e-6).all()) << m.name;
+      }
+    }
+    EXPECT_TRUE(walls == 0 || walls == 3) << walls;
+    (walls ? far : none)++;
+    (table ? on_table : on_floor)++;
+    // The near twin: same objects, the background inside the filter volume.
+    const Scene n = openScene(seed, OpenWalls::Near);
+    std::size_t objects_far = 0, objects_near = 0;
+    for (const TriangleMesh& m : s.meshes) objects_far += m.name.rfind("object_", 0) == 0 ? m.vertices_W.size() : 0;
+    for (const TriangleMesh& m : n.meshes) {
+      const Aabb b = boundsOf(m);
+      if (m.name.rfind("object_", 0) == 0) objects_near += m.vertices_W.size();
+      if (m.name.rfind("wall_", 0) == 0 || m.name == "floor")
+        EXPECT_TRUE((b.max.array() >= filter.min.array()).all() && (b.min.array() <= filter.max.array()).all() &&
+                    b.min.x() < filter.max.x() && b.max.x() > filter.min.x())
+            << m.name;
+      if (m.name == "wall_back") EXPECT_LT(b.min.x(), filter.max.x());
+    }
+    EXPECT_EQ(objects_far, objects_near) << "seed " << seed << ": the near twin has other objects";
+  }
+  // Both backgrounds and both supports are reached by seed.
+  EXPECT_GT(none, 0);
+  EXPECT_GT(far, 0);
+  EXPECT_GT(on_floor, 0);
+  EXPECT_GT(on_table, 0);
+  // The options choose.
+  for (const TriangleMesh& m : openScene(2, OpenWalls::None).meshes) EXPECT_NE(m.name.rfind("wall_", 0), 0u) << m.name;
+  int walls = 0;
+  for (const TriangleMesh& m : openScene(2, OpenWalls::Far).meshes) walls += m.name.rfind("wall_", 0) == 0;
+  EXPECT_EQ(walls, 3);
+}
+
 }  // namespace nbv::scene
