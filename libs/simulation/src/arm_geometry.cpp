@@ -68,6 +68,16 @@ bool rayAabb(const Vec3& bmin, const Vec3& bmax, const Vec3& o, const Vec3& inv_
   }
   return true;
 }
+// The largest (p - o) . axis over the points p of the shape (its support along a unit axis).
+double farthestAlong(const robot::geom::WorldShape& s, const Vec3& o, const Vec3& axis) {
+  using T = robot::geom::WorldShape::Type;
+  switch (s.type) {
+    case T::Sphere: return (s.a - o).dot(axis) + s.radius;
+    case T::Capsule: return std::max((s.a - o).dot(axis), (s.b - o).dot(axis)) + s.radius;
+    case T::Box: return (s.a - o).dot(axis) + (s.R.transpose() * axis).cwiseAbs().dot(s.half);
+  }
+  return std::numeric_limits<double>::infinity();
+}
 }  // namespace
 
 ArmGeometry::ArmGeometry(const robot::RobotModel& robot, const VectorX& q) {
@@ -99,17 +109,20 @@ void ArmGeometry::castRays(const Vec3f& origin_W, const Vec3f* dirs_W, std::size
   // The cone around the rays (a row of pixels is a fan; its first and last rays give the axis,
   // the widest ray the half angle): a shape whose bounding sphere lies outside it is not cast at
   // all, so a frame that does not see the arm costs a few tests per row.
-  Vec3 axis = Vec3::Zero();
-  for (std::size_t i = 0; i < n; i += std::max<std::size_t>(1, n - 1)) axis += dirs_W[i].cast<double>().normalized();
-  if (axis.norm() < 1e-9) axis = dirs_W[0].cast<double>();
-  axis.normalize();
-  double cos_half = 1.0;
-  for (std::size_t i = 0; i < n; ++i) cos_half = std::min(cos_half, axis.dot(dirs_W[i].cast<double>().normalized()));
-  const double half = std::acos(std::clamp(cos_half, -1.0, 1.0));
+  Vec3f axis_f = dirs_W[0] + dirs_W[n - 1];
+  if (axis_f.norm() < 1e-6f) axis_f = dirs_W[0];
+  axis_f.normalize();
+  float cos_half = 1.0f;  // the directions are unit (FrameGeometry's contract)
+  for (std::size_t i = 0; i < n; ++i) cos_half = std::min(cos_half, axis_f.dot(dirs_W[i]));
+  const Vec3 axis = axis_f.cast<double>();
+  const double half = std::acos(std::clamp(static_cast<double>(cos_half), -1.0, 1.0)) + 1e-4;  // float slack
   std::vector<const robot::geom::WorldShape*> visible;
   for (const auto& s : shapes_) {
     // Shapes around the camera are left out (a camera cannot see the inside of its own link).
     if (robot::geom::shapeAabbOverlap(s, o, o)) continue;
+    // Wholly behind the rays (the camera's own body on the flange): no ray of a cone narrower
+    // than a half space reaches it.
+    if (half < 1.5 && farthestAlong(s, o, axis) < 0) continue;
     const Vec3 c = 0.5 * (s.aabb_min + s.aabb_max) - o;
     const double r = 0.5 * (s.aabb_max - s.aabb_min).norm(), dist = c.norm();
     if (dist > r) {
