@@ -60,6 +60,10 @@ TEST(RunConfig, ErrorsNameFileAndKey) {
   expectError("oracle: {n_poses: 0}\n", "oracle.n_poses");
   expectError("seed: -3\n", "seed");
   expectError("noise: {enabled: maybe}\n", "noise.enabled");
+  expectError("sensor: {no_return: clear}\n", "sensor.no_return");
+  expectError("sensor: {no_return: clear}\n", "clear");
+  expectError("sensor: {self_filter_padding_m: -0.01}\n", "sensor.self_filter_padding_m");
+  EXPECT_TRUE(simulation::parseRunConfig("sensor: {no_return: clear_to_max_range}\n", "run.yaml").exploration.sensor.clearsNoReturn());
 }
 
 // Issue 12: an empty value, or a key given twice, is an error naming the file and the key --
