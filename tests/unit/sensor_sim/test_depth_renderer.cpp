@@ -7,6 +7,9 @@
 #include <memory>
 
 #include "nbv/sensor_sim/depth_renderer.hpp"
+#ifdef NBV_TEST_WITH_MAP
+#include "nbv/map/occupancy_map.hpp"
+#endif
 #ifdef NBV_TEST_WITH_ROBOT
 #include "nbv/robot/robot_model.hpp"
 #endif
@@ -186,6 +189,39 @@ TEST(DepthRenderer, NoReturnRaysExactlyForTheNoHitPixelsAtMaxRange) {
     EXPECT_EQ(f.cloud.no_return_W.size(), 0u);
   }
 }
+
+#ifdef NBV_TEST_WITH_MAP
+// End to end, renderer to map: with sensor.no_return clear_to_max_range the sky half of the view
+// becomes free space up to the sensor's range and nothing there is occupied; with ignore it stays
+// unknown. The wall half is the same either way. Both map backends.
+TEST(DepthRenderer, NoReturnRaysClearTheSkyInTheMapOnlyWhenAskedTo) {
+  const auto intr = sensor::CameraIntrinsics::fromFov(64, 48, 58.0, 45.0);
+  const Isometry3 T = lookingAlongX();
+  const scene::RayCaster rc(halfWallAt(2.0));
+  const Aabb volume{Vec3(0.6, -0.4, -0.2), Vec3(1.8, 0.4, 0.2)};
+  const Vec3 sky(1.2, 0.2, 0.0), behind_wall_ray(1.2, -0.2, 0.0);
+  for (const std::string backend : {"fast", "octomap"}) {
+    map::MapConfig mc;
+    mc.backend = backend;
+    mc.resolution_m = 0.05;
+    for (const bool clear : {false, true}) {
+      Rng rng(5);
+      const Frame f = DepthRenderer(rc, intr, noiseOff(), 1, clear).render(T, rng);
+      auto m = map::makeOccupancyMap(mc, volume);
+      m->integrate(f.cloud);
+      EXPECT_EQ(m->stateAt(behind_wall_ray), map::VoxelState::Free) << backend;
+      EXPECT_EQ(m->stateAt(sky), clear ? map::VoxelState::Free : map::VoxelState::Unknown) << backend << " " << clear;
+      const map::VoxelGrid& g = m->explorationGrid();
+      std::size_t occupied_in_sky = 0;
+      for (std::size_t i = 0; i < g.count(); ++i) {
+        const map::VoxelIndex v = g.fromLinear(i);
+        occupied_in_sky += g.center(v).y() > 0.05 && m->state(v) == map::VoxelState::Occupied;
+      }
+      EXPECT_EQ(occupied_in_sky, 0u) << backend;
+    }
+  }
+}
+#endif
 
 namespace {
 /// A plane x = x_face seen through a FrameGeometry (for the "nearer wins" rule).
