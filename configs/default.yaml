@@ -35,6 +35,7 @@ camera:
 # nbv::views::SamplingConfig (libs/views/include/nbv/views/view_sampler.hpp), paper sec. 3.3.
 sampling:
   n_candidates: 150         # N of Eq. 1 (the paper's value)
+  quota: equal              # Eq. 1's N / N_clusters each; beyond the paper: size, sqrt_size, learnt_size, learnt_sqrt_size
   max_attempts_per_candidate: 40
   front_hemisphere: true
   # front_direction_W: [1, 0, 0]   # default: from the shoulder towards the volume's centre
@@ -58,6 +59,8 @@ scoring:
   type: eq2                 # eq2, volume, metric (rank by the evaluation's metric) or random
   w: 0.5                    # weight of posterior voxels (the authors' value)
   travel_cost_per_m: 0      # beyond the paper: rank by score x exp(-this x distance); 0 = off
+  tour_size: 1              # beyond the paper: first view of a shortest tour over the best this many; 1 = the best
+  tour_min_ratio: 0.5       #   a candidate joins the tour at utility >= this x the best's
 
 # nbv::planning::PlannerConfig and CollisionConfig (libs/planning/include/nbv/planning/).
 planning:
@@ -90,6 +93,7 @@ stop:
   stall_iterations: 3       # beyond the paper: stop when the last 3 iterations together
   stall_fraction: 0.001     #   revealed less than 0.1% of the volume (0 disables)
   visit_final_view: false   # paper 3.6 visits the below-threshold view before stopping (true)
+  calibrated_views: 0       # beyond the paper: threshold on best score x precision of the last this many views; 0 = score
 
 # nbv::exploration::SensingConfig: frames taken while the arm moves (paper sec. 4.1).
 sensing:

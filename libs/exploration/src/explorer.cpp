@@ -221,7 +221,9 @@ struct Explorer::Impl {
                         T_now.translation(),
                         cfg.scoring.travel_cost_per_m,
                         scoring::rankingOf(cfg.scoring),
-                        root.fork(kRankingStream).fork(static_cast<std::uint64_t>(rec.iteration)).seed()};
+                        root.fork(kRankingStream).fork(static_cast<std::uint64_t>(rec.iteration)).seed(),
+                        cfg.scoring.tour_size,
+                        cfg.scoring.tour_min_ratio};
     const std::vector<std::size_t> order = rankCandidates(rec, sampled.candidates, ev.evals, ev.gains, in);
     rec.eval_ms = sw.elapsedMs();
     if (const StopReason r = stop_rule.beforeMove(rec); r != StopReason::None) return r;
@@ -244,6 +246,8 @@ struct Explorer::Impl {
     if (!move(plan.interpolated, unknown, rec)) return armFault(rec);
     st.consecutive_arm_faults = 0;
     rec.missed_voxels = visibility.recordVisit(rec.expected_voxels, *map, st.last_view_W);
+    for (const map::VoxelIndex& v : rec.expected_voxels)
+      if (map->state(v) != map::VoxelState::Unknown) ++rec.expected_realized;
     return stop_rule.afterMove(rec);
   }
 
@@ -257,8 +261,10 @@ struct Explorer::Impl {
     if (sampled.candidates.empty()) return p;
     const evaluation::EvaluationContext ctx(*map, evaluator->needs());
     const Evaluated ev = evaluate(sampled, ctx);
-    const RankInputs in{*scorer, visibility, st.inner_outer, map->resolution(),
-                        robot.cameraPose(q_now).translation(), cfg.scoring.travel_cost_per_m};
+    RankInputs in{*scorer, visibility, st.inner_outer, map->resolution(),
+                  robot.cameraPose(q_now).translation(), cfg.scoring.travel_cost_per_m};
+    in.tour_size = cfg.scoring.tour_size;
+    in.tour_min_ratio = cfg.scoring.tour_min_ratio;
     p.order = rankCandidates(p.record, sampled.candidates, ev.evals, ev.gains, in);
     return p;
   }
@@ -277,9 +283,21 @@ struct Explorer::Impl {
                                const planning::CollisionChecker& checker, const VectorX& q_now) {
     rec.clusters = map::clusterUnknown(unknown, map->explorationGrid());
     Rng sample_rng = root.fork(kSamplingStream).fork(static_cast<std::uint64_t>(rec.iteration));
+    // The learnt quota rules size a cluster by what it can still give: each voxel weighs
+    // miss_discount^misses (its prediction history from every direction), so a cluster of voxels
+    // that visited views kept predicting and never revealed gets few candidates.
+    std::vector<double> weights;
+    if (views::quotaUsesLearntSizes(cfg.sampling.quota)) {
+      weights.reserve(rec.clusters.size());
+      for (const map::Cluster& c : rec.clusters) {
+        double w = 0;
+        for (const map::VoxelIndex& v : c.voxels) w += std::pow(cfg.learning.miss_discount, visibility.misses(v));
+        weights.push_back(w);
+      }
+    }
     views::SamplingResult sampled =
         views::sampleViews(*map, rec.clusters, robot, cfg.camera, q_now, cfg.sampling, sample_rng,
-                           [&checker](const VectorX& q) { return checker.isValid(q); });
+                           [&checker](const VectorX& q) { return checker.isValid(q); }, weights);
     rec.sampling = sampled.stats;
     return sampled;
   }
@@ -394,6 +412,7 @@ struct Explorer::Impl {
     LoopState s = st;
     s.summary.total_time_s += total.elapsedS();
     s.revealed = stop_rule.revealed();
+    s.outcomes = stop_rule.outcomes();
     s.misses = visibility.missDirections();
     return s;
   }
@@ -407,9 +426,11 @@ struct Explorer::Impl {
     map = std::move(m);
     visibility.restoreMisses(std::move(s.misses));
     stop_rule.restoreRevealed(std::move(s.revealed));
+    stop_rule.restoreOutcomes(std::move(s.outcomes));
     st = std::move(s);
     st.misses.clear();
     st.revealed.clear();
+    st.outcomes.clear();
   }
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -59,7 +60,48 @@ std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return rec.candidates[a].utility > rec.candidates[b].utility;
   });
+  tourFirst(order, rec.candidates, in.camera_now_W, in.tour_size, in.tour_min_ratio);
   return order;
+}
+
+std::vector<std::size_t> shortestTour(const Vec3& start, const std::vector<Vec3>& points) {
+  if (points.size() > 8)
+    throw InputError("shortestTour: " + std::to_string(points.size()) + " points, at most 8 (exhaustive search)");
+  std::vector<std::size_t> perm(points.size()), best;
+  std::iota(perm.begin(), perm.end(), 0);
+  double best_len = std::numeric_limits<double>::infinity();
+  do {
+    double len = 0;
+    Vec3 at = start;
+    for (std::size_t i : perm) {
+      len += (points[i] - at).norm();
+      at = points[i];
+    }
+    // Strictly shorter only: the first (lexicographically smallest) of equal tours is kept.
+    if (len < best_len - 1e-12) {
+      best_len = len;
+      best = perm;
+    }
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return best;
+}
+
+void tourFirst(std::vector<std::size_t>& order, const std::vector<CandidateRecord>& candidates,
+               const Vec3& camera_now_W, int tour_size, double tour_min_ratio) {
+  if (tour_size <= 1 || order.size() < 2) return;
+  const double best = candidates[order.front()].utility;
+  if (!(best > 0)) return;
+  std::vector<std::size_t> members;  // positions in `order`
+  std::vector<Vec3> points;
+  for (std::size_t k = 0; k < order.size() && members.size() < static_cast<std::size_t>(tour_size); ++k) {
+    if (candidates[order[k]].utility < tour_min_ratio * best) break;  // order is descending
+    members.push_back(k);
+    points.push_back(candidates[order[k]].candidate.T_W_C.translation());
+  }
+  if (members.size() < 2) return;
+  const std::size_t first = members[shortestTour(camera_now_W, points).front()];
+  std::rotate(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(first),
+              order.begin() + static_cast<std::ptrdiff_t>(first) + 1);
 }
 
 StopRule::StopRule(StopConfig config, std::size_t exploration_voxels)
@@ -71,13 +113,26 @@ StopReason StopRule::beforeIteration(std::size_t unknown_voxels, int iterations_
   return StopReason::None;
 }
 
+double StopRule::precision() const {
+  if (cfg_.calibrated_views <= 0 || outcomes_.empty()) return 1.0;
+  const std::size_t k = std::min(outcomes_.size(), static_cast<std::size_t>(cfg_.calibrated_views));
+  std::size_t expected = 0, realised = 0;
+  for (auto it = outcomes_.end() - static_cast<std::ptrdiff_t>(k); it != outcomes_.end(); ++it) {
+    expected += it->first;
+    realised += it->second;
+  }
+  return expected == 0 ? 1.0 : std::min(1.0, double(realised) / double(expected));
+}
+
 StopReason StopRule::beforeMove(const IterationRecord& rec) const {
-  const bool below = rec.best_score < cfg_.score_threshold;
+  const bool below = stopValue(rec) < cfg_.score_threshold;
   return below && !cfg_.visit_final_view ? StopReason::ScoreBelowThreshold : StopReason::None;
 }
 
 StopReason StopRule::afterMove(const IterationRecord& rec) {
-  if (rec.best_score < cfg_.score_threshold) return StopReason::ScoreBelowThreshold;
+  // The decision uses the calibration the view was chosen under, before its own outcome.
+  if (stopValue(rec) < cfg_.score_threshold) return StopReason::ScoreBelowThreshold;
+  outcomes_.emplace_back(rec.expected_voxels.size(), rec.expected_realized);
   revealed_.push_back(rec.realized_voxels.size());
   const auto n = static_cast<std::size_t>(cfg_.stall_iterations);
   if (n > 0 && revealed_.size() >= n) {

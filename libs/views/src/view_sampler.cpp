@@ -17,6 +17,26 @@ int posesPerCluster(int n_poses, std::size_t n_clusters) {
   return static_cast<int>(std::max(1L, q));
 }
 
+std::vector<int> clusterQuotas(int n_poses, const std::vector<double>& sizes, const std::string& rule) {
+  if (rule == "equal") return std::vector<int>(sizes.size(), posesPerCluster(n_poses, sizes.size()));
+  const bool by_sqrt = rule == "sqrt_size" || rule == "learnt_sqrt_size";
+  if (!by_sqrt && rule != "size" && rule != "learnt_size")
+    throw InputError("", "sampling.quota",
+                     "must be equal, size, sqrt_size, learnt_size or learnt_sqrt_size, got '" + rule + "'");
+  std::vector<double> s(sizes.size());
+  double total = 0;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    if (!(sizes[i] >= 0)) throw InputError("clusterQuotas: cluster " + std::to_string(i) + " has a negative size");
+    s[i] = by_sqrt ? std::sqrt(sizes[i]) : sizes[i];
+    total += s[i];
+  }
+  std::vector<int> q(sizes.size(), 1);
+  if (total <= 0) return q;
+  for (std::size_t i = 0; i < sizes.size(); ++i)
+    q[i] = static_cast<int>(std::max(1L, std::lround(static_cast<double>(n_poses) * s[i] / total)));
+  return q;
+}
+
 Isometry3 lookAtPose(const Vec3& position_W, const Vec3& target_W, Rng& rng) {
   const Vec3 z = (target_W - position_W).normalized();
   Vec3 y;
@@ -54,12 +74,17 @@ bool plausible(const sensor::Frustum& fr, const std::vector<Vec3>& cluster_centr
 SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::Cluster>& clusters,
                            const robot::RobotModel& robot, const sensor::CameraIntrinsics& camera,
                            const VectorX& current_joints, const SamplingConfig& cfg, Rng& rng,
-                           const GoalCheck& goal_valid) {
+                           const GoalCheck& goal_valid, const std::vector<double>& cluster_weights) {
   cfg.validate("sampling");
   SamplingResult res;
   const std::size_t nc = clusters.size();
-  const int ppc = posesPerCluster(cfg.n_candidates, nc);
-  res.stats.quota_per_cluster.assign(nc, ppc);
+  if (!cluster_weights.empty() && cluster_weights.size() != nc)
+    throw InputError("sampleViews: " + std::to_string(cluster_weights.size()) + " cluster weights for " +
+                     std::to_string(nc) + " clusters");
+  std::vector<double> sizes(nc);
+  for (std::size_t c = 0; c < nc; ++c)
+    sizes[c] = cluster_weights.empty() ? static_cast<double>(clusters[c].size()) : cluster_weights[c];
+  res.stats.quota_per_cluster = clusterQuotas(cfg.n_candidates, sizes, cfg.quota);
   res.stats.kept_per_cluster.assign(nc, 0);
   if (nc == 0) return res;
 
@@ -97,6 +122,7 @@ SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::
     for (const map::VoxelIndex& v : clusters[c].voxels)
       if (eg.contains(v) && states[eg.linear(v)] == map::VoxelState::Unknown) cluster_centres.push_back(eg.center(v));
     const Rng cluster_rng = base.fork(c);
+    const int ppc = res.stats.quota_per_cluster[c];
     const long budget = static_cast<long>(ppc) * cfg.max_attempts_per_candidate;
     int kept = 0;
     long next = 0;

@@ -204,6 +204,89 @@ TEST(StopRule, RestoredMemoryContinuesTheStallWindow) {
   EXPECT_EQ(rule.afterMove(withScore(1, 5)), StopReason::NoProgress);  // 4 + 5 < 10
 }
 
+// A visited view that expected `expected` voxels of which `realised` became known.
+IterationRecord visitedView(double best, std::size_t expected, std::size_t realised) {
+  IterationRecord rec = withScore(best, realised);
+  rec.expected_voxels.assign(expected, map::VoxelIndex(0, 0, 0));
+  rec.expected_realized = realised;
+  return rec;
+}
+
+TEST(StopRule, CalibratedStopWeighsTheScoreByTheLastViewsPrecision) {
+  StopConfig c;
+  c.score_threshold = 0.001;
+  c.stall_iterations = 0;
+  c.calibrated_views = 2;
+  StopRule rule(c, 1000);
+  EXPECT_DOUBLE_EQ(rule.precision(), 1.0);  // no view yet: the score as predicted
+  EXPECT_EQ(rule.beforeMove(withScore(0.002)), StopReason::None);
+  EXPECT_EQ(rule.afterMove(visitedView(0.5, 100, 60)), StopReason::None);
+  EXPECT_DOUBLE_EQ(rule.precision(), 0.6);
+  EXPECT_EQ(rule.afterMove(visitedView(0.1, 100, 2)), StopReason::None);  // decided on 0.6 x 0.1
+  EXPECT_DOUBLE_EQ(rule.precision(), 62.0 / 200.0);
+  EXPECT_EQ(rule.afterMove(visitedView(0.05, 100, 0)), StopReason::None);  // 0.05 x 0.31 > 0.001
+  // The window is the last 2 views: 2 + 0 of 200 expected came true.
+  EXPECT_DOUBLE_EQ(rule.precision(), 0.01);
+  // 0.05 predicts 5x the threshold, but this run realises 1 % of its predictions: 0.0005.
+  EXPECT_EQ(rule.beforeMove(withScore(0.05)), StopReason::ScoreBelowThreshold);
+  EXPECT_NEAR(rule.stopValue(withScore(0.05)), 0.0005, 1e-15);
+  EXPECT_EQ(rule.beforeMove(withScore(0.2)), StopReason::None);  // 0.002
+  // More revealed than expected never inflates the score.
+  StopRule over(c, 1000);
+  over.restoreOutcomes({{10, 30}});
+  EXPECT_DOUBLE_EQ(over.precision(), 1.0);
+  EXPECT_EQ(over.outcomes().size(), 1u);
+  // calibrated_views 0 (the paper): the score alone, whatever the history.
+  c.calibrated_views = 0;
+  StopRule paper(c, 1000);
+  paper.restoreOutcomes({{100, 0}});
+  EXPECT_DOUBLE_EQ(paper.precision(), 1.0);
+  EXPECT_EQ(paper.beforeMove(withScore(0.002)), StopReason::None);
+}
+
+TEST(Tour, ShortestOpenTourFromTheStart) {
+  // On a line: start at 0, points at 3, 1, 2 -> visit 1, 2, 3 (indices 1, 2, 0).
+  const std::vector<Vec3> line = {Vec3(3, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)};
+  EXPECT_EQ(shortestTour(Vec3::Zero(), line), (std::vector<std::size_t>{1, 2, 0}));
+  // Start in the middle of -1 and +3: going to -1 first (1 + 4 = 5) beats +3 first (3 + 4 = 7).
+  const std::vector<Vec3> two = {Vec3(3, 0, 0), Vec3(-1, 0, 0)};
+  EXPECT_EQ(shortestTour(Vec3::Zero(), two), (std::vector<std::size_t>{1, 0}));
+  // Not the nearest first: nearest neighbour from 0 goes to 1 (0.9 away on the left), then
+  // across; the shortest tour takes the right cluster first when the left one is on the way on.
+  const std::vector<Vec3> zig = {Vec3(-0.9, 0, 0), Vec3(1, 0, 0), Vec3(-3, 0, 0)};
+  // 0 -> -0.9 -> -3 -> 1: 0.9 + 2.1 + 4 = 7; 0 -> 1 -> -0.9 -> -3: 1 + 1.9 + 2.1 = 5.
+  EXPECT_EQ(shortestTour(Vec3::Zero(), zig), (std::vector<std::size_t>{1, 0, 2}));
+  EXPECT_TRUE(shortestTour(Vec3::Zero(), {}).empty());
+  EXPECT_THROW(shortestTour(Vec3::Zero(), std::vector<Vec3>(9, Vec3::Zero())), InputError);
+}
+
+TEST_F(RankFixture, TourPlansFirstTheFirstViewOfAShortTourOverTheBest) {
+  // Scores 10 at x = -2, 9 at x = 1, 8 at x = 3, 2 at x = 0.5; the camera at 2.5. Greedy goes to
+  // -2 first, then back across the scene to 1 and 3 (4.5 + 3 + 2 = 9.5 m).
+  const std::vector<views::Candidate> cands = {candidateAt(-2), candidateAt(1), candidateAt(3), candidateAt(0.5)};
+  const std::vector<evaluation::ViewEvaluation> evals = {evalWith(10), evalWith(9), evalWith(8), evalWith(2)};
+  IterationRecord rec;
+  RankInputs in{scorer, weights, {}, 0.1, Vec3(2.5, 0, 0), 0.0};
+  EXPECT_EQ(rankCandidates(rec, cands, evals, in), (std::vector<std::size_t>{0, 1, 2, 3}));  // tour off
+  in.tour_size = 3;
+  // From 2.5: 3 -> 1 -> -2 = 0.5 + 2 + 3 = 5.5 is the shortest; the rest keep their order.
+  EXPECT_EQ(rankCandidates(rec, cands, evals, in), (std::vector<std::size_t>{2, 0, 1, 3}));
+  EXPECT_EQ(rec.best_score, 10.0);  // the stop value is untouched
+  // Candidate 3 (score 2 < 0.5 x 10) never joins the tour, although it is the nearest to 0.5.
+  in.camera_now_W = Vec3(0.5, 0, 0);
+  in.tour_size = 4;
+  const std::vector<std::size_t> o = rankCandidates(rec, cands, evals, in);
+  EXPECT_NE(o.front(), 3u);
+  // From 0.5: 1 -> 3 -> -2 = 0.5 + 2 + 5 = 7.5; -2 -> 1 -> 3 = 2.5 + 3 + 2 = 7.5 (tie: the
+  // first in permutation order of the members, -2); 1 -> -2 -> 3 = 0.5 + 3 + 5.
+  EXPECT_EQ(o, (std::vector<std::size_t>{0, 1, 2, 3}));
+  // A higher ratio leaves only the best: unchanged.
+  in.camera_now_W = Vec3(2.5, 0, 0);
+  in.tour_size = 3;
+  in.tour_min_ratio = 0.95;
+  EXPECT_EQ(rankCandidates(rec, cands, evals, in), (std::vector<std::size_t>{0, 1, 2, 3}));
+}
+
 TEST(StopRule, UnknownSetAndBudgetBeforeAnIteration) {
   StopConfig c;
   c.max_iterations = 3;

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "nbv/core/data_path.hpp"
+#include "nbv/core/error.hpp"
 #include "nbv/map/clusters.hpp"
 #include "nbv/views/view_sampler.hpp"
 
@@ -104,6 +105,22 @@ TEST(Eq1, PosesPerCluster) {
   }
 }
 
+TEST(Eq1, ClusterQuotasBySize) {
+  const std::vector<double> sizes = {4000, 900, 100, 4};
+  // equal is Eq. 1 whatever the sizes.
+  EXPECT_EQ(clusterQuotas(150, sizes, "equal"), (std::vector<int>(4, 38)));
+  // size: 150 x s / 5004 = 119.9, 27.0, 3.0, 0.12 -> at least 1.
+  EXPECT_EQ(clusterQuotas(150, sizes, "size"), (std::vector<int>{120, 27, 3, 1}));
+  // sqrt_size: sqrt = 63.2, 30, 10, 2 (sum 105.2) -> 90.1, 42.8, 14.3, 2.85.
+  EXPECT_EQ(clusterQuotas(150, sizes, "sqrt_size"), (std::vector<int>{90, 43, 14, 3}));
+  // The learnt rules are the same arithmetic on the weights the caller gives.
+  EXPECT_EQ(clusterQuotas(150, sizes, "learnt_size"), clusterQuotas(150, sizes, "size"));
+  EXPECT_EQ(clusterQuotas(150, {0, 0}, "learnt_size"), (std::vector<int>{1, 1}));
+  EXPECT_THROW(clusterQuotas(150, {-1, 2}, "size"), InputError);
+  EXPECT_TRUE(clusterQuotas(150, {}, "size").empty());
+  EXPECT_THROW(clusterQuotas(150, sizes, "cubic"), InputError);
+}
+
 TEST(LookAt, PaperOrientation) {
   Rng rng(1);
   for (int i = 0; i < 100; ++i) {
@@ -132,6 +149,33 @@ TEST(Sampling, OneClusterKeepsQuotaOfValidCandidates) {
   std::printf("[ sampling ] attempts %zu: unreachable %zu implausible %zu out_of_hemisphere %zu too_close %zu too_low %zu\n",
               r.stats.attempts, r.stats.unreachable, r.stats.implausible, r.stats.out_of_hemisphere,
               r.stats.too_close, r.stats.too_low);
+}
+
+TEST(Sampling, QuotaRuleSharesTheCandidatesByClusterSizeOrTheCallersWeights) {
+  World& w = world();
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  auto clusters = fakeClusters({Vec3(1.0, -0.4, 0.5), Vec3(1.2, 0.4, 0.8)}, w.map->explorationGrid());
+  // Cluster 0 three voxels, cluster 1 one (sizes count voxels, not only unknown ones).
+  clusters[0].voxels.push_back(clusters[0].voxels[0]);
+  clusters[0].voxels.push_back(clusters[0].voxels[0]);
+  SamplingConfig cfg;
+  cfg.n_candidates = 8;
+  Rng rng(5);
+  EXPECT_EQ(sampleViews(*w.map, clusters, w.robot, cam, w.q0, cfg, rng).stats.quota_per_cluster,
+            (std::vector<int>{4, 4}));
+  cfg.quota = "size";
+  EXPECT_EQ(sampleViews(*w.map, clusters, w.robot, cam, w.q0, cfg, rng).stats.quota_per_cluster,
+            (std::vector<int>{6, 2}));
+  // learnt: the caller's weights are the sizes (cluster 0 learnt to be nearly empty).
+  cfg.quota = "learnt_size";
+  const SamplingResult r = sampleViews(*w.map, clusters, w.robot, cam, w.q0, cfg, rng, {}, {0.5, 3.5});
+  EXPECT_EQ(r.stats.quota_per_cluster, (std::vector<int>{1, 7}));
+  int to0 = 0;
+  for (const Candidate& c : r.candidates) to0 += c.cluster == 0 ? 1 : 0;
+  EXPECT_LE(to0, 1);
+  EXPECT_THROW(sampleViews(*w.map, clusters, w.robot, cam, w.q0, cfg, rng, {}, {1.0}), InputError);
+  cfg.quota = "cubic";
+  EXPECT_THROW(sampleViews(*w.map, clusters, w.robot, cam, w.q0, cfg, rng), InputError);
 }
 
 TEST(Sampling, SameSeedSameCandidatesForAnyThreadCount) {

@@ -36,6 +36,16 @@ struct StopConfig {
   /// the default): a view predicted to reveal less than the threshold is not worth the motion, so
   /// the loop stops without moving there.
   bool visit_final_view = false;
+  /// Beyond the paper: the calibrated stop. 0 (the paper): the threshold is compared with the best
+  /// Eq. 2 score, the gain the view *predicts*. k > 0: with the gain it is expected to *realise*:
+  /// best score x p, p = min(1, sum of expected voxels that became known / sum of expected voxels)
+  /// over the last k visited views (the run's measured precision; p = 1 before any view). The
+  /// threshold keeps Eq. 2's meaning (a fraction of the unknown volume); only the prediction is
+  /// corrected by how well this run's predictions came true. The tail views of a run predict
+  /// voxels no reachable view can see (inside hollow obstacles, behind surfaces) and realise a few
+  /// percent of them, so an uncalibrated score stays over the threshold for views that reveal
+  /// almost nothing.
+  int calibrated_views = 0;
 
   /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
   void validate(const std::string& where) const;
@@ -56,6 +66,10 @@ void declare(V& v, StopConfig& c) {
   v("stall_fraction", c.stall_fraction, "fraction of the exploration volume, see stall_iterations",
     Check::range(0, 1));
   v("visit_final_view", c.visit_final_view, "still visit the best view under the threshold (paper 3.6)");
+  v("calibrated_views", c.calibrated_views,
+    "compare the threshold with best score x the measured precision of the last this many views; 0 = the score "
+    "(paper)",
+    Check::atLeast(0));
 }
 /// Errors in a file name the key path ("stop.max_iterations").
 constexpr config::ErrorStyle errorStyle(const StopConfig*) { return config::ErrorStyle::KeyPath; }

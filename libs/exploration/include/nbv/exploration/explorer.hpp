@@ -37,6 +37,7 @@ struct LoopState {
   map::InnerOuterVolume inner_outer;  ///< Eq. 2's denominator, fixed after the first frame
   Vec3 last_view_W = Vec3::Zero();    ///< camera position of the last visited view (or the start)
   std::vector<std::size_t> revealed;  ///< StopRule's memory
+  std::vector<std::pair<std::size_t, std::size_t>> outcomes;  ///< StopRule's calibration memory
   std::vector<VectorX> last_path;     ///< the last executed joint path (retreatPath)
   scoring::VisibilityWeights::MissMap misses;  ///< the learnt visibility (VisibilityWeights)
   int consecutive_arm_faults = 0;

@@ -62,6 +62,8 @@ struct IterationRecord {
   std::vector<map::VoxelIndex> expected_voxels;  ///< of the chosen view
   /// Expected voxels of the visited view still unknown after the move (VisibilityWeights misses).
   std::size_t missed_voxels = 0;
+  /// Expected voxels of the visited view known after the move (the calibrated stop's precision).
+  std::size_t expected_realized = 0;
   std::vector<map::VoxelIndex> realized_voxels;  ///< unknown before the move, known after
   std::vector<VectorX> joint_path;           ///< executed, interpolated
   std::vector<Vec3> camera_path;             ///< camera optical centre along joint_path

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "nbv/core/types.hpp"
@@ -38,12 +39,28 @@ struct RankInputs {
   scoring::Ranking ranking = scoring::Ranking::Score;  ///< scoring::rankingOf(ScoringConfig)
   /// Ranking::Random only: seed of this ranking's draws (the loop forks it per iteration).
   std::uint64_t random_seed = 0;
+  /// ScoringConfig::tour_size and tour_min_ratio: 1 = the single best first (the paper).
+  int tour_size = 1;
+  double tour_min_ratio = 0.5;
 };
+
+/// The order of a shortest open tour from `start` through every point (straight lines), as
+/// indices into `points`; ties keep the lexicographically smallest order. Exhaustive over the
+/// permutations, so for a handful of points (InputError beyond 8).
+std::vector<std::size_t> shortestTour(const Vec3& start, const std::vector<Vec3>& points);
+
+/// The tour lever (ScoringConfig::tour_size > 1): among the first `tour_size` candidates of
+/// `order` (descending utility) whose utility is at least tour_min_ratio x the best's, the one a
+/// shortest tour from `camera_now_W` through all of them visits first is moved to the front of
+/// `order` (the rest keep their order, for the planner's fallback). With one such candidate, or
+/// tour_size 1, `order` is unchanged. Positions are the candidates' camera centres.
+void tourFirst(std::vector<std::size_t>& order, const std::vector<CandidateRecord>& candidates,
+               const Vec3& camera_now_W, int tour_size, double tour_min_ratio);
 
 /// Rank (paper 3.6, Eq. 2 with the learnt visibility weights and the optional travel cost): fills
 /// rec.candidates (one per candidate, in sampling order) with score, metric, utility and travel,
 /// and rec.best_score; returns candidate indices in descending utility (stable: ties keep sampling
-/// order). The utility is score x travel discount (Ranking::Score), metric x travel discount
+/// order; then tourFirst with in.tour_size). The utility is score x travel discount (Ranking::Score), metric x travel discount
 /// (Ranking::Metric; InputError when an evaluation has no metric), or one uniform draw in [0, 1)
 /// per candidate in sampling order from Rng(random_seed) (Ranking::Random, travel ignored).
 /// `evals[i]` must belong to `candidates[i]`; InputError otherwise.
@@ -65,22 +82,35 @@ class StopRule {
   StopRule(StopConfig config, std::size_t exploration_voxels);
 
   /// After ranking, before any motion: only the threshold can stop here, and only when the final
-  /// view is not visited (StopConfig::visit_final_view false).
+  /// view is not visited (StopConfig::visit_final_view false). The threshold is compared with
+  /// stopValue(rec).
   StopReason beforeMove(const IterationRecord& rec) const;
-  /// After the move: the threshold (the final view was visited), then the stall rule on
-  /// rec.realized_voxels, which this call records.
+  /// After the move: the threshold on stopValue(rec) (the final view was visited), then the stall
+  /// rule on rec.realized_voxels, which this call records with the view's precision
+  /// (rec.expected_realized of rec.expected_voxels.size()).
   StopReason afterMove(const IterationRecord& rec);
+  /// What the threshold is compared with: rec.best_score x precision() (StopConfig::calibrated_views).
+  double stopValue(const IterationRecord& rec) const { return rec.best_score * precision(); }
+  /// The calibration factor: min(1, realised / expected) summed over the last calibrated_views
+  /// visited views recorded so far; 1 with calibrated_views 0, before any view, or when the views
+  /// expected nothing.
+  double precision() const;
   /// Before an iteration starts: the unknown set and the iteration budget.
   StopReason beforeIteration(std::size_t unknown_voxels, int iterations_done) const;
 
   /// Voxels revealed by each visited view so far (the stall rule's memory).
   const std::vector<std::size_t>& revealed() const { return revealed_; }
   void restoreRevealed(std::vector<std::size_t> revealed) { revealed_ = std::move(revealed); }
+  /// (expected, expected and realised) voxel counts of each visited view (the calibration's memory).
+  using Outcome = std::pair<std::size_t, std::size_t>;
+  const std::vector<Outcome>& outcomes() const { return outcomes_; }
+  void restoreOutcomes(std::vector<Outcome> outcomes) { outcomes_ = std::move(outcomes); }
 
  private:
   StopConfig cfg_;
   std::size_t exploration_voxels_;
   std::vector<std::size_t> revealed_;
+  std::vector<Outcome> outcomes_;
 };
 
 /// Sense while moving (paper 4.1): a frame whenever the camera has moved at least

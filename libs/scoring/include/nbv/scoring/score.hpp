@@ -26,6 +26,13 @@ struct ScoringConfig {
   /// gain x exp(-lambda x distance), with Table 1's distance). 0 ranks by score alone, as the
   /// paper does. The stop rule always uses the score, never the discounted utility.
   double travel_cost_per_m = 0.0;
+  /// Beyond the paper: the tour lever. 1 (the paper): the best candidate is planned to first.
+  /// n > 1: of the best n candidates whose utility is at least tour_min_ratio x the best's, the one
+  /// a shortest open tour from the camera through all of them visits first (straight camera
+  /// distances; exploration::tourFirst), so that the views worth taking are visited in an order
+  /// that does not cross the scene back and forth. Re-decided every iteration (a rolling tour).
+  int tour_size = 1;
+  double tour_min_ratio = 0.5;
 
   /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
   void validate(const std::string& where) const;
@@ -43,6 +50,11 @@ void declare(V& v, ScoringConfig& c) {
   v("travel_cost_per_m", c.travel_cost_per_m,
     "rank by score x exp(-this x distance to the candidate); 0 = by score alone (paper)",
     Check::atLeast(0).finite());
+  v("tour_size", c.tour_size,
+    "plan first to the first view of a shortest tour through the best this many candidates; 1 = the best (paper)",
+    Check::range(1, 8));
+  v("tour_min_ratio", c.tour_min_ratio, "a candidate joins the tour when its utility is at least this x the best's",
+    Check::range(0, 1));
 }
 /// Errors in a file name the key path ("scoring.w").
 constexpr config::ErrorStyle errorStyle(const ScoringConfig*) { return config::ErrorStyle::KeyPath; }

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "nbv/core/rng.hpp"
@@ -21,6 +22,13 @@ namespace nbv::views {
 /// point T_W_B * shoulder_offset_B between min_reach_m and max_reach_m.
 struct SamplingConfig {
   int n_candidates = 150;                ///< N of Eq. 1 (paper's value)
+  /// How N is shared among the clusters (clusterQuotas). "equal": Eq. 1, N / N_clusters each
+  /// (the paper). Beyond the paper: "size", in proportion to the cluster's size; "sqrt_size", in
+  /// proportion to its square root (a 4-voxel cluster gets fewer than a 4,000-voxel one, but not
+  /// 1/1000 of them). The size is the voxel count, or what the caller passes as the clusters'
+  /// weights (the loop: each voxel weighted by its prediction history, learnt_size /
+  /// learnt_sqrt_size). Every cluster keeps at least one.
+  std::string quota = "equal";
   int max_attempts_per_candidate = 40;   ///< a cluster with quota q gets q * this attempts
   bool front_hemisphere = true;          ///< paper 3.3: keep the arm from occluding the volume
   /// Direction of the front hemisphere; none = horizontal direction from the shoulder to the
@@ -42,6 +50,8 @@ template <class V>
 void declare(V& v, SamplingConfig& c) {
   using config::Check;
   v("n_candidates", c.n_candidates, "N of Eq. 1: candidate views per iteration", Check::atLeast(1));
+  v("quota", c.quota, "how N is shared among clusters: equal (Eq. 1), or by size, sqrt_size, learnt_size, learnt_sqrt_size",
+    Check::oneOf({"equal", "size", "sqrt_size", "learnt_size", "learnt_sqrt_size"}));
   v("max_attempts_per_candidate", c.max_attempts_per_candidate, "a cluster with quota q gets q x this attempts",
     Check::atLeast(1));
   v("front_hemisphere", c.front_hemisphere, "keep views in front of the arm (paper 3.3)");
@@ -76,7 +86,7 @@ struct SamplingStats {
               too_low = 0;
   /// Reachable poses none of whose IK solutions passed the goal check (GoalCheck).
   std::size_t goal_in_collision = 0;
-  std::vector<int> quota_per_cluster;  ///< Eq. 1: max(1, round(N / N_clusters)) each
+  std::vector<int> quota_per_cluster;  ///< clusterQuotas (Eq. 1: max(1, round(N / N_clusters)) each)
   std::vector<int> kept_per_cluster;
 };
 
@@ -88,6 +98,14 @@ struct SamplingResult {
 /// Eq. 1: poses per cluster, round(n_poses / n_clusters), at least 1 (0 when there are no clusters).
 int posesPerCluster(int n_poses, std::size_t n_clusters);
 
+/// Each cluster's quota of candidates (SamplingConfig::quota): "equal" gives posesPerCluster() to
+/// every cluster (Eq. 1); "size" / "learnt_size" give max(1, round(N x s_c / sum s)) with s_c the
+/// cluster's size, "sqrt_size" / "learnt_sqrt_size" the same with sqrt(s_c), so the total stays
+/// near N (1 each when every size is 0). InputError for another rule or a negative size.
+std::vector<int> clusterQuotas(int n_poses, const std::vector<double>& cluster_sizes, const std::string& rule);
+/// Whether the rule wants the caller's learnt cluster weights (learnt_*), not the voxel counts.
+inline bool quotaUsesLearntSizes(const std::string& rule) { return rule.rfind("learnt_", 0) == 0; }
+
 /// Paper 3.3 orientation: z from `position_W` towards `target_W`, y = z x r for the random unit
 /// vector r, x = y x z. Draws r from rng until z x r is not degenerate.
 Isometry3 lookAtPose(const Vec3& position_W, const Vec3& target_W, Rng& rng);
@@ -96,15 +114,17 @@ Isometry3 lookAtPose(const Vec3& position_W, const Vec3& target_W, Rng& rng);
 /// candidate can be planned to). Called concurrently: it must be thread-safe.
 using GoalCheck = std::function<bool(const VectorX& q)>;
 
-/// Samples up to posesPerCluster() candidates for each cluster (Eq. 1), drawing until each
+/// Samples up to clusterQuotas() candidates for each cluster (Eq. 1), drawing until each
 /// cluster's quota is met or its attempt budget is spent. A pose counts only when some IK
 /// solution passes `goal_valid` (empty: every solution passes); the candidate's joints are the
 /// valid solution nearest to `current_joints` (RobotModel::inverseKinematicsAll). Attempt k of
 /// cluster c uses rng-derived stream (c, k), and attempts are judged in order, so the same rng
 /// state gives the same candidates for any thread count. Advances `rng` by one draw.
+/// `cluster_weights` (one per cluster, or empty for the voxel counts) are the sizes of the
+/// learnt_* quota rules; InputError when non-empty with another length.
 SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::Cluster>& clusters,
                            const robot::RobotModel& robot, const sensor::CameraIntrinsics& camera,
                            const VectorX& current_joints, const SamplingConfig& cfg, Rng& rng,
-                           const GoalCheck& goal_valid = {});
+                           const GoalCheck& goal_valid = {}, const std::vector<double>& cluster_weights = {});
 
 }  // namespace nbv::views
