@@ -51,6 +51,8 @@ json toJson(const exploration::LoopState& s) {
                       {"outer_m3", s.inner_outer.outer_m3}};
   j["last_view_W"] = vec(s.last_view_W);
   j["revealed"] = s.revealed;
+  j["outcomes"] = json::array();  // the calibrated stop's memory: [expected, expected and realised]
+  for (const auto& [expected, realised] : s.outcomes) j["outcomes"].push_back({expected, realised});
   j["last_path"] = json::array();
   for (const VectorX& q : s.last_path) j["last_path"].push_back(vec(q));
   // Sorted by voxel so that the same state always gives the same file.
@@ -88,6 +90,12 @@ exploration::LoopState loopStateFromJson(const json& j, const std::string& file)
   if (view.size() != 3) throw InputError(file, "last_view_W", "expected [x, y, z]");
   s.last_view_W = Vec3(view[0], view[1], view[2]);
   s.revealed = field<std::vector<std::size_t>>(j, "revealed", file);
+  // Absent in checkpoints written before the calibrated stop (stop.calibrated_views) existed.
+  if (j.contains("outcomes"))
+    for (const auto& o : field<std::vector<std::vector<std::size_t>>>(j, "outcomes", file)) {
+      if (o.size() != 2) throw InputError(file, "outcomes", "expected [expected, realised]");
+      s.outcomes.emplace_back(o[0], o[1]);
+    }
   for (const auto& q : field<std::vector<std::vector<double>>>(j, "last_path", file)) s.last_path.push_back(toVector(q));
   for (const json& m : field<json>(j, "misses", file)) {
     auto& dirs = s.misses[field<std::uint32_t>(m, "voxel", file)];

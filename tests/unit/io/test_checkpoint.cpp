@@ -26,6 +26,7 @@ exploration::LoopState sampleState() {
   s.inner_outer = {10, 20, 0.5, 1.25};
   s.last_view_W = Vec3(0.1, -0.2, 1.0 / 7.0);
   s.revealed = {5, 0, 77};
+  s.outcomes = {{100, 60}, {40, 1}};
   VectorX q(6);
   q << 0.1, -2.0, 1.05, -1.6, -1.5708, 1.0 / 3.0;
   s.last_path = {q, q * 0.5};
@@ -54,6 +55,7 @@ TEST(Checkpoint, LoopStateRoundTripsExactly) {
   EXPECT_EQ(b.inner_outer.outer_m3, 1.25);
   EXPECT_EQ(b.last_view_W, a.last_view_W);
   EXPECT_EQ(b.revealed, a.revealed);
+  EXPECT_EQ(b.outcomes, a.outcomes);
   ASSERT_EQ(b.last_path.size(), 2u);
   EXPECT_EQ(b.last_path[0], a.last_path[0]);
   EXPECT_EQ(b.last_path[1], a.last_path[1]);
@@ -79,6 +81,13 @@ TEST(Checkpoint, MissingOrMalformedFieldsAreNamed) {
   j = toJson(sampleState());
   j["revealed"] = "many";
   EXPECT_THROW(loopStateFromJson(j, "x"), InputError);
+  j = toJson(sampleState());
+  j["outcomes"] = {{1, 2, 3}};
+  EXPECT_THROW(loopStateFromJson(j, "x"), InputError);
+  // A checkpoint from before the calibrated stop has no outcomes: an empty memory.
+  j = toJson(sampleState());
+  j.erase("outcomes");
+  EXPECT_TRUE(loopStateFromJson(j, "x").outcomes.empty());
 }
 
 TEST(Checkpoint, SavedMapAndStateReadBackAndOldMapsGo) {
