@@ -34,7 +34,7 @@ camera:
 
 # nbv::views::SamplingConfig (libs/views/include/nbv/views/view_sampler.hpp), paper sec. 3.3.
 sampling:
-  n_candidates: 150         # N of Eq. 1 (the paper's value)
+  n_candidates: 600         # N of Eq. 1 (the paper: 150; 600 measured, docs/EXPLORATION.md)
   quota: equal              # Eq. 1's N / N_clusters each; beyond the paper: size, sqrt_size, learnt_size, learnt_sqrt_size
   max_attempts_per_candidate: 40
   front_hemisphere: true
@@ -93,7 +93,7 @@ stop:
   stall_iterations: 3       # beyond the paper: stop when the last 3 iterations together
   stall_fraction: 0.001     #   revealed less than 0.1% of the volume (0 disables)
   visit_final_view: false   # paper 3.6 visits the below-threshold view before stopping (true)
-  calibrated_views: 0       # beyond the paper: threshold on best score x precision of the last this many views; 0 = score
+  calibrated_views: 2       # beyond the paper: threshold on best score x precision of the last this many views; 0 = score
 
 # nbv::exploration::SensingConfig: frames taken while the arm moves (paper sec. 4.1).
 sensing:

@@ -13,10 +13,17 @@
 # Paper 3.6: the below-threshold pose "is still visited since it was evaluated but will be the last".
 stop:
   visit_final_view: true
+  calibrated_views: 0       # the threshold on the predicted score itself (Eq. 2)
 
-# Eq. 2 only: no travel cost in the ranking.
+# Eq. 2 only: no travel cost in the ranking, the single best view first (no tour).
 scoring:
   travel_cost_per_m: 0
+  tour_size: 1
+
+# Table 1's 150 candidates per iteration (Eq. 1's N), shared equally among the clusters (Eq. 1).
+sampling:
+  n_candidates: 150
+  quota: equal
 
 # One ray per point into the OctoMap, as insertPointCloud does by default (the default casts one
 # ray per distinct endpoint voxel: map.discretize).

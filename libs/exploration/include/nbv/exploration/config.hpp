@@ -45,7 +45,8 @@ struct StopConfig {
   /// voxels no reachable view can see (inside hollow obstacles, behind surfaces) and realise a few
   /// percent of them, so an uncalibrated score stays over the threshold for views that reveal
   /// almost nothing.
-  int calibrated_views = 0;
+  /// Default 2 (measured, docs/EXPLORATION.md); 0 in configs/paper.yaml.
+  int calibrated_views = 2;
 
   /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
   void validate(const std::string& where) const;

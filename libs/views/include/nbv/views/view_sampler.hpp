@@ -21,7 +21,9 @@ namespace nbv::views {
 /// `sampling:` section. Positions are drawn uniformly in a spherical shell about the shoulder
 /// point T_W_B * shoulder_offset_B between min_reach_m and max_reach_m.
 struct SamplingConfig {
-  int n_candidates = 150;                ///< N of Eq. 1 (paper's value)
+  /// N of Eq. 1. The paper uses 150 (configs/paper.yaml); the default 600 was measured (issue 22,
+  /// docs/EXPLORATION.md): every run >= 99.3 % observable known instead of 98.9 %, fewer views.
+  int n_candidates = 600;
   /// How N is shared among the clusters (clusterQuotas). "equal": Eq. 1, N / N_clusters each
   /// (the paper). Beyond the paper: "size", in proportion to the cluster's size; "sqrt_size", in
   /// proportion to its square root (a 4-voxel cluster gets fewer than a 4,000-voxel one, but not
