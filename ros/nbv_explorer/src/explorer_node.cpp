@@ -269,7 +269,7 @@ void ExplorerNode::execute(const nbv_explorer::ExploreGoalConstPtr& goal) {
     explorer_ = makeExplorer(cfg);
     explorer_config_ = cfg;
     const std::string dir = newRunDir();
-    io::RunMetadata meta{"ros", "", cfg.seed, io::toJson(cfg), io::toYaml(cfg)};
+    io::RunMetadata meta{"ros", "", cfg.seed, io::toJson(cfg), io::toYaml(cfg), /*world_digest=*/""};
     writer = std::make_unique<io::RunWriter>(dir, meta, io::RunJudges{});
     ROS_INFO("nbv_explorer: goal %d: exploring (up to %d iterations), run directory %s", goals_,
              cfg.stop.max_iterations, dir.c_str());

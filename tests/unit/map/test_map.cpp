@@ -130,7 +130,9 @@ TEST_P(BothBackends, FarPointsCarveUpToTheFilterVolume) {
   const VoxelGrid& g = map->filterGrid();
   for (std::size_t i = 0; i < g.count(); ++i) {
     const VoxelIndex v = g.fromLinear(i);
-    if (map->state(v) == VoxelState::Occupied) EXPECT_LT(g.center(v).x(), 0.35) << v.transpose();
+    if (map->state(v) == VoxelState::Occupied) {
+      EXPECT_LT(g.center(v).x(), 0.35) << v.transpose();
+    }
   }
   // The outermost layer of the grid: its centres lie inside the volume, and the rays reach it.
   EXPECT_EQ(map->stateAt(Vec3(0.49, 0.3, 0.0)), VoxelState::Free);

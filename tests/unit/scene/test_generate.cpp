@@ -144,11 +144,14 @@ TEST(GenerateScene, OpenLayoutPutsTheBackgroundBeyondTheFilterVolumeOrNowhere) {
     for (const TriangleMesh& m : n.meshes) {
       const Aabb b = boundsOf(m);
       if (m.name.rfind("object_", 0) == 0) objects_near += m.vertices_W.size();
-      if (m.name.rfind("wall_", 0) == 0 || m.name == "floor")
+      if (m.name.rfind("wall_", 0) == 0 || m.name == "floor") {
         EXPECT_TRUE((b.max.array() >= filter.min.array()).all() && (b.min.array() <= filter.max.array()).all() &&
                     b.min.x() < filter.max.x() && b.max.x() > filter.min.x())
             << m.name;
-      if (m.name == "wall_back") EXPECT_LT(b.min.x(), filter.max.x());
+      }
+      if (m.name == "wall_back") {
+        EXPECT_LT(b.min.x(), filter.max.x());
+      }
     }
     EXPECT_EQ(objects_far, objects_near) << "seed " << seed << ": the near twin has other objects";
   }
