@@ -55,28 +55,5 @@ for sc in "${scenes[@]}"; do
   done
 done
 
-python3 - "$OUT/runs" <<'PY'
-import json, pathlib, statistics, sys
-root = pathlib.Path(sys.argv[1])
-print(f"{'scene':<16} {'seed':>4} {'views':>5} {'obs. known':>10} {'stop reason':<22} {'pose dist m':>11} {'med. precision':>14}")
-means = {}
-for scene in sorted(p for p in root.iterdir() if p.is_dir()):
-    for run in sorted(scene.glob("seed_*")):
-        f = run / "summary.json"
-        if not f.exists():
-            continue
-        s = json.loads(f.read_text())
-        prec = [r["precision"] for r in s.get("per_iteration", []) if r.get("visited") and r.get("precision") is not None]
-        med = statistics.median(prec) if prec else float("nan")
-        ok = s.get("observable_known_fraction")
-        print(f"{scene.name:<16} {s['seed']:>4} {s['views']:>5} {100 * (ok or 0):>9.1f}% {s['stop_reason']:<22} "
-              f"{s.get('pose_distance_m', 0):>11.2f} {100 * med:>13.1f}%")
-        means.setdefault(scene.name, []).append(s["views"])
-print()
-for name, v in means.items():
-    line = f"{name:<16} mean views {statistics.mean(v):.2f}"
-    near = means.get(name + "_near")
-    if near:
-        line += f"  ({statistics.mean(v) / statistics.mean(near):.2f}x the near-walls twin's {statistics.mean(near):.2f})"
-    print(line)
-PY
+# The same table and targets as docs/RESULTS.md's open-scenes section (one definition).
+python3 -c 'import sys; sys.path.insert(0, "scripts"); import summarize_results as s; print("\n".join(s.open_scenes_section(sys.argv[1])))' "$OUT/runs"

@@ -17,6 +17,7 @@ import csv
 import glob
 import json
 import os
+import pathlib
 import statistics as st
 import sys
 import time
@@ -389,6 +390,67 @@ def strategy_section(runs_dir):
 
 # ----------------------------------------------------------------------------------- document
 
+def open_scene_runs(root):
+    """{scene: [summary.json of each seed]} of scripts/open_scenes.sh's run root."""
+    out = {}
+    root = pathlib.Path(root)
+    if not root.is_dir():
+        return out
+    for scene in sorted(p for p in root.iterdir() if p.is_dir()):
+        for run in sorted(scene.glob("seed_*")):
+            f = run / "summary.json"
+            if f.exists():
+                out.setdefault(scene.name, []).append(json.loads(f.read_text()))
+    return out
+
+
+def open_scenes_section(root):
+    """Issue 21's open scenes (scripts/open_scenes.sh): objects whose background lies beyond the
+    point-cloud filter volume or nowhere, each beside its near-walls twin (the same objects with the
+    background inside the filter volume), default mode. Markdown lines."""
+    runs = open_scene_runs(root)
+    if not runs:
+        return [f"No open-scene runs under `{root}` yet (`bash scripts/open_scenes.sh`)."]
+    rows, verdicts = [], []
+    all_prec, far_ok, far_total = [], 0, 0
+    for name, rs in runs.items():
+        prec = [r["precision"] for s in rs for r in s.get("per_iteration", [])
+                if r.get("visited") and r.get("precision") is not None]
+        known = [s.get("observable_known_fraction") for s in rs]
+        stops = sorted({s["stop_reason"] for s in rs})
+        views = st.mean(s["views"] for s in rs)
+        near = runs.get(name + "_near")
+        rel = f"{views / st.mean(s['views'] for s in near):.2f}x" if near else "—"
+        med = st.median(prec) if prec else None
+        rows.append([f"`{name}`", len(rs), f"{views:.2f}", rel,
+                     f"{st.mean(s['pose_distance_m'] for s in rs):.2f}",
+                     fmt(100 * min(k for k in known if k is not None), 2, " %") if any(k is not None for k in known) else "—",
+                     ", ".join(stops), fmt(100 * med, 1, " %") if med is not None else "—",
+                     sum(s.get("collisions", 0) for s in rs)])
+        if not name.endswith("_near"):
+            all_prec += prec
+            for s in rs:
+                far_total += 1
+                far_ok += (s.get("observable_known_fraction") or 0) >= 0.99 and s["stop_reason"] == "score_below_threshold"
+            if near:
+                verdicts.append(f"- `{name}`: mean views {views:.2f} = {rel} the near-walls twin's (target <= 1.25x): "
+                                + ("met" if views <= 1.25 * st.mean(s['views'] for s in near) else "**missed**"))
+    out = ["Default mode (`configs/default.yaml`, `map.far_points: carve`), scenes from `nbv generate-scene --layout "
+           "open --seed N` and their `--walls near` twins (`_near`), plus the built-in `open_cell`, exploration seeds "
+           "1-3 (`scripts/open_scenes.sh`, run by `scripts/results.sh`). **vs near**: mean views over the near twin's. "
+           "**precision**: median over the chosen, visited views of all runs.", "",
+           table(["scene", "runs", "views", "vs near", "pose distance m", "worst observable known", "stop reasons",
+                  "median precision", "collisions"], rows), "", "Targets (issue 21):", ""]
+    out.append(f"- every run of the far or wall-less scenes >= 99 % observable known and stopped on the threshold: "
+               f"{far_ok} of {far_total}" + (" (met)" if far_ok == far_total else " (**missed**)"))
+    out += verdicts
+    if all_prec:
+        m = st.median(all_prec)
+        out.append(f"- median prediction precision of the chosen views on the far or wall-less scenes: {100 * m:.1f} % "
+                   "(target >= 60 %): " + ("met" if m >= 0.6 else "**missed**"))
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="?", default="runs/results", help="run directory root (default runs/results)")
@@ -515,6 +577,11 @@ def main():
       "positive-sense (\"by\" = met with that much to spare).")
     w("")
     w(t)
+    w("")
+    w("## Open scenes: a background beyond the filter volume")
+    w("")
+    for line in open_scenes_section(os.path.join(a.runs, "open_scenes", "runs")):
+        w(line)
     w("")
     w("## Ablations")
     w("")
