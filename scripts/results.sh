@@ -3,11 +3,11 @@
 #   1. every strategy (nbv compare --list-strategies) on the three built-in scenes with seeds 1-6
 #      (the paper's Table 1 protocol: 40 mm, 150 candidates, threshold 0.1 %, set by the configs),
 #      into OUT/compare/ -- its paper and default strategies are Table 1's two modes;
-#   2. one ablation per configs/ablations/*.yaml: `nbv compare --strategies default --config
+#   2. the open scenes of issue 21 (scripts/open_scenes.sh: generated open layouts, their near-walls
+#      twins and the built-in open_cell, seeds 1-3), into OUT/open_scenes/;
+#   3. one ablation per configs/ablations/*.yaml: `nbv compare --strategies default --config
 #      <ablation>` on shelf_cabinet and occluded_chair with the ablation seeds, into
 #      OUT/ablation_<file stem>/;
-#   3. the open scenes of issue 21 (scripts/open_scenes.sh: generated open layouts, their near-walls
-#      twins and the built-in open_cell, seeds 1-3), into OUT/open_scenes/;
 # then writes docs/RESULTS.md with scripts/summarize_results.py.
 #
 # usage: scripts/results.sh [--force] [--jobs N] [--seeds 1-6] [--ablation-seeds 1-3] [--out DIR]
@@ -68,6 +68,8 @@ if [[ $SUMMARIZE_ONLY == 0 ]]; then
   "$NBV" compare --scenes "$SCENES" --strategies "$STRATEGIES" --seeds "$SEEDS" "${JOBS[@]}" \
     --config configs/default.yaml --out "$OUT/compare" || rc=$?
   [[ $rc == 2 ]] && exit 2
+  if [[ $FORCE == 1 ]]; then rm -rf "$OUT/open_scenes"; fi
+  NBV=$NBV bash scripts/open_scenes.sh --out "$OUT/open_scenes" >/dev/null || rc=$?
   if [[ $ABLATIONS == 1 ]]; then
     for f in configs/ablations/*.yaml; do
       [[ -e $f ]] || continue
@@ -76,8 +78,6 @@ if [[ $SUMMARIZE_ONLY == 0 ]]; then
       [[ $rc == 2 ]] && exit 2
     done
   fi
-  if [[ $FORCE == 1 ]]; then rm -rf "$OUT/open_scenes"; fi
-  NBV=$NBV bash scripts/open_scenes.sh --out "$OUT/open_scenes" >/dev/null || rc=$?
 fi
 
 python3 scripts/summarize_results.py "$OUT" --seeds "$SEEDS" --ablation-seeds "$ABL_SEEDS" --out "$DOC"
