@@ -352,6 +352,15 @@ def strategy_section(runs_dir):
     rows = []
     with open(csv_file) as fh:
         rows = [r for r in csv.DictReader(fh) if r["status"] != "error"]
+    # A grid stopped before its end leaves summary.md from the last invocation that finished: say
+    # which strategies have runs on disk that these tables do not summarise.
+    summarised = {r["strategy"] for r in rows}
+    on_disk = sorted({os.path.basename(d) for d in glob.glob(os.path.join(runs_dir, "compare", "runs", "*", "*"))
+                      if os.path.isdir(d)} - summarised)
+    if on_disk:
+        out = [f"**Partial grid.** These tables summarise {', '.join(f'`{s}`' for s in sorted(summarised))} only: the "
+               f"grid run stopped before its end, and the finished runs of {', '.join(f'`{s}`' for s in on_disk)} "
+               "on disk are not summarised. The verdicts below compare the summarised strategies alone.", ""] + out
     out += ["", "### Verdicts", "",
             "Views to 95 % observable known, mean over the runs that reached it (k/n). A strategy that "
             "never reached it in some runs is counted by its reached runs only and shows k < n.", ""]
