@@ -158,6 +158,12 @@ def cmake_files(build, needs):
         sys.exit(f"check_setup: {build} has no CMake file-API cmakeFiles reply: configure it with "
                  "scripts/build.sh (which asks for it) or touch "
                  f"{build}/.cmake/api/v1/query/cmakeFiles-v1 and re-run cmake")
+    # A FILEPATH entry is a need when the generated build or the tests run it: CMake's toolchain
+    # probing also records tools it found and the build never calls (a linker the compiler driver
+    # does not use, addr2line, the IPO archiver), which a machine without them does not miss.
+    generated = "\n".join(p.read_text(errors="replace") for p in
+                          [build / "build.ninja", build / "CMakeFiles" / "rules.ninja", *build.rglob("CTestTestfile.cmake")]
+                          if p.is_file())
     cache = build / "CMakeCache.txt"
     for line in cache.read_text().splitlines():
         m = re.match(r"([A-Za-z0-9_.+-]+):(PATH|FILEPATH)=(.*)$", line)
@@ -165,7 +171,8 @@ def cmake_files(build, needs):
             continue
         key, kind, value = m.groups()
         if kind == "FILEPATH":
-            needs.add(value, f"CMakeCache.txt {key} ({build.name})")
+            if value in generated:
+                needs.add(value, f"CMakeCache.txt {key} ({build.name})")
         elif key.endswith("_DIR") and os.path.isdir(value):
             stem = key[:-4]
             for name in (f"{stem}Config.cmake", f"{stem.lower()}-config.cmake"):

@@ -14,7 +14,9 @@ PACKAGES=(
   liboctomap-dev libompl-dev libfcl-dev libccd-dev libboost-dev libboost-serialization-dev
   libboost-filesystem-dev libboost-system-dev libboost-program-options-dev libtbb-dev libpng-dev
   zlib1g-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
-  clang libclang-rt-dev
+  # clang and its runtimes build the fuzzers; llvm carries llvm-ar and llvm-ranlib, which CMake
+  # takes for a clang build whenever they exist, so every machine builds the fuzzers alike.
+  clang libclang-rt-dev llvm
 )
 # The ROS 1 front end (ros/, NBV_BUILD_ROS=ON, docs/ROS.md): Debian 12's ROS Noetic-era packages.
 # The *-msgs packages carry the .msg definitions genmsg needs next to the lib*-dev headers; xvfb
