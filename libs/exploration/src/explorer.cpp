@@ -461,13 +461,19 @@ Explorer::Explorer(ExplorationConfig config, const robot::RobotModel& robot, con
 
 Explorer::~Explorer() = default;
 
-RunSummary Explorer::run(ExplorationObserver* observer) {
-  StopReason reason = start(observer);
-  while (reason == StopReason::None) reason = step(observer);
+RunSummary Explorer::run(ExplorationObserver* observer, const std::function<void()>& between_iterations) {
+  StopReason reason = begun_ ? StopReason::None : start(observer);
+  while (reason == StopReason::None) {
+    if (between_iterations) between_iterations();
+    reason = step(observer);
+  }
   return finish(reason, observer);
 }
 
-StopReason Explorer::start(ExplorationObserver* observer) { return impl_->start(observer); }
+StopReason Explorer::start(ExplorationObserver* observer) {
+  begun_ = true;
+  return impl_->start(observer);
+}
 StopReason Explorer::step(ExplorationObserver* observer) { return impl_->step(observer); }
 RunSummary Explorer::finish(StopReason reason, ExplorationObserver* observer) {
   return impl_->finish(reason, observer);
@@ -476,6 +482,7 @@ ViewProposal Explorer::proposeViews() { return impl_->propose(); }
 void Explorer::requestStop() noexcept { impl_->stop_requested.store(true, std::memory_order_relaxed); }
 LoopState Explorer::state() const { return impl_->state(); }
 void Explorer::resume(LoopState state, std::unique_ptr<map::OccupancyMap> map) {
+  begun_ = true;
   impl_->resume(std::move(state), std::move(map));
 }
 

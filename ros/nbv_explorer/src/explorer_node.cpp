@@ -290,20 +290,17 @@ void ExplorerNode::execute(const nbv_explorer::ExploreGoalConstPtr& goal) {
                         pub_->iteration(m, rec, cam, r);
                       });
   exploration::ObserverList obs({writer.get(), &ros_obs});
-  exploration::StopReason reason = exploration::StopReason::None;
   exploration::RunSummary summary;
   try {
-    reason = ex.start(&obs);
-    explorer_started_ = true;
-    while (reason == exploration::StopReason::None) {
+    summary = ex.run(&obs, [&] {
+      explorer_started_ = true;
       if (!ros::ok() || server_.isPreemptRequested()) ex.requestStop();
       // The mutex is released between iterations so ~save_map can take the map in between.
       lock.unlock();
       std::this_thread::yield();
       lock.lock();
-      reason = ex.step(&obs);
-    }
-    summary = ex.finish(reason, &obs);
+    });
+    explorer_started_ = true;
   } catch (const std::exception& e) {
     // InputError from the loop (a config the engine rejects late): the run ends, named.
     writer->writeFailure(e.what());
@@ -321,6 +318,7 @@ void ExplorerNode::execute(const nbv_explorer::ExploreGoalConstPtr& goal) {
               {"camera_last_problem", cc.last_problem},
               {"last_fault", ros_obs.lastFault()},
               {"run_dir", writer->outDir()}};
+  const exploration::StopReason reason = summary.stop_reason;
   result.stop_reason = exploration::toString(reason);
   result.iterations = static_cast<std::uint32_t>(summary.iterations);
   result.known_fraction = summary.final_stats.knownFraction();

@@ -29,12 +29,9 @@
 #include <thread>
 
 #include "nbv/core/error.hpp"
-#include "nbv/judge/collision_judge.hpp"
 #include "nbv/robot/robot_model.hpp"
-#include "nbv/scene/ray_caster.hpp"
-#include "nbv/scene/scene.hpp"
-#include "nbv/sensor_sim/depth_renderer.hpp"
 #include "nbv/simulation/run_config.hpp"
+#include "nbv/simulation/sim_world.hpp"
 #include "nbv/simulation/simulated_robot.hpp"
 #include "trajectory_player.hpp"
 
@@ -138,32 +135,27 @@ class SnapshotArm : public exploration::ArmInterface {
   VectorX q_;
 };
 
+/// The node's config file (the defaults without one), with ~seed over its seed.
+simulation::RunConfig runConfig(const SimParams& p) {
+  simulation::RunConfig cfg =
+      p.config_file.empty() ? simulation::parseRunConfig("", "defaults") : simulation::loadRunConfig(p.config_file);
+  if (p.seed) cfg.exploration.seed = *p.seed;
+  return cfg;
+}
+
 /// The simulated world and its ROS interface.
 class SimNode {
  public:
   SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, SimParams params)
       : nh_(nh), pnh_(pnh), p_(std::move(params)),
-        cfg_(p_.config_file.empty() ? simulation::parseRunConfig("", "defaults")
-                                    : simulation::loadRunConfig(p_.config_file)),
-        scene_(scene::loadScene(p_.scene)),
-        robot_config_(robot::loadRobotConfig(scene_.robot.robot_file)),
-        robot_(robot_config_, scene_.robot.T_W_B) {
-    if (p_.seed) cfg_.exploration.seed = *p_.seed;
-    scene::checkStartJoints(scene_, robot_.dof());
-    const VectorX q0 = Eigen::Map<const VectorX>(scene_.robot.start_joints.data(), robot_.dof());
-    if (!robot_.withinLimits(q0)) throw InputError(scene_.file, "robot.start_joints", "outside the joint limits");
-    caster_ = std::make_unique<scene::RayCaster>(scene_);
-    renderer_ = std::make_unique<sensor_sim::DepthRenderer>(*caster_, cfg_.exploration.camera, cfg_.noise, 0,
-                                                            cfg_.exploration.sensor.clearsNoReturn());
-    judge_ = std::make_unique<judge::CollisionJudge>(scene_, robot_);
-    if (auto link = judge_->collidingLink(q0))
-      throw InputError(scene_.file, "robot.start_joints", "the start configuration collides with the scene (" + *link + ")");
-    arm_ = std::make_unique<simulation::SimulatedArm>(robot_, q0, judge_.get());
+        world_(std::make_unique<simulation::SimWorld>(p_.scene, runConfig(p_))), cfg_(world_->config()),
+        scene_(world_->scene()), robot_config_(world_->robotConfig()), robot_(world_->robot()) {
+    const VectorX& q0 = world_->startJoints();
+    arm_ = std::make_unique<simulation::SimulatedArm>(robot_, q0, &world_->judge());
     qd_ = VectorX::Zero(robot_.dof());
     snapshot_arm_ = std::make_unique<SnapshotArm>(q0);
-    // The CLI's camera seed (cmd_explore.cpp): the same config and seed draw the same noise per frame.
-    camera_ = std::make_unique<simulation::SimulatedCamera>(*renderer_, robot_, *snapshot_arm_,
-                                                           Rng(cfg_.exploration.seed).fork(99).seed());
+    camera_ = std::make_unique<simulation::SimulatedCamera>(world_->renderer(), robot_, *snapshot_arm_,
+                                                           world_->cameraSeed());
     checkRobotDescription();
   }
 
@@ -417,13 +409,12 @@ class SimNode {
 
   ros::NodeHandle nh_, pnh_;
   SimParams p_;
-  simulation::RunConfig cfg_;
-  scene::Scene scene_;
-  robot::RobotConfig robot_config_;
-  robot::RobotModel robot_;
-  std::unique_ptr<scene::RayCaster> caster_;
-  std::unique_ptr<sensor_sim::DepthRenderer> renderer_;
-  std::unique_ptr<judge::CollisionJudge> judge_;
+  // The world as `nbv explore` sets it up (SimWorld): the same config and seed draw the same noise.
+  std::unique_ptr<simulation::SimWorld> world_;
+  const simulation::RunConfig& cfg_;
+  const scene::Scene& scene_;
+  const robot::RobotConfig& robot_config_;
+  const robot::RobotModel& robot_;
   std::unique_ptr<simulation::SimulatedArm> arm_;  // control loop only
   std::unique_ptr<SnapshotArm> snapshot_arm_;       // camera thread only
   std::unique_ptr<simulation::SimulatedCamera> camera_;  // camera thread only

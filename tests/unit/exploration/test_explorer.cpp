@@ -280,9 +280,7 @@ TEST(Explorer, ResumedRunReachesTheSameMapAsAnUninterruptedOne) {
   Explorer resumed(c, w.robot, w.sc.exploration_volume, cam, arm);
   Recorder rec;
   resumed.resume(state, map::loadOccupancyMap(ot, c.map, w.sc.exploration_volume));
-  StopReason reason = StopReason::None;
-  while (reason == StopReason::None) reason = resumed.step(&rec);
-  const RunSummary s2 = resumed.finish(reason, &rec);
+  const RunSummary s2 = resumed.run(&rec);  // continues: no second start frame
   std::remove(ot.c_str());
 
   EXPECT_EQ(s2.stop_reason, StopReason::MaxIterations);
@@ -302,6 +300,21 @@ TEST(Explorer, ResumedRunReachesTheSameMapAsAnUninterruptedOne) {
   EXPECT_EQ(a.inner_outer.inner, b.inner_outer.inner);
   EXPECT_EQ(a.inner_outer.outer_m3, b.inner_outer.outer_m3);
   EXPECT_EQ(a.summary.camera_path_m, b.summary.camera_path_m);
+}
+
+// Explorer::run is every front end's loop; its hook is where they checkpoint, so it must see each
+// completed iteration's state once, and never the iteration that ended the run.
+TEST(Explorer, RunCallsBetweenIterationsAfterTheStartAndEveryCompletedIteration) {
+  ExplorationConfig c = smallConfig();
+  c.stop.max_iterations = 3;
+  LoopRun r(c);
+  std::vector<int> seen;
+  const RunSummary s = r.explorer.run(&r.rec, [&] { seen.push_back(r.explorer.state().summary.iterations); });
+  ASSERT_EQ(s.stop_reason, StopReason::MaxIterations) << s.error;
+  ASSERT_EQ(s.iterations, 3);
+  // After the start frame and after each of the 3 iterations; the 4th step only finds the budget
+  // spent, records nothing, and is followed by finish(), not by the hook.
+  EXPECT_EQ(seen, (std::vector<int>{0, 1, 2, 3}));
 }
 
 TEST(Explorer, InterruptMidIterationDropsThatIteration) {

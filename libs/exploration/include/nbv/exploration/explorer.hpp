@@ -61,11 +61,15 @@ class Explorer {
            CameraInterface& camera, ArmInterface& arm);
   ~Explorer();
 
-  /// Runs to a stop condition: start(), step() until it returns a reason, finish(). Failures of
-  /// the world (a planner error, a camera that keeps giving no frame) end the run with a named
-  /// StopReason and the message in RunSummary::error; what was recorded so far has already gone to
-  /// the observer. InputError (bad config) propagates.
-  RunSummary run(ExplorationObserver* observer = nullptr);
+  /// Runs to a stop condition: start() (unless resume() came first), step() until it returns a
+  /// reason, finish(). This is the loop every front end runs. `between_iterations`, when given, is
+  /// called after start() or resume() and after every completed iteration, never after one that
+  /// stopped the run: where a front end saves its checkpoint (the state is then exactly the one
+  /// a resume continues from), or releases a lock for its services. Failures of the world (a
+  /// planner error, a camera that keeps giving no frame) end the run with a named StopReason and
+  /// the message in RunSummary::error; what was recorded so far has already gone to the observer.
+  /// InputError (bad config) and exceptions from `between_iterations` propagate.
+  RunSummary run(ExplorationObserver* observer = nullptr, const std::function<void()>& between_iterations = {});
 
   /// Takes the first frame at the start configuration and fixes Eq. 2's denominator. Returns
   /// StopReason::None, or the reason the run cannot begin (sensor failure, error).
@@ -99,6 +103,7 @@ class Explorer {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  bool begun_ = false;  ///< start() or resume() was called: run() continues instead of starting
 };
 
 }  // namespace nbv::exploration
