@@ -10,7 +10,7 @@ find_package(catkin REQUIRED COMPONENTS message_generation ${_nbv_ros_deps})
 find_package(octomap REQUIRED)
 
 add_action_files(FILES Explore.action)
-add_service_files(FILES NextBestView.srv SaveMap.srv)
+add_service_files(FILES Capture.srv NextBestView.srv SaveMap.srv)
 generate_messages(DEPENDENCIES actionlib_msgs std_msgs geometry_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime ${_nbv_ros_deps})
 

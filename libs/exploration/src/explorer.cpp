@@ -75,6 +75,9 @@ struct Explorer::Impl {
   LoopState st;  // its revealed and misses live in stop_rule and visibility; state() gathers them
   Stopwatch total;
   std::atomic<bool> stop_requested{false};
+  bool started = false;  // start() or resume() ran: run() continues, capture() does not start again
+  // The last proposal's best view, which an advisor-mode capture there learns from (capture()).
+  std::optional<Isometry3> proposed_best;
 
   Impl(ExplorationConfig c, const robot::RobotModel& r, const Aabb& volume, CameraInterface& cam,
        ArmInterface& a)
@@ -152,6 +155,7 @@ struct Explorer::Impl {
   }
 
   StopReason start(ExplorationObserver* obs) {
+    started = true;
     total.reset();
     return guarded("start", [&] {
       senseOnce();
@@ -251,6 +255,7 @@ struct Explorer::Impl {
   }
 
   ViewProposal propose() {
+    proposed_best.reset();
     ViewProposal p;
     p.record.iteration = st.summary.iterations;
     const VectorX q_now = arm.joints();
@@ -262,7 +267,47 @@ struct Explorer::Impl {
     const Evaluated ev = evaluate(sampled, ctx);
     p.order = rankCandidates(p.record, sampled.candidates, ev.evals, ev.gains,
                              rankInputs(p.record.iteration, robot.cameraPose(q_now)));
+    p.done = p.order.empty() || stop_rule.stopValue(p.record) < cfg.stop.score_threshold;
+    if (!p.order.empty()) proposed_best = p.record.candidates[p.order.front()].candidate.T_W_C;
     return p;
+  }
+
+  CaptureResult capture(CaptureKind kind, ExplorationObserver* obs) {
+    CaptureResult c;
+    const std::size_t unknown_before = map->stats().unknown;
+    c.T_W_C = robot.cameraPose(arm.joints());
+    if (!started) {
+      const StopReason r = start(obs);
+      if (r != StopReason::None)
+        throw RunError(std::string("the first frame failed: ") + toString(r) +
+                       (st.summary.error.empty() ? "" : ": " + st.summary.error));
+    } else {
+      // At the advised view, its prediction is taken on the map before the frame, as step() does.
+      std::vector<map::VoxelIndex> expected;
+      const bool advised = kind == CaptureKind::View && proposed_best &&
+                           (proposed_best->translation() - c.T_W_C.translation()).norm() <= 0.5 * map->resolution() &&
+                           Eigen::AngleAxisd(proposed_best->rotation().transpose() * c.T_W_C.rotation()).angle() <=
+                               M_PI / 180;
+      if (advised)
+        expected = evaluator->evaluate(evaluation::EvaluationContext(*map, evaluator->needs()), c.T_W_C).expected_voxels;
+      try {
+        c.self_filtered_points = senseOnce().self_filtered;
+      } catch (const SensorFailure& e) {
+        throw RunError(e.what());
+      }
+      if (kind == CaptureKind::View) {
+        c.pose_distance_m = (c.T_W_C.translation() - st.last_view_W).norm();
+        st.last_view_W = c.T_W_C.translation();
+        proposed_best.reset();
+      }
+      if (advised) {
+        c.advised_view = true;
+        c.missed_voxels = visibility.recordVisit(expected, *map, st.last_view_W);
+      }
+    }
+    c.stats_after = map->stats();
+    c.revealed = unknown_before - c.stats_after.unknown;  // a known voxel never becomes unknown again
+    return c;
   }
 
   /// What iteration `iteration` ranks its candidates with, from the camera pose T_now: one
@@ -435,6 +480,7 @@ struct Explorer::Impl {
     if (m->resolution() != map->resolution() || !(m->explorationGrid().min_index == map->explorationGrid().min_index) ||
         !(m->explorationGrid().dims == map->explorationGrid().dims))
       throw InputError("resume: the saved map's resolution or exploration volume differs from the run's config");
+    started = true;
     total.reset();
     map = std::move(m);
     visibility.restoreMisses(std::move(s.misses));
@@ -462,7 +508,7 @@ Explorer::Explorer(ExplorationConfig config, const robot::RobotModel& robot, con
 Explorer::~Explorer() = default;
 
 RunSummary Explorer::run(ExplorationObserver* observer, const std::function<void()>& between_iterations) {
-  StopReason reason = begun_ ? StopReason::None : start(observer);
+  StopReason reason = impl_->started ? StopReason::None : start(observer);
   while (reason == StopReason::None) {
     if (between_iterations) between_iterations();
     reason = step(observer);
@@ -470,19 +516,18 @@ RunSummary Explorer::run(ExplorationObserver* observer, const std::function<void
   return finish(reason, observer);
 }
 
-StopReason Explorer::start(ExplorationObserver* observer) {
-  begun_ = true;
-  return impl_->start(observer);
-}
+StopReason Explorer::start(ExplorationObserver* observer) { return impl_->start(observer); }
 StopReason Explorer::step(ExplorationObserver* observer) { return impl_->step(observer); }
 RunSummary Explorer::finish(StopReason reason, ExplorationObserver* observer) {
   return impl_->finish(reason, observer);
 }
 ViewProposal Explorer::proposeViews() { return impl_->propose(); }
+CaptureResult Explorer::capture(CaptureKind kind, ExplorationObserver* observer) {
+  return impl_->capture(kind, observer);
+}
 void Explorer::requestStop() noexcept { impl_->stop_requested.store(true, std::memory_order_relaxed); }
 LoopState Explorer::state() const { return impl_->state(); }
 void Explorer::resume(LoopState state, std::unique_ptr<map::OccupancyMap> map) {
-  begun_ = true;
   impl_->resume(std::move(state), std::move(map));
 }
 

@@ -6,6 +6,8 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <cmath>
+#include <optional>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +83,10 @@ NodeParams readParams(const ros::NodeHandle& pnh) {
   p.robot_tf_timeout_s = positive(pnh, "robot_tf_timeout", 5.0);
   p.run_dir = param<std::string>(pnh, "run_dir", "");
   p.publish_free_and_unknown = param(pnh, "publish_free_and_unknown", true);
+  p.capture_settle_s = positive(pnh, "capture_settle_s", p.capture_settle_s);
+  p.capture_settle_tolerance_rad = positive(pnh, "capture_settle_tolerance_rad", p.capture_settle_tolerance_rad);
+  p.capture_timeout_s = positive(pnh, "capture_timeout_s", p.capture_timeout_s);
+  p.capture_while_moving = param(pnh, "capture_while_moving", false);
 
   p.camera.world_frame = param<std::string>(pnh, "world_frame", "world");
   p.camera.sensor_frame = param<std::string>(pnh, "sensor_frame", "");
@@ -196,15 +202,19 @@ ExplorerNode::ExplorerNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeParams p
       explorer_config_(p_.config),
       server_(pnh_, "explore", [this](const nbv_explorer::ExploreGoalConstPtr& g) { execute(g); }, false) {
   nbv_srv_ = pnh_.advertiseService("next_best_view", &ExplorerNode::nextBestView, this);
+  capture_srv_ = pnh_.advertiseService("capture", &ExplorerNode::capture, this);
   save_srv_ = pnh_.advertiseService("save_map", &ExplorerNode::saveMap, this);
   reset_srv_ = pnh_.advertiseService("reset", &ExplorerNode::reset, this);
   server_.registerPreemptCallback([this] { onPreempt(); });
   server_.start();
+  if (p_.capture_while_moving) follow_thread_ = std::thread([this] { followMotion(); });
   ROS_INFO("nbv_explorer: ready (config %s, world frame '%s', action %s)", p_.config_name.c_str(),
            p_.camera.world_frame.c_str(), pnh_.resolveName("explore").c_str());
 }
 
 ExplorerNode::~ExplorerNode() {
+  quit_ = true;
+  if (follow_thread_.joinable()) follow_thread_.join();
   if (auto* e = running_.load()) e->requestStop();
   arm_.abort();
   server_.shutdown();
@@ -352,18 +362,7 @@ bool ExplorerNode::nextBestView(nbv_explorer::NextBestView::Request& req, nbv_ex
   }
   std::lock_guard<std::mutex> lock(explorer_mutex_);
   try {
-    if (!explorer_) explorer_ = makeExplorer(explorer_config_);
-    if (!explorer_started_) {
-      const exploration::StopReason r = explorer_->start(nullptr);
-      if (r != exploration::StopReason::None) {
-        explorer_.reset();
-        throw RunError(std::string("the first frame failed: ") + exploration::toString(r) +
-                       (camera_.counts().last_problem.empty() ? "" : " (camera: " + camera_.counts().last_problem + ")"));
-      }
-      explorer_started_ = true;
-      pub_->map(explorer_->map());
-    }
-    const exploration::ViewProposal prop = explorer_->proposeViews();
+    const exploration::ViewProposal prop = startedExplorer().proposeViews();
     pub_->iteration(explorer_->map(), &prop.record, explorer_config_.camera, robot());
     res.header.frame_id = p_.camera.world_frame;
     res.header.stamp = ros::Time::now();
@@ -379,11 +378,102 @@ bool ExplorerNode::nextBestView(nbv_explorer::NextBestView::Request& req, nbv_ex
                                  c.candidate.joints.data() + c.candidate.joints.size());
     }
     res.ok = true;
+    res.done = prop.done;
     res.message = std::to_string(prop.order.size()) + " candidates" +
                   (prop.order.empty() ? " (no reachable candidate view)" : ", best score " + std::to_string(prop.record.best_score));
   } catch (const std::exception& e) {
     res.ok = false;
     res.message = e.what();
+  }
+  return true;
+}
+
+exploration::Explorer& ExplorerNode::startedExplorer() {
+  if (!explorer_) explorer_ = makeExplorer(explorer_config_);
+  if (!explorer_started_) {
+    const exploration::StopReason r = explorer_->start(nullptr);
+    if (r != exploration::StopReason::None) {
+      explorer_.reset();
+      throw RunError(std::string("the first frame failed: ") + exploration::toString(r) +
+                     (camera_.counts().last_problem.empty() ? "" : " (camera: " + camera_.counts().last_problem + ")"));
+    }
+    explorer_started_ = true;
+    pub_->map(explorer_->map());
+  }
+  return *explorer_;
+}
+
+void ExplorerNode::waitForStillArm(double settle_s, double tolerance_rad, double timeout_s) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  VectorX anchor = arm_.joints();
+  ros::WallTime still_since = ros::WallTime::now();
+  while (ros::ok()) {
+    const VectorX q = arm_.joints();
+    if ((q - anchor).cwiseAbs().maxCoeff() > tolerance_rad) {
+      anchor = q;
+      still_since = ros::WallTime::now();
+    } else if ((ros::WallTime::now() - still_since).toSec() >= settle_s) {
+      return;
+    }
+    if (ros::WallTime::now() > end)
+      throw RunError("the arm did not settle within capture_timeout_s = " + std::to_string(timeout_s) +
+                     " s (joints moving by more than capture_settle_tolerance_rad = " + std::to_string(tolerance_rad) +
+                     " rad)");
+    ros::WallDuration(0.01).sleep();
+  }
+  throw RunError("shutting down");
+}
+
+void ExplorerNode::followMotion() {
+  std::optional<VectorX> last;
+  while (!quit_ && ros::ok()) {
+    ros::WallDuration(0.02).sleep();
+    if (goal_active_) continue;
+    std::unique_lock<std::mutex> lock(explorer_mutex_);
+    if (!explorer_ || !explorer_started_) continue;
+    try {
+      const VectorX q = arm_.joints();
+      if (last && (q - *last).cwiseAbs().maxCoeff() <= p_.capture_settle_tolerance_rad) continue;
+      if (last) explorer_->capture(exploration::CaptureKind::OnTheWay);
+      last = q;
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(5, "nbv_explorer: capture_while_moving: %s", e.what());
+    }
+  }
+}
+
+bool ExplorerNode::capture(nbv_explorer::Capture::Request& req, nbv_explorer::Capture::Response& res) {
+  if (goal_active_) {
+    res.ok = false;
+    res.message = "busy: an Explore goal is running (it moves the arm itself)";
+    return true;
+  }
+  std::lock_guard<std::mutex> lock(explorer_mutex_);
+  try {
+    if (!(req.settle_s >= 0) || !std::isfinite(req.settle_s))
+      throw InputError("settle_s", "", "must be >= 0 and finite, got " + std::to_string(req.settle_s));
+    if (!explorer_) explorer_ = makeExplorer(explorer_config_);
+    waitForStillArm(req.settle_s > 0 ? req.settle_s : p_.capture_settle_s, p_.capture_settle_tolerance_rad,
+                    p_.capture_timeout_s);
+    const exploration::CaptureResult c = explorer_->capture(exploration::CaptureKind::View);
+    explorer_started_ = true;
+    pub_->map(explorer_->map());
+    res.revealed_voxels = c.revealed;
+    res.unknown_voxels = c.stats_after.unknown;
+    res.known_fraction = c.stats_after.knownFraction();
+    res.pose_distance_m = c.pose_distance_m;
+    res.self_filtered_points = c.self_filtered_points;
+    res.header.frame_id = p_.camera.world_frame;
+    res.header.stamp = ros::Time::now();
+    res.camera_pose = toPose(c.T_W_C);
+    res.ok = true;
+    res.message = "revealed " + std::to_string(c.revealed) + " voxels, known " +
+                  std::to_string(100 * res.known_fraction) + " %";
+  } catch (const std::exception& e) {
+    if (!explorer_started_) explorer_.reset();  // no first frame: the next call starts afresh
+    res.ok = false;
+    res.message = e.what();
+    if (!camera_.counts().last_problem.empty()) res.message += " (camera: " + camera_.counts().last_problem + ")";
   }
   return true;
 }

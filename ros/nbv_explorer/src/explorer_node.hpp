@@ -5,6 +5,7 @@
 // observer, and owns which Explorer (map) is current.
 
 #include <actionlib/server/simple_action_server.h>
+#include <nbv_explorer/Capture.h>
 #include <nbv_explorer/ExploreAction.h>
 #include <nbv_explorer/NextBestView.h>
 #include <nbv_explorer/SaveMap.h>
@@ -17,6 +18,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 
 #include "nbv/exploration/explorer.hpp"
 #include "nbv/robot/robot_model.hpp"
@@ -35,6 +37,12 @@ struct NodeParams {
   double robot_tf_timeout_s = 5.0;
   std::string run_dir;
   bool publish_free_and_unknown = true;
+  /// ~capture: joint_states must stay within the tolerance for settle_s before the frame is taken,
+  /// and settle within timeout_s.
+  double capture_settle_s = 0.3, capture_settle_tolerance_rad = 0.002, capture_timeout_s = 10.0;
+  /// Advisor mode's sensing on the way: after the first ~capture, every cloud that comes while
+  /// the user's motion stack moves the arm is integrated (no view, no distance).
+  bool capture_while_moving = false;
   CameraParams camera;
   ArmParams arm;
 };
@@ -58,6 +66,14 @@ class ExplorerNode {
   void execute(const nbv_explorer::ExploreGoalConstPtr& goal);
   void onPreempt();
   bool nextBestView(nbv_explorer::NextBestView::Request& req, nbv_explorer::NextBestView::Response& res);
+  bool capture(nbv_explorer::Capture::Request& req, nbv_explorer::Capture::Response& res);
+  /// The explorer of the node's config, started (its first frame taken): for ~next_best_view and
+  /// ~capture outside an Explore goal.
+  exploration::Explorer& startedExplorer();
+  /// Waits until joint_states stay within `tolerance_rad` for `settle_s`; RunError after timeout_s.
+  void waitForStillArm(double settle_s, double tolerance_rad, double timeout_s);
+  /// The capture_while_moving thread: a frame whenever the joints moved since the last one.
+  void followMotion();
   bool saveMap(nbv_explorer::SaveMap::Request& req, nbv_explorer::SaveMap::Response& res);
   bool reset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   /// The robot placed where tf says its base is; RunError when tf has no world -> base.
@@ -83,7 +99,9 @@ class ExplorerNode {
   std::atomic<exploration::Explorer*> running_{nullptr};
   int goals_ = 0;
 
-  ros::ServiceServer nbv_srv_, save_srv_, reset_srv_;
+  ros::ServiceServer nbv_srv_, capture_srv_, save_srv_, reset_srv_;
+  std::atomic<bool> quit_{false};
+  std::thread follow_thread_;  // capture_while_moving
   Server server_;  // last: its thread may call into everything above
 };
 

@@ -31,6 +31,8 @@ set_tests_properties(ros_explorer_node PROPERTIES LABELS ros TIMEOUT 180 ENVIRON
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../../nbv_sim/CMakeLists.txt AND TARGET nbv)
   add_test(NAME ros_end_to_end COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_end_to_end.py)
   set_tests_properties(ros_end_to_end PROPERTIES LABELS ros TIMEOUT 300 ENVIRONMENT "${_ros_env}")
+  add_test(NAME ros_advisor COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_advisor.py)
+  set_tests_properties(ros_advisor PROPERTIES LABELS ros TIMEOUT 300 ENVIRONMENT "${_ros_env}")
 endif()
 
 add_executable(nbv_octomap_probe octomap_probe.cpp)

@@ -317,6 +317,51 @@ TEST(Explorer, RunCallsBetweenIterationsAfterTheStartAndEveryCompletedIteration)
   EXPECT_EQ(seen, (std::vector<int>{0, 1, 2, 3}));
 }
 
+// Advisor mode: another motion stack moves the arm; capture() maps where it is and proposeViews()
+// advises from the new map, until the stop rule says the scene is done.
+TEST(Explorer, AdvisorCapturesWhereTheArmIsAndProposesFromTheNewMap) {
+  ExplorationConfig c = smallConfig();
+  c.stop.score_threshold = 0.001;  // Eq. 2's stop, which says when the advice is "done"
+  c.stop.max_iterations = 12;
+  LoopRun r(c);
+  const std::size_t all = r.explorer.map().stats().unknown;
+  const CaptureResult first = r.explorer.capture();
+  EXPECT_GT(first.revealed, 0u);
+  EXPECT_EQ(first.revealed, all - first.stats_after.unknown);
+  EXPECT_EQ(first.pose_distance_m, 0.0);
+  const CaptureResult again = r.explorer.capture();  // the same pose: a second frame, no travel
+  EXPECT_EQ(again.pose_distance_m, 0.0);
+  EXPECT_EQ(again.stats_after.unknown, first.stats_after.unknown - again.revealed);
+
+  double moved = 0;
+  int captures = 0;
+  for (; captures < 30; ++captures) {
+    const ViewProposal p = r.explorer.proposeViews();
+    if (p.done) break;
+    ASSERT_FALSE(p.order.empty());
+    const views::Candidate& best = p.record.candidates[p.order.front()].candidate;
+    const Vec3 from = r.world.robot.cameraPose(r.sim_arm.joints()).translation();
+    // The test is the user's motion stack: a straight joint move to the proposed joints, sensing on
+    // the way (frames that are no view), then the view itself.
+    std::vector<VectorX> path;
+    const VectorX q_from = r.sim_arm.joints();
+    for (int k = 0; k <= 8; ++k) path.push_back(q_from + (best.joints - q_from) * (k / 8.0));
+    const auto on_the_way = [&](std::size_t i) {
+      if (i > 0 && i + 1 < path.size()) EXPECT_EQ(r.explorer.capture(CaptureKind::OnTheWay).pose_distance_m, 0.0);
+    };
+    ASSERT_TRUE(r.sim_arm.followPath(path, on_the_way).completed);
+    const CaptureResult got = r.explorer.capture(CaptureKind::View);
+    EXPECT_NEAR(got.pose_distance_m, (best.T_W_C.translation() - from).norm(), 1e-9);
+    EXPECT_TRUE(got.T_W_C.isApprox(best.T_W_C, 1e-9));
+    EXPECT_TRUE(got.advised_view);
+    EXPECT_EQ(got.stats_after.unknown, r.explorer.map().stats().unknown);
+    moved += got.pose_distance_m;
+  }
+  EXPECT_LT(captures, 30) << "the stop rule never said done";
+  EXPECT_GT(moved, 0.0);
+  EXPECT_GT(r.explorer.map().stats().knownFraction(), first.stats_after.knownFraction() + 0.3);
+}
+
 TEST(Explorer, InterruptMidIterationDropsThatIteration) {
   LoopRun r(smallConfig());
   r.rec.on_stage = [&](const std::string& s) {

@@ -49,6 +49,32 @@ struct ViewProposal {
   /// plan_status "not_tried") and best_score; nothing is chosen, planned or moved.
   IterationRecord record;
   std::vector<std::size_t> order;  ///< candidate indices, best first (rankCandidates)
+  /// Eq. 2's stop rule on this proposal: the best score (x the calibration, StopRule::stopValue)
+  /// is under stop.score_threshold, or there is no candidate. step() would end the run here
+  /// (after visiting the best view when stop.visit_final_view is true).
+  bool done = false;
+};
+
+/// What an advisor-mode frame is (Explorer::capture).
+enum class CaptureKind {
+  View,      ///< the arm stands at a view the user's motion stack chose
+  OnTheWay,  ///< a frame while the arm moves (sensing on the way): no view, no distance
+};
+
+/// What one Explorer::capture() changed in the map.
+struct CaptureResult {
+  Isometry3 T_W_C = Isometry3::Identity();  ///< camera pose of the frame (from the arm's joints)
+  std::size_t revealed = 0;                 ///< exploration-volume voxels unknown before, known after
+  std::size_t self_filtered_points = 0;     ///< points on the arm's own shapes (sensor.self_filter)
+  /// Straight line from the camera position of the previous capture (or the start frame), the
+  /// Table 1 distance of a view the user's motion stack chose.
+  double pose_distance_m = 0;
+  /// The view was the last proposal's best (within half a voxel and 1 degree): its prediction was
+  /// checked against the map, and the expected voxels still unknown (missed_voxels) fed the learnt
+  /// visibility, as after an autonomous view.
+  bool advised_view = false;
+  std::size_t missed_voxels = 0;
+  map::VolumeStats stats_after;
 };
 
 /// Runs one exploration. run() does it all; start(), step() and finish() are the same loop one
@@ -87,6 +113,15 @@ class Explorer {
   /// resume(). Failures of the world propagate as exceptions (RunError); InputError as ever.
   ViewProposal proposeViews();
 
+  /// Advisor mode: the user's own motion stack moves the arm, the engine maps and advises. Takes one
+  /// frame at the arm's current configuration and integrates it (self-filter included); the first
+  /// call is the run's start() (Eq. 2's denominator is fixed after it). A View's camera position
+  /// becomes the last view, from which proposeViews() measures travel; a View at the last
+  /// proposal's best pose also feeds the learnt visibility (CaptureResult::advised_view). Captures
+  /// record no iteration. RunError when the camera gives no frame (kSenseAttempts tries) or the map
+  /// rejects it.
+  CaptureResult capture(CaptureKind kind = CaptureKind::View, ExplorationObserver* observer = nullptr);
+
   /// Asks the loop to stop at its next safe point with StopReason::Interrupted. Lock-free and
   /// async-signal-safe.
   void requestStop() noexcept;
@@ -103,7 +138,6 @@ class Explorer {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  bool begun_ = false;  ///< start() or resume() was called: run() continues instead of starting
 };
 
 }  // namespace nbv::exploration
