@@ -93,3 +93,21 @@ class Harness:
                 return "".join(f.readlines()[-lines:])
         except OSError:
             return ""
+
+
+# The small scene every end-to-end ROS test explores (tests/data/scene_small.yaml) and its volume.
+def small_scene():
+    src = os.environ["NBV_DATA_DIR"]
+    return {"scene": os.path.join(src, "tests/data/scene_small.yaml"),
+            "config": os.path.join(src, "tests/data/config_fast.yaml"),
+            "volume_min": [0.7, -0.4, 0.4], "volume_max": [1.3, 0.4, 0.9]}
+
+
+def run_tests(harness):
+    """unittest's main, then everything the harness started is stopped; exits 1 on a failure."""
+    import unittest
+    try:
+        result = unittest.main(exit=False, verbosity=2).result
+    finally:
+        harness.stop_all()
+    sys.exit(0 if result.wasSuccessful() else 1)

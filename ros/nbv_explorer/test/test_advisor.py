@@ -14,7 +14,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rosharness import Harness  # noqa: E402
+from rosharness import Harness, run_tests, small_scene  # noqa: E402
 
 H = Harness("advisor")
 
@@ -25,12 +25,10 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint  # noqa: E
 
 from nbv_explorer.srv import Capture, NextBestView  # noqa: E402
 
-SRC = os.environ["NBV_DATA_DIR"]
 NODE = os.environ["NBV_EXPLORER_BIN"]
 NBV = os.environ["NBV_BIN"]
-SCENE = os.path.join(SRC, "tests/data/scene_small.yaml")
-CONFIG = os.path.join(SRC, "tests/data/config_fast.yaml")
-VOLUME_MIN, VOLUME_MAX = [0.7, -0.4, 0.4], [1.3, 0.4, 0.9]  # scene_small.yaml
+SMALL = small_scene()
+SCENE, CONFIG = SMALL["scene"], SMALL["config"]
 SPEED_RAD_S = 0.5  # the motion stack's own joint speed, under every UR10e limit
 MAX_VIEWS = 25
 
@@ -47,7 +45,8 @@ class Advisor(unittest.TestCase):
             cls.cli = json.load(f)
         H.start("sim", ["roslaunch", "--disable-title", "nbv_sim", "sim.launch", "scene:=" + SCENE,
                         "config_file:=" + CONFIG])
-        params = {"config_file": CONFIG, "exploration_volume/min": VOLUME_MIN, "exploration_volume/max": VOLUME_MAX,
+        params = {"config_file": CONFIG, "exploration_volume/min": SMALL["volume_min"],
+                  "exploration_volume/max": SMALL["volume_max"],
                   "tf_timeout": 0.5, "cloud_timeout": 2.0, "capture_while_moving": True,
                   "run_dir": os.path.join(H.tmp, "runs")}
         for k, v in params.items():
@@ -120,8 +119,4 @@ class Advisor(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    try:
-        result = unittest.main(exit=False, verbosity=2).result
-    finally:
-        H.stop_all()
-    sys.exit(0 if result.wasSuccessful() else 1)
+    run_tests(H)
