@@ -192,16 +192,9 @@ struct Explorer::Impl {
     return summary;
   }
 
-  void accumulate(const IterationRecord& rec) {
-    RunSummary& s = st.summary;
-    ++s.iterations;
-    s.views += rec.visited ? 1 : 0;
-    s.final_best_score = rec.best_score;
-    s.pose_distance_m += rec.pose_distance_m;
-    s.camera_path_m += rec.camera_path_m;
-    s.joint_distance_rad += rec.joint_distance_rad;
-    s.camera_rotation_rad += rec.camera_rotation_rad;
-    s.planning_failures += rec.plan_failures;
+  void accumulate(IterationRecord& rec) {
+    exploration::accumulate(st.summary, rec);
+    rec.totals = st.summary;
   }
 
   /// One iteration of Fig. 1; returns the stop decision (None: go on). A RunError thrown by a

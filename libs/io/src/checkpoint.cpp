@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "json_values.hpp"
+#include "record_json.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/io/run_writer.hpp"
 
@@ -17,8 +17,6 @@ namespace {
 
 constexpr const char* kFormat = "nbv-checkpoint/1";
 
-using detail::vec;
-
 template <typename T>
 T field(const json& j, const char* key, const std::string& file) {
   if (!j.contains(key)) throw InputError(file, key, "missing");
@@ -29,82 +27,19 @@ T field(const json& j, const char* key, const std::string& file) {
   }
 }
 
-VectorX toVector(const std::vector<double>& v) { return Eigen::Map<const VectorX>(v.data(), static_cast<Eigen::Index>(v.size())); }
-
 }  // namespace
 
 json toJson(const exploration::LoopState& s) {
-  const auto& r = s.summary;
-  json j;
-  j["summary"] = {{"iterations", r.iterations},
-                  {"views", r.views},
-                  {"final_best_score", r.final_best_score},
-                  {"pose_distance_m", r.pose_distance_m},
-                  {"camera_path_m", r.camera_path_m},
-                  {"joint_distance_rad", r.joint_distance_rad},
-                  {"camera_rotation_rad", r.camera_rotation_rad},
-                  {"planning_failures", r.planning_failures},
-                  {"total_time_s", r.total_time_s}};
-  j["inner_outer"] = {{"inner", s.inner_outer.inner},
-                      {"outer", s.inner_outer.outer},
-                      {"inner_m3", s.inner_outer.inner_m3},
-                      {"outer_m3", s.inner_outer.outer_m3}};
-  j["last_view_W"] = vec(s.last_view_W);
-  j["revealed"] = s.revealed;
-  j["outcomes"] = json::array();  // the calibrated stop's memory: [expected, expected and realised]
-  for (const auto& [expected, realised] : s.outcomes) j["outcomes"].push_back({expected, realised});
-  j["last_path"] = json::array();
-  for (const VectorX& q : s.last_path) j["last_path"].push_back(vec(q));
-  // Sorted by voxel so that the same state always gives the same file.
-  std::map<std::uint32_t, json> misses;
-  for (const auto& [voxel, dirs] : s.misses) {
-    json d = json::array();
-    for (const Vec3f& v : dirs) d.push_back({v.x(), v.y(), v.z()});
-    misses[voxel] = d;
-  }
-  j["misses"] = json::array();
-  for (const auto& [voxel, d] : misses) j["misses"].push_back({{"voxel", voxel}, {"directions", d}});
-  j["consecutive_arm_faults"] = s.consecutive_arm_faults;
+  json j = json::object();
+  detail::JsonWriter w(j, exploration::kLoopCheckpoint);
+  exploration::declare(w, s);
   return j;
 }
 
 exploration::LoopState loopStateFromJson(const json& j, const std::string& file) {
   exploration::LoopState s;
-  const json sum = field<json>(j, "summary", file);
-  auto& r = s.summary;
-  r.iterations = field<int>(sum, "iterations", file);
-  r.views = field<int>(sum, "views", file);
-  r.final_best_score = field<double>(sum, "final_best_score", file);
-  r.pose_distance_m = field<double>(sum, "pose_distance_m", file);
-  r.camera_path_m = field<double>(sum, "camera_path_m", file);
-  r.joint_distance_rad = field<double>(sum, "joint_distance_rad", file);
-  r.camera_rotation_rad = field<double>(sum, "camera_rotation_rad", file);
-  r.planning_failures = field<int>(sum, "planning_failures", file);
-  r.total_time_s = field<double>(sum, "total_time_s", file);
-  const json io = field<json>(j, "inner_outer", file);
-  s.inner_outer.inner = field<std::size_t>(io, "inner", file);
-  s.inner_outer.outer = field<std::size_t>(io, "outer", file);
-  s.inner_outer.inner_m3 = field<double>(io, "inner_m3", file);
-  s.inner_outer.outer_m3 = field<double>(io, "outer_m3", file);
-  const auto view = field<std::vector<double>>(j, "last_view_W", file);
-  if (view.size() != 3) throw InputError(file, "last_view_W", "expected [x, y, z]");
-  s.last_view_W = Vec3(view[0], view[1], view[2]);
-  s.revealed = field<std::vector<std::size_t>>(j, "revealed", file);
-  // Absent in checkpoints written before the calibrated stop (stop.calibrated_views) existed.
-  if (j.contains("outcomes"))
-    for (const auto& o : field<std::vector<std::vector<std::size_t>>>(j, "outcomes", file)) {
-      if (o.size() != 2) throw InputError(file, "outcomes", "expected [expected, realised]");
-      s.outcomes.emplace_back(o[0], o[1]);
-    }
-  for (const auto& q : field<std::vector<std::vector<double>>>(j, "last_path", file)) s.last_path.push_back(toVector(q));
-  for (const json& m : field<json>(j, "misses", file)) {
-    auto& dirs = s.misses[field<std::uint32_t>(m, "voxel", file)];
-    for (const auto& d : field<std::vector<std::vector<float>>>(m, "directions", file)) {
-      if (d.size() != 3) throw InputError(file, "misses.directions", "expected [x, y, z]");
-      dirs.emplace_back(d[0], d[1], d[2]);
-    }
-  }
-  s.consecutive_arm_faults = field<int>(j, "consecutive_arm_faults", file);
+  detail::JsonReader r(j, exploration::kLoopCheckpoint, file);
+  exploration::declare(r, s);
   return s;
 }
 

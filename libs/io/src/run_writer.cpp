@@ -5,8 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
-#include "json_values.hpp"
+#include "record_json.hpp"
 #include "nbv/core/atomic_file.hpp"
 #include "nbv/core/error.hpp"
 
@@ -40,11 +41,8 @@ void writeJsonFile(const std::string& path, const json& j) { writeFileAtomically
 
 namespace {
 
+using detail::pose;
 using detail::vec;
-json pose(const Isometry3& T) {
-  const Quat q(T.rotation());
-  return {{"position", vec(Vec3(T.translation()))}, {"quaternion", json::array({q.w(), q.x(), q.y(), q.z()})}};
-}
 json box(const Aabb& b) { return {{"min", vec(b.min)}, {"max", vec(b.max)}}; }
 
 json statesRle(const map::OccupancyMap& map) {
@@ -54,23 +52,14 @@ json statesRle(const map::OccupancyMap& map) {
   return runLengthEncode(v);
 }
 
-json linearIndices(const map::VoxelGrid& grid, const std::vector<map::VoxelIndex>& voxels) {
-  std::vector<std::size_t> idx;
-  idx.reserve(voxels.size());
-  for (const auto& v : voxels)
-    if (grid.contains(v)) idx.push_back(grid.linear(v));
-  std::sort(idx.begin(), idx.end());
-  return idx;
+// Each voxel of the exploration grid labelled with the index of its cluster (-1: none).
+json clusterLabelsRle(const map::VoxelGrid& grid, const std::vector<map::Cluster>& clusters) {
+  std::vector<std::int64_t> labels(grid.count(), -1);
+  for (std::size_t c = 0; c < clusters.size(); ++c)
+    for (const auto& v : clusters[c].voxels)
+      if (grid.contains(v)) labels[grid.linear(v)] = static_cast<std::int64_t>(c);
+  return runLengthEncode(labels);
 }
-
-// iterations.csv and summary.json per_iteration: the same figures, in this order. Distances are
-// cumulative from the start pose (the row's value is the total after that iteration).
-const char* kCsvColumns[] = {"iteration", "visited", "best_score", "n_candidates", "n_reachable",
-                             "predicted_voxels", "realized_voxels", "precision", "recall", "known_fraction",
-                             "observable_known_fraction", "pose_distance_m", "camera_path_m",
-                             "joint_distance_rad", "sample_ms", "eval_ms", "plan_ms", "move_ms",
-                             "integrate_ms", "plan_attempts", "plan_failures", "goals_in_collision",
-                             "frames_integrated", "capture_ms", "self_filtered_points"};
 
 json optional(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 json optional(const std::optional<int>& v) { return v ? json(*v) : json(nullptr); }
@@ -126,18 +115,16 @@ RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges)
 json RunWriter::state() const {
   json views_to = json::array();
   for (const auto& v : views_to_) views_to.push_back(optional(v));
-  return {{"summary", summary_},
-          {"pose_lines", pose_lines_},
-          {"views", views_},
-          {"pose_distance_m", pose_distance_m_},
-          {"camera_path_m", camera_path_m_},
-          {"joint_distance_rad", joint_distance_rad_},
-          {"camera_rotation_rad", camera_rotation_rad_},
-          {"hits", hits_},
-          {"expected", expected_},
-          {"realized", realized_},
-          {"start_observable_known", start_observable_known_ ? json(*start_observable_known_) : json(nullptr)},
-          {"views_to", views_to}};
+  json j = {{"summary", summary_},
+            {"pose_lines", pose_lines_},
+            {"hits", hits_},
+            {"expected", expected_},
+            {"realized", realized_},
+            {"start_observable_known", start_observable_known_ ? json(*start_observable_known_) : json(nullptr)},
+            {"views_to", views_to}};
+  detail::JsonWriter w(j, exploration::kWriterCheckpoint);
+  exploration::declare(w, std::as_const(totals_));
+  return j;
 }
 
 RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges, const json& st)
@@ -145,11 +132,8 @@ RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges, co
   try {
     summary_ = st.at("summary");
     pose_lines_ = st.at("pose_lines").get<std::vector<std::string>>();
-    views_ = st.at("views").get<int>();
-    pose_distance_m_ = st.at("pose_distance_m").get<double>();
-    camera_path_m_ = st.at("camera_path_m").get<double>();
-    joint_distance_rad_ = st.at("joint_distance_rad").get<double>();
-    camera_rotation_rad_ = st.at("camera_rotation_rad").get<double>();
+    detail::JsonReader totals(st, exploration::kWriterCheckpoint, out_dir_ + ": checkpoint/state.json writer");
+    exploration::declare(totals, totals_);
     hits_ = st.at("hits").get<std::size_t>();
     expected_ = st.at("expected").get<std::size_t>();
     realized_ = st.at("realized").get<std::size_t>();
@@ -205,11 +189,8 @@ void RunWriter::updateViewsTo(double observable_known_fraction, int views) {
 }
 
 void RunWriter::writeTotals() {
-  summary_["views"] = views_;
-  summary_["pose_distance_m"] = pose_distance_m_;
-  summary_["camera_path_m"] = camera_path_m_;
-  summary_["joint_distance_rad"] = joint_distance_rad_;
-  summary_["camera_rotation_rad"] = camera_rotation_rad_;
+  detail::JsonWriter w(summary_, exploration::kWriterCheckpoint);
+  exploration::declare(w, std::as_const(totals_));
   PredictionStats p;
   p.hits = hits_, p.expected = expected_, p.realized = realized_;
   summary_["precision"] = optional(p.precision());
@@ -218,163 +199,85 @@ void RunWriter::writeTotals() {
 }
 
 void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::OccupancyMap& map) {
-  const auto& grid = map.explorationGrid();
-  json it;
-  it["iteration"] = rec.iteration;
-  it["clusters"] = json::array();
-  std::vector<std::int64_t> labels(grid.count(), -1);
-  for (std::size_t c = 0; c < rec.clusters.size(); ++c) {
-    const auto& cl = rec.clusters[c];
-    it["clusters"].push_back({{"id", c}, {"size", cl.size()}, {"centroid", vec(cl.centroid_W)}, {"volume_m3", cl.volume_m3}});
-    for (const auto& v : cl.voxels)
-      if (grid.contains(v)) labels[grid.linear(v)] = static_cast<std::int64_t>(c);
-  }
-  it["cluster_labels_rle"] = runLengthEncode(labels);
-  it["candidates"] = json::array();
-  for (const auto& c : rec.candidates) {
-    json cj = pose(c.candidate.T_W_C);
-    cj["cluster"] = c.candidate.cluster;
-    cj["score"] = c.score;
-    cj["n_first"] = c.n_first;
-    cj["n_posterior"] = c.n_posterior;
-    cj["joints"] = vec(c.candidate.joints);
-    if (c.metric) cj["metric"] = *c.metric;  // only for metric evaluations: older runs keep their form
-    cj["utility"] = c.utility;
-    cj["travel_m"] = c.travel_m;
-    cj["plan_status"] = c.plan_status;
-    it["candidates"].push_back(cj);
-  }
-  it["chosen"] = rec.chosen ? json(*rec.chosen) : json(nullptr);
-  it["visited"] = rec.visited;
-  it["best_score"] = rec.best_score;
-  it["pose_distance_m"] = rec.pose_distance_m;
-  it["camera_path_m"] = rec.camera_path_m;
-  it["joint_distance_rad"] = rec.joint_distance_rad;
-  it["sampling"] = {{"attempts", rec.sampling.attempts},
-                    {"unreachable", rec.sampling.unreachable},
-                    {"implausible", rec.sampling.implausible},
-                    {"out_of_hemisphere", rec.sampling.out_of_hemisphere},
-                    {"too_close", rec.sampling.too_close},
-                    {"too_low", rec.sampling.too_low},
-                    {"goal_in_collision", rec.sampling.goal_in_collision},
-                    {"kept", rec.candidates.size()}};
-  it["missed_voxels"] = rec.missed_voxels;
-  it["retreat_states"] = rec.retreat_states;
-  it["self_filtered_points"] = rec.self_filtered_points;
-  it["fault"] = rec.fault.empty() ? json(nullptr) : json(rec.fault);
-  it["arm_deviation_rad"] = rec.arm_deviation_rad;
-  it["expected_voxels"] = linearIndices(grid, rec.expected_voxels);
-  it["realized_voxels"] = linearIndices(grid, rec.realized_voxels);
-  it["joint_path"] = json::array();
-  for (const auto& q : rec.joint_path) it["joint_path"].push_back(vec(q));
-  it["camera_path"] = json::array();
-  for (const auto& p : rec.camera_path) it["camera_path"].push_back(vec(p));
-  it["sensing_poses"] = json::array();
-  for (const auto& T : rec.sensing_poses) it["sensing_poses"].push_back(pose(T));
-  it["map_after_rle"] = statesRle(map);
-  char name[64];
-  std::snprintf(name, sizeof(name), "iter_%03d.json", rec.iteration);
-  writeJsonFile((fs::path(out_dir_) / "iterations" / name).string(), it);
-
-  if (rec.chosen && rec.visited) {
-    // poses.csv: the visited views (Table 1's poses), one row each, header on the first: the
-    // camera pose the arm reached (the last sensing frame, at the path's end) and its joints,
-    // which are the chosen candidate's up to IK precision.
-    const auto& c = rec.candidates[*rec.chosen];
-    const Isometry3& T = rec.sensing_poses.empty() ? c.candidate.T_W_C : rec.sensing_poses.back();
-    const VectorX& joints = rec.joint_path.empty() ? c.candidate.joints : rec.joint_path.back();
-    if (pose_lines_.empty()) {
-      std::string header = "iteration,x,y,z,qw,qx,qy,qz,score";
-      for (Eigen::Index j = 0; j < joints.size(); ++j) header += ",q" + std::to_string(j + 1);
-      pose_lines_.push_back(header);
-    }
-    const Quat q(T.rotation());
-    const Vec3 t = T.translation();
-    std::string line = std::to_string(rec.iteration);
-    for (double v : {t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z(), c.score}) line += "," + json(v).dump();
-    for (Eigen::Index j = 0; j < joints.size(); ++j) line += "," + json(joints[j]).dump();
-    pose_lines_.push_back(line);
-    writePoses();
-  }
-  // The judge once per iteration: the same value goes into the row and the summary.
-  const bool judged = static_cast<bool>(judges_.observable_known_fraction);
-  const double observable = judged ? judges_.observable_known_fraction(map) : 0.0;
-  if (rec.visited) {
-    ++views_;
-    if (judged) updateViewsTo(observable, views_);
-  }
-  pose_distance_m_ += rec.pose_distance_m;
-  camera_path_m_ += rec.camera_path_m;
-  joint_distance_rad_ += rec.joint_distance_rad;
-  camera_rotation_rad_ += rec.camera_rotation_rad;
-  // The prediction is judged only where the view was visited (otherwise nothing was realised).
-  const PredictionStats pred = predictionStats(grid, rec.expected_voxels, rec.realized_voxels);
-  if (rec.visited) {
-    hits_ += pred.hits;
-    expected_ += pred.expected;
-    realized_ += pred.realized;
-  }
-  const auto st = map.stats();
-  json row = {{"iteration", rec.iteration},
-              {"visited", rec.visited},
-              {"best_score", rec.best_score},
-              // Poses drawn, and those kept because IK reached them and they see unknown space.
-              {"n_candidates", rec.sampling.attempts},
-              {"n_reachable", rec.candidates.size()},
-              {"predicted_voxels", rec.expected_voxels.size()},
-              {"realized_voxels", rec.realized_voxels.size()},
-              {"precision", rec.visited ? optional(pred.precision()) : json(nullptr)},
-              {"recall", rec.visited ? optional(pred.recall()) : json(nullptr)},
-              {"known_fraction", st.knownFraction()},
-              {"observable_known_fraction", judged ? json(observable) : json(nullptr)},
-              {"pose_distance_m", pose_distance_m_},
-              {"camera_path_m", camera_path_m_},
-              {"joint_distance_rad", joint_distance_rad_},
-              {"sample_ms", rec.sample_ms},
-              {"eval_ms", rec.eval_ms},
-              {"plan_ms", rec.plan_ms},
-              {"move_ms", rec.move_ms},
-              {"integrate_ms", rec.integrate_ms},
-              {"plan_attempts", rec.plan_attempts},
-              {"plan_failures", rec.plan_failures},
-              {"goals_in_collision", rec.sampling.goal_in_collision},
-              {"frames_integrated", rec.sensing_poses.size()},
-              // After the older columns, so readers that count columns keep working.
-              {"capture_ms", rec.capture_ms},
-              {"self_filtered_points", rec.self_filtered_points}};
+  writeIterationFile(rec, map);
+  if (rec.chosen && rec.visited) appendPose(rec);
+  json row;
+  detail::JsonWriter w(row, exploration::kIterationRow);
+  exploration::declare(w, rec, judge(rec, map));
   rows_.push_back(row);
   summary_["per_iteration"].push_back(row);
-  summary_["iterations"] = rows_.size();
-  summary_["final_best_score"] = rec.best_score;
-  summary_["known_fraction"] = st.knownFraction();
+  // The loop's totals; the writer sums only what it judges (prediction, views_to).
+  totals_ = rec.totals;
+  detail::JsonWriter totals(summary_, exploration::kSummary);
+  exploration::declare(totals, std::as_const(totals_));
+  summary_["known_fraction"] = row["known_fraction"];
   summary_["observable_known_fraction"] = row["observable_known_fraction"];
-  summary_["planning_failures"] = summary_["planning_failures"].get<int>() + rec.plan_failures;
   if (judges_.collisions) summary_["collisions"] = judges_.collisions();
   writeTotals();
   writeSummary();
   writeCsv();
 }
 
+void RunWriter::writeIterationFile(const exploration::IterationRecord& rec, const map::OccupancyMap& map) const {
+  const auto& grid = map.explorationGrid();
+  json it;
+  detail::JsonWriter w(it, exploration::kIterationFile, &grid);
+  exploration::declare(w, rec);
+  it["cluster_labels_rle"] = clusterLabelsRle(grid, rec.clusters);
+  it["map_after_rle"] = statesRle(map);
+  char name[64];
+  std::snprintf(name, sizeof(name), "iter_%03d.json", rec.iteration);
+  writeJsonFile((fs::path(out_dir_) / "iterations" / name).string(), it);
+}
+
+void RunWriter::appendPose(const exploration::IterationRecord& rec) {
+  // poses.csv: the visited views (Table 1's poses), one row each, header on the first: the
+  // camera pose the arm reached (the last sensing frame, at the path's end) and its joints,
+  // which are the chosen candidate's up to IK precision.
+  const auto& c = rec.candidates[*rec.chosen];
+  const Isometry3& T = rec.sensing_poses.empty() ? c.candidate.T_W_C : rec.sensing_poses.back();
+  const VectorX& joints = rec.joint_path.empty() ? c.candidate.joints : rec.joint_path.back();
+  if (pose_lines_.empty()) {
+    std::string header = "iteration,x,y,z,qw,qx,qy,qz,score";
+    for (Eigen::Index j = 0; j < joints.size(); ++j) header += ",q" + std::to_string(j + 1);
+    pose_lines_.push_back(header);
+  }
+  const Quat q(T.rotation());
+  const Vec3 t = T.translation();
+  std::string line = std::to_string(rec.iteration);
+  for (double v : {t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z(), c.score}) line += "," + json(v).dump();
+  for (Eigen::Index j = 0; j < joints.size(); ++j) line += "," + json(joints[j]).dump();
+  pose_lines_.push_back(line);
+  writePoses();
+}
+
+exploration::IterationJudgement RunWriter::judge(const exploration::IterationRecord& rec, const map::OccupancyMap& map) {
+  exploration::IterationJudgement j;
+  // The judge once per iteration: the same value goes into the row and the summary.
+  if (judges_.observable_known_fraction) {
+    j.observable_known_fraction = judges_.observable_known_fraction(map);
+    if (rec.visited) updateViewsTo(*j.observable_known_fraction, rec.totals.views);
+  }
+  // The prediction is judged only where the view was visited (otherwise nothing was realised).
+  if (rec.visited) {
+    const PredictionStats pred = predictionStats(map.explorationGrid(), rec.expected_voxels, rec.realized_voxels);
+    hits_ += pred.hits;
+    expected_ += pred.expected;
+    realized_ += pred.realized;
+    j.precision = pred.precision();
+    j.recall = pred.recall();
+  }
+  return j;
+}
+
 void RunWriter::onFinish(const exploration::RunSummary& s, const map::OccupancyMap& map) {
   summary_["status"] = exploration::isFailure(s.stop_reason)                   ? "failed"
                        : s.stop_reason == exploration::StopReason::Interrupted ? "interrupted"
                                                                                : "ok";
-  summary_["error"] = s.error.empty() ? json(nullptr) : json(s.error);
-  summary_["iterations"] = s.iterations;
-  summary_["stop_reason"] = exploration::toString(s.stop_reason);
-  summary_["known_fraction"] = s.final_stats.knownFraction();
-  // The loop's totals (they equal the sums of the records' figures).
-  views_ = s.views;
-  pose_distance_m_ = s.pose_distance_m;
-  camera_path_m_ = s.camera_path_m;
-  joint_distance_rad_ = s.joint_distance_rad;
-  camera_rotation_rad_ = s.camera_rotation_rad;
+  totals_ = s;
+  detail::JsonWriter totals(summary_, exploration::kSummary | exploration::kSummaryEnd);
+  exploration::declare(totals, std::as_const(totals_));
   writeTotals();
-  summary_["final_best_score"] = s.final_best_score;
-  summary_["planning_failures"] = s.planning_failures;
-  summary_["total_time_s"] = s.total_time_s;
-  summary_["known_volume_m3"] = s.final_stats.knownVolume();
-  summary_["unknown_volume_m3"] = s.final_stats.unknownVolume();
   if (judges_.observable_known_fraction) summary_["observable_known_fraction"] = judges_.observable_known_fraction(map);
   if (judges_.collisions) summary_["collisions"] = judges_.collisions();
   if (summary_["collisions"].get<int>() > 0) {
@@ -411,14 +314,15 @@ void RunWriter::writeSummary() const { writeJsonFile((fs::path(out_dir_) / "summ
 void RunWriter::writeCsv() const {
   std::ostringstream out;
   bool first = true;
-  for (const char* c : kCsvColumns) {
+  const auto& columns = detail::iterationRowKeys();
+  for (const auto& c : columns) {
     out << (first ? "" : ",") << c;
     first = false;
   }
   out << "\n";
   for (const auto& row : rows_) {
     first = true;
-    for (const char* c : kCsvColumns) {
+    for (const auto& c : columns) {
       out << (first ? "" : ",");
       first = false;
       const json& v = row[c];

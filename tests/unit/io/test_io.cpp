@@ -299,9 +299,13 @@ TEST(RunWriter, DistancesPredictionAndViewsToLevels) {
       record(3, false, 0.0, 0.0, 0.0, {a, e}, {}),
   };
   const double okfs[] = {0.92, 0.93, 0.97, 0.995};
+  exploration::RunSummary totals;  // summed by the loop (Explorer), not by the writer
   for (std::size_t i = 0; i < recs.size(); ++i) {
     okf = okfs[i];
-    w.onIteration(recs[i], *map);
+    exploration::IterationRecord r = recs[i];
+    exploration::accumulate(totals, r);
+    r.totals = totals;
+    w.onIteration(r, *map);
   }
   exploration::RunSummary s;
   s.iterations = 4;

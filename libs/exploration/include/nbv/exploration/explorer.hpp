@@ -43,6 +43,28 @@ struct LoopState {
   int consecutive_arm_faults = 0;
 };
 
+/// LoopState's fields (records.hpp's declaration pattern), all in checkpoint/state.json "loop".
+/// `S` is LoopState or const LoopState.
+template <class V, class S>
+DeclarationOf<S, LoopState> declare(V& v, S& s) {
+  constexpr unsigned L = kLoopCheckpoint;
+  v.object("summary", L, "the totals of the completed iterations (RunSummary's checkpoint fields)",
+           [&](auto& sub) { declare(sub, s.summary); });
+  v.object("inner_outer", L, "Eq. 2's denominator", [&](auto& sub) {
+    sub("inner", s.inner_outer.inner, L, "inner voxels");
+    sub("outer", s.inner_outer.outer, L, "outer voxels");
+    sub("inner_m3", s.inner_outer.inner_m3, L, "inner volume");
+    sub("outer_m3", s.inner_outer.outer_m3, L, "outer volume");
+  });
+  v("last_view_W", s.last_view_W, L, "camera position of the last visited view (or the start)");
+  v("revealed", s.revealed, L, "the stop rule's memory: voxels revealed per iteration");
+  // Absent in checkpoints written before the calibrated stop (stop.calibrated_views) existed.
+  v("outcomes", s.outcomes, L | kOmitEmpty, "the calibrated stop's memory: [expected, expected and realised]");
+  v("last_path", s.last_path, L, "the last executed joint path (rad)");
+  v("misses", s.misses, L, "the learnt visibility: {voxel, directions}, sorted by voxel");
+  v("consecutive_arm_faults", s.consecutive_arm_faults, L, "arm faults in a row");
+}
+
 /// The ranked candidates of the next iteration (Explorer::proposeViews).
 struct ViewProposal {
   /// The would-be iteration's clusters, sampling statistics, candidates (score, utility, travel;

@@ -62,15 +62,18 @@ class RunWriter : public exploration::ExplorationObserver {
   void writeSummary() const;
   void writeCsv() const;
   void writePoses() const;
+  void writeIterationFile(const exploration::IterationRecord& rec, const map::OccupancyMap& map) const;
+  void appendPose(const exploration::IterationRecord& rec);
+  /// The judges' figures of an iteration; adds the prediction and the views_to levels up.
+  exploration::IterationJudgement judge(const exploration::IterationRecord& rec, const map::OccupancyMap& map);
   std::string out_dir_;
   RunMetadata meta_;
   RunJudges judges_;
   nlohmann::json summary_;
   std::vector<nlohmann::json> rows_;
   std::vector<std::string> pose_lines_;  ///< poses.csv, header first once a view was visited
-  // Running totals over the records seen so far (onFinish replaces the distances by the loop's).
-  int views_ = 0;                          ///< visited iterations
-  double pose_distance_m_ = 0, camera_path_m_ = 0, joint_distance_rad_ = 0, camera_rotation_rad_ = 0;
+  /// The loop's totals as of the last record (IterationRecord::totals) or the finished run.
+  exploration::RunSummary totals_;
   /// Prediction of the visited iterations: sums of |expected & realized|, |expected|, |realized|.
   std::size_t hits_ = 0, expected_ = 0, realized_ = 0;
   /// Observable known fraction the start frame reached (nullopt without the judge).

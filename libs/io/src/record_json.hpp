@@ -1,0 +1,168 @@
+#pragma once
+// The run files' visitors of the record declarations (nbv/exploration/records.hpp, LoopState in
+// explorer.hpp): JSON writing and reading of the fields of one file (a RecordSink), and the key
+// list. Private to io.
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "json_values.hpp"
+#include "nbv/core/error.hpp"
+#include "nbv/exploration/explorer.hpp"
+
+namespace nbv::io::detail {
+
+inline nlohmann::json pose(const Isometry3& T) {
+  const Quat q(T.rotation());
+  return {{"position", vec(Vec3(T.translation()))}, {"quaternion", nlohmann::json::array({q.w(), q.x(), q.y(), q.z()})}};
+}
+
+template <typename T>
+struct IsOptional : std::false_type {};
+template <typename T>
+struct IsOptional<std::optional<T>> : std::true_type {};
+
+/// Writes the declared fields that go to `sink` into a JSON object. Voxel lists become sorted
+/// linear indices of `grid` (only the iteration file has them).
+class JsonWriter {
+ public:
+  JsonWriter(nlohmann::json& out, unsigned sink, const map::VoxelGrid* grid = nullptr)
+      : out_(out), sink_(sink), grid_(grid) {
+    if (!out_.is_object()) out_ = nlohmann::json::object();
+  }
+
+  template <typename T>
+  void operator()(const char* key, const T& value, unsigned sinks, const char* /*doc*/) {
+    if (!(sinks & sink_)) return;
+    if constexpr (IsOptional<T>::value)
+      if (!value && (sinks & exploration::kOmitEmpty)) return;
+    out_[key] = encode(value);
+  }
+  void pose(const Isometry3& T, unsigned sinks, const char* /*doc*/) {
+    if (!(sinks & sink_)) return;
+    out_.update(detail::pose(T));
+  }
+  template <typename Fill>
+  void object(const char* key, unsigned sinks, const char* /*doc*/, Fill&& fill) {
+    if (!(sinks & sink_)) return;
+    nlohmann::json sub = nlohmann::json::object();
+    JsonWriter w(sub, sink_, grid_);
+    fill(w);
+    out_[key] = std::move(sub);
+  }
+
+ private:
+  template <typename T>
+  nlohmann::json encode(const T& v) const {
+    if constexpr (std::is_enum_v<T>) {
+      using exploration::toString;
+      return toString(v);
+    } else {
+      return nlohmann::json(v);
+    }
+  }
+  nlohmann::json encode(const std::string& s) const { return s.empty() ? nlohmann::json(nullptr) : nlohmann::json(s); }
+  template <typename T>
+  nlohmann::json encode(const std::optional<T>& v) const {
+    return v ? encode(*v) : nlohmann::json(nullptr);
+  }
+  nlohmann::json encode(const Vec3& v) const { return vec(v); }
+  nlohmann::json encode(const VectorX& v) const { return vec(v); }
+  nlohmann::json encode(const Isometry3& T) const { return detail::pose(T); }
+  nlohmann::json encode(const std::pair<std::size_t, std::size_t>& p) const { return {p.first, p.second}; }
+  nlohmann::json encode(const exploration::CandidateRecord& c) const {
+    nlohmann::json j;
+    JsonWriter w(j, sink_, grid_);
+    exploration::declare(w, c);
+    return j;
+  }
+  nlohmann::json encode(const std::vector<map::VoxelIndex>& voxels) const;
+  nlohmann::json encode(const std::vector<map::Cluster>& clusters) const;
+  nlohmann::json encode(const scoring::VisibilityWeights::MissMap& misses) const;
+  template <typename T>
+  nlohmann::json encode(const std::vector<T>& v) const {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& x : v) a.push_back(encode(x));
+    return a;
+  }
+
+  nlohmann::json& out_;
+  unsigned sink_;
+  const map::VoxelGrid* grid_;
+};
+
+/// Reads the declared fields of `sink` from a JSON object: InputError naming `file` and the key
+/// when one is missing (unless declared kOmitEmpty) or malformed. Values computed from other
+/// fields (passed as temporaries) are not read.
+class JsonReader {
+ public:
+  JsonReader(const nlohmann::json& in, unsigned sink, std::string file) : in_(in), sink_(sink), file_(std::move(file)) {}
+
+  template <typename T>
+  void operator()(const char* key, T&& value, unsigned sinks, const char* /*doc*/) {
+    using U = std::remove_reference_t<T>;
+    if constexpr (std::is_lvalue_reference_v<T> && !std::is_const_v<U> && !std::is_enum_v<U>) {
+      if (!(sinks & sink_)) return;
+      if (!in_.contains(key)) {
+        if (sinks & exploration::kOmitEmpty) return;
+        throw InputError(file_, key, "missing");
+      }
+      decode(key, in_.at(key), value);
+    }
+  }
+  void pose(const Isometry3&, unsigned, const char*) {}
+  template <typename Fill>
+  void object(const char* key, unsigned sinks, const char* /*doc*/, Fill&& fill) {
+    if (!(sinks & sink_)) return;
+    if (!in_.contains(key)) throw InputError(file_, key, "missing");
+    JsonReader r(in_.at(key), sink_, file_);
+    fill(r);
+  }
+
+ private:
+  template <typename T>
+  void decode(const char* key, const nlohmann::json& j, T& v) const {
+    try {
+      v = j.get<T>();
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(file_, key, std::string("malformed: ") + e.what());
+    }
+  }
+  void decode(const char* key, const nlohmann::json& j, Vec3& v) const;
+  void decode(const char* key, const nlohmann::json& j, std::vector<VectorX>& v) const;
+  void decode(const char* key, const nlohmann::json& j, std::vector<std::pair<std::size_t, std::size_t>>& v) const;
+  void decode(const char* key, const nlohmann::json& j, scoring::VisibilityWeights::MissMap& v) const;
+
+  const nlohmann::json& in_;
+  unsigned sink_;
+  std::string file_;
+};
+
+/// The keys a declaration writes to `sink`, in declaration order (sub-objects by their key).
+class KeyLister {
+ public:
+  explicit KeyLister(unsigned sink) : sink_(sink) {}
+  std::vector<std::string> keys;
+  template <typename T>
+  void operator()(const char* key, T&&, unsigned sinks, const char*) {
+    if (sinks & sink_) keys.emplace_back(key);
+  }
+  void pose(const Isometry3&, unsigned sinks, const char*) {
+    if (sinks & sink_) keys.insert(keys.end(), {"position", "quaternion"});
+  }
+  template <typename Fill>
+  void object(const char* key, unsigned sinks, const char*, Fill&&) {
+    if (sinks & sink_) keys.emplace_back(key);
+  }
+
+ private:
+  unsigned sink_;
+};
+
+/// iterations.csv's columns: the record's kIterationRow keys.
+const std::vector<std::string>& iterationRowKeys();
+
+}  // namespace nbv::io::detail
