@@ -1,6 +1,9 @@
 #include "record_json.hpp"
 
 #include <algorithm>
+#include <functional>
+
+#include "nbv/io/run_writer.hpp"
 
 namespace nbv::io::detail {
 using nlohmann::json;
@@ -81,10 +84,64 @@ void JsonReader::decode(const char* key, const json& j, scoring::VisibilityWeigh
 const std::vector<std::string>& iterationRowKeys() {
   static const std::vector<std::string> keys = [] {
     KeyLister k(exploration::kIterationRow);
-    exploration::declare(k, exploration::IterationRecord{});
+    const exploration::IterationRecord r;
+    exploration::declare(k, r);
     return k.keys;
   }();
   return keys;
 }
 
 }  // namespace nbv::io::detail
+
+namespace nbv::io {
+namespace {
+
+std::string table(const std::vector<detail::DocLister::Row>& rows, unsigned sink, const char* header,
+                  const std::function<std::string(unsigned)>& extra = {}) {
+  std::string out = std::string("| ") + header + (extra ? " | written | what |\n|---|---|---|\n" : " | what |\n|---|---|\n");
+  for (const auto& r : rows) {
+    if (!(r.sinks & sink)) continue;
+    out += "| `" + r.key + "` | " + (extra ? extra(r.sinks) + " | " : "") + r.doc + " |\n";
+  }
+  return out;
+}
+
+std::string keyList(const std::vector<detail::DocLister::Row>& rows, unsigned sink) {
+  std::string keys;
+  for (const auto& r : rows)
+    if (r.sinks & sink) keys += (keys.empty() ? "`" : ", `") + r.key + "`";
+  return keys;
+}
+
+template <typename S>
+std::vector<detail::DocLister::Row> docRows(const S& s) {
+  detail::DocLister d;
+  exploration::declare(d, s);
+  return d.rows;
+}
+
+}  // namespace
+
+std::string recordFieldReference() {
+  using namespace exploration;
+  const IterationRecord record_example;
+  const CandidateRecord candidate_example;
+  const RunSummary summary_example;
+  const LoopState loop_example;
+  const auto record = docRows(record_example), candidate = docRows(candidate_example),
+             summary = docRows(summary_example), loop = docRows(loop_example);
+  return "### iterations.csv columns and summary.json per_iteration rows (IterationRecord), in order\n\n" +
+         table(record, kIterationRow, "column") + "\n### iterations/iter_NNN.json (IterationRecord)\n\n" +
+         table(record, kIterationFile, "key") +
+         "| `cluster_labels_rle` | per exploration voxel: cluster id, or -1 (not unknown / no cluster) |\n"
+         "| `map_after_rle` | exploration grid states after this iteration |\n"
+         "\n### iter_NNN.json candidates (CandidateRecord)\n\n" +
+         table(candidate, kIterationFile, "key") + "\n### summary.json totals (RunSummary)\n\n" +
+         table(summary, kSummary | kSummaryEnd, "key",
+               [](unsigned sinks) { return std::string(sinks & kSummary ? "after every iteration" : "at the end"); }) +
+         "\n### checkpoint/state.json loop (LoopState)\n\n" + table(loop, kLoopCheckpoint, "key") +
+         "\n`loop.summary` holds these RunSummary fields: " + keyList(summary, kLoopCheckpoint) +
+         "; `writer` the writer's totals: " + keyList(summary, kWriterCheckpoint) + ", besides its own (summary.json as written so far, poses.csv's lines, the prediction sums, views_to).\n";
+}
+
+}  // namespace nbv::io

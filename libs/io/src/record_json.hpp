@@ -162,6 +162,36 @@ class KeyLister {
   unsigned sink_;
 };
 
+/// Key, files and doc of every declared field, sub-objects' fields as "object.key".
+class DocLister {
+ public:
+  struct Row {
+    std::string key;
+    unsigned sinks;
+    std::string doc;
+  };
+  std::vector<Row> rows;
+  template <typename T>
+  void operator()(const char* key, T&&, unsigned sinks, const char* doc) {
+    rows.push_back({prefix_ + key, sinks, doc});
+  }
+  void pose(const Isometry3&, unsigned sinks, const char* doc) {
+    rows.push_back({prefix_ + "position", sinks, std::string(doc) + ": position [x, y, z]"});
+    rows.push_back({prefix_ + "quaternion", sinks, std::string(doc) + ": quaternion [w, x, y, z]"});
+  }
+  template <typename Fill>
+  void object(const char* key, unsigned sinks, const char* doc, Fill&& fill) {
+    rows.push_back({prefix_ + key, sinks, doc});
+    DocLister sub;
+    sub.prefix_ = prefix_ + key + ".";
+    fill(sub);
+    rows.insert(rows.end(), sub.rows.begin(), sub.rows.end());
+  }
+
+ private:
+  std::string prefix_;
+};
+
 /// iterations.csv's columns: the record's kIterationRow keys.
 const std::vector<std::string>& iterationRowKeys();
 

@@ -180,6 +180,25 @@ TEST(RunConfig, KeyReferenceIsGeneratedFromTheDeclarations) {
   EXPECT_EQ(ss.str(), text) << "docs/CONFIG.md is out of date: rerun with NBV_WRITE_DOCS=1";
 }
 
+// docs/RUN_OUTPUT.md's field reference is generated from the record declarations; rerun this
+// test with NBV_WRITE_DOCS=1 to rewrite it after changing a declaration.
+TEST(RunOutput, FieldReferenceIsGeneratedFromTheDeclarations) {
+  const std::string path = std::string(NBV_SOURCE_DIR) + "/docs/RUN_OUTPUT.md";
+  const std::string begin = "<!-- generated from the record declarations: begin -->\n",
+                    end = "<!-- generated from the record declarations: end -->\n";
+  std::stringstream ss;
+  ss << std::ifstream(path).rdbuf();
+  const std::string doc = ss.str();
+  const auto b = doc.find(begin), e = doc.find(end);
+  ASSERT_NE(b, std::string::npos) << path;
+  ASSERT_NE(e, std::string::npos) << path;
+  const std::string expected = doc.substr(0, b + begin.size()) + io::recordFieldReference() + doc.substr(e);
+  if (std::getenv("NBV_WRITE_DOCS")) std::ofstream(path) << expected;
+  EXPECT_EQ(doc, expected) << "docs/RUN_OUTPUT.md is out of date: rerun with NBV_WRITE_DOCS=1";
+  // The CSV's columns are the declaration's, in its order.
+  EXPECT_NE(io::recordFieldReference().find("| `capture_ms` | wall time of the camera's captures"), std::string::npos);
+}
+
 TEST(RunLength, RoundTripAndBadInput) {
   const std::vector<std::int64_t> v = {0, 0, 0, 1, 2, 2, -1, -1, -1, -1};
   const auto rle = io::runLengthEncode(v);

@@ -101,7 +101,7 @@ DeclarationOf<S, RunSummary> declare(V& v, S& s) {
   v("camera_rotation_rad", s.camera_rotation_rad, L | W | A, "sum of the iterations' camera rotation");
   v("planning_failures", s.planning_failures, L | A, "sum of the iterations' plan_failures");
   v("total_time_s", s.total_time_s, L | E, "wall time of the run, over all its sessions (timing)");
-  v("known_fraction", s.final_stats.knownFraction(), E, "known fraction of the exploration volume at the end");
+  v("known_fraction", s.final_stats.knownFraction(), E, "known fraction of the exploration volume (after each iteration: the last row's)");
   v("known_volume_m3", s.final_stats.knownVolume(), E, "known volume at the end");
   v("unknown_volume_m3", s.final_stats.unknownVolume(), E, "unknown volume at the end");
 }
@@ -203,8 +203,8 @@ void declare(V& v, const IterationRecord& r, const IterationJudgement& j = {}) {
   v("n_reachable", r.candidates.size(), C, "poses kept: IK reached them and they see unknown space");
   v("predicted_voxels", r.expected_voxels.size(), C, "voxels the chosen view was expected to reveal");
   v("realized_voxels", r.realized_voxels.size(), C, "voxels unknown before the move and known after");
-  v("precision", j.precision, C, "|expected & realized| / |expected|; visited views only");
-  v("recall", j.recall, C, "|expected & realized| / |realized|; visited views only");
+  v("precision", j.precision, C, "share of the expected voxels realised; visited views only");
+  v("recall", j.recall, C, "share of the realised voxels expected; visited views only");
   v("known_fraction", r.stats_after.knownFraction(), C, "known fraction of the exploration volume after");
   v("observable_known_fraction", j.observable_known_fraction, C, "the coverage oracle's figure (simulator)");
   v("pose_distance_m", r.totals.pose_distance_m, C, "Table 1's distance so far (run total)");

@@ -108,6 +108,10 @@ PredictionStats predictionStats(const map::VoxelGrid& grid, const std::vector<ma
 std::vector<std::int64_t> runLengthEncode(const std::vector<std::int64_t>& values);
 std::vector<std::int64_t> runLengthDecode(const std::vector<std::int64_t>& rle);
 
+/// docs/RUN_OUTPUT.md's field tables, generated from the record declarations (records.hpp,
+/// LoopState in explorer.hpp): the key, the file and the doc string of every field.
+std::string recordFieldReference();
+
 /// Writes JSON to path atomically (nbv::writeFileAtomically), so a reader never sees half a file.
 void writeJsonFile(const std::string& path, const nlohmann::json& j);
 
