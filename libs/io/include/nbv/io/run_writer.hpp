@@ -62,15 +62,18 @@ class RunWriter : public exploration::ExplorationObserver {
   void writeSummary() const;
   void writeCsv() const;
   void writePoses() const;
+  void writeIterationFile(const exploration::IterationRecord& rec, const map::OccupancyMap& map) const;
+  void appendPose(const exploration::IterationRecord& rec);
+  /// The judges' figures of an iteration; adds the prediction and the views_to levels up.
+  exploration::IterationJudgement judge(const exploration::IterationRecord& rec, const map::OccupancyMap& map);
   std::string out_dir_;
   RunMetadata meta_;
   RunJudges judges_;
   nlohmann::json summary_;
   std::vector<nlohmann::json> rows_;
   std::vector<std::string> pose_lines_;  ///< poses.csv, header first once a view was visited
-  // Running totals over the records seen so far (onFinish replaces the distances by the loop's).
-  int views_ = 0;                          ///< visited iterations
-  double pose_distance_m_ = 0, camera_path_m_ = 0, joint_distance_rad_ = 0, camera_rotation_rad_ = 0;
+  /// The loop's totals as of the last record (IterationRecord::totals) or the finished run.
+  exploration::RunSummary totals_;
   /// Prediction of the visited iterations: sums of |expected & realized|, |expected|, |realized|.
   std::size_t hits_ = 0, expected_ = 0, realized_ = 0;
   /// Observable known fraction the start frame reached (nullopt without the judge).
@@ -104,6 +107,10 @@ PredictionStats predictionStats(const map::VoxelGrid& grid, const std::vector<ma
 /// Run-length encoding used by the run files: [value0, count0, value1, count1, ...].
 std::vector<std::int64_t> runLengthEncode(const std::vector<std::int64_t>& values);
 std::vector<std::int64_t> runLengthDecode(const std::vector<std::int64_t>& rle);
+
+/// docs/RUN_OUTPUT.md's field tables, generated from the record declarations (records.hpp,
+/// LoopState in explorer.hpp): the key, the file and the doc string of every field.
+std::string recordFieldReference();
 
 /// Writes JSON to path atomically (nbv::writeFileAtomically), so a reader never sees half a file.
 void writeJsonFile(const std::string& path, const nlohmann::json& j);
