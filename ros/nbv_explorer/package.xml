@@ -8,7 +8,7 @@
     ~save_map and ~reset services, RViz markers and an octomap_msgs/Octomap map (docs/ROS.md).
   </description>
   <maintainer email="nbv-explorer@example.com">nbv-explorer maintainers</maintainer>
-  <license>BSD</license>
+  <license>BSD-3-Clause</license>  <!-- the repository's LICENSE -->
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>
   <depend>roscpp</depend>
@@ -26,5 +26,16 @@
   <depend>tf2_eigen</depend>
   <depend>message_filters</depend>
   <depend>octomap_msgs</depend>
+  <!-- The engine's system libraries (rosdep keys; not checked with rosdep here). The node links no
+       simulator, so no Embree, assimp or FCL. -->
+  <depend>eigen</depend>
+  <depend>liboctomap-dev</depend>
+  <depend>ompl</depend>
+  <depend>liborocos-kdl-dev</depend>
+  <depend>urdfdom</depend>
+  <depend>yaml-cpp</depend>
+  <depend>tbb</depend>
+  <depend>nlohmann-json3-dev</depend>
+  <depend>spdlog</depend>
   <exec_depend>message_runtime</exec_depend>
 </package>

@@ -9,7 +9,7 @@
     config.
   </description>
   <maintainer email="nbv-explorer@example.org">nbv-explorer maintainers</maintainer>
-  <license>TBD</license>  <!-- the repository states no licence yet -->
+  <license>BSD-3-Clause</license>  <!-- the repository's LICENSE -->
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
@@ -18,6 +18,20 @@
   <depend>geometry_msgs</depend>
   <depend>trajectory_msgs</depend>
   <depend>tf2_ros</depend>
+  <!-- The engine's and the simulator's system libraries (rosdep keys; not checked with rosdep here). -->
+  <depend>eigen</depend>
+  <depend>liboctomap-dev</depend>
+  <depend>ompl</depend>
+  <depend>liborocos-kdl-dev</depend>
+  <depend>urdfdom</depend>
+  <depend>yaml-cpp</depend>
+  <depend>tbb</depend>
+  <depend>nlohmann-json3-dev</depend>
+  <depend>spdlog</depend>
+  <depend>libssl-dev</depend>
+  <depend>assimp</depend>
+  <depend>libfcl-dev</depend>
+  <depend>libpng-dev</depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
 </package>

@@ -9,7 +9,7 @@
     not package octomap_msgs; on a ROS distribution that does, use that one instead.
   </description>
   <maintainer email="nbv-explorer@example.com">nbv-explorer maintainers</maintainer>
-  <license>BSD</license>
+  <license>BSD-3-Clause</license>  <!-- the repository's LICENSE (upstream octomap_msgs is BSD too) -->
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>
   <depend>std_msgs</depend>
