@@ -61,14 +61,13 @@ sampling:
 
 # nbv::evaluation::EvaluationConfig (libs/evaluation/include/nbv/evaluation/view_evaluator.hpp).
 evaluation:
-  type: voxel_sorting       # voxel_sorting (Algorithm 1), per_pixel (reference baseline), or a
-                            # metric: oa, uv, rsv, rse, pc, vgaf, ae, frontier (docs/STRATEGIES.md)
+  type: voxel_sorting       # Algorithm 1; the others: docs/STRATEGIES.md (the registry's table)
   pixel_stride: 1           # per-pixel evaluators (per_pixel and the metrics)
   threads: 0
 
 # nbv::scoring::ScoringConfig (libs/scoring/include/nbv/scoring/score.hpp), paper Eq. 2.
 scoring:
-  type: eq2                 # eq2, volume, metric (rank by the evaluation's metric) or random
+  type: eq2                 # paper Eq. 2; the others: docs/STRATEGIES.md (the registry's table)
   w: 0.5                    # weight of posterior voxels (the authors' value)
   travel_cost_per_m: 0      # beyond the paper: rank by score x exp(-this x distance); 0 = off
   tour_size: 1              # beyond the paper: first view of a shortest tour over the best this many; 1 = the best
@@ -81,7 +80,7 @@ planning:
   validity_resolution: 0.005
   interpolation_step_rad: 0.02
   simplify: true
-  planner: rrt_connect      # rrt_connect (reproducible), rrt_star or bit_star (run for all of time_limit_s)
+  planner: rrt_connect      # reproducible; the others: docs/PLANNING.md (planning::planners())
   try_direct: true          # the straight joint segment when it is free
   shortcut_rounds_max: 20   # shortcutting rounds until converged; 0 = one simplifyMax
   shortcut_tolerance: 0.005 # converged when a round shortens the path by less than 0.5%

@@ -175,7 +175,9 @@ void run(const BenchEvalOptions& o) {
       // The metric evaluators on the per-pixel subset: counts (the per-pixel walk) plus the metric
       // walk, and the context with the layers each needs, built once per iteration.
       if (o.metrics) {
-        for (const char* type : {"oa", "uv", "rsv", "rse", "pc", "vgaf", "ae", "frontier"}) {
+        for (const evaluation::EvaluatorEntry& entry : evaluation::evaluators().entries()) {
+          if (!entry.has_metric) continue;
+          const std::string& type = entry.name;
           const evaluation::MetricEvaluator me(*evaluation::metricFromType(type), cam, o.metric_stride);
           std::vector<double> ctx_ms;
           for (int r = 0; r < o.reps; ++r) {

@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <deque>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
 #include "nbv/core/error.hpp"
 #include "nbv/map/ray_walker.hpp"
+#include "walk_frame.hpp"
 
 namespace nbv::evaluation {
 
@@ -16,14 +18,21 @@ using L = MapLayers;
 
 namespace {
 
+/// The metrics' evaluation.type names, written only here (evaluators() lists them from this table).
 struct TypeEntry {
   Metric metric;
   const char* type;
+  const char* description;
 };
 constexpr TypeEntry kTypes[] = {
-    {Metric::OcclusionAware, "oa"},          {Metric::UnobservedVoxel, "uv"}, {Metric::RearSideVoxel, "rsv"},
-    {Metric::RearSideEntropy, "rse"},        {Metric::ProximityCount, "pc"},  {Metric::VasquezGomezAreaFactor, "vgaf"},
-    {Metric::AverageEntropy, "ae"},          {Metric::Frontier, "frontier"},
+    {Metric::OcclusionAware, "oa", "occlusion aware: unknown voxels weighted by the visibility along the ray (Delmerico et al. 2018)"},
+    {Metric::UnobservedVoxel, "uv", "unobserved voxel: unknown voxels the rays reach (Delmerico et al. 2018)"},
+    {Metric::RearSideVoxel, "rsv", "rear side voxel: unknown voxels right behind an occupied one (Delmerico et al. 2018)"},
+    {Metric::RearSideEntropy, "rse", "rear side entropy: the rear side voxels' entropy, visibility weighted (Delmerico et al. 2018)"},
+    {Metric::ProximityCount, "pc", "proximity count: unknown voxels weighted by their closeness to occupied ones (Delmerico et al. 2018)"},
+    {Metric::VasquezGomezAreaFactor, "vgaf", "Vasquez-Gomez area factor: balance of occupied and unknown area seen (Delmerico et al. 2018)"},
+    {Metric::AverageEntropy, "ae", "average entropy: mean entropy of the voxels the rays traverse (Delmerico et al. 2018)"},
+    {Metric::Frontier, "frontier", "frontier voxels (free next to unknown) the rays reach (ours)"},
 };
 
 }  // namespace
@@ -32,6 +41,23 @@ std::optional<Metric> metricFromType(const std::string& type) {
   for (const TypeEntry& e : kTypes)
     if (type == e.type) return e.metric;
   return std::nullopt;
+}
+
+std::vector<EvaluatorEntry> metricEvaluators() {
+  std::vector<EvaluatorEntry> out;
+  for (const TypeEntry& e : kTypes)
+    out.push_back({e.type, e.description, true,
+                   [m = e.metric](const EvaluationConfig& c, const sensor::CameraIntrinsics& camera) -> std::unique_ptr<ViewEvaluator> {
+                     return std::make_unique<MetricEvaluator>(m, camera, c.pixel_stride);
+                   }});
+  return out;
+}
+
+std::string metricTypesText() {
+  std::string out;
+  const std::size_t n = std::size(kTypes);
+  for (std::size_t i = 0; i < n; ++i) out += (i == 0 ? "" : i + 1 == n ? " or " : ", ") + std::string(kTypes[i].type);
+  return out;
 }
 
 const char* typeName(Metric m) {
@@ -57,8 +83,13 @@ double areaFactor(double x, double alpha) {
   return -2.0 / m3 * x3 + (3.0 * alpha + 3.0) / m3 * x2 - 6.0 * alpha / m3 * x + (3.0 * alpha - 1.0) / m3;
 }
 
-MapLayers buildMapLayers(const map::OccupancyMap& map, const map::VoxelGrid& walk, const ContextNeeds& needs) {
-  MapLayers out;
+namespace {
+
+const VoxelIndex kSixSteps[6] = {VoxelIndex(1, 0, 0),  VoxelIndex(-1, 0, 0), VoxelIndex(0, 1, 0),
+                                 VoxelIndex(0, -1, 0), VoxelIndex(0, 0, 1),  VoxelIndex(0, 0, -1)};
+
+/// Occupied / inside / unknown flags of every filter voxel, on the walk grid.
+void buildFlags(const map::OccupancyMap& map, const map::VoxelGrid& walk, MapLayers& out) {
   const map::VoxelGrid& f = map.filterGrid();
   const map::VoxelGrid& e = map.explorationGrid();
   const VoxelState* dense = map.denseFilterStates();
@@ -72,69 +103,88 @@ MapLayers buildMapLayers(const map::OccupancyMap& map, const map::VoxelGrid& wal
         if (e.contains(idx)) fl |= L::kInside | (st == VoxelState::Unknown ? L::kUnknown : 0);
         out.flags[walk.linear(idx)] = fl;
       }
+}
+
+/// P_o and H(P_o) of every exploration voxel (the unknown prior for unknown ones).
+void buildProbabilities(const map::OccupancyMap& map, MapLayers& out) {
+  const map::VoxelGrid& e = map.explorationGrid();
   const std::vector<VoxelState>& states = map.explorationStates();
   const std::size_t n = e.count();
-  if (needs.probabilities) {
-    out.p_occ.resize(n);
-    out.entropy.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      double p = MetricConstants::kUnknownPrior;
-      if (states[i] != VoxelState::Unknown)
-        if (const std::optional<float> l = map.logOdds(e.fromLinear(i))) p = 1.0 / (1.0 + std::exp(-static_cast<double>(*l)));
-      out.p_occ[i] = static_cast<float>(p);
-      out.entropy[i] = static_cast<float>(entropy(p));
+  out.p_occ.resize(n);
+  out.entropy.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    double p = MetricConstants::kUnknownPrior;
+    if (states[i] != VoxelState::Unknown)
+      if (const std::optional<float> l = map.logOdds(e.fromLinear(i))) p = 1.0 / (1.0 + std::exp(-static_cast<double>(*l)));
+    out.p_occ[i] = static_cast<float>(p);
+    out.entropy[i] = static_cast<float>(entropy(p));
+  }
+}
+
+/// kFrontier on free exploration voxels with an unknown exploration 6-neighbour.
+void markFrontier(const map::OccupancyMap& map, const map::VoxelGrid& walk, MapLayers& out) {
+  const map::VoxelGrid& e = map.explorationGrid();
+  const std::vector<VoxelState>& states = map.explorationStates();
+  out.has_frontier = true;
+  for (std::size_t i = 0; i < e.count(); ++i) {
+    if (states[i] != VoxelState::Free) continue;
+    const VoxelIndex v = e.fromLinear(i);
+    for (const VoxelIndex& s : kSixSteps) {
+      const VoxelIndex u = v + s;
+      if (e.contains(u) && states[e.linear(u)] == VoxelState::Unknown) {
+        out.flags[walk.linear(v)] |= L::kFrontier;
+        break;
+      }
     }
   }
-  const VoxelIndex steps[6] = {VoxelIndex(1, 0, 0),  VoxelIndex(-1, 0, 0), VoxelIndex(0, 1, 0),
-                               VoxelIndex(0, -1, 0), VoxelIndex(0, 0, 1),  VoxelIndex(0, 0, -1)};
-  if (needs.frontier) {
-    out.has_frontier = true;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (states[i] != VoxelState::Free) continue;
-      const VoxelIndex v = e.fromLinear(i);
-      for (const VoxelIndex& s : steps) {
-        const VoxelIndex u = v + s;
-        if (e.contains(u) && states[e.linear(u)] == VoxelState::Unknown) {
-          out.flags[walk.linear(v)] |= L::kFrontier;
-          break;
-        }
-      }
+}
+
+/// Occlusion distances: a multi-source breadth-first search from the occupied exploration voxels
+/// through every voxel (the reference's occlusion rays pass known voxels too), 6-connected, so the
+/// distance is the DDA step count of the reference's occDist.
+void buildOcclusion(const map::OccupancyMap& map, const map::VoxelGrid& walk, MapLayers& out) {
+  const map::VoxelGrid& e = map.explorationGrid();
+  const std::vector<VoxelState>& states = map.explorationStates();
+  const std::size_t n = e.count();
+  const int max_steps = static_cast<int>(std::floor(MetricConstants::kOcclusionDistM / e.resolution_m + 1e-9));
+  out.max_dist = 2.0 * MetricConstants::kOcclusionDistM / e.resolution_m;
+  std::vector<std::uint8_t> dist(n, 0xff);
+  std::deque<std::size_t> queue;
+  for (std::size_t i = 0; i < n; ++i)
+    if (states[i] == VoxelState::Occupied) {
+      dist[i] = 0;
+      queue.push_back(i);
+    }
+  while (!queue.empty()) {
+    const std::size_t i = queue.front();
+    queue.pop_front();
+    if (dist[i] >= max_steps) continue;
+    const VoxelIndex v = e.fromLinear(i);
+    for (const VoxelIndex& s : kSixSteps) {
+      const VoxelIndex u = v + s;
+      if (!e.contains(u)) continue;
+      const std::size_t j = e.linear(u);
+      if (dist[j] != 0xff) continue;
+      dist[j] = static_cast<std::uint8_t>(dist[i] + 1);
+      queue.push_back(j);
     }
   }
-  if (needs.occlusion) {
-    // Multi-source breadth-first search from the occupied exploration voxels through every voxel
-    // (the reference's occlusion rays pass known voxels too), 6-connected: the distance is the
-    // DDA step count of the reference's occDist.
-    const int max_steps = static_cast<int>(std::floor(MetricConstants::kOcclusionDistM / e.resolution_m + 1e-9));
-    out.max_dist = 2.0 * MetricConstants::kOcclusionDistM / e.resolution_m;
-    std::vector<std::uint8_t> dist(n, 0xff);
-    std::deque<std::size_t> queue;
-    for (std::size_t i = 0; i < n; ++i)
-      if (states[i] == VoxelState::Occupied) {
-        dist[i] = 0;
-        queue.push_back(i);
-      }
-    while (!queue.empty()) {
-      const std::size_t i = queue.front();
-      queue.pop_front();
-      if (dist[i] >= max_steps) continue;
-      const VoxelIndex v = e.fromLinear(i);
-      for (const VoxelIndex& s : steps) {
-        const VoxelIndex u = v + s;
-        if (!e.contains(u)) continue;
-        const std::size_t j = e.linear(u);
-        if (dist[j] != 0xff) continue;
-        dist[j] = static_cast<std::uint8_t>(dist[i] + 1);
-        queue.push_back(j);
-      }
+  out.occ_dist.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (states[i] == VoxelState::Unknown && dist[i] != 0xff && dist[i] > 0) {
+      out.occ_dist[i] = dist[i];
+      out.flags[walk.linear(e.fromLinear(i))] |= L::kOccluded;
     }
-    out.occ_dist.assign(n, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      if (states[i] == VoxelState::Unknown && dist[i] != 0xff && dist[i] > 0) {
-        out.occ_dist[i] = dist[i];
-        out.flags[walk.linear(e.fromLinear(i))] |= L::kOccluded;
-      }
-  }
+}
+
+}  // namespace
+
+MapLayers buildMapLayers(const map::OccupancyMap& map, const map::VoxelGrid& walk, const ContextNeeds& needs) {
+  MapLayers out;
+  buildFlags(map, walk, out);
+  if (needs.probabilities) buildProbabilities(map, out);
+  if (needs.frontier) markFrontier(map, walk, out);
+  if (needs.occlusion) buildOcclusion(map, walk, out);
   return out;
 }
 
@@ -143,6 +193,7 @@ namespace {
 /// What a metric walk carries along: the walk-grid and exploration-grid linear indices (the latter
 /// exact whenever the voxel is in the exploration grid) and the depth of the voxel's centre.
 struct MetricCursor {
+  static constexpr bool kHasKey = false;
   std::int64_t wl, el;
   double depth;
   std::int64_t dwl[4], del[4];
@@ -317,39 +368,17 @@ template <typename M>
 std::size_t castRays(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam,
                      const std::vector<Vec3>& rays_C, const Isometry3& T_W_C, M& m) {
   const L& lay = *ctx.layers();
-  const map::VoxelGrid& w = ctx.walkGrid();
-  const map::VoxelGrid& e = ctx.explorationGrid();
-  const double res = e.resolution_m;
-  const Aabb ebox = e.bounds();
-  const std::optional<Aabb>& occ_box = ctx.outsideOccluderBox();
-  const Vec3 o = T_W_C.translation();
+  const detail::WalkFrame frame(ctx, cam, T_W_C);
   const Mat3 R = T_W_C.linear();
-  const Vec3 zc = R.col(2);
-  const double min_r = cam.min_range_m, max_r = cam.max_range_m;
-  const std::int64_t wsx = w.dims.x(), wsxy = wsx * w.dims.y(), esx = e.dims.x(), esxy = esx * e.dims.y();
+  const double min_r = frame.min_r, max_r = frame.max_r;
   const std::uint8_t* flags = lay.flags.data();
   const std::uint64_t n_flags = lay.flags.size();
   std::size_t steps = 0;
   for (const Vec3& r_C : rays_C) {
-    const Vec3 dir = (R * r_C).normalized();
-    const double dz = dir.dot(zc);
-    if (dz <= 0) continue;
     double t0, t1;  // the segment PerPixelEvaluator walks
-    if (!detail::evaluationSegment(o, dir, max_r / dz, ebox, occ_box, t0, t1)) continue;
-    VoxelIndex start;
-    map::ray::Ray ray = map::ray::startAt(o, dir, t0, res, start);
+    map::ray::Ray ray;
     MetricCursor c;
-    const VoxelIndex wr = start - w.min_index, er = start - e.min_index;
-    c.wl = wr.x() + wsx * wr.y() + wsxy * wr.z();
-    c.el = er.x() + esx * er.y() + esxy * er.z();
-    c.depth = ((start.cast<double>().array() + 0.5).matrix() * res - o).dot(zc);
-    const std::int64_t ws[3] = {1, wsx, wsxy}, es[3] = {1, esx, esxy};
-    for (int sel = 0; sel < 4; ++sel) {
-      const int a = map::ray::kAxisOfSelector[sel], st = ray.step[a];
-      c.dwl[sel] = st * ws[a];
-      c.del[sel] = st * es[a];
-      c.ddepth[sel] = res * st * zc[a];
-    }
+    if (!frame.start((R * r_C).normalized(), ray, c, t0, t1)) continue;
     m.begin();
     auto visit = [&](const MetricCursor& v) {
       ++steps;

@@ -9,6 +9,7 @@
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
 #include "nbv/evaluation/metrics.hpp"
+#include "walk_frame.hpp"
 
 namespace nbv::evaluation {
 
@@ -18,22 +19,23 @@ using map::VoxelState;
 ViewEvaluator::~ViewEvaluator() = default;
 
 EvaluationContext::EvaluationContext(const map::OccupancyMap& map, const ContextNeeds& needs)
+    : EvaluationContext(map, map::UnknownSet::of(map), needs) {}
+
+EvaluationContext::EvaluationContext(const map::OccupancyMap& map, const map::UnknownSet& unknown,
+                                     const ContextNeeds& needs)
     : map_(&map), dense_(map.denseFilterStates()) {
   const map::VoxelGrid& g = map.explorationGrid();
   if (g.count() >= 0xffffffffULL)
     throw InputError("evaluation: exploration grid of " + std::to_string(g.count()) +
                      " voxels exceeds the 32-bit index this evaluator uses");
-  const std::vector<VoxelState>& states = map.explorationStates();
-  std::size_t n = 0;
-  for (VoxelState s : states) n += (s == VoxelState::Unknown);
+  const std::size_t n = unknown.size();
   unknown_linear_.reserve(n);
   cx_.reserve(n);
   cy_.reserve(n);
   cz_.reserve(n);
-  for (std::size_t i = 0; i < states.size(); ++i) {
-    if (states[i] != VoxelState::Unknown) continue;
-    const Vec3 c = g.center(g.fromLinear(i));
-    unknown_linear_.push_back(static_cast<std::uint32_t>(i));
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3& c = unknown.centres[k];
+    unknown_linear_.push_back(static_cast<std::uint32_t>(unknown.linear[k]));
     cx_.push_back(static_cast<float>(c.x()));
     cy_.push_back(static_cast<float>(c.y()));
     cz_.push_back(static_cast<float>(c.z()));
@@ -64,7 +66,7 @@ EvaluationContext::EvaluationContext(const map::OccupancyMap& map, const Context
     }
   if (any) outside_occluders_ = Aabb{lo.cast<double>() * f.resolution_m, (hi + VoxelIndex::Ones()).cast<double>() * f.resolution_m};
   if (dense_)
-    for (std::uint32_t e : unknown_linear_) walk_codes_[walk_grid_.linear(g.fromLinear(e))] = kWalkUnknown;
+    for (const VoxelIndex& v : unknown.voxels) walk_codes_[walk_grid_.linear(v)] = kWalkUnknown;
   if (needs.any()) layers_ = std::make_shared<const MapLayers>(buildMapLayers(map, walk_grid_, needs));
 }
 
@@ -156,6 +158,7 @@ struct StopAtOccupied {
 /// exploration grid), the voxel key packed in 21-bit fields, and the depth of the voxel's centre
 /// (accumulated step by step, as it always was, so depths round the same).
 struct EvalCursor {
+  static constexpr bool kHasKey = true;
   static constexpr std::int64_t kKeyBias = std::int64_t(1) << 20;
   std::int64_t wl, el, key;
   double depth;
@@ -206,33 +209,9 @@ StateQueries stateQueries(const EvaluationContext& ctx) {
   return StateQueries{&ctx.map(), &ctx.filterGrid(), &ctx.explorationGrid()};
 }
 
-/// Geometry shared by the walks of one evaluation.
-struct Walker {
-  double res;
-  Aabb ebox;
-  std::optional<Aabb> occ_box;
-  Vec3 o, zc;
-  double min_r, max_r;
-  std::int64_t wsx, wsxy, esx, esxy;
-  VoxelIndex wmin, emin;
-
-  Walker(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam, const Isometry3& T_W_C) {
-    const map::VoxelGrid& w = ctx.walkGrid();
-    const map::VoxelGrid& e = ctx.explorationGrid();
-    res = e.resolution_m;
-    wmin = w.min_index;
-    emin = e.min_index;
-    wsx = w.dims.x();
-    wsxy = wsx * w.dims.y();
-    esx = e.dims.x();
-    esxy = esx * e.dims.y();
-    ebox = e.bounds();
-    occ_box = ctx.outsideOccluderBox();
-    o = T_W_C.translation();
-    zc = T_W_C.linear().col(2);
-    min_r = cam.min_range_m;
-    max_r = cam.max_range_m;
-  }
+/// Geometry shared by the walks of one evaluation (WalkFrame, also the metrics').
+struct Walker : detail::WalkFrame {
+  using WalkFrame::WalkFrame;
 
   /// One ray from the camera origin along unit `dir` up to depth max_range (Algorithm 1 inner
   /// loop, or the per-pixel reference: see the Mode policies). With MarkVisitedWalkOn and
@@ -243,31 +222,11 @@ struct Walker {
   void walk(const Vec3& dir, const Source& source, Scratch& s, std::uint32_t base, ViewEvaluation& out,
             double cut_t = std::numeric_limits<double>::infinity()) const {
     ++out.rays_cast;  // counted even when the ray misses the exploration grid
-    const double dz = dir.dot(zc);
-    if (dz <= 0) return;
     // Only the part inside the exploration grid can count; before it only occluders matter.
     double t0, t1;
-    if (!detail::evaluationSegment(o, dir, max_r / dz, ebox, occ_box, t0, t1)) return;
-    VoxelIndex start;
-    map::ray::Ray r = map::ray::startAt(o, dir, t0, res, start);
+    map::ray::Ray r;
     EvalCursor c;
-    {
-      const VoxelIndex wr = start - wmin, er = start - emin;
-      c.wl = wr.x() + wsx * wr.y() + wsxy * wr.z();
-      c.el = er.x() + esx * er.y() + esxy * er.z();
-      c.key = (start.x() + EvalCursor::kKeyBias) + ((start.y() + EvalCursor::kKeyBias) << 21) +
-              (std::int64_t(start.z() + EvalCursor::kKeyBias) << 42);
-      c.depth = ((start.cast<double>().array() + 0.5).matrix() * res - o).dot(zc);
-      const std::int64_t ws[3] = {1, wsx, wsxy}, es[3] = {1, esx, esxy};
-      const std::int64_t ks[3] = {1, std::int64_t(1) << 21, std::int64_t(1) << 42};
-      for (int sel = 0; sel < 4; ++sel) {
-        const int a = map::ray::kAxisOfSelector[sel], st = r.step[a];
-        c.dwl[sel] = st * ws[a];
-        c.del[sel] = st * es[a];
-        c.dkey[sel] = st * ks[a];
-        c.ddepth[sel] = res * st * zc[a];
-      }
-    }
+    if (!start(dir, r, c, t0, t1)) return;
     bool seen_unknown = false;
     std::size_t steps = 0;
     const std::size_t spare = s.stamp.size() - Scratch::kSpareSlots;
@@ -343,20 +302,16 @@ struct FrustumBounds {
   }
 };
 
-template <typename Source>
-ViewEvaluation voxelSorting(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam,
-                            const Isometry3& T_W_C, const Source& source, bool record_targets) {
-  ViewEvaluation out;
-  Scratch& s = threadScratch();
-  const std::uint32_t base = s.begin(ctx.explorationGrid().count());
+/// Step 1 of Algorithm 1: the unknown voxel centres inside the frustum, into s.keys, keyed for the
+/// sort by (distance descending, linear index ascending): ~bits of the squared distance in the
+/// high word. @return how many.
+std::size_t frustumKeys(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam, const Isometry3& T_W_C,
+                        Scratch& s) {
   const FrustumBounds fb(cam);
   const Isometry3 T_C_W = T_W_C.inverse();
   const Eigen::Matrix3f R = T_C_W.linear().cast<float>();
   const Eigen::Vector3f t = T_C_W.translation().cast<float>();
   const Eigen::Vector3f o = T_W_C.translation().cast<float>();
-
-  // Step 1 of Algorithm 1: unknown voxel centres inside the frustum, keyed for the sort by
-  // (distance descending, linear index ascending): ~bits of the squared distance in the high word.
   const std::size_t n = ctx.unknownCount();
   const float* X = ctx.cx().data();
   const float* Y = ctx.cy().data();
@@ -378,7 +333,16 @@ ViewEvaluation voxelSorting(const EvaluationContext& ctx, const sensor::CameraIn
     m += fb.inside(px, py, pz);
   }
   s.keys.resize(m);  // shrinking keeps the capacity for the next evaluation
-  out.frustum_voxels = m;
+  return m;
+}
+
+template <typename Source>
+ViewEvaluation voxelSorting(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam,
+                            const Isometry3& T_W_C, const Source& source, bool record_targets) {
+  ViewEvaluation out;
+  Scratch& s = threadScratch();
+  const std::uint32_t base = s.begin(ctx.explorationGrid().count());
+  out.frustum_voxels = frustumKeys(ctx, cam, T_W_C, s);
   // Step 2: furthest first.
   radixSort(s.keys, s.tmp);
 
@@ -491,13 +455,26 @@ bool occludedOnSegment(const map::OccupancyMap& map, const Vec3& origin_W, const
   return occluded;
 }
 
+const Registry<EvaluatorEntry>& evaluators() {
+  static const Registry<EvaluatorEntry> registry = [] {
+    std::vector<EvaluatorEntry> entries = {
+        {VoxelSortingEvaluator::kType, "Algorithm 1: voxel-sorting ray casting (paper 3.5)", false,
+         [](const EvaluationConfig&, const sensor::CameraIntrinsics& camera) -> std::unique_ptr<ViewEvaluator> {
+           return std::make_unique<VoxelSortingEvaluator>(camera);
+         }},
+        {PerPixelEvaluator::kType, "one ray per pixel counting unknown voxels, the reference Algorithm 1 replaces", false,
+         [](const EvaluationConfig& c, const sensor::CameraIntrinsics& camera) -> std::unique_ptr<ViewEvaluator> {
+           return std::make_unique<PerPixelEvaluator>(camera, c.pixel_stride);
+         }},
+    };
+    for (EvaluatorEntry& m : metricEvaluators()) entries.push_back(std::move(m));
+    return Registry<EvaluatorEntry>("evaluation.type", "evaluator", std::move(entries));
+  }();
+  return registry;
+}
+
 std::unique_ptr<ViewEvaluator> makeEvaluator(const EvaluationConfig& config, const sensor::CameraIntrinsics& camera) {
-  if (config.type == "voxel_sorting") return std::make_unique<VoxelSortingEvaluator>(camera);
-  if (config.type == "per_pixel") return std::make_unique<PerPixelEvaluator>(camera, config.pixel_stride);
-  if (const std::optional<Metric> m = metricFromType(config.type))
-    return std::make_unique<MetricEvaluator>(*m, camera, config.pixel_stride);
-  throw InputError("", "evaluation.type",
-                   "unknown evaluator '" + config.type + "' (voxel_sorting, per_pixel, oa, uv, rsv, rse, pc, vgaf, ae, frontier)");
+  return evaluators().get(config.type).make(config, camera);
 }
 
 }  // namespace nbv::evaluation

@@ -170,7 +170,7 @@ struct Explorer::Impl {
   StopReason step(ExplorationObserver* obs) {
     return guarded("iteration", [&] {
       checkStop();
-      std::vector<map::VoxelIndex> unknown = map->unknownVoxels();
+      const map::UnknownSet unknown = map::UnknownSet::of(*map);
       if (const StopReason r = stop_rule.beforeIteration(unknown.size(), st.summary.iterations); r != StopReason::None)
         return r;
       IterationRecord rec;
@@ -206,7 +206,7 @@ struct Explorer::Impl {
 
   /// One iteration of Fig. 1; returns the stop decision (None: go on). A RunError thrown by a
   /// stage ends the run with what was recorded so far; requestStop() drops the iteration.
-  StopReason iterate(IterationRecord& rec, const std::vector<map::VoxelIndex>& unknown, ExplorationObserver* obs) {
+  StopReason iterate(IterationRecord& rec, const map::UnknownSet& unknown, ExplorationObserver* obs) {
     const VectorX q_now = arm.joints();
     const Isometry3 T_now = robot.cameraPose(q_now);
     // One collision snapshot per iteration: the sampler's goal check and the planner agree.
@@ -220,7 +220,7 @@ struct Explorer::Impl {
 
     if (obs) obs->onStage(rec.iteration, "evaluate");
     sw.reset();
-    const evaluation::EvaluationContext ctx(*map, evaluator->needs());
+    const evaluation::EvaluationContext ctx(*map, unknown, evaluator->needs());
     const Evaluated ev = evaluate(sampled, ctx);
     const std::vector<std::size_t> order =
         rankCandidates(rec, sampled.candidates, ev.evals, ev.gains, rankInputs(rec.iteration, T_now));
@@ -242,7 +242,7 @@ struct Explorer::Impl {
     checkStop();
 
     if (obs) obs->onStage(rec.iteration, "move");
-    if (!move(plan.interpolated, unknown, rec)) return armFault(rec);
+    if (!move(plan.interpolated, unknown.voxels, rec)) return armFault(rec);
     st.consecutive_arm_faults = 0;
     rec.missed_voxels = visibility.recordVisit(rec.expected_voxels, *map, st.last_view_W);
     for (const map::VoxelIndex& v : rec.expected_voxels)
@@ -254,11 +254,11 @@ struct Explorer::Impl {
     ViewProposal p;
     p.record.iteration = st.summary.iterations;
     const VectorX q_now = arm.joints();
-    const std::vector<map::VoxelIndex> unknown = map->unknownVoxels();
+    const map::UnknownSet unknown = map::UnknownSet::of(*map);
     const planning::CollisionChecker checker(robot, *map, cfg.planning.collision);
     const views::SamplingResult sampled = sample(p.record, unknown, checker, q_now);
     if (sampled.candidates.empty()) return p;
-    const evaluation::EvaluationContext ctx(*map, evaluator->needs());
+    const evaluation::EvaluationContext ctx(*map, unknown, evaluator->needs());
     const Evaluated ev = evaluate(sampled, ctx);
     p.order = rankCandidates(p.record, sampled.candidates, ev.evals, ev.gains,
                              rankInputs(p.record.iteration, robot.cameraPose(q_now)));
@@ -291,9 +291,9 @@ struct Explorer::Impl {
 
   /// Sample (paper 3.3, Eq. 1): clusters of the unknown voxels, then candidates whose goal passes
   /// the planner's own collision check, so that every candidate can be ranked and planned to.
-  views::SamplingResult sample(IterationRecord& rec, const std::vector<map::VoxelIndex>& unknown,
+  views::SamplingResult sample(IterationRecord& rec, const map::UnknownSet& unknown,
                                const planning::CollisionChecker& checker, const VectorX& q_now) {
-    rec.clusters = map::clusterUnknown(unknown, map->explorationGrid());
+    rec.clusters = map::clusterUnknown(unknown.voxels, map->explorationGrid());
     Rng sample_rng = root.fork(kSamplingStream).fork(static_cast<std::uint64_t>(rec.iteration));
     // The learnt quota rules size a cluster by what it can still give: each voxel weighs
     // miss_discount^misses (its prediction history from every direction), so a cluster of voxels
@@ -308,7 +308,7 @@ struct Explorer::Impl {
       }
     }
     views::SamplingResult sampled =
-        views::sampleViews(*map, rec.clusters, robot, cfg.camera, q_now, cfg.sampling, sample_rng,
+        views::sampleViews(*map, unknown, rec.clusters, robot, cfg.camera, q_now, cfg.sampling, sample_rng,
                            [&checker](const VectorX& q) { return checker.isValid(q); }, weights);
     rec.sampling = sampled.stats;
     return sampled;
@@ -351,14 +351,15 @@ struct Explorer::Impl {
         retreatPath(st.last_path, q_now, [&checker](const VectorX& q) { return checker.isValid(q); });
     const VectorX& q_from = retreat.empty() ? q_now : retreat.back();
     planning::PlanResult plan;
+    planning::PlanningSession session(planner, checker);  // set up once for this snapshot's attempts
     const int attempts = std::min<int>(cfg.stop.max_plan_attempts, static_cast<int>(order.size()));
     for (int k = 0; k < attempts; ++k) {
       const std::size_t ci = order[static_cast<std::size_t>(k)];
       const std::uint64_t plan_seed =
           root.fork(kPlanningStream).fork(static_cast<std::uint64_t>(rec.iteration) * 1000 + k).seed();
-      plan = planner.plan(checker, q_from, rec.candidates[ci].candidate.joints, plan_seed);
+      plan = session.plan(q_from, rec.candidates[ci].candidate.joints, plan_seed);
       ++rec.plan_attempts;
-      rec.candidates[ci].plan_status = planning::toString(plan.status);
+      rec.candidates[ci].plan_status = plan.status;
       if (plan.ok()) {
         rec.chosen = ci;
         if (!retreat.empty()) {

@@ -241,7 +241,7 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
     if (c.metric) cj["metric"] = *c.metric;  // only for metric evaluations: older runs keep their form
     cj["utility"] = c.utility;
     cj["travel_m"] = c.travel_m;
-    cj["plan_status"] = c.plan_status;
+    cj["plan_status"] = planning::toString(c.plan_status);
     it["candidates"].push_back(cj);
   }
   it["chosen"] = rec.chosen ? json(*rec.chosen) : json(nullptr);

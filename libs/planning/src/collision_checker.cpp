@@ -235,6 +235,13 @@ struct CollisionChecker::Impl {
   }
 };
 
+const Registry<CollisionBackendEntry>& collisionBackends() {
+  static const Registry<CollisionBackendEntry> registry(
+      "planning.backend", "collision backend",
+      {{"fast", "our exact primitive-vs-voxel test on a dense snapshot of the map (shape_geometry.hpp)"}});
+  return registry;
+}
+
 CollisionChecker::CollisionChecker(const robot::RobotModel& robot, const map::OccupancyMap& map,
                                    const CollisionConfig& config)
     : CollisionChecker(robot, map, config, MapReferenceFactory()) {}

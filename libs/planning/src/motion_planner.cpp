@@ -24,6 +24,7 @@
 #include <cmath>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -43,6 +44,7 @@ const char* toString(PlanStatus s) {
     case PlanStatus::Timeout: return "timeout";
     case PlanStatus::Approximate: return "approximate";
     case PlanStatus::Failed: return "failed";
+    case PlanStatus::NotTried: return "not_tried";
   }
   return "unknown";
 }
@@ -308,6 +310,8 @@ class DenseMotionValidator : public ob::MotionValidator {
 /// Random streams of a plan besides the samplers' (which are numbered 0, 1, ... from its seed).
 constexpr std::uint64_t kShortcutStream = 1ull << 40;
 constexpr std::uint64_t kInformedStream = (1ull << 40) + 1;
+/// Seed of the samplers the state space's own set-up allocates (independent of any plan).
+constexpr std::uint64_t kSetupStream = (1ull << 40) + 2;
 /// Shortcut attempts per round. A round's gain decides convergence, so a round must be long
 /// enough that "no gain" means the path is locally short rather than that the draws were unlucky;
 /// 100 rounds of no tolerance gain 1 % over the converged path in the measurement.
@@ -417,7 +421,302 @@ std::string formatQ(const VectorX& q) {
   return s.str();
 }
 
+/// A planner's allocator beside its registry entry (OMPL's PlannerAllocator, with the plan's seed).
+struct PlannerDef {
+  PlannerEntry entry;
+  std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&, std::uint_fast32_t seed, double range_rad)> alloc;
+};
+
+const std::vector<PlannerDef>& plannerDefs() {
+  static const std::vector<PlannerDef> defs = {
+      {{"rrt_connect", "OMPL RRT-Connect, stopped at its first path (reproducible)", false},
+       [](const ob::SpaceInformationPtr& si, std::uint_fast32_t seed, double range) -> ob::PlannerPtr {
+         auto p = std::make_shared<SeededRRTConnect>(si, seed);
+         if (range > 0) p->setRange(range);
+         return p;
+       }},
+      {{"rrt_star", "OMPL RRT*, asymptotically optimal in joint-space path length", true},
+       [](const ob::SpaceInformationPtr& si, std::uint_fast32_t seed, double range) -> ob::PlannerPtr {
+         auto p = std::make_shared<SeededRRTstar>(si, seed);
+         if (range > 0) p->setRange(range);
+         return p;
+       }},
+      {{"bit_star", "OMPL BIT*, asymptotically optimal in joint-space path length", true},
+       [](const ob::SpaceInformationPtr& si, std::uint_fast32_t, double) -> ob::PlannerPtr {
+         return std::make_shared<og::BITstar>(si);
+       }},
+  };
+  return defs;
+}
+
+const PlannerDef& plannerDef(const std::string& name) {
+  for (const PlannerDef& d : plannerDefs())
+    if (d.entry.name == name) return d;
+  throw std::logic_error("MotionPlanner: planner \"" + name + "\" passed validate()");
+}
+
+/// The plan's 32-bit seed of OMPL's own RNGs (the planners' and the simplifier's).
+std::uint_fast32_t seed32Of(std::uint64_t seed) {
+  return static_cast<std::uint_fast32_t>(Rng::splitmix64(seed) & 0xffffffffu);
+}
+
 }  // namespace
+
+const Registry<PlannerEntry>& planners() {
+  static const Registry<PlannerEntry> registry = [] {
+    std::vector<PlannerEntry> entries;
+    for (const PlannerDef& d : plannerDefs()) entries.push_back(d.entry);
+    return Registry<PlannerEntry>("planning.planner", "planner", std::move(entries));
+  }();
+  return registry;
+}
+
+std::vector<VectorX> densifyPath(const std::vector<VectorX>& waypoints, double step_rad, double max_l2_rad) {
+  std::vector<VectorX> out;
+  if (waypoints.empty()) return out;
+  const int dof = static_cast<int>(waypoints.front().size());
+  out.push_back(waypoints.front());
+  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    const double* a = waypoints[i].data();
+    const double* b = waypoints[i + 1].data();
+    const int n = segmentSteps(a, b, dof, step_rad, max_l2_rad);
+    for (int k = 1; k <= n; ++k) {
+      VectorX q(dof);
+      segmentState(a, b, dof, k, n, q.data());
+      out.push_back(std::move(q));
+    }
+  }
+  return out;
+}
+
+std::optional<std::string> firstInvalidState(const CollisionChecker& checker, const std::vector<VectorX>& states) {
+  for (std::size_t i = 0; i < states.size(); ++i)
+    if (auto c = checker.firstCollision(states[i]))
+      return "interpolated state " + std::to_string(i) + "/" + std::to_string(states.size()) + " " +
+             formatQ(states[i]) + ": " + c->describe();
+  return std::nullopt;
+}
+
+ShortcutResult shortcutPath(std::vector<VectorX> waypoints, const SegmentCheck& segment_valid,
+                            const PlannerConfig& config, std::uint64_t seed) {
+  ShortcutResult r;
+  Shortcutter shortcutter(segment_valid, Rng(seed).fork(kShortcutStream));
+  // Converged = a round gains less than the tolerance: decided by lengths and the round count
+  // only, so the result does not depend on the machine. The clock is a safety net.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(config.shortcut_time_limit_s);
+  double length = shortcutter.length(waypoints);
+  while (r.rounds < config.shortcut_rounds_max && waypoints.size() > 2) {
+    shortcutter.round(waypoints, kShortcutAttemptsPerRound);
+    ++r.rounds;
+    const double shorter = shortcutter.length(waypoints);
+    const bool converged = length - shorter < config.shortcut_tolerance * length;
+    length = shorter;
+    if (converged) break;
+    if (std::chrono::steady_clock::now() > deadline) {
+      r.cut_off = true;
+      spdlog::warn("planning: shortcutting stopped by shortcut_time_limit_s = {} s after {} rounds (path not "
+                   "reproducible)", config.shortcut_time_limit_s, r.rounds);
+      break;
+    }
+  }
+  r.waypoints = std::move(waypoints);
+  return r;
+}
+
+/// The OMPL objects of one snapshot: built once, shared by every solve on it.
+struct PlanningSession::Impl {
+  const robot::RobotModel* robot;
+  const PlannerConfig* config;
+  const CollisionChecker* checker;
+  int dof = 0;
+  double max_l2 = 0;
+  std::shared_ptr<ob::RealVectorStateSpace> space;
+  ob::SpaceInformationPtr si;
+  std::shared_ptr<DenseMotionValidator> validator;
+  std::uint64_t setup_samplers = 0;  ///< samplers the set-up allocated (see the constructor)
+
+  /// OMPL states from our vectors and back.
+  void fill(ob::ScopedState<ob::RealVectorStateSpace>& s, const VectorX& q) const {
+    for (int i = 0; i < dof; ++i) s[static_cast<unsigned>(i)] = q[i];
+  }
+  std::vector<VectorX> toVectors(const og::PathGeometric& path) const {
+    std::vector<VectorX> out;
+    for (std::size_t i = 0; i < path.getStateCount(); ++i) out.push_back(toVector(path.getState(i), dof));
+    return out;
+  }
+  og::PathGeometric toPath(const std::vector<VectorX>& w) const {
+    og::PathGeometric path(si);
+    ob::ScopedState<ob::RealVectorStateSpace> s(space);
+    for (const VectorX& q : w) {
+      fill(s, q);
+      path.append(s.get());
+    }
+    return path;
+  }
+};
+
+PlanningSession::PlanningSession(const MotionPlanner& planner, const CollisionChecker& checker)
+    : impl_(std::make_unique<Impl>()) {
+  initOmplOnce();
+  Impl& m = *impl_;
+  m.robot = &planner.robot();
+  m.config = &planner.config();
+  m.checker = &checker;
+  m.dof = m.robot->dof();
+  const int dof = m.dof;
+  m.space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(dof));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(dof));
+  double extent2 = 0;
+  for (int i = 0; i < dof; ++i) {
+    bounds.setLow(static_cast<unsigned>(i), m.robot->lowerLimits()[i]);
+    bounds.setHigh(static_cast<unsigned>(i), m.robot->upperLimits()[i]);
+    extent2 += std::pow(m.robot->upperLimits()[i] - m.robot->lowerLimits()[i], 2);
+  }
+  m.space->setBounds(bounds);
+  m.space->setLongestValidSegmentFraction(m.config->validity_resolution);
+  m.max_l2 = m.config->validity_resolution * std::sqrt(extent2);
+  m.si = std::make_shared<ob::SpaceInformation>(m.space);
+  m.si->setStateValidityChecker([&checker, dof](const ob::State* s) { return checker.isValid(toVector(s, dof)); });
+  m.validator = std::make_shared<DenseMotionValidator>(m.si.get(), checker, dof, m.config->interpolation_step_rad, m.max_l2);
+  m.si->setMotionValidator(m.validator);
+  // The state space's set-up allocates samplers of its own (its default projection estimates cell
+  // sizes from samples). Count them: each solve numbers its samplers after them, as when the
+  // set-up ran inside every plan, so a plan's samplers are the same whether or not the session is
+  // shared. Their draws only size projections, which none of our planners uses.
+  auto setup_samplers = std::make_shared<std::atomic<std::uint64_t>>(0);
+  m.space->setStateSamplerAllocator([setup_samplers](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+    return std::make_shared<SeededSampler>(s, Rng(kSetupStream).fork((*setup_samplers)++).seed());
+  });
+  m.si->setup();
+  m.setup_samplers = *setup_samplers;
+}
+
+PlanningSession::~PlanningSession() = default;
+
+double PlanningSession::maxL2Step() const { return impl_->max_l2; }
+
+bool PlanningSession::segmentValid(const VectorX& a, const VectorX& b) const {
+  const Impl& m = *impl_;
+  return firstInvalidStep(*m.checker, a.data(), b.data(), m.dof, m.config->interpolation_step_rad, m.max_l2) == 0;
+}
+
+SolveResult PlanningSession::solve(const VectorX& start, const VectorX& goal, std::uint64_t seed) {
+  Impl& m = *impl_;
+  const PlannerConfig& cfg = *m.config;
+  // Every random draw of this solve derives from `seed`: samplers are numbered in the
+  // (deterministic) order OMPL allocates them, after the set-up's.
+  const Rng base_rng(seed);
+  auto sampler_count = std::make_shared<std::atomic<std::uint64_t>>(m.setup_samplers);
+  m.space->setStateSamplerAllocator([base_rng, sampler_count](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+    return std::make_shared<SeededSampler>(s, base_rng.fork((*sampler_count)++).seed());
+  });
+  auto pdef = std::make_shared<ob::ProblemDefinition>(m.si);
+  ob::ScopedState<ob::RealVectorStateSpace> s_start(m.space), s_goal(m.space);
+  m.fill(s_start, start);
+  m.fill(s_goal, goal);
+  pdef->setStartAndGoalStates(s_start, s_goal);
+
+  SolveResult r;
+  if (cfg.try_direct && m.validator->checkMotion(s_start.get(), s_goal.get())) {
+    r.status = PlanStatus::Success;
+    r.direct = true;
+    r.waypoints = {start, goal};
+    return r;
+  }
+  const PlannerDef& def = plannerDef(cfg.planner);
+  ob::PlannerPtr planner = def.alloc(m.si, seed32Of(seed), cfg.range_rad);
+  if (def.entry.optimizing)
+    pdef->setOptimizationObjective(std::make_shared<PathLengthObjective>(m.si, base_rng.fork(kInformedStream)));
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(cfg.time_limit_s));
+  const auto fail = [&](PlanStatus st, std::string message) {
+    r.status = st;
+    r.message = std::move(message);
+    return r;
+  };
+  switch (ob::PlannerStatus::StatusType(status)) {
+    case ob::PlannerStatus::EXACT_SOLUTION:
+      break;
+    case ob::PlannerStatus::APPROXIMATE_SOLUTION:
+      return fail(PlanStatus::Approximate,
+                  "only an approximate solution within " + std::to_string(cfg.time_limit_s) + " s (discarded)");
+    case ob::PlannerStatus::TIMEOUT:
+      return fail(PlanStatus::Timeout, "no solution within " + std::to_string(cfg.time_limit_s) + " s");
+    case ob::PlannerStatus::INVALID_START:
+      return fail(PlanStatus::InvalidStart, "OMPL rejected the start state");
+    case ob::PlannerStatus::INVALID_GOAL:
+      return fail(PlanStatus::InvalidGoal, "OMPL rejected the goal state");
+    default:
+      return fail(PlanStatus::Failed, std::string("OMPL: ") + status.asString());
+  }
+  if (!pdef->hasExactSolution()) return fail(PlanStatus::Failed, "OMPL reported a solution but holds none");
+  r.status = PlanStatus::Success;
+  r.waypoints = m.toVectors(*pdef->getSolutionPath()->as<og::PathGeometric>());
+  return r;
+}
+
+ShortcutResult PlanningSession::shorten(std::vector<VectorX> waypoints, std::uint64_t seed) const {
+  const Impl& m = *impl_;
+  if (!m.config->simplify || waypoints.size() <= 2) return {std::move(waypoints), 0, false};
+  if (m.config->shortcut_rounds_max > 0)
+    return shortcutPath(std::move(waypoints), [this](const VectorX& a, const VectorX& b) { return segmentValid(a, b); },
+                        *m.config, seed);
+  og::PathGeometric path = m.toPath(waypoints);
+  SeededPathSimplifier simplifier(m.si, seed32Of(seed) ^ 0x5bd1e995u);
+  simplifier.simplifyMax(path);
+  return {m.toVectors(path), 0, false};
+}
+
+PlanResult PlanningSession::plan(const VectorX& start, const VectorX& goal, std::uint64_t seed) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Impl& m = *impl_;
+  const PlannerConfig& cfg = *m.config;
+  if (start.size() != m.dof || goal.size() != m.dof)
+    throw std::invalid_argument("MotionPlanner::plan: start/goal sizes " + std::to_string(start.size()) + "/" +
+                                std::to_string(goal.size()) + " differ from the robot's " + std::to_string(m.dof) +
+                                " joints");
+  PlanResult r;
+  auto finish = [&](PlanStatus status, std::string message) {
+    r.status = status;
+    r.message = std::move(message);
+    r.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (status != PlanStatus::Success) {
+      r.waypoints.clear();
+      r.interpolated.clear();
+    }
+    return r;
+  };
+  const CollisionChecker& checker = *m.checker;
+  if (auto c = checker.firstCollision(start)) return finish(PlanStatus::InvalidStart, "start " + formatQ(start) + ": " + c->describe());
+  if (auto c = checker.firstCollision(goal)) return finish(PlanStatus::InvalidGoal, "goal " + formatQ(goal) + ": " + c->describe());
+  if (cfg.camera_line.enabled) {
+    if (auto line = cameraLinePath(*m.robot, checker, start, goal, cfg.interpolation_step_rad, cfg.camera_line)) {
+      r.camera_line = true;
+      r.waypoints = {line->front(), line->back()};
+      r.interpolated = std::move(*line);
+      return finish(PlanStatus::Success, "camera line, " + std::to_string(r.interpolated.size()) + " interpolated states");
+    }
+  }
+  SolveResult solved = solve(start, goal, seed);
+  if (solved.status != PlanStatus::Success) return finish(solved.status, std::move(solved.message));
+  r.direct = solved.direct;
+  ShortcutResult shortened = shorten(std::move(solved.waypoints), seed);
+  r.shortcut_rounds = shortened.rounds;
+  r.waypoints = std::move(shortened.waypoints);
+  // The shortening keeps the endpoints, but pin them exactly to the request.
+  r.waypoints.front() = start;
+  r.waypoints.back() = goal;
+  r.interpolated = densifyPath(r.waypoints, cfg.interpolation_step_rad, m.max_l2);
+  // Defensive: by construction every state passed a motion check already.
+  if (auto bad = firstInvalidState(checker, r.interpolated)) return finish(PlanStatus::Failed, std::move(*bad));
+  std::ostringstream msg;
+  msg << r.waypoints.size() << " waypoints, " << r.interpolated.size() << " interpolated states";
+  if (r.direct) msg << ", direct";
+  else msg << ", " << cfg.planner << ", " << r.shortcut_rounds << " shortcut rounds";
+  if (shortened.cut_off) msg << " (cut off by shortcut_time_limit_s)";
+  return finish(PlanStatus::Success, msg.str());
+}
 
 MotionPlanner::MotionPlanner(const robot::RobotModel& robot, PlannerConfig config)
     : robot_(&robot), config_(std::move(config)) {
@@ -436,187 +735,9 @@ PlanResult MotionPlanner::plan(const map::OccupancyMap& map, const VectorX& star
 PlanResult MotionPlanner::plan(const CollisionChecker& checker, const VectorX& start, const VectorX& goal,
                                std::uint64_t seed) const {
   const auto t0 = std::chrono::steady_clock::now();
-  const int dof = robot_->dof();
-  if (start.size() != dof || goal.size() != dof)
-    throw std::invalid_argument("MotionPlanner::plan: start/goal sizes " + std::to_string(start.size()) + "/" +
-                                std::to_string(goal.size()) + " differ from the robot's " + std::to_string(dof) +
-                                " joints");
-  PlanResult r;
-  auto finish = [&](PlanStatus status, std::string message) {
-    r.status = status;
-    r.message = std::move(message);
-    r.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (status != PlanStatus::Success) {
-      r.waypoints.clear();
-      r.interpolated.clear();
-    }
-    return r;
-  };
-  if (auto c = checker.firstCollision(start)) return finish(PlanStatus::InvalidStart, "start " + formatQ(start) + ": " + c->describe());
-  if (auto c = checker.firstCollision(goal)) return finish(PlanStatus::InvalidGoal, "goal " + formatQ(goal) + ": " + c->describe());
-
-  if (config_.camera_line.enabled) {
-    if (auto line = cameraLinePath(*robot_, checker, start, goal, config_.interpolation_step_rad, config_.camera_line)) {
-      r.camera_line = true;
-      r.waypoints = {line->front(), line->back()};
-      r.interpolated = std::move(*line);
-      return finish(PlanStatus::Success, "camera line, " + std::to_string(r.interpolated.size()) + " interpolated states");
-    }
-  }
-
-  initOmplOnce();
-  // Every random draw of this plan derives from `seed`: samplers are numbered in the (deterministic)
-  // order OMPL allocates them.
-  const Rng base_rng(seed);
-  const auto seed32 = static_cast<std::uint_fast32_t>(Rng::splitmix64(seed) & 0xffffffffu);
-
-  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(dof));
-  ob::RealVectorBounds bounds(static_cast<unsigned>(dof));
-  for (int i = 0; i < dof; ++i) {
-    bounds.setLow(static_cast<unsigned>(i), robot_->lowerLimits()[i]);
-    bounds.setHigh(static_cast<unsigned>(i), robot_->upperLimits()[i]);
-  }
-  space->setBounds(bounds);
-  space->setLongestValidSegmentFraction(config_.validity_resolution);
-  auto sampler_count = std::make_shared<std::atomic<std::uint64_t>>(0);
-  space->setStateSamplerAllocator([base_rng, sampler_count](const ob::StateSpace* s) -> ob::StateSamplerPtr {
-    return std::make_shared<SeededSampler>(s, base_rng.fork((*sampler_count)++).seed());
-  });
-
-  double extent2 = 0;
-  for (int i = 0; i < dof; ++i) extent2 += std::pow(robot_->upperLimits()[i] - robot_->lowerLimits()[i], 2);
-  const double max_l2 = config_.validity_resolution * std::sqrt(extent2);
-  const double step = config_.interpolation_step_rad;
-
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker([&checker, dof](const ob::State* s) { return checker.isValid(toVector(s, dof)); });
-  const auto validator = std::make_shared<DenseMotionValidator>(si.get(), checker, dof, step, max_l2);
-  si->setMotionValidator(validator);
-  si->setup();
-
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<ob::RealVectorStateSpace> s_start(space), s_goal(space);
-  for (int i = 0; i < dof; ++i) {
-    s_start[static_cast<unsigned>(i)] = start[i];
-    s_goal[static_cast<unsigned>(i)] = goal[i];
-  }
-  pdef->setStartAndGoalStates(s_start, s_goal);
-
-  og::PathGeometric path(si);
-  if (config_.try_direct && validator->checkMotion(s_start.get(), s_goal.get())) {
-    path.append(s_start.get());
-    path.append(s_goal.get());
-    r.direct = true;
-  } else {
-    ob::PlannerPtr planner;
-    if (config_.planner == "rrt_connect") {
-      auto p = std::make_shared<SeededRRTConnect>(si, seed32);
-      if (config_.range_rad > 0) p->setRange(config_.range_rad);
-      planner = p;
-    } else if (config_.planner == "rrt_star") {
-      auto p = std::make_shared<SeededRRTstar>(si, seed32);
-      if (config_.range_rad > 0) p->setRange(config_.range_rad);
-      planner = p;
-    } else if (config_.planner == "bit_star") {
-      planner = std::make_shared<og::BITstar>(si);
-    } else {
-      throw std::logic_error("MotionPlanner: planner \"" + config_.planner + "\" passed validate()");
-    }
-    // The asymptotically optimal planners optimise (joint-space L2) path length.
-    if (config_.planner != "rrt_connect")
-      pdef->setOptimizationObjective(std::make_shared<PathLengthObjective>(si, base_rng.fork(kInformedStream)));
-    planner->setProblemDefinition(pdef);
-    planner->setup();
-    const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(config_.time_limit_s));
-
-    switch (ob::PlannerStatus::StatusType(status)) {
-      case ob::PlannerStatus::EXACT_SOLUTION:
-        break;
-      case ob::PlannerStatus::APPROXIMATE_SOLUTION:
-        return finish(PlanStatus::Approximate, "only an approximate solution within " +
-                                                   std::to_string(config_.time_limit_s) + " s (discarded)");
-      case ob::PlannerStatus::TIMEOUT:
-        return finish(PlanStatus::Timeout, "no solution within " + std::to_string(config_.time_limit_s) + " s");
-      case ob::PlannerStatus::INVALID_START:
-        return finish(PlanStatus::InvalidStart, "OMPL rejected the start state");
-      case ob::PlannerStatus::INVALID_GOAL:
-        return finish(PlanStatus::InvalidGoal, "OMPL rejected the goal state");
-      default:
-        return finish(PlanStatus::Failed, std::string("OMPL: ") + status.asString());
-    }
-    if (!pdef->hasExactSolution()) return finish(PlanStatus::Failed, "OMPL reported a solution but holds none");
-    path = *pdef->getSolutionPath()->as<og::PathGeometric>();
-  }
-
-  bool shortcut_cut_off = false;
-  if (config_.simplify && path.getStateCount() > 2) {
-    if (config_.shortcut_rounds_max == 0) {
-      SeededPathSimplifier simplifier(si, seed32 ^ 0x5bd1e995u);
-      simplifier.simplifyMax(path);
-    } else {
-      std::vector<VectorX> w;
-      for (std::size_t i = 0; i < path.getStateCount(); ++i) w.push_back(toVector(path.getState(i), dof));
-      Shortcutter shortcutter(
-          [&](const VectorX& a, const VectorX& b) {
-            return firstInvalidStep(checker, a.data(), b.data(), dof, step, max_l2) == 0;
-          },
-          base_rng.fork(kShortcutStream));
-      // Converged = a round gains less than the tolerance: decided by lengths and the round
-      // count only, so the result does not depend on the machine. The clock is a safety net.
-      const auto deadline =
-          std::chrono::steady_clock::now() + std::chrono::duration<double>(config_.shortcut_time_limit_s);
-      double length = shortcutter.length(w);
-      while (r.shortcut_rounds < config_.shortcut_rounds_max && w.size() > 2) {
-        shortcutter.round(w, kShortcutAttemptsPerRound);
-        ++r.shortcut_rounds;
-        const double shorter = shortcutter.length(w);
-        const bool converged = length - shorter < config_.shortcut_tolerance * length;
-        length = shorter;
-        if (converged) break;
-        if (std::chrono::steady_clock::now() > deadline) {
-          shortcut_cut_off = true;
-          spdlog::warn("planning: shortcutting stopped by shortcut_time_limit_s = {} s after {} rounds (path not "
-                       "reproducible)", config_.shortcut_time_limit_s, r.shortcut_rounds);
-          break;
-        }
-      }
-      r.waypoints = std::move(w);
-    }
-  }
-  if (r.waypoints.empty())
-    for (std::size_t i = 0; i < path.getStateCount(); ++i) r.waypoints.push_back(toVector(path.getState(i), dof));
-  // The simplifier keeps the endpoints, but pin them exactly to the request.
-  r.waypoints.front() = start;
-  r.waypoints.back() = goal;
-
-  // Dense interpolation on exactly the states the motion checks visited (segmentSteps). OMPL's
-  // PathGeometric::interpolate spreads a state count by L2 length, which bounds the per-joint
-  // step only on average; the per-joint bound is what the executor and the final check rely on.
-  r.interpolated.push_back(r.waypoints.front());
-  for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
-    const double* a = r.waypoints[i].data();
-    const double* b = r.waypoints[i + 1].data();
-    const int n = segmentSteps(a, b, dof, step, max_l2);
-    for (int k = 1; k <= n; ++k) {
-      VectorX q(dof);
-      segmentState(a, b, dof, k, n, q.data());
-      r.interpolated.push_back(std::move(q));
-    }
-  }
-  // Defensive: by construction every state below passed a motion check already.
-  for (std::size_t i = 0; i < r.interpolated.size(); ++i) {
-    if (auto c = checker.firstCollision(r.interpolated[i])) {
-      return finish(PlanStatus::Failed, "interpolated state " + std::to_string(i) + "/" +
-                                            std::to_string(r.interpolated.size()) + " " +
-                                            formatQ(r.interpolated[i]) + ": " + c->describe());
-    }
-  }
-  std::ostringstream msg;
-  msg << r.waypoints.size() << " waypoints, " << r.interpolated.size() << " interpolated states";
-  if (r.direct) msg << ", direct";
-  else msg << ", " << config_.planner << ", " << r.shortcut_rounds << " shortcut rounds";
-  if (shortcut_cut_off) msg << " (cut off by shortcut_time_limit_s)";
-  return finish(PlanStatus::Success, msg.str());
+  PlanResult r = PlanningSession(*this, checker).plan(start, goal, seed);
+  r.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
 }
 
 }  // namespace nbv::planning

@@ -436,6 +436,104 @@ struct RobotModel::Impl {
     for (int s : link_segment) out.push_back(seg[static_cast<std::size_t>(s + 1)]);
     return out;
   }
+
+  /// Links with shapes, in chain order, and their segments. @return the number of movable
+  /// joints from the root to each segment tip (index s+1 = after segment s; 0 = the root).
+  std::vector<int> indexLinks(const std::string& base_link) {
+    const KDL::Chain& chain = urdf.chain;
+    std::map<std::string, int> segment_of;
+    std::vector<int> joints_before_segment_tip;  // index s+1 -> movable joints up to segment s
+    joints_before_segment_tip.push_back(0);
+    segment_of[base_link] = -1;
+    for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
+      segment_of[chain.getSegment(s).getName()] = static_cast<int>(s);
+      joints_before_segment_tip.push_back(joints_before_segment_tip.back() +
+                                          (chain.getSegment(s).getJoint().getType() != KDL::Joint::None ? 1 : 0));
+    }
+    for (const CollisionShape& s : urdf.shapes) {
+      if (link_names.empty() || link_names.back() != s.link) {
+        link_names.push_back(s.link);
+        link_segment.push_back(segment_of.at(s.link));
+      }
+      shape_link.push_back(static_cast<int>(link_names.size()) - 1);
+    }
+    return joints_before_segment_tip;
+  }
+
+  /// Self-collision rule (docs/ROBOT.md): links separated by 0 or 1 movable joints never count
+  /// (rigidly attached or adjacent: their shapes touch by construction at the joint); links two
+  /// joints apart count unless their shapes already overlap at q = 0, where the overlap is the
+  /// joint housing, not a collision; links three or more joints apart always count.
+  void findSelfCollisionPairs(const std::vector<int>& joints_before_segment_tip) {
+    const VectorX q0 = VectorX::Zero(static_cast<Eigen::Index>(urdf.joint_names.size()));
+    const std::vector<Isometry3> poses0 = linkPoses(q0);
+    for (int a = 0; a < static_cast<int>(link_names.size()); ++a) {
+      for (int b = a + 1; b < static_cast<int>(link_names.size()); ++b) {
+        const int ja = joints_before_segment_tip[static_cast<std::size_t>(link_segment[a] + 1)];
+        const int jb = joints_before_segment_tip[static_cast<std::size_t>(link_segment[b] + 1)];
+        const int apart = std::abs(ja - jb);
+        if (apart <= 1) continue;
+        if (apart == 2 && linksCollide(poses0, a, b)) continue;
+        pairs.emplace_back(a, b);
+      }
+    }
+  }
+
+  /// Static shapes: placed the same after moving each joint alone from mid-range.
+  void findMovingShapes() {
+    const VectorX lo = urdf.lower, hi = urdf.upper;
+    const VectorX mid = 0.5 * (lo + hi);
+    const std::vector<Isometry3> ref = linkPoses(mid);
+    std::vector<bool> moves(urdf.shapes.size(), false);
+    for (Eigen::Index j = 0; j < mid.size(); ++j) {
+      VectorX q = mid;
+      q[j] += std::min(1.0, 0.5 * (hi[j] - lo[j]));
+      const std::vector<Isometry3> p = linkPoses(q);
+      for (std::size_t k = 0; k < urdf.shapes.size(); ++k) {
+        const std::size_t l = static_cast<std::size_t>(shape_link[k]);
+        const CollisionShape& cs = urdf.shapes[k];
+        if (!samePlacement(cs, p[l] * cs.T_L_S, ref[l] * cs.T_L_S)) moves[k] = true;
+      }
+    }
+    for (std::size_t k = 0; k < moves.size(); ++k)
+      if (moves[k]) moving_shapes.push_back(static_cast<int>(k));
+  }
+
+  /// Reach bound: KDL segments built as in kdl_parser rotate about an axis through their own
+  /// translation, so each segment's translation p_s is constant in its parent frame and the tip is
+  /// sum_s R_<s(q) p_s. Everything up to the first movable joint is a fixed point (the shoulder);
+  /// the rest adds at most |p_s| each (plus the stroke of prismatic joints).
+  void computeReach(const std::vector<int>& joints_before_segment_tip, const Isometry3& T_F_C) {
+    const KDL::Chain& chain = urdf.chain;
+    Mat3 R = Mat3::Identity();
+    bool past_first_movable = false;
+    for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
+      const KDL::Segment& seg = chain.getSegment(s);
+      const KDL::Frame F = seg.getFrameToTip();
+      const Vec3 p(F.p.x(), F.p.y(), F.p.z());
+      const bool movable = seg.getJoint().getType() != KDL::Joint::None;
+      const bool prismatic = seg.getJoint().getType() == KDL::Joint::TransAxis;
+      if (!past_first_movable && !prismatic) {
+        anchor_B += R * p;
+        R = R * toEigen(F).linear();
+      } else {
+        flange_reach_from_anchor_m += p.norm();
+      }
+      if (movable) {
+        if (prismatic) {
+          const int j = joints_before_segment_tip[s + 1] - 1;
+          flange_reach_from_anchor_m += std::max(std::abs(urdf.lower(j)), std::abs(urdf.upper(j)));
+        }
+        past_first_movable = true;
+      }
+    }
+    // The segment sum is a proof but loose (1.45 m vs ~1.3 m for the UR10e); out-of-reach targets in
+    // between cost every IK restart (~6 ms). The numerical maximum plus a margin is tight; targets
+    // within the margin of full stretch are singular and useless as views anyway.
+    flange_reach_from_anchor_m =
+        std::min(flange_reach_from_anchor_m, estimateMaxFlangeDistance() + kReachMargin_m);
+    reach_radius_m = anchor_B.norm() + flange_reach_from_anchor_m + T_F_C.translation().norm();
+  }
 };
 
 RobotModel::RobotModel(const RobotConfig& config, const Isometry3& T_W_B) : impl_(std::make_unique<Impl>()) {
@@ -444,7 +542,6 @@ RobotModel::RobotModel(const RobotConfig& config, const Isometry3& T_W_B) : impl
   m.T_W_B = T_W_B;
   m.T_B_W = T_W_B.inverse();
   m.urdf = detail::parseUrdfChain(config.urdf_file, config.base_link, config.tip_link);
-  const KDL::Chain& chain = m.urdf.chain;
   m.ik_solver = config.kinematics.ik;
   if (m.ik_solver == IkSolver::Ur) {
     m.checkAnalyticModel(config);
@@ -453,92 +550,10 @@ RobotModel::RobotModel(const RobotConfig& config, const Isometry3& T_W_B) : impl
   m.T_W_D0 = T_W_B * config.kinematics.T_base_dh0;
   m.T_D0_W = m.T_W_D0.inverse();
   m.updateMount(config.T_F_C, config.kinematics.T_dh6_tip);
-
-  // Links with shapes, in chain order, and the number of movable joints from the root to each.
-  std::map<std::string, int> segment_of;
-  std::vector<int> joints_before_segment_tip;  // index s+1 -> movable joints up to segment s
-  joints_before_segment_tip.push_back(0);
-  segment_of[config.base_link] = -1;
-  for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
-    segment_of[chain.getSegment(s).getName()] = static_cast<int>(s);
-    joints_before_segment_tip.push_back(joints_before_segment_tip.back() +
-                                        (chain.getSegment(s).getJoint().getType() != KDL::Joint::None ? 1 : 0));
-  }
-  for (const CollisionShape& s : m.urdf.shapes) {
-    if (m.link_names.empty() || m.link_names.back() != s.link) {
-      m.link_names.push_back(s.link);
-      m.link_segment.push_back(segment_of.at(s.link));
-    }
-    m.shape_link.push_back(static_cast<int>(m.link_names.size()) - 1);
-  }
-
-  // Self-collision rule (docs/ROBOT.md): links separated by 0 or 1 movable joints never count
-  // (rigidly attached or adjacent: their shapes touch by construction at the joint); links two
-  // joints apart count unless their shapes already overlap at q = 0, where the overlap is the
-  // joint housing, not a collision; links three or more joints apart always count.
-  const VectorX q0 = VectorX::Zero(static_cast<Eigen::Index>(m.urdf.joint_names.size()));
-  const std::vector<Isometry3> poses0 = m.linkPoses(q0);
-  for (int a = 0; a < static_cast<int>(m.link_names.size()); ++a) {
-    for (int b = a + 1; b < static_cast<int>(m.link_names.size()); ++b) {
-      const int ja = joints_before_segment_tip[static_cast<std::size_t>(m.link_segment[a] + 1)];
-      const int jb = joints_before_segment_tip[static_cast<std::size_t>(m.link_segment[b] + 1)];
-      const int apart = std::abs(ja - jb);
-      if (apart <= 1) continue;
-      if (apart == 2 && m.linksCollide(poses0, a, b)) continue;
-      m.pairs.emplace_back(a, b);
-    }
-  }
-
-  // Static shapes: placed the same after moving each joint alone from mid-range.
-  const VectorX lo = m.urdf.lower, hi = m.urdf.upper;
-  const VectorX mid = 0.5 * (lo + hi);
-  const std::vector<Isometry3> ref = m.linkPoses(mid);
-  std::vector<bool> moves(m.urdf.shapes.size(), false);
-  for (Eigen::Index j = 0; j < mid.size(); ++j) {
-    VectorX q = mid;
-    q[j] += std::min(1.0, 0.5 * (hi[j] - lo[j]));
-    const std::vector<Isometry3> p = m.linkPoses(q);
-    for (std::size_t k = 0; k < m.urdf.shapes.size(); ++k) {
-      const std::size_t l = static_cast<std::size_t>(m.shape_link[k]);
-      const CollisionShape& cs = m.urdf.shapes[k];
-      if (!samePlacement(cs, p[l] * cs.T_L_S, ref[l] * cs.T_L_S)) moves[k] = true;
-    }
-  }
-  for (std::size_t k = 0; k < moves.size(); ++k)
-    if (moves[k]) m.moving_shapes.push_back(static_cast<int>(k));
-
-  // Reach bound: KDL segments built as in kdl_parser rotate about an axis through their own
-  // translation, so each segment's translation p_s is constant in its parent frame and the tip is
-  // sum_s R_<s(q) p_s. Everything up to the first movable joint is a fixed point (the shoulder);
-  // the rest adds at most |p_s| each (plus the stroke of prismatic joints).
-  Mat3 R = Mat3::Identity();
-  bool past_first_movable = false;
-  for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
-    const KDL::Segment& seg = chain.getSegment(s);
-    const KDL::Frame F = seg.getFrameToTip();
-    const Vec3 p(F.p.x(), F.p.y(), F.p.z());
-    const bool movable = seg.getJoint().getType() != KDL::Joint::None;
-    const bool prismatic = seg.getJoint().getType() == KDL::Joint::TransAxis;
-    if (!past_first_movable && !prismatic) {
-      m.anchor_B += R * p;
-      R = R * toEigen(F).linear();
-    } else {
-      m.flange_reach_from_anchor_m += p.norm();
-    }
-    if (movable) {
-      if (prismatic) {
-        const int j = joints_before_segment_tip[s + 1] - 1;
-        m.flange_reach_from_anchor_m += std::max(std::abs(m.urdf.lower(j)), std::abs(m.urdf.upper(j)));
-      }
-      past_first_movable = true;
-    }
-  }
-  // The segment sum is a proof but loose (1.45 m vs ~1.3 m for the UR10e); out-of-reach targets in
-  // between cost every IK restart (~6 ms). The numerical maximum plus a margin is tight; targets
-  // within the margin of full stretch are singular and useless as views anyway.
-  m.flange_reach_from_anchor_m =
-      std::min(m.flange_reach_from_anchor_m, m.estimateMaxFlangeDistance() + kReachMargin_m);
-  m.reach_radius_m = m.anchor_B.norm() + m.flange_reach_from_anchor_m + config.T_F_C.translation().norm();
+  const std::vector<int> joints_before_segment_tip = m.indexLinks(config.base_link);
+  m.findSelfCollisionPairs(joints_before_segment_tip);
+  m.findMovingShapes();
+  m.computeReach(joints_before_segment_tip, config.T_F_C);
 }
 
 RobotModel::~RobotModel() = default;

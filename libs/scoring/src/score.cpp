@@ -34,18 +34,25 @@ double VolumeScorer::score(const Gain& g, const map::InnerOuterVolume& v, double
   return (g.first + g.posterior) * res3 / den;
 }
 
-std::unique_ptr<Scorer> makeScorer(const ScoringConfig& c) {
-  if (c.type == "eq2") return std::make_unique<Eq2Scorer>(c.w);
-  if (c.type == "volume") return std::make_unique<VolumeScorer>();
-  if (c.type == "metric" || c.type == "random") return std::make_unique<Eq2Scorer>(c.w);
-  throw InputError("", "scoring.type", "unknown scoring type '" + c.type + "' (eq2, volume, metric, random)");
+const Registry<ScoringEntry>& scoringTypes() {
+  static const Registry<ScoringEntry> registry(
+      "scoring.type", "scoring type",
+      {
+          {Eq2Scorer::kType, "paper Eq. 2 of the expected first and posterior unknown voxels", Ranking::Score,
+           [](double w) -> std::unique_ptr<Scorer> { return std::make_unique<Eq2Scorer>(w); }},
+          {VolumeScorer::kType, "expected unknown volume, every voxel weighted 1", Ranking::Score,
+           [](double) -> std::unique_ptr<Scorer> { return std::make_unique<VolumeScorer>(); }},
+          {"metric", "rank by the evaluation's metric (a metric evaluation.type); the score stays Eq. 2", Ranking::Metric,
+           [](double w) -> std::unique_ptr<Scorer> { return std::make_unique<Eq2Scorer>(w); }},
+          {"random", "rank uniformly at random (the run's seeded stream); the score stays Eq. 2", Ranking::Random,
+           [](double w) -> std::unique_ptr<Scorer> { return std::make_unique<Eq2Scorer>(w); }},
+      });
+  return registry;
 }
 
-Ranking rankingOf(const ScoringConfig& c) {
-  if (c.type == "metric") return Ranking::Metric;
-  if (c.type == "random") return Ranking::Random;
-  return Ranking::Score;
-}
+std::unique_ptr<Scorer> makeScorer(const ScoringConfig& c) { return scoringTypes().get(c.type).make(c.w); }
+
+Ranking rankingOf(const ScoringConfig& c) { return scoringTypes().get(c.type).ranking; }
 
 double score(const evaluation::ViewEvaluation& e, const map::InnerOuterVolume& v, double resolution_m,
              const ScoringConfig& config) {

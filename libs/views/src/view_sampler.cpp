@@ -69,12 +69,139 @@ bool plausible(const sensor::Frustum& fr, const std::vector<Vec3>& cluster_centr
   return false;
 }
 
+/// What every attempt of one sampling reads: the reach shell around the shoulder, the front
+/// hemisphere, the camera and the iteration's unknown centres.
+struct SamplingFrame {
+  const robot::RobotModel* robot;
+  const sensor::CameraIntrinsics* camera;
+  const SamplingConfig* cfg;
+  const VectorX* current_joints;
+  const GoalCheck* goal_valid;
+  const std::vector<Vec3>* all_unknown;
+  Vec3 shoulder, front;
+  double r_min = 0, r_max = 0, min_dist = 0;
+  robot::IkOptions ik;
+};
+
+SamplingFrame samplingFrame(const map::OccupancyMap& map, const robot::RobotModel& robot, const sensor::CameraIntrinsics& camera,
+                            const SamplingConfig& cfg) {
+  SamplingFrame f;
+  f.robot = &robot;
+  f.camera = &camera;
+  f.cfg = &cfg;
+  f.shoulder = robot.T_W_B() * cfg.shoulder_offset_B;
+  f.r_min = cfg.min_reach_m;
+  f.r_max = cfg.max_reach_m.value_or(robot.reachRadius());
+  if (!(f.r_max > f.r_min))
+    throw InputError("", "sampling.max_reach_m",
+                     "reach shell is empty: max " + std::to_string(f.r_max) + " <= min " + std::to_string(f.r_min));
+  f.front = cfg.front_direction_W.value_or(map.explorationVolume().center() - f.shoulder);
+  if (!cfg.front_direction_W) f.front.z() = 0;
+  if (f.front.norm() < 1e-9) f.front = Vec3::UnitX();
+  f.front.normalize();
+  f.min_dist = cfg.min_distance_to_target_m.value_or(camera.min_range_m);
+  f.ik.max_restarts = cfg.ik_max_restarts;
+  return f;
+}
+
+/// One attempt (paper 3.3): a position uniform in the reach shell, looking at the cluster's
+/// centroid, kept when it sees an unknown centre and some IK solution passes the goal check.
+Outcome attempt(const SamplingFrame& f, const Vec3& target, const std::vector<Vec3>& cluster_centres, int cluster,
+                Rng& r, Candidate& out) {
+  const SamplingConfig& cfg = *f.cfg;
+  const double u = r.uniform();
+  const double r3 = f.r_min * f.r_min * f.r_min;
+  const double rad = std::cbrt(u * (f.r_max * f.r_max * f.r_max - r3) + r3);
+  const Vec3 p = f.shoulder + rad * r.unitVector();
+  if (cfg.front_hemisphere && (p - f.shoulder).dot(f.front) <= 0) return Outcome::OutOfHemisphere;
+  if (p.z() < cfg.min_height_m) return Outcome::TooLow;
+  if ((target - p).norm() < std::max(f.min_dist, 1e-6)) return Outcome::TooClose;
+  const Isometry3 T = lookAtPose(p, target, r);
+  if (!plausible(sensor::Frustum(*f.camera, T), cluster_centres, *f.all_unknown)) return Outcome::Implausible;
+  const std::vector<VectorX> solutions = f.robot->inverseKinematicsAll(T, *f.current_joints, r, f.ik);
+  if (solutions.empty()) return Outcome::Unreachable;
+  // Nearest first: the first valid solution is the shortest move among the valid ones.
+  for (const VectorX& q : solutions) {
+    if (*f.goal_valid && !(*f.goal_valid)(q)) continue;
+    out = Candidate{T, q, cluster};
+    return Outcome::Kept;
+  }
+  return Outcome::GoalInCollision;
+}
+
+void count(SamplingStats& stats, Outcome o) {
+  switch (o) {
+    case Outcome::Kept: break;
+    case Outcome::OutOfHemisphere: ++stats.out_of_hemisphere; break;
+    case Outcome::TooLow: ++stats.too_low; break;
+    case Outcome::TooClose: ++stats.too_close; break;
+    case Outcome::Implausible: ++stats.implausible; break;
+    case Outcome::Unreachable: ++stats.unreachable; break;
+    case Outcome::GoalInCollision: ++stats.goal_in_collision; break;
+  }
+}
+
+/// The centres of the cluster's voxels that really are unknown exploration voxels: only those make
+/// a view plausible (clusters built by hand, or from an older map, may hold others).
+std::vector<Vec3> unknownCentres(const map::OccupancyMap& map, const map::Cluster& cluster) {
+  const map::VoxelGrid& eg = map.explorationGrid();
+  const std::vector<map::VoxelState>& states = map.explorationStates();
+  std::vector<Vec3> out;
+  out.reserve(cluster.voxels.size());
+  for (const map::VoxelIndex& v : cluster.voxels)
+    if (eg.contains(v) && states[eg.linear(v)] == map::VoxelState::Unknown) out.push_back(eg.center(v));
+  return out;
+}
+
+/// Attempts for cluster c in batches, judged in order, until its quota is kept or its budget is
+/// spent; appends the kept candidates. @return how many were kept.
+int sampleCluster(const SamplingFrame& f, const map::OccupancyMap& map, const map::Cluster& cluster, int c, int quota,
+                  const Rng& cluster_rng, SamplingResult& res) {
+  struct Attempt {
+    Outcome outcome = Outcome::Unreachable;
+    Candidate cand;
+  };
+  const std::vector<Vec3> cluster_centres = unknownCentres(map, cluster);
+  const long budget = static_cast<long>(quota) * f.cfg->max_attempts_per_candidate;
+  int kept = 0;
+  long next = 0;
+  while (kept < quota && next < budget) {
+    // Batch size depends only on the remaining quota, never on the thread count.
+    const long batch = std::min<long>(budget - next, std::max<long>(8, 2L * (quota - kept)));
+    std::vector<Attempt> att(static_cast<std::size_t>(batch));
+    parallelFor(att.size(), f.cfg->threads, [&](std::size_t i) {
+      Rng r = cluster_rng.fork(static_cast<std::uint64_t>(next) + i);
+      att[i].outcome = attempt(f, cluster.centroid_W, cluster_centres, c, r, att[i].cand);
+    });
+    for (Attempt& a : att) {
+      ++res.stats.attempts;
+      count(res.stats, a.outcome);
+      if (a.outcome == Outcome::Kept) {
+        res.candidates.push_back(std::move(a.cand));
+        ++kept;
+      }
+      if (kept == quota) break;
+    }
+    next += batch;
+  }
+  return kept;
+}
+
 }  // namespace
 
 SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::Cluster>& clusters,
                            const robot::RobotModel& robot, const sensor::CameraIntrinsics& camera,
                            const VectorX& current_joints, const SamplingConfig& cfg, Rng& rng,
                            const GoalCheck& goal_valid, const std::vector<double>& cluster_weights) {
+  return sampleViews(map, map::UnknownSet::of(map), clusters, robot, camera, current_joints, cfg, rng, goal_valid,
+                     cluster_weights);
+}
+
+SamplingResult sampleViews(const map::OccupancyMap& map, const map::UnknownSet& unknown,
+                           const std::vector<map::Cluster>& clusters, const robot::RobotModel& robot,
+                           const sensor::CameraIntrinsics& camera, const VectorX& current_joints,
+                           const SamplingConfig& cfg, Rng& rng, const GoalCheck& goal_valid,
+                           const std::vector<double>& cluster_weights) {
   cfg.validate("sampling");
   SamplingResult res;
   const std::size_t nc = clusters.size();
@@ -89,104 +216,13 @@ SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::
   if (nc == 0) return res;
 
   const Rng base(rng.engine()());
-  const map::VoxelGrid& eg = map.explorationGrid();
-  std::vector<Vec3> all_unknown;
-  for (const map::VoxelIndex& v : map.unknownVoxels()) all_unknown.push_back(eg.center(v));
-
-  const Vec3 shoulder = robot.T_W_B() * cfg.shoulder_offset_B;
-  const double r_min = cfg.min_reach_m;
-  const double r_max = cfg.max_reach_m.value_or(robot.reachRadius());
-  if (!(r_max > r_min))
-    throw InputError("", "sampling.max_reach_m",
-                     "reach shell is empty: max " + std::to_string(r_max) + " <= min " + std::to_string(r_min));
-  Vec3 front = cfg.front_direction_W.value_or(map.explorationVolume().center() - shoulder);
-  if (!cfg.front_direction_W) front.z() = 0;
-  if (front.norm() < 1e-9) front = Vec3::UnitX();
-  front.normalize();
-  const double min_dist = cfg.min_distance_to_target_m.value_or(camera.min_range_m);
-  robot::IkOptions ik;
-  ik.max_restarts = cfg.ik_max_restarts;
-
-  struct Attempt {
-    Outcome outcome = Outcome::Unreachable;
-    Candidate cand;
-  };
-
-  for (std::size_t c = 0; c < nc; ++c) {
-    const Vec3 target = clusters[c].centroid_W;
-    std::vector<Vec3> cluster_centres;
-    cluster_centres.reserve(clusters[c].voxels.size());
-    // Only voxels that really are unknown exploration voxels make a view plausible (clusters built
-    // by hand, or from an older map, may hold others).
-    const std::vector<map::VoxelState>& states = map.explorationStates();
-    for (const map::VoxelIndex& v : clusters[c].voxels)
-      if (eg.contains(v) && states[eg.linear(v)] == map::VoxelState::Unknown) cluster_centres.push_back(eg.center(v));
-    const Rng cluster_rng = base.fork(c);
-    const int ppc = res.stats.quota_per_cluster[c];
-    const long budget = static_cast<long>(ppc) * cfg.max_attempts_per_candidate;
-    int kept = 0;
-    long next = 0;
-    while (kept < ppc && next < budget) {
-      // Batch size depends only on the remaining quota, never on the thread count.
-      const long batch = std::min<long>(budget - next, std::max<long>(8, 2L * (ppc - kept)));
-      std::vector<Attempt> att(static_cast<std::size_t>(batch));
-      parallelFor(att.size(), cfg.threads, [&](std::size_t i) {
-        Rng r = cluster_rng.fork(static_cast<std::uint64_t>(next) + i);
-        Attempt& a = att[i];
-        const double u = r.uniform();
-        const double rad = std::cbrt(u * (r_max * r_max * r_max - r_min * r_min * r_min) + r_min * r_min * r_min);
-        const Vec3 p = shoulder + rad * r.unitVector();
-        if (cfg.front_hemisphere && (p - shoulder).dot(front) <= 0) {
-          a.outcome = Outcome::OutOfHemisphere;
-          return;
-        }
-        if (p.z() < cfg.min_height_m) {
-          a.outcome = Outcome::TooLow;
-          return;
-        }
-        if ((target - p).norm() < std::max(min_dist, 1e-6)) {
-          a.outcome = Outcome::TooClose;
-          return;
-        }
-        const Isometry3 T = lookAtPose(p, target, r);
-        if (!plausible(sensor::Frustum(camera, T), cluster_centres, all_unknown)) {
-          a.outcome = Outcome::Implausible;
-          return;
-        }
-        const std::vector<VectorX> solutions = robot.inverseKinematicsAll(T, current_joints, r, ik);
-        if (solutions.empty()) {
-          a.outcome = Outcome::Unreachable;
-          return;
-        }
-        // Nearest first: the first valid solution is the shortest move among the valid ones.
-        for (const VectorX& q : solutions) {
-          if (goal_valid && !goal_valid(q)) continue;
-          a.outcome = Outcome::Kept;
-          a.cand = Candidate{T, q, static_cast<int>(c)};
-          return;
-        }
-        a.outcome = Outcome::GoalInCollision;
-      });
-      for (Attempt& a : att) {
-        ++res.stats.attempts;
-        switch (a.outcome) {
-          case Outcome::Kept:
-            res.candidates.push_back(std::move(a.cand));
-            ++kept;
-            break;
-          case Outcome::OutOfHemisphere: ++res.stats.out_of_hemisphere; break;
-          case Outcome::TooLow: ++res.stats.too_low; break;
-          case Outcome::TooClose: ++res.stats.too_close; break;
-          case Outcome::Implausible: ++res.stats.implausible; break;
-          case Outcome::Unreachable: ++res.stats.unreachable; break;
-          case Outcome::GoalInCollision: ++res.stats.goal_in_collision; break;
-        }
-        if (kept == ppc) break;
-      }
-      next += batch;
-    }
-    res.stats.kept_per_cluster[c] = kept;
-  }
+  SamplingFrame f = samplingFrame(map, robot, camera, cfg);
+  f.current_joints = &current_joints;
+  f.goal_valid = &goal_valid;
+  f.all_unknown = &unknown.centres;
+  for (std::size_t c = 0; c < nc; ++c)
+    res.stats.kept_per_cluster[c] =
+        sampleCluster(f, map, clusters[c], static_cast<int>(c), res.stats.quota_per_cluster[c], base.fork(c), res);
   return res;
 }
 

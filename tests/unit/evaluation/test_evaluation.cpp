@@ -316,3 +316,29 @@ TEST(EvaluationConfig, LoadsAndRejects) {
   EXPECT_THROW(makeEvaluator(bad, sensor::CameraIntrinsics::defaults()), InputError);
   EXPECT_EQ(makeEvaluator(EvaluationConfig{}, sensor::CameraIntrinsics::defaults())->name(), "voxel_sorting");
 }
+
+// Issue 23: the iteration's one unknown-set snapshot is what the context reads, so clustering,
+// sampling and evaluation see the same set; the context built from it equals one that takes its
+// own snapshot of the same map.
+TEST(EvaluationContext, ReadsTheIterationsUnknownSnapshot) {
+  Rng rng(5);
+  auto m = evaltest::randomMap(rng, 4, 2);
+  const map::UnknownSet unknown = map::UnknownSet::of(*m);
+  ASSERT_GT(unknown.size(), 0u);
+  EXPECT_EQ(unknown.voxels, m->unknownVoxels());
+  const EvaluationContext shared(*m, unknown), own(*m);
+  EXPECT_EQ(shared.unknownLinear(), own.unknownLinear());
+  EXPECT_EQ(shared.cx(), own.cx());
+  EXPECT_EQ(shared.cz(), own.cz());
+  EXPECT_EQ(shared.walkCodes(), own.walkCodes());
+  // A snapshot with one voxel: the context holds exactly that one, whatever the map says.
+  map::UnknownSet one;
+  one.voxels = {unknown.voxels[0]};
+  one.linear = {unknown.linear[0]};
+  one.centres = {unknown.centres[0]};
+  const EvaluationContext single(*m, one);
+  ASSERT_EQ(single.unknownCount(), 1u);
+  EXPECT_EQ(single.unknownLinear()[0], static_cast<std::uint32_t>(m->explorationGrid().linear(unknown.voxels[0])));
+  const auto& codes = single.walkCodes();
+  EXPECT_EQ(std::count(codes.begin(), codes.end(), EvaluationContext::kWalkUnknown), 1);
+}

@@ -452,7 +452,7 @@ TEST(Explorer, AllPlansFailedWhenThePlannerFindsNothingAndTriesTheNextCandidates
   EXPECT_EQ(it.plan_failures, 3);
   EXPECT_FALSE(it.chosen);
   int tried = 0;
-  for (const auto& cand : it.candidates) tried += cand.plan_status != "not_tried";
+  for (const auto& cand : it.candidates) tried += cand.plan_status != planning::PlanStatus::NotTried;
   EXPECT_EQ(tried, 3);
   EXPECT_EQ(r.arm.moves, 0);
 }
@@ -482,12 +482,12 @@ TEST(Explorer, APlanThatFailsFallsBackToTheNextBestCandidateInOrder) {
     const auto k = static_cast<std::size_t>(it.plan_failures);
     EXPECT_EQ(it.plan_attempts, it.plan_failures + 1);
     for (std::size_t i = 0; i < k; ++i) {
-      EXPECT_NE(it.candidates[order[i]].plan_status, "not_tried") << "rank " << i << " was skipped";
-      EXPECT_NE(it.candidates[order[i]].plan_status, "success") << "rank " << i;
+      EXPECT_NE(it.candidates[order[i]].plan_status, planning::PlanStatus::NotTried) << "rank " << i << " was skipped";
+      EXPECT_NE(it.candidates[order[i]].plan_status, planning::PlanStatus::Success) << "rank " << i;
     }
     EXPECT_EQ(*it.chosen, order[k]);  // the first that planned, in ranking order
-    EXPECT_EQ(it.candidates[order[k]].plan_status, "success");
-    for (std::size_t i = k + 1; i < order.size(); ++i) EXPECT_EQ(it.candidates[order[i]].plan_status, "not_tried");
+    EXPECT_EQ(it.candidates[order[k]].plan_status, planning::PlanStatus::Success);
+    for (std::size_t i = k + 1; i < order.size(); ++i) EXPECT_EQ(it.candidates[order[i]].plan_status, planning::PlanStatus::NotTried);
   }
   EXPECT_GT(fallbacks, 0) << "no iteration needed the fallback; the test does not test it";
 }

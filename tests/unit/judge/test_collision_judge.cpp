@@ -8,11 +8,7 @@
 namespace nbv::judge {
 namespace {
 
-VectorX q6(double a, double b, double c, double d, double e, double f) {
-  VectorX q(6);
-  q << a, b, c, d, e, f;
-  return q;
-}
+using test::q6;
 
 const VectorX kThrough = q6(0.0, -1.2, 1.3, -1.6, -1.5708, 0.0);
 const VectorX kAway = q6(3.14159, -1.2, 1.3, -1.6, -1.5708, 0.0);

@@ -3,6 +3,7 @@
 // synthetic clouds, and the arm's padded shapes placed in the world by the checker's own placement
 // (its exact primitive tests are proven against FCL in test_geometry).
 
+#include <memory>
 #include <vector>
 
 #include "nbv/core/data_path.hpp"
@@ -19,7 +20,23 @@ inline robot::RobotModel loadUr10e() {
   return robot::RobotModel(robot::loadRobotConfig(dataPath("robots/ur10e.yaml")), Isometry3::Identity());
 }
 
-inline map::MapConfig mapConfig(double res, const std::string& backend = "fast") {
+inline VectorX q6(double a, double b, double c, double d, double e, double f) {
+  VectorX q(6);
+  q << a, b, c, d, e, f;
+  return q;
+}
+
+/// The planner tests' problem on the UR10e: start and goal either side of the straight joint line's
+/// midpoint kWallMid, inside the block wallMap() builds.
+inline const VectorX kWallStart = q6(-1.2, -1.2, 1.3, -1.6, -1.5708, 0.0);
+inline const VectorX kWallGoal = q6(1.2, -1.2, 1.3, -1.6, -1.5708, 0.0);
+inline const VectorX kWallMid = q6(0.0, -1.2, 1.3, -1.6, -1.5708, 0.0);
+
+inline map::MapConfig mapConfig(double res, const std::string& backend = "fast");
+/// A solid 0.36 m block around the flange at kWallMid, in a 40 mm map of the block plus 0.4 m.
+inline std::unique_ptr<map::OccupancyMap> wallMap(const robot::RobotModel& robot);
+
+inline map::MapConfig mapConfig(double res, const std::string& backend) {
   map::MapConfig c;
   c.resolution_m = res;
   c.backend = backend;
@@ -34,6 +51,15 @@ inline PointCloud solidBlockCloud(const Aabb& box, double res, const Vec3& origi
   const map::VoxelGrid g = map::VoxelGrid::covering(box, res);
   for (std::size_t i = 0; i < g.count(); ++i) c.points_W.push_back(g.center(g.fromLinear(i)).cast<float>());
   return c;
+}
+
+inline std::unique_ptr<map::OccupancyMap> wallMap(const robot::RobotModel& robot) {
+  const Vec3 p = robot.flangePose(kWallMid).translation();
+  const Aabb block{p - Vec3::Constant(0.18), p + Vec3::Constant(0.18)};
+  const Aabb volume{block.min - Vec3::Constant(0.4), block.max + Vec3::Constant(0.4)};
+  auto map = map::makeOccupancyMap(mapConfig(0.04), volume);
+  map->integrate(solidBlockCloud(block, 0.04, p + Vec3(0, 0, 0.5)));
+  return map;
 }
 
 /// Area-weighted random points on a scene's triangles.

@@ -11,26 +11,16 @@
 namespace nbv::planning {
 namespace {
 
-VectorX q6(double a, double b, double c, double d, double e, double f) {
-  VectorX q(6);
-  q << a, b, c, d, e, f;
-  return q;
-}
-
-const VectorX kStart = q6(-1.2, -1.2, 1.3, -1.6, -1.5708, 0.0);
-const VectorX kGoal = q6(1.2, -1.2, 1.3, -1.6, -1.5708, 0.0);
-const VectorX kMid = q6(0.0, -1.2, 1.3, -1.6, -1.5708, 0.0);  // on the straight line, inside the wall
+using test::q6;
+const VectorX& kStart = test::kWallStart;
+const VectorX& kGoal = test::kWallGoal;
+const VectorX& kMid = test::kWallMid;  // on the straight line, inside the wall
 
 class PlannerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     robot_ = new robot::RobotModel(test::loadUr10e());
-    // A solid 0.36 m block around the flange at the straight line's midpoint.
-    const Vec3 p = robot_->flangePose(kMid).translation();
-    const Aabb block{p - Vec3::Constant(0.18), p + Vec3::Constant(0.18)};
-    const Aabb volume{block.min - Vec3::Constant(0.4), block.max + Vec3::Constant(0.4)};
-    wall_map_ = map::makeOccupancyMap(test::mapConfig(0.04), volume).release();
-    wall_map_->integrate(test::solidBlockCloud(block, 0.04, p + Vec3(0, 0, 0.5)));
+    wall_map_ = test::wallMap(*robot_).release();
   }
   static void TearDownTestSuite() {
     delete wall_map_;

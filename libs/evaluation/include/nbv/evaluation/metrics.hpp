@@ -39,8 +39,8 @@
 // Every metric evaluator also fills n_first / n_posterior and expected_voxels exactly as
 // VoxelSortingEvaluator does (it runs Algorithm 1 for them), so the stop rule (the Eq. 2 score of
 // those counts under stop.score_threshold) is the paper's and default's, whatever ranks the views.
-// Algorithm 1 is about 20x cheaper than a second per-pixel walk, and it counts every unknown voxel
-// of the frustum, not only those a subsampled ray grid meets.
+// Algorithm 1 is far cheaper than a second per-pixel walk (docs/STRATEGIES.md, Cost), and it counts
+// every unknown voxel of the frustum, not only those a subsampled ray grid meets.
 
 #include <cstdint>
 #include <optional>
@@ -67,6 +67,10 @@ enum class Metric {
 std::optional<Metric> metricFromType(const std::string& evaluation_type);
 /// Its evaluation.type ("oa", ...).
 const char* typeName(Metric m);
+/// The registry entries of the metrics (evaluators() appends them after the counting evaluators).
+std::vector<EvaluatorEntry> metricEvaluators();
+/// The metrics' evaluation.type names as text ("oa, uv, ... or frontier").
+std::string metricTypesText();
 /// True when evaluators of this evaluation.type fill ViewEvaluation::metric.
 inline bool hasMetric(const std::string& evaluation_type) { return metricFromType(evaluation_type).has_value(); }
 

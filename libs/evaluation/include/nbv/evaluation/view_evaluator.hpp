@@ -3,6 +3,7 @@
 // casting of Algorithm 1 and, behind the same interface, the per-pixel ray casting it replaces.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -10,7 +11,9 @@
 
 #include "nbv/core/types.hpp"
 #include "nbv/core/config.hpp"
+#include "nbv/core/registry.hpp"
 #include "nbv/map/occupancy_map.hpp"
+#include "nbv/map/unknown_set.hpp"
 #include "nbv/sensor/camera.hpp"
 
 namespace nbv::evaluation {
@@ -58,6 +61,10 @@ struct MapLayers;
 /// which must outlive it and not change while it is used. Thread safety: immutable.
 class EvaluationContext {
  public:
+  /// @param unknown the iteration's snapshot of `map`'s unknown voxels (map::UnknownSet::of(map)),
+  /// the one clustering and sampling read.
+  EvaluationContext(const map::OccupancyMap& map, const map::UnknownSet& unknown, const ContextNeeds& needs = {});
+  /// Takes its own snapshot of the unknown voxels (for callers without an iteration's).
   explicit EvaluationContext(const map::OccupancyMap& map, const ContextNeeds& needs = {});
 
   const map::OccupancyMap& map() const { return *map_; }
@@ -110,10 +117,24 @@ class ViewEvaluator {
   virtual ContextNeeds needs() const { return {}; }
 };
 
+struct EvaluationConfig;
+
+/// One `evaluation.type`: its name, written only here (the registry's table in
+/// view_evaluator.cpp, the metrics' in metrics.cpp), and how to build it.
+struct EvaluatorEntry {
+  std::string name;
+  std::string description;  ///< one line, for listings and docs/STRATEGIES.md
+  bool has_metric = false;  ///< its evaluations fill ViewEvaluation::metric (scoring.type metric ranks by it)
+  std::function<std::unique_ptr<ViewEvaluator>(const EvaluationConfig&, const sensor::CameraIntrinsics&)> make;
+};
+/// Every view evaluator, in listing order: voxel_sorting (Algorithm 1), per_pixel, then the metrics
+/// of nbv/evaluation/metrics.hpp. The allowed values of `evaluation.type`, makeEvaluator's error and
+/// the docs are read from it.
+const Registry<EvaluatorEntry>& evaluators();
+
 /// `evaluation:` section of a config.
 struct EvaluationConfig {
-  /// "voxel_sorting" (Algorithm 1), "per_pixel", or a metric of nbv/evaluation/metrics.hpp
-  /// ("oa", "uv", "rsv", "rse", "pc", "vgaf", "ae", "frontier").
+  /// A name of evaluators(): Algorithm 1, the per-pixel reference, or a metric.
   std::string type = "voxel_sorting";
   int pixel_stride = 1;                ///< per-pixel evaluators: one ray every `pixel_stride` pixels per axis
   unsigned threads = 0;                ///< evaluateAll threads, 0 = all cores
@@ -127,9 +148,8 @@ template <class V>
 void declare(V& v, EvaluationConfig& c) {
   using config::Check;
   v("type", c.type,
-    "voxel_sorting (Algorithm 1), per_pixel (one ray per pixel, the reference), or a per-pixel metric: oa, uv, "
-    "rsv, rse, pc, vgaf, ae (Delmerico et al. 2018), frontier (docs/STRATEGIES.md)",
-    Check::oneOf({"voxel_sorting", "per_pixel", "oa", "uv", "rsv", "rse", "pc", "vgaf", "ae", "frontier"}));
+    "the view evaluator: Algorithm 1, the per-pixel reference, or a per-pixel metric (docs/STRATEGIES.md)",
+    Check::oneOf(evaluators().names()));
   v("pixel_stride", c.pixel_stride, "per-pixel evaluators (per_pixel and the metrics): one ray every this many pixels per axis",
     Check::atLeast(1));
   v("threads", c.threads, "evaluateAll threads, 0 = all cores");
@@ -140,7 +160,8 @@ constexpr config::ErrorStyle errorStyle(const EvaluationConfig*) { return config
 /// Reads an `evaluation:` section; unknown keys and bad values are InputErrors.
 EvaluationConfig loadEvaluationConfig(const YamlReader& section);
 
-/// Explicit factory (DESIGN.md example 7). InputError naming the type when it is unknown.
+/// evaluators().get(config.type).make(config, camera): InputError naming the type and the known
+/// ones when it is unknown.
 std::unique_ptr<ViewEvaluator> makeEvaluator(const EvaluationConfig& config,
                                              const sensor::CameraIntrinsics& camera);
 
@@ -168,7 +189,8 @@ class VoxelSortingEvaluator final : public ViewEvaluator {
  public:
   explicit VoxelSortingEvaluator(const sensor::CameraIntrinsics& camera);
   ViewEvaluation evaluate(const EvaluationContext& ctx, const Isometry3& T_W_C) const override;
-  std::string name() const override { return "voxel_sorting"; }
+  static constexpr const char* kType = "voxel_sorting";  ///< its evaluation.type
+  std::string name() const override { return kType; }
   /// Forces the map.state(idx) path even when dense states exist (benchmarks, agreement tests).
   void setForceStateQueries(bool on) { force_state_queries_ = on; }
   /// Fills ViewEvaluation::registered_by_target (tests and audits).
@@ -188,7 +210,8 @@ class PerPixelEvaluator final : public ViewEvaluator {
  public:
   PerPixelEvaluator(const sensor::CameraIntrinsics& camera, int pixel_stride = 1);
   ViewEvaluation evaluate(const EvaluationContext& ctx, const Isometry3& T_W_C) const override;
-  std::string name() const override { return pixel_stride_ == 1 ? "per_pixel" : "per_pixel_stride" + std::to_string(pixel_stride_); }
+  static constexpr const char* kType = "per_pixel";  ///< its evaluation.type
+  std::string name() const override { return pixel_stride_ == 1 ? kType : kType + std::string("_stride") + std::to_string(pixel_stride_); }
 
  private:
   sensor::CameraIntrinsics camera_;

@@ -133,9 +133,10 @@ void declare(V& v, ExplorationConfig& c) {
   v.section("sensing", c.sensing);
   v.section("learning", c.learning);
   // Across sections: ranking by the metric needs an evaluation that has one.
-  v.rule("scoring.type", c.scoring.type != "metric" || evaluation::hasMetric(c.evaluation.type),
-         "metric ranks by the evaluation's metric, and evaluation.type '" + c.evaluation.type +
-             "' has none (use oa, uv, rsv, rse, pc, vgaf, ae or frontier)");
+  const scoring::ScoringEntry* ranking = scoring::scoringTypes().find(c.scoring.type);
+  v.rule("scoring.type", !ranking || ranking->ranking != scoring::Ranking::Metric || evaluation::hasMetric(c.evaluation.type),
+         c.scoring.type + " ranks by the evaluation's metric, and evaluation.type '" + c.evaluation.type +
+             "' has none (use " + evaluation::metricTypesText() + ")");
 }
 
 /// Reads the `stop:` and `sensing:` sections (InputError naming the key on bad values).

@@ -8,6 +8,7 @@
 
 #include "nbv/evaluation/view_evaluator.hpp"
 #include "nbv/map/clusters.hpp"
+#include "nbv/planning/motion_planner.hpp"
 #include "nbv/views/view_sampler.hpp"
 
 namespace nbv::exploration {
@@ -46,8 +47,7 @@ struct CandidateRecord {
   /// cost), or the metric or a random draw (scoring::Ranking, rankCandidates).
   double utility = 0;
   double travel_m = 0;  ///< straight line from the camera position at the iteration's start
-  /// "not_tried", "goal_in_collision", or the planner's status for the attempts made.
-  std::string plan_status = "not_tried";
+  planning::PlanStatus plan_status = planning::PlanStatus::NotTried;  ///< the planner's status for the attempts made
 };
 
 /// One iteration of the loop of the paper's Fig. 1.

@@ -4,10 +4,12 @@
 // explicitly and writes its outputs into the IterationRecord; none touches the camera, the arm or
 // the map's contents, so each is deterministic given its arguments.
 //
-//   sample   -> views::sampleViews (paper 3.3, Eq. 1) with a GoalCheck
-//   evaluate -> evaluation::evaluateAll (paper 3.5, Algorithm 1)
+//   snapshot -> map::UnknownSet::of, once per iteration, read by the three stages below
+//   sample   -> map::clusterUnknown, views::sampleViews (paper 3.3, Eq. 1) with a GoalCheck
+//   evaluate -> ViewEvaluator::evaluate per candidate in parallel on one EvaluationContext
+//               (paper 3.5, Algorithm 1)
 //   rank     -> rankCandidates (paper 3.6, Eq. 2)                    [here]
-//   plan     -> planning::MotionPlanner, from retreatStart() when needed [here]
+//   plan     -> planning::MotionPlanner (set-up, solve, post-process), from retreatStart() when needed [here]
 //   move     -> ArmInterface::followPath, measured by PathMeter       [here]
 //   sense    -> SensingSchedule decides when a frame is due          [here]
 //   decide   -> StopRule, every stop rule and the one place they live [here]

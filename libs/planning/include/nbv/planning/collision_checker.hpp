@@ -17,10 +17,20 @@
 
 #include "nbv/core/types.hpp"
 #include "nbv/core/config.hpp"
+#include "nbv/core/registry.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/robot/robot_model.hpp"
 
 namespace nbv::planning {
+
+/// One `planning.backend`: a map test the engine's checker runs. There is one, `fast`; the key
+/// stays so run configs keep their form.
+struct CollisionBackendEntry {
+  std::string name;
+  std::string description;  ///< one line, for listings and docs
+};
+/// Every collision backend (its allowed values and the docs are read from it).
+const Registry<CollisionBackendEntry>& collisionBackends();
 
 /// Collision parameters (keys of the YAML section `planning:`).
 struct CollisionConfig {
@@ -32,9 +42,8 @@ struct CollisionConfig {
   /// everything outside the filter volume, are free (nothing is known there, and treating them as
   /// obstacles would wall the arm in).
   bool unknown_is_obstacle = true;
-  /// "fast", the engine's one map test (our exact check on a dense snapshot of the map). The key
-  /// stays so run configs keep their form; "fcl" is refused with an error that says where the FCL
-  /// reference went (nbv::collision_reference: tests, benchmarks and the judge only).
+  /// A name of collisionBackends(), the engine's map tests; "fcl" is refused with an error that
+  /// says where the FCL reference went (nbv::collision_reference: tests, benchmarks and the judge only).
   std::string backend = "fast";
   /// Padding of the shapes in the self-collision test. 0: the URDF shapes as they are (the robot's
   /// selfCollisionPairs() already excludes links that touch at rest).
@@ -56,9 +65,10 @@ void declare(V& v, CollisionConfig& c) {
   v("unknown_is_obstacle", c.unknown_is_obstacle, "unknown voxels of the exploration volume are obstacles");
   v.rule("backend", c.backend != "fcl",
          "fcl is not an engine backend: the FCL map reference is for tests, benchmarks and the "
-         "ground-truth judge only (nbv::collision_reference); the engine checks with fast, proven equal to it");
-  v("backend", c.backend, "fast (exact check on a dense map snapshot; FCL is the tests' reference, not a backend)",
-    Check::oneOf({"fast"}));
+         "ground-truth judge only (nbv::collision_reference); the engine checks with " +
+             collisionBackends().namesText() + ", proven equal to it");
+  v("backend", c.backend, "the map test (FCL is the tests' reference, not a backend)",
+    Check::oneOf(collisionBackends().names()));
   v("self_padding_m", c.self_padding_m, "padding of the shapes in the self-collision test, m",
     Check::atLeast(0).finite());
   v("mounting_plane", c.mounting_plane, "no moving link may go below the plane the robot is mounted on");

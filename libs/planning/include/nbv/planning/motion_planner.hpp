@@ -4,17 +4,33 @@
 // (or an asymptotically optimal planner) and shortcutting to convergence. OMPL stays in the .cpp.
 
 #include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "nbv/core/types.hpp"
 #include "nbv/core/config.hpp"
+#include "nbv/core/registry.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/planning/camera_line.hpp"
 #include "nbv/planning/collision_checker.hpp"
 #include "nbv/robot/robot_model.hpp"
 
 namespace nbv::planning {
+
+/// One `planning.planner`: an OMPL geometric planner (its allocator stays in motion_planner.cpp, with
+/// OMPL).
+struct PlannerEntry {
+  std::string name;
+  std::string description;  ///< one line, for listings and docs
+  /// Optimises joint-space path length and runs for the whole time_limit_s, so its paths depend
+  /// on the machine's speed and load (not reproducible); false: stops at its first solution.
+  bool optimizing = false;
+};
+/// Every planner, in listing order; the allowed values of `planning.planner` are read from it.
+const Registry<PlannerEntry>& planners();
 
 /// Planner parameters (YAML section `planning:`; the CollisionConfig keys sit in the same section).
 struct PlannerConfig {
@@ -29,27 +45,25 @@ struct PlannerConfig {
   double interpolation_step_rad = 0.02;
   /// Shorten the planner's path (see shortcut_rounds_max). Off: the raw planner path.
   bool simplify = true;
-  /// "rrt_connect" (default: fastest to a first path, and with the shortcutting below the
-  /// shortest for the same compute in docs/PLANNING.md's measurement; reproducible), "rrt_star"
-  /// or "bit_star" (asymptotically optimal with a path-length objective; they run for the whole
-  /// time_limit_s, so their paths depend on the machine's speed and load: not reproducible).
+  /// A name of planners(). The default, RRT-Connect, is reproducible and, with the shortcutting
+  /// below, gives the shortest paths for the same compute (docs/PLANNING.md).
   std::string planner = "rrt_connect";
   /// Check the straight joint-space segment start -> goal (with the same dense motion check as
   /// everything else, unknown space included) before running the planner; if it is free it is the
   /// path. Default on: it is the shortest joint path there is, and one motion check is far cheaper
-  /// than a planner run (0.3 vs 4.8 ms in the measurement).
+  /// than a planner run (docs/PLANNING.md).
   bool try_direct = true;
   /// Shortcutting rounds (100 random shortcuts between points anywhere on the path each) after the
   /// planner, until a round shortens the path by less than shortcut_tolerance. 0 = one
-  /// PathSimplifier::simplifyMax, the behaviour before. 20: the measured plans converge after 2-5
-  /// rounds, so the tolerance decides and this only bounds the work deterministically.
+  /// PathSimplifier::simplifyMax. A bound on the work that keeps it deterministic; the tolerance is
+  /// what ends it in practice (docs/PLANNING.md).
   int shortcut_rounds_max = 20;
   /// A round that shortens the joint-space path by less than this fraction of its length ends
-  /// the shortcutting. 0.5 %: 100 rounds with no tolerance gain only 1 % more, for 8x the time.
+  /// the shortcutting (the choice of 0.5 % is in docs/PLANNING.md).
   double shortcut_tolerance = 0.005;
   /// Safety net only: the shortcutting stops after this wall-clock time even if it has not
-  /// converged (and the plan's message says so; such a path is no longer reproducible). The
-  /// measured rounds take milliseconds, so at 1 s it should never trigger.
+  /// converged (and the plan's message says so; such a path is no longer reproducible). Set far
+  /// above a round's cost so that it never triggers (docs/PLANNING.md).
   double shortcut_time_limit_s = 1.0;
   /// Beyond the paper: first try moving the camera along the straight line to the goal view
   /// (camera_line.hpp); keys camera_line, camera_line_step_m, camera_line_step_rad,
@@ -73,8 +87,8 @@ void declare(V& v, PlannerConfig& c) {
   v("interpolation_step_rad", c.interpolation_step_rad, "largest joint step between two checked path states",
     Check::above(0).finite());
   v("simplify", c.simplify, "shorten the planner's path");
-  v("planner", c.planner, "rrt_connect (reproducible), rrt_star or bit_star (run for all of time_limit_s)",
-    Check::oneOf({"rrt_connect", "rrt_star", "bit_star"}));
+  v("planner", c.planner, "the OMPL planner; the optimizing ones run for all of time_limit_s (docs/PLANNING.md)",
+    Check::oneOf(planners().names()));
   v("try_direct", c.try_direct, "try the straight joint-space segment before the planner");
   v("shortcut_rounds_max", c.shortcut_rounds_max, "shortcutting rounds; 0 = one simplifyMax", Check::atLeast(0));
   v("shortcut_tolerance", c.shortcut_tolerance, "a round shortening the path by less than this fraction ends it",
@@ -96,7 +110,9 @@ enum class PlanStatus {
   Timeout,       ///< the time limit passed without any solution
   Approximate,   ///< OMPL found only an approximate solution (discarded: it does not reach the goal)
   Failed,        ///< any other failure, e.g. a state of the interpolated path in collision
+  NotTried,      ///< no plan was made (a candidate's record before or without one); plan() never returns it
 };
+/// The status's name in run files ("success", "invalid_start", ..., "not_tried").
 const char* toString(PlanStatus s);
 
 struct PlanResult {
@@ -131,10 +147,93 @@ class MotionPlanner {
                   std::uint64_t seed) const;
 
   const PlannerConfig& config() const { return config_; }
+  const robot::RobotModel& robot() const { return *robot_; }
 
  private:
   const robot::RobotModel* robot_;
   PlannerConfig config_;
 };
+
+// ---- The parts of a plan, OMPL's lifecycle (ompl::base::Planner: setup(), then
+// solve(PlannerTerminationCondition) per problem): set-up once per collision snapshot
+// (PlanningSession), solve (PlanningSession::solve), post-process (shorten, densifyPath,
+// firstInvalidState). MotionPlanner::plan runs them in that order; each is tested alone
+// (tests/unit/planning/test_plan_lifecycle.cpp).
+
+/// The raw path of a solve, before post-processing.
+struct SolveResult {
+  PlanStatus status = PlanStatus::Failed;
+  std::string message;             ///< why it failed
+  std::vector<VectorX> waypoints;  ///< start first, goal last (Success only)
+  bool direct = false;             ///< the straight segment start -> goal was free and is the path
+};
+
+/// The shortened path and how the shortening went.
+struct ShortcutResult {
+  std::vector<VectorX> waypoints;
+  int rounds = 0;        ///< shortcutting rounds run (0: none, or one simplifyMax)
+  bool cut_off = false;  ///< shortcut_time_limit_s stopped it before convergence (not reproducible)
+};
+
+/// The dense check of segment a -> b (b included, a assumed valid).
+using SegmentCheck = std::function<bool(const VectorX& a, const VectorX& b)>;
+
+/// One motion problem after another over one collision snapshot. The constructor is the set-up:
+/// the joint space bounded by the robot's limits, `checker` as the state validity check and the
+/// dense motion check (states of densifyPath's interpolation) as OMPL's motion validator. Not
+/// thread-safe (OMPL's space and validator are shared by its solves); `planner` and `checker`
+/// must outlive it.
+class PlanningSession {
+ public:
+  PlanningSession(const MotionPlanner& planner, const CollisionChecker& checker);
+  ~PlanningSession();
+  PlanningSession(const PlanningSession&) = delete;
+  PlanningSession& operator=(const PlanningSession&) = delete;
+
+  /// The whole plan: start and goal checked, the camera line (when enabled), solve, then shorten,
+  /// densifyPath and firstInvalidState. Sizes must equal the robot's dof (std::invalid_argument).
+  /// @return as MotionPlanner::plan.
+  PlanResult plan(const VectorX& start, const VectorX& goal, std::uint64_t seed);
+
+  /// The straight segment when try_direct and it is free, else the configured planner within
+  /// time_limit_s. Every random draw derives from `seed` (samplers numbered in OMPL's allocation
+  /// order), so with rrt_connect the same snapshot, ends and seed give the same path.
+  /// @return Success with the raw path, or the status OMPL's outcome maps to.
+  SolveResult solve(const VectorX& start, const VectorX& goal, std::uint64_t seed);
+
+  /// Post-processing's first part: shortcutPath with segmentValid (shortcut_rounds_max > 0), or
+  /// one OMPL PathSimplifier::simplifyMax (0); the path as it is when simplify is off or it has
+  /// two states. The endpoints are kept.
+  ShortcutResult shorten(std::vector<VectorX> waypoints, std::uint64_t seed) const;
+
+  /// The dense motion check of a -> b: every state of densifyPath's interpolation after a.
+  bool segmentValid(const VectorX& a, const VectorX& b) const;
+  /// The largest L2 joint step between two checked states: validity_resolution x the joint
+  /// space's extent (its L2 diagonal).
+  double maxL2Step() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Random shortcutting between points anywhere on the path (not only its vertices), in rounds of
+/// 100 tries, until a round shortens the joint-space length by less than
+/// config.shortcut_tolerance, config.shortcut_rounds_max rounds ran, or (safety net)
+/// config.shortcut_time_limit_s passed. A shortcut is kept only when it is shorter and every
+/// segment it creates, including the kept pieces of the segments it cuts, passes `segment_valid`.
+/// @param seed the plan's seed (its shortcut stream is forked from it).
+/// @return the path, endpoints unchanged.
+ShortcutResult shortcutPath(std::vector<VectorX> waypoints, const SegmentCheck& segment_valid,
+                            const PlannerConfig& config, std::uint64_t seed);
+
+/// The dense path on exactly the states the motion checks visit: each segment split into the
+/// fewest equal steps with no joint moving more than step_rad and no L2 step above max_l2_rad.
+/// @return waypoints.front() first, every waypoint exactly, empty for an empty path.
+std::vector<VectorX> densifyPath(const std::vector<VectorX>& waypoints, double step_rad, double max_l2_rad);
+
+/// The final check of a dense path (defensive: by construction its states passed a motion check).
+/// @return nullopt when every state is valid, else the first invalid one, described.
+std::optional<std::string> firstInvalidState(const CollisionChecker& checker, const std::vector<VectorX>& states);
 
 }  // namespace nbv::planning

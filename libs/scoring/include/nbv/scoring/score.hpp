@@ -2,23 +2,39 @@
 // Ranking candidate poses (paper 3.6). Each gain is a small strategy chosen by `scoring.type`
 // (DESIGN.md example 7).
 
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "nbv/core/config.hpp"
+#include "nbv/core/registry.hpp"
 #include "nbv/evaluation/view_evaluator.hpp"
 #include "nbv/map/clusters.hpp"
 
 namespace nbv::scoring {
 
+class Scorer;
+/// What candidates are ranked by: their score, the evaluator's metric, or a uniform random draw.
+enum class Ranking { Score, Metric, Random };
+
+/// One `scoring.type`: its name, written only here (the table in score.cpp), the score it gives a
+/// view (what the stop rule compares with stop.score_threshold) and the ranking it plans by.
+struct ScoringEntry {
+  std::string name;
+  std::string description;  ///< one line, for listings and docs/STRATEGIES.md
+  Ranking ranking = Ranking::Score;
+  std::function<std::unique_ptr<Scorer>(double w)> make;  ///< the scorer, from scoring.w
+};
+/// Every scoring type, in listing order. The allowed values of `scoring.type`, makeScorer's error
+/// and the docs are read from it.
+const Registry<ScoringEntry>& scoringTypes();
+
 /// `scoring:` section.
 struct ScoringConfig {
-  /// "eq2": Eq. 2; "volume": expected volume over the whole unknown volume, every voxel weighted 1;
-  /// "metric": rank by the evaluator's metric value (ViewEvaluation::metric, the metric evaluation
-  /// types only); "random": rank uniformly at random (the run's seeded generator). With metric and
-  /// random the score (what the stop rule compares with stop.score_threshold, and best_score) stays
-  /// Eq. 2 with `w` of the view's unknown counts, so the loop stops as it does for Eq. 2; only the
-  /// order the candidates are planned to changes (docs/STRATEGIES.md).
+  /// A name of scoringTypes(). Rankings other than Ranking::Score keep Eq. 2 with `w` of the
+  /// view's unknown counts as the score (what the stop rule compares with stop.score_threshold, and
+  /// best_score), so the loop stops as it does for Eq. 2; only the order the candidates are planned
+  /// to changes (docs/STRATEGIES.md).
   std::string type = "eq2";
   double w = 0.5;  ///< weight of posterior voxels in Eq. 2, in [0, 1]
   /// Beyond the paper: candidates are ranked by score x exp(-travel_cost_per_m x d), d the
@@ -42,10 +58,8 @@ struct ScoringConfig {
 template <class V>
 void declare(V& v, ScoringConfig& c) {
   using config::Check;
-  v("type", c.type,
-    "eq2 (paper Eq. 2), volume (expected unknown volume, every voxel weighted 1), metric (rank by the "
-    "evaluation's metric; the stop rule keeps Eq. 2) or random (rank uniformly at random; stop rule Eq. 2)",
-    Check::oneOf({"eq2", "volume", "metric", "random"}));
+  v("type", c.type, "the score and ranking of candidates: paper Eq. 2 or an alternative (docs/STRATEGIES.md)",
+    Check::oneOf(scoringTypes().names()));
   v("w", c.w, "weight of posterior voxels in Eq. 2", Check::range(0, 1));
   v("travel_cost_per_m", c.travel_cost_per_m,
     "rank by score x exp(-this x distance to the candidate); 0 = by score alone (paper)",
@@ -59,9 +73,7 @@ void declare(V& v, ScoringConfig& c) {
 /// Errors in a file name the key path ("scoring.w").
 constexpr config::ErrorStyle errorStyle(const ScoringConfig*) { return config::ErrorStyle::KeyPath; }
 
-/// What candidates are ranked by (ScoringConfig::type): their score, the evaluator's metric, or a
-/// uniform random draw.
-enum class Ranking { Score, Metric, Random };
+/// scoringTypes().get(config.type).ranking.
 Ranking rankingOf(const ScoringConfig& config);
 
 /// exp(-travel_cost_per_m x distance_m): the factor a candidate's score is ranked with.
@@ -98,7 +110,8 @@ class Eq2Scorer final : public Scorer {
   explicit Eq2Scorer(double w);
   using Scorer::score;
   double score(const Gain& g, const map::InnerOuterVolume& v, double resolution_m) const override;
-  std::string name() const override { return "eq2"; }
+  static constexpr const char* kType = "eq2";  ///< its scoring.type
+  std::string name() const override { return kType; }
 
  private:
   double w_;
@@ -110,11 +123,12 @@ class VolumeScorer final : public Scorer {
  public:
   using Scorer::score;
   double score(const Gain& g, const map::InnerOuterVolume& v, double resolution_m) const override;
-  std::string name() const override { return "volume"; }
+  static constexpr const char* kType = "volume";  ///< its scoring.type
+  std::string name() const override { return kType; }
 };
 
-/// Explicit factory; InputError naming the type when it is unknown or w is out of range. For the
-/// types metric and random it is the Eq. 2 scorer (their score; rankingOf says how they rank).
+/// scoringTypes().get(config.type).make(config.w); InputError naming the type when it is unknown or
+/// w is out of range. For the rankings by metric and at random it is the Eq. 2 scorer (their score).
 std::unique_ptr<Scorer> makeScorer(const ScoringConfig& config);
 
 /// Convenience: makeScorer(config)->score(...).

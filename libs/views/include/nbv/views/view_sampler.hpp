@@ -13,6 +13,7 @@
 #include "nbv/core/config.hpp"
 #include "nbv/map/clusters.hpp"
 #include "nbv/map/occupancy_map.hpp"
+#include "nbv/map/unknown_set.hpp"
 #include "nbv/robot/robot_model.hpp"
 #include "nbv/sensor/camera.hpp"
 
@@ -21,8 +22,7 @@ namespace nbv::views {
 /// `sampling:` section. Positions are drawn uniformly in a spherical shell about the shoulder
 /// point T_W_B * shoulder_offset_B between min_reach_m and max_reach_m.
 struct SamplingConfig {
-  /// N of Eq. 1. The paper uses 150 (configs/paper.yaml); the default 600 was measured (issue 22,
-  /// docs/EXPLORATION.md): every run >= 99.3 % observable known instead of 98.9 %, fewer views.
+  /// N of Eq. 1. The paper uses 150 (configs/paper.yaml); docs/EXPLORATION.md compares 600.
   int n_candidates = 150;
   /// How N is shared among the clusters (clusterQuotas). "equal": Eq. 1, N / N_clusters each
   /// (the paper). Beyond the paper: "size", in proportion to the cluster's size; "sqrt_size", in
@@ -128,5 +128,12 @@ SamplingResult sampleViews(const map::OccupancyMap& map, const std::vector<map::
                            const robot::RobotModel& robot, const sensor::CameraIntrinsics& camera,
                            const VectorX& current_joints, const SamplingConfig& cfg, Rng& rng,
                            const GoalCheck& goal_valid = {}, const std::vector<double>& cluster_weights = {});
+/// Same, with the iteration's snapshot of the map's unknown voxels (map::UnknownSet::of(map)): a
+/// pose is plausible when it sees one of them.
+SamplingResult sampleViews(const map::OccupancyMap& map, const map::UnknownSet& unknown,
+                           const std::vector<map::Cluster>& clusters, const robot::RobotModel& robot,
+                           const sensor::CameraIntrinsics& camera, const VectorX& current_joints,
+                           const SamplingConfig& cfg, Rng& rng, const GoalCheck& goal_valid = {},
+                           const std::vector<double>& cluster_weights = {});
 
 }  // namespace nbv::views
