@@ -1,1 +1,1 @@
-nbv_add_test(test_core SOURCES test_core.cpp test_parallel.cpp DEPS nbv::core)
+nbv_add_test(test_core SOURCES test_core.cpp test_parallel.cpp test_atomic_file.cpp DEPS nbv::core)
