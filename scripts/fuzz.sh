@@ -12,21 +12,25 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET=${1:-30}
 BUILD_DIR=${2:-build-fuzz}
-TARGETS=(${NBV_FUZZ_TARGETS:-scene_yaml run_config octree_file ply map_points report})
+TARGETS=(${NBV_FUZZ_TARGETS:-scene_yaml run_config octree_file ply map_points report checkpoint robot_config oracle_cache})
 NICE=${NBV_FUZZ_NICE:-19}
 
-if [ ! -x "$BUILD_DIR/tests/fuzz/fuzz_ply" ]; then
-  echo "== fuzz: configuring and building $BUILD_DIR (clang, ASan + UBSan, libFuzzer)"
+if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+  echo "== fuzz: configuring $BUILD_DIR (clang, ASan + UBSan, libFuzzer)"
   CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DNBV_SANITIZE=ON -DNBV_BUILD_FUZZ=ON -DNBV_BUILD_TESTS=OFF -DNBV_BUILD_BENCHMARKS=OFF \
     -DNBV_BUILD_APPS=OFF >/dev/null
-  cmake --build "$BUILD_DIR" --target nbv_fuzzers
 fi
+# Always (a no-op when current): a build dir made before a target was added still gets it.
+for t in "${TARGETS[@]}"; do
+  [ -x "$BUILD_DIR/tests/fuzz/fuzz_$t" ] || { cmake --build "$BUILD_DIR" --target nbv_fuzzers; break; }
+done
 
 # Per target: longest input, and a dictionary when the format has keywords.
 declare -A MAX_LEN=([scene_yaml]=8192 [run_config]=8192 [octree_file]=32768 [ply]=4096 [map_points]=4096
-                    [report]=65536)
-declare -A DICT=([scene_yaml]=yaml.dict [run_config]=yaml.dict [report]=report.dict)
+                    [report]=65536 [checkpoint]=32768 [robot_config]=8192 [oracle_cache]=16384)
+declare -A DICT=([scene_yaml]=yaml.dict [run_config]=yaml.dict [report]=report.dict [checkpoint]=report.dict
+                 [robot_config]=yaml.dict)
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

@@ -146,6 +146,26 @@ def report():
     put("report", "fixture_no_initial_map", SEP.join([json.dumps(s).encode(), csv, poses] + iters[:1]))
 
 
+def robots():
+    for f in sorted(glob.glob(os.path.join(ROOT, "robots", "*.yaml"))):
+        put("robot_config", os.path.basename(f), read(f))
+
+
+def checkpoint():
+    # tests/fuzz/data: the checkpoint of `nbv explore --scene tests/data/scene_small.yaml --seed 3
+    # --no-oracle` at map.resolution_m 0.1, camera 64 x 48, 4 candidates, 2 iterations (compact JSON).
+    state = read(os.path.join(ROOT, "tests", "fuzz", "data", "checkpoint_state.json"))
+    ot = read(os.path.join(ROOT, "tests", "fuzz", "data", "checkpoint_map_2.ot"))
+    put("checkpoint", "run", state + SEP + ot)
+    put("checkpoint", "no_map", state)
+    put("checkpoint", "bt_as_map", state + SEP + read(os.path.join(ROOT, "tests", "fuzz", "data", "occluded_chair_seed2.bt")))
+
+
+def oracle_cache():
+    # An oracle cache file of scene_small (10 poses) without its trailing SHA-256 (the harness adds it).
+    put("oracle_cache", "scene_small", read(os.path.join(ROOT, "tests", "fuzz", "data", "oracle_cache.bin"))[:-32])
+
+
 def dictionary(name, sources, extra):
     """A libFuzzer dictionary of the keys found in the seeds plus the format's syntax."""
     import re
@@ -167,7 +187,8 @@ JSON_SYNTAX = ["{", "}", "[", "]", ":", ",", "null", "true", "false", "1e308", "
 
 
 if __name__ == "__main__":
-    for t in ("scene_yaml", "run_config", "ply", "octree_file", "map_points", "report"):
+    for t in ("scene_yaml", "run_config", "ply", "octree_file", "map_points", "report", "robot_config", "checkpoint",
+              "oracle_cache"):
         d = os.path.join(CORPUS, t)
         for f in glob.glob(os.path.join(d, "seed_*")):
             os.remove(f)
@@ -177,6 +198,9 @@ if __name__ == "__main__":
     octree()
     points()
     report()
+    robots()
+    checkpoint()
+    oracle_cache()
     dictionary("yaml.dict", glob.glob(os.path.join(CORPUS, "scene_yaml", "seed_*")) +
                glob.glob(os.path.join(CORPUS, "run_config", "seed_*")), YAML_SYNTAX)
     dictionary("report.dict", glob.glob(os.path.join(CORPUS, "report", "seed_*")), JSON_SYNTAX)
