@@ -3,4 +3,4 @@
 nbv_add_module(io
   SOURCES src/engine_config.cpp src/run_writer.cpp src/checkpoint.cpp
   PUBLIC_DEPS nbv::exploration nlohmann_json::nlohmann_json
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS yaml-cpp spdlog::spdlog)

@@ -368,6 +368,28 @@ TEST(ExploreBadInput, BadValueAndMissingSceneAreExitTwo) {
   EXPECT_NE(r.output.find("/nonexistent/scene.yaml"), std::string::npos) << r.output;
 }
 
+// A start configuration that collides with the scene is refused before anything moves: exit 2
+// naming the scene file, robot.start_joints and the link, and summary.json says so.
+TEST(ExploreBadInput, AStartConfigurationInCollisionIsExitTwoNamingTheLink) {
+  const fs::path dir = freshDir("startcol");
+  fs::create_directories(dir);
+  const fs::path scene = dir / "scene.yaml";
+  std::ifstream in(kSrc + "/tests/data/scene_small.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  // A pillar around the arm's shoulder (the base stands at the origin).
+  std::ofstream(scene) << text.str()
+                       << "  - {name: pillar, type: box, size_m: [0.4, 0.4, 0.3], position: [0.0, 0.0, 0.3]}\n";
+  const Result r = run("explore --quiet --no-oracle --scene " + scene.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(scene.string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("robot.start_joints"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("collides with the scene"), std::string::npos) << r.output;
+  const json s = readJson(dir / "out" / "summary.json");
+  EXPECT_EQ(s["status"], "failed");
+  EXPECT_NE(s["error"].get<std::string>().find("robot.start_joints"), std::string::npos);
+}
+
 // Issue 12: `nbv evaluate` reads its config through the same loader as explore, so a misspelt
 // top-level key or an empty value is exit 2 naming the key (it used to read four sections on its
 // own and ignore the rest). The config is read before the map, so no map is needed here.

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <spdlog/spdlog.h>
+
 #include "json_values.hpp"
 #include "nbv/core/atomic_file.hpp"
 #include "nbv/core/error.hpp"
@@ -179,7 +181,10 @@ void RunWriter::onStart(const map::OccupancyMap& map, const Isometry3& T_W_C) {
   const auto& g = map.explorationGrid();
   summary_["resolution_m"] = map.resolution();
   summary_["exploration_volume"] = box(map.explorationVolume());
-  summary_["exploration_volume_m3"] = map.explorationVolume().volume();
+  // Measured on the grid's box, so that it equals known + unknown (the declared box may cut voxels).
+  summary_["exploration_volume_m3"] = map.explorationGridBox().volume();
+  summary_["exploration_grid_box"] = box(map.explorationGridBox());
+  if (const std::string w = map.gridSnapWarning(); !w.empty()) spdlog::warn("{}", w);
   summary_["filter_volume"] = box(map.filterVolume());
   summary_["grid"] = {{"resolution_m", g.resolution_m},
                       {"min_index", {g.min_index.x(), g.min_index.y(), g.min_index.z()}},

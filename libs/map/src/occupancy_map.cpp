@@ -54,11 +54,40 @@ OccupancyMap::OccupancyMap(const MapConfig& config, const Aabb& exploration_volu
   filter_volume_ = exploration_volume.scaledAboutCenter(config_.filter_scale);
   exploration_grid_ = VoxelGrid::covering(exploration_volume_, config_.resolution_m);
   filter_grid_ = VoxelGrid::covering(filter_volume_, config_.resolution_m);
+  const auto size = [](const Aabb& b) {
+    const Vec3 d = b.size();
+    return num(d.x()) + " x " + num(d.y()) + " x " + num(d.z()) + " m";
+  };
   if (exploration_grid_.count() == 0)
-    throw InputError("", "exploration_volume", "holds no voxel centre at resolution " + num(config_.resolution_m));
+    throw InputError("", "map.resolution_m",
+                     config::num(config_.resolution_m) + " m is too coarse: the exploration_volume (" + size(exploration_volume_) +
+                         ") holds no voxel centre at this resolution");
   if (filter_grid_.count() > (std::size_t(1) << 31))
-    throw InputError("", "resolution_m",
-                     "filter volume would need " + std::to_string(filter_grid_.count()) + " voxels (max 2^31)");
+    throw InputError("", "map.resolution_m",
+                     config::num(config_.resolution_m) + " m is too fine: the point-cloud filter volume (" + size(filter_volume_) +
+                         ", exploration_volume x map.filter_scale " + config::num(config_.filter_scale) + ") would need " +
+                         std::to_string(filter_grid_.count()) + " voxels (max 2^31)");
+}
+
+std::string OccupancyMap::gridSnapWarning() const {
+  // Printed to 6 significant digits (num): a face computed as index x resolution reads 0.7, not
+  // 0.7000000000000001.
+  const Aabb grid = explorationGridBox();
+  // A box is "whole voxels" when its faces lie on voxel faces up to rounding of the decimal input.
+  const double tol = 1e-6 * config_.resolution_m;
+  if (((grid.min - exploration_volume_.min).cwiseAbs().array() <= tol).all() &&
+      ((grid.max - exploration_volume_.max).cwiseAbs().array() <= tol).all())
+    return {};
+  const auto text = [](const Aabb& b) {
+    std::ostringstream s;
+    s << "[" << num(b.min.x()) << ", " << num(b.min.y()) << ", " << num(b.min.z()) << "] .. ["
+      << num(b.max.x()) << ", " << num(b.max.y()) << ", " << num(b.max.z()) << "]";
+    return s.str();
+  };
+  return "exploration_volume " + text(exploration_volume_) + " (" + num(exploration_volume_.volume()) +
+         " m^3) is not whole voxels of map.resolution_m " + num(config_.resolution_m) +
+         " m on the world grid: the map explores the voxels whose centres lie in it, the box " + text(grid) + " (" +
+         num(grid.volume()) + " m^3), and measures volumes and coverage on that box";
 }
 
 std::vector<VoxelIndex> OccupancyMap::unknownVoxels() const {

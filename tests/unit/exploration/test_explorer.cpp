@@ -529,5 +529,25 @@ TEST(Explorer, StopsWhenNothingIsUnknown) {
   EXPECT_EQ(s.final_stats.unknown, 0u);
 }
 
+// The Explorer checks the config it is given in code like one read from a file, before any
+// frame is taken: a bad value is an InputError naming the section and key.
+TEST(Explorer, ChecksItsOwnConfig) {
+  ExplorationConfig c = smallConfig();
+  World w(c);
+  simulation::SimulatedArm arm(w.robot, w.q0, &w.judge);
+  WallCamera cam(w.robot, arm);
+  const Aabb box{Vec3(0.5, -0.3, 0.2), Vec3(1.1, 0.3, 0.8)};
+  c.stop.max_iterations = 0;
+  try {
+    Explorer e(c, w.robot, box, cam, arm);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_iterations"), std::string::npos) << e.what();
+  }
+  c = smallConfig();
+  c.sampling.n_candidates = 10001;  // over the documented cap
+  EXPECT_THROW(Explorer(c, w.robot, box, cam, arm), InputError);
+}
+
 }  // namespace
 }  // namespace nbv::exploration

@@ -429,3 +429,80 @@ TEST(RunWriter, ViewsToLevelsAreNullWithoutTheJudge) {
   EXPECT_TRUE(w.summary()["per_iteration"][0]["observable_known_fraction"].is_null());
   EXPECT_DOUBLE_EQ(w.summary()["precision"].get<double>(), 1.0);
 }
+
+// The summary's status follows the stop reason: a camera or an arm that stopped working is a
+// failed run (not "ok" with a stop reason to read), a signal an interrupted one.
+TEST(RunWriter, SensorAndArmFailuresAreStatusFailed) {
+  map::MapConfig mc;
+  mc.resolution_m = 0.1;
+  const auto map = map::makeOccupancyMap(mc, Aabb{Vec3(0, 0, 0), Vec3(1, 1, 1)});
+  using exploration::StopReason;
+  const std::vector<std::pair<StopReason, std::string>> cases = {{StopReason::SensorFailure, "failed"},
+                                                                {StopReason::ArmFailure, "failed"},
+                                                                {StopReason::Error, "failed"},
+                                                                {StopReason::Interrupted, "interrupted"},
+                                                                {StopReason::MaxIterations, "ok"}};
+  for (const auto& [reason, status] : cases) {
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("nbv_test_io_writer_status_" + std::string(exploration::toString(reason)));
+    std::filesystem::remove_all(dir);
+    io::RunWriter w(dir.string(), io::RunMetadata{}, io::RunJudges{});
+    w.onStart(*map, Isometry3::Identity());
+    exploration::RunSummary s;
+    s.stop_reason = reason;
+    s.final_stats = map->stats();
+    w.onFinish(s, *map);
+    std::ifstream in(dir / "summary.json");
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["status"], status) << exploration::toString(reason);
+    EXPECT_EQ(j["stop_reason"], exploration::toString(reason));
+  }
+}
+
+// exploration_volume_m3 is the volume the grid measures (known + unknown), also when the
+// resolution does not divide the declared box (issue 24: 0.25 m on 0.6 x 0.8 x 0.5 m).
+TEST(RunWriter, ExplorationVolumeIsKnownPlusUnknownWhenTheResolutionDoesNotDivideTheBox) {
+  const auto dir = std::filesystem::temp_directory_path() / "nbv_test_io_writer_snap";
+  std::filesystem::remove_all(dir);
+  map::MapConfig mc;
+  mc.resolution_m = 0.25;
+  const auto map = map::makeOccupancyMap(mc, Aabb{Vec3(0.7, -0.4, 0.4), Vec3(1.3, 0.4, 0.9)});
+  io::RunWriter w(dir.string(), io::RunMetadata{}, io::RunJudges{});
+  w.onStart(*map, Isometry3::Identity());
+  exploration::RunSummary s;
+  s.stop_reason = exploration::StopReason::MaxIterations;
+  s.final_stats = map->stats();
+  w.onFinish(s, *map);
+  std::ifstream in(dir / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  const double known = j["known_volume_m3"], unknown = j["unknown_volume_m3"];
+  EXPECT_NEAR(j["exploration_volume_m3"].get<double>(), known + unknown, 1e-12);
+  EXPECT_NEAR(j["exploration_volume_m3"].get<double>(), 0.25, 1e-12);
+  EXPECT_EQ(j["exploration_grid_box"]["min"], nlohmann::json::parse("[0.75, -0.5, 0.5]"));
+  EXPECT_EQ(j["exploration_volume"]["max"], nlohmann::json::parse("[1.3, 0.4, 0.9]"));
+}
+
+// Sizes have caps (docs/CONFIG.md): a value past one is an InputError naming the file, the key
+// and the cap, before anything is allocated (INT_MAX candidates used to end in std::bad_alloc).
+TEST(RunConfig, SizesOverTheirCapsAreErrorsNamingTheKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"sampling:\n  n_candidates: 2147483647\n", "n_candidates: must be in [1, 10000], got 2147483647"},
+      {"sampling:\n  max_attempts_per_candidate: 10001\n", "max_attempts_per_candidate: must be in [1, 10000]"},
+      {"stop:\n  max_iterations: 10001\n", "stop.max_iterations: must be in [1, 10000], got 10001"},
+      {"stop:\n  max_plan_attempts: 10001\n", "stop.max_plan_attempts: must be in [1, 10000]"},
+      {"camera:\n  width: 8193\n", "width: must be in [1, 8192], got 8193"},
+      {"camera:\n  height: 100000\n", "height: must be in [1, 8192]"},
+      {"oracle:\n  n_poses: 100001\n  max_attempts: 200000\n", "oracle.n_poses: must be in [1, 100000]"},
+      {"oracle:\n  max_attempts: 100000001\n", "oracle.max_attempts: must be at most 1e+08"},
+  };
+  for (const auto& [text, expected] : cases) {
+    try {
+      (void)simulation::parseRunConfig(text, "caps.yaml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("caps.yaml"), std::string::npos) << m;
+      EXPECT_NE(m.find(expected), std::string::npos) << m;
+    }
+  }
+}

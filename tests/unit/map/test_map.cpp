@@ -323,7 +323,75 @@ TEST_P(BothBackends, FileRoundTrip) {
   }
 }
 
+// A camera outside the filter volume is a pose (the arm swings behind its base): its rays carve
+// the volume as OctoMap's do. Only an origin farther than absurd_range_m from the volume (a
+// broken transform) or not finite is refused, naming absurd_range_m.
+TEST_P(BothBackends, AnOriginOutsideTheFilterVolumeIsRefusedOnlyBeyondAbsurdRange) {
+  MapConfig c = cfg(GetParam());
+  c.absurd_range_m = 3.0;
+  auto map = makeOccupancyMap(c, kVolume);  // filter volume [-1, 1]^3
+  const PointCloud near = renderBoxes(lookAt(Vec3(-2.5, 0, 0), Vec3(0, 0, 0)), {kBox, kWall});
+  const IntegrationStats st = map->integrate(near);  // 1.5 m outside the filter volume
+  EXPECT_GT(st.points_used, 0u);
+  EXPECT_EQ(map->stateAt(Vec3(-0.4, 0, 0)), VoxelState::Free);
+  PointCloud far = near;
+  far.origin_W = Vec3(-4.01, 0, 0);  // 3.01 m from the filter volume
+  try {
+    map->integrate(far);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("absurd_range_m = 3"), std::string::npos) << e.what();
+  }
+  far.origin_W = Vec3(-3.99, 0, 0);
+  EXPECT_NO_THROW(map->integrate(far));
+}
+
 INSTANTIATE_TEST_SUITE_P(Map, BothBackends, ::testing::Values("fast", "fast_sparse", "octomap"));
+
+// A resolution that does not divide the exploration volume: the map keeps the voxels whose centres
+// lie in the box and measures on the box they fill; the warning names both boxes (issue 24's case:
+// 0.25 m voxels on 0.6 x 0.8 x 0.5 m, 0.24 m^3 declared, 0.25 m^3 in voxels).
+TEST(ExplorationVolume, ThatIsNotWholeVoxelsSnapsToTheGridWithAWarningNamingBothBoxes) {
+  const Aabb box{Vec3(0.7, -0.4, 0.4), Vec3(1.3, 0.4, 0.9)};
+  auto map = makeOccupancyMap(cfg("fast", 0.25), box);
+  const VoxelGrid& g = map->explorationGrid();
+  const Aabb snapped = map->explorationGridBox();
+  EXPECT_NEAR(snapped.volume(), static_cast<double>(g.count()) * g.voxelVolume(), 1e-12);
+  EXPECT_NEAR(snapped.volume(), 0.25, 1e-12);
+  EXPECT_NEAR(map->explorationVolume().volume(), 0.24, 1e-12);  // the declared box stays as declared
+  const VolumeStats st = map->stats();
+  EXPECT_EQ(st.unknown + st.free + st.occupied, g.count());
+  const std::string w = map->gridSnapWarning();
+  EXPECT_NE(w.find("[0.7, -0.4, 0.4] .. [1.3, 0.4, 0.9]"), std::string::npos) << w;
+  EXPECT_NE(w.find("[0.75, -0.5, 0.5] .. [1.25, 0.5, 1]"), std::string::npos) << w;
+  EXPECT_NE(w.find("map.resolution_m 0.25"), std::string::npos) << w;
+  // Whole voxels (0.1 m divides every face): no warning, the two boxes are one.
+  auto whole = makeOccupancyMap(cfg("fast", 0.1), box);
+  EXPECT_EQ(whole->gridSnapWarning(), "");
+  EXPECT_NEAR(whole->explorationGridBox().volume(), 0.24, 1e-9);
+}
+
+// Too coarse (no voxel centre in the box) or too fine (over 2^31 voxels): the message names the
+// key and the box, and the caller adds the files.
+TEST(ExplorationVolume, AResolutionTooCoarseOrTooFineNamesTheKeyAndTheVolume) {
+  const Aabb box{Vec3(0.7, -0.4, 0.4), Vec3(1.3, 0.4, 0.9)};
+  try {
+    makeOccupancyMap(cfg("fast", 5.0), box);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("map.resolution_m: 5 m is too coarse"), std::string::npos) << m;
+    EXPECT_NE(m.find("0.6 x 0.8 x 0.5 m"), std::string::npos) << m;
+  }
+  try {
+    makeOccupancyMap(cfg("fast", 0.001), Aabb{Vec3(0, 0, 0), Vec3(2, 2, 2)});  // 4^3 m filter volume
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("map.resolution_m: 0.001 m is too fine"), std::string::npos) << m;
+    EXPECT_NE(m.find("(max 2^31)"), std::string::npos) << m;
+  }
+}
 
 TEST(MapStorage, DenseBudgetChoosesTheStorage) {
   // kVolume's filter grid at 40 mm: 50^3 voxels, 0.6 MiB of log-odds and states.

@@ -340,3 +340,26 @@ TEST(DepthRenderer, StartConfigurationSeesPartOfTheExplorationVolume) {
   }
 }
 #endif
+
+// The renderer checks the camera and noise it is given in code, naming the section and key.
+TEST(DepthRenderer, ChecksItsOwnConfig) {
+  const scene::RayCaster rc(wallAt(1.0));
+  auto intr = sensor::CameraIntrinsics::defaults();
+  intr.width = 0;
+  try {
+    DepthRenderer(rc, intr, noiseOff(), 1);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_TRUE(m.find("camera") != std::string::npos && m.find("width") != std::string::npos) << m;
+  }
+  DepthNoise noise;
+  noise.a_m = -1;
+  try {
+    DepthRenderer(rc, sensor::CameraIntrinsics::defaults(), noise, 1);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_TRUE(m.find("noise") != std::string::npos && m.find("a_m") != std::string::npos) << m;
+  }
+}

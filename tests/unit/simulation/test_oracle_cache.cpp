@@ -11,6 +11,7 @@
 #include <set>
 #include <thread>
 
+#include "nbv/core/error.hpp"
 #include "nbv/judge/collision_judge.hpp"
 #include "nbv/scene/ray_caster.hpp"
 #include "nbv/simulation/oracle_cache.hpp"
@@ -290,6 +291,26 @@ TEST(OracleCache, DefaultDirectoryFollowsTheEnvironment) {
       setenv(keep[i], saved[i]->c_str(), 1);
     else
       unsetenv(keep[i]);
+  }
+}
+
+// The oracle checks the config it is given in code before sensing anything, naming the key.
+TEST(CoverageOracle, ChecksItsOwnConfig) {
+  World w;
+  w.in.oracle.n_poses = 0;
+  try {
+    w.compute();
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("n_poses"), std::string::npos) << e.what();
+  }
+  w.in.oracle.n_poses = 100001;  // over the documented cap
+  w.in.oracle.max_attempts = 200000;
+  try {
+    w.compute();
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("in [1, 100000]"), std::string::npos) << e.what();
   }
 }
 

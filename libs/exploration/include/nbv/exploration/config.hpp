@@ -60,9 +60,9 @@ void declare(V& v, StopConfig& c) {
   using config::Check;
   v("score_threshold", c.score_threshold, "stop after a best view whose Eq. 2 score is below this (paper: 0.1%)",
     Check::range(0, 1));
-  v("max_iterations", c.max_iterations, "iterations at most", Check::atLeast(1));
-  v("max_plan_attempts", c.max_plan_attempts, "candidates tried in score order when planning fails (paper Fig. 1)",
-    Check::atLeast(1));
+  v("max_iterations", c.max_iterations, "iterations at most (at most 10000)", Check::range(1, 10000));
+  v("max_plan_attempts", c.max_plan_attempts,
+    "candidates tried in score order when planning fails (paper Fig. 1; at most 10000)", Check::range(1, 10000));
   v("stall_iterations", c.stall_iterations,
     "stop (no_progress) when this many iterations together revealed less than stall_fraction; 0 disables",
     Check::atLeast(0));

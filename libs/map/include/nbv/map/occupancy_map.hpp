@@ -159,6 +159,13 @@ class OccupancyMap {
   /// Voxels whose centres lie in the point-cloud filter volume (superset of the above).
   const VoxelGrid& filterGrid() const { return filter_grid_; }
   const Aabb& explorationVolume() const { return exploration_volume_; }
+  /// The box the exploration grid's voxels fill: explorationVolume() snapped to whole voxels
+  /// (those whose centres lie in it). Volumes, known and unknown fractions are measured on this
+  /// box; the filter volume and the sampler's front direction keep the declared one.
+  Aabb explorationGridBox() const { return exploration_grid_.bounds(); }
+  /// Empty when the exploration volume is a whole number of voxels on the grid; otherwise the
+  /// warning a run prints, naming the declared box, the resolution and the snapped box.
+  std::string gridSnapWarning() const;
   const Aabb& filterVolume() const { return filter_volume_; }
   const MapConfig& config() const { return config_; }
   double resolution() const { return config_.resolution_m; }

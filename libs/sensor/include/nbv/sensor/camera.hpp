@@ -42,8 +42,9 @@ struct CameraIntrinsics {
 template <class V>
 void declare(V& v, CameraIntrinsics& c) {
   using config::Check;
-  v("width", c.width, "image width, pixels", Check::above(0));
-  v("height", c.height, "image height, pixels", Check::above(0));
+  // 8192 px a side caps one frame at 67 M rays (a few GB of points): a larger image is a typo.
+  v("width", c.width, "image width, pixels (at most 8192)", Check::range(1, 8192));
+  v("height", c.height, "image height, pixels (at most 8192)", Check::range(1, 8192));
   v("fx", c.fx, "focal length x, pixels (or give hfov_deg and vfov_deg, degrees, for fx/fy/cx/cy)", Check::above(0).finite());
   v("fy", c.fy, "focal length y, pixels", Check::above(0).finite());
   v("cx", c.cx, "principal point x, pixels (default: image centre)", Check().finite());

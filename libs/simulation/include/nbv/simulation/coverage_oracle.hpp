@@ -34,8 +34,9 @@ struct OracleConfig {
 template <class V>
 void declare(V& v, OracleConfig& c) {
   using config::Check;
-  v("n_poses", c.n_poses, "reachable, collision-free camera poses to sense from", Check::atLeast(1));
-  v("max_attempts", c.max_attempts, "sampling budget");
+  v("n_poses", c.n_poses, "reachable, collision-free camera poses to sense from (at most 100000)",
+    Check::range(1, 100000));
+  v("max_attempts", c.max_attempts, "sampling budget (at most 10^8)", Check::atMost(1e8));
   v("min_reach_m", c.min_reach_m, "camera distance from the shoulder, lower bound", Check::atLeast(0));
   v("front_hemisphere", c.front_hemisphere, "same restriction as the view sampler");
   v("seed", c.seed, "fixed: the oracle is the same for every run seed");

@@ -51,11 +51,14 @@ struct SamplingConfig {
 template <class V>
 void declare(V& v, SamplingConfig& c) {
   using config::Check;
-  v("n_candidates", c.n_candidates, "N of Eq. 1: candidate views per iteration", Check::atLeast(1));
+  // Caps (issue 24): each candidate is sampled, solved by IK and ray cast every iteration, so 10^4
+  // already takes minutes per iteration; beyond that a value is a typo, not a plan.
+  v("n_candidates", c.n_candidates, "N of Eq. 1: candidate views per iteration (at most 10000)",
+    Check::range(1, 10000));
   v("quota", c.quota, "how N is shared among clusters: equal (Eq. 1), or by size, sqrt_size, learnt_size, learnt_sqrt_size",
     Check::oneOf({"equal", "size", "sqrt_size", "learnt_size", "learnt_sqrt_size"}));
-  v("max_attempts_per_candidate", c.max_attempts_per_candidate, "a cluster with quota q gets q x this attempts",
-    Check::atLeast(1));
+  v("max_attempts_per_candidate", c.max_attempts_per_candidate,
+    "a cluster with quota q gets q x this attempts (at most 10000)", Check::range(1, 10000));
   v("front_hemisphere", c.front_hemisphere, "keep views in front of the arm (paper 3.3)");
   v("front_direction_W", c.front_direction_W,
     "front direction; none = horizontal, shoulder to the volume's centre", Check::nonZero());
