@@ -15,3 +15,10 @@ endif()
 if(NOT NBV_SANITIZE)
   add_subdirectory(setup)
 endif()
+# docs/RELIABILITY.md: every row of the fault table cites a test that ctest lists.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME reliability_doc_cites_existing_tests
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_reliability.py ${CMAKE_BINARY_DIR})
+  set_tests_properties(reliability_doc_cites_existing_tests PROPERTIES LABELS docs TIMEOUT 120)
+endif()

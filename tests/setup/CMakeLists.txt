@@ -13,3 +13,6 @@ endif()
 add_test(NAME setup_guard_names_a_missing_package
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_check_setup.sh ${CMAKE_BINARY_DIR} ${_without})
 set_tests_properties(setup_guard_names_a_missing_package PROPERTIES LABELS setup TIMEOUT 300)
+add_test(NAME ci_refuses_a_missing_test_category
+  COMMAND ${CMAKE_COMMAND} -DNBV_SOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/test_unavailable.cmake)
+set_tests_properties(ci_refuses_a_missing_test_category PROPERTIES LABELS setup TIMEOUT 60)
