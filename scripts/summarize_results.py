@@ -16,6 +16,7 @@ import argparse
 import csv
 import glob
 import json
+import math
 import os
 import pathlib
 import statistics as st
@@ -199,7 +200,9 @@ def table1(by_scene):
     rows = []
     for scene in SCENES:
         runs, p = by_scene[scene], PAPER[scene]
-        vol = vals(runs, "exploration_volume_m3")
+        # Table 1's volume is the declared box (the paper's figure), not the grid's exploration_volume_m3.
+        vol = [math.prod(b["max"][a] - b["min"][a] for a in range(3))
+               for b in (r["exploration_volume"] for r in runs if "exploration_volume" in r)]
         rows.append([SCENE_NAMES[scene], (fmt(vol[0], 3) if vol else "–") + f" (paper {p['volume']:.3f})", len(runs),
                      fmt_ms(vals(runs, "views")), fmt_ms(vals(runs, "pose_distance_m"), 3),
                      f"{p['views'][0]:.2f} ± {p['views'][1]:.3f}", f"{p['distance'][0]:.3f} ± {p['distance'][1]:.3f}"])

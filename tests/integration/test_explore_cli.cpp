@@ -74,7 +74,15 @@ TEST_F(ExploreSmallScene, FinishesWithoutCollisionAndWritesEveryFile) {
     EXPECT_TRUE(s.contains(key)) << key;
   EXPECT_FALSE(s.contains("camera_distance_m"));
   EXPECT_EQ(s["seed"], 7);
-  EXPECT_NEAR(s["exploration_volume_m3"].get<double>(), 0.24, 1e-9);
+  // The declared box is 0.6 x 0.8 x 0.5 m; the grid keeps the voxels whose centres lie in it (faces
+  // on voxel centres at 40 mm, so half a voxel beyond each face) and exploration_volume_m3 is theirs.
+  const auto& box = s["exploration_volume"];
+  double declared = 1;
+  for (int a = 0; a < 3; ++a) declared *= box["max"][a].get<double>() - box["min"][a].get<double>();
+  EXPECT_NEAR(declared, 0.24, 1e-9);
+  EXPECT_NEAR(s["exploration_volume_m3"].get<double>(), s["grid"]["count"].get<double>() * 0.04 * 0.04 * 0.04, 1e-9);
+  EXPECT_NEAR(s["exploration_volume_m3"].get<double>(),
+              s["known_volume_m3"].get<double>() + s["unknown_volume_m3"].get<double>(), 1e-9);
   const int iterations = s["iterations"];
   ASSERT_GE(iterations, 1);
   ASSERT_EQ(s["per_iteration"].size(), static_cast<std::size_t>(iterations));

@@ -184,7 +184,8 @@ void RunWriter::onStart(const map::OccupancyMap& map, const Isometry3& T_W_C) {
   // Measured on the grid's box, so that it equals known + unknown (the declared box may cut voxels).
   summary_["exploration_volume_m3"] = map.explorationGridBox().volume();
   summary_["exploration_grid_box"] = box(map.explorationGridBox());
-  if (const std::string w = map.gridSnapWarning(); !w.empty()) spdlog::warn("{}", w);
+  // Info, not warn: with the voxel-centre rule a face on a voxel centre (most boxes) snaps too.
+  if (const std::string w = map.gridSnapWarning(); !w.empty()) spdlog::info("{}", w);
   summary_["filter_volume"] = box(map.filterVolume());
   summary_["grid"] = {{"resolution_m", g.resolution_m},
                       {"min_index", {g.min_index.x(), g.min_index.y(), g.min_index.z()}},
