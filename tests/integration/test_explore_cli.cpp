@@ -74,7 +74,15 @@ TEST_F(ExploreSmallScene, FinishesWithoutCollisionAndWritesEveryFile) {
     EXPECT_TRUE(s.contains(key)) << key;
   EXPECT_FALSE(s.contains("camera_distance_m"));
   EXPECT_EQ(s["seed"], 7);
-  EXPECT_NEAR(s["exploration_volume_m3"].get<double>(), 0.24, 1e-9);
+  // The declared box is 0.6 x 0.8 x 0.5 m; the grid keeps the voxels whose centres lie in it (faces
+  // on voxel centres at 40 mm, so half a voxel beyond each face) and exploration_volume_m3 is theirs.
+  const auto& box = s["exploration_volume"];
+  double declared = 1;
+  for (int a = 0; a < 3; ++a) declared *= box["max"][a].get<double>() - box["min"][a].get<double>();
+  EXPECT_NEAR(declared, 0.24, 1e-9);
+  EXPECT_NEAR(s["exploration_volume_m3"].get<double>(), s["grid"]["count"].get<double>() * 0.04 * 0.04 * 0.04, 1e-9);
+  EXPECT_NEAR(s["exploration_volume_m3"].get<double>(),
+              s["known_volume_m3"].get<double>() + s["unknown_volume_m3"].get<double>(), 1e-9);
   const int iterations = s["iterations"];
   ASSERT_GE(iterations, 1);
   ASSERT_EQ(s["per_iteration"].size(), static_cast<std::size_t>(iterations));
@@ -366,6 +374,28 @@ TEST(ExploreBadInput, BadValueAndMissingSceneAreExitTwo) {
   r = run("explore --quiet --scene /nonexistent/scene.yaml --out " + (dir / "o2").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("/nonexistent/scene.yaml"), std::string::npos) << r.output;
+}
+
+// A start configuration that collides with the scene is refused before anything moves: exit 2
+// naming the scene file, robot.start_joints and the link, and summary.json says so.
+TEST(ExploreBadInput, AStartConfigurationInCollisionIsExitTwoNamingTheLink) {
+  const fs::path dir = freshDir("startcol");
+  fs::create_directories(dir);
+  const fs::path scene = dir / "scene.yaml";
+  std::ifstream in(kSrc + "/tests/data/scene_small.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  // A pillar around the arm's shoulder (the base stands at the origin).
+  std::ofstream(scene) << text.str()
+                       << "  - {name: pillar, type: box, size_m: [0.4, 0.4, 0.3], position: [0.0, 0.0, 0.3]}\n";
+  const Result r = run("explore --quiet --no-oracle --scene " + scene.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(scene.string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("robot.start_joints"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("collides with the scene"), std::string::npos) << r.output;
+  const json s = readJson(dir / "out" / "summary.json");
+  EXPECT_EQ(s["status"], "failed");
+  EXPECT_NE(s["error"].get<std::string>().find("robot.start_joints"), std::string::npos);
 }
 
 // Issue 12: `nbv evaluate` reads its config through the same loader as explore, so a misspelt

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <utility>
 
+#include <spdlog/spdlog.h>
+
 #include "record_json.hpp"
 #include "nbv/core/atomic_file.hpp"
 #include "nbv/core/error.hpp"
@@ -163,7 +165,11 @@ void RunWriter::onStart(const map::OccupancyMap& map, const Isometry3& T_W_C) {
   const auto& g = map.explorationGrid();
   summary_["resolution_m"] = map.resolution();
   summary_["exploration_volume"] = box(map.explorationVolume());
-  summary_["exploration_volume_m3"] = map.explorationVolume().volume();
+  // Measured on the grid's box, so that it equals known + unknown (the declared box may cut voxels).
+  summary_["exploration_volume_m3"] = map.explorationGridBox().volume();
+  summary_["exploration_grid_box"] = box(map.explorationGridBox());
+  // Info, not warn: with the voxel-centre rule a face on a voxel centre (most boxes) snaps too.
+  if (const std::string w = map.gridSnapWarning(); !w.empty()) spdlog::info("{}", w);
   summary_["filter_volume"] = box(map.filterVolume());
   summary_["grid"] = {{"resolution_m", g.resolution_m},
                       {"min_index", {g.min_index.x(), g.min_index.y(), g.min_index.z()}},
