@@ -15,3 +15,14 @@ kinematics:
   dh: {d1: 0.1807, a2: -0.6127, a3: -0.57155, d4: 0.17415, d5: 0.11985, d6: 0.11655}  # metres, UR10e
   base_link_to_dh0: {position: [0, 0, 0], rpy_deg: [0, 0, 180]}  # base_link_inertia (ur_description)
   dh6_to_tip: {position: [0, 0, 0], rpy_deg: [0, 0, 0]}          # tool0 = DH frame 6
+# Joint acceleration limits (rad/s^2) for time-parameterising paths (nbv::trajectory, docs/ROS.md).
+# A URDF has none, and a UR arm has no acceleration limit of its own (only torques): these are
+# ur_moveit_config's conservative joint_limits.yaml values. A `velocity:` here would tighten the
+# URDF's.
+joint_limits:
+  shoulder_pan_joint: {acceleration: 5.0}
+  shoulder_lift_joint: {acceleration: 5.0}
+  elbow_joint: {acceleration: 5.0}
+  wrist_1_joint: {acceleration: 5.0}
+  wrist_2_joint: {acceleration: 5.0}
+  wrist_3_joint: {acceleration: 5.0}

@@ -84,7 +84,7 @@ KinematicsConfig readKinematics(const YamlReader& k) {
 
 RobotConfig loadRobotConfig(const std::string& file) {
   const YamlReader r = YamlReader::fromFile(file);
-  r.rejectUnknownKeys({"urdf", "base_link", "tip_link", "camera_mount", "kinematics"});
+  r.rejectUnknownKeys({"urdf", "base_link", "tip_link", "camera_mount", "kinematics", "joint_limits"});
   RobotConfig cfg;
   cfg.file = file;
   const std::string urdf = r.require<std::string>("urdf");
@@ -99,6 +99,17 @@ RobotConfig loadRobotConfig(const std::string& file) {
   if (cfg.tip_link.empty()) r.fail("tip_link", "empty link name");
   if (r.has("camera_mount")) cfg.T_F_C = readMount(r.child("camera_mount"));
   if (r.has("kinematics")) cfg.kinematics = readKinematics(r.child("kinematics"));
+  if (r.has("joint_limits")) {
+    const YamlReader limits = r.child("joint_limits");
+    for (const std::string& joint : limits.keys()) {
+      const YamlReader j = limits.child(joint);
+      j.rejectUnknownKeys({"velocity", "acceleration"});
+      const double v = j.get<double>("velocity", 0.0), a = j.get<double>("acceleration", 0.0);
+      if (j.has("velocity") && !(v > 0 && std::isfinite(v))) j.fail("velocity", "must be finite and > 0 (rad/s)");
+      if (j.has("acceleration") && !(a > 0 && std::isfinite(a))) j.fail("acceleration", "must be finite and > 0 (rad/s^2)");
+      cfg.joint_limits.push_back({joint, {v, a}});
+    }
+  }
   return cfg;
 }
 

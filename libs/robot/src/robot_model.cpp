@@ -133,6 +133,7 @@ struct RobotModel::Impl {
   Isometry3 T_B_W = Isometry3::Identity();
   Isometry3 T_C_F = Isometry3::Identity();
   detail::UrdfChain urdf;
+  VectorX max_acceleration;  ///< robot file's joint_limits, +infinity where none
   std::vector<std::string> link_names;       ///< links carrying shapes, chain order
   std::vector<int> link_segment;             ///< segment index of link_names[i]; -1 = base link
   std::vector<int> shape_link;               ///< shape k belongs to link_names[shape_link[k]]
@@ -444,6 +445,17 @@ RobotModel::RobotModel(const RobotConfig& config, const Isometry3& T_W_B) : impl
   m.T_W_B = T_W_B;
   m.T_B_W = T_W_B.inverse();
   m.urdf = detail::parseUrdfChain(config.urdf_file, config.base_link, config.tip_link);
+  m.max_acceleration = VectorX::Constant(static_cast<Eigen::Index>(m.urdf.joint_names.size()),
+                                         std::numeric_limits<double>::infinity());
+  for (const auto& [joint, va] : config.joint_limits) {
+    const auto it = std::find(m.urdf.joint_names.begin(), m.urdf.joint_names.end(), joint);
+    if (it == m.urdf.joint_names.end())
+      throw InputError(config.file, "joint_limits." + joint, "not a movable joint of the chain " + config.base_link +
+                                                                 ".." + config.tip_link);
+    const auto j = static_cast<Eigen::Index>(it - m.urdf.joint_names.begin());
+    if (va.first > 0) m.urdf.max_velocity(j) = std::min(m.urdf.max_velocity(j), va.first);
+    if (va.second > 0) m.max_acceleration(j) = va.second;
+  }
   const KDL::Chain& chain = m.urdf.chain;
   m.ik_solver = config.kinematics.ik;
   if (m.ik_solver == IkSolver::Ur) {
@@ -551,6 +563,7 @@ const std::vector<std::string>& RobotModel::jointNames() const { return impl_->u
 const VectorX& RobotModel::lowerLimits() const { return impl_->urdf.lower; }
 const VectorX& RobotModel::upperLimits() const { return impl_->urdf.upper; }
 const VectorX& RobotModel::velocityLimits() const { return impl_->urdf.max_velocity; }
+const VectorX& RobotModel::accelerationLimits() const { return impl_->max_acceleration; }
 
 bool RobotModel::withinLimits(const VectorX& q) const {
   if (q.size() != dof()) return false;

@@ -147,6 +147,27 @@ TEST(RobotModel, VelocityLimitsComeFromTheUrdf) {
   for (int j = 2; j < 6; ++j) EXPECT_DOUBLE_EQ(robot.velocityLimits()(j), 3.1416) << j;
 }
 
+TEST(RobotModel, AccelerationLimitsComeFromTheRobotFileAndItsVelocitiesOnlyTighten) {
+  const RobotModel robot = loadUr10e();
+  ASSERT_EQ(robot.accelerationLimits().size(), 6);
+  for (int j = 0; j < 6; ++j) EXPECT_DOUBLE_EQ(robot.accelerationLimits()(j), 5.0) << j;
+  TempDir dir;
+  dir.write("arm.urdf", readFile(kUrdf));
+  const RobotModel some(loadRobotConfig(dir.write("l.yaml", "urdf: arm.urdf\njoint_limits:\n  elbow_joint: "
+                                                              "{acceleration: 2.5, velocity: 1.0}\n  wrist_1_joint: "
+                                                              "{velocity: 9.0}\n")),
+                        Isometry3::Identity());
+  EXPECT_DOUBLE_EQ(some.accelerationLimits()(2), 2.5);
+  EXPECT_TRUE(std::isinf(some.accelerationLimits()(0)));
+  EXPECT_DOUBLE_EQ(some.velocityLimits()(2), 1.0);
+  EXPECT_DOUBLE_EQ(some.velocityLimits()(3), 3.1416) << "a looser velocity than the URDF's is not taken";
+  const std::string unknown = dir.write("u.yaml", "urdf: arm.urdf\njoint_limits: {gripper_joint: {acceleration: 1}}\n");
+  expectInputError([&] { RobotModel(loadRobotConfig(unknown), Isometry3::Identity()); },
+                   {"u.yaml", "joint_limits.gripper_joint"});
+  const std::string bad = dir.write("b.yaml", "urdf: arm.urdf\njoint_limits: {elbow_joint: {acceleration: -1}}\n");
+  expectInputError([&] { loadRobotConfig(bad); }, {"b.yaml", "joint_limits.elbow_joint.acceleration"});
+}
+
 TEST(RobotModel, ForwardKinematicsMatchesPublishedDh) {
   const RobotModel robot = loadUr10e();
   Rng rng(1);

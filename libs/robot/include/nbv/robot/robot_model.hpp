@@ -75,6 +75,10 @@ struct RobotConfig {
   std::string tip_link = "tool0";
   Isometry3 T_F_C = Isometry3::Identity();  ///< camera optical frame in flange frame
   KinematicsConfig kinematics;
+  /// Robot YAML `joint_limits: {<joint>: {velocity: rad/s, acceleration: rad/s^2}}`, by joint
+  /// name; a value <= 0 or absent = not given. A URDF has no acceleration limits; a velocity here
+  /// can only tighten the URDF's.
+  std::vector<std::pair<std::string, std::pair<double, double>>> joint_limits;  ///< (velocity, acceleration)
 };
 
 /// Loads a robot description YAML; paths inside it are relative to the file. InputError on bad input.
@@ -99,9 +103,14 @@ class RobotModel {
   const std::vector<std::string>& jointNames() const;
   const VectorX& lowerLimits() const;
   const VectorX& upperLimits() const;
-  /// The URDF's <limit velocity> per joint (rad/s for revolute joints), +infinity where the URDF
-  /// gives none: what a front end time-parameterises a joint path within.
+  /// The URDF's <limit velocity> per joint (rad/s for revolute joints), tightened by the robot
+  /// file's `joint_limits.<joint>.velocity`, +infinity where neither gives one: what a front end
+  /// time-parameterises a joint path within.
   const VectorX& velocityLimits() const;
+  /// The robot file's `joint_limits.<joint>.acceleration` per joint (rad/s^2), +infinity where it
+  /// gives none: what a front end's time parameterisation (nbv::trajectory) needs besides the
+  /// velocity limits.
+  const VectorX& accelerationLimits() const;
   bool withinLimits(const VectorX& q) const;
   /// Uniform random configuration within the joint limits.
   VectorX randomConfiguration(Rng& rng) const;
