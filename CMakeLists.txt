@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.22)
+cmake_minimum_required(VERSION 3.16...3.22)
 project(nbv_explorer VERSION 0.1.0 LANGUAGES CXX)
 
 option(NBV_BUILD_TESTS "Build the GoogleTest suite" ON)

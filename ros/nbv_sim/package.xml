@@ -9,10 +9,13 @@
     config.
   </description>
   <maintainer email="nbv-explorer@example.org">nbv-explorer maintainers</maintainer>
-  <license>TBD</license>  <!-- the repository states no licence yet -->
+  <license>BSD</license>  <!-- BSD-3-Clause, LICENSE at the repository root -->
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
+  <depend>actionlib</depend>
+  <depend>control_msgs</depend>
+  <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
