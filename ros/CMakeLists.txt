@@ -19,7 +19,26 @@ set(CATKIN_ENABLE_TESTING OFF CACHE BOOL "catkin's test targets (the project's r
 set(BUILD_SHARED_LIBS OFF)
 find_package(catkin REQUIRED)
 
-add_subdirectory(octomap_msgs)
+# The message packages Debian 12 lacks are vendored as md5-identical subsets; a real package (a
+# ROS distribution's, with its other types and headers) wins, so a workspace with MoveIt or
+# octomap_server keeps working. Looked for as a file, not with find_package (a catkin message
+# package's config declares its generator targets, which the vendored one would then redefine),
+# and never in this build's own devel space, where an earlier configure put the vendored one.
+set(_nbv_prefixes)
+foreach(_prefix ${CMAKE_PREFIX_PATH} /usr)
+  if(NOT _prefix STREQUAL "${CATKIN_DEVEL_PREFIX}")
+    list(APPEND _nbv_prefixes ${_prefix})
+  endif()
+endforeach()
+foreach(_msgs octomap_msgs control_msgs)
+  find_file(NBV_INSTALLED_${_msgs} ${_msgs}Config.cmake PATHS ${_nbv_prefixes} PATH_SUFFIXES share/${_msgs}/cmake
+            NO_DEFAULT_PATH)
+  if(NBV_INSTALLED_${_msgs})
+    message(STATUS "${_msgs}: the installed package (${NBV_INSTALLED_${_msgs}}), not the vendored subset")
+  else()
+    add_subdirectory(${_msgs})
+  endif()
+endforeach()
 add_subdirectory(nbv_explorer)
 # The simulator's node (its own package); the explorer never links it.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/nbv_sim/CMakeLists.txt)

@@ -5,7 +5,7 @@ cmake_minimum_required(VERSION 3.0.2)
 project(nbv_explorer)
 
 set(_nbv_ros_deps roscpp actionlib actionlib_msgs std_msgs std_srvs geometry_msgs sensor_msgs trajectory_msgs
-    visualization_msgs nav_msgs tf2 tf2_ros tf2_eigen message_filters octomap_msgs)
+    visualization_msgs nav_msgs tf2 tf2_ros tf2_eigen message_filters octomap_msgs control_msgs)
 find_package(catkin REQUIRED COMPONENTS message_generation ${_nbv_ros_deps})
 find_package(octomap REQUIRED)
 
@@ -17,9 +17,15 @@ catkin_package(CATKIN_DEPENDS message_runtime ${_nbv_ros_deps})
 # The node's parts as a library, so the conversions' unit test links what the node runs.
 add_library(nbv_explorer_ros STATIC src/conversions.cpp src/ros_interfaces.cpp src/explorer_node.cpp)
 target_include_directories(nbv_explorer_ros PUBLIC src ${catkin_INCLUDE_DIRS})
-target_link_libraries(nbv_explorer_ros PUBLIC nbv::io nbv::exploration ${catkin_LIBRARIES} octomap octomath
+target_link_libraries(nbv_explorer_ros PUBLIC nbv::io nbv::exploration nbv::trajectory ${catkin_LIBRARIES} octomap octomath
                       yaml-cpp)
-add_dependencies(nbv_explorer_ros ${PROJECT_NAME}_generate_messages_cpp octomap_msgs_generate_messages_cpp)
+add_dependencies(nbv_explorer_ros ${PROJECT_NAME}_generate_messages_cpp)
+# The vendored message packages' generators (ros/CMakeLists.txt), when they are the ones built.
+foreach(_msgs octomap_msgs control_msgs)
+  if(TARGET ${_msgs}_generate_messages_cpp)
+    add_dependencies(nbv_explorer_ros ${_msgs}_generate_messages_cpp)
+  endif()
+endforeach()
 nbv_set_warnings(nbv_explorer_ros)
 # ROS headers trip the project's -Wshadow/-Wpedantic; they are not ours to fix.
 target_compile_options(nbv_explorer_ros PRIVATE -Wno-shadow -Wno-pedantic -Wno-unused-parameter)

@@ -26,5 +26,6 @@
   <depend>tf2_eigen</depend>
   <depend>message_filters</depend>
   <depend>octomap_msgs</depend>
+  <depend>control_msgs</depend>
   <exec_depend>message_runtime</exec_depend>
 </package>

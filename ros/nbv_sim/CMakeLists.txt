@@ -3,7 +3,7 @@
 #   cmake -S ros/nbv_sim -B build-sim -DPYTHON_EXECUTABLE=/usr/bin/python3
 # Standalone, the engine's libraries come from an installed nbv (-Dnbv_DIR=<prefix>/lib/cmake/nbv)
 # or else from the source tree this package sits in.
-cmake_minimum_required(VERSION 3.22)
+cmake_minimum_required(VERSION 3.16...3.22)
 project(nbv_sim LANGUAGES CXX)
 
 # catkin runs Python at configure time; Debian's interpreter is the one with catkin_pkg, and the
@@ -38,13 +38,17 @@ endif()
 if(NOT DEFINED BUILD_SHARED_LIBS)
   set(BUILD_SHARED_LIBS OFF)
 endif()
-find_package(catkin REQUIRED COMPONENTS roscpp sensor_msgs std_msgs geometry_msgs trajectory_msgs tf2_ros)
-catkin_package(CATKIN_DEPENDS roscpp sensor_msgs std_msgs geometry_msgs trajectory_msgs tf2_ros)
+set(_nbv_sim_deps roscpp actionlib sensor_msgs std_msgs std_srvs geometry_msgs trajectory_msgs control_msgs tf2_ros)
+find_package(catkin REQUIRED COMPONENTS ${_nbv_sim_deps})
+catkin_package(CATKIN_DEPENDS ${_nbv_sim_deps})
 
 add_executable(nbv_sim src/nbv_sim_node.cpp src/trajectory_player.cpp)
 target_include_directories(nbv_sim SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(nbv_sim PRIVATE nbv::simulation nbv::scene nbv::sensor_sim nbv::judge nbv::robot
-                      nbv::core ${catkin_LIBRARIES})
+                      nbv::trajectory nbv::core ${catkin_LIBRARIES})
+if(TARGET control_msgs_generate_messages_cpp)
+  add_dependencies(nbv_sim control_msgs_generate_messages_cpp)  # the vendored package (ros/control_msgs)
+endif()
 target_compile_options(nbv_sim PRIVATE -Wall -Wextra)
 
 # The test's client: checks topics, frames, motion and the judge against a running simulator.
@@ -56,7 +60,7 @@ target_compile_options(nbv_sim_check PRIVATE -Wall -Wextra)
 # The trajectory timing without ROS (label unit), when the project builds its tests.
 if(TARGET GTest::gtest_main)
   add_executable(test_nbv_sim_trajectory test/test_trajectory_player.cpp src/trajectory_player.cpp)
-  target_link_libraries(test_nbv_sim_trajectory PRIVATE nbv::core GTest::gtest GTest::gtest_main)
+  target_link_libraries(test_nbv_sim_trajectory PRIVATE nbv::trajectory nbv::core GTest::gtest GTest::gtest_main)
   gtest_discover_tests(test_nbv_sim_trajectory PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -1,6 +1,6 @@
 <!-- nbv_explorer alone (docs/ROS.md): the exploration engine over ROS. Give it a camera
      (cloud: sensor_msgs/PointCloud2, any frame in tf), an arm (joint_states, and a joint trajectory
-     controller on arm_controller/command) and the exploration volume in the world frame. -->
+     controller's FollowJointTrajectory action, or its command topic) and the exploration volume in the world frame. -->
 <launch>
   <arg name="config_file" default="$(find nbv_explorer)/../../configs/default.yaml"
        doc="engine YAML, the same file `nbv explore --config` takes"/>
@@ -13,9 +13,12 @@
   <arg name="cloud" default="cloud"/>
   <arg name="joint_states" default="joint_states"/>
   <arg name="command" default="arm_controller/command"/>
+  <arg name="trajectory_interface" default="action" doc="action (FollowJointTrajectory) | topic (command)"/>
+  <arg name="follow_joint_trajectory_action" default="arm_controller/follow_joint_trajectory"/>
   <arg name="velocity_scale" default="0.5"/>
+  <arg name="acceleration_scale" default="0.5"/>
   <arg name="goal_tolerance_rad" default="0.01"/>
-  <arg name="arrival_timeout_s" default="5.0"/>
+  <arg name="stall_timeout_s" default="10.0" doc="no progress on joint_states for this long = an arm fault"/>
   <arg name="tf_timeout" default="0.5"/>
   <arg name="cloud_timeout" default="3.0"/>
   <arg name="run_dir" default=""/>
@@ -28,9 +31,12 @@
     <param name="sensor_frame" value="$(arg sensor_frame)"/>
     <rosparam param="exploration_volume/min" subst_value="true">$(arg volume_min)</rosparam>
     <rosparam param="exploration_volume/max" subst_value="true">$(arg volume_max)</rosparam>
+    <param name="trajectory_interface" value="$(arg trajectory_interface)"/>
+    <param name="follow_joint_trajectory_action" value="$(arg follow_joint_trajectory_action)"/>
     <param name="velocity_scale" value="$(arg velocity_scale)"/>
+    <param name="acceleration_scale" value="$(arg acceleration_scale)"/>
     <param name="goal_tolerance_rad" value="$(arg goal_tolerance_rad)"/>
-    <param name="arrival_timeout_s" value="$(arg arrival_timeout_s)"/>
+    <param name="stall_timeout_s" value="$(arg stall_timeout_s)"/>
     <param name="tf_timeout" value="$(arg tf_timeout)"/>
     <param name="cloud_timeout" value="$(arg cloud_timeout)"/>
     <param name="run_dir" value="$(arg run_dir)"/>

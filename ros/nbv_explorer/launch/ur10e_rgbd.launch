@@ -17,9 +17,12 @@
   <arg name="tool0_to_camera" default="0 0 0.07 0 -1.5708 1.5708"/>
   <arg name="cloud" default="/camera/depth/color/points"/>
   <arg name="optical_frame" default="camera_depth_optical_frame"/>
-  <!-- ur_robot_driver's default controller; arm_controller/command on a ros_control setup -->
-  <arg name="command" default="/scaled_pos_joint_traj_controller/command"/>
+  <!-- ur_robot_driver's default controller (its FollowJointTrajectory action; the speed slider
+       scales it, and progress is followed on joint_states, so a slowed or paused arm is no fault);
+       arm_controller/follow_joint_trajectory on a plain ros_control setup -->
+  <arg name="follow_joint_trajectory_action" default="/scaled_pos_joint_traj_controller/follow_joint_trajectory"/>
   <arg name="velocity_scale" default="0.2" doc="start slow on a real arm"/>
+  <arg name="acceleration_scale" default="0.2"/>
 
   <node pkg="tf2_ros" type="static_transform_publisher" name="world_to_base"
         args="$(arg world_to_base) world base_link"/>
@@ -33,9 +36,10 @@
     <arg name="cloud" value="$(arg cloud)"/>
     <arg name="sensor_frame" value="$(arg optical_frame)"/>
     <arg name="joint_states" value="/joint_states"/>
-    <arg name="command" value="$(arg command)"/>
+    <arg name="follow_joint_trajectory_action" value="$(arg follow_joint_trajectory_action)"/>
     <arg name="velocity_scale" value="$(arg velocity_scale)"/>
-    <arg name="arrival_timeout_s" value="10.0"/>
+    <arg name="acceleration_scale" value="$(arg acceleration_scale)"/>
+    <arg name="stall_timeout_s" value="10.0"/>
     <arg name="goal_tolerance_rad" value="0.005"/>
   </include>
 </launch>

@@ -6,6 +6,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstring>
+#include <limits>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -88,34 +90,88 @@ PointCloud toWorldCloud(const sensor_msgs::PointCloud2& msg, const Isometry3& T_
   return out;
 }
 
-trajectory_msgs::JointTrajectory timeParameterise(const std::vector<VectorX>& path,
-                                                  const std::vector<std::string>& joint_names,
-                                                  const VectorX& velocity_limits, double velocity_scale,
-                                                  double min_segment_s) {
-  if (!(velocity_scale > 0 && velocity_scale <= 1))
-    throw InputError("velocity_scale", "", "must be in (0, 1], got " + std::to_string(velocity_scale));
-  const auto dof = static_cast<Eigen::Index>(joint_names.size());
-  if (velocity_limits.size() != dof) throw InputError("velocity limits: one per joint");
-  trajectory_msgs::JointTrajectory traj;
-  traj.joint_names = joint_names;
-  double t = 0;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    if (path[i].size() != dof)
-      throw InputError("joint path", "", "waypoint " + std::to_string(i) + " has " + std::to_string(path[i].size()) +
-                                             " values for " + std::to_string(dof) + " joints");
-    if (i == 0) continue;
-    double segment = min_segment_s;
-    for (Eigen::Index j = 0; j < dof; ++j) {
-      const double v = velocity_scale * velocity_limits(j);
-      if (std::isfinite(v)) segment = std::max(segment, std::abs(path[i](j) - path[i - 1](j)) / v);
+PointCloud depthImageToWorldCloud(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info,
+                                  const Isometry3& T_W_O, double no_return_depth_m, std::size_t* no_return) {
+  const std::string what = "depth image from frame '" + image.header.frame_id + "'";
+  const bool mm = image.encoding == "16UC1" || image.encoding == "mono16";
+  if (!mm && image.encoding != "32FC1")
+    throw InputError(what + ": encoding '" + image.encoding + "' (expected 16UC1 in mm or 32FC1 in m)");
+  if (info.width != 0 && (info.width != image.width || info.height != image.height))
+    throw InputError(what + ": CameraInfo is " + std::to_string(info.width) + "x" + std::to_string(info.height) +
+                     ", the image " + std::to_string(image.width) + "x" + std::to_string(image.height));
+  if (info.binning_x > 1 || info.binning_y > 1 || info.roi.width != 0 || info.roi.height != 0)
+    throw InputError(what + ": CameraInfo binning or region of interest is not supported");
+  const double fx = info.K[0], cx = info.K[2], fy = info.K[4], cy = info.K[5];
+  if (!(fx > 0) || !(fy > 0)) throw InputError(what + ": CameraInfo K has fx or fy <= 0 (no calibration?)");
+  const std::size_t bytes = mm ? 2 : 4;
+  if (std::size_t(image.step) < bytes * image.width || std::size_t(image.step) * image.height > image.data.size())
+    throw InputError(what + ": data shorter than step x height");
+  const bool swap = image.is_bigendian != (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__);
+  PointCloud out;
+  out.origin_W = T_W_O.translation();
+  out.points_W.reserve(std::size_t(image.width) * image.height);
+  std::size_t missing = 0;
+  for (std::uint32_t v = 0; v < image.height; ++v) {
+    const std::uint8_t* row = image.data.data() + std::size_t(v) * image.step;
+    for (std::uint32_t u = 0; u < image.width; ++u) {
+      std::uint8_t raw[4];
+      std::memcpy(raw, row + u * bytes, bytes);
+      if (swap) std::reverse(raw, raw + bytes);
+      double z;
+      if (mm) {
+        std::uint16_t d;
+        std::memcpy(&d, raw, 2);
+        z = d == 0 ? std::numeric_limits<double>::quiet_NaN() : 0.001 * d;
+      } else {
+        float d;
+        std::memcpy(&d, raw, 4);
+        z = d;
+      }
+      const double rx = (u - cx) / fx, ry = (v - cy) / fy;
+      if (!std::isfinite(z) || z <= 0) {
+        ++missing;
+        if (no_return_depth_m > 0)
+          out.no_return_W.push_back((T_W_O * (Vec3(rx, ry, 1.0) * no_return_depth_m)).cast<float>());
+        continue;
+      }
+      out.points_W.push_back((T_W_O * Vec3(rx * z, ry * z, z)).cast<float>());
     }
-    t += segment;
-    trajectory_msgs::JointTrajectoryPoint p;
-    p.positions.assign(path[i].data(), path[i].data() + dof);
-    p.time_from_start = ros::Duration(t);
-    traj.points.push_back(std::move(p));
   }
-  return traj;
+  if (no_return) *no_return = missing;
+  return out;
+}
+
+trajectory::JointLimits scaledLimits(const std::vector<std::string>& joint_names, const VectorX& velocity_limits,
+                                     const VectorX& acceleration_limits, double velocity_scale,
+                                     double acceleration_scale, const std::string& robot_file) {
+  if (!(velocity_scale > 0 && velocity_scale <= 1))
+    throw InputError("~velocity_scale", "", "must be in (0, 1], got " + std::to_string(velocity_scale));
+  if (!(acceleration_scale > 0 && acceleration_scale <= 1))
+    throw InputError("~acceleration_scale", "", "must be in (0, 1], got " + std::to_string(acceleration_scale));
+  const auto dof = static_cast<Eigen::Index>(joint_names.size());
+  if (velocity_limits.size() != dof || acceleration_limits.size() != dof)
+    throw std::logic_error("scaledLimits: one velocity and one acceleration limit per joint");
+  for (Eigen::Index j = 0; j < dof; ++j)
+    if (!std::isfinite(acceleration_limits(j)))
+      throw InputError(robot_file, "joint_limits." + joint_names[static_cast<std::size_t>(j)] + ".acceleration",
+                       "missing: a URDF has no acceleration limits, and trajectories need one per joint");
+  return {velocity_scale * velocity_limits, acceleration_scale * acceleration_limits};
+}
+
+trajectory_msgs::JointTrajectory toJointTrajectory(const trajectory::Trajectory& traj,
+                                                   const std::vector<std::string>& joint_names) {
+  trajectory_msgs::JointTrajectory msg;
+  msg.joint_names = joint_names;
+  for (std::size_t i = 1; i < traj.points.size(); ++i) {
+    const trajectory::TrajectoryPoint& p = traj.points[i];
+    trajectory_msgs::JointTrajectoryPoint out;
+    out.positions.assign(p.q.data(), p.q.data() + p.q.size());
+    out.velocities.assign(p.qd.data(), p.qd.data() + p.qd.size());
+    out.accelerations.assign(p.qdd.data(), p.qdd.data() + p.qdd.size());
+    out.time_from_start = ros::Duration(p.t);
+    msg.points.push_back(std::move(out));
+  }
+  return msg;
 }
 
 namespace {

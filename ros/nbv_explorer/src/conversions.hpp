@@ -7,6 +7,8 @@
 #include <geometry_msgs/Pose.h>
 #include <nav_msgs/Path.h>
 #include <octomap_msgs/Octomap.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -19,6 +21,7 @@
 #include "nbv/exploration/records.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/sensor/camera.hpp"
+#include "nbv/trajectory/time_parameterisation.hpp"
 
 namespace nbv::ros_node {
 
@@ -31,15 +34,36 @@ Isometry3 toIsometry(const geometry_msgs::Pose& p);
 PointCloud toWorldCloud(const sensor_msgs::PointCloud2& msg, const Isometry3& T_W_P, const Vec3& origin_W,
                         std::size_t* non_finite = nullptr);
 
-/// A joint path as a JointTrajectory for ros_control's joint trajectory controller: points
-/// path[1..] (path[0] is where the arm is), time_from_start strictly increasing, each segment as
-/// long as its slowest joint needs at velocity_scale x the URDF limit (no joint faster than that on
-/// the controller's linear interpolation), at least min_segment_s. header.stamp = 0: "start now".
-/// InputError on a scale outside (0, 1] or a path whose rows do not have one value per joint.
-trajectory_msgs::JointTrajectory timeParameterise(const std::vector<VectorX>& path,
-                                                  const std::vector<std::string>& joint_names,
-                                                  const VectorX& velocity_limits, double velocity_scale,
-                                                  double min_segment_s = 0.01);
+/// A depth image as the map's cloud, with depth_image_proc's point_cloud_xyz semantics: 16UC1 in
+/// millimetres with 0 = no return, 32FC1 in metres with NaN (or +-inf) = no return; a finite
+/// 32FC1 depth <= 0 is no return too (a ray of length 0 or behind the camera). The pixel (u, v)
+/// with depth z is ((u - cx) z / fx, (v - cy) z / fy, z) in the image's optical frame, intrinsics
+/// from the CameraInfo's K, mapped into the world by T_W_O, rays from T_W_O's origin.
+/// @param no_return_depth_m  > 0: every no-return pixel adds its ray's end at this depth to
+///        PointCloud::no_return_W (sensor.no_return: clear_to_max_range with the camera's
+///        max_range_m); 0: no-return pixels add nothing
+/// @param no_return  counts the no-return pixels (may be null)
+/// @throws InputError naming the frame on another encoding, a CameraInfo whose size differs from
+///         the image's or whose fx, fy are not > 0, binning or a region of interest (not
+///         supported), or data shorter than step x height
+PointCloud depthImageToWorldCloud(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info,
+                                  const Isometry3& T_W_O, double no_return_depth_m,
+                                  std::size_t* no_return = nullptr);
+
+/// The limits a trajectory stays within: velocity_scale x the velocity limits (URDF, tightened by
+/// the robot file), acceleration_scale x the robot file's acceleration limits. InputError naming
+/// `~velocity_scale` / `~acceleration_scale` for a scale outside (0, 1], and naming robot_file and
+/// `joint_limits.<joint>.acceleration` for a joint without an acceleration limit.
+trajectory::JointLimits scaledLimits(const std::vector<std::string>& joint_names, const VectorX& velocity_limits,
+                                     const VectorX& acceleration_limits, double velocity_scale,
+                                     double acceleration_scale, const std::string& robot_file);
+
+/// A timed path (nbv::trajectory::parameterise) as a JointTrajectory for a joint trajectory
+/// controller: points[1..] (points[0], at t = 0, is where the arm is, which the controller takes
+/// as the start itself), each with positions, velocities and accelerations, the last at rest.
+/// header.stamp = 0: "start now".
+trajectory_msgs::JointTrajectory toJointTrajectory(const trajectory::Trajectory& traj,
+                                                   const std::vector<std::string>& joint_names);
 
 /// `overrides` merged over `base` (YAML text each; maps merged key by key, recursively, anything
 /// else replaced), as YAML text. Empty text = an empty map. InputError naming `what` when either is

@@ -87,12 +87,10 @@ NodeParams readParams(const ros::NodeHandle& pnh) {
   p.camera.tf_timeout_s = positive(pnh, "tf_timeout", 0.5);
   p.camera.cloud_timeout_s = positive(pnh, "cloud_timeout", 3.0);
   if (p.camera.world_frame.empty()) throw InputError("~world_frame", "", "must not be empty");
+  p.camera.depth_image = param(pnh, "depth_image", false);
+  p.camera.no_return_depth_m = p.config.sensor.clearsNoReturn() ? p.config.camera.max_range_m : 0.0;
 
-  p.arm.goal_tolerance_rad = positive(pnh, "goal_tolerance_rad", 0.01);
-  p.arm.arrival_timeout_s = positive(pnh, "arrival_timeout_s", 5.0);
-  p.arm.velocity_scale = positive(pnh, "velocity_scale", 0.5);
-  if (p.arm.velocity_scale > 1) throw InputError("~velocity_scale", "", "must be in (0, 1] (a fraction of the URDF limits)");
-  p.arm.joint_states_timeout_s = positive(pnh, "joint_states_timeout", 2.0);
+  p.arm = readArmParams(pnh, p.robot.file);
   return p;
 }
 

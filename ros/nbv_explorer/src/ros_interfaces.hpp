@@ -1,18 +1,21 @@
 #pragma once
 // The engine's two windows on the world (nbv/exploration/interfaces.hpp) over ROS 1:
-//   RosCamera: sensor_msgs/PointCloud2 in any frame, through a tf2 message filter into the world
-//              frame at the cloud's stamp;
-//   RosArm:    trajectory_msgs/JointTrajectory out (ros_control's joint trajectory controller),
-//              arrival confirmed from sensor_msgs/JointState.
+//   RosCamera: sensor_msgs/PointCloud2 (or a depth Image with its CameraInfo) in any frame,
+//              through a tf2 message filter into the world frame at the frame's stamp;
+//   RosArm:    control_msgs/FollowJointTrajectory goals (or trajectory_msgs/JointTrajectory on
+//              the controller's command topic), followed on sensor_msgs/JointState.
 // Both block only on the caller's (the exploration loop's) thread; the callbacks run on the node's
 // spinner threads.
 
 #include <message_filters/subscriber.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/message_filter.h>
+#include <trajectory_msgs/JointTrajectory.h>
 
 #include <atomic>
 #include <condition_variable>
@@ -23,6 +26,7 @@
 
 #include "nbv/exploration/interfaces.hpp"
 #include "nbv/robot/robot_model.hpp"
+#include "nbv/trajectory/time_parameterisation.hpp"
 
 namespace nbv::ros_node {
 
@@ -32,6 +36,12 @@ struct CameraParams {
   std::string sensor_frame;
   double tf_timeout_s = 0.5;     ///< a cloud whose transform has not come after this is dropped
   double cloud_timeout_s = 3.0;  ///< capture() gives up (no frame) after this
+  /// Frames from depth/image (sensor_msgs/Image, 16UC1 or 32FC1) with depth/camera_info instead
+  /// of the cloud topic (depthImageToWorldCloud).
+  bool depth_image = false;
+  /// > 0: a depth image's no-return pixels become rays ended at this depth (the config's
+  /// sensor.no_return: clear_to_max_range, at camera.max_range_m).
+  double no_return_depth_m = 0;
 };
 
 /// Counts the camera reports in the node's diagnostics and the action's summary.
@@ -50,9 +60,18 @@ class RosCamera : public exploration::CameraInterface {
   const CameraParams& params() const { return p_; }
 
  private:
-  void onRaw(const sensor_msgs::PointCloud2ConstPtr& msg);
-  void onTransformable(const sensor_msgs::PointCloud2ConstPtr& msg);
-  void onFilterFailure(const sensor_msgs::PointCloud2ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason r);
+  /// One frame as it came: a cloud, or a depth image with the camera info current at its arrival.
+  struct Frame {
+    std_msgs::Header header;
+    sensor_msgs::PointCloud2ConstPtr cloud;
+    sensor_msgs::ImageConstPtr image;
+    sensor_msgs::CameraInfoConstPtr info;
+  };
+  void onRaw(const std_msgs::Header& header);
+  void onTransformable(Frame frame);
+  void onFilterFailure(const std_msgs::Header& header, tf2_ros::filter_failure_reasons::FilterFailureReason r);
+  /// The frame in the world; nullopt with `problem` and the counter to blame when it is unusable.
+  std::optional<PointCloud> toWorld(const Frame& f, std::string& problem, std::size_t CameraCounts::*& counter);
   void expirePending(const ros::SteadyTimerEvent&);
   void drop(std::size_t CameraCounts::*counter, const std::string& why);
 
@@ -60,6 +79,10 @@ class RosCamera : public exploration::CameraInterface {
   tf2_ros::Buffer& tf_;
   message_filters::Subscriber<sensor_msgs::PointCloud2> sub_;
   tf2_ros::MessageFilter<sensor_msgs::PointCloud2> filter_;
+  message_filters::Subscriber<sensor_msgs::Image> image_sub_;
+  tf2_ros::MessageFilter<sensor_msgs::Image> image_filter_;
+  ros::Subscriber info_sub_;
+  sensor_msgs::CameraInfoConstPtr latest_info_;
   ros::SteadyTimer expiry_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
@@ -70,32 +93,50 @@ class RosCamera : public exploration::CameraInterface {
     ros::SteadyTime arrived;
   };
   std::deque<Pending> pending_;
-  sensor_msgs::PointCloud2ConstPtr latest_msg_;  ///< newest cloud through the filter
+  Frame latest_;  ///< newest frame through the filter
   std::uint64_t latest_seq_ = 0;
   CameraCounts counts_;
 };
 
 struct ArmParams {
   double goal_tolerance_rad = 0.01;  ///< every joint within this of the goal = arrived
-  double arrival_timeout_s = 5.0;    ///< after the trajectory's own duration; then an arm fault
-  double velocity_scale = 0.5;       ///< fraction of the URDF velocity limits the trajectory uses
+  double velocity_scale = 0.5;       ///< fraction of the velocity limits the trajectory uses
+  double acceleration_scale = 0.5;   ///< fraction of the robot file's acceleration limits
+  /// No progress along the path for this long (ROS time) = an arm fault. A move slowed by a
+  /// speed slider or paused on the pendant makes no fault before this.
+  double stall_timeout_s = 10.0;
   double joint_states_timeout_s = 2.0;  ///< joint_states older than this while moving: a fault
+  /// true: FollowJointTrajectory action client on `action_ns`; false: JointTrajectory on
+  /// arm_controller/command.
+  bool use_action = true;
+  std::string action_ns = "arm_controller/follow_joint_trajectory";
+  double action_server_timeout_s = 5.0;  ///< wait for the action server before a goal
+  std::string robot_file;                ///< names the file in limit errors
 };
+
+/// The arm's private parameters (docs/ROS.md): ~goal_tolerance_rad, ~velocity_scale,
+/// ~acceleration_scale, ~stall_timeout_s, ~joint_states_timeout, ~trajectory_interface (action |
+/// topic), ~follow_joint_trajectory_action, ~action_server_timeout_s. InputError naming the parameter on a bad value.
+ArmParams readArmParams(const ros::NodeHandle& pnh, const std::string& robot_file);
 
 class RosArm : public exploration::ArmInterface {
  public:
   RosArm(ros::NodeHandle& nh, ArmParams params);
-  /// The robot the joint names and velocity limits come from; set before the first motion.
-  void setRobot(const robot::RobotModel* robot) { robot_ = robot; }
+  ~RosArm() override;
+  /// The robot the joint names and limits come from; set before the first motion. InputError
+  /// naming the robot file when a joint has no acceleration limit.
+  void setRobot(const robot::RobotModel* robot);
 
   /// The last joint_states of the robot's joints, in the model's order. RunError when none came
   /// or a joint is missing.
   VectorX joints() const override;
-  /// Publishes the time-parameterised path, calls at_waypoint(i) as the controller's schedule
-  /// passes waypoint i (clouds that come meanwhile are integrated by the loop's camera), and at
-  /// the goal once joint_states are within goal_tolerance_rad. Not arriving within
-  /// arrival_timeout_s after the schedule, stale joint_states or abort() stop the arm (an empty
-  /// trajectory: the controller holds position) and return completed = false with the reason.
+  /// Sends the path time-parameterised within the scaled velocity and acceleration limits
+  /// (nbv::trajectory::parameterise) and follows the arm on joint_states: at_waypoint(i) as the
+  /// arm passes waypoint i, and at the goal once every joint is within goal_tolerance_rad. A
+  /// slowed or paused arm is waited for; no progress for stall_timeout_s (ROS time), stale
+  /// joint_states, an aborted or rejected action goal (its error code by name) or abort() stop the
+  /// arm (a cancelled goal / an empty trajectory: the controller holds position) and return
+  /// completed = false with the reason.
   exploration::ExecutionResult followPath(const std::vector<VectorX>& path,
                                           const std::function<void(std::size_t)>& at_waypoint) override;
   /// Stops a motion in progress at once (a preempted goal); cleared by clearAbort().
@@ -106,17 +147,24 @@ class RosArm : public exploration::ArmInterface {
   const ArmParams& params() const { return p_; }
 
  private:
+  struct Action;
   void onJointStates(const sensor_msgs::JointStateConstPtr& msg);
   void stop();
-  std::size_t nearestWaypoint(const std::vector<VectorX>& path, std::size_t upto, const VectorX& q) const;
+  /// Sends the trajectory; empty on success, else why not.
+  std::string send(const trajectory_msgs::JointTrajectory& traj);
+  /// Why the controller gave up on the running goal, empty while it has not.
+  std::string controllerFault();
 
   ArmParams p_;
   const robot::RobotModel* robot_ = nullptr;
+  trajectory::JointLimits limits_;
+  ros::NodeHandle nh_;
   ros::Publisher command_;
   ros::Subscriber states_;
+  std::unique_ptr<Action> action_;
   mutable std::mutex mutex_;
   sensor_msgs::JointStateConstPtr last_;
-  ros::SteadyTime last_arrival_;
+  ros::Time last_arrival_;
   std::atomic<bool> abort_{false};
 };
 

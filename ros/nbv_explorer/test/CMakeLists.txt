@@ -27,6 +27,16 @@ set(_ros_env
   "ROSCONSOLE_STDOUT_LINE_BUFFERED=1")
 add_test(NAME ros_explorer_node COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_node.py)
 set_tests_properties(ros_explorer_node PROPERTIES LABELS ros TIMEOUT 180 ENVIRONMENT "${_ros_env}")
+# Trajectories against nbv_sim's FollowJointTrajectory server (speed scaling, pause, abort).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../../nbv_sim/CMakeLists.txt)
+  add_test(NAME ros_motion COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_motion.py)
+  set_tests_properties(ros_motion PROPERTIES LABELS ros TIMEOUT 600 ENVIRONMENT "${_ros_env}")
+endif()
+# Depth images (16UC1, 32FC1) + CameraInfo from nbv_sim, against the CLI's coverage.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../../nbv_sim/CMakeLists.txt AND TARGET nbv)
+  add_test(NAME ros_depth_input COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_depth_input.py)
+  set_tests_properties(ros_depth_input PROPERTIES LABELS ros TIMEOUT 600 ENVIRONMENT "${_ros_env}")
+endif()
 # The end-to-end run needs the simulator node (ros/nbv_sim) and the CLI for the reference run.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../../nbv_sim/CMakeLists.txt AND TARGET nbv)
   add_test(NAME ros_end_to_end COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_end_to_end.py)

@@ -93,3 +93,17 @@ class Harness:
                 return "".join(f.readlines()[-lines:])
         except OSError:
             return ""
+
+
+def run_unittests(harness, label, figures):
+    """unittest.main for a test script: every process stopped afterwards, the figures it measured
+    printed as one `LABEL {json}` line, the exit code from the result."""
+    import json
+    import unittest
+    try:
+        result = unittest.main(exit=False, verbosity=2).result
+    finally:
+        harness.stop_all()
+        if figures:
+            print(label + " " + json.dumps(figures))
+    sys.exit(0 if result.wasSuccessful() else 1)

@@ -1,5 +1,5 @@
 // The node's pure parts (src/conversions.hpp), without a roscore: PointCloud2 to the engine's
-// cloud, the trajectory's timing against the URDF limits, the config merge, the Octomap message
+// cloud, the trajectory against the scaled velocity and acceleration limits, the config merge, the Octomap message
 // decoded by OctoMap itself, the markers.
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -7,6 +7,7 @@
 #include <sensor_msgs/point_cloud2_iterator.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -62,31 +63,115 @@ TEST(Conversions, CloudIntoTheWorldWithoutItsNonFinitePoints) {
   EXPECT_THROW(toWorldCloud(short_data, T, Vec3::Zero()), InputError);
 }
 
-TEST(Conversions, TrajectoryKeepsEveryJointWithinTheScaledVelocityLimit) {
+TEST(Conversions, TrajectoryCarriesPositionsVelocitiesAccelerationsWithinTheScaledLimits) {
   const std::vector<std::string> names{"a", "b"};
-  const VectorX limits = (VectorX(2) << 2.0, 1.0).finished();
+  const VectorX vel = (VectorX(2) << 2.0, 1.0).finished(), acc = (VectorX(2) << 4.0, 3.0).finished();
+  const trajectory::JointLimits limits = scaledLimits(names, vel, acc, 0.5, 0.25, "arm.yaml");
   std::vector<VectorX> path{(VectorX(2) << 0, 0).finished(), (VectorX(2) << 1, 0.1).finished(),
-                            (VectorX(2) << 1, 1.1).finished(), (VectorX(2) << 1, 1.1).finished()};
-  const trajectory_msgs::JointTrajectory t = timeParameterise(path, names, limits, 0.5, 0.01);
-  ASSERT_EQ(t.points.size(), 3u);  // path[0] is where the arm is
+                            (VectorX(2) << 1, 1.1).finished()};
+  const trajectory_msgs::JointTrajectory t = toJointTrajectory(trajectory::parameterise(path, limits), names);
   EXPECT_EQ(t.joint_names, names);
   EXPECT_EQ(t.header.stamp, ros::Time(0));
-  // Segment 1: joint a moves 1 rad at 0.5 x 2 rad/s = 1 s; segment 2: b 1 rad at 0.5 rad/s = 2 s;
-  // segment 3: no motion, the minimum 0.01 s keeps the times strictly increasing.
-  EXPECT_NEAR(t.points[0].time_from_start.toSec(), 1.0, 1e-9);
-  EXPECT_NEAR(t.points[1].time_from_start.toSec(), 3.0, 1e-9);
-  EXPECT_NEAR(t.points[2].time_from_start.toSec(), 3.01, 1e-9);
+  ASSERT_GE(t.points.size(), 4u);
+  EXPECT_GT(t.points.front().time_from_start.toSec(), 0.0) << "the arm's own state is not sent";
   double prev = 0;
-  for (std::size_t i = 0; i < t.points.size(); ++i) {
-    const double dt = t.points[i].time_from_start.toSec() - prev;
+  for (const auto& p : t.points) {
+    ASSERT_EQ(p.positions.size(), 2u);
+    ASSERT_EQ(p.velocities.size(), 2u);
+    ASSERT_EQ(p.accelerations.size(), 2u);
+    EXPECT_GT(p.time_from_start.toSec(), prev);
+    prev = p.time_from_start.toSec();
     for (std::size_t j = 0; j < 2; ++j) {
-      const double dq = std::abs(t.points[i].positions[j] - path[i](Eigen::Index(j)));
-      EXPECT_LE(dq / dt, 0.5 * limits(Eigen::Index(j)) + 1e-9) << i << " " << j;
+      EXPECT_LE(std::abs(p.velocities[j]), 0.5 * vel(Eigen::Index(j)) + 1e-9);
+      EXPECT_LE(std::abs(p.accelerations[j]), 0.25 * acc(Eigen::Index(j)) + 1e-9);
     }
-    prev = t.points[i].time_from_start.toSec();
   }
-  EXPECT_THROW(timeParameterise(path, names, limits, 1.5), InputError);
-  EXPECT_THROW(timeParameterise({VectorX::Zero(3)}, names, limits, 0.5), InputError);
+  for (double v : t.points.back().velocities) EXPECT_EQ(v, 0.0);
+  for (double a : t.points.back().accelerations) EXPECT_EQ(a, 0.0);
+  EXPECT_EQ(t.points.back().positions, (std::vector<double>{1.0, 1.1}));
+
+  EXPECT_THROW(scaledLimits(names, vel, acc, 1.5, 0.5, "arm.yaml"), InputError);
+  EXPECT_THROW(scaledLimits(names, vel, acc, 0.5, 0.0, "arm.yaml"), InputError);
+  const VectorX no_acc = (VectorX(2) << 4.0, std::numeric_limits<double>::infinity()).finished();
+  try {
+    scaledLimits(names, vel, no_acc, 0.5, 0.5, "arm.yaml");
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("arm.yaml: joint_limits.b.acceleration"), std::string::npos) << e.what();
+  }
+}
+
+sensor_msgs::CameraInfo cameraInfo(std::uint32_t w, std::uint32_t h) {
+  sensor_msgs::CameraInfo info;
+  info.width = w;
+  info.height = h;
+  info.K = {100.0, 0, 1.0, 0, 50.0, 0.5, 0, 0, 1};  // fx 100, cx 1, fy 50, cy 0.5
+  return info;
+}
+
+template <typename T>
+sensor_msgs::Image depthImage(const std::string& encoding, std::uint32_t w, std::uint32_t h, const std::vector<T>& d) {
+  sensor_msgs::Image img;
+  img.header.frame_id = "depth_optical";
+  img.encoding = encoding;
+  img.width = w;
+  img.height = h;
+  img.step = static_cast<std::uint32_t>(w * sizeof(T));
+  img.data.resize(d.size() * sizeof(T));
+  std::memcpy(img.data.data(), d.data(), img.data.size());
+  return img;
+}
+
+TEST(Conversions, DepthImagesFollowDepthImageProcAndFeedNoReturnRays) {
+  Isometry3 T = Isometry3::Identity();
+  T.translation() = Vec3(0, 0, 1);
+  const sensor_msgs::CameraInfo info = cameraInfo(3, 2);
+  // 16UC1 in mm, 0 = no return. Pixel (u, v) = (2, 1) at 2 m: ((2 - 1) 2 / 100, (1 - 0.5) 2 / 50, 2).
+  std::size_t missing = 0;
+  const PointCloud mm = depthImageToWorldCloud(
+      depthImage<std::uint16_t>("16UC1", 3, 2, {1000, 0, 1000, 1000, 1000, 2000}), info, T, 0.0, &missing);
+  EXPECT_EQ(missing, 1u);
+  ASSERT_EQ(mm.size(), 5u);
+  EXPECT_TRUE(mm.no_return_W.empty()) << "no rays unless asked for";
+  EXPECT_NEAR(mm.points_W[4].x(), 0.02, 1e-6);
+  EXPECT_NEAR(mm.points_W[4].y(), 0.02, 1e-6);
+  EXPECT_NEAR(mm.points_W[4].z(), 3.0, 1e-6);
+  EXPECT_NEAR(mm.points_W[0].x(), -0.01, 1e-6);  // (0 - 1) 1 / 100
+  EXPECT_EQ(mm.origin_W, Vec3(0, 0, 1));
+  // 32FC1 in m, NaN = no return; with a no-return depth, its ray ends there.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const PointCloud m = depthImageToWorldCloud(depthImage<float>("32FC1", 3, 2, {1.0f, nan, 1.0f, 1.0f, 1.0f, 2.0f}),
+                                              info, T, 3.5, &missing);
+  EXPECT_EQ(missing, 1u);
+  ASSERT_EQ(m.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_NEAR((m.points_W[i] - mm.points_W[i]).norm(), 0.0, 1e-6) << i;
+  ASSERT_EQ(m.no_return_W.size(), 1u);
+  EXPECT_NEAR(m.no_return_W[0].x(), 0.0, 1e-6);  // u = 1 = cx
+  EXPECT_NEAR(m.no_return_W[0].y(), -0.5 / 50 * 3.5, 1e-6);
+  EXPECT_NEAR(m.no_return_W[0].z(), 1.0 + 3.5, 1e-6);
+  // Big-endian 16UC1 reads the same.
+  sensor_msgs::Image be = depthImage<std::uint16_t>("16UC1", 3, 2, {1000, 0, 1000, 1000, 1000, 2000});
+  for (std::size_t i = 0; i < be.data.size(); i += 2) std::swap(be.data[i], be.data[i + 1]);
+  be.is_bigendian = 1;
+  EXPECT_NEAR(depthImageToWorldCloud(be, info, T, 0.0).points_W[4].z(), 3.0, 1e-6);
+
+  auto message = [&](const sensor_msgs::Image& img, const sensor_msgs::CameraInfo& ci) {
+    try {
+      depthImageToWorldCloud(img, ci, T, 0.0);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no InputError");
+  };
+  const auto ok = depthImage<float>("32FC1", 3, 2, std::vector<float>(6, 1.0f));
+  EXPECT_NE(message(depthImage<float>("rgb8", 3, 2, std::vector<float>(6)), info).find("encoding 'rgb8'"), std::string::npos);
+  EXPECT_NE(message(ok, cameraInfo(4, 2)).find("CameraInfo is 4x2"), std::string::npos);
+  sensor_msgs::CameraInfo uncalibrated = info;
+  uncalibrated.K[0] = 0;
+  EXPECT_NE(message(ok, uncalibrated).find("fx or fy"), std::string::npos);
+  sensor_msgs::Image short_data = ok;
+  short_data.data.resize(8);
+  EXPECT_NE(message(short_data, info).find("depth_optical"), std::string::npos);
 }
 
 TEST(Conversions, OverridesMergeKeyByKeyAndReadThroughTheEngineConfig) {

@@ -55,7 +55,7 @@ class Cell:
         self.sim = H.start("sim_" + name, ["roslaunch", "--disable-title", "nbv_sim", "sim.launch", "scene:=" + SCENE,
                                            "config_file:=" + CONFIG] + list(sim_args))
         params = {"config_file": CONFIG, "exploration_volume/min": VOLUME_MIN, "exploration_volume/max": VOLUME_MAX,
-                  "tf_timeout": 0.5, "cloud_timeout": 2.0, "arrival_timeout_s": 1.5, "velocity_scale": 1.0,
+                  "tf_timeout": 0.5, "cloud_timeout": 2.0, "stall_timeout_s": 1.5, "velocity_scale": 1.0,
                   "run_dir": os.path.join(H.tmp, "runs_" + name)}
         params.update(node_params or {})
         for k, v in params.items():
@@ -163,7 +163,7 @@ class EndToEnd(unittest.TestCase):
 
     def test_2_arm_never_arrives(self):
         self.run_failing("drop", ["drop_commands:=true"], "arm_failure",
-                         "did not reach the goal within arrival_timeout_s")
+                         "did not reach the goal: no progress along the path for stall_timeout_s")
 
     def test_3_all_nan_clouds(self):
         self.run_failing("nan", ["nan_clouds:=true"], "sensor_failure", "has no finite point")

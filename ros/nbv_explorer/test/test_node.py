@@ -128,7 +128,7 @@ def probe(mode, path, res=0.04):
 
 def set_node_params(extra=None):
     p = {"config_file": CONFIG, "exploration_volume/min": VOLUME_MIN, "exploration_volume/max": VOLUME_MAX,
-         "tf_timeout": 0.3, "cloud_timeout": 0.8, "arrival_timeout_s": 0.6, "velocity_scale": 1.0,
+         "tf_timeout": 0.3, "cloud_timeout": 0.8, "stall_timeout_s": 1.5, "trajectory_interface": "topic", "velocity_scale": 1.0,
          "run_dir": os.path.join(H.tmp, "runs")}
     p.update(extra or {})
     for k, v in p.items():
@@ -257,8 +257,8 @@ class NodeTest(unittest.TestCase):
         res = self.client.get_result()
         self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
         self.assertEqual(res.stop_reason, "arm_failure")
-        self.assertIn("did not reach the goal within arrival_timeout_s", self.client.get_goal_status_text())
-        self.assertIn("did not reach the goal within arrival_timeout_s", res.summary_json)
+        self.assertIn("did not reach the goal: no progress along the path for stall_timeout_s", self.client.get_goal_status_text())
+        self.assertIn("did not reach the goal: no progress along the path for stall_timeout_s", res.summary_json)
         self.assertEqual(res.iterations, 2)  # kArmFaultLimit faults in a row
         stages = {f.stage for f in feedback}
         self.assertTrue({"start", "sample", "evaluate", "plan", "move", "iteration"} <= stages, stages)

@@ -13,6 +13,9 @@
   <arg name="drop_commands" default="false"/>
   <arg name="nan_clouds" default="false"/>
   <arg name="no_tf" default="false"/>
+  <arg name="abort_goals_after_s" default="0.0" doc="FollowJointTrajectory goals aborted after this trajectory time; 0 = never"/>
+  <arg name="depth_image" default="" doc="also publish depth/image + depth/camera_info: 16UC1 (mm) or 32FC1 (m)"/>
+  <arg name="speed_scaling" default="1.0" doc="trajectory time per second (a UR's speed slider); ~pause holds it"/>
 
   <param name="robot_description" textfile="$(arg urdf)"/>
   <!-- Faster than joint_states so it never throttles one: every joint_states stamp, and so every
@@ -30,5 +33,8 @@
     <param name="drop_commands" value="$(arg drop_commands)"/>
     <param name="nan_clouds" value="$(arg nan_clouds)"/>
     <param name="no_tf" value="$(arg no_tf)"/>
+    <param name="abort_goals_after_s" value="$(arg abort_goals_after_s)"/>
+    <param name="speed_scaling" value="$(arg speed_scaling)"/>
+    <param name="depth_image" value="$(arg depth_image)"/>
   </node>
 </launch>

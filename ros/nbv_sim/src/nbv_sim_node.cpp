@@ -1,23 +1,30 @@
 // nbv_sim: the built-in simulator behind ROS topics, so the nbv_explorer node (or any ROS client)
 // can be run with no robot. A depth camera (the library's renderer and noise model) publishes
 // PointCloud2 in its optical frame, the arm publishes joint_states and executes JointTrajectory
-// commands in time, and the ground-truth collision judge checks every state the arm passes through.
+// commands and FollowJointTrajectory goals in time (at a speed scaling, pausable, like a UR's
+// scaled controller), and the ground-truth collision judge checks every state the arm passes through.
 // The arm's link tf comes from robot_state_publisher (sim.launch); this node adds the two static
 // frames the URDF does not know: world -> base and flange -> camera optical frame.
 #include <geometry_msgs/TransformStamped.h>
 #include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_msgs/String.h>
 #include <std_msgs/UInt32.h>
 #include <tf2_ros/static_transform_broadcaster.h>
+#include <actionlib/server/simple_action_server.h>
+#include <control_msgs/FollowJointTrajectoryAction.h>
+#include <std_srvs/SetBool.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -54,6 +61,14 @@ struct SimParams {
   bool drop_commands = false;         ///< failure injection: ignore every trajectory
   bool nan_clouds = false;            ///< failure injection: every cloud point is NaN
   bool no_tf = false;                 ///< failure injection: no flange -> camera transform
+  /// Trajectory time per second of ROS time (a UR's speed slider); re-read every tick.
+  double speed_scaling = 1.0;
+  /// failure injection: a FollowJointTrajectory goal is aborted (PATH_TOLERANCE_VIOLATED) after
+  /// this many seconds of trajectory time; 0 = never.
+  double abort_goals_after_s = 0.0;
+  /// Also publish each frame as a depth image (depth/image + depth/camera_info, in camera_frame):
+  /// "" = no, "16UC1" (mm, 0 = no return) or "32FC1" (m, NaN = no return).
+  std::string depth_image;
 };
 
 /// Reads ~name into `value` when set; a value of the wrong type is bad input, not a default.
@@ -75,6 +90,11 @@ SimParams readParams(const ros::NodeHandle& nh) {
   readParam(nh, "drop_commands", p.drop_commands);
   readParam(nh, "nan_clouds", p.nan_clouds);
   readParam(nh, "no_tf", p.no_tf);
+  readParam(nh, "speed_scaling", p.speed_scaling);
+  readParam(nh, "abort_goals_after_s", p.abort_goals_after_s);
+  readParam(nh, "depth_image", p.depth_image);
+  if (!p.depth_image.empty() && p.depth_image != "16UC1" && p.depth_image != "32FC1")
+    throw InputError("~depth_image", "", "must be empty, 16UC1 or 32FC1, got '" + p.depth_image + "'");
   // The parameter server's integers are 32-bit: a seed may also be given as a string, so every
   // seed the CLI takes can be passed. Either way it must be a non-negative integer.
   XmlRpc::XmlRpcValue seed;
@@ -102,6 +122,9 @@ SimParams readParams(const ros::NodeHandle& nh) {
   positive("cloud_rate_hz", p.cloud_rate_hz);
   positive("joint_state_rate_hz", p.joint_state_rate_hz);
   positive("judge_step_rad", p.judge_step_rad);
+  if (!(p.speed_scaling > 0 && p.speed_scaling <= 1))
+    throw InputError("~speed_scaling", "", "must be in (0, 1], got " + std::to_string(p.speed_scaling));
+  if (!(p.abort_goals_after_s >= 0)) throw InputError("~abort_goals_after_s", "", "must be >= 0 (0 = never)");
   if (p.world_frame.empty() || p.camera_frame.empty()) throw InputError("~world_frame/~camera_frame", "", "must not be empty");
   return p;
 }
@@ -169,10 +192,19 @@ class SimNode {
 
   void start() {
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("cloud", 2);
+    if (!p_.depth_image.empty()) {
+      depth_pub_ = nh_.advertise<sensor_msgs::Image>("depth/image", 2);
+      info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("depth/camera_info", 2);
+    }
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
     collisions_pub_ = pnh_.advertise<std_msgs::UInt32>("collisions", 1, /*latch=*/true);
     report_pub_ = pnh_.advertise<std_msgs::String>("judge_report", 1, /*latch=*/true);
     traj_sub_ = nh_.subscribe("arm_controller/command", 10, &SimNode::onTrajectory, this);
+    action_ = std::make_unique<ActionServer>(nh_, "arm_controller/follow_joint_trajectory", false);
+    action_->registerGoalCallback([this] { onGoal(); });
+    action_->registerPreemptCallback([this] { onCancel(); });
+    action_->start();
+    pause_srv_ = pnh_.advertiseService("pause", &SimNode::onPause, this);
     publishStaticFrames();
     publishJudge();
     tick_timer_ = nh_.createTimer(ros::Duration(1.0 / p_.joint_state_rate_hz), &SimNode::tick, this);
@@ -216,8 +248,64 @@ class SimNode {
     static_tf_.sendTransform(frames);
   }
 
+  using ActionServer = actionlib::SimpleActionServer<control_msgs::FollowJointTrajectoryAction>;
+
+  /// Ends the running FollowJointTrajectory goal, if any: code SUCCESSFUL succeeds, others abort.
+  void endGoal(int code, const std::string& text) {
+    if (!action_ || !action_->isActive()) return;
+    control_msgs::FollowJointTrajectoryResult r;
+    r.error_code = code;
+    r.error_string = text;
+    if (code == control_msgs::FollowJointTrajectoryResult::SUCCESSFUL) {
+      action_->setSucceeded(r, text);
+    } else {
+      action_->setAborted(r, text);
+    }
+  }
+
+  void onGoal() {
+    // A new goal replaces the running one (the controller's rule); SimpleActionServer has
+    // preempted that already.
+    const auto goal = action_->acceptNewGoal();
+    ++received_;
+    if (p_.drop_commands) {
+      ++dropped_;
+      ROS_WARN("nbv_sim: drop_commands is set: ignoring a goal of %zu points", goal->trajectory.points.size());
+      publishJudge();
+      return;  // accepted and never moved: the client's stall timeout has to catch it
+    }
+    const std::string why = accept(goal->trajectory);
+    if (!why.empty()) {
+      ++rejected_;
+      ROS_ERROR("nbv_sim: goal rejected: %s", why.c_str());
+      endGoal(control_msgs::FollowJointTrajectoryResult::INVALID_GOAL, why);
+    } else if (goal->trajectory.points.empty()) {
+      endGoal(control_msgs::FollowJointTrajectoryResult::SUCCESSFUL, "empty trajectory: holding position");
+    }
+    publishJudge();
+  }
+
+  void onCancel() {
+    if (player_.active()) ++preempted_;
+    player_.clear();
+    qd_.setZero();
+    control_msgs::FollowJointTrajectoryResult r;
+    action_->setPreempted(r, "cancelled: holding position");
+    publishJudge();
+  }
+
+  bool onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    paused_ = req.data;
+    res.success = true;
+    res.message = paused_ ? "paused: trajectory time stands still" : "resumed";
+    ROS_INFO("nbv_sim: %s", res.message.c_str());
+    return true;
+  }
+
   void onTrajectory(const trajectory_msgs::JointTrajectory& msg) {
     ++received_;
+    endGoal(control_msgs::FollowJointTrajectoryResult::INVALID_GOAL,
+            "replaced by a trajectory on " + traj_sub_.getTopic());
     if (p_.drop_commands) {
       ++dropped_;
       ROS_WARN("nbv_sim: drop_commands is set: ignoring a trajectory of %zu points", msg.points.size());
@@ -259,13 +347,18 @@ class SimNode {
       const bool vel = !pt.velocities.empty();
       if (vel && pt.velocities.size() != msg.joint_names.size())
         return "point " + std::to_string(i) + " has the wrong number of velocities";
+      const bool acc = !pt.accelerations.empty();
+      if (acc && pt.accelerations.size() != msg.joint_names.size())
+        return "point " + std::to_string(i) + " has the wrong number of accelerations";
       TrajectoryKnot k;
       k.t = (t0 + pt.time_from_start - now).toSec();
       k.q.resize(robot_.dof());
       if (vel) k.qd.resize(robot_.dof());
+      if (acc) k.qdd.resize(robot_.dof());
       for (std::size_t j = 0; j < names.size(); ++j) {
         k.q[j] = pt.positions[column[j]];
         if (vel) k.qd[j] = pt.velocities[column[j]];
+        if (acc) k.qdd[j] = pt.accelerations[column[j]];
       }
       if (!robot_.withinLimits(k.q)) return "point " + std::to_string(i) + " is outside the joint limits";
       knots.push_back(std::move(k));
@@ -281,7 +374,8 @@ class SimNode {
     std::string why = player_.start(0.0, arm_->joints(), qd_, std::move(knots));
     if (!why.empty()) return why;
     if (was_active) ++preempted_;
-    start_time_ = now;
+    play_time_ = 0;
+    last_tick_ = now;
     ROS_INFO("nbv_sim: executing a trajectory of %zu points over %.2f s", msg.points.size(), player_.endTime());
     return {};
   }
@@ -291,15 +385,32 @@ class SimNode {
   void tick(const ros::TimerEvent&) {
     const ros::Time now = ros::Time::now();
     if (player_.active()) {
-      const TrajectorySample s = player_.sample((now - start_time_).toSec());
+      // Trajectory time runs at the speed scaling and stands still while paused, so the arm
+      // stays on the path and arrives late (a UR's scaled_pos_joint_traj_controller).
+      double scaling = p_.speed_scaling;
+      pnh_.getParamCached("speed_scaling", scaling);
+      if (!(scaling > 0 && scaling <= 1)) scaling = p_.speed_scaling;
+      if (!paused_) play_time_ += (now - last_tick_).toSec() * scaling;
+      const TrajectorySample s = player_.sample(play_time_);
       moveTo(s.q);
-      qd_ = s.qd;
+      qd_ = paused_ ? VectorX::Zero(robot_.dof()) : VectorX(s.qd * scaling);
       if (s.done) {
         player_.clear();
         ++executed_;
+        endGoal(control_msgs::FollowJointTrajectoryResult::SUCCESSFUL, "");
+        publishJudge();
+      } else if (p_.abort_goals_after_s > 0 && action_->isActive() && play_time_ > p_.abort_goals_after_s) {
+        player_.clear();
+        qd_.setZero();
+        ++preempted_;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "failure injection: abort_goals_after_s %.2f s (joint error beyond the path "
+                      "tolerance)", p_.abort_goals_after_s);
+        endGoal(control_msgs::FollowJointTrajectoryResult::PATH_TOLERANCE_VIOLATED, buf);
         publishJudge();
       }
     }
+    last_tick_ = now;
     sensor_msgs::JointState js;
     js.header.stamp = now;
     js.name = robot_.jointNames();
@@ -387,6 +498,7 @@ class SimNode {
         snapshot_arm_->set(q);
         const std::optional<PointCloud> cloud = camera_->capture();
         publishCloud(cloud ? *cloud : PointCloud{}, robot_.cameraPose(q).inverse(), stamp);
+        if (!p_.depth_image.empty()) publishDepth(cloud ? *cloud : PointCloud{}, robot_.cameraPose(q).inverse(), stamp);
       }
       rate.sleep();
     }
@@ -415,6 +527,53 @@ class SimNode {
     ++clouds_;
   }
 
+  /// The frame as a depth camera driver publishes it: each point back in the pixel it was rendered
+  /// for (its ray through the pixel's centre), depth = its z; a pixel with no point is no return
+  /// (also one whose surface was nearer than min range: a real sensor's 0 too).
+  void publishDepth(const PointCloud& cloud, const Isometry3& T_C_W, const ros::Time& stamp) {
+    const sensor::CameraIntrinsics& in = cfg_.exploration.camera;
+    const bool mm = p_.depth_image == "16UC1";
+    sensor_msgs::Image img;
+    img.header.stamp = stamp;
+    img.header.frame_id = p_.camera_frame;
+    img.width = static_cast<std::uint32_t>(in.width);
+    img.height = static_cast<std::uint32_t>(in.height);
+    img.encoding = p_.depth_image;
+    img.is_bigendian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
+    img.step = img.width * (mm ? 2 : 4);
+    std::vector<float> depth(std::size_t(in.width) * in.height, std::numeric_limits<float>::quiet_NaN());
+    for (const Vec3f& pw : cloud.points_W) {
+      const Vec3 pc = T_C_W * pw.cast<double>();
+      const auto uv = in.project(pc);
+      if (!uv) continue;
+      const int u = static_cast<int>(std::floor((*uv)(0))), v = static_cast<int>(std::floor((*uv)(1)));
+      if (u < 0 || v < 0 || u >= in.width || v >= in.height) continue;
+      depth[std::size_t(v) * in.width + u] = static_cast<float>(pc.z());
+    }
+    img.data.resize(std::size_t(img.step) * img.height);
+    for (std::size_t i = 0; i < depth.size(); ++i) {
+      if (mm) {
+        const std::uint16_t d =
+            std::isfinite(depth[i]) ? static_cast<std::uint16_t>(std::clamp(std::lround(depth[i] * 1000.0f), 1L, 65535L)) : 0;
+        std::memcpy(img.data.data() + 2 * i, &d, 2);
+      } else {
+        std::memcpy(img.data.data() + 4 * i, &depth[i], 4);
+      }
+    }
+    sensor_msgs::CameraInfo info;
+    info.header = img.header;
+    info.width = img.width;
+    info.height = img.height;
+    info.distortion_model = "plumb_bob";
+    info.D.assign(5, 0.0);
+    // ROS puts pixel centres at integers (x = (u - cx) z / fx), the engine at integer + 0.5.
+    info.K = {in.fx, 0, in.cx - 0.5, 0, in.fy, in.cy - 0.5, 0, 0, 1};
+    info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    info.P = {in.fx, 0, in.cx - 0.5, 0, 0, in.fy, in.cy - 0.5, 0, 0, 0, 1, 0};
+    info_pub_.publish(info);
+    depth_pub_.publish(img);
+  }
+
   ros::NodeHandle nh_, pnh_;
   SimParams p_;
   simulation::RunConfig cfg_;
@@ -429,7 +588,11 @@ class SimNode {
   std::unique_ptr<simulation::SimulatedCamera> camera_;  // camera thread only
 
   TrajectoryPlayer player_;
-  ros::Time start_time_;
+  double play_time_ = 0;  ///< trajectory time of the running trajectory (scaled, paused)
+  ros::Time last_tick_;
+  bool paused_ = false;
+  std::unique_ptr<ActionServer> action_;
+  ros::ServiceServer pause_srv_;
   VectorX qd_;
   bool in_contact_ = false;
   std::vector<Contact> contacts_;
@@ -442,6 +605,7 @@ class SimNode {
   std::atomic<bool> stop_{false};
   std::thread cloud_thread_;
 
+  ros::Publisher depth_pub_, info_pub_;
   ros::Publisher cloud_pub_, joint_pub_, collisions_pub_, report_pub_;
   ros::Subscriber traj_sub_;
   ros::Timer tick_timer_;

@@ -7,23 +7,32 @@ namespace nbv::ros_sim {
 std::string TrajectoryPlayer::start(double t_now, const VectorX& q_now, const VectorX& qd_now,
                                     std::vector<TrajectoryKnot> knots) {
   std::vector<TrajectoryKnot> future;
-  bool all_velocities = true;
+  bool all_velocities = true, all_accelerations = true;
   for (std::size_t i = 0; i < knots.size(); ++i) {
     const TrajectoryKnot& k = knots[i];
     if (k.q.size() != q_now.size()) return "point " + std::to_string(i) + " has the wrong number of positions";
     if (k.qd.size() != 0 && k.qd.size() != q_now.size())
       return "point " + std::to_string(i) + " has the wrong number of velocities";
-    if (!k.q.allFinite() || !k.qd.allFinite()) return "point " + std::to_string(i) + " is not finite";
+    if (k.qdd.size() != 0 && k.qdd.size() != q_now.size())
+      return "point " + std::to_string(i) + " has the wrong number of accelerations";
+    if (!k.q.allFinite() || !k.qd.allFinite() || !k.qdd.allFinite()) return "point " + std::to_string(i) + " is not finite";
     if (i > 0 && !(k.t > knots[i - 1].t)) return "time_from_start must increase (point " + std::to_string(i) + ")";
     if (k.t <= t_now) continue;
     all_velocities = all_velocities && k.qd.size() != 0;
+    all_accelerations = all_accelerations && k.qdd.size() != 0;
     future.push_back(k);
   }
   if (future.empty()) return knots.empty() ? "no points" : "every point lies in the past";
   knots_.clear();
-  knots_.push_back({t_now, q_now, qd_now.size() ? qd_now : VectorX::Zero(q_now.size())});
+  const VectorX zero = VectorX::Zero(q_now.size());
+  knots_.push_back({t_now, q_now, qd_now.size() ? qd_now : zero, zero});
   for (auto& k : future) knots_.push_back(std::move(k));
-  cubic_ = all_velocities;
+  interpolation_ = !all_velocities ? Interpolation::Linear
+                   : all_accelerations ? Interpolation::Quintic
+                                       : Interpolation::Cubic;
+  quintic_.points.clear();
+  if (interpolation_ == Interpolation::Quintic)
+    for (const TrajectoryKnot& k : knots_) quintic_.points.push_back({k.t, k.q, k.qd, k.qdd});
   return {};
 }
 
@@ -33,16 +42,25 @@ TrajectorySample TrajectoryPlayer::sample(double t) const {
   if (t >= last.t) {
     s.q = last.q;
     s.qd = VectorX::Zero(last.q.size());
+    s.qdd = VectorX::Zero(last.q.size());
     s.done = true;
     return s;
   }
+  if (interpolation_ == Interpolation::Quintic) {
+    const trajectory::TrajectoryPoint p = trajectory::sampleQuintic(quintic_, t);
+    s.q = p.q;
+    s.qd = p.qd;
+    s.qdd = p.qdd;
+    return s;
+  }
+  s.qdd = VectorX::Zero(last.q.size());
   std::size_t i = 0;
   while (i + 2 < knots_.size() && t >= knots_[i + 1].t) ++i;
   const TrajectoryKnot& a = knots_[i];
   const TrajectoryKnot& b = knots_[i + 1];
   const double h = b.t - a.t;
   const double u = std::max(0.0, (t - a.t) / h);
-  if (!cubic_) {
+  if (interpolation_ == Interpolation::Linear) {
     s.q = a.q + u * (b.q - a.q);
     s.qd = (b.q - a.q) / h;
     return s;

@@ -1,14 +1,16 @@
 #pragma once
 // Time interpolation of a joint trajectory with the semantics of ros_control's
 // joint_trajectory_controller: the arm starts from where it is when the command arrives, reaches
-// point i at start + time_from_start[i], cubic (Hermite) segments when every point carries
-// velocities, linear ones otherwise, and holds the last point. Free of ROS so it can be tested
+// point i at start + time_from_start[i], quintic segments when every point carries velocities and
+// accelerations, cubic (Hermite) ones when every point carries velocities, linear ones otherwise,
+// and holds the last point. Free of ROS so it can be tested
 // without a master.
 
 #include <string>
 #include <vector>
 
 #include "nbv/core/types.hpp"
+#include "nbv/trajectory/time_parameterisation.hpp"
 
 namespace nbv::ros_sim {
 
@@ -17,11 +19,12 @@ struct TrajectoryKnot {
   double t = 0;
   VectorX q;
   VectorX qd;  ///< empty: not given
+  VectorX qdd;  ///< empty: not given
 };
 
 /// The state the player commands at a time.
 struct TrajectorySample {
-  VectorX q, qd;
+  VectorX q, qd, qdd;  ///< qdd: zero unless the segments are quintic
   bool done = false;  ///< past the last knot: holding its position
 };
 
@@ -41,7 +44,8 @@ class TrajectoryPlayer {
 
  private:
   std::vector<TrajectoryKnot> knots_;  // knots_[0] = the state at the start
-  bool cubic_ = false;
+  trajectory::Trajectory quintic_;     // the knots, for Interpolation::Quintic
+  enum class Interpolation { Linear, Cubic, Quintic } interpolation_ = Interpolation::Linear;
 };
 
 }  // namespace nbv::ros_sim

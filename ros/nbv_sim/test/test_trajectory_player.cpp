@@ -1,6 +1,8 @@
 // The simulator's trajectory timing (joint_trajectory_controller semantics), without ROS.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "../src/trajectory_player.hpp"
 
 namespace nbv::ros_sim {
@@ -66,6 +68,29 @@ TEST(TrajectoryPlayer, RefusesBadTrajectoriesAndKeepsTheCurrentOne) {
   EXPECT_NEAR(p.sample(0.5).q[0], 0.5, 1e-12);
   p.clear();
   EXPECT_FALSE(p.active());
+}
+
+TEST(TrajectoryPlayer, QuinticWhenEveryPointHasVelocitiesAndAccelerations) {
+  // A timed path as nbv_explorer sends it: the player follows the controller's quintic, which is
+  // the timed motion itself (its acceleration is continuous and within the limit).
+  const trajectory::JointLimits limits{v1(1.0), v1(2.0)};
+  const trajectory::Trajectory timed = trajectory::parameterise({v1(0), v1(1.5)}, limits);
+  std::vector<TrajectoryKnot> knots;
+  for (std::size_t i = 1; i < timed.points.size(); ++i)
+    knots.push_back({timed.points[i].t, timed.points[i].q, timed.points[i].qd, timed.points[i].qdd});
+  TrajectoryPlayer p;
+  ASSERT_EQ(p.start(0.0, v1(0), v1(0), knots), "");
+  double peak = 0;
+  for (double t = 0; t < timed.duration(); t += 0.01) {
+    const TrajectorySample s = p.sample(t);
+    const trajectory::TrajectoryPoint e = trajectory::sampleQuintic(timed, t);
+    EXPECT_NEAR(s.q[0], e.q[0], 1e-9) << t;
+    EXPECT_NEAR(s.qd[0], e.qd[0], 1e-9) << t;
+    peak = std::max(peak, std::abs(s.qdd[0]));
+  }
+  EXPECT_LE(peak, 2.0 + 1e-9);
+  EXPECT_GT(peak, 1.9);
+  EXPECT_TRUE(p.sample(timed.duration() + 0.1).done);
 }
 
 }  // namespace
