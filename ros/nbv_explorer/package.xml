@@ -26,16 +26,6 @@
   <depend>tf2_eigen</depend>
   <depend>message_filters</depend>
   <depend>octomap_msgs</depend>
-  <!-- The engine's system libraries (rosdep keys; not checked with rosdep here). The node links no
-       simulator, so no Embree, assimp or FCL. -->
-  <depend>eigen</depend>
-  <depend>liboctomap-dev</depend>
-  <depend>ompl</depend>
-  <depend>liborocos-kdl-dev</depend>
-  <depend>urdfdom</depend>
-  <depend>yaml-cpp</depend>
-  <depend>tbb</depend>
-  <depend>nlohmann-json3-dev</depend>
-  <depend>spdlog</depend>
+  <depend>control_msgs</depend>
   <exec_depend>message_runtime</exec_depend>
 </package>

@@ -133,6 +133,7 @@ struct RobotModel::Impl {
   Isometry3 T_B_W = Isometry3::Identity();
   Isometry3 T_C_F = Isometry3::Identity();
   detail::UrdfChain urdf;
+  VectorX max_acceleration;  ///< robot file's joint_limits, +infinity where none
   std::vector<std::string> link_names;       ///< links carrying shapes, chain order
   std::vector<int> link_segment;             ///< segment index of link_names[i]; -1 = base link
   std::vector<int> shape_link;               ///< shape k belongs to link_names[shape_link[k]]
@@ -534,6 +535,23 @@ struct RobotModel::Impl {
         std::min(flange_reach_from_anchor_m, estimateMaxFlangeDistance() + kReachMargin_m);
     reach_radius_m = anchor_B.norm() + flange_reach_from_anchor_m + T_F_C.translation().norm();
   }
+
+  /// The robot file's joint_limits: an acceleration per joint (none in a URDF), and a velocity
+  /// that may only tighten the URDF's. InputError naming the file and joint for a joint the chain
+  /// does not move.
+  void applyJointLimits(const RobotConfig& cfg) {
+    max_acceleration = VectorX::Constant(static_cast<Eigen::Index>(urdf.joint_names.size()),
+                                         std::numeric_limits<double>::infinity());
+    for (const auto& [joint, va] : cfg.joint_limits) {
+      const auto it = std::find(urdf.joint_names.begin(), urdf.joint_names.end(), joint);
+      if (it == urdf.joint_names.end())
+        throw InputError(cfg.file, "joint_limits." + joint,
+                         "not a movable joint of the chain " + cfg.base_link + ".." + cfg.tip_link);
+      const auto j = static_cast<Eigen::Index>(it - urdf.joint_names.begin());
+      if (va.first > 0) urdf.max_velocity(j) = std::min(urdf.max_velocity(j), va.first);
+      if (va.second > 0) max_acceleration(j) = va.second;
+    }
+  }
 };
 
 RobotModel::RobotModel(const RobotConfig& config, const Isometry3& T_W_B) : impl_(std::make_unique<Impl>()) {
@@ -542,6 +560,7 @@ RobotModel::RobotModel(const RobotConfig& config, const Isometry3& T_W_B) : impl
   m.T_W_B = T_W_B;
   m.T_B_W = T_W_B.inverse();
   m.urdf = detail::parseUrdfChain(config.urdf_file, config.base_link, config.tip_link);
+  m.applyJointLimits(config);
   m.ik_solver = config.kinematics.ik;
   if (m.ik_solver == IkSolver::Ur) {
     m.checkAnalyticModel(config);
@@ -566,6 +585,7 @@ const std::vector<std::string>& RobotModel::jointNames() const { return impl_->u
 const VectorX& RobotModel::lowerLimits() const { return impl_->urdf.lower; }
 const VectorX& RobotModel::upperLimits() const { return impl_->urdf.upper; }
 const VectorX& RobotModel::velocityLimits() const { return impl_->urdf.max_velocity; }
+const VectorX& RobotModel::accelerationLimits() const { return impl_->max_acceleration; }
 
 bool RobotModel::withinLimits(const VectorX& q) const {
   if (q.size() != dof()) return false;

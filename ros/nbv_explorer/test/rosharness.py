@@ -103,11 +103,15 @@ def small_scene():
             "volume_min": [0.7, -0.4, 0.4], "volume_max": [1.3, 0.4, 0.9]}
 
 
-def run_tests(harness):
-    """unittest's main, then everything the harness started is stopped; exits 1 on a failure."""
+def run_unittests(harness, label="", figures=None):
+    """unittest.main for a test script: every process stopped afterwards, the figures it measured
+    printed as one `LABEL {json}` line, the exit code from the result."""
+    import json
     import unittest
     try:
         result = unittest.main(exit=False, verbosity=2).result
     finally:
         harness.stop_all()
+        if figures:
+            print(label + " " + json.dumps(figures))
     sys.exit(0 if result.wasSuccessful() else 1)

@@ -14,7 +14,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rosharness import Harness, run_tests, small_scene  # noqa: E402
+from rosharness import Harness, run_unittests, small_scene  # noqa: E402
 
 H = Harness("advisor")
 
@@ -119,4 +119,4 @@ class Advisor(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    run_tests(H)
+    run_unittests(H)
