@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <numeric>
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
@@ -75,6 +76,8 @@ struct Explorer::Impl {
   LoopState st;  // its revealed and misses live in stop_rule and visibility; state() gathers them
   Stopwatch total;
   std::atomic<bool> stop_requested{false};
+  RankingHook ranking_hook;
+  struct Evaluated;
 
   Impl(ExplorationConfig c, const robot::RobotModel& r, const Aabb& volume, CameraInterface& cam,
        ArmInterface& a)
@@ -223,7 +226,7 @@ struct Explorer::Impl {
     const evaluation::EvaluationContext ctx(*map, evaluator->needs());
     const Evaluated ev = evaluate(sampled, ctx);
     const std::vector<std::size_t> order =
-        rankCandidates(rec, sampled.candidates, ev.evals, ev.gains, rankInputs(rec.iteration, T_now));
+        rank(rec, sampled, ev, T_now);
     rec.eval_ms = sw.elapsedMs();
     if (const StopReason r = stop_rule.beforeMove(rec); r != StopReason::None) return r;
     checkStop();
@@ -260,9 +263,30 @@ struct Explorer::Impl {
     if (sampled.candidates.empty()) return p;
     const evaluation::EvaluationContext ctx(*map, evaluator->needs());
     const Evaluated ev = evaluate(sampled, ctx);
-    p.order = rankCandidates(p.record, sampled.candidates, ev.evals, ev.gains,
-                             rankInputs(p.record.iteration, robot.cameraPose(q_now)));
+    p.order = rank(p.record, sampled, ev, robot.cameraPose(q_now));
     return p;
+  }
+
+  /// Rank (paper 3.6): the engine's scores always (the stop rule reads them), then the
+  /// caller's utilities in place of the configured ones when a RankingHook is set.
+  std::vector<std::size_t> rank(IterationRecord& rec, const views::SamplingResult& sampled, const Evaluated& ev,
+                                const Isometry3& T_now) {
+    std::vector<std::size_t> order =
+        rankCandidates(rec, sampled.candidates, ev.evals, ev.gains, rankInputs(rec.iteration, T_now));
+    if (!ranking_hook) return order;
+    const std::vector<double> u = ranking_hook(*map, rec.candidates, ev.evals);
+    if (u.size() != rec.candidates.size())
+      throw InputError("", "ranking", "returned " + std::to_string(u.size()) + " utilities for " +
+                                          std::to_string(rec.candidates.size()) + " candidates");
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      if (!std::isfinite(u[i]))
+        throw InputError("", "ranking", "utility of candidate " + std::to_string(i) + " is not finite");
+      rec.candidates[i].utility = u[i];
+    }
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return u[a] > u[b]; });
+    return order;
   }
 
   /// What iteration `iteration` ranks its candidates with, from the camera pose T_now: one
@@ -479,6 +503,7 @@ RunSummary Explorer::finish(StopReason reason, ExplorationObserver* observer) {
   return impl_->finish(reason, observer);
 }
 ViewProposal Explorer::proposeViews() { return impl_->propose(); }
+void Explorer::setRankingHook(RankingHook hook) { impl_->ranking_hook = std::move(hook); }
 void Explorer::requestStop() noexcept { impl_->stop_requested.store(true, std::memory_order_relaxed); }
 LoopState Explorer::state() const { return impl_->state(); }
 void Explorer::resume(LoopState state, std::unique_ptr<map::OccupancyMap> map) {

@@ -51,6 +51,17 @@ struct ViewProposal {
   std::vector<std::size_t> order;  ///< candidate indices, best first (rankCandidates)
 };
 
+/// A caller's own ranking of one iteration's candidates (a researcher's metric, the Python door):
+/// gets the map and, in sampling order, the candidates as the engine ranked them (pose, joints,
+/// counts, Eq. 2 score, metric, travel) and their evaluations (the voxel lists are dropped), and
+/// returns one utility per candidate, higher first. It replaces
+/// only the order the planner tries: every candidate's Eq. 2 score, best_score and so the stop
+/// rule (paper 3.6) stay the engine's. A wrong number of utilities or a non-finite one is an
+/// InputError naming "ranking".
+using RankingHook = std::function<std::vector<double>(const map::OccupancyMap& map,
+                                                      const std::vector<CandidateRecord>& candidates,
+                                                      const std::vector<evaluation::ViewEvaluation>& evals)>;
+
 /// Runs one exploration. run() does it all; start(), step() and finish() are the same loop one
 /// iteration at a time for front ends that interleave it with their own work (a ROS action server
 /// publishing feedback, a run saved after each iteration). Not thread-safe, one run per object,
@@ -86,6 +97,10 @@ class Explorer {
   /// a preview). Changes no state: the next step() makes the same decision. Call after start() or
   /// resume(). Failures of the world propagate as exceptions (RunError); InputError as ever.
   ViewProposal proposeViews();
+
+  /// Ranks by `hook` from the next iteration on (step() and proposeViews()); empty: the configured
+  /// ranking (scoring.type). Candidates with equal utilities keep sampling order.
+  void setRankingHook(RankingHook hook);
 
   /// Asks the loop to stop at its next safe point with StopReason::Interrupted. Lock-free and
   /// async-signal-safe.
