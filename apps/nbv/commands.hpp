@@ -18,5 +18,6 @@ void registerBenchScale(CLI::App& bench);
 void registerExplore(CLI::App& app);
 void registerReport(CLI::App& app);
 void registerCompare(CLI::App& app);
+void registerIntegrate(CLI::App& app);
 
 }  // namespace nbv::cli

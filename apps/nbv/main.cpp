@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   nbv::cli::registerExplore(app);
   nbv::cli::registerReport(app);
   nbv::cli::registerCompare(app);
+  nbv::cli::registerIntegrate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {
