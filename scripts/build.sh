@@ -12,7 +12,13 @@ if [ -n "${NBV_BUILD_ROS:-}" ]; then
   ROS_ARGS=(-DNBV_BUILD_ROS="$NBV_BUILD_ROS")
   if [ "$NBV_BUILD_ROS" = ON ]; then ROS_ARGS+=(-DPYTHON_EXECUTABLE=/usr/bin/python3); fi
 fi
+# The Python module whenever pybind11 is installed (scripts/setup.sh installs it), for Debian's
+# python3 rather than the first python3 on PATH.
+PY_ARGS=()
+if [ -f /usr/lib/cmake/pybind11/pybind11Config.cmake ]; then
+  PY_ARGS=(-DNBV_BUILD_PYTHON=ON -DPYTHON_EXECUTABLE=/usr/bin/python3)
+fi
 # CMake's file API records every CMake file configure reads (scripts/check_setup.py checks them).
 mkdir -p "$BUILD_DIR/.cmake/api/v1/query" && touch "$BUILD_DIR/.cmake/api/v1/query/cmakeFiles-v1"
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "${ROS_ARGS[@]}" "$@" >/dev/null
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "${ROS_ARGS[@]}" "${PY_ARGS[@]}" "$@" >/dev/null
 cmake --build "$BUILD_DIR" -j "$JOBS"

@@ -17,6 +17,9 @@ PACKAGES=(
   # clang and its runtimes build the fuzzers; llvm carries llvm-ar and llvm-ranlib, which CMake
   # takes for a clang build whenever they exist, so every machine builds the fuzzers alike.
   clang libclang-rt-dev llvm
+  # The Python module (python/, NBV_BUILD_PYTHON, docs/PYTHON.md) for Debian's python3: pybind11 and
+  # the headers, numpy, pytest for its tests and matplotlib for examples/python.
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 # The ROS 1 front end (ros/, NBV_BUILD_ROS=ON, docs/ROS.md): Debian 12's ROS Noetic-era packages.
 # The *-msgs packages carry the .msg definitions genmsg needs next to the lib*-dev headers; xvfb

@@ -1,0 +1,290 @@
+// nbv.Explorer: the simulated exploration (simulation::SimulatedRun, the same orchestration as
+// `nbv explore`, so one config and seed give the same run directory), with records as dicts of
+// numpy arrays and an optional Python ranking (Explorer::setRankingHook).
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <limits>
+#include <optional>
+
+#include "common.hpp"
+#include "nbv/core/error.hpp"
+#include "nbv/io/run_directory.hpp"
+#include "nbv/simulation/oracle_cache.hpp"
+#include "nbv/simulation/simulated_run.hpp"
+
+namespace nbv::python {
+namespace {
+
+using exploration::IterationRecord;
+using exploration::StopReason;
+
+py::array_t<double> posesArray(const std::vector<Isometry3>& T) {
+  py::array_t<double> out({static_cast<py::ssize_t>(T.size()), py::ssize_t(7)});
+  for (std::size_t i = 0; i < T.size(); ++i) writePose(T[i], out.mutable_data(static_cast<py::ssize_t>(i), 0));
+  return out;
+}
+
+py::array_t<double> jointsArray(const std::vector<VectorX>& q, int dof) {
+  py::array_t<double> out({static_cast<py::ssize_t>(q.size()), py::ssize_t(dof)});
+  for (std::size_t i = 0; i < q.size(); ++i)
+    for (int j = 0; j < dof; ++j) out.mutable_data(static_cast<py::ssize_t>(i), j)[0] = q[i][j];
+  return out;
+}
+
+/// The candidates of one iteration as columns (sampling order).
+py::dict candidatesDict(const std::vector<exploration::CandidateRecord>& cs, int dof) {
+  std::vector<Isometry3> T;
+  std::vector<VectorX> q;
+  const auto K = static_cast<py::ssize_t>(cs.size());
+  py::array_t<double> score(K), utility(K), metric(K), travel(K);
+  py::array_t<std::int64_t> n_first(K), n_posterior(K);
+  py::array_t<std::int32_t> cluster(K);
+  py::list status;
+  for (py::ssize_t k = 0; k < K; ++k) {
+    const exploration::CandidateRecord& c = cs[static_cast<std::size_t>(k)];
+    T.push_back(c.candidate.T_W_C);
+    q.push_back(c.candidate.joints);
+    score.mutable_data()[k] = c.score;
+    utility.mutable_data()[k] = c.utility;
+    metric.mutable_data()[k] = c.metric ? *c.metric : std::numeric_limits<double>::quiet_NaN();
+    travel.mutable_data()[k] = c.travel_m;
+    n_first.mutable_data()[k] = static_cast<std::int64_t>(c.n_first);
+    n_posterior.mutable_data()[k] = static_cast<std::int64_t>(c.n_posterior);
+    cluster.mutable_data()[k] = c.candidate.cluster;
+    status.append(c.plan_status);
+  }
+  py::dict d;
+  d["poses"] = posesArray(T), d["joints"] = jointsArray(q, dof), d["cluster"] = cluster;
+  d["n_first"] = n_first, d["n_posterior"] = n_posterior, d["score"] = score, d["metric"] = metric;
+  d["utility"] = utility, d["travel_m"] = travel, d["plan_status"] = status;
+  return d;
+}
+
+py::dict recordDict(const IterationRecord& r, int dof) {
+  py::dict d;
+  d["iteration"] = r.iteration;
+  d["visited"] = r.visited;
+  d["best_score"] = r.best_score;
+  d["chosen"] = r.chosen ? py::cast(*r.chosen) : py::none();
+  d["candidates"] = candidatesDict(r.candidates, dof);
+  d["n_clusters"] = r.clusters.size();
+  d["expected_voxels"] = r.expected_voxels.size();
+  d["expected_realized"] = r.expected_realized;
+  d["realized_voxels"] = r.realized_voxels.size();
+  d["sensing_poses"] = posesArray(r.sensing_poses);
+  d["joint_path"] = jointsArray(r.joint_path, dof);
+  d["plan_attempts"] = r.plan_attempts, d["plan_failures"] = r.plan_failures;
+  d["pose_distance_m"] = r.pose_distance_m, d["camera_path_m"] = r.camera_path_m;
+  d["joint_distance_rad"] = r.joint_distance_rad, d["camera_rotation_rad"] = r.camera_rotation_rad;
+  d["sample_ms"] = r.sample_ms, d["eval_ms"] = r.eval_ms, d["plan_ms"] = r.plan_ms, d["move_ms"] = r.move_ms;
+  d["capture_ms"] = r.capture_ms, d["integrate_ms"] = r.integrate_ms;
+  d["fault"] = r.fault;
+  d["stats_after"] = volumeStatsDict(r.stats_after);
+  return d;
+}
+
+py::dict summaryDict(const exploration::RunSummary& s) {
+  py::dict d;
+  d["iterations"] = s.iterations, d["views"] = s.views;
+  d["stop_reason"] = std::string(exploration::toString(s.stop_reason));
+  d["error"] = s.error, d["final_best_score"] = s.final_best_score;
+  d["pose_distance_m"] = s.pose_distance_m, d["camera_path_m"] = s.camera_path_m;
+  d["joint_distance_rad"] = s.joint_distance_rad, d["planning_failures"] = s.planning_failures;
+  d["total_time_s"] = s.total_time_s;
+  d["final_stats"] = volumeStatsDict(s.final_stats);
+  return d;
+}
+
+/// Keeps each iteration's record as a dict (taking the GIL: the loop runs without it).
+class RecordObserver : public exploration::ExplorationObserver {
+ public:
+  explicit RecordObserver(int dof) : dof_(dof) {}
+  void onIteration(const IterationRecord& r, const map::OccupancyMap&) override {
+    py::gil_scoped_acquire gil;
+    records.append(recordDict(r, dof_));
+  }
+  py::list records;
+
+ private:
+  int dof_;
+};
+
+class PyExplorer {
+ public:
+  PyExplorer(const py::object& scene, const py::object& config, const std::string& out,
+             const std::optional<std::uint64_t>& seed, bool oracle, const py::object& cache_dir) {
+    simulation::SimulatedRunOptions o;
+    o.config = runConfigFrom(config);
+    if (seed) o.config.exploration.seed = *seed;
+    o.scene = scene.is_none() ? std::string(scene::kDefaultScene) : py::str(scene).cast<std::string>();
+    o.out_dir = out;
+    o.oracle = oracle;
+    o.oracle_options.cache_dir =
+        cache_dir.is_none() ? simulation::defaultCacheDir() : py::str(cache_dir).cast<std::string>();
+    {
+      py::gil_scoped_release release;
+      run_ = std::make_unique<simulation::SimulatedRun>(o);
+    }
+    init();
+  }
+  /// Continues an interrupted run directory.
+  PyExplorer(const std::string& dir, const py::object& cache_dir) {
+    simulation::OracleOptions oo;
+    oo.cache_dir = cache_dir.is_none() ? simulation::defaultCacheDir() : py::str(cache_dir).cast<std::string>();
+    {
+      py::gil_scoped_release release;
+      run_ = std::make_unique<simulation::SimulatedRun>(io::openForResume(dir), oo);
+    }
+    init();
+  }
+
+  py::dict run() {
+    requireNotDone();
+    exploration::RunSummary s;
+    guarded([&] {
+      py::gil_scoped_release release;
+      if (begun_) {
+        StopReason r = StopReason::None;
+        while (r == StopReason::None) r = run_->step(&observer_);
+        s = run_->finish(r, &observer_);
+      } else {
+        s = run_->run(&observer_);
+      }
+    });
+    return finished(s);
+  }
+
+  /// One iteration: its record (None when the iteration stopped before recording one).
+  py::object step() {
+    requireNotDone();
+    const std::size_t before = py::len(observer_.records);
+    StopReason r = StopReason::None;
+    guarded([&] {
+      py::gil_scoped_release release;
+      if (!begun_) {
+        begun_ = true;
+        r = run_->begin(&observer_);
+      }
+      if (r == StopReason::None) r = run_->step(&observer_);
+    });
+    py::object rec = py::len(observer_.records) > before ? observer_.records[py::len(observer_.records) - 1]
+                                                         : py::object(py::none());
+    if (r != StopReason::None) {
+      exploration::RunSummary s;
+      guarded([&] {
+        py::gil_scoped_release release;
+        s = run_->finish(r, &observer_);
+      });
+      finished(s);
+    }
+    return rec;
+  }
+
+  void setRanking(const py::object& fn) {
+    if (fn.is_none()) {
+      run_->explorer().setRankingHook({});
+      return;
+    }
+    if (!PyCallable_Check(fn.ptr())) throw py::type_error("ranking: expected a callable (map, candidates) -> utilities");
+    auto error = error_;
+    const int dof = dof_;
+    py::object f = fn;
+    run_->explorer().setRankingHook([f, error, dof](const map::OccupancyMap& m,
+                                                    const std::vector<exploration::CandidateRecord>& cs,
+                                                    const std::vector<evaluation::ViewEvaluation>&) {
+      py::gil_scoped_acquire gil;
+      auto alive = std::make_shared<bool>(true);
+      std::vector<double> u;
+      try {
+        MapHandle h;
+        h.borrowed = &m;
+        h.alive = alive;
+        py::object result = f(py::cast(h), candidatesDict(cs, dof));
+        auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(result);
+        if (!a || a.ndim() != 1)
+          throw py::value_error("ranking: the callable must return one number per candidate");
+        u.assign(a.data(), a.data() + a.size());
+      } catch (py::error_already_set& e) {
+        *alive = false;
+        const std::string what = e.what();
+        *error = std::make_shared<py::error_already_set>(std::move(e));
+        throw InputError("", "ranking", what);
+      } catch (const py::builtin_exception& e) {
+        *alive = false;
+        throw InputError("", "ranking", e.what());
+      }
+      *alive = false;
+      return u;
+    });
+  }
+
+  py::object map() {
+    MapHandle h;
+    h.borrowed = &run_->explorer().map();
+    return py::cast(h);
+  }
+  py::list records() const { return observer_.records; }
+  py::object summary() const { return summary_; }
+  bool done() const { return done_; }
+  void requestStop() { run_->requestStop(); }
+
+ private:
+  void init() {
+    dof_ = run_->world().robot().dof();
+    observer_ = RecordObserver(dof_);
+    error_ = std::make_shared<std::shared_ptr<py::error_already_set>>();
+  }
+  void requireNotDone() const {
+    if (done_) throw py::value_error("Explorer: the run has finished; make a new Explorer");
+  }
+  /// Runs `f`; a Python exception raised in the ranking callback is re-raised as itself.
+  template <class F>
+  void guarded(F&& f) {
+    try {
+      f();
+    } catch (const InputError&) {
+      if (*error_) {
+        auto e = std::move(*error_);
+        *error_ = nullptr;
+        throw py::error_already_set(std::move(*e));
+      }
+      throw;
+    }
+  }
+  py::dict finished(const exploration::RunSummary& s) {
+    done_ = true;
+    py::dict d = summaryDict(s);
+    d["collisions"] = run_->collisions();
+    summary_ = d;
+    return d;
+  }
+
+  std::unique_ptr<simulation::SimulatedRun> run_;
+  RecordObserver observer_{0};
+  std::shared_ptr<std::shared_ptr<py::error_already_set>> error_;
+  int dof_ = 0;
+  bool begun_ = false;
+  bool done_ = false;
+  py::object summary_ = py::none();
+};
+
+}  // namespace
+
+void bindExplorer(py::module_& m) {
+  py::class_<PyExplorer>(m, "_Explorer")
+      .def(py::init<const py::object&, const py::object&, const std::string&, const std::optional<std::uint64_t>&, bool,
+                    const py::object&>(),
+           py::arg("scene"), py::arg("config"), py::arg("out"), py::arg("seed"), py::arg("oracle"), py::arg("cache_dir"))
+      .def(py::init<const std::string&, const py::object&>(), py::arg("resume"), py::arg("cache_dir"))
+      .def("run", &PyExplorer::run)
+      .def("step", &PyExplorer::step)
+      .def("set_ranking", &PyExplorer::setRanking)
+      .def("request_stop", &PyExplorer::requestStop)
+      .def_property_readonly("map", &PyExplorer::map, py::keep_alive<0, 1>())
+      .def_property_readonly("records", &PyExplorer::records)
+      .def_property_readonly("summary", &PyExplorer::summary)
+      .def_property_readonly("done", &PyExplorer::done);
+}
+
+}  // namespace nbv::python

@@ -1,0 +1,119 @@
+"""An exploration from Python equals `nbv explore`'s (same config and seed): poses.csv and
+final.bt; step() gives the same run as run(); read_run reads the directory; a Python metric
+that reproduces `uv` gives uv's run."""
+import os
+
+import numpy as np
+import pytest
+
+import nbv
+from conftest import FAST, SCENE, nbv_cli
+
+# The uv strategy of `nbv compare` (libs/compare/src/strategies.cpp) over the fast test config.
+UV_OVERLAY = "evaluation:\n  type: uv\n  pixel_stride: 4\nscoring:\n  type: metric\n"
+
+
+def cli_explore(out, config=FAST, seed=7):
+    nbv_cli("explore", "--scene", SCENE, "--config", config, "--seed", seed, "--no-oracle", "--no-report",
+            "--quiet", "--out", out)
+    return out
+
+
+def same_run(a, b):
+    ra, rb = open(os.path.join(a, "poses.csv")).read(), open(os.path.join(b, "poses.csv")).read()
+    assert ra.count("\n") >= 2, "the run must visit a view"
+    assert ra == rb
+    assert open(os.path.join(a, "final.bt"), "rb").read() == open(os.path.join(b, "final.bt"), "rb").read()
+
+
+@pytest.fixture(scope="module")
+def cli_run(tmp_path_factory):
+    return cli_explore(str(tmp_path_factory.mktemp("cli") / "run"))
+
+
+def test_run_equals_cli(cli_run, tmp_path):
+    e = nbv.Explorer(SCENE, FAST, out=tmp_path / "py", seed=7, oracle=False)
+    s = e.run()
+    assert e.done and s["collisions"] == 0
+    same_run(str(tmp_path / "py"), cli_run)
+    assert len(e.records) == s["iterations"]
+    run = nbv.read_run(tmp_path / "py")
+    assert run["summary"]["views"] == s["views"] == len(run["poses"])
+    np.testing.assert_allclose(np.linalg.norm(run["poses"][:, 3:], axis=1), 1, atol=1e-5)
+    assert list(run["iterations"]["iteration"]) == list(range(s["iterations"]))
+    # The record's chosen candidate is the view poses.csv has (up to IK precision).
+    visited = [r for r in e.records if r["visited"]]
+    chosen = np.array([r["candidates"]["poses"][r["chosen"]][:3] for r in visited])
+    np.testing.assert_allclose(chosen, run["poses"][:, :3], atol=1e-3)
+
+
+def test_step_equals_run(cli_run, tmp_path):
+    e = nbv.Explorer(SCENE, FAST, out=tmp_path / "py", seed=7, oracle=False)
+    records = []
+    while not e.done:
+        r = e.step()
+        if r is not None:
+            records.append(r)
+            assert r["candidates"]["poses"].shape[1] == 7
+            assert r["best_score"] == r["candidates"]["score"].max()
+    same_run(str(tmp_path / "py"), cli_run)
+    assert e.summary["iterations"] == len(records)
+    with pytest.raises(ValueError, match="finished"):
+        e.step()
+
+
+def test_python_metric_reproduces_uv(tmp_path):
+    config = tmp_path / "uv.yaml"
+    config.write_text(open(FAST).read() + UV_OVERLAY)
+    ref = cli_explore(str(tmp_path / "cli_uv"), config=str(config))
+    calls = []
+
+    def uv(m, candidates):
+        # UV again, evaluated from Python on the loop's map: the same ranking as the engine's own.
+        r = nbv.evaluate(m, candidates["poses"], config=str(config))
+        calls.append(len(candidates["poses"]))
+        return r["metric"]
+
+    e = nbv.Explorer(SCENE, str(config), out=tmp_path / "py_uv", seed=7, oracle=False, ranking=uv)
+    e.run()
+    assert calls and len(calls) == e.summary["iterations"]
+    same_run(str(tmp_path / "py_uv"), ref)
+
+
+def test_python_metric_changes_the_run(cli_run, tmp_path):
+    # The order the planner tries follows the callable: the fewest expected voxels first.
+    e = nbv.Explorer(SCENE, FAST, out=tmp_path / "worst", seed=7, oracle=False,
+                     ranking=lambda m, c: -(c["n_first"] + c["n_posterior"]).astype(float))
+    e.run()
+    assert open(tmp_path / "worst" / "poses.csv").read() != open(os.path.join(cli_run, "poses.csv")).read()
+
+
+def test_ranking_errors_surface_in_python(tmp_path):
+    def broken(m, c):
+        raise KeyError("my metric failed")
+
+    e = nbv.Explorer(SCENE, FAST, out=tmp_path / "a", seed=7, oracle=False, ranking=broken)
+    with pytest.raises(KeyError, match="my metric failed"):
+        e.run()
+    e = nbv.Explorer(SCENE, FAST, out=tmp_path / "b", seed=7, oracle=False, ranking=lambda m, c: [1.0])
+    with pytest.raises(ValueError, match="ranking"):
+        e.run()
+    kept = []
+    e = nbv.Explorer(SCENE, FAST, out=tmp_path / "c", seed=7, oracle=False,
+                     ranking=lambda m, c: kept.append(m) or c["score"])
+    e.step()
+    with pytest.raises(ValueError, match="no longer valid"):
+        kept[0].stats()
+    with pytest.raises(TypeError, match="ranking"):
+        e.set_ranking(3)
+
+
+def test_bad_explorer_input(tmp_path):
+    with pytest.raises(ValueError, match="no_such_scene"):
+        nbv.Explorer("no_such_scene", FAST, out=tmp_path / "x", oracle=False)
+    with pytest.raises(ValueError, match="stop.max_iterations|max_iterations"):
+        nbv.Explorer(SCENE, {"stop": {"max_iterations": "many"}}, out=tmp_path / "y", oracle=False)
+    with pytest.raises(FileNotFoundError, match="run_dir"):
+        nbv.read_run(tmp_path / "nothing")
+    with pytest.raises(FileNotFoundError, match="compare_dir"):
+        nbv.compare_results(tmp_path / "nothing")
