@@ -38,9 +38,36 @@ def render_origin(render_dir):
         return np.array(json.load(f)["T_W_C"]["position"], dtype=float)
 
 
-# Two views of the small table from the front and the side (x y z qw qx qy qz, the CLI's order),
-# looking down onto it.
-VIEWS = ["0.30 0.0 1.10 0.6124 -0.3536 0.3536 -0.6124", "1.0 -0.75 1.05 0.9239 -0.3827 0 0"]
+def look_at(position, target):
+    """The optical frame at `position` looking at `target` (x right, y down, the world's z up):
+    x y z qx qy qz qw."""
+    p, t = np.asarray(position, float), np.asarray(target, float)
+    z = (t - p) / np.linalg.norm(t - p)
+    x = np.cross(z, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    R = np.column_stack([x, y, z])
+    # Shepperd's method: divide by the largest of the four components.
+    t = np.trace(R)
+    if t > 0:
+        w = np.sqrt(1 + t) / 2
+        q = [(R[2, 1] - R[1, 2]) / (4 * w), (R[0, 2] - R[2, 0]) / (4 * w), (R[1, 0] - R[0, 1]) / (4 * w), w]
+    else:
+        i = int(np.argmax(np.diag(R)))
+        j, k = (i + 1) % 3, (i + 2) % 3
+        v = np.sqrt(1 + R[i, i] - R[j, j] - R[k, k]) / 2
+        q = [0.0, 0.0, 0.0, (R[k, j] - R[j, k]) / (4 * v)]
+        q[i], q[j], q[k] = v, (R[j, i] + R[i, j]) / (4 * v), (R[k, i] + R[i, k]) / (4 * v)
+    return np.concatenate([p, q])
+
+
+def cli_pose(pose):
+    """The CLI's --pose order, x y z qw qx qy qz."""
+    return [pose[0], pose[1], pose[2], pose[6], pose[3], pose[4], pose[5]]
+
+
+# Two views of the small table (a box and a can on it), from the front and from the side.
+VIEWS = [look_at([0.30, 0.0, 1.10], [1.0, 0.0, 0.45]), look_at([1.0, -0.75, 1.05], [1.0, 0.0, 0.45])]
 
 
 @pytest.fixture(scope="session")
@@ -50,7 +77,7 @@ def scans(tmp_path_factory):
     out = []
     for i, pose in enumerate(VIEWS):
         d = root / f"view{i}"
-        nbv_cli("render", "--scene", SCENE, "--pose", *pose.split(), "--out", d)
+        nbv_cli("render", "--scene", SCENE, "--pose", *cli_pose(pose), "--out", d)
         out.append((str(d), read_ply(d / "cloud.ply"), render_origin(d)))
     return out
 

@@ -6,20 +6,16 @@ import numpy as np
 import pytest
 
 import nbv
-from conftest import FAST, SCENE, nbv_cli
+from conftest import FAST, SCENE, cli_pose, look_at, nbv_cli
 
 # Camera poses x y z qx qy qz qw (the module's order) around the table.
-POSES = np.array([
-    [0.30, 0.0, 1.10, -0.3536, 0.3536, -0.6124, 0.6124],
-    [1.0, -0.75, 1.05, -0.3827, 0.0, 0.0, 0.9239],
-    [1.0, 0.75, 1.05, 0.0, 0.3827, -0.9239, 0.0],
-    [0.5, 0.3, 0.9, -0.5, 0.5, -0.5, 0.5],
-])
+POSES = np.array([look_at([0.30, 0.0, 1.10], [1.0, 0.0, 0.45]), look_at([1.0, -0.75, 1.05], [1.0, 0.0, 0.45]),
+                  look_at([1.0, 0.75, 1.05], [1.0, 0.1, 0.5]), look_at([0.5, 0.3, 0.9], [1.1, -0.1, 0.55])])
 
 
 def cli_evaluate(map_path, pose, method=None, tmp_path=None):
     args = ["evaluate", "--scene", SCENE, "--map", map_path, "--json", "--config", FAST, "--pose"]
-    args += [pose[0], pose[1], pose[2], pose[6], pose[3], pose[4], pose[5]]
+    args += cli_pose(pose)
     return json.loads(nbv_cli(*args).stdout)
 
 
