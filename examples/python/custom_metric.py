@@ -14,20 +14,30 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+from matplotlib.ticker import MaxNLocator
 
 import nbv
 
-UV = {"evaluation": {"type": "uv", "pixel_stride": 4}, "scoring": {"type": "metric"}}
+# `nbv compare`'s uv strategy (libs/compare/src/strategies.cpp), appended to the base config.
+UV_YAML = "evaluation:\n  type: uv\n  pixel_stride: 4\nscoring:\n  type: metric\n"
 
 
 def near_and_rich(m, candidates):
     return candidates["score"] / (1.0 + candidates["travel_m"])
 
 
-def run(scene, name, seed, out):
-    config = UV if name == "uv" else None
+def configs(base, out):
+    """The base config (None: the defaults) and uv's: the base's text with uv's sections added."""
+    os.makedirs(out, exist_ok=True)
+    uv = os.path.join(out, "uv.yaml")
+    with open(uv, "w") as f:
+        f.write((open(base).read() + "\n" if base else "") + UV_YAML)
+    return {"default": base, "near_and_rich": base, "uv": uv}
+
+
+def run(scene, name, seed, out, config):
     ranking = near_and_rich if name == "near_and_rich" else None
-    e = nbv.Explorer(scene, config, out=os.path.join(out, scene, name, f"seed_{seed}"), seed=seed, ranking=ranking)
+    e = nbv.Explorer(scene, config, out=os.path.join(out, os.path.splitext(os.path.basename(scene))[0], name, f"seed_{seed}"), seed=seed, ranking=ranking)
     s = e.run()
     return nbv.read_run(e.out), s
 
@@ -36,16 +46,18 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scenes", default="shelf_cabinet,occluded_chair")
     ap.add_argument("--seeds", default="1")
+    ap.add_argument("--config", default=None, help="base run config YAML without evaluation:/scoring: sections")
     ap.add_argument("--out", default="runs/python_metric")
     a = ap.parse_args()
     scenes, seeds = a.scenes.split(","), [int(s) for s in a.seeds.split(",")]
     names = ["default", "uv", "near_and_rich"]
+    cfg = configs(a.config, a.out)
     fig, axes = plt.subplots(1, len(scenes), figsize=(6 * len(scenes), 4), squeeze=False)
     print(f"{'scene':16} {'strategy':14} {'seed':>4} {'views':>5} {'pose dist m':>11} {'observable known %':>18}")
     for ax, scene in zip(axes[0], scenes):
         for name in names:
             for seed in seeds:
-                r, s = run(scene, name, seed, a.out)
+                r, s = run(scene, name, seed, a.out, cfg[name])
                 it = r["iterations"]
                 visited = it["visited"] == 1
                 okf = it["observable_known_fraction"][visited]
@@ -54,6 +66,7 @@ def main():
                 ax.plot(range(1, len(okf) + 1), 100 * okf, marker="o", label=f"{name} seed {seed}")
         ax.set_title(scene)
         ax.set_xlabel("views")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_ylabel("observable known %")
         ax.grid(True, alpha=0.3)
         ax.legend()

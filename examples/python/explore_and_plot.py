@@ -11,6 +11,7 @@ import matplotlib
 
 matplotlib.use("Agg")  # no display needed
 import matplotlib.pyplot as plt
+from matplotlib.ticker import MaxNLocator
 
 import nbv
 
@@ -40,6 +41,7 @@ def main():
     if "observable_known_fraction" in it and not isinstance(it["observable_known_fraction"], list):
         ax.plot(views, 100 * it["observable_known_fraction"][visited], marker="s", label="observable known")
     ax.set_xlabel("views")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_ylabel("% of the exploration volume")
     ax.set_title(f"{a.scene}, seed {a.seed}")
     ax.grid(True, alpha=0.3)

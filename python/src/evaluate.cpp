@@ -6,6 +6,7 @@
 
 #include "common.hpp"
 #include "nbv/core/rng.hpp"
+#include "nbv/core/timer.hpp"
 #include "nbv/evaluation/view_evaluator.hpp"
 #include "nbv/map/clusters.hpp"
 #include "nbv/planning/collision_checker.hpp"
@@ -32,13 +33,16 @@ py::dict evaluate(const MapHandle& h, const py::handle& poses_in, const py::obje
   std::vector<double> scores(poses.size());
   map::InnerOuterVolume io;
   std::string name;
+  double engine_ms = 0;
   {
     py::gil_scoped_release release;
     const auto evaluator = evaluation::makeEvaluator(e.evaluation, e.camera);
     name = evaluator->name();
     io = map::computeInnerOuter(mm);
+    Stopwatch sw;
     const evaluation::EvaluationContext ctx(mm, evaluator->needs());
     evals = evaluation::evaluateAll(*evaluator, ctx, poses, e.evaluation.threads);
+    engine_ms = sw.elapsedMs();
     const auto scorer = scoring::makeScorer(e.scoring);
     for (std::size_t k = 0; k < evals.size(); ++k) scores[k] = scorer->score(evals[k], io, mm.resolution());
   }
@@ -60,6 +64,7 @@ py::dict evaluate(const MapHandle& h, const py::handle& poses_in, const py::obje
   d["scoring"] = e.scoring.type;
   d["n_first"] = n_first, d["n_posterior"] = n_posterior, d["score"] = score, d["metric"] = metric;
   d["rays_cast"] = rays, d["ray_steps"] = steps, d["frustum_voxels"] = frustum;
+  d["evaluate_ms"] = engine_ms;  // the context and evaluateAll, what `nbv evaluate` times
   d["unknown_outer_m3"] = io.outer_m3, d["unknown_inner_m3"] = io.inner_m3;
   if (voxels) {
     py::list lists, posterior;
