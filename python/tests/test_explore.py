@@ -117,3 +117,19 @@ def test_bad_explorer_input(tmp_path):
         nbv.read_run(tmp_path / "nothing")
     with pytest.raises(FileNotFoundError, match="compare_dir"):
         nbv.compare_results(tmp_path / "nothing")
+
+
+def test_module_path_ranking_from_the_command_line(cli_run, tmp_path):
+    import subprocess
+    import sys
+
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([os.path.dirname(__file__), env.get("PYTHONPATH", "")])
+    cmd = [sys.executable, "-m", "nbv", "explore", "--scene", SCENE, "--config", FAST, "--seed", "7", "--no-oracle",
+           "--quiet", "--out", str(tmp_path / "m")]
+    r = subprocess.run(cmd + ["--ranking", "eq2_ranking:by_score"], env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    same_run(str(tmp_path / "m"), cli_run)
+    bad = subprocess.run(cmd[:-1] + [str(tmp_path / "n"), "--ranking", "eq2_ranking:nope"], env=env,
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "--ranking" in bad.stderr, bad.stderr
