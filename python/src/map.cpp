@@ -178,14 +178,17 @@ void bindMap(py::module_& m) {
             const map::OccupancyMap& mm = h.get();
             const std::vector<map::VoxelState>& s = mm.explorationStates();
             const map::VoxelIndex d = mm.explorationGrid().dims;
+            const std::vector<py::ssize_t> shape{d.z(), d.y(), d.x()};
+            // A map lent to a ranking callback outlives nothing: a view could outlive the run.
+            if (h.alive) return py::array_t<std::uint8_t>(shape, reinterpret_cast<const std::uint8_t*>(s.data()));
             // A read-only view of the engine's own array (x fastest, so numpy's [z, y, x]); it
             // follows later integrate() calls and keeps the map alive.
-            py::array_t<std::uint8_t> a({py::ssize_t(d.z()), py::ssize_t(d.y()), py::ssize_t(d.x())},
-                                        reinterpret_cast<const std::uint8_t*>(s.data()), self);
+            py::array_t<std::uint8_t> a(shape, reinterpret_cast<const std::uint8_t*>(s.data()), self);
             py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
             return a;
           },
-          "zero-copy read-only view (nz, ny, nx) uint8 of the exploration grid's states, indexed [z, y, x]")
+          "zero-copy read-only view (nz, ny, nx) uint8 of the exploration grid's states, indexed [z, y, x] "
+          "(a copy for the map lent to a ranking callback)")
       .def("save",
            [](const MapHandle& h, const std::string& path) {
              py::gil_scoped_release release;

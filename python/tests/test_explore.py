@@ -133,3 +133,29 @@ def test_module_path_ranking_from_the_command_line(cli_run, tmp_path):
     bad = subprocess.run(cmd[:-1] + [str(tmp_path / "n"), "--ranking", "eq2_ranking:nope"], env=env,
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "--ranking" in bad.stderr, bad.stderr
+
+
+def test_stop_and_resume_gives_the_same_run(cli_run, tmp_path):
+    # request_stop from inside the second iteration's ranking: the run stops there (the iteration
+    # is dropped), and Explorer.resume continues it to the uninterrupted run.
+    out = tmp_path / "r"
+    holder = {}
+
+    def stop_at_second(m, c):
+        holder["n"] = holder.get("n", 0) + 1
+        states = m.exploration_states()
+        assert states.flags.owndata, "a lent map's states are a copy"
+        if holder["n"] == 2:
+            holder["e"].request_stop()
+        return c["score"]
+
+    e = nbv.Explorer(SCENE, FAST, out=out, seed=7, oracle=False, ranking=stop_at_second)
+    holder["e"] = e
+    s = e.run()
+    assert s["stop_reason"] == "interrupted" and s["iterations"] == 1
+    r = nbv.Explorer.resume(out)
+    s = r.run()
+    assert s["stop_reason"] != "interrupted"
+    same_run(str(out), cli_run)
+    with pytest.raises(FileNotFoundError, match="run_dir"):
+        nbv.Explorer.resume(tmp_path / "nothing")
