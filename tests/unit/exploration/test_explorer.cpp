@@ -10,6 +10,7 @@
 #include <limits>
 #include <set>
 
+#include "nbv/core/error.hpp"
 #include "nbv/exploration/explorer.hpp"
 #include "nbv/exploration/stages.hpp"
 #include "nbv/judge/collision_judge.hpp"
@@ -237,6 +238,60 @@ TEST_P(ProposedViews, AreTheNextStepsRankingAndChangeNothing) {
   // A chosen view was planned in score order: the first successfully planned in the proposal's order.
   ASSERT_TRUE(stepped.chosen);
   EXPECT_EQ(*stepped.chosen, p.order[static_cast<std::size_t>(stepped.plan_attempts - 1)]);
+}
+
+// A caller's ranking (Explorer::setRankingHook, the Python door's metric) replaces the order and
+// the utilities only: the Eq. 2 scores and so best_score, the stop rule's value, stay the engine's.
+TEST(RankingHook, ReordersCandidatesAndKeepsEq2Scores) {
+  const ExplorationConfig c = smallConfig();
+  LoopRun plain(c), hooked(c);
+  ASSERT_EQ(plain.explorer.start(&plain.rec), StopReason::None);
+  ASSERT_EQ(hooked.explorer.start(&hooked.rec), StopReason::None);
+  std::size_t calls = 0;
+  hooked.explorer.setRankingHook([&calls](const map::OccupancyMap& m, const std::vector<CandidateRecord>& cs,
+                                          const std::vector<evaluation::ViewEvaluation>& evals) {
+    ++calls;
+    EXPECT_EQ(cs.size(), evals.size());
+    EXPECT_GT(m.stats().known(), 0u);
+    std::vector<double> u;
+    for (const CandidateRecord& r : cs) u.push_back(-r.score);  // the worst first
+    return u;
+  });
+  const ViewProposal p = plain.explorer.proposeViews(), h = hooked.explorer.proposeViews();
+  ASSERT_EQ(calls, 1u);
+  ASSERT_GT(p.record.candidates.size(), 2u);
+  ASSERT_EQ(h.record.candidates.size(), p.record.candidates.size());
+  EXPECT_EQ(h.record.best_score, p.record.best_score);
+  for (std::size_t k = 0; k < p.record.candidates.size(); ++k) {
+    EXPECT_EQ(h.record.candidates[k].score, p.record.candidates[k].score) << k;
+    EXPECT_EQ(h.record.candidates[k].utility, -p.record.candidates[k].score) << k;
+  }
+  for (std::size_t k = 1; k < h.order.size(); ++k)
+    EXPECT_LE(h.record.candidates[h.order[k - 1]].score, h.record.candidates[h.order[k]].score) << k;
+  EXPECT_NE(h.order, p.order);
+
+  // Bad utilities are InputErrors naming the ranking; an empty hook restores the engine's order.
+  hooked.explorer.setRankingHook([](const map::OccupancyMap&, const std::vector<CandidateRecord>&,
+                                    const std::vector<evaluation::ViewEvaluation>&) { return std::vector<double>{1.0}; });
+  EXPECT_THROW(
+      {
+        try {
+          hooked.explorer.proposeViews();
+        } catch (const InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("ranking"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      InputError);
+  hooked.explorer.setRankingHook([](const map::OccupancyMap&, const std::vector<CandidateRecord>& cs,
+                                    const std::vector<evaluation::ViewEvaluation>&) {
+    std::vector<double> u(cs.size(), 0.0);
+    u.back() = std::numeric_limits<double>::quiet_NaN();
+    return u;
+  });
+  EXPECT_THROW(hooked.explorer.proposeViews(), InputError);
+  hooked.explorer.setRankingHook({});
+  EXPECT_EQ(hooked.explorer.proposeViews().order, p.order);
 }
 
 TEST(Explorer, SameRunForAnyThreadCount) {
