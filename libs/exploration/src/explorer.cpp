@@ -303,6 +303,7 @@ struct Explorer::Impl {
     c.stats_after = map->stats();
     c.revealed = unknown_before - c.stats_after.unknown;  // a known voxel never becomes unknown again
     return c;
+  }
 
   /// Rank (paper 3.6): the engine's scores always (the stop rule reads them), then the
   /// caller's utilities in place of the configured ones when a RankingHook is set.
