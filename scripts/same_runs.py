@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
-"""Are two runs the same run? `same_runs.py A B` compares two run directories, or two trees of run
-directories matched by their relative paths (every directory holding a summary.json).
+"""Are two runs the same run? `same_runs.py [--ignore KEY]... A B` compares two run directories, or
+two trees of run directories matched by their relative paths (every directory holding a summary.json).
 
 The same run means: poses.csv and final.bt byte for byte, and summary.json, iterations.csv and every
 iterations/iter_NNN.json equal once the wall-clock fields are set aside (keys ending in _ms or
-_time_s, and the summary's per_iteration timings). Prints SAME RUN or DIFFERENT with the first
+_time_s, and the summary's per_iteration timings). --ignore KEY also sets aside a summary.json key
+whose meaning a documented format change altered (e.g. world_sha256 after a robot file gained a
+section); the views, poses and maps are never ignored. Prints SAME RUN or DIFFERENT with the first
 difference per pair; exits 1 when any pair differs or a run is missing from either side.
 """
 import csv
@@ -50,6 +52,14 @@ def csv_rows(path):
     return [{k: v for k, v in r.items() if not k.endswith(TIMING_SUFFIXES)} for r in rows]
 
 
+IGNORED = set()
+
+
+def summary(path):
+    s = strip(json.load(open(path)))
+    return {k: v for k, v in s.items() if k not in IGNORED}
+
+
 def compare_run(a, b):
     """None when a and b are the same run, else the first difference."""
     for name in ('poses.csv', 'final.bt'):
@@ -58,8 +68,8 @@ def compare_run(a, b):
             return f'{name} only on one side'
         if os.path.exists(pa) and open(pa, 'rb').read() != open(pb, 'rb').read():
             return f'{name} differs'
-    d = first_difference(strip(json.load(open(os.path.join(a, 'summary.json')))),
-                         strip(json.load(open(os.path.join(b, 'summary.json')))), 'summary.json')
+    d = first_difference(summary(os.path.join(a, 'summary.json')), summary(os.path.join(b, 'summary.json')),
+                         'summary.json')
     if d:
         return d
     ca, cb = os.path.join(a, 'iterations.csv'), os.path.join(b, 'iterations.csv')
@@ -95,6 +105,9 @@ def run_dirs(root):
 
 
 def main(argv):
+    while len(argv) > 2 and argv[1] == '--ignore':
+        IGNORED.add(argv[2])
+        argv = argv[:1] + argv[3:]
     if len(argv) != 3:
         print(__doc__.strip(), file=sys.stderr)
         return 2

@@ -52,7 +52,7 @@ py::dict candidatesDict(const std::vector<exploration::CandidateRecord>& cs, int
     n_first.mutable_data()[k] = static_cast<std::int64_t>(c.n_first);
     n_posterior.mutable_data()[k] = static_cast<std::int64_t>(c.n_posterior);
     cluster.mutable_data()[k] = c.candidate.cluster;
-    status.append(c.plan_status);
+    status.append(planning::toString(c.plan_status));
   }
   py::dict d;
   d["poses"] = posesArray(T), d["joints"] = jointsArray(q, dof), d["cluster"] = cluster;

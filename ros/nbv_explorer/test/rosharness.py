@@ -115,3 +115,16 @@ def run_unittests(harness, label="", figures=None):
         if figures:
             print(label + " " + json.dumps(figures))
     sys.exit(0 if result.wasSuccessful() else 1)
+
+
+def cli_reference(harness, scene, config, name="cli"):
+    """The CLI's run of the same scene, config and seed (the reference of the end-to-end tests):
+    its summary.json."""
+    import json
+    out = os.path.join(harness.tmp, name)
+    r = subprocess.run([os.environ["NBV_BIN"], "explore", "--quiet", "--no-report", "--scene", scene, "--config",
+                        config, "--out", out], capture_output=True, text=True, timeout=240)
+    if r.returncode != 0:
+        raise AssertionError("the CLI's reference run failed: " + r.stderr)
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)

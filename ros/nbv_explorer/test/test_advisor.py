@@ -14,7 +14,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rosharness import Harness, run_unittests, small_scene  # noqa: E402
+from rosharness import Harness, cli_reference, run_unittests, small_scene  # noqa: E402
 
 H = Harness("advisor")
 
@@ -37,12 +37,7 @@ class Advisor(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("nbv_advisor_test", anonymous=True, disable_signals=True)
-        cli_dir = os.path.join(H.tmp, "cli")
-        r = subprocess.run([NBV, "explore", "--quiet", "--no-report", "--scene", SCENE, "--config", CONFIG,
-                            "--out", cli_dir], capture_output=True, text=True, timeout=240)
-        assert r.returncode == 0, r.stderr
-        with open(os.path.join(cli_dir, "summary.json")) as f:
-            cls.cli = json.load(f)
+        cls.cli = cli_reference(H, SCENE, CONFIG)
         H.start("sim", ["roslaunch", "--disable-title", "nbv_sim", "sim.launch", "scene:=" + SCENE,
                         "config_file:=" + CONFIG])
         params = {"config_file": CONFIG, "exploration_volume/min": SMALL["volume_min"],

@@ -12,7 +12,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rosharness import Harness, run_unittests  # noqa: E402
+from rosharness import Harness, run_unittests, cli_reference, small_scene  # noqa: E402
 
 H = Harness("depth")
 
@@ -23,12 +23,11 @@ from std_msgs.msg import UInt32  # noqa: E402
 
 from nbv_explorer.msg import ExploreAction, ExploreGoal  # noqa: E402
 
-SRC = os.environ["NBV_DATA_DIR"]
 NODE = os.environ["NBV_EXPLORER_BIN"]
 NBV = os.environ["NBV_BIN"]
-SCENE = os.path.join(SRC, "tests/data/scene_small.yaml")
-CONFIG = os.path.join(SRC, "tests/data/config_fast.yaml")
-VOLUME_MIN, VOLUME_MAX = [0.7, -0.4, 0.4], [1.3, 0.4, 0.9]  # scene_small.yaml
+SMALL = small_scene()
+SCENE, CONFIG = SMALL["scene"], SMALL["config"]
+VOLUME_MIN, VOLUME_MAX = SMALL["volume_min"], SMALL["volume_max"]
 FIGURES = {}
 
 
@@ -36,12 +35,7 @@ class DepthInput(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("nbv_depth_test", anonymous=True, disable_signals=True)
-        cli_dir = os.path.join(H.tmp, "cli")
-        r = subprocess.run([NBV, "explore", "--quiet", "--no-report", "--scene", SCENE, "--config", CONFIG,
-                            "--out", cli_dir], capture_output=True, text=True, timeout=240)
-        assert r.returncode == 0, r.stderr
-        with open(os.path.join(cli_dir, "summary.json")) as f:
-            cls.cli = json.load(f)
+        cls.cli = cli_reference(H, SCENE, CONFIG)
         FIGURES["cli_known"] = cls.cli["known_fraction"]
 
     def explore_from(self, encoding):

@@ -15,7 +15,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rosharness import Harness  # noqa: E402
+from rosharness import Harness, cli_reference, small_scene  # noqa: E402
 
 H = Harness("e2e")
 
@@ -28,13 +28,12 @@ from nbv_explorer.msg import ExploreAction, ExploreGoal  # noqa: E402
 from nbv_explorer.srv import SaveMap  # noqa: E402
 from octomap_msgs.msg import Octomap  # noqa: E402
 
-SRC = os.environ["NBV_DATA_DIR"]
 NODE = os.environ["NBV_EXPLORER_BIN"]
 PROBE = os.environ["NBV_OCTOMAP_PROBE"]
 NBV = os.environ["NBV_BIN"]
-SCENE = os.path.join(SRC, "tests/data/scene_small.yaml")
-CONFIG = os.path.join(SRC, "tests/data/config_fast.yaml")
-VOLUME_MIN, VOLUME_MAX = [0.7, -0.4, 0.4], [1.3, 0.4, 0.9]  # scene_small.yaml
+SMALL = small_scene()
+SCENE, CONFIG = SMALL["scene"], SMALL["config"]
+VOLUME_MIN, VOLUME_MAX = SMALL["volume_min"], SMALL["volume_max"]
 TIMES = {}
 
 
@@ -86,14 +85,9 @@ class EndToEnd(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("nbv_e2e_test", anonymous=True, disable_signals=True)
         # The CLI's run of the same scene, config and seed: the reference.
-        cli_dir = os.path.join(H.tmp, "cli")
         t = time.time()
-        r = subprocess.run([NBV, "explore", "--quiet", "--no-report", "--scene", SCENE, "--config", CONFIG,
-                            "--out", cli_dir], capture_output=True, text=True, timeout=240)
+        cls.cli = cli_reference(H, SCENE, CONFIG)
         TIMES["cli_wall_s"] = time.time() - t
-        assert r.returncode == 0, r.stderr
-        with open(os.path.join(cli_dir, "summary.json")) as f:
-            cls.cli = json.load(f)
 
     def test_0_explore_matches_the_cli(self):
         cell = Cell("ok")
