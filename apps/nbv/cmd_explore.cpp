@@ -134,7 +134,12 @@ int runExplore(const ExploreOptions& o) {
     oracle.cache_dir = o.no_oracle_cache ? "" : o.cache_dir.empty() ? simulation::defaultCacheDir() : o.cache_dir;
     if (!o.quiet) oracle.log = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
     if (resuming) {
-      run = std::make_unique<simulation::SimulatedRun>(io::openForResume(o.resume), oracle);
+      const io::ResumableRun resumable = io::openForResume(o.resume);
+      if (o.print_config) {
+        std::cout << simulation::toYaml(simulation::loadRunConfig(resumable.config_file));
+        return kOk;
+      }
+      run = std::make_unique<simulation::SimulatedRun>(resumable, oracle);
     } else {
       simulation::SimulatedRunOptions opts;
       opts.config = o.config.empty() ? simulation::parseRunConfig("", "defaults") : simulation::loadRunConfig(o.config);
