@@ -1,22 +1,29 @@
-// `nbv compare`: every strategy on the same scenes and seeds (issue 11). Each run is a child
-// `nbv explore` of this same binary, one per core: a run is then exactly what `nbv explore`
-// writes (its run directory opens in the report), a crash stays inside its run, and no
-// process-wide state (the explore command's signal handlers, log levels) is shared. The table of
-// strategies, the resume rule and the tables live in nbv::compare; this wires them together.
+// `nbv compare`: every strategy on the same scenes and seeds (issue 11). Each run (a cell of the
+// grid) is a child `nbv explore` of this same binary, one per core: a run is then exactly what
+// `nbv explore` writes (its run directory opens in the report), a crash stays inside its run, and
+// no process-wide state (the explore command's signal handlers, log levels) is shared. The grid
+// runs here (`--jobs N`) or as a Slurm job array (`--emit slurm`, each task `--cell K`), and
+// `--collect` writes the tables of whatever has finished: all three go through the same grid file,
+// cell runner and table writer. The table of strategies, the grid, the resume rule, the job script
+// and the tables live in nbv::compare; this wires them together.
 #include <unistd.h>
 
+#include <chrono>
 #include <climits>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "commands.hpp"
 #include "nbv/compare/grid.hpp"
 #include "nbv/compare/results.hpp"
+#include "nbv/compare/slurm.hpp"
 #include "nbv/compare/strategies.hpp"
 #include "nbv/core/atomic_file.hpp"
 #include "nbv/core/data_path.hpp"
@@ -39,6 +46,9 @@ struct CompareOptions {
   std::string out;
   bool list = false;
   bool run_reports = false;
+  std::string emit;               ///< "slurm": write the job array instead of running
+  std::optional<long long> cell;  ///< run this one cell of the grid in --out
+  std::string collect;            ///< the grid directory to collect
 };
 
 /// One core per run: the engine's threaded stages run on one thread (results do not depend on it).
@@ -53,18 +63,14 @@ std::string readFile(const std::string& file, const std::string& what) {
   return ss.str();
 }
 
-/// A scene argument: its label (the built-in name, or the file's stem) and what the child gets.
-struct SceneArg {
-  std::string label, arg;
-};
-
-std::vector<SceneArg> resolveScenes(const std::string& list) {
-  std::vector<SceneArg> out;
+/// Each scene's label (the built-in name, or the file's stem) and what the child gets.
+std::vector<compare::GridScene> resolveScenes(const std::string& list) {
+  std::vector<compare::GridScene> out;
   for (const std::string& s : compare::splitList(list, "--scenes")) {
     scene::loadScene(s);  // bad scene files fail here, before any run, naming file and field
     const bool file = fs::exists(s);
-    SceneArg a{file ? fs::path(s).stem().string() : s, file ? fs::absolute(s).string() : s};
-    for (const SceneArg& b : out)
+    compare::GridScene a{file ? fs::path(s).stem().string() : s, file ? fs::absolute(s).string() : s};
+    for (const compare::GridScene& b : out)
       if (b.label == a.label)
         throw InputError("--scenes", "", "two scenes are both named '" + a.label + "' (" + b.arg + ", " + a.arg +
                                              "): their runs would share DIR/runs/" + a.label);
@@ -118,49 +124,142 @@ std::string figures(const compare::RunResult& r) {
   return o.str();
 }
 
-int runCompare(const CompareOptions& o) {
-  if (o.list) {
-    for (const auto& s : compare::strategies()) std::cout << s.name << "\n";
-    return kOk;
+/// A planned grid: what grid.json says, the runs, and each strategy's effective config.
+struct Grid {
+  compare::GridSpec spec;
+  fs::path dir;
+  std::vector<compare::GridRun> runs;
+  std::map<std::string, simulation::RunConfig> configs;
+
+  fs::path configFile(const std::string& strategy) const { return dir / "configs" / (strategy + ".yaml"); }
+  /// The config.yaml of a finished run of this grid (the resume rule's comparison).
+  std::string expected(const compare::GridRun& r) const {
+    simulation::RunConfig c = configs.at(r.strategy);
+    c.exploration.seed = r.seed;
+    return simulation::toYaml(c);
   }
+  std::string sceneArg(const std::string& label) const {
+    for (const auto& s : spec.scenes)
+      if (s.label == label) return s.arg;
+    throw std::logic_error("no scene " + label);
+  }
+  std::string shape() const {
+    return std::to_string(spec.scenes.size()) + " scenes x " + std::to_string(spec.strategies.size()) +
+           " strategies x " + std::to_string(spec.seeds.size()) + " seeds";
+  }
+  /// The cells that are not finished runs of this grid, in cell order.
+  std::vector<std::size_t> unfinished() const {
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      if (compare::runState(runs[i].dir, expected(runs[i])) != compare::RunState::Finished) todo.push_back(i);
+    return todo;
+  }
+};
+
+/// The grid of the command line: every strategy's config is read before any run starts (a bad one
+/// fails the command alone); the configs and grid.json are written to DIR, so that `--cell K` and
+/// `--collect DIR` see the same grid.
+Grid planFromOptions(const CompareOptions& o) {
   if (o.scenes.empty()) throw InputError("--scenes", "", "required (built-in names or scene files, comma-separated)");
   if (o.out.empty()) throw InputError("--out", "", "required (the comparison's directory)");
   if (o.jobs < 0) throw InputError("--jobs", "", std::to_string(o.jobs) + " is negative (0 = one per core)");
   const auto strategies = compare::selectStrategies(o.strategies);
-  const auto seeds = compare::parseSeeds(o.seeds);
-  const auto scenes = resolveScenes(o.scenes);
+  Grid g;
+  g.spec.seeds = compare::parseSeeds(o.seeds);
+  g.spec.scenes = resolveScenes(o.scenes);
+  g.spec.title = "nbv compare: " + o.scenes + " (seeds " + o.seeds + ")";
+  g.spec.run_reports = o.run_reports;
   const std::string base_file = o.config.empty() ? dataPath("configs/default.yaml") : o.config;
-
-  // Every strategy's config is read before any run starts: a bad one fails the command alone.
-  std::map<std::string, simulation::RunConfig> configs;
-  for (const auto& s : strategies) configs[s.name] = strategyConfig(s, base_file);
-  const fs::path out_dir = fs::absolute(o.out);
+  for (const auto& s : strategies) {
+    g.configs[s.name] = strategyConfig(s, base_file);
+    g.spec.strategies.push_back(s.name);
+  }
+  g.dir = fs::absolute(o.out);
   for (const auto& s : strategies)
-    writeFileAtomically((out_dir / "configs" / (s.name + ".yaml")).string(), simulation::toYaml(configs[s.name]));
+    writeFileAtomically(g.configFile(s.name).string(), simulation::toYaml(g.configs[s.name]));
+  writeFileAtomically(compare::gridFile(g.dir.string()), compare::gridSpecJson(g.spec));
+  g.runs = compare::planGrid(g.dir.string(), g.spec);
+  return g;
+}
 
-  std::vector<std::string> scene_labels, strategy_names;
-  for (const auto& s : scenes) scene_labels.push_back(s.label);
-  for (const auto& s : strategies) strategy_names.push_back(s.name);
-  const auto grid = compare::planGrid(out_dir.string(), scene_labels, strategy_names, seeds);
-  const auto expected = [&](const compare::GridRun& r) {
-    simulation::RunConfig c = configs.at(r.strategy);
-    c.exploration.seed = r.seed;
-    return simulation::toYaml(c);
-  };
-  const auto sceneArg = [&](const std::string& label) {
-    for (const auto& s : scenes)
-      if (s.label == label) return s.arg;
-    throw std::logic_error("no scene " + label);
-  };
+/// The grid a `nbv compare --out DIR` wrote: grid.json and configs/<strategy>.yaml, read by the
+/// simulator's loader as the runs read them.
+Grid readGrid(const std::string& dir) {
+  Grid g;
+  g.dir = fs::absolute(dir);
+  g.spec = compare::readGridSpec(compare::gridFile(g.dir.string()));
+  for (const auto& name : g.spec.strategies) {
+    const std::string file = g.configFile(name).string();
+    g.configs[name] = simulation::parseRunConfig(readFile(file, "config of strategy " + name), file);
+  }
+  g.runs = compare::planGrid(g.dir.string(), g.spec);
+  return g;
+}
 
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < grid.size(); ++i)
-    if (compare::runState(grid[i].dir, expected(grid[i])) != compare::RunState::Finished) todo.push_back(i);
-  const int jobs = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  std::printf("nbv compare: %zu runs (%zu scenes x %zu strategies x %zu seeds), %zu finished before, %zu to run, "
-              "%d at a time, into %s\n",
-              grid.size(), scenes.size(), strategies.size(), seeds.size(), grid.size() - todo.size(), todo.size(), jobs,
-              out_dir.c_str());
+/// Runs cell k as a child `nbv explore`, whatever its directory held before: a half-written run is
+/// redone from its start. Throws std::runtime_error when the child leaves no finished run.
+compare::ChildResult runCell(const Grid& g, std::size_t k, const std::string& exe) {
+  const compare::GridRun& r = g.runs.at(k);
+  fs::remove_all(r.dir);
+  fs::create_directories(fs::path(r.dir).parent_path());
+  const std::string log = r.dir + ".log";
+  std::vector<std::string> argv = {exe,      "explore", "--scene", g.sceneArg(r.scene),
+                                   "--config", g.configFile(r.strategy).string(),
+                                   "--seed",   std::to_string(r.seed), "--out", r.dir, "--quiet"};
+  if (!g.spec.run_reports) argv.push_back("--no-report");
+  const compare::ChildResult child = compare::runChild(argv, log);
+  if (compare::runState(r.dir, g.expected(r)) != compare::RunState::Finished)
+    throw std::runtime_error("exit code " + std::to_string(child.code) + ", no finished run (" + lastLine(log) +
+                             "; log " + log + ")");
+  return child;
+}
+
+/// A cell without a finished run of this grid, and why.
+struct MissingCell {
+  std::size_t cell;
+  std::string why;
+};
+
+/// results.csv, summary.md and compare.html from the finished cells; the others are rows with
+/// status "error" (left out of the tables) and are returned.
+std::vector<MissingCell> writeTables(const Grid& g) {
+  std::vector<compare::RunResult> results;
+  std::vector<MissingCell> missing;
+  for (std::size_t k = 0; k < g.runs.size(); ++k) {
+    const compare::GridRun& r = g.runs[k];
+    const compare::RunState state = compare::runState(r.dir, g.expected(r));
+    if (state == compare::RunState::Finished) {
+      results.push_back(compare::readRunResult(r.dir, r.scene, r.strategy, r.seed));
+      continue;
+    }
+    compare::RunResult e;
+    e.scene = r.scene;
+    e.strategy = r.strategy;
+    e.seed = r.seed;
+    e.status = "error";
+    e.error = state == compare::RunState::Missing
+                  ? "no summary.json: not run yet"
+                  : "not a finished run of this grid: still running, killed, interrupted or another config";
+    results.push_back(e);
+    missing.push_back({k, e.error});
+  }
+  std::vector<std::string> scene_labels;
+  for (const auto& s : g.spec.scenes) scene_labels.push_back(s.label);
+  writeFileAtomically((g.dir / "results.csv").string(), compare::resultsCsv(results));
+  writeFileAtomically((g.dir / "summary.md").string(),
+                      compare::summaryMarkdown(results, scene_labels, g.spec.strategies, g.spec.title));
+  report::writeComparePage(compare::comparePageData(results, scene_labels, g.spec.strategies, g.spec.title).dump(),
+                           (g.dir / "compare.html").string());
+  std::printf("wrote %s/results.csv, summary.md, compare.html\n", g.dir.c_str());
+  return missing;
+}
+
+/// The local grid: every unfinished cell, `jobs` at a time, then the tables.
+int runLocal(const Grid& g, int jobs_option) {
+  const std::vector<std::size_t> todo = g.unfinished();
+  const int jobs = jobs_option > 0 ? jobs_option : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  std::printf("nbv compare: %zu runs (%s), %zu finished before, %zu to run, %d at a time, into %s\n", g.runs.size(),
+              g.shape().c_str(), g.runs.size() - todo.size(), todo.size(), jobs, g.dir.c_str());
   std::fflush(stdout);
 
   const std::string exe = selfExe();
@@ -168,25 +267,9 @@ int runCompare(const CompareOptions& o) {
   std::vector<double> cpu_s(todo.size(), 0.0);
   double cpu_total = 0;
   compare::runPool(
-      todo.size(), jobs,
-      [&](std::size_t k) {
-        const compare::GridRun& r = grid[todo[k]];
-        // Whatever was there is not trusted: a half-written run is redone from its start.
-        fs::remove_all(r.dir);
-        fs::create_directories(fs::path(r.dir).parent_path());
-        const std::string log = r.dir + ".log";
-        std::vector<std::string> argv = {exe,      "explore", "--scene", sceneArg(r.scene),
-                                         "--config", (out_dir / "configs" / (r.strategy + ".yaml")).string(),
-                                         "--seed",   std::to_string(r.seed), "--out", r.dir, "--quiet"};
-        if (!o.run_reports) argv.push_back("--no-report");
-        const compare::ChildResult child = compare::runChild(argv, log);
-        cpu_s[k] = child.cpu_s;
-        if (compare::runState(r.dir, expected(r)) != compare::RunState::Finished)
-          throw std::runtime_error("exit code " + std::to_string(child.code) + ", no finished run (" + lastLine(log) +
-                                   "; log " + log + ")");
-      },
+      todo.size(), jobs, [&](std::size_t k) { cpu_s[k] = runCell(g, todo[k], exe).cpu_s; },
       [&](std::size_t k, const compare::Progress& p, const std::string& error) {
-        const compare::GridRun& r = grid[todo[k]];
+        const compare::GridRun& r = g.runs[todo[k]];
         std::string what = error.empty() ? figures(compare::readRunResult(r.dir, r.scene, r.strategy, r.seed))
                                          : "ERROR: " + error;
         if (!error.empty()) errors.push_back(r.label() + ": " + error);
@@ -200,21 +283,93 @@ int runCompare(const CompareOptions& o) {
   if (!todo.empty())
     std::printf("ran %zu runs: cpu %s in all, %s per run\n", todo.size(), compare::formatDuration(cpu_total).c_str(),
                 compare::formatDuration(cpu_total / static_cast<double>(todo.size())).c_str());
-  std::vector<compare::RunResult> results;
-  for (const auto& r : grid) results.push_back(compare::readRunResult(r.dir, r.scene, r.strategy, r.seed));
-  const std::string title = "nbv compare: " + o.scenes + " (seeds " + o.seeds + ")";
-  writeFileAtomically((out_dir / "results.csv").string(), compare::resultsCsv(results));
-  writeFileAtomically((out_dir / "summary.md").string(),
-                         compare::summaryMarkdown(results, scene_labels, strategy_names, title));
-  report::writeComparePage(compare::comparePageData(results, scene_labels, strategy_names, title).dump(),
-                           (out_dir / "compare.html").string());
-  std::printf("wrote %s/results.csv, summary.md, compare.html\n", out_dir.c_str());
+  writeTables(g);
   if (!errors.empty()) {
     std::fprintf(stderr, "error: %zu run(s) without a result:\n", errors.size());
     for (const auto& e : errors) std::fprintf(stderr, "  %s\n", e.c_str());
     return kRunFailed;
   }
   return kOk;
+}
+
+/// `--cell K`: cell K of the grid in DIR, unless it is a finished run of it (the resume rule).
+int runOneCell(const Grid& g, long long k) {
+  if (k < 0 || static_cast<std::size_t>(k) >= g.runs.size())
+    throw InputError("--cell", "", std::to_string(k) + " is not a cell of " + compare::gridFile(g.dir.string()) +
+                                       " (0 to " + std::to_string(static_cast<long long>(g.runs.size()) - 1) + ")");
+  const std::size_t cell = static_cast<std::size_t>(k);
+  const compare::GridRun& r = g.runs[cell];
+  const std::string name = "cell " + std::to_string(cell) + " of " + std::to_string(g.runs.size()) + ", " + r.label();
+  if (compare::runState(r.dir, g.expected(r)) == compare::RunState::Finished) {
+    std::printf("%s: finished before, kept (%s)\n", name.c_str(), r.dir.c_str());
+    return kOk;
+  }
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  try {
+    const compare::ChildResult child = runCell(g, cell, selfExe());
+    std::printf("%s: %s (%s, cpu %s)\n", name.c_str(),
+                figures(compare::readRunResult(r.dir, r.scene, r.strategy, r.seed)).c_str(),
+                compare::formatDuration(std::chrono::duration<double>(Clock::now() - t0).count()).c_str(),
+                compare::formatDuration(child.cpu_s).c_str());
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "error: %s: %s\n", name.c_str(), e.what());
+    return kRunFailed;
+  }
+  return kOk;
+}
+
+/// `--collect DIR`: the tables of whatever cells have finished, and the list of the others.
+int collect(const Grid& g) {
+  const std::vector<MissingCell> missing = writeTables(g);
+  std::printf("nbv compare --collect: %zu cells (%s), %zu finished, %zu missing\n", g.runs.size(), g.shape().c_str(),
+              g.runs.size() - missing.size(), missing.size());
+  if (missing.empty()) return kOk;
+  std::vector<std::size_t> cells;
+  for (const auto& m : missing) {
+    std::fprintf(stderr, "missing: cell %zu, %s: %s\n", m.cell, g.runs[m.cell].label().c_str(), m.why.c_str());
+    cells.push_back(m.cell);
+  }
+  std::fprintf(stderr, "to run them: sbatch --array=%s %s (or nbv compare --cell K --out %s)\n",
+               compare::arraySpec(cells).c_str(), compare::slurmScriptFile(g.dir.string()).c_str(), g.dir.c_str());
+  return kRunFailed;
+}
+
+/// `--emit slurm`: the job array over the unfinished cells, nothing run here.
+int emitSlurm(const Grid& g, int max_running) {
+  const std::vector<std::size_t> todo = g.unfinished();
+  const std::string script = compare::slurmScriptFile(g.dir.string());
+  std::printf("nbv compare: %zu cells (%s), %zu finished before, %zu in the job array\n", g.runs.size(),
+              g.shape().c_str(), g.runs.size() - todo.size(), todo.size());
+  if (todo.empty()) {
+    fs::remove(script);  // an old array over finished cells would only redo nothing
+    std::printf("every cell is finished: nbv compare --collect %s\n", g.dir.c_str());
+    return kOk;
+  }
+  compare::SlurmJob job{selfExe(), g.dir.string(), todo, max_running, {{"NBV_DATA_DIR", dataDir()}}};
+  // The cache is pinned only when set: otherwise each node's default (the user's home) is used.
+  if (const char* cache = std::getenv("NBV_CACHE_DIR"); cache && *cache) job.environment.emplace_back("NBV_CACHE_DIR", cache);
+  const std::string text = compare::slurmScript(job);
+  fs::create_directories(fs::path(script).parent_path());  // sbatch needs the output's directory to exist
+  writeFileAtomically(script, text);
+  std::printf("wrote %s\nsubmit: sbatch %s\nthen:   nbv compare --collect %s\n", script.c_str(), script.c_str(),
+              g.dir.c_str());
+  return kOk;
+}
+
+int runCompare(const CompareOptions& o) {
+  if (o.list) {
+    for (const auto& s : compare::strategies()) std::cout << s.name << "\n";
+    return kOk;
+  }
+  if (!o.collect.empty()) return collect(readGrid(o.collect));
+  if (o.cell) {
+    if (o.out.empty()) throw InputError("--out", "", "required with --cell (the grid's directory)");
+    return runOneCell(readGrid(o.out), *o.cell);
+  }
+  const Grid g = planFromOptions(o);
+  if (o.emit == "slurm") return emitSlurm(g, o.jobs);
+  return runLocal(g, o.jobs);
 }
 
 }  // namespace
@@ -232,6 +387,19 @@ void registerCompare(CLI::App& app) {
   cmd->add_option("--out", o->out, "output directory: runs/, configs/, results.csv, summary.md, compare.html");
   cmd->add_flag("--list-strategies", o->list, "print the strategies' names, one per line, and exit");
   cmd->add_flag("--run-reports", o->run_reports, "also write each run's report.html (slower)");
+  cmd->add_option("--emit", o->emit, "write a job script over the grid's unfinished cells instead of running them: "
+                                     "slurm (DIR/slurm/compare.sbatch, docs/COMPARE.md)")
+      ->check(CLI::IsMember({"slurm"}));
+  auto* cell = cmd->add_option("--cell", o->cell, "run cell K of the grid in --out (what a Slurm array task runs)");
+  auto* collect = cmd->add_option("--collect", o->collect,
+                                  "write results.csv, summary.md and compare.html of the grid in DIR from its "
+                                  "finished cells and list the missing ones (exit code 1 while any is missing)");
+  // A cell and a collection read the grid from its directory: the options that define one are refused.
+  for (CLI::Option* from_dir : {cell, collect})
+    for (const char* defining : {"--scenes", "--strategies", "--seeds", "--config", "--jobs", "--run-reports", "--emit"})
+      from_dir->excludes(defining);
+  cell->excludes(collect);
+  collect->excludes("--out");
   cmd->callback([o] {
     const int rc = runCompare(*o);
     if (rc != kOk) throw CLI::RuntimeError(rc);

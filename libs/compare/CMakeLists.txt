@@ -3,6 +3,6 @@
 # It reads and writes files only -- run directories, configs, tables -- and links no engine or
 # simulator module: the CLI gives it a command line per run, and the runs are `nbv explore`.
 nbv_add_module(compare
-  SOURCES src/strategies.cpp src/grid.cpp src/results.cpp
+  SOURCES src/strategies.cpp src/grid.cpp src/results.cpp src/slurm.cpp
   PUBLIC_DEPS nbv::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp Threads::Threads)

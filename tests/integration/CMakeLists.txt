@@ -25,6 +25,12 @@ if(TARGET nbv)
   nbv_set_warnings(test_crash_sweep)
   gtest_discover_tests(test_crash_sweep PROPERTIES LABELS integration TIMEOUT 900
                        ENVIRONMENT "NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}")
+
+  # The grid as a Slurm job array on a one-node cluster the script starts and stops (label slurm,
+  # in CI: about a minute). Not root: skipped (77) with the reason in its output.
+  add_test(NAME slurm_grid COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm_grid.sh $<TARGET_FILE:nbv>
+                                   ${NBV_SOURCE_DATA_DIR})
+  set_tests_properties(slurm_grid PROPERTIES LABELS slurm TIMEOUT 400 SKIP_RETURN_CODE 77)
 else()
   nbv_test_unavailable("integration tests" "the nbv CLI is not built (NBV_BUILD_APPS=OFF)")
 endif()

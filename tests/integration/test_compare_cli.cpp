@@ -139,6 +139,72 @@ TEST(CompareCli, TinyGridFilesResumeAndRedo) {
   fs::remove_all(out);
 }
 
+// The three ways through one grid: the local run, `--cell K` (what a Slurm array task runs) and
+// `--collect`, with `--emit slurm` naming only the unfinished cells. The Slurm cluster itself is
+// the slurm_grid test (test_slurm_grid.sh).
+TEST(CompareCli, CellEmitAndCollectShareTheGrid) {
+  const fs::path out = freshDir("cells");
+  const std::string grid = "compare --scenes " + kSrc + "/tests/data/scene_small.yaml --strategies default --seeds 1-2 "
+                           "--config " + kSrc + "/tests/data/config_fast.yaml --out " + out.string();
+  const auto local = runNbv(grid + " --jobs 2");
+  ASSERT_EQ(local.code, 0) << local.output;
+  const std::string csv = readText(out / "results.csv");
+  EXPECT_TRUE(fs::exists(out / "grid.json"));
+
+  const auto all = runNbv("compare --collect " + out.string());
+  ASSERT_EQ(all.code, 0) << all.output;
+  EXPECT_NE(all.output.find("2 cells (1 scenes x 1 strategies x 2 seeds), 2 finished, 0 missing"), std::string::npos)
+      << all.output;
+  EXPECT_EQ(readText(out / "results.csv"), csv);
+  const auto nothing = runNbv(grid + " --emit slurm");
+  ASSERT_EQ(nothing.code, 0) << nothing.output;
+  EXPECT_NE(nothing.output.find("2 finished before, 0 in the job array"), std::string::npos) << nothing.output;
+  EXPECT_FALSE(fs::exists(out / "slurm" / "compare.sbatch"));
+
+  // Cell 1 (seed 2) gone: collect lists it and fails, the job array holds it alone.
+  fs::remove_all(out / "runs" / "scene_small" / "default" / "seed_2");
+  const auto partial = runNbv("compare --collect " + out.string());
+  EXPECT_EQ(partial.code, 1) << partial.output;
+  EXPECT_NE(partial.output.find("missing: cell 1, scene_small/default/seed 2: no summary.json"), std::string::npos)
+      << partial.output;
+  EXPECT_NE(partial.output.find("sbatch --array=1 "), std::string::npos) << partial.output;
+  EXPECT_NE(readText(out / "results.csv").find("scene_small,default,2,error,"), std::string::npos);
+  const auto emit = runNbv(grid + " --emit slurm");
+  ASSERT_EQ(emit.code, 0) << emit.output;
+  const std::string script = readText(out / "slurm" / "compare.sbatch");
+  EXPECT_NE(script.find("\n#SBATCH --array=1\n"), std::string::npos) << script;
+  EXPECT_NE(script.find(" compare --cell \"${SLURM_ARRAY_TASK_ID"), std::string::npos) << script;
+
+  // The cell runs what the local run ran; a finished cell is kept.
+  const auto kept_mtime = fs::last_write_time(out / "runs" / "scene_small" / "default" / "seed_1" / "summary.json");
+  const auto kept = runNbv("compare --cell 0 --out " + out.string());
+  ASSERT_EQ(kept.code, 0) << kept.output;
+  EXPECT_NE(kept.output.find("cell 0 of 2, scene_small/default/seed 1: finished before, kept"), std::string::npos)
+      << kept.output;
+  EXPECT_EQ(fs::last_write_time(out / "runs" / "scene_small" / "default" / "seed_1" / "summary.json"), kept_mtime);
+  const auto redo = runNbv("compare --cell 1 --out " + out.string());
+  ASSERT_EQ(redo.code, 0) << redo.output;
+  EXPECT_NE(redo.output.find("cell 1 of 2, scene_small/default/seed 2: ok"), std::string::npos) << redo.output;
+  const auto again = runNbv("compare --collect " + out.string());
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_EQ(withoutTimings(readText(out / "results.csv")), withoutTimings(csv));
+
+  // Bad input names what is wrong, exit code 2.
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"compare --cell 2 --out " + out.string(), "--cell: 2 is not a cell of"},
+           {"compare --cell -1 --out " + out.string(), "(0 to 1)"},
+           {"compare --cell 0", "--out: required with --cell"},
+           {"compare --cell 0 --seeds 1 --out " + out.string(), "excludes"},
+           {"compare --collect " + out.string() + "/nowhere", "nowhere/grid.json: cannot open"},
+           {grid + " --emit pbs", "--emit"},
+       }) {
+    const auto r = runNbv(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << args << "\n" << r.output;
+  }
+  fs::remove_all(out);
+}
+
 TEST(CompareCli, ListStrategies) {
   const auto r = runNbv("compare --list-strategies");
   ASSERT_EQ(r.code, 0) << r.output;

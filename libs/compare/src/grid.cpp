@@ -19,11 +19,14 @@
 #include <stdexcept>
 #include <thread>
 
+#include "nbv/core/error.hpp"
+
 extern char** environ;
 
 namespace nbv::compare {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 std::string GridRun::label() const { return scene + "/" + strategy + "/seed " + std::to_string(seed); }
 
@@ -36,6 +39,81 @@ std::vector<GridRun> planGrid(const std::string& out_dir, const std::vector<std:
         runs.push_back({scene, strategy, seed,
                         (fs::path(out_dir) / "runs" / scene / strategy / ("seed_" + std::to_string(seed))).string()});
   return runs;
+}
+
+std::vector<GridRun> planGrid(const std::string& out_dir, const GridSpec& spec) {
+  std::vector<std::string> labels;
+  for (const auto& s : spec.scenes) labels.push_back(s.label);
+  return planGrid(out_dir, labels, spec.strategies, spec.seeds);
+}
+
+namespace {
+
+constexpr const char* kGridFormat = "nbv-compare-grid/1";
+
+}  // namespace
+
+std::string gridFile(const std::string& out_dir) { return (fs::path(out_dir) / "grid.json").string(); }
+
+std::string gridSpecJson(const GridSpec& spec) {
+  json scenes = json::array();
+  for (const auto& s : spec.scenes) scenes.push_back({{"label", s.label}, {"scene", s.arg}});
+  const json j = {{"format", kGridFormat}, {"title", spec.title},           {"scenes", scenes},
+                  {"strategies", spec.strategies}, {"seeds", spec.seeds}, {"run_reports", spec.run_reports}};
+  return j.dump(2) + "\n";
+}
+
+GridSpec readGridSpec(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file, "", "cannot open (the grid's file, written by nbv compare --out DIR)");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const std::exception& e) {
+    throw InputError(file, "", std::string("not valid JSON: ") + e.what());
+  }
+  // Each value by its path in the file, so an edited or truncated grid file names what is wrong.
+  using Is = bool (json::*)() const noexcept;
+  const auto typed = [&](const json& v, const std::string& path, Is is, const char* type) -> const json& {
+    if (!(v.*is)()) throw InputError(file, path, std::string("must be ") + type + ", got " + v.dump());
+    return v;
+  };
+  const auto member = [&](const json& parent, const std::string& key, const std::string& path, Is is,
+                          const char* type) -> const json& {
+    if (!parent.is_object() || !parent.contains(key)) throw InputError(file, path, "missing");
+    return typed(parent.at(key), path, is, type);
+  };
+  const auto item = [](const std::string& list, std::size_t i) { return list + "[" + std::to_string(i) + "]"; };
+  // Labels and strategy names become directory and file names under DIR.
+  const auto directoryName = [&](const std::string& name, const std::string& path) {
+    if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos)
+      throw InputError(file, path, "'" + name + "' cannot name a directory or file under the grid's directory");
+    return name;
+  };
+
+  const auto format = member(j, "format", "format", &json::is_string, "a string").get<std::string>();
+  if (format != kGridFormat)
+    throw InputError(file, "format", "'" + format + "' is not " + kGridFormat + " (another version of nbv wrote it)");
+  GridSpec spec;
+  spec.title = member(j, "title", "title", &json::is_string, "a string").get<std::string>();
+  spec.run_reports = member(j, "run_reports", "run_reports", &json::is_boolean, "true or false").get<bool>();
+  const json& scenes = member(j, "scenes", "scenes", &json::is_array, "a list");
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    const std::string path = item("scenes", i);
+    const auto label = member(scenes[i], "label", path + ".label", &json::is_string, "a string").get<std::string>();
+    spec.scenes.push_back({directoryName(label, path + ".label"),
+                           member(scenes[i], "scene", path + ".scene", &json::is_string, "a string").get<std::string>()});
+  }
+  const json& strategies = member(j, "strategies", "strategies", &json::is_array, "a list");
+  for (std::size_t i = 0; i < strategies.size(); ++i) {
+    const std::string path = item("strategies", i);
+    spec.strategies.push_back(directoryName(typed(strategies[i], path, &json::is_string, "a string").get<std::string>(), path));
+  }
+  const json& seeds = member(j, "seeds", "seeds", &json::is_array, "a list");
+  for (std::size_t i = 0; i < seeds.size(); ++i)
+    spec.seeds.push_back(
+        typed(seeds[i], item("seeds", i), &json::is_number_unsigned, "a seed (an integer >= 0)").get<std::uint64_t>());
+  return spec;
 }
 
 namespace {

@@ -7,12 +7,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "common/expect_input_error.hpp"
 #include "nbv/compare/grid.hpp"
 #include "nbv/compare/results.hpp"
+#include "nbv/compare/slurm.hpp"
 #include "nbv/compare/strategies.hpp"
 #include "nbv/core/data_path.hpp"
 #include "nbv/simulation/run_config.hpp"
@@ -183,6 +185,94 @@ TEST(CompareGrid, PlanAndLabels) {
   EXPECT_EQ(g[4].dir, "/o/runs/a/oa/seed_2");
   EXPECT_EQ(g[11].dir, "/o/runs/b/oa/seed_3");
   EXPECT_EQ(g[4].label(), "a/oa/seed 2");
+}
+
+TEST(CompareGrid, GridFileRoundTripAndCellOrder) {
+  GridSpec spec;
+  spec.title = "t";
+  spec.scenes = {{"a", "/s/a.yaml"}, {"bin_picking", "bin_picking"}};
+  spec.strategies = {"paper", "oa"};
+  spec.seeds = {3, 1};
+  spec.run_reports = true;
+  const fs::path d = freshDir("gridfile");
+  const std::string file = gridFile(d.string());
+  EXPECT_EQ(file, (d / "grid.json").string());
+  std::ofstream(file) << gridSpecJson(spec);
+  const GridSpec back = readGridSpec(file);
+  EXPECT_EQ(back.title, "t");
+  ASSERT_EQ(back.scenes.size(), 2u);
+  EXPECT_EQ(back.scenes[0].label, "a");
+  EXPECT_EQ(back.scenes[0].arg, "/s/a.yaml");
+  EXPECT_EQ(back.scenes[1].arg, "bin_picking");
+  EXPECT_EQ(back.strategies, spec.strategies);
+  EXPECT_EQ(back.seeds, (std::vector<std::uint64_t>{3, 1}));  // the given order: it is the cells' order
+  EXPECT_TRUE(back.run_reports);
+  // A cell number is the run's index in planGrid's order, from the file as from the command line.
+  const auto g = planGrid("/o", back);
+  ASSERT_EQ(g.size(), 8u);
+  EXPECT_EQ(g[1].dir, "/o/runs/a/paper/seed_1");
+  EXPECT_EQ(g[6].dir, "/o/runs/bin_picking/oa/seed_3");
+  fs::remove_all(d);
+}
+
+TEST(CompareGrid, BadGridFileNamesFileAndField) {
+  const fs::path d = freshDir("badgrid");
+  const std::string file = (d / "grid.json").string();
+  expectInputError([&] { readGridSpec(file); }, {file, "cannot open"});
+  const auto withText = [&](const std::string& text) {
+    std::ofstream(file) << text;
+    return [&] { readGridSpec(file); };
+  };
+  GridSpec spec;
+  spec.scenes = {{"a", "a"}};
+  spec.strategies = {"oa"};
+  spec.seeds = {1};
+  json good = json::parse(gridSpecJson(spec));
+  const auto edited = [&](const std::function<void(json&)>& edit) {
+    json j = good;
+    edit(j);
+    return withText(j.dump());
+  };
+  expectInputError(withText("{\"format\": "), {file, "not valid JSON"});
+  expectInputError(edited([](json& j) { j["format"] = "nbv-compare-grid/0"; }), {file, "format", "nbv-compare-grid/0"});
+  expectInputError(edited([](json& j) { j.erase("seeds"); }), {file, "seeds: missing"});
+  expectInputError(edited([](json& j) { j["seeds"] = {1, -2}; }), {file, "seeds[1]", "-2"});
+  expectInputError(edited([](json& j) { j["scenes"][0].erase("scene"); }), {file, "scenes[0].scene: missing"});
+  expectInputError(edited([](json& j) { j["scenes"][0]["label"] = "../x"; }), {file, "scenes[0].label", "'../x'"});
+  expectInputError(edited([](json& j) { j["strategies"] = {"oa", 3}; }), {file, "strategies[1]", "a string"});
+  expectInputError(edited([](json& j) { j["run_reports"] = "yes"; }), {file, "run_reports", "true or false"});
+  fs::remove_all(d);
+}
+
+TEST(CompareSlurm, ArraySpecRanges) {
+  EXPECT_EQ(arraySpec({0, 1, 2, 3}), "0-3");
+  EXPECT_EQ(arraySpec({7, 0, 1, 2, 5, 8, 5}), "0-2,5,7-8");
+  EXPECT_EQ(arraySpec({4}), "4");
+  EXPECT_EQ(arraySpec({1, 3}), "1,3");
+  EXPECT_THROW(arraySpec({}), std::logic_error);
+}
+
+TEST(CompareSlurm, ScriptRunsEachCellOnOneCore) {
+  SlurmJob job{"/opt/nbv bin/nbv", "/shared/grid", {0, 1, 3}, 8, {{"NBV_DATA_DIR", "/shared/it's"}}};
+  const std::string text = slurmScript(job);
+  EXPECT_EQ(text.rfind("#!/bin/bash\n", 0), 0u);
+  EXPECT_NE(text.find("\n#SBATCH --array=0-1,3%8\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n#SBATCH --cpus-per-task=1\n"), std::string::npos);
+  EXPECT_NE(text.find("\n#SBATCH --output=/shared/grid/slurm/cell_%a.out\n"), std::string::npos);
+  EXPECT_EQ(slurmScriptFile("/shared/grid"), "/shared/grid/slurm/compare.sbatch");
+  // The environment and the binary are single shell words, whatever they hold.
+  EXPECT_NE(text.find("\nexport NBV_DATA_DIR='/shared/it'\\''s'\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nexec '/opt/nbv bin/nbv' compare --cell \"${SLURM_ARRAY_TASK_ID:?"), std::string::npos) << text;
+  EXPECT_NE(text.find("--out '/shared/grid'\n"), std::string::npos);
+  // No throttle: no %; every #SBATCH line comes before the first command (sbatch stops reading there).
+  job.max_running = 0;
+  const std::string free = slurmScript(job);
+  EXPECT_NE(free.find("#SBATCH --array=0-1,3\n"), std::string::npos);
+  EXPECT_LT(free.rfind("#SBATCH"), free.find("\nset -eu"));
+  job.out_dir = "/shared/my grid";
+  expectInputError([&] { slurmScript(job); }, {"--out", "/shared/my grid", "whitespace"});
+  job.out_dir = "/shared/100%";
+  expectInputError([&] { slurmScript(job); }, {"--out", "'%'"});
 }
 
 namespace {

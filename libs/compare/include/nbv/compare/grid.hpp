@@ -1,7 +1,8 @@
 #pragma once
 // The grid of `nbv compare`: scenes x strategies x seeds, one run directory each under
-// DIR/runs/<scene>/<strategy>/seed_<n>/, the rule that decides whether a run on disk is finished,
-// and a pool that runs each as a child process (`nbv explore`), N at a time.
+// DIR/runs/<scene>/<strategy>/seed_<n>/, the grid's file DIR/grid.json (what `--cell K` and
+// `--collect` read back), the rule that decides whether a run on disk is finished, and a pool that
+// runs each as a child process (`nbv explore`), N at a time.
 
 #include <chrono>
 #include <cstdint>
@@ -21,9 +22,39 @@ struct GridRun {
   std::string label() const;
 };
 
-/// Every run, scenes outermost, then strategies, then seeds, under out_dir/runs/.
+/// Every run, scenes outermost, then strategies, then seeds, under out_dir/runs/. A run's index
+/// in this order is its cell number (`nbv compare --cell K`, a Slurm array task's id).
 std::vector<GridRun> planGrid(const std::string& out_dir, const std::vector<std::string>& scenes,
                               const std::vector<std::string>& strategies, const std::vector<std::uint64_t>& seeds);
+
+/// A scene of the grid.
+struct GridScene {
+  std::string label;  ///< the built-in name or the scene file's stem: DIR/runs/<label>
+  std::string arg;    ///< what `nbv explore --scene` gets: the built-in name or the file's absolute path
+};
+
+/// What defines a grid besides the strategies' configs (DIR/configs/<strategy>.yaml): written to
+/// DIR/grid.json by every `nbv compare` that plans a grid, read back by `--cell K` and `--collect`,
+/// so a cell on another machine runs what the local run's cell K runs.
+struct GridSpec {
+  std::string title;  ///< of summary.md and compare.html
+  std::vector<GridScene> scenes;
+  std::vector<std::string> strategies;  ///< Strategy::name, in the tables' order
+  std::vector<std::uint64_t> seeds;
+  bool run_reports = false;  ///< each run also writes its report.html
+};
+
+/// planGrid over the spec's scene labels, strategies and seeds.
+std::vector<GridRun> planGrid(const std::string& out_dir, const GridSpec& spec);
+
+/// DIR/grid.json's name and text ({"format": "nbv-compare-grid/1", "title", "scenes": [{"label",
+/// "scene"}], "strategies", "seeds", "run_reports"}).
+std::string gridFile(const std::string& out_dir);
+std::string gridSpecJson(const GridSpec& spec);
+
+/// Reads a grid file. Throws InputError naming the file and the field when it is missing, not
+/// JSON, of another format, or a field is absent or of the wrong type.
+GridSpec readGridSpec(const std::string& file);
 
 /// What a run directory holds.
 enum class RunState {
