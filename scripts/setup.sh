@@ -39,6 +39,9 @@ PACKAGES+=(
 # when npm is absent; nodejs (whichever build of it is installed) is always listed.
 PACKAGES+=(chromium nodejs)
 if ! command -v npm >/dev/null 2>&1; then PACKAGES+=(npm); fi
+# `nbv compare --emit slurm` (docs/COMPARE.md): the slurm_grid test starts a one-node Slurm cluster
+# (slurmctld, slurmd, sbatch from slurm-wlm) authenticated by munge.
+PACKAGES+=(slurm-wlm munge)
 # scripts/ros_screenshot.sh: xwd grabs the Xvfb screen with RViz, netpbm turns it into a PNG.
 PACKAGES+=(x11-apps netpbm)
 

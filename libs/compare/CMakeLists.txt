@@ -1,5 +1,6 @@
 # `nbv compare`'s library (issue 11): the strategy table (named config overlays), the grid of
-# runs with its resume rule and parallel child processes, and the results' tables and curves.
+# runs with its file, its resume rule and parallel child processes, its Slurm job script, and the
+# results' tables and curves.
 # It reads and writes files only -- run directories, configs, tables -- and links no engine or
 # simulator module: the CLI gives it a command line per run, and the runs are `nbv explore`.
 nbv_add_module(compare
