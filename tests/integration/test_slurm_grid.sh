@@ -132,7 +132,7 @@ start=$(date +%s)
 timeout "$BOUND_S" sbatch --wait --quiet "$SCRIPT" || {
   echo "FAIL: the job array did not finish within $BOUND_S s (or a task failed)"; squeue; exit 1; }
 echo "job array done in $(($(date +%s) - start)) s"
-"$NBV" compare --collect "$T/slurm_grid"
+"$NBV" compare --collect "$T/slurm_grid" || { echo "FAIL: --collect after the job array (above: the missing cells)"; exit 1; }
 for k in 0 1 2 3; do grep -q "^cell $k of 4, " "$T/slurm_grid/slurm/cell_$k.out" || {
   echo "FAIL: cell $k's output:"; cat "$T/slurm_grid/slurm/cell_$k.out"; exit 1; }; done
 
