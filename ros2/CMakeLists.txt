@@ -1,0 +1,67 @@
+# The ROS 2 front end (issue 28, docs/ROS2.md): the engine on a Humble or Jazzy graph over Cyclone
+# DDS directly, with no rclcpp, rcl or rmw (Debian 12 has none). What makes a DDS participant a
+# ROS 2 node is the wire: ROS 2's type names and layouts, topic names and QoS. The types are
+# generated here, at build time, from the upstream interface definitions (interfaces/), by the
+# same tools a ROS 2 build uses: rosidl, ROS 2's DDS IDL naming, and Cyclone's idlc.
+enable_language(C)
+find_package(CycloneDDS REQUIRED)
+# rosidl's C runtime and introspection headers by path: their ament CMake configs run ament's
+# Python on whichever python3 is first on PATH, and all that is needed is a library and headers.
+find_library(NBV_ROSIDL_RUNTIME_C rosidl_runtime_c REQUIRED)
+find_library(NBV_RCUTILS rcutils REQUIRED)
+find_library(NBV_ROSIDL_INTROSPECTION_C rosidl_typesupport_introspection_c REQUIRED)
+set(_rosidl_includes)
+foreach(_header rosidl_runtime_c/message_type_support_struct.h rosidl_typesupport_interface/macros.h
+                rosidl_typesupport_introspection_c/message_introspection.h rcutils/allocator.h)
+  get_filename_component(_part ${_header} DIRECTORY)
+  find_path(NBV_${_part}_INCLUDE_DIR ${_header} PATH_SUFFIXES ${_part} REQUIRED)
+  list(APPEND _rosidl_includes ${NBV_${_part}_INCLUDE_DIR})
+endforeach()
+find_program(NBV_IDLC idlc REQUIRED)
+find_program(NBV_ROSIDL rosidl REQUIRED)
+
+# Every package: the vendored upstream ones and the project's own (the ROS 1 node's .action and
+# .srv files, which are valid ROS 2 definitions as they stand: one declaration for both nodes).
+set(_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(_packages)
+set(_definitions)
+file(GLOB _pkg_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/interfaces/*)
+list(APPEND _pkg_dirs ${PROJECT_SOURCE_DIR}/ros/nbv_explorer)
+foreach(_dir ${_pkg_dirs})
+  if(IS_DIRECTORY ${_dir})
+    get_filename_component(_pkg ${_dir} NAME)
+    list(APPEND _packages ${_pkg}=${_dir})
+    file(GLOB _files ${_dir}/msg/*.msg ${_dir}/srv/*.srv ${_dir}/action/*.action)
+    list(APPEND _definitions ${_files})
+  endif()
+endforeach()
+set(_generate /usr/bin/python3 -W ignore::UserWarning ${CMAKE_CURRENT_SOURCE_DIR}/interfaces/generate.py)
+execute_process(COMMAND ${_generate} --list ${_gen} ${_packages}
+                OUTPUT_VARIABLE _sources RESULT_VARIABLE _rc ERROR_VARIABLE _err)
+if(NOT _rc EQUAL 0)
+  message(FATAL_ERROR "ros2/interfaces/generate.py --list failed: ${_err}")
+endif()
+string(REPLACE "\n" ";" _sources "${_sources}")
+list(FILTER _sources EXCLUDE REGEX "^$")
+file(GLOB_RECURSE _generator_files ${CMAKE_CURRENT_SOURCE_DIR}/third_party/rosidl_generator_dds_idl/*)
+add_custom_command(OUTPUT ${_sources}
+  COMMAND ${_generate} ${_gen} ${_packages}
+  DEPENDS ${_definitions} ${CMAKE_CURRENT_SOURCE_DIR}/interfaces/generate.py ${_generator_files}
+  COMMENT "ROS 2 interfaces: rosidl translate, DDS IDL, idlc, rosidl C + introspection"
+  VERBATIM)
+
+# Both descriptions of every type in one library: Cyclone's (dds/) and rosidl's (c/,
+# introspection_c/). Generated C is not ours to warn about.
+add_library(nbv_ros2_interfaces STATIC ${_sources})
+target_include_directories(nbv_ros2_interfaces PUBLIC ${_gen}/dds ${_gen}/c ${_gen}/introspection_c)
+target_include_directories(nbv_ros2_interfaces SYSTEM PUBLIC ${_rosidl_includes})
+target_link_libraries(nbv_ros2_interfaces PUBLIC CycloneDDS::ddsc ${NBV_ROSIDL_INTROSPECTION_C}
+  ${NBV_ROSIDL_RUNTIME_C} ${NBV_RCUTILS})
+# The generated introspection code marks its symbols for export from a shared library; linked
+# statically they need no dllexport/visibility attribute.
+target_compile_options(nbv_ros2_interfaces PRIVATE -w)
+set_property(TARGET nbv_ros2_interfaces PROPERTY NBV_ROS2_GENERATED_DIR ${_gen})
+
+if(NBV_BUILD_TESTS)
+  add_subdirectory(test)
+endif()
