@@ -12,6 +12,8 @@ if [ -n "${NBV_BUILD_ROS:-}" ]; then
   ROS_ARGS=(-DNBV_BUILD_ROS="$NBV_BUILD_ROS")
   if [ "$NBV_BUILD_ROS" = ON ]; then ROS_ARGS+=(-DPYTHON_EXECUTABLE=/usr/bin/python3); fi
 fi
+# NBV_BUILD_ROS2=ON builds the ROS 2 front end of ros2/ (docs/ROS2.md).
+if [ -n "${NBV_BUILD_ROS2:-}" ]; then ROS_ARGS+=(-DNBV_BUILD_ROS2="$NBV_BUILD_ROS2"); fi
 # The Python module whenever pybind11 is installed (scripts/setup.sh installs it), for Debian's
 # python3 rather than the first python3 on PATH.
 PY_ARGS=()

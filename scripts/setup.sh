@@ -34,6 +34,14 @@ PACKAGES+=(
   python3-tf2-ros python3-actionlib
   python3-sensor-msgs python3-trajectory-msgs python3-visualization-msgs python3-std-srvs
 )
+# The ROS 2 front end (ros2/, NBV_BUILD_ROS2=ON, docs/ROS2.md): Cyclone DDS and its idlc, and ROS 2's
+# interface tool chain (the rosidl CLI, its Python generators with empy and lark, the C runtime,
+# the introspection type support and rcutils), which turn the vendored definitions into types.
+PACKAGES+=(
+  cyclonedds-dev cyclonedds-tools rosidl-tools python3-rosidl python3-empy python3-lark
+  rosidl-generator-c-cpp librosidl-runtime-c-cpp-dev librosidl-typesupport-interface-dev
+  librosidl-typesupport-introspection-c-cpp-dev librcutils-dev
+)
 # Browser tests (the report) need chromium, node and npm. The image may already carry a Node.js
 # package that bundles npm and conflicts with Debian's npm package, so Debian's npm is added only
 # when npm is absent; nodejs (whichever build of it is installed) is always listed.

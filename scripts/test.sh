@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Quick start, command 2: install what is missing, build, and run the whole test suite:
-#   1. Release build with the ROS 1 packages (NBV_BUILD_ROS=ON), every ctest test (unit,
-#      integration, browser), then the ROS tests (label ros) one at a time;
+#   1. Release build with the ROS 1 packages (NBV_BUILD_ROS=ON) and the ROS 2 front end
+#      (NBV_BUILD_ROS2=ON), every ctest test (unit, integration, browser), then the ROS tests
+#      (labels ros and ros2: ctest's -L is a regular expression) one at a time;
 #   2. a second build under AddressSanitizer + UndefinedBehaviorSanitizer running the unit tests;
 #   3. the libFuzzer targets (clang) for 30 s each under ASan + UBSan; a crash fails the suite.
 # After each build the set-up guard (scripts/check_setup.py) proves that every file the build read
@@ -12,7 +13,10 @@ bash scripts/setup.sh
 JOBS=${NBV_JOBS:-$(nproc)}
 
 echo "== release build (with ROS)"
-NBV_BUILD_ROS=ON bash scripts/build.sh
+# The ROS 2 front end whenever Cyclone DDS is installed (setup.sh installs it).
+ROS2=OFF
+if [ -f /usr/lib/x86_64-linux-gnu/cmake/CycloneDDS/CycloneDDSConfig.cmake ]; then ROS2=ON; fi
+NBV_BUILD_ROS=ON NBV_BUILD_ROS2=$ROS2 bash scripts/build.sh
 echo "== set-up guard (release build)"
 /usr/bin/python3 scripts/check_setup.py build
 echo "== release tests"
