@@ -62,6 +62,12 @@ target_link_libraries(nbv_ros2_interfaces PUBLIC CycloneDDS::ddsc ${NBV_ROSIDL_I
 target_compile_options(nbv_ros2_interfaces PRIVATE -w)
 set_property(TARGET nbv_ros2_interfaces PROPERTY NBV_ROS2_GENERATED_DIR ${_gen})
 
+# ROS 2's graph conventions on Cyclone: domain, names, QoS, and the node's topics.
+add_library(nbv_ros2_graph STATIC dds/src/graph.cpp dds/src/explorer_topics.cpp)
+target_include_directories(nbv_ros2_graph PUBLIC dds/include)
+target_link_libraries(nbv_ros2_graph PUBLIC nbv_ros2_interfaces)
+nbv_set_warnings(nbv_ros2_graph)
+
 if(NBV_BUILD_TESTS)
   add_subdirectory(test)
 endif()
