@@ -17,10 +17,12 @@
 #include <map>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <rosidl_typesupport_introspection_c/message_introspection.h>
 
 #include "nbv/ros2/graph.hpp"
+#include "octomap_msgs/msg/dds_/Octomap_.h"
 
 namespace {
 
@@ -135,6 +137,65 @@ TEST(Ros2Discovery, EveryTopicOfTheNodeHasRos2sNameTypeAndQosOnTheWire) {
   }
   // Exactly the node's topics, none other than these, were announced by it.
   EXPECT_EQ(publications.size() + subscriptions.size(), nbv::ros2::explorerTopics().size());
+}
+
+const nbv::ros2::TopicSpec& topic(const std::string& ros_name) {
+  for (const auto& spec : nbv::ros2::explorerTopics())
+    if (spec.ros_name == ros_name) return spec;
+  throw std::runtime_error("no topic " + ros_name);
+}
+
+// The map is transient local: a subscriber that joins after the map was published (rviz started
+// late, `ros2 topic echo --qos-durability transient_local`) still gets it, over the wire, intact.
+TEST(Ros2Discovery, ASubscriberJoiningAfterTheMapWasPublishedGetsIt) {
+  int ready[2];
+  ASSERT_EQ(pipe(ready), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    nbv::ros2::Participant node(kDomain + 1, kLoopback);
+    const dds_entity_t writer = node.endpoint(topic("/nbv_explorer/octomap"));
+    std::vector<std::uint8_t> bytes(100);
+    for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(i * 7);
+    octomap_msgs_msg_dds__Octomap_ map{};
+    map.header_.stamp_.sec_ = 28;
+    map.header_.frame_id_ = const_cast<char*>("world");
+    map.binary_ = true;
+    map.id_ = const_cast<char*>("OcTree");
+    map.resolution_ = 0.05;
+    map.data_._length = map.data_._maximum = static_cast<std::uint32_t>(bytes.size());
+    map.data_._buffer = bytes.data();
+    const char done = dds_write(writer, &map) == DDS_RETCODE_OK ? 'y' : 'n';
+    (void)!write(ready[1], &done, 1);
+    std::this_thread::sleep_for(std::chrono::seconds(30));
+    _exit(0);
+  }
+  char done = 0;
+  ASSERT_EQ(read(ready[0], &done, 1), 1);
+  ASSERT_EQ(done, 'y');
+  nbv::ros2::Participant viewer(kDomain + 1, kLoopback);
+  nbv::ros2::TopicSpec late = topic("/nbv_explorer/octomap");
+  late.direction = Direction::Subscribe;
+  const dds_entity_t transient = viewer.endpoint(late);
+  void* samples[1] = {nullptr};
+  dds_sample_info_t info;
+  int n = 0;
+  for (int i = 0; i < 200 && n <= 0; ++i) {
+    n = dds_take(transient, samples, &info, 1, 1);
+    if (n <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(n, 1) << "the transient-local subscriber got no map";
+  const auto* got = static_cast<const octomap_msgs_msg_dds__Octomap_*>(samples[0]);
+  EXPECT_EQ(got->header_.stamp_.sec_, 28);
+  EXPECT_STREQ(got->header_.frame_id_, "world");
+  EXPECT_TRUE(got->binary_);
+  EXPECT_STREQ(got->id_, "OcTree");
+  EXPECT_EQ(got->resolution_, 0.05);
+  ASSERT_EQ(got->data_._length, 100u);
+  for (std::uint32_t i = 0; i < 100; ++i) EXPECT_EQ(got->data_._buffer[i], static_cast<std::uint8_t>(i * 7));
+  dds_return_loan(transient, samples, n);
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
 }
 
 TEST(Ros2Graph, RosTopicNamesMapToRtAndBadNamesAreRefusedByName) {

@@ -87,7 +87,9 @@ Participant::~Participant() {
 dds_entity_t Participant::endpoint(const TopicSpec& spec) {
   const std::string name = ddsTopicName(spec.ros_name);
   dds_qos_t* qos = makeQos(spec.qos);
-  const dds_entity_t topic = dds_create_topic(participant_, spec.type, name.c_str(), qos, nullptr);
+  // The topic gets no QoS of its own, as in rmw_cyclonedds: endpoints of different profiles on one
+  // topic (a transient-local and a volatile reader) must not conflict over the topic's QoS.
+  const dds_entity_t topic = dds_create_topic(participant_, spec.type, name.c_str(), nullptr, nullptr);
   dds_entity_t e = topic;
   if (topic > 0)
     e = spec.direction == Direction::Publish ? dds_create_writer(participant_, topic, qos, nullptr)

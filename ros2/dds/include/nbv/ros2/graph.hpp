@@ -60,8 +60,9 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   dds_entity_t handle() const { return participant_; }
-  // A writer or reader for the topic, created on first use of the spec; throws std::runtime_error
-  // naming the topic when Cyclone refuses.
+  // A new writer (Publish) or reader (Subscribe) on the spec's DDS topic with the profile's QoS;
+  // throws std::invalid_argument for a bad ROS name and std::runtime_error naming the topic and
+  // type when Cyclone refuses.
   dds_entity_t endpoint(const TopicSpec& spec);
 
  private:
