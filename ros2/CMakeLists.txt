@@ -35,7 +35,8 @@ foreach(_dir ${_pkg_dirs})
     list(APPEND _definitions ${_files})
   endif()
 endforeach()
-set(_generate /usr/bin/python3 -W ignore::UserWarning ${CMAKE_CURRENT_SOURCE_DIR}/interfaces/generate.py)
+set(_generate ${CMAKE_COMMAND} -E env NBV_ROSIDL=${NBV_ROSIDL} NBV_IDLC=${NBV_IDLC}
+    /usr/bin/python3 -W ignore::UserWarning ${CMAKE_CURRENT_SOURCE_DIR}/interfaces/generate.py)
 execute_process(COMMAND ${_generate} --list ${_gen} ${_packages}
                 OUTPUT_VARIABLE _sources RESULT_VARIABLE _rc ERROR_VARIABLE _err)
 if(NOT _rc EQUAL 0)

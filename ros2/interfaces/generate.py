@@ -15,8 +15,11 @@
   generate.py --list OUT PKG=DIR [PKG=DIR ...]   print the C sources it will write, one a line
 
 DIR holds the package's msg/, srv/ and action/ folders. Needs Debian's /usr/bin/python3 (rosidl).
+The programs are NBV_ROSIDL and NBV_IDLC when set (the build passes what CMake found), else
+rosidl and idlc from PATH.
 """
 import json
+import os
 import pathlib
 import shutil
 import subprocess
@@ -27,6 +30,8 @@ from rosidl_pycommon import convert_camel_case_to_lower_case_underscore as snake
 HERE = pathlib.Path(__file__).resolve().parent
 DDS_IDL_GENERATOR = HERE.parent / "third_party" / "rosidl_generator_dds_idl"
 KINDS = {"msg": ".msg", "srv": ".srv", "action": ".action"}
+ROSIDL = os.environ.get("NBV_ROSIDL", "rosidl")
+IDLC = os.environ.get("NBV_IDLC", "idlc")
 
 
 def interfaces(pkg_dir):
@@ -52,7 +57,7 @@ def generate(out, packages):
     from rosidl_generator_dds_idl import generate_dds_idl
     for pkg, pkg_dir in packages.items():
         files = [f"{pkg_dir}:{kind}/{name}{KINDS[kind]}" for kind, name in interfaces(pkg_dir)]
-        run("rosidl", "translate", "--to", "idl", "-o", out / "idl" / pkg, pkg, *files)
+        run(ROSIDL, "translate", "--to", "idl", "-o", out / "idl" / pkg, pkg, *files)
     for pkg, pkg_dir in packages.items():
         tuples = [f"{out / 'idl' / pkg}:{kind}/{name}.idl" for kind, name in interfaces(pkg_dir)]
         args = out / "dds_idl" / f"{pkg}.json"
@@ -68,13 +73,13 @@ def generate(out, packages):
             # XTypes type information stays in: rmw_cyclonedds sends none, and Cyclone then
             # matches by type name alone, but the wire test reads member names from it.
             # case-sensitive: ROS names such as UUID_ and its member uuid_ differ only in case.
-            run("idlc", "-x", "final", "-f", "case-sensitive", "-I", out / "dds_idl",
+            run(IDLC, "-x", "final", "-f", "case-sensitive", "-I", out / "dds_idl",
                 "-b", out / "dds_idl", "-o", out / "dds", out / "dds_idl" / pkg / kind / "dds_" / f"{name}_.idl")
     for pkg, pkg_dir in packages.items():
         tmp = out / "rosidl" / pkg
         shutil.rmtree(tmp, ignore_errors=True)
         idls = [f"{out / 'idl' / pkg}:{kind}/{name}.idl" for kind, name in interfaces(pkg_dir)]
-        run("rosidl", "generate", "-o", tmp, "-t", "c", "-ts", "introspection_c",
+        run(ROSIDL, "generate", "-o", tmp, "-t", "c", "-ts", "introspection_c",
             "-I", out / "idl", pkg, *idls)
         for gen in ("c", "introspection_c"):
             # The CLI writes msg/, srv/ and action/ straight under its output folder; the
