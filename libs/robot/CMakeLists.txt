@@ -3,9 +3,12 @@
 # is not linked here (the FCL self-collision reference is nbv::collision_reference, for tests only).
 find_package(urdfdom REQUIRED)
 find_package(orocos_kdl REQUIRED)
+# assimp reads URDF collision meshes (src/mesh_cover.cpp); the engine sees only their capsule covers.
+find_package(assimp REQUIRED)
 
 nbv_add_module(robot
   SOURCES src/robot_config.cpp src/urdf_chain.cpp src/robot_model.cpp src/ur_kinematics.cpp
+    src/mesh_cover.cpp
   PUBLIC_DEPS nbv::core
-  PRIVATE_DEPS urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
+  PRIVATE_DEPS urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES} assimp::assimp)
 target_include_directories(nbv_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

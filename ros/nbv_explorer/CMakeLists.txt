@@ -1,6 +1,6 @@
 # nbv_explorer: the engine over ROS 1 (docs/ROS.md). Built as a catkin package inside the
 # project's tree (ros/CMakeLists.txt); links the engine (io + exploration) and nothing of the
-# simulator: no judge, no Embree, no assimp, no FCL (ctest nbv_explorer_links_engine_only).
+# simulator: no judge, no Embree, no FCL (ctest nbv_explorer_links_engine_only).
 cmake_minimum_required(VERSION 3.0.2)
 project(nbv_explorer)
 

@@ -27,8 +27,33 @@ struct Shape {
   int link = 0;
   Isometry3 T_L_S = Isometry3::Identity();
   std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
-  Vec3 local_half = Vec3::Zero();  ///< half extents of the padded shape's local AABB
+  Vec3 local_centre = Vec3::Zero();  ///< centre of the padded shape's local AABB (in the shape frame)
+  Vec3 local_half = Vec3::Zero();    ///< its half extents
 };
+
+/// A URDF collision mesh of the robot as a BVH in its link frame, with its local AABB.
+Shape meshShape(const robot::CollisionMesh& m, int link) {
+  Shape s;
+  s.link = link;
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSS<double>>>();
+  std::vector<fcl::Vector3<double>> vertices(m.vertices_L.begin(), m.vertices_L.end());
+  std::vector<fcl::Triangle> triangles;
+  for (const auto& t : m.triangles)
+    triangles.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2]));
+  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  bvh->addSubModel(vertices, triangles);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec3& v : m.vertices_L) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  s.local_centre = 0.5 * (lo + hi);
+  s.local_half = 0.5 * (hi - lo);
+  s.geometry = bvh;
+  return s;
+}
 
 }  // namespace
 
@@ -47,7 +72,7 @@ struct CollisionJudge::Impl {
       const Isometry3 T_W_S = poses[static_cast<std::size_t>(s.link)] * s.T_L_S;
       // World AABB of the shape's local box, for a cheap per-mesh rejection.
       const Vec3 e = T_W_S.linear().cwiseAbs() * s.local_half;
-      const Vec3 c = T_W_S.translation();
+      const Vec3 c = T_W_S * s.local_centre;
       for (const Mesh& m : meshes) {
         if (((c + e).array() < m.min.array()).any() || ((c - e).array() > m.max.array()).any()) continue;
         fcl::CollisionResult<double> result;
@@ -97,9 +122,19 @@ CollisionJudge::CollisionJudge(const scene::Scene& scene, const robot::RobotMode
   }
 
   // Static shapes are skipped and shapes padded by the robot's rules, as in the planner's checker.
+  // A URDF mesh is judged as itself, unless a padding is asked for: a mesh cannot be grown
+  // exactly, so then its padded capsule cover (a superset) stands in for it.
   const std::vector<robot::CollisionShape>& shapes = robot.collisionShapes();
+  std::vector<bool> mesh_added(robot.collisionMeshes().size(), false);
   for (int k : robot.movingShapes()) {
     const robot::CollisionShape cs = shapes[static_cast<std::size_t>(k)].padded(padding_m);
+    if (cs.mesh >= 0 && padding_m == 0) {
+      if (!mesh_added[static_cast<std::size_t>(cs.mesh)])
+        m.shapes.push_back(meshShape(robot.collisionMeshes()[static_cast<std::size_t>(cs.mesh)],
+                                     robot.shapeLinks()[static_cast<std::size_t>(k)]));
+      mesh_added[static_cast<std::size_t>(cs.mesh)] = true;
+      continue;
+    }
     Shape s;
     s.link = robot.shapeLinks()[static_cast<std::size_t>(k)];
     s.T_L_S = cs.T_L_S;

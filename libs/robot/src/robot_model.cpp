@@ -575,6 +575,13 @@ RobotModel::RobotModel(const RobotConfig& config, const Isometry3& T_W_B) : impl
   m.computeReach(joints_before_segment_tip, config.T_F_C);
 }
 
+std::vector<std::string> collisionMeshFiles(const RobotConfig& config) {
+  std::vector<std::string> out;
+  for (const CollisionMesh& m : detail::parseUrdfChain(config.urdf_file, config.base_link, config.tip_link).meshes)
+    out.push_back(m.file);
+  return out;
+}
+
 RobotModel::~RobotModel() = default;
 RobotModel::RobotModel(RobotModel&&) noexcept = default;
 RobotModel& RobotModel::operator=(RobotModel&&) noexcept = default;
@@ -643,6 +650,7 @@ std::vector<Isometry3> RobotModel::linkPoses(const VectorX& q) const {
 
 const std::vector<std::string>& RobotModel::linkNames() const { return impl_->link_names; }
 const std::vector<CollisionShape>& RobotModel::collisionShapes() const { return impl_->urdf.shapes; }
+const std::vector<CollisionMesh>& RobotModel::collisionMeshes() const { return impl_->urdf.meshes; }
 const std::vector<int>& RobotModel::shapeLinks() const { return impl_->shape_link; }
 const std::vector<int>& RobotModel::movingShapes() const { return impl_->moving_shapes; }
 const std::vector<std::pair<int, int>>& RobotModel::selfCollisionPairs() const { return impl_->pairs; }

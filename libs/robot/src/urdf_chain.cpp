@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "nbv/core/error.hpp"
+#include "mesh_cover.hpp"
 
 namespace nbv::robot::detail {
 
@@ -47,13 +49,71 @@ KDL::Joint toKdlJoint(const urdf::Joint& j, const std::string& file) {
   }
 }
 
-void appendShapes(const urdf::Link& link, const std::string& file, std::vector<CollisionShape>& out) {
+/// A <mesh filename>: a path relative to the URDF, absolute, file://, or package://NAME/... found
+/// in a directory of $ROS_PACKAGE_PATH or an ancestor of the URDF's directory named NAME.
+std::string resolveMeshFile(const std::string& name, const std::string& urdf_file, const std::string& field) {
+  namespace fs = std::filesystem;
+  const fs::path urdf_dir = fs::absolute(urdf_file).parent_path();
+  const std::string file_scheme = "file://", package_scheme = "package://";
+  if (name.rfind(file_scheme, 0) == 0) return fs::path(name.substr(file_scheme.size())).lexically_normal().string();
+  if (name.rfind(package_scheme, 0) != 0) {
+    const fs::path p(name);
+    return (p.is_absolute() ? p : urdf_dir / p).lexically_normal().string();
+  }
+  const std::string rest = name.substr(package_scheme.size());
+  const std::size_t slash = rest.find('/');
+  const std::string package = rest.substr(0, slash), inside = slash == std::string::npos ? "" : rest.substr(slash + 1);
+  std::vector<fs::path> candidates;
+  for (fs::path d = urdf_dir; !d.empty() && d != d.parent_path(); d = d.parent_path())
+    if (d.filename() == package) candidates.push_back(d / inside);
+  if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
+    std::stringstream dirs(env);
+    for (std::string d; std::getline(dirs, d, ':');)
+      if (!d.empty()) candidates.push_back(fs::path(d) / package / inside);
+  }
+  for (const fs::path& c : candidates)
+    if (fs::is_regular_file(c)) return c.lexically_normal().string();
+  throw InputError(urdf_file, field,
+                   "mesh '" + name + "' not found: package '" + package +
+                       "' is neither an ancestor directory of the URDF nor in $ROS_PACKAGE_PATH");
+}
+
+/// The mesh, placed in the link frame, and its capsule cover appended to `out`.
+void appendMesh(const urdf::Link& link, const urdf::Collision& c, const std::string& file, const std::string& field,
+                std::vector<CollisionShape>& out, std::vector<CollisionMesh>& meshes) {
+  const auto& mesh = static_cast<const urdf::Mesh&>(*c.geometry);
+  const Vec3 scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+  if (!(scale.array() > 0).all()) throw InputError(file, field, "mesh scale must be > 0");
+  const std::string path = resolveMeshFile(mesh.filename, file, field);
+  const CoveredMesh& covered = readCoveredMesh(path, scale, file, field);
+  const Isometry3 T_L_M = toEigen(c.origin);
+  CollisionMesh m;
+  m.link = link.name;
+  m.file = path;
+  m.triangles = covered.triangles;
+  m.vertices_L.reserve(covered.vertices.size());
+  for (const Vec3& v : covered.vertices) m.vertices_L.push_back(T_L_M * v);
+  for (CollisionShape s : covered.cover) {
+    s.link = link.name;
+    s.T_L_S = T_L_M * s.T_L_S;
+    s.mesh = static_cast<int>(meshes.size());
+    out.push_back(s);
+  }
+  meshes.push_back(std::move(m));
+}
+
+void appendShapes(const urdf::Link& link, const std::string& file, std::vector<CollisionShape>& out,
+                  std::vector<CollisionMesh>& meshes) {
   for (const auto& c : link.collision_array) {
     if (!c || !c->geometry) continue;
     CollisionShape s;
     s.link = link.name;
     s.T_L_S = toEigen(c->origin);
     const std::string field = "link " + link.name + " collision";
+    if (c->geometry->type == urdf::Geometry::MESH) {
+      appendMesh(link, *c, file, field, out, meshes);
+      continue;
+    }
     switch (c->geometry->type) {
       case urdf::Geometry::SPHERE: {
         s.type = CollisionShape::Type::Sphere;
@@ -79,7 +139,7 @@ void appendShapes(const urdf::Link& link, const std::string& file, std::vector<C
         break;
       }
       default:
-        throw InputError(file, field, "only sphere, cylinder and box collision geometry is supported (not mesh)");
+        throw InputError(file, field, "unknown collision geometry (sphere, cylinder, box and mesh are read)");
     }
     out.push_back(s);
   }
@@ -115,7 +175,7 @@ UrdfChain parseUrdfChain(const std::string& urdf_file, const std::string& base_l
   std::reverse(links.begin(), links.end());
 
   UrdfChain out;
-  appendShapes(*base, urdf_file, out.shapes);
+  appendShapes(*base, urdf_file, out.shapes, out.meshes);
   std::vector<double> lo, hi, vel;
   for (const auto& l : links) {
     const urdf::Joint& j = *l->parent_joint;
@@ -142,7 +202,7 @@ UrdfChain parseUrdfChain(const std::string& urdf_file, const std::string& base_l
         hi.push_back(j.limits->upper);
       }
     }
-    appendShapes(*l, urdf_file, out.shapes);
+    appendShapes(*l, urdf_file, out.shapes, out.meshes);
   }
   if (out.joint_names.empty()) {
     throw InputError(urdf_file, "tip_link", "no movable joint between '" + base_link + "' and '" + tip_link + "'");

@@ -1,6 +1,6 @@
 #pragma once
 // URDF -> KDL chain conversion (the kdl_parser treeFromUrdfModel logic, restricted to the single
-// chain base..tip) plus joint limits and <collision> primitives. Private to nbv_robot.
+// chain base..tip) plus joint limits, <collision> primitives and meshes (covered by capsules, mesh_cover.hpp). Private to nbv_robot.
 
 #include <kdl/chain.hpp>
 #include <string>
@@ -19,7 +19,8 @@ struct UrdfChain {
   /// (continuous joints without <limit>, or velocity 0, urdfdom's value for "not given").
   VectorX max_velocity;
   std::vector<bool> revolute;               ///< movable joint i is revolute/continuous (2*pi periodic)
-  std::vector<CollisionShape> shapes;       ///< collision primitives of base_link and every chain link
+  std::vector<CollisionShape> shapes;       ///< collision primitives and mesh covers of base_link and every chain link
+  std::vector<CollisionMesh> meshes;        ///< the <mesh> collision geometry (CollisionShape::mesh)
 };
 
 /// InputError naming the file and the offending link/joint on any problem.

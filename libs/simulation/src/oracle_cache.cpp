@@ -123,7 +123,11 @@ void hashSceneAndRobot(KeyHasher& h, const scene::Scene& sc, const robot::RobotC
   }
   h.pose("T_W_B", sc.robot.T_W_B);
   if (!r.file.empty()) h.fileContents("robot_yaml", r.file);
-  if (!r.urdf_file.empty()) h.fileContents("urdf", r.urdf_file);
+  if (!r.urdf_file.empty()) {
+    h.fileContents("urdf", r.urdf_file);
+    // Only a URDF with meshes adds entries, so the keys of primitive-only arms stay as they were.
+    for (const std::string& mesh : robot::collisionMeshFiles(r)) h.fileContents("collision_mesh", mesh);
+  }
   h.text("base_link", r.base_link);
   h.text("tip_link", r.tip_link);
   h.pose("T_F_C", r.T_F_C);

@@ -10,7 +10,7 @@ gtest_discover_tests(test_nbv_explorer_conversions PROPERTIES LABELS ros DISCOVE
 add_test(NAME nbv_explorer_links_engine_only
   COMMAND ${NBV_SOURCE_DATA_DIR}/tests/unit/io/check_engine_links.sh $<TARGET_FILE:nbv_explorer_node>
           ${CMAKE_MAKE_PROGRAM} ${CMAKE_BINARY_DIR} nbv_explorer_node
-          embree assimp nbv_judge nbv_simulation nbv_sensor_sim nbv_scene nbv_collision_reference libpng
+          embree nbv_judge nbv_simulation nbv_sensor_sim nbv_scene nbv_collision_reference libpng
           fcl link:ccd)
 set_tests_properties(nbv_explorer_links_engine_only PROPERTIES LABELS ros ENVIRONMENT "PROBE_ARGS=--version")
 

@@ -41,4 +41,28 @@ class FclSelfCollision {
   std::unique_ptr<Impl> impl_;
 };
 
+/// FCL on the arm's original collision geometry: each URDF <mesh> as a BVH of its triangles
+/// (robot.collisionMeshes()), each URDF primitive as itself, unpadded. The reference the capsule
+/// covers are tested against: whatever touches the original geometry must touch the cover.
+/// Thread safety: const members may be called concurrently. The robot must outlive it.
+class FclOriginalGeometry {
+ public:
+  explicit FclOriginalGeometry(const robot::RobotModel& robot);
+  ~FclOriginalGeometry();
+  FclOriginalGeometry(FclOriginalGeometry&&) noexcept;
+  FclOriginalGeometry& operator=(FclOriginalGeometry&&) noexcept;
+
+  /// True when links a and b (robot.linkNames() indices) touch at the given world poses.
+  bool linksCollide(const std::vector<Isometry3>& link_poses_W, int a, int b) const;
+  /// True when the links of any pair in robot.selfCollisionPairs() touch at configuration q.
+  bool selfCollides(const VectorX& q) const;
+  /// True when link l's geometry touches the axis-aligned box [box_min, box_max].
+  bool linkTouchesBox(const std::vector<Isometry3>& link_poses_W, int l, const Vec3& box_min,
+                      const Vec3& box_max) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 }  // namespace nbv::collision_reference

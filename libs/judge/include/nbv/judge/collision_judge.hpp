@@ -15,7 +15,9 @@ namespace nbv::judge {
 
 /// Checks arm states against the TRUE scene meshes (not the map) with FCL: one BVHModel<OBBRSS>
 /// per scene mesh vs the robot's collision shapes (sphere, capsule, box), padded by padding_m
-/// (robot::CollisionShape::padded; none by default). Meshes are surfaces: a shape
+/// (robot::CollisionShape::padded; none by default). A link whose URDF gives a mesh is judged by
+/// that mesh (robot.collisionMeshes(), a BVH), not by the capsule cover the planner uses; with a
+/// padding > 0 by its padded cover, a superset, as a mesh cannot be grown exactly. Meshes are surfaces: a shape
 /// lying entirely inside a closed mesh without touching a triangle is not reported (a real arm
 /// cannot get there without crossing the surface, which every interpolated state is checked for).
 /// Only robot.movingShapes() are tested: shapes whose placed geometry does not depend on the joints

@@ -3,6 +3,7 @@
 // the tool flange, and simple per-link collision shapes for planning. KDL and urdfdom types stay
 // in the .cpp.
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,12 +25,26 @@ struct CollisionShape {
   double radius_m = 0;           ///< sphere, capsule
   double length_m = 0;           ///< capsule: distance between the two cap centres
   Vec3 size_m = Vec3::Zero();    ///< box: full extents
+  /// Index into RobotModel::collisionMeshes() of the URDF <mesh> this shape is part of the cover
+  /// of; -1 for a URDF primitive (sphere, cylinder, box).
+  int mesh = -1;
 
   /// This shape grown by pad_m: the one padding rule of every collision test (the planner's map
   /// and self tests, the FCL reference, the judge). Sphere and capsule radii grow by pad_m, box
   /// full extents by 2 * pad_m (a box stays a box, with sharp corners: a slight superset of the
   /// Minkowski sum); the capsule length and the shape frame are unchanged.
   CollisionShape padded(double pad_m) const;
+};
+
+/// A URDF <collision><mesh> as read (assimp), scaled and placed in its link's frame: the original
+/// geometry that the engine's tests see only through its capsule cover (collisionShapes() entries
+/// with `mesh` set), kept for the references that test the cover (FCL on the meshes) and for the
+/// ground-truth judge.
+struct CollisionMesh {
+  std::string link;
+  std::string file;                          ///< absolute path of the mesh file
+  std::vector<Vec3> vertices_L;              ///< link frame (URDF origin and scale applied)
+  std::vector<std::array<int, 3>> triangles;
 };
 
 /// Inverse-kinematics options. The tolerances apply to every solver; the restart and iteration
@@ -83,6 +98,11 @@ struct RobotConfig {
 
 /// Loads a robot description YAML; paths inside it are relative to the file. InputError on bad input.
 RobotConfig loadRobotConfig(const std::string& file);
+
+/// The collision mesh files (absolute) the description's URDF names on its chain
+/// base_link..tip_link, in chain order: inputs of the robot besides the YAML and URDF (what a
+/// cache key of the world hashes). InputError as RobotModel's constructor.
+std::vector<std::string> collisionMeshFiles(const RobotConfig& config);
 
 /// Kinematics of one arm placed in the world. Thread safety: all const members may be called
 /// concurrently (each call uses its own KDL solver instance; the analytic IK has no state).
@@ -142,8 +162,13 @@ class RobotModel {
   /// World poses of every link that carries collision shapes, in the order of linkNames().
   std::vector<Isometry3> linkPoses(const VectorX& q) const;
   const std::vector<std::string>& linkNames() const;
-  /// Collision shapes of all links (link names match linkNames()).
+  /// Collision shapes of all links (link names match linkNames()): the URDF's primitives and, for
+  /// each URDF <mesh>, its capsule cover (docs/ROBOT.md, Mesh collision geometry): every point of
+  /// the mesh lies inside the union of its cover's capsules, so a test that finds the cover free
+  /// proves the mesh free.
   const std::vector<CollisionShape>& collisionShapes() const;
+  /// The URDF's collision meshes, in the link frames (CollisionShape::mesh indexes this).
+  const std::vector<CollisionMesh>& collisionMeshes() const;
   /// The linkNames() index of each shape of collisionShapes() (same order).
   const std::vector<int>& shapeLinks() const;
   /// Indices into collisionShapes(), ascending, of the shapes that move: those whose placed
