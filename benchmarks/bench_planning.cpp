@@ -4,6 +4,11 @@
 //                               set 0 = uniform random configurations, 1 = near the start pose
 //                               (arm in front of the scene, where the planner spends its time)
 //   BM_MapCollides/<backend>/<set>  the map part alone (no forward kinematics cost excluded, no self)
+//   BM_IsValidArm/<arm>/<set>   CollisionChecker::isValid (fast) of the FR3-class arm on the same map:
+//                               arm 0 = its primitive twin (benchmarks/fr3_primitives.yaml: the
+//                               cylinders the meshes were made of), 1 = robots/fr3.yaml (the URDF
+//                               meshes' capsule cover); sets as above, near = around the start of
+//                               scenes/fr3/shelf_cabinet.yaml
 //   BM_BuildChecker/<backend>   snapshot of the map taken once per plan
 //   BM_Plan/<backend>/<goal>    MotionPlanner::plan from the start pose; goal 0 = a typical move
 //                               between views (camera moved > 0.3 m), 1 = a far one (> 0.8 m)
@@ -17,6 +22,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -140,6 +146,55 @@ void BM_MapCollides(benchmark::State& state) {
   }
   benchmark::DoNotOptimize(hits);
   state.SetLabel(kBackends[state.range(0)]);
+  state.SetItemsProcessed(state.iterations());
+}
+
+/// The FR3-class arm with primitives (0) or its mesh cover (1), and configurations to check.
+struct ArmFixture {
+  std::unique_ptr<robot::RobotModel> robot;
+  std::vector<VectorX> uniform_qs, near_qs;
+};
+
+const ArmFixture& armFixture(int arm) {
+  static const std::array<ArmFixture, 2> fixtures = [] {
+    std::array<ArmFixture, 2> out;
+    const scene::Scene fr3_scene = scene::loadScene(std::string(NBV_SOURCE_DIR) + "/scenes/fr3/shelf_cabinet.yaml");
+    const std::string files[2] = {std::string(NBV_SOURCE_DIR) + "/benchmarks/fr3_primitives.yaml",
+                                  fr3_scene.robot.robot_file};
+    for (int a = 0; a < 2; ++a) {
+      ArmFixture& f = out[static_cast<std::size_t>(a)];
+      f.robot = std::make_unique<robot::RobotModel>(robot::loadRobotConfig(files[a]), fr3_scene.robot.T_W_B);
+      const VectorX start = Eigen::Map<const VectorX>(fr3_scene.robot.start_joints.data(), f.robot->dof());
+      Rng qr(2);  // the same configurations for both
+      for (int i = 0; i < 1000; ++i) f.uniform_qs.push_back(f.robot->randomConfiguration(qr));
+      for (int i = 0; i < 1000; ++i) {
+        VectorX q = start;
+        for (int j = 0; j < f.robot->dof(); ++j) q[j] += qr.uniform(-0.6, 0.6);
+        f.near_qs.push_back(q.cwiseMax(f.robot->lowerLimits()).cwiseMin(f.robot->upperLimits()));
+      }
+      std::fprintf(stderr, "%s: %zu collision shapes (%zu from meshes)\n", files[a].c_str(),
+                   f.robot->collisionShapes().size(),
+                   static_cast<std::size_t>(std::count_if(f.robot->collisionShapes().begin(), f.robot->collisionShapes().end(),
+                                                          [](const robot::CollisionShape& c) { return c.mesh >= 0; })));
+    }
+    return out;
+  }();
+  return fixtures[static_cast<std::size_t>(arm)];
+}
+
+void BM_IsValidArm(benchmark::State& state) {
+  Fixture& f = fixture();
+  const ArmFixture& arm = armFixture(static_cast<int>(state.range(0)));
+  const planning::CollisionChecker checker(*arm.robot, *f.map, planning::CollisionConfig{});
+  const auto& qs = state.range(1) == 0 ? arm.uniform_qs : arm.near_qs;
+  std::size_t i = 0, valid = 0;
+  for (auto _ : state) {
+    valid += checker.isValid(qs[i]);
+    i = (i + 1) % qs.size();
+  }
+  benchmark::DoNotOptimize(valid);
+  state.SetLabel(state.range(0) == 0 ? "fr3 primitives" : "fr3 mesh cover");
+  state.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations());
 }
 
@@ -373,6 +428,7 @@ void BM_PathQuality(benchmark::State& state) {
 
 BENCHMARK(BM_IsValid)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_MapCollides)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kNanosecond);
+BENCHMARK(BM_IsValidArm)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_LinkPoses)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_BuildChecker)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Plan)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(20);

@@ -1,6 +1,7 @@
 // Time per call of the robot kinematics that view sampling (IK for ~150 candidates per
 // iteration) and planning (FK + self-collision per state) lean on. Every IK benchmark runs on the
-// same arm with the analytic solver (/ur) and with KDL (/kdl), on the same targets and seeds.
+// same arm with the analytic solver (/ur) and with KDL (/kdl), on the same targets and seeds;
+// BM_Fr3Ik times the 7-DOF FR3's (KDL) IK.
 //   build-ik/benchmarks/bench_robot
 #include <benchmark/benchmark.h>
 
@@ -191,6 +192,40 @@ void BM_IkUnreachableInside(benchmark::State& state, IkSolver solver) {
 }
 BENCHMARK_CAPTURE(BM_IkUnreachableInside, ur, IkSolver::Ur);
 BENCHMARK_CAPTURE(BM_IkUnreachableInside, kdl, IkSolver::Kdl)->Unit(benchmark::kMillisecond);
+
+/// The 7-DOF FR3 (robots/fr3.yaml, ik: kdl): reachable targets from random configurations, seeded
+/// from another random configuration (arg 0, as view sampling) or from the target's configuration
+/// plus up to 0.05 rad per joint (arg 1, consecutive views). `success` = a solution was returned,
+/// `near` = within 0.05 rad (L2) of the target's configuration: the redundant arm kept its posture.
+void BM_Fr3Ik(benchmark::State& state) {
+  static const RobotModel robot(loadRobotConfig(std::string(NBV_SOURCE_DIR) + "/robots/fr3.yaml"),
+                                Isometry3::Identity());
+  Rng cfg(21), noise(22);
+  std::vector<VectorX> qs, seeds;
+  std::vector<Isometry3> targets;
+  for (int i = 0; i < 512; ++i) {
+    qs.push_back(robot.randomConfiguration(cfg));
+    targets.push_back(robot.cameraPose(qs.back()));
+    VectorX seed = robot.randomConfiguration(cfg);
+    if (state.range(0) == 1) {
+      seed = qs.back();
+      for (int j = 0; j < seed.size(); ++j) seed(j) += noise.uniform(-0.05, 0.05);
+    }
+    seeds.push_back(seed);
+  }
+  Rng rng(23);
+  std::size_t i = 0, ok = 0, near = 0;
+  for (auto _ : state) {
+    const std::size_t k = i % targets.size();
+    const auto sol = robot.inverseKinematics(targets[k], seeds[k], rng);
+    ok += sol.has_value();
+    near += sol && (*sol - qs[k]).norm() < 0.05;
+    ++i;
+  }
+  state.counters["success"] = static_cast<double>(ok) / static_cast<double>(i);
+  state.counters["near"] = static_cast<double>(near) / static_cast<double>(i);
+}
+BENCHMARK(BM_Fr3Ik)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

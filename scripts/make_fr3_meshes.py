@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Writes robots/meshes/fr3/*.obj: the FR3-class arm's collision meshes, written for the project.
+"""Writes robots/meshes/fr3/*.obj: the FR3-class arm's collision meshes, written for the project,
+and benchmarks/fr3_primitives.urdf, the same arm with the cylinders instead of the meshes.
 
 Each link is the union of a few closed cylinders (joint housings and the tubes between them) in
 the link's URDF frame (fr3.urdf: Craig's modified DH frames, z = the link's joint axis), with the
@@ -62,6 +63,38 @@ def cylinder(p0, p1, r, offset):
     return verts, faces
 
 
+def rpy_for(axis):
+    """URDF rpy turning a cylinder's z onto the given coordinate axis."""
+    if abs(axis[0]) > 0.5:
+        return "0 1.5707963267948966 0"
+    if abs(axis[1]) > 0.5:
+        return "1.5707963267948966 0 0"
+    return "0 0 0"
+
+
+def primitives_urdf(fr3_urdf):
+    """fr3.urdf with every mesh replaced by the cylinders it was made of (URDF cylinders are
+    capsules in nbv::robot, so this arm is slightly larger than the meshes): the primitive twin
+    that bench_planning times the capsule cover against."""
+    import re
+    text = open(fr3_urdf).read()
+
+    def repl(m):
+        link = m.group(1)
+        out = []
+        for p0, p1, r in LINKS[link]:
+            c = tuple(0.5 * (a + b) for a, b in zip(p0, p1))
+            d = sub(p1, p0)
+            length = math.sqrt(sum(x * x for x in d))
+            out.append('<collision><origin xyz="%g %g %g" rpy="%s"/><geometry><cylinder radius="%g" length="%g"/>'
+                       '</geometry></collision>' % (c + (rpy_for(unit(d)), r, length)))
+        return "\n    ".join(out)
+
+    text = re.sub(r'<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="meshes/fr3/(link\d)\.obj"/>'
+                  r'</geometry></collision>', repl, text)
+    return text.replace('<robot name="fr3">', '<!-- written by scripts/make_fr3_meshes.py: fr3.urdf with primitives -->\n<robot name="fr3_primitives">')
+
+
 def main():
     out_dir = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "robots", "meshes", "fr3")
     os.makedirs(out_dir, exist_ok=True)
@@ -77,6 +110,9 @@ def main():
                 out.write("v %.6f %.6f %.6f\n" % x)
             for f in faces:
                 out.write("f %d %d %d\n" % f)
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    with open(os.path.join(root, "benchmarks", "fr3_primitives.urdf"), "w") as out:
+        out.write(primitives_urdf(os.path.join(root, "robots", "fr3.urdf")))
 
 
 if __name__ == "__main__":

@@ -55,6 +55,28 @@ TEST(CollisionJudge, PaddingReachesANearbyBox) {
   EXPECT_THROW(CollisionJudge(sc, robot, -1.0), InputError);
 }
 
+// A link whose URDF gives a mesh is judged by the mesh, not by the planner's capsule cover: a small
+// box just beyond the flat end of the FR3's link-7 cylinder lies inside the cover (the capsule's cap)
+// and outside the mesh. With a padding the padded cover stands in for the mesh and finds it.
+TEST(CollisionJudge, MeshLinksAreJudgedByTheirMeshes) {
+  const robot::RobotModel robot(robot::loadRobotConfig(std::string(NBV_SOURCE_DIR) + "/robots/fr3.yaml"),
+                                Isometry3::Identity());
+  VectorX q(7);
+  q << -0.027974, -0.761133, 0.008856, -1.699203, 0.023736, 1.985190, 1.555747;
+  const auto& names = robot.linkNames();
+  const std::size_t link7 = static_cast<std::size_t>(std::find(names.begin(), names.end(), "fr3_link7") - names.begin());
+  ASSERT_LT(link7, names.size());
+  const Vec3 beyond_end = robot.linkPoses(q)[link7] * Vec3(0, 0, -0.062);  // the mesh ends at z = -0.04
+  scene::Scene sc;
+  sc.meshes.push_back(test::boxMesh("pebble", beyond_end, Vec3::Constant(0.004)));
+  EXPECT_FALSE(CollisionJudge(sc, robot, 0.0).collides(q));
+  EXPECT_TRUE(CollisionJudge(sc, robot, 1e-4).collides(q));
+  // And the mesh itself is hit: the same pebble moved onto the cylinder's side.
+  scene::Scene side;
+  side.meshes.push_back(test::boxMesh("pebble", robot.linkPoses(q)[link7] * Vec3(0.045, 0, 0.03), Vec3::Constant(0.004)));
+  EXPECT_EQ(CollisionJudge(side, robot, 0.0).collidingLink(q), std::optional<std::string>("fr3_link7"));
+}
+
 // The map is built from dense samples of the box's surfaces. Where the verdict is obvious the
 // judge and the map checker must agree:
 //  (a) the judge sees a contact -> the map checker, padded by the sampling gap, collides;
