@@ -10,10 +10,12 @@
 #include <functional>
 #include <set>
 #include <thread>
+#include <unistd.h>
 
 #include "nbv/core/error.hpp"
 #include "nbv/judge/collision_judge.hpp"
 #include "nbv/scene/ray_caster.hpp"
+#include "nbv/robot/robot_model.hpp"
 #include "nbv/simulation/oracle_cache.hpp"
 
 namespace nbv::simulation {
@@ -170,6 +172,24 @@ TEST(OracleCache, EveryInputChangesTheKey) {
 
   std::set<std::string> keys{base_key};
   for (const auto& [what, v] : variants) EXPECT_TRUE(keys.insert(oracleCacheKey(v)).second) << what;
+}
+
+// A URDF's collision meshes are inputs of the robot like the URDF itself: the world digest (and so
+// the oracle key, which hashes the same fields) changes when one of them changes.
+TEST(OracleCache, ACollisionMeshOfTheRobotIsAnInput) {
+  const fs::path dir = fs::temp_directory_path() / ("nbv_mesh_key_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "meshes");
+  const fs::path robots = fs::path(NBV_SOURCE_DIR) / "robots";
+  fs::copy_file(robots / "fr3.yaml", dir / "fr3.yaml", fs::copy_options::overwrite_existing);
+  fs::copy_file(robots / "fr3.urdf", dir / "fr3.urdf", fs::copy_options::overwrite_existing);
+  fs::copy(robots / "meshes" / "fr3", dir / "meshes" / "fr3", fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  const scene::Scene sc = scene::loadScene(std::string(NBV_SOURCE_DIR) + "/scenes/fr3/shelf_cabinet.yaml");
+  const robot::RobotConfig cfg = robot::loadRobotConfig((dir / "fr3.yaml").string());
+  const std::string before = worldDigest(sc, cfg);
+  EXPECT_EQ(worldDigest(sc, cfg), before);
+  std::ofstream(dir / "meshes" / "fr3" / "link5.obj", std::ios::app) << "v 0 0 0.5\n";
+  EXPECT_NE(worldDigest(sc, cfg), before);
+  fs::remove_all(dir);
 }
 
 // The run's integration mode, backend and thread count do not change what the oracle senses
