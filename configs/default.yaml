@@ -84,7 +84,7 @@ planning:
   try_direct: true          # the straight joint segment when it is free
   shortcut_rounds_max: 20   # shortcutting rounds until converged; 0 = one simplifyMax
   shortcut_tolerance: 0.005 # converged when a round shortens the path by less than 0.5%
-  shortcut_time_limit_s: 1  # safety net only (a cut-off path is not reproducible)
+  shortcut_time_limit_s: 0  # optional wall-clock safety net, 0 = none (a cut-off path is not reproducible)
   camera_line: true         # beyond the paper: first try the camera's straight line to the view
   camera_line_step_m: 0.01  #   IK every 1 cm and every camera_line_step_rad of rotation
   camera_line_step_rad: 0.03
@@ -119,6 +119,8 @@ learning:
   enabled: true
   miss_discount: 0.25
   miss_cone_deg: 30
+  no_return: true           # a no-return pixel's ray misses every unknown voxel it crossed, from its direction
+  no_return_cone_deg: 10    #   and discounts views within this cone of that direction
 
 # nbv::sensor_sim::DepthNoise (simulator only): sigma(z) = a + b (z - c)^2, Nguyen et al. 2012.
 noise:

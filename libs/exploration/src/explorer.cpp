@@ -107,6 +107,7 @@ struct Explorer::Impl {
   struct SenseTimes {
     double capture_ms = 0, integrate_ms = 0;
     std::size_t self_filtered = 0;  // points the self-filter removed
+    std::size_t no_return_missed = 0;  // voxels a no-return ray taught a miss (VisibilityWeights)
   };
 
   /// Captures one frame and integrates it. A camera with no frame is asked again, kSenseAttempts
@@ -125,6 +126,9 @@ struct Explorer::Impl {
     if (!cloud) throw SensorFailure("camera produced no frame " + std::to_string(kSenseAttempts) + " times in a row");
     Stopwatch sw;
     if (self_filter) t.self_filtered = self_filter->apply(*cloud, q);
+    // Under sensor.no_return: ignore the map never sees the no-return rays; the learning may.
+    std::vector<Vec3f> no_return;
+    if (!cfg.sensor.clearsNoReturn()) no_return.swap(cloud->no_return_W);
     try {
       map->integrate(*cloud);
     } catch (const InputError& e) {
@@ -132,6 +136,7 @@ struct Explorer::Impl {
       throw RunError(std::string("frame rejected by the map: ") + e.what());
     }
     t.integrate_ms = sw.elapsedMs();
+    t.no_return_missed = visibility.recordNoReturn(cloud->origin_W, no_return, *map);
     return t;
   }
 
@@ -458,6 +463,7 @@ struct Explorer::Impl {
         capture_ms += t.capture_ms;
         integrate_ms += t.integrate_ms;
         rec.self_filtered_points += t.self_filtered;
+        rec.no_return_missed_voxels += t.no_return_missed;
         rec.sensing_poses.push_back(T);
         schedule.sensed(T);
       }
@@ -490,6 +496,7 @@ struct Explorer::Impl {
     s.revealed = stop_rule.revealed();
     s.outcomes = stop_rule.outcomes();
     s.misses = visibility.missDirections();
+    s.no_return_misses = visibility.noReturnDirections();
     return s;
   }
 
@@ -501,11 +508,12 @@ struct Explorer::Impl {
     started = true;
     total.reset();
     map = std::move(m);
-    visibility.restoreMisses(std::move(s.misses));
+    visibility.restoreMisses(std::move(s.misses), std::move(s.no_return_misses));
     stop_rule.restoreRevealed(std::move(s.revealed));
     stop_rule.restoreOutcomes(std::move(s.outcomes));
     st = std::move(s);
     st.misses.clear();
+    st.no_return_misses.clear();
     st.revealed.clear();
     st.outcomes.clear();
   }

@@ -512,7 +512,7 @@ ShortcutResult shortcutPath(std::vector<VectorX> waypoints, const SegmentCheck& 
     const bool converged = length - shorter < config.shortcut_tolerance * length;
     length = shorter;
     if (converged) break;
-    if (std::chrono::steady_clock::now() > deadline) {
+    if (config.shortcut_time_limit_s > 0 && std::chrono::steady_clock::now() > deadline) {
       r.cut_off = true;
       spdlog::warn("planning: shortcutting stopped by shortcut_time_limit_s = {} s after {} rounds (path not "
                    "reproducible)", config.shortcut_time_limit_s, r.rounds);

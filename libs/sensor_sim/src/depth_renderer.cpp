@@ -17,9 +17,9 @@ std::size_t DepthImage::validCount() const {
 }
 
 DepthRenderer::DepthRenderer(const scene::RayCaster& caster, sensor::CameraIntrinsics intrinsics,
-                             DepthNoise noise, unsigned threads, bool clear_no_return)
+                             DepthNoise noise, unsigned threads, bool report_no_return)
     : caster_(caster), intr_(std::move(intrinsics)), noise_(noise), threads_(threads),
-      clear_no_return_(clear_no_return) {
+      report_no_return_(report_no_return) {
   intr_.validate("camera");
   noise_.validate("noise");
   const std::size_t n = static_cast<std::size_t>(intr_.width) * intr_.height;
@@ -54,7 +54,7 @@ Frame DepthRenderer::render(const Isometry3& T_W_C, Rng& rng, const FrameGeometr
   const float min_r = static_cast<float>(intr_.min_range_m), max_r = static_cast<float>(intr_.max_range_m);
   const int W = intr_.width;
   std::vector<std::vector<Vec3f>> row_points(static_cast<std::size_t>(intr_.height));
-  std::vector<std::vector<Vec3f>> row_no_return(clear_no_return_ ? static_cast<std::size_t>(intr_.height) : 0);
+  std::vector<std::vector<Vec3f>> row_no_return(report_no_return_ ? static_cast<std::size_t>(intr_.height) : 0);
   std::vector<std::size_t> row_geometry(geometry ? static_cast<std::size_t>(intr_.height) : 0, 0);
 
   parallelFor(static_cast<std::size_t>(intr_.height), threads_, [&](std::size_t v) {
@@ -82,7 +82,7 @@ Frame DepthRenderer::render(const Isometry3& T_W_C, Rng& rng, const FrameGeometr
       const float z = t * rz;  // +inf when nothing was hit
       if (z > max_r) {
         // No return: nothing there, or beyond range. A too-near surface (below) adds nothing.
-        if (clear_no_return_) row_no_return[v].push_back(o + dirs[u] * (max_r / rz));
+        if (report_no_return_) row_no_return[v].push_back(o + dirs[u] * (max_r / rz));
         continue;
       }
       if (z < min_r) continue;

@@ -21,7 +21,7 @@ SimWorld::SimWorld(const std::string& scene_name_or_file, const RunConfig& confi
   digest_ = worldDigest(scene_, robot_config_);
   caster_ = std::make_unique<scene::RayCaster>(scene_);
   renderer_ = std::make_unique<sensor_sim::DepthRenderer>(*caster_, config_.exploration.camera, config_.noise, 0,
-                                                          config_.exploration.sensor.clearsNoReturn());
+                                                          config_.exploration.reportsNoReturn());
   judge_ = std::make_unique<judge::CollisionJudge>(scene_, *robot_);
   if (auto link = judge_->collidingLink(q0_))
     throw InputError(scene_.file, "robot.start_joints", "the start configuration collides with the scene (" + *link + ")");

@@ -94,7 +94,7 @@ NodeParams readParams(const ros::NodeHandle& pnh) {
   p.camera.cloud_timeout_s = positive(pnh, "cloud_timeout", 3.0);
   if (p.camera.world_frame.empty()) throw InputError("~world_frame", "", "must not be empty");
   p.camera.depth_image = param(pnh, "depth_image", false);
-  p.camera.no_return_depth_m = p.config.sensor.clearsNoReturn() ? p.config.camera.max_range_m : 0.0;
+  p.camera.no_return_depth_m = p.config.reportsNoReturn() ? p.config.camera.max_range_m : 0.0;
 
   p.arm = readArmParams(pnh, p.robot.file);
   return p;

@@ -41,7 +41,7 @@ struct World {
       : sc(scene::loadScene(scene)),
         robot(robot::loadRobotConfig(sc.robot.robot_file), sc.robot.T_W_B),
         caster(sc),
-        renderer(caster, c.camera, sensor_sim::DepthNoise{}, render_threads),
+        renderer(caster, c.camera, sensor_sim::DepthNoise{}, render_threads, c.reportsNoReturn()),
         judge(sc, robot),
         q0(Eigen::Map<const VectorX>(sc.robot.start_joints.data(), static_cast<Eigen::Index>(sc.robot.start_joints.size()))) {}
   scene::Scene sc;
@@ -58,6 +58,7 @@ class FaultyCamera : public CameraInterface {
   enum class Fault { None, NoFrame, Empty, AllNaN, OriginOutside };
   explicit FaultyCamera(CameraInterface& inner) : inner_(inner) {}
   std::function<Fault(int)> fault = [](int) { return Fault::None; };
+  std::function<void(PointCloud&)> edit;  // applied to every frame after the fault
   int calls = 0;
   std::optional<PointCloud> capture() override {
     const Fault f = fault(calls++);
@@ -67,6 +68,7 @@ class FaultyCamera : public CameraInterface {
     if (f == Fault::AllNaN)
       for (auto& p : cloud->points_W) p = Vec3f::Constant(std::numeric_limits<float>::quiet_NaN());
     if (f == Fault::OriginOutside) cloud->origin_W = Vec3(100, 100, 100);
+    if (edit && cloud) edit(*cloud);
     return cloud;
   }
 
@@ -292,6 +294,44 @@ TEST(RankingHook, ReordersCandidatesAndKeepsEq2Scores) {
   EXPECT_THROW(hooked.explorer.proposeViews(), InputError);
   hooked.explorer.setRankingHook({});
   EXPECT_EQ(hooked.explorer.proposeViews().order, p.order);
+}
+
+// The no-return rays of a frame reach the learning and, under sensor.no_return: ignore, never the
+// map: the map after the start frame is the same with the learning reading them or not, and
+// differs when the map clears along them. Every frame gets a fan of no-return rays through the
+// exploration volume (a background beyond the sensor's range behind it).
+TEST(Explorer, NoReturnRaysTeachTheLearningAndReachTheMapOnlyWhenItClears) {
+  ExplorationConfig c = smallConfig();
+  c.stop.max_iterations = 1;
+  ExplorationConfig off = c;
+  off.learning.no_return = false;
+  ExplorationConfig clear = off;
+  clear.sensor.no_return = "clear_to_max_range";
+  ASSERT_TRUE(c.reportsNoReturn());
+  ASSERT_FALSE(off.reportsNoReturn());
+  ASSERT_TRUE(clear.reportsNoReturn());
+  LoopRun learning(c), plain(off), clearing(clear);
+  const Vec3 centre = learning.world.sc.exploration_volume.center();
+  const auto fan = [&](PointCloud& pc) {
+    const Vec3 d0 = (centre - pc.origin_W).normalized();
+    const Vec3 u = d0.unitOrthogonal(), v = d0.cross(u);
+    for (int i = -5; i <= 5; ++i)
+      for (int j = -5; j <= 5; ++j)
+        pc.no_return_W.push_back((pc.origin_W + 3.5 * (d0 + 0.03 * i * u + 0.03 * j * v).normalized()).cast<float>());
+  };
+  for (LoopRun* r : {&learning, &plain, &clearing}) {
+    r->camera.edit = fan;
+    ASSERT_EQ(r->explorer.start(&r->rec), StopReason::None);
+  }
+  EXPECT_TRUE(logOdds(learning.explorer.map()) == logOdds(plain.explorer.map()));
+  EXPECT_FALSE(logOdds(clearing.explorer.map()) == logOdds(plain.explorer.map()));
+  EXPECT_GT(learning.explorer.state().no_return_misses.size(), 0u) << "the start frame's rays were learnt";
+  EXPECT_EQ(plain.explorer.state().no_return_misses.size(), 0u);
+  ASSERT_EQ(learning.explorer.step(&learning.rec), StopReason::None);
+  ASSERT_EQ(plain.explorer.step(&plain.rec), StopReason::None);
+  ASSERT_EQ(learning.rec.records.size(), 1u);
+  EXPECT_GT(learning.rec.records[0].no_return_missed_voxels, 0u);
+  EXPECT_EQ(plain.rec.records[0].no_return_missed_voxels, 0u);
 }
 
 TEST(Explorer, SameRunForAnyThreadCount) {

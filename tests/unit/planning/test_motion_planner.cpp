@@ -333,7 +333,7 @@ TEST(PlannerConfigYaml, PlannerChoiceAndShortcutKeys) {
   expectError("planning:\n  planner: rrt_sharp\n", {"planner", "rrt_sharp"});
   expectError("planning:\n  shortcut_rounds_max: -1\n", {"shortcut_rounds_max"});
   expectError("planning:\n  shortcut_tolerance: 1.5\n", {"shortcut_tolerance"});
-  expectError("planning:\n  shortcut_time_limit_s: 0\n", {"shortcut_time_limit_s"});
+  expectError("planning:\n  shortcut_time_limit_s: -1\n", {"shortcut_time_limit_s"});
 
   // configs/default.yaml states the struct defaults (tests/unit/io compares the run config's JSON,
   // which lists only the keys io serialises; this covers every planning key).

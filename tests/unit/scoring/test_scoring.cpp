@@ -1,3 +1,4 @@
+#include <set>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -187,6 +188,79 @@ TEST(Visibility, MissedVoxelsAreDiscountedPerMiss) {
   VisibilityWeights off(m->explorationGrid(), lc);
   EXPECT_EQ(off.recordVisit(e.expected_voxels, *m, cam_W), 0u);
   EXPECT_EQ(off.gain(e, cam_W).first, double(e.n_first));
+}
+
+// A pixel with no return teaches a miss to every unknown voxel its ray crossed, from the ray's
+// direction: exactly the voxels the ray passes through inside the exploration grid, once per
+// frame however many pixels cross one voxel, not again from (nearly) the same direction, and
+// never to a known voxel.
+TEST(Visibility, NoReturnRaysTeachMissesAlongTheirWholePath) {
+  auto m = evaltest::emptyMap(0.05);
+  const map::VoxelGrid& g = m->explorationGrid();
+  VisibilityLearningConfig lc;
+  lc.miss_discount = 0.5;
+  VisibilityWeights w(g, lc);
+  const Aabb box = g.bounds();
+  const Vec3 o(box.min.x() - 0.4, box.center().y() + 0.013, box.center().z() - 0.021);
+  const Vec3 dir = Vec3(1.0, 0.11, 0.07).normalized();
+  const Vec3f end = (o + 5.0 * dir).cast<float>();  // far beyond the grid: the ray leaves it
+  // The voxels the segment crosses, by dense sampling (a DDA visits exactly these, plus at most
+  // a corner-grazed one the sampling may miss).
+  std::set<std::size_t> crossed;
+  for (double t = 0; t < 5.0; t += 0.0005) {
+    const map::VoxelIndex v = g.indexOf(o + t * dir);
+    if (g.contains(v)) crossed.insert(g.linear(v));
+  }
+  ASSERT_GT(crossed.size(), 10u);
+  // Two pixels 1 mm apart cross the same voxels: one miss each.
+  const Vec3f end2 = end + Vec3f(0, 0.001f, 0);
+  const std::size_t n = w.recordNoReturn(o, {end, end2}, *m);
+  EXPECT_GE(n, crossed.size());
+  EXPECT_LE(n, crossed.size() + 2);
+  for (const std::size_t li : crossed) EXPECT_EQ(w.misses(g.fromLinear(li)), 1) << li;
+  const map::VoxelIndex mid = g.fromLinear(*std::next(crossed.begin(), static_cast<std::ptrdiff_t>(crossed.size() / 2)));
+  EXPECT_DOUBLE_EQ(w.weight(mid, o), 0.5) << "seen along the ray: discounted";
+  EXPECT_DOUBLE_EQ(w.weight(mid, g.center(mid) + 0.8 * Vec3(0, 0, 1)), 1.0) << "from above: a new direction";
+  // The no-return cone (10 degrees) is narrower than a visited view's (30): 15 degrees off the
+  // ray, the voxel weighs 1 again; 5 degrees off, it is discounted.
+  const auto off_ray = [&](double deg) {
+    const double a = deg * M_PI / 180.0;
+    return Vec3(g.center(mid) - 0.6 * (std::cos(a) * dir + std::sin(a) * dir.unitOrthogonal()));
+  };
+  EXPECT_DOUBLE_EQ(w.weight(mid, off_ray(5)), 0.5);
+  EXPECT_DOUBLE_EQ(w.weight(mid, off_ray(15)), 1.0);
+  EXPECT_EQ(w.noReturnMisses(mid), 1);
+  // The same ray in a later frame is the same evidence again: nothing new.
+  EXPECT_EQ(w.recordNoReturn(o, {end}, *m), 0u);
+  EXPECT_EQ(w.misses(mid), 1);
+  // A ray from another direction through the same voxel is new evidence.
+  const Vec3 above = g.center(mid) + Vec3(0.02, 0.03, 1.0);
+  EXPECT_GT(w.recordNoReturn(above, {(g.center(mid) + 0.2 * (g.center(mid) - above)).cast<float>()}, *m), 0u);
+  EXPECT_EQ(w.misses(mid), 2);
+  // A ray that never enters the grid teaches nothing.
+  EXPECT_EQ(w.recordNoReturn(o, {(o + Vec3(-1, 0, 0)).cast<float>()}, *m), 0u);
+
+  // Known voxels are not missed: a frame that returned from a wall behind the volume made the
+  // voxels in front of it free.
+  auto m2 = evaltest::emptyMap(0.05);
+  const Isometry3 T = evaltest::lookAt(o, o + dir);
+  m2->integrate(evaltest::renderBoxes(T, {Aabb{Vec3(box.max.x() + 0.1, -3, -3), Vec3(box.max.x() + 0.2, 3, 3)}}));
+  VisibilityWeights w2(g, lc);
+  std::size_t unknown_crossed = 0;
+  for (const std::size_t li : crossed) unknown_crossed += m2->state(g.fromLinear(li)) == map::VoxelState::Unknown;
+  ASSERT_LT(unknown_crossed, crossed.size());
+  EXPECT_LE(w2.recordNoReturn(o, {end}, *m2), unknown_crossed + 2);
+  for (const std::size_t li : crossed)
+    if (m2->state(g.fromLinear(li)) != map::VoxelState::Unknown) EXPECT_EQ(w2.misses(g.fromLinear(li)), 0);
+
+  // learning.no_return off, or learning off: nothing.
+  lc.no_return = false;
+  VisibilityWeights off(g, lc);
+  EXPECT_EQ(off.recordNoReturn(o, {end}, *m), 0u);
+  lc.no_return = true;
+  lc.enabled = false;
+  VisibilityWeights disabled(g, lc);
+  EXPECT_EQ(disabled.recordNoReturn(o, {end}, *m), 0u);
 }
 
 TEST(Visibility, ConfigLoadsAndRejects) {

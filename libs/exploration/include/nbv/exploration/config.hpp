@@ -115,6 +115,11 @@ struct ExplorationConfig {
 
   /// Every section's validation; errors read "<where>: <section>: <key>: ...".
   void validate(const std::string& where) const;
+  /// Whether the camera should report its no-return pixels (PointCloud::no_return_W): the map
+  /// clears along them (sensor.no_return: clear_to_max_range), or the learning reads them
+  /// (learning.no_return). Under sensor.no_return: ignore the loop takes them out of the cloud
+  /// before the map sees it, so the map is the same as without them.
+  bool reportsNoReturn() const { return sensor.clearsNoReturn() || (learning.enabled && learning.no_return); }
 };
 
 /// The engine's top level of a run config file: the seed, then one section per component, in

@@ -40,6 +40,7 @@ struct LoopState {
   std::vector<std::pair<std::size_t, std::size_t>> outcomes;  ///< StopRule's calibration memory
   std::vector<VectorX> last_path;     ///< the last executed joint path (retreatPath)
   scoring::VisibilityWeights::MissMap misses;  ///< the learnt visibility (VisibilityWeights)
+  scoring::VisibilityWeights::MissMap no_return_misses;  ///< its no-return misses
   int consecutive_arm_faults = 0;
 };
 
@@ -62,6 +63,9 @@ DeclarationOf<S, LoopState> declare(V& v, S& s) {
   v("outcomes", s.outcomes, L | kOmitEmpty, "the calibrated stop's memory: [expected, expected and realised]");
   v("last_path", s.last_path, L, "the last executed joint path (rad)");
   v("misses", s.misses, L, "the learnt visibility: {voxel, directions}, sorted by voxel");
+  // Absent in checkpoints written before learning.no_return existed.
+  v("no_return_misses", s.no_return_misses, L | kOmitEmpty,
+    "the learnt visibility's no-return misses (learning.no_return), the same way");
   v("consecutive_arm_faults", s.consecutive_arm_faults, L, "arm faults in a row");
 }
 

@@ -157,6 +157,8 @@ struct IterationRecord {
   /// Points the self-filter (sensor.self_filter) removed from those frames: points on the arm's
   /// padded collision shapes at each frame's joint state. 0 when the filter is off.
   std::size_t self_filtered_points = 0;
+  /// Voxels those frames' no-return pixels taught a miss (learning.no_return; VisibilityWeights).
+  std::size_t no_return_missed_voxels = 0;
   int plan_attempts = 0, plan_failures = 0;
   /// States of the executed path spent leaving the way the arm came, because its configuration
   /// at the start of the iteration was invalid in the new map (0: none; Explorer planBest).
@@ -238,6 +240,8 @@ void declare(V& v, const IterationRecord& r, const IterationJudgement& j = {}) {
     s("kept", r.candidates.size(), F, "candidates kept");
   });
   v("missed_voxels", r.missed_voxels, F, "expected voxels still unknown after the move");
+  v("no_return_missed_voxels", r.no_return_missed_voxels, F | C,
+    "unknown voxels the move's no-return pixels crossed, each learnt as missed from that direction");
   v("retreat_states", r.retreat_states, F, "path states spent leaving the way the arm came");
   v("fault", r.fault, F, "a fault of the world and what the loop did; null when none");
   v("arm_deviation_rad", r.arm_deviation_rad, F, "largest joint difference of the reported end configuration");

@@ -61,10 +61,11 @@ struct PlannerConfig {
   /// A round that shortens the joint-space path by less than this fraction of its length ends
   /// the shortcutting (the choice of 0.5 % is in docs/PLANNING.md).
   double shortcut_tolerance = 0.005;
-  /// Safety net only: the shortcutting stops after this wall-clock time even if it has not
-  /// converged (and the plan's message says so; such a path is no longer reproducible). Set far
-  /// above a round's cost so that it never triggers (docs/PLANNING.md).
-  double shortcut_time_limit_s = 1.0;
+  /// Optional safety net: the shortcutting stops after this wall-clock time even if it has not
+  /// converged (and the plan's message says so; such a path is no longer reproducible). 0, the
+  /// default: no clock, shortcut_rounds_max bounds the work. A clock made the runs depend on the
+  /// machine's load: a busy machine cut rounds a quiet one finished (docs/PLANNING.md).
+  double shortcut_time_limit_s = 0;
   /// Beyond the paper: first try moving the camera along the straight line to the goal view
   /// (camera_line.hpp); keys camera_line, camera_line_step_m, camera_line_step_rad,
   /// camera_line_max_joint_step_rad. The line may end in another IK branch than the goal
@@ -93,8 +94,8 @@ void declare(V& v, PlannerConfig& c) {
   v("shortcut_rounds_max", c.shortcut_rounds_max, "shortcutting rounds; 0 = one simplifyMax", Check::atLeast(0));
   v("shortcut_tolerance", c.shortcut_tolerance, "a round shortening the path by less than this fraction ends it",
     Check::range(0, 1, false, true));
-  v("shortcut_time_limit_s", c.shortcut_time_limit_s, "safety net on the shortcutting's wall-clock time, s",
-    Check::above(0).finite());
+  v("shortcut_time_limit_s", c.shortcut_time_limit_s,
+    "optional safety net on the shortcutting's wall-clock time, s; 0 = none (reproducible)", Check::atLeast(0).finite());
   declare(v, c.camera_line);
   declare(v, c.collision);
 }

@@ -53,7 +53,7 @@ struct Frame {
   Isometry3 T_W_C;
   DepthImage depth;
   /// points_W: only pixels with a return; origin_W = camera optical centre; no_return_W: the
-  /// no-return pixels' rays when the renderer clears them (DepthRenderer's clear_no_return).
+  /// no-return pixels' rays when the renderer clears them (DepthRenderer's report_no_return).
   PointCloud cloud;
   /// Pixels whose first surface was the FrameGeometry's (the robot's own links), whether or not
   /// they gave a point (a link nearer than min range hides the scene but returns nothing).
@@ -77,17 +77,19 @@ class FrameGeometry {
 /// when each passes its own Rng.
 class DepthRenderer {
  public:
-  /// clear_no_return: sensor.no_return is clear_to_max_range (nbv/sensor/sensor_config.hpp).
+  /// report_no_return: the frames carry their no-return pixels' rays, for the map to clear
+  /// (sensor.no_return: clear_to_max_range) or the learning to read (learning.no_return); see
+  /// ExplorationConfig::reportsNoReturn.
   DepthRenderer(const scene::RayCaster& caster, sensor::CameraIntrinsics intrinsics, DepthNoise noise,
-                unsigned threads = 0, bool clear_no_return = false);
+                unsigned threads = 0, bool report_no_return = false);
   /// Renders from camera pose T_W_C. Pixels whose true depth is outside [min_range, max_range]
-  /// or that hit nothing give no point. With clear_no_return, each pixel that hit nothing or
+  /// or that hit nothing give no point. With report_no_return, each pixel that hit nothing or
   /// whose surface lies beyond max range adds its ray's end at depth max_range_m (on the noise-free
   /// ray) to cloud.no_return_W; a surface nearer than min range adds nothing (it hides what lies
   /// behind it). Noise is drawn per pixel from a stream derived from rng, so the result does not
   /// depend on the thread count. `geometry` (optional) is cast with the scene: the nearer wins.
   Frame render(const Isometry3& T_W_C, Rng& rng, const FrameGeometry* geometry = nullptr) const;
-  bool clearsNoReturn() const { return clear_no_return_; }
+  bool reportsNoReturn() const { return report_no_return_; }
   const sensor::CameraIntrinsics& intrinsics() const { return intr_; }
 
  private:
@@ -95,7 +97,7 @@ class DepthRenderer {
   sensor::CameraIntrinsics intr_;
   DepthNoise noise_;
   unsigned threads_;
-  bool clear_no_return_;
+  bool report_no_return_;
   std::vector<Vec3f> unit_rays_C_;  // per pixel, precomputed
   std::vector<float> ray_z_;        // z component of each unit ray (depth = t * z)
   float t_max_ = 0;                 // longest ray length that can still be within max range
