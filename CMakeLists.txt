@@ -30,11 +30,11 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(NbvModule)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Threads REQUIRED)
-find_package(yaml-cpp REQUIRED)
-find_package(spdlog REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
+nbv_dependency(engine Eigen3 3.3 NO_MODULE)
+nbv_dependency(engine Threads)
+nbv_dependency(engine yaml-cpp)
+nbv_dependency(engine spdlog)
+nbv_dependency(engine nlohmann_json 3)
 
 # Source-tree data (scenes, robots, configs) is found through this path at run time unless
 # NBV_DATA_DIR is set in the environment; installed builds use the install prefix.

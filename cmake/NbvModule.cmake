@@ -1,8 +1,16 @@
-# nbv_add_module(NAME SOURCES src... PUBLIC_DEPS ... PRIVATE_DEPS ...)
+# nbv_add_module(NAME SOURCES src... PUBLIC_DEPS ... PRIVATE_DEPS ... [EXPORT_SET engine|simulation])
 # Creates library target nbv_<NAME> with alias nbv::<NAME>, public headers under
-# libs/<NAME>/include, the project's warning set, and registers it for export.
+# libs/<NAME>/include, the project's warning set, and registers it for export: the `engine` set
+# (default) is what find_package(nbv) gives a front end on a real robot; the `simulation` set
+# (the simulator, the judges, the report and compare) is find_package(nbv COMPONENTS simulation).
 function(nbv_add_module NAME)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "EXPORT_SET" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  if(NOT ARG_EXPORT_SET)
+    set(ARG_EXPORT_SET engine)
+  endif()
+  if(NOT ARG_EXPORT_SET MATCHES "^(engine|simulation)$")
+    message(FATAL_ERROR "nbv_add_module(${NAME}): EXPORT_SET must be engine or simulation, not ${ARG_EXPORT_SET}")
+  endif()
   add_library(nbv_${NAME} ${ARG_SOURCES})
   add_library(nbv::${NAME} ALIAS nbv_${NAME})
   set_target_properties(nbv_${NAME} PROPERTIES EXPORT_NAME ${NAME} OUTPUT_NAME nbv_${NAME})
@@ -11,9 +19,19 @@ function(nbv_add_module NAME)
     $<INSTALL_INTERFACE:include>)
   target_link_libraries(nbv_${NAME} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   nbv_set_warnings(nbv_${NAME})
-  set_property(GLOBAL APPEND PROPERTY NBV_EXPORTED_TARGETS nbv_${NAME})
-  install(DIRECTORY include/ DESTINATION include)
+  set_property(GLOBAL APPEND PROPERTY NBV_EXPORTED_TARGETS_${ARG_EXPORT_SET} nbv_${NAME})
+  install(DIRECTORY include/ DESTINATION include COMPONENT nbv)
 endfunction()
+
+# nbv_dependency(SET PACKAGE [ARGS...]): find_package(PACKAGE ARGS... REQUIRED) for this build, and
+# the same find_dependency() in the installed package config for export set SET (engine or
+# simulation): the modules' static libraries carry their private dependencies in their link
+# interface, so the config finds exactly what the set's modules find, written once, here.
+macro(nbv_dependency SET)
+  find_package(${ARGN} REQUIRED)
+  string(REPLACE ";" " " _nbv_dependency "${ARGN}")
+  set_property(GLOBAL APPEND PROPERTY NBV_DEPENDENCIES_${SET} "${_nbv_dependency}")
+endmacro()
 
 function(nbv_set_warnings TARGET)
   target_compile_options(${TARGET} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor

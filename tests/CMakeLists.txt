@@ -11,6 +11,11 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/browser/CMakeLists.txt AND NOT NBV_SANITIZE)
   add_subdirectory(browser)
 endif()
+# cmake --install and a project outside the tree on it (not under the sanitizers: the consumer
+# would need their flags).
+if(NOT NBV_SANITIZE)
+  add_subdirectory(install)
+endif()
 # The set-up guard's own test reads the Release build's records (not run under the sanitizers).
 if(NOT NBV_SANITIZE)
   add_subdirectory(setup)

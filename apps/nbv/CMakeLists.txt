@@ -7,4 +7,4 @@ target_link_libraries(nbv PRIVATE nbv::core nbv::scene nbv::sensor nbv::sensor_s
                       nbv::evaluation nbv::scoring nbv::planning nbv::judge nbv::exploration nbv::simulation
                       nbv::io nbv::report nbv::compare CLI11::CLI11 spdlog::spdlog)
 nbv_set_warnings(nbv)
-install(TARGETS nbv RUNTIME DESTINATION bin)
+install(TARGETS nbv RUNTIME DESTINATION bin COMPONENT nbv)

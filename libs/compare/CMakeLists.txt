@@ -5,4 +5,5 @@
 nbv_add_module(compare
   SOURCES src/strategies.cpp src/grid.cpp src/results.cpp
   PUBLIC_DEPS nbv::core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS yaml-cpp Threads::Threads)
+  PRIVATE_DEPS yaml-cpp Threads::Threads
+  EXPORT_SET simulation)

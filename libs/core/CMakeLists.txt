@@ -1,4 +1,4 @@
-find_package(TBB REQUIRED)
+nbv_dependency(engine TBB)
 nbv_add_module(core
   SOURCES src/types.cpp src/error.cpp src/rng.cpp src/parallel.cpp src/yaml.cpp src/config.cpp src/ply.cpp
           src/data_path.cpp src/atomic_file.cpp

@@ -1,7 +1,7 @@
 # The interactive report (issue 6). Its HTML/JS/CSS live in report/; three.js, OrbitControls and
 # esbuild come from npm (report/package-lock.json), installed into the build tree by `npm ci` and
 # bundled into one script that is compiled into the library (report_assets.cpp).
-find_package(ZLIB REQUIRED)
+nbv_dependency(simulation ZLIB)
 find_program(NBV_NPM npm)
 find_program(NBV_NODE node)
 if(NOT NBV_NPM OR NOT NBV_NODE)
@@ -61,5 +61,6 @@ nbv_report_page(compare ${_src}/src/compare.js ${_src}/src/compare_template.html
 nbv_add_module(report
   SOURCES src/report.cpp src/compare_page.cpp src/encode.cpp ${_gen}/report_assets.cpp ${_gen}/compare_assets.cpp
   PUBLIC_DEPS nbv::core
-  PRIVATE_DEPS nbv::scene nlohmann_json::nlohmann_json ZLIB::ZLIB)
+  PRIVATE_DEPS nbv::scene nlohmann_json::nlohmann_json ZLIB::ZLIB
+  EXPORT_SET simulation)
 target_include_directories(nbv_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -1,8 +1,8 @@
 # Robot kinematics: URDF (urdfdom) -> orocos-KDL chain, closed-form IK for UR-type arms, the arm's
 # collision shapes and their exact geometry (shape_geometry.hpp). urdfdom and KDL stay private; FCL
 # is not linked here (the FCL self-collision reference is nbv::collision_reference, for tests only).
-find_package(urdfdom REQUIRED)
-find_package(orocos_kdl REQUIRED)
+nbv_dependency(engine urdfdom)
+nbv_dependency(engine orocos_kdl)
 
 nbv_add_module(robot
   SOURCES src/robot_config.cpp src/urdf_chain.cpp src/robot_model.cpp src/ur_kinematics.cpp

@@ -250,7 +250,7 @@ struct Explorer::Impl {
     return stop_rule.afterMove(rec);
   }
 
-  ViewProposal propose() {
+  ViewProposal propose(ProposalPath with_path) {
     proposed_best.reset();
     ViewProposal p;
     p.record.iteration = st.summary.iterations;
@@ -264,6 +264,10 @@ struct Explorer::Impl {
     p.order = rank(p.record, sampled, ev, robot.cameraPose(q_now));
     p.done = p.order.empty() || stop_rule.stopValue(p.record) < cfg.stop.score_threshold;
     if (!p.order.empty()) proposed_best = p.record.candidates[p.order.front()].candidate.T_W_C;
+    if (with_path == ProposalPath::Plan && !p.order.empty()) {
+      planning::PlanResult plan = planBest(p.record, p.order, checker, q_now);
+      if (p.record.chosen) p.path = std::move(plan.interpolated);
+    }
     return p;
   }
 
@@ -539,7 +543,7 @@ StopReason Explorer::step(ExplorationObserver* observer) { return impl_->step(ob
 RunSummary Explorer::finish(StopReason reason, ExplorationObserver* observer) {
   return impl_->finish(reason, observer);
 }
-ViewProposal Explorer::proposeViews() { return impl_->propose(); }
+ViewProposal Explorer::proposeViews(ProposalPath path) { return impl_->propose(path); }
 CaptureResult Explorer::capture(CaptureKind kind, ExplorationObserver* observer) {
   return impl_->capture(kind, observer);
 }

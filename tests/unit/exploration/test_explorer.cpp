@@ -240,6 +240,28 @@ TEST_P(ProposedViews, AreTheNextStepsRankingAndChangeNothing) {
   EXPECT_EQ(*stepped.chosen, p.order[static_cast<std::size_t>(stepped.plan_attempts - 1)]);
 }
 
+// A proposal that plans (a ROS ~next_best_view asked for the path) gives exactly the path the next
+// step() commands the arm, for every iteration of a run, and leaves that step unchanged.
+TEST(ProposedViews, WithAPathPlanTheNextStepsPathAndChangeNothing) {
+  LoopRun r(smallConfig()), plain(smallConfig());
+  ASSERT_EQ(r.explorer.start(&r.rec), StopReason::None);
+  ASSERT_EQ(plain.explorer.start(&plain.rec), StopReason::None);
+  EXPECT_TRUE(r.explorer.proposeViews().path.empty());  // no path unless asked
+  for (int it = 0; it < 3; ++it) {
+    const ViewProposal p = r.explorer.proposeViews(ProposalPath::Plan);
+    ASSERT_TRUE(p.record.chosen) << "iteration " << it;
+    ASSERT_GE(p.path.size(), 2u);
+    EXPECT_TRUE(p.path.front().isApprox(r.arm.joints(), 1e-12));
+    EXPECT_TRUE(p.path.back() == p.record.candidates[*p.record.chosen].candidate.joints);
+    ASSERT_EQ(r.explorer.step(&r.rec), StopReason::None);
+    ASSERT_EQ(plain.explorer.step(&plain.rec), StopReason::None);
+    ASSERT_EQ(r.arm.paths.size(), static_cast<std::size_t>(it + 1));
+    EXPECT_EQ(r.arm.paths.back(), p.path) << "iteration " << it;
+    EXPECT_EQ(r.rec.records.back().chosen, p.record.chosen);
+  }
+  expectSameRecords(r.rec.records, plain.rec.records);
+}
+
 // A caller's ranking (Explorer::setRankingHook, the Python door's metric) replaces the order and
 // the utilities only: the Eq. 2 scores and so best_score, the stop rule's value, stay the engine's.
 TEST(RankingHook, ReordersCandidatesAndKeepsEq2Scores) {

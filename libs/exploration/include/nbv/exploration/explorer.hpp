@@ -75,7 +75,16 @@ struct ViewProposal {
   /// is under stop.score_threshold, or there is no candidate. step() would end the run here
   /// (after visiting the best view when stop.visit_final_view is true).
   bool done = false;
+  /// Only with proposeViews(ProposalPath::Plan): the joint path step() would move, from the arm's
+  /// current configuration (a retreat along the last path first, when step() would take one) to
+  /// record.candidates[*record.chosen], the first in `order` the planner reached within
+  /// stop.max_plan_attempts (each tried candidate's plan_status says how it went). Empty, with
+  /// record.chosen unset, when every attempt failed.
+  std::vector<VectorX> path;
 };
+
+/// Whether proposeViews() also plans, as step() would, to the candidates it ranked.
+enum class ProposalPath { None, Plan };
 
 /// What an advisor-mode frame is (Explorer::capture).
 enum class CaptureKind {
@@ -144,7 +153,10 @@ class Explorer {
   /// current map and arm configuration, without planning or moving (a ROS ~next_best_view service,
   /// a preview). Changes no state: the next step() makes the same decision. Call after start() or
   /// resume(). Failures of the world propagate as exceptions (RunError); InputError as ever.
-  ViewProposal proposeViews();
+  /// ProposalPath::Plan also plans to the ranked candidates with step()'s seeds, on the same map
+  /// snapshot (ViewProposal::path): a user's motion stack can execute or check the path step()
+  /// would move.
+  ViewProposal proposeViews(ProposalPath path = ProposalPath::None);
 
   /// Advisor mode: the user's own motion stack moves the arm, the engine maps and advises. Takes one
   /// frame at the arm's current configuration and integrates it (self-filter included); the first

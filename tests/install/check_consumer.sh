@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# ctest install_consumer: builds tests/install/consumer against the installed nbv (PREFIX, from
+# install_engine). Engine only with the simulator's packages made unfindable, so find_package(nbv)
+# must not ask for them and the program must not link them; then with COMPONENTS simulation.
+set -euo pipefail
+PREFIX=$1 WORK=$2
+HERE=$(cd "$(dirname "$0")" && pwd)
+rm -rf "$WORK" && mkdir -p "$WORK"
+# The simulator's dependencies (libs/{scene,sensor_sim,judge,simulation} nbv_dependency lines).
+HIDDEN=(embree assimp fcl PNG OpenSSL)
+NO_SIM=()
+for p in "${HIDDEN[@]}"; do NO_SIM+=("-DCMAKE_DISABLE_FIND_PACKAGE_$p=ON"); done
+GEN=(); command -v ninja >/dev/null && GEN=(-G Ninja)
+if ! cmake -S "$HERE/consumer" -B "$WORK/engine" "${GEN[@]}" -DCMAKE_PREFIX_PATH="$PREFIX" "${NO_SIM[@]}" \
+     >"$WORK/engine.log" 2>&1; then
+  cat "$WORK/engine.log"; echo "FAIL: find_package(nbv) (engine only, with ${HIDDEN[*]} unfindable) failed"; exit 1
+fi
+cmake --build "$WORK/engine" >>"$WORK/engine.log" 2>&1 || { cat "$WORK/engine.log"; echo "FAIL: the engine consumer does not build"; exit 1; }
+"$WORK/engine/engine_user" || { echo "FAIL: engine_user"; exit 1; }
+# (libccd is not looked for: Debian's libompl.so itself needs it.)
+if ldd "$WORK/engine/engine_user" | grep -Ei 'embree|assimp|libfcl|libpng|libcrypto'; then
+  echo "FAIL: an engine-only program links the simulator's libraries (above)"; exit 1
+fi
+cmake -S "$HERE/consumer" -B "$WORK/sim" "${GEN[@]}" -DCMAKE_PREFIX_PATH="$PREFIX" -DWITH_SIMULATION=ON >"$WORK/sim.log" 2>&1 \
+  && cmake --build "$WORK/sim" >>"$WORK/sim.log" 2>&1 || { cat "$WORK/sim.log"; echo "FAIL: the simulation consumer"; exit 1; }
+NBV_DATA_DIR="$PREFIX/share/nbv" "$WORK/sim/sim_user" || { echo "FAIL: sim_user"; exit 1; }
+echo "ok: engine-only and simulation consumers built against $PREFIX"
