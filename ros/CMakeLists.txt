@@ -17,6 +17,9 @@ set(CATKIN_ENABLE_TESTING OFF CACHE BOOL "catkin's test targets (the project's r
 # engine's libraries shared on the next configure. A normal variable first keeps the option out of
 # the cache (CMP0077) and the packages' own libraries static like the engine's.
 set(BUILD_SHARED_LIBS OFF)
+# What find_package(nbv) gives a workspace built on an install (cmake/nbvConfig.cmake.in).
+set(nbv_DATA_DIR ${NBV_SOURCE_DATA_DIR})
+set(nbv_CATKIN_HOOKS_DIR ${PROJECT_SOURCE_DIR}/cmake/catkin)
 find_package(catkin REQUIRED)
 
 # The message packages Debian 12 lacks are vendored as md5-identical subsets; a real package (a

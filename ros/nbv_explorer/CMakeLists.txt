@@ -1,17 +1,33 @@
-# nbv_explorer: the engine over ROS 1 (docs/ROS.md). Built as a catkin package inside the
-# project's tree (ros/CMakeLists.txt); links the engine (io + exploration) and nothing of the
-# simulator: no judge, no Embree, no assimp, no FCL (ctest nbv_explorer_links_engine_only).
-cmake_minimum_required(VERSION 3.0.2)
-project(nbv_explorer)
+# nbv_explorer: the engine over ROS 1 (docs/ROS.md). Links the engine (io + exploration) and
+# nothing of the simulator: no judge, no Embree, no assimp, no FCL (ctest
+# nbv_explorer_links_engine_only). Built inside the project's tree (ros/CMakeLists.txt,
+# NBV_BUILD_ROS=ON), or in a catkin workspace against an installed engine (find_package(nbv);
+# docs/ROS.md "Install", ctest ros_catkin_workspace).
+cmake_minimum_required(VERSION 3.16...3.22)
+project(nbv_explorer LANGUAGES CXX)
+
+if(NOT TARGET nbv::io)
+  find_package(nbv 0.1 REQUIRED)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  if(NOT DEFINED CATKIN_ENABLE_TESTING)
+    set(CATKIN_ENABLE_TESTING OFF CACHE BOOL "catkin's own test targets (nbv uses ctest)")
+  endif()
+endif()
 
 set(_nbv_ros_deps roscpp actionlib actionlib_msgs std_msgs std_srvs geometry_msgs sensor_msgs trajectory_msgs
     visualization_msgs nav_msgs tf2 tf2_ros tf2_eigen message_filters octomap_msgs control_msgs)
 find_package(catkin REQUIRED COMPONENTS message_generation ${_nbv_ros_deps})
 find_package(octomap REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+# A sourced workspace exports NBV_DATA_DIR, the engine's data the launch files' defaults name.
+set(NBV_DATA ${nbv_DATA_DIR})
+catkin_add_env_hooks(50.nbv_data SHELLS sh DIRECTORY ${nbv_CATKIN_HOOKS_DIR})
 
 add_action_files(FILES Explore.action)
 add_service_files(FILES Capture.srv NextBestView.srv SaveMap.srv)
-generate_messages(DEPENDENCIES actionlib_msgs std_msgs geometry_msgs)
+generate_messages(DEPENDENCIES actionlib_msgs std_msgs geometry_msgs trajectory_msgs)
 catkin_package(CATKIN_DEPENDS message_runtime ${_nbv_ros_deps})
 
 # The node's parts as a library, so the conversions' unit test links what the node runs.
@@ -26,7 +42,9 @@ foreach(_msgs octomap_msgs control_msgs)
     add_dependencies(nbv_explorer_ros ${_msgs}_generate_messages_cpp)
   endif()
 endforeach()
-nbv_set_warnings(nbv_explorer_ros)
+if(COMMAND nbv_set_warnings)
+  nbv_set_warnings(nbv_explorer_ros)
+endif()
 # ROS headers trip the project's -Wshadow/-Wpedantic; they are not ours to fix.
 target_compile_options(nbv_explorer_ros PRIVATE -Wno-shadow -Wno-pedantic -Wno-unused-parameter)
 

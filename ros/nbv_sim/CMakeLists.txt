@@ -1,8 +1,10 @@
 # nbv_sim: the simulator node, its launch files, RViz config and the ROS test (label "ros").
-# Builds inside the project (ros/CMakeLists.txt, -DNBV_BUILD_ROS=ON) or standalone:
+# Builds inside the project (ros/CMakeLists.txt, -DNBV_BUILD_ROS=ON), in a catkin workspace, or
+# standalone:
 #   cmake -S ros/nbv_sim -B build-sim -DPYTHON_EXECUTABLE=/usr/bin/python3
-# Standalone, the engine's libraries come from an installed nbv (-Dnbv_DIR=<prefix>/lib/cmake/nbv)
-# or else from the source tree this package sits in.
+# Outside the project, the engine's libraries come from an installed nbv (its prefix on
+# CMAKE_PREFIX_PATH, or -Dnbv_DIR=<prefix>/lib/cmake/nbv; docs/ROS.md "Install") or else from the
+# source tree this package sits in.
 cmake_minimum_required(VERSION 3.16...3.22)
 project(nbv_sim LANGUAGES CXX)
 
@@ -17,14 +19,15 @@ if(NOT TARGET nbv::simulation)
   set(NBV_SIM_STANDALONE ON)
   set(CMAKE_CXX_STANDARD 17)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
-  if(nbv_DIR)
-    find_package(nbv REQUIRED CONFIG)
-  else()
+  find_package(nbv 0.1 QUIET CONFIG COMPONENTS simulation)
+  if(NOT nbv_FOUND)
     set(NBV_BUILD_TESTS OFF)
     set(NBV_BUILD_BENCHMARKS OFF)
     set(NBV_BUILD_APPS OFF)
     set(NBV_BUILD_ROS OFF)
     add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../.. nbv EXCLUDE_FROM_ALL)
+    set(nbv_DATA_DIR ${NBV_SOURCE_DATA_DIR})
+    set(nbv_CATKIN_HOOKS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../cmake/catkin)
   endif()
   enable_testing()
 endif()
@@ -40,6 +43,9 @@ if(NOT DEFINED BUILD_SHARED_LIBS)
 endif()
 set(_nbv_sim_deps roscpp actionlib sensor_msgs std_msgs std_srvs geometry_msgs trajectory_msgs control_msgs tf2_ros)
 find_package(catkin REQUIRED COMPONENTS ${_nbv_sim_deps})
+# A sourced workspace exports NBV_DATA_DIR, the engine's data the launch files' defaults name.
+set(NBV_DATA ${nbv_DATA_DIR})
+catkin_add_env_hooks(50.nbv_data SHELLS sh DIRECTORY ${nbv_CATKIN_HOOKS_DIR})
 catkin_package(CATKIN_DEPENDS ${_nbv_sim_deps})
 
 add_executable(nbv_sim src/nbv_sim_node.cpp src/trajectory_player.cpp)
@@ -73,9 +79,11 @@ if(TARGET nbv)
   set(_nbv_cli $<TARGET_FILE:nbv>)
 endif()
 get_filename_component(_nbv_root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
-add_test(NAME ros_sim
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/run_sim_test.sh
-          --devel ${CATKIN_DEVEL_PREFIX} --packages ${CMAKE_CURRENT_SOURCE_DIR}/..
-          --check $<TARGET_FILE:nbv_sim_check> --scene ${_nbv_root}/tests/data/scene_small.yaml
-          --cli "${_nbv_cli}")
-set_tests_properties(ros_sim PROPERTIES LABELS ros TIMEOUT 240 ENVIRONMENT "NBV_DATA_DIR=${_nbv_root}")
+if(EXISTS ${_nbv_root}/tests/data/scene_small.yaml)  # in the project's tree (not a catkin workspace)
+  add_test(NAME ros_sim
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/run_sim_test.sh
+            --devel ${CATKIN_DEVEL_PREFIX} --packages ${CMAKE_CURRENT_SOURCE_DIR}/..
+            --check $<TARGET_FILE:nbv_sim_check> --scene ${_nbv_root}/tests/data/scene_small.yaml
+            --cli "${_nbv_cli}")
+  set_tests_properties(ros_sim PROPERTIES LABELS ros TIMEOUT 240 ENVIRONMENT "NBV_DATA_DIR=${_nbv_root}")
+endif()

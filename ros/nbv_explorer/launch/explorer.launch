@@ -2,9 +2,9 @@
      (cloud: sensor_msgs/PointCloud2, any frame in tf), an arm (joint_states, and a joint trajectory
      controller's FollowJointTrajectory action, or its command topic) and the exploration volume in the world frame. -->
 <launch>
-  <arg name="config_file" default="$(find nbv_explorer)/../../configs/default.yaml"
+  <arg name="config_file" default="$(env NBV_DATA_DIR)/configs/default.yaml"
        doc="engine YAML, the same file `nbv explore --config` takes"/>
-  <arg name="robot_file" default="$(find nbv_explorer)/../../robots/ur10e.yaml"/>
+  <arg name="robot_file" default="$(env NBV_DATA_DIR)/robots/ur10e.yaml"/>
   <arg name="world_frame" default="world"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="sensor_frame" default="" doc="optical centre frame; empty = the cloud's frame"/>

@@ -7,7 +7,7 @@
      Frames (REP-105/REP-103): world -> base_link (UR driver's base, x forward, z up) -> ... ->
      tool0 -> camera_link (driver) -> camera_depth_optical_frame (z forward, x right, y down). -->
 <launch>
-  <arg name="config_file" default="$(find nbv_explorer)/../../configs/default.yaml"/>
+  <arg name="config_file" default="$(env NBV_DATA_DIR)/configs/default.yaml"/>
   <arg name="volume_min" doc="exploration volume in the world frame, e.g. [0.7, -0.4, 0.4]"/>
   <arg name="volume_max" doc="e.g. [1.3, 0.4, 0.9]"/>
   <!-- where the robot base stands in the world: x y z yaw pitch roll -->

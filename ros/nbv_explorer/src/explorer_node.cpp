@@ -6,6 +6,7 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <cstdlib>
@@ -20,6 +21,7 @@
 #include "nbv/core/yaml.hpp"
 #include "nbv/io/engine_config.hpp"
 #include "nbv/io/run_writer.hpp"
+#include "nbv/planning/motion_planner.hpp"
 
 namespace nbv::ros_node {
 
@@ -48,6 +50,20 @@ Vec3 vec3Param(const ros::NodeHandle& pnh, const std::string& name) {
   if (!pnh.getParam(name, v)) throw InputError("~" + name, "", "required: [x, y, z] in the world frame (metres)");
   if (v.size() != 3) throw InputError("~" + name, "", "expected 3 numbers, got " + std::to_string(v.size()));
   return Vec3(v[0], v[1], v[2]);
+}
+
+/// ~next_best_view's words on its plan: where the path goes, or how each attempt failed.
+/// `rank`: the planned candidate's place in prop.order (-1: none).
+std::string planMessage(const exploration::ViewProposal& prop, int rank) {
+  if (rank >= 0)
+    return "; planned " + std::to_string(prop.path.size()) + " waypoints to candidate " + std::to_string(rank);
+  std::string why = "; no path: every plan failed (";
+  for (std::size_t k = 0; k < prop.order.size(); ++k) {
+    const planning::PlanStatus st = prop.record.candidates[prop.order[k]].plan_status;
+    if (st == planning::PlanStatus::NotTried) break;
+    why += (k ? ", " : "") + std::string("candidate ") + std::to_string(k) + ": " + planning::toString(st);
+  }
+  return why + ")";
 }
 
 }  // namespace
@@ -360,13 +376,22 @@ bool ExplorerNode::nextBestView(nbv_explorer::NextBestView::Request& req, nbv_ex
   }
   std::lock_guard<std::mutex> lock(explorer_mutex_);
   try {
-    const exploration::ViewProposal prop = startedExplorer().proposeViews();
+    const exploration::ViewProposal prop = startedExplorer().proposeViews(
+        req.plan_path ? exploration::ProposalPath::Plan : exploration::ProposalPath::None);
     pub_->iteration(explorer_->map(), &prop.record, explorer_config_.camera, robot());
     res.header.frame_id = p_.camera.world_frame;
     res.header.stamp = ros::Time::now();
     res.joint_names = robot().jointNames();
-    const std::size_t n = req.max_candidates ? std::min<std::size_t>(req.max_candidates, prop.order.size())
-                                             : prop.order.size();
+    std::size_t n = req.max_candidates ? std::min<std::size_t>(req.max_candidates, prop.order.size())
+                                       : prop.order.size();
+    res.path_candidate = -1;
+    if (prop.record.chosen) {
+      const std::size_t rank =
+          static_cast<std::size_t>(std::find(prop.order.begin(), prop.order.end(), *prop.record.chosen) - prop.order.begin());
+      res.path_candidate = static_cast<std::int32_t>(rank);
+      n = std::max(n, rank + 1);
+      res.path = arm_.trajectoryFor(prop.path);
+    }
     for (std::size_t k = 0; k < n; ++k) {
       const exploration::CandidateRecord& c = prop.record.candidates[prop.order[k]];
       res.poses.push_back(toPose(c.candidate.T_W_C));
@@ -379,6 +404,7 @@ bool ExplorerNode::nextBestView(nbv_explorer::NextBestView::Request& req, nbv_ex
     res.done = prop.done;
     res.message = std::to_string(prop.order.size()) + " candidates" +
                   (prop.order.empty() ? " (no reachable candidate view)" : ", best score " + std::to_string(prop.record.best_score));
+    if (req.plan_path && !prop.order.empty()) res.message += planMessage(prop, res.path_candidate);
   } catch (const std::exception& e) {
     res.ok = false;
     res.message = e.what();

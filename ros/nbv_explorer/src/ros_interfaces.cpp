@@ -361,13 +361,17 @@ std::string RosArm::controllerFault() {
   return why;
 }
 
+trajectory_msgs::JointTrajectory RosArm::trajectoryFor(const std::vector<VectorX>& path) const {
+  if (!robot_) throw RunError("arm: no robot model");
+  return toJointTrajectory(trajectory::parameterise(path, limits_), robot_->jointNames());
+}
+
 exploration::ExecutionResult RosArm::followPath(const std::vector<VectorX>& path,
                                                 const std::function<void(std::size_t)>& at_waypoint) {
   exploration::ExecutionResult result;
   if (!robot_) throw RunError("arm: no robot model");
   if (path.empty()) return result;
-  const trajectory::Trajectory timed = trajectory::parameterise(path, limits_);
-  const trajectory_msgs::JointTrajectory traj = toJointTrajectory(timed, robot_->jointNames());
+  const trajectory_msgs::JointTrajectory traj = trajectoryFor(path);
   const std::size_t last = path.size() - 1;
   std::size_t reached = 0;  // the furthest waypoint the arm has passed on joint_states
   auto fail = [&](const std::string& why) {

@@ -25,25 +25,39 @@ set(_ros_env
   "NBV_BIN=$<$<TARGET_EXISTS:nbv>:$<TARGET_FILE:nbv>>"
   "ROS_HOME=${CMAKE_CURRENT_BINARY_DIR}/ros_home"
   "ROSCONSOLE_STDOUT_LINE_BUFFERED=1")
-add_test(NAME ros_explorer_node COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_node.py)
-set_tests_properties(ros_explorer_node PROPERTIES LABELS ros TIMEOUT 180 ENVIRONMENT "${_ros_env}")
+# nbv_ros_test(NAME SCRIPT TIMEOUT [ARGS...]): a Python ROS test with ctest's TIMEOUT and, from
+# the same number, the budget every wait in it is clipped to (rosharness.BUDGET_S): 45 s less, to
+# stop what the test started. A slow run fails on the wait that overran, by name.
+function(nbv_ros_test NAME SCRIPT TIMEOUT)
+  add_test(NAME ${NAME} COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${SCRIPT} ${ARGN})
+  math(EXPR _budget "${TIMEOUT} - 45")
+  set_tests_properties(${NAME} PROPERTIES LABELS ros TIMEOUT ${TIMEOUT}
+                       ENVIRONMENT "${_ros_env};NBV_TEST_BUDGET_S=${_budget}")
+endfunction()
+nbv_ros_test(ros_explorer_node test_node.py 180)
 # Trajectories against nbv_sim's FollowJointTrajectory server (speed scaling, pause, abort).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../../nbv_sim/CMakeLists.txt)
-  add_test(NAME ros_motion COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_motion.py)
-  set_tests_properties(ros_motion PROPERTIES LABELS ros TIMEOUT 600 ENVIRONMENT "${_ros_env}")
+  nbv_ros_test(ros_motion test_motion.py 600)
 endif()
-# Depth images (16UC1, 32FC1) + CameraInfo from nbv_sim, against the CLI's coverage.
+# The end-to-end runs need the simulator node (ros/nbv_sim) and the CLI for the reference run;
+# depth images (16UC1, 32FC1) + CameraInfo from nbv_sim too.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../../nbv_sim/CMakeLists.txt AND TARGET nbv)
-  add_test(NAME ros_depth_input COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_depth_input.py)
-  set_tests_properties(ros_depth_input PROPERTIES LABELS ros TIMEOUT 600 ENVIRONMENT "${_ros_env}")
-endif()
-# The end-to-end run needs the simulator node (ros/nbv_sim) and the CLI for the reference run.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../../nbv_sim/CMakeLists.txt AND TARGET nbv)
-  add_test(NAME ros_end_to_end COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_end_to_end.py)
-  set_tests_properties(ros_end_to_end PROPERTIES LABELS ros TIMEOUT 300 ENVIRONMENT "${_ros_env}")
-  add_test(NAME ros_advisor COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_advisor.py)
-  set_tests_properties(ros_advisor PROPERTIES LABELS ros TIMEOUT 300 ENVIRONMENT "${_ros_env}")
+  nbv_ros_test(ros_depth_input test_depth_input.py 600)
+  nbv_ros_test(ros_end_to_end test_end_to_end.py 300)
+  nbv_ros_test(ros_advisor test_advisor.py 300)
 endif()
 
 add_executable(nbv_octomap_probe octomap_probe.cpp)
 target_link_libraries(nbv_octomap_probe PRIVATE nbv::map octomap octomath)
+
+# The packages built as a user's catkin workspace against the installed engine (tests/install's
+# fixture nbv_install), and explorer.launch run from that install space.
+if(TARGET nbv_core AND NOT NBV_SANITIZE)
+  set(_ws_args "")
+  if(CMAKE_CXX_COMPILER_LAUNCHER)
+    set(_ws_args -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER})
+  endif()
+  nbv_ros_test(ros_catkin_workspace test_catkin_workspace.py 300 ${NBV_TEST_PREFIX}
+               ${CMAKE_BINARY_DIR}/install-test/catkin_ws ${_ws_args})
+  set_tests_properties(ros_catkin_workspace PROPERTIES FIXTURES_REQUIRED nbv_install)
+endif()

@@ -9,7 +9,13 @@ import socket
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+
+# Every wait of a ROS test is bounded by what is left of the test's budget: ctest's TIMEOUT less a
+# margin for stopping what the test started (nbv_ros_test() in test/CMakeLists.txt sets it), so a
+# slow run fails on the wait that overran, by name, before ctest's bare timeout.
+BUDGET_S = float(os.environ.get("NBV_TEST_BUDGET_S", "0") or 0) or 540.0
 
 
 def free_port():
@@ -23,6 +29,7 @@ class Harness:
         self.name = name
         self.procs = []
         self.tmp = tempfile.mkdtemp(prefix="nbv_ros_%s_" % name)
+        self.deadline = time.time() + BUDGET_S
         self.port = free_port()
         os.environ["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % self.port
         os.environ["ROS_IP"] = "127.0.0.1"
@@ -33,6 +40,31 @@ class Harness:
             signal.signal(sig, self._on_signal)
         self.roscore = self.start("roscore", ["roscore", "-p", str(self.port)])
         self.wait_for_master(20)
+
+    def within(self, want_s, what="a wait"):
+        """Seconds for a wait of up to want_s: clipped to the test's remaining budget (said on
+        stderr); AssertionError naming `what` once the budget is spent."""
+        left = self.deadline - time.time()
+        if left <= 1.0:
+            raise AssertionError("%s: the test's %.0f s budget (NBV_TEST_BUDGET_S, ctest TIMEOUT less the stop "
+                                 "margin) is spent" % (what, BUDGET_S))
+        if want_s > left:
+            sys.stderr.write("rosharness: %s clipped from %.0f s to the budget's remaining %.0f s\n" % (what, want_s, left))
+        return min(want_s, left)
+
+    def wait_for_service(self, name, timeout=30):
+        import rospy
+        try:
+            rospy.wait_for_service(name, timeout=self.within(timeout, "waiting for service " + name))
+        except rospy.ROSException:
+            raise AssertionError("no service %s within %.0f s" % (name, timeout))
+
+    def proxy(self, name, srv, timeout=30, call_timeout=60):
+        """A service client whose every call is bounded: waits up to `timeout` for the service,
+        then each call(..) returns within call_timeout s (or the budget) or fails naming it."""
+        import rospy
+        self.wait_for_service(name, timeout)
+        return TimedProxy(self, rospy.ServiceProxy(name, srv), name, call_timeout)
 
     def _on_signal(self, signum, _frame):
         self.stop_all()
@@ -95,6 +127,33 @@ class Harness:
             return ""
 
 
+class TimedProxy:
+    """rospy's ServiceProxy has no call timeout: the call runs on a daemon thread and the test
+    fails, naming the service, when it does not return in time."""
+
+    def __init__(self, harness, proxy, name, timeout):
+        self.harness, self.proxy, self.name, self.timeout = harness, proxy, name, timeout
+
+    def __call__(self, *args, **kwargs):
+        timeout = self.harness.within(kwargs.pop("timeout", self.timeout), "calling " + self.name)
+        out = {}
+
+        def call():
+            try:
+                out["value"] = self.proxy(*args, **kwargs)
+            except Exception as e:  # noqa: BLE001 -- re-raised on the test's thread
+                out["error"] = e
+
+        t = threading.Thread(target=call, daemon=True)
+        t.start()
+        t.join(timeout)
+        if t.is_alive():
+            raise AssertionError("service call %s did not return within %.0f s" % (self.name, timeout))
+        if "error" in out:
+            raise out["error"]
+        return out["value"]
+
+
 # The small scene every end-to-end ROS test explores (tests/data/scene_small.yaml) and its volume.
 def small_scene():
     src = os.environ["NBV_DATA_DIR"]
@@ -123,7 +182,8 @@ def cli_reference(harness, scene, config, name="cli"):
     import json
     out = os.path.join(harness.tmp, name)
     r = subprocess.run([os.environ["NBV_BIN"], "explore", "--quiet", "--no-report", "--scene", scene, "--config",
-                        config, "--out", out], capture_output=True, text=True, timeout=240)
+                        config, "--out", out], capture_output=True, text=True,
+                       timeout=harness.within(240, "the CLI's reference run"))
     if r.returncode != 0:
         raise AssertionError("the CLI's reference run failed: " + r.stderr)
     with open(os.path.join(out, "summary.json")) as f:

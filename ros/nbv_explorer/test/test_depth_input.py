@@ -54,9 +54,9 @@ class DepthInput(unittest.TestCase):
         sub = rospy.Subscriber("/nbv_sim/collisions", UInt32, lambda m: collisions.append(m.data))
         try:
             client = actionlib.SimpleActionClient("/nbv_explorer/explore", ExploreAction)
-            self.assertTrue(client.wait_for_server(rospy.Duration(60)), H.tail("explorer_" + name))
+            self.assertTrue(client.wait_for_server(rospy.Duration(H.within(60, "waiting for the action server"))), H.tail("explorer_" + name))
             client.send_goal(ExploreGoal())
-            self.assertTrue(client.wait_for_result(rospy.Duration(300)), "no result:\n" + H.tail("explorer_" + name))
+            self.assertTrue(client.wait_for_result(rospy.Duration(H.within(300, "waiting for the goal's result"))), "no result:\n" + H.tail("explorer_" + name))
             self.assertEqual(client.get_state(), GoalStatus.SUCCEEDED, client.get_goal_status_text())
             res = client.get_result()
             summary = json.loads(res.summary_json)

@@ -22,6 +22,8 @@ H = Harness("e2e")
 import actionlib  # noqa: E402
 import rospy  # noqa: E402
 from actionlib_msgs.msg import GoalStatus  # noqa: E402
+from control_msgs.msg import FollowJointTrajectoryActionGoal, FollowJointTrajectoryActionResult  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import UInt32  # noqa: E402
 
 from nbv_explorer.msg import ExploreAction, ExploreGoal  # noqa: E402
@@ -37,9 +39,14 @@ VOLUME_MIN, VOLUME_MAX = SMALL["volume_min"], SMALL["volume_max"]
 TIMES = {}
 
 
+def joint_change(a, b):
+    """The largest change of a joint between two joint_states ({name: position})."""
+    return max(abs(a[n] - b[n]) for n in a)
+
+
 def probe(mode, path):
     r = subprocess.run([PROBE, mode, path, "0.04"] + [str(v) for v in VOLUME_MIN + VOLUME_MAX],
-                       capture_output=True, text=True, timeout=30)
+                       capture_output=True, text=True, timeout=H.within(30))
     if r.returncode != 0:
         raise AssertionError("octomap_probe: " + r.stderr)
     m = re.search(r"voxels (\d+) known (\d+)", r.stdout)
@@ -61,12 +68,12 @@ class Cell:
             rospy.set_param("/nbv_explorer/" + k, v)
         self.node = H.start("explorer_" + name, [NODE])
         self.client = actionlib.SimpleActionClient("/nbv_explorer/explore", ExploreAction)
-        if not self.client.wait_for_server(rospy.Duration(60)):
+        if not self.client.wait_for_server(rospy.Duration(H.within(60, "waiting for the action server"))):
             raise AssertionError("no action server:\n" + H.tail("explorer_" + name))
         self.wait_for_sim()
 
     def wait_for_sim(self):
-        end = time.time() + 60
+        end = time.time() + H.within(60)
         while time.time() < end:
             topics = [t for t, _ in rospy.get_published_topics()]
             if "/cloud" in topics and "/joint_states" in topics:
@@ -99,7 +106,7 @@ class EndToEnd(unittest.TestCase):
             sub = rospy.Subscriber("/nbv_explorer/octomap", Octomap, maps.append)
             t = time.time()
             cell.client.send_goal(ExploreGoal(), feedback_cb=feedback.append)
-            self.assertTrue(cell.client.wait_for_result(rospy.Duration(200)), "no result:\n" + H.tail("explorer_ok"))
+            self.assertTrue(cell.client.wait_for_result(rospy.Duration(H.within(200, "waiting for the goal's result"))), "no result:\n" + H.tail("explorer_ok"))
             TIMES["ros_wall_s"] = time.time() - t
             res = cell.client.get_result()
             self.assertEqual(cell.client.get_state(), GoalStatus.SUCCEEDED, cell.client.get_goal_status_text())
@@ -122,7 +129,7 @@ class EndToEnd(unittest.TestCase):
             sub.unregister()
             latched = []
             rospy.Subscriber("/nbv_explorer/octomap", Octomap, latched.append)
-            end = time.time() + 10
+            end = time.time() + H.within(10)
             while not latched and time.time() < end:
                 time.sleep(0.05)
             self.assertTrue(latched, "no latched map")
@@ -132,7 +139,7 @@ class EndToEnd(unittest.TestCase):
             voxels, known = probe("msg", payload)
             self.assertEqual(known, round(res.known_fraction * voxels))
             bt = os.path.join(H.tmp, "e2e.bt")
-            save = rospy.ServiceProxy("/nbv_explorer/save_map", SaveMap)(bt)
+            save = H.proxy("/nbv_explorer/save_map", SaveMap)(bt)
             self.assertTrue(save.ok, save.message)
             self.assertEqual(probe("bt", bt), (voxels, known))
         finally:
@@ -143,7 +150,7 @@ class EndToEnd(unittest.TestCase):
         try:
             t = time.time()
             cell.client.send_goal(ExploreGoal(max_iterations=3))
-            self.assertTrue(cell.client.wait_for_result(rospy.Duration(90)), "hang:\n" + H.tail("explorer_" + name))
+            self.assertTrue(cell.client.wait_for_result(rospy.Duration(H.within(90, "waiting for the goal's result"))), "hang:\n" + H.tail("explorer_" + name))
             self.assertLess(time.time() - t, 90)
             res = cell.client.get_result()
             self.assertEqual(cell.client.get_state(), GoalStatus.ABORTED)
@@ -163,18 +170,57 @@ class EndToEnd(unittest.TestCase):
         self.run_failing("nan", ["nan_clouds:=true"], "sensor_failure", "has no finite point")
 
     def test_4_preempt_mid_move(self):
+        """The arm is seen moving on joint_states, then the goal is preempted: the controller's
+        FollowJointTrajectory goal ends preempted, and the arm stands still short of the goal."""
         cell = Cell("preempt", node_params={"velocity_scale": 0.3})
         try:
+            js, goals, results = [], [], []
+            subs = [rospy.Subscriber("/joint_states", JointState, lambda m: js.append((time.time(), dict(zip(m.name, m.position))))),
+                    rospy.Subscriber("/arm_controller/follow_joint_trajectory/goal", FollowJointTrajectoryActionGoal,
+                                     goals.append),
+                    rospy.Subscriber("/arm_controller/follow_joint_trajectory/result",
+                                     FollowJointTrajectoryActionResult, results.append)]
             moving = threading.Event()
             cell.client.send_goal(ExploreGoal(), feedback_cb=lambda f: f.stage == "move" and moving.set())
-            self.assertTrue(moving.wait(90), "never reached a move")
-            time.sleep(0.3)
+            self.assertTrue(moving.wait(H.within(90, "waiting for a move")), "never reached a move")
+            # Moving: the joints change by over 0.02 rad since the move began.
+            q_move = js[-1][1]
+            end = time.time() + H.within(10, "waiting for the arm to move")
+            while time.time() < end and joint_change(js[-1][1], q_move) < 0.02:
+                time.sleep(0.02)
+            self.assertGreaterEqual(joint_change(js[-1][1], q_move), 0.02,
+                                    "the arm never moved on joint_states:\n" + H.tail("sim_preempt"))
+            self.assertTrue(goals, "no FollowJointTrajectory goal was sent")
+            goal = goals[-1]
             t = time.time()
             cell.client.cancel_goal()
-            self.assertTrue(cell.client.wait_for_result(rospy.Duration(30)), "hang after preempt")
+            self.assertTrue(cell.client.wait_for_result(rospy.Duration(H.within(30, "waiting for the goal's result"))),
+                            "hang after preempt")
             self.assertLess(time.time() - t, 15)
             self.assertEqual(cell.client.get_state(), GoalStatus.PREEMPTED)
             self.assertEqual(cell.client.get_result().stop_reason, "interrupted")
+            # The controller's trajectory was cancelled: its goal ends PREEMPTED, not succeeded.
+            end = time.time() + H.within(5, "waiting for the controller's result")
+            mine = []
+            while time.time() < end and not mine:
+                mine = [r for r in results if r.status.goal_id.id == goal.goal_id.id]
+                time.sleep(0.05)
+            self.assertTrue(mine, "the controller's goal %s never ended" % goal.goal_id.id)
+            self.assertEqual(mine[-1].status.status, GoalStatus.PREEMPTED, mine[-1].status.text)
+            # Stopped: over 1 s of joint_states the joints move by under 1e-4 rad, short of the goal.
+            time.sleep(0.3)
+            t0 = time.time()
+            still_s = H.within(1.0, "watching the arm stand still")
+            time.sleep(still_s)
+            window = [q for ts, q in js if ts >= t0]
+            self.assertGreater(len(window), 10, "joint_states stopped coming")
+            drift = max(joint_change(q, window[0]) for q in window)
+            self.assertLess(drift, 1e-4, "the arm kept moving after the preempt (%.5f rad in %.1f s)" % (drift, still_s))
+            last = dict(zip(goal.goal.trajectory.joint_names, goal.goal.trajectory.points[-1].positions))
+            self.assertGreater(joint_change(last, window[-1]), 0.01,
+                               "the arm was at its goal: the preempt stopped nothing")
+            for sub in subs:
+                sub.unregister()
             # The move was cut (not waited for): its iteration records the fault.
             it_dir = os.path.join(H.tmp, "runs_preempt", "goal_1", "iterations")
             records = ""

@@ -62,13 +62,13 @@ class Rig:
                                     self.goals.append)
         self.node = H.start("explorer_" + name, [NODE])
         self.client = actionlib.SimpleActionClient("/nbv_explorer/explore", ExploreAction)
-        if not self.client.wait_for_server(rospy.Duration(60)):
+        if not self.client.wait_for_server(rospy.Duration(H.within(60, "waiting for the action server"))):
             raise AssertionError("no explore server:\n" + H.tail("explorer_" + name))
-        rospy.wait_for_service("/nbv_sim/pause", timeout=60)
+        H.wait_for_service("/nbv_sim/pause", 60)
 
     def explore(self, goal, timeout=400, feedback_cb=None):
         self.client.send_goal(goal, feedback_cb=feedback_cb)
-        if not self.client.wait_for_result(rospy.Duration(timeout)):
+        if not self.client.wait_for_result(rospy.Duration(H.within(timeout, "waiting for the goal's result"))):
             raise AssertionError("no result:\n" + H.tail("explorer_" + self.name))
         return self.client.get_state(), self.client.get_result()
 
@@ -119,7 +119,7 @@ class Motion(unittest.TestCase):
 
     def test_0_md5_equals_upstream(self):
         for msg, md5 in UPSTREAM_MD5.items():
-            out = subprocess.run(["rosmsg", "md5", msg], capture_output=True, text=True, timeout=30).stdout.strip()
+            out = subprocess.run(["rosmsg", "md5", msg], capture_output=True, text=True, timeout=H.within(30)).stdout.strip()
             self.assertEqual(out, md5, msg)
 
     def test_1_half_speed_scaling_explores_without_a_fault(self):
@@ -147,10 +147,10 @@ class Motion(unittest.TestCase):
         rig = Rig("pause", node_params={"stall_timeout_s": 8.0, "velocity_scale": 0.3})
         try:
             moving = threading.Event()
-            pause = rospy.ServiceProxy("/nbv_sim/pause", SetBool)
+            pause = H.proxy("/nbv_sim/pause", SetBool)
 
             def pauser():
-                if not moving.wait(120):
+                if not moving.wait(H.within(120, "waiting for a move")):
                     return
                 time.sleep(0.3)
                 pause(True)
@@ -172,7 +172,7 @@ class Motion(unittest.TestCase):
     def test_3_an_aborted_goal_is_a_named_error(self):
         rig = Rig("abort", ["abort_goals_after_s:=0.3"])
         try:
-            state, res = rig.explore(ExploreGoal(max_iterations=3), timeout=120)
+            state, res = rig.explore(ExploreGoal(max_iterations=3), timeout=H.within(120))
             self.assertEqual(state, GoalStatus.ABORTED)
             self.assertEqual(res.stop_reason, "arm_failure")
             text = res.summary_json + rig.client.get_goal_status_text()

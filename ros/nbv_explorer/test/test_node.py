@@ -111,7 +111,7 @@ class Latest:
         self.count += 1
 
     def wait(self, timeout=10, after=0):
-        end = time.time() + timeout
+        end = time.time() + H.within(timeout)
         while time.time() < end and self.count <= after:
             time.sleep(0.05)
         return self.msg if self.count > after else None
@@ -119,7 +119,7 @@ class Latest:
 
 def probe(mode, path, res=0.04):
     r = subprocess.run([PROBE, mode, path, str(res)] + [str(v) for v in VOLUME_MIN + VOLUME_MAX],
-                       capture_output=True, text=True, timeout=30)
+                       capture_output=True, text=True, timeout=H.within(30))
     if r.returncode != 0:
         raise AssertionError("octomap_probe failed: " + r.stderr)
     m = re.search(r"known (\d+) occupied (\d+)", r.stdout)
@@ -142,23 +142,23 @@ class NodeTest(unittest.TestCase):
         cls.world = World()
         set_node_params()
         cls.node = H.start("nbv_explorer", [NODE])
-        rospy.wait_for_service("/nbv_explorer/save_map", timeout=30)
-        cls.nbv = rospy.ServiceProxy("/nbv_explorer/next_best_view", NextBestView)
-        cls.save = rospy.ServiceProxy("/nbv_explorer/save_map", SaveMap)
-        cls.reset = rospy.ServiceProxy("/nbv_explorer/reset", Trigger)
+        H.wait_for_service("/nbv_explorer/save_map", 30)
+        cls.nbv = H.proxy("/nbv_explorer/next_best_view", NextBestView)
+        cls.save = H.proxy("/nbv_explorer/save_map", SaveMap)
+        cls.reset = H.proxy("/nbv_explorer/reset", Trigger)
         cls.client = actionlib.SimpleActionClient("/nbv_explorer/explore", ExploreAction)
-        assert cls.client.wait_for_server(rospy.Duration(20)), "no action server"
+        assert cls.client.wait_for_server(rospy.Duration(H.within(20, "waiting for the action server"))), "no action server"
         cls.markers = Latest("/nbv_explorer/markers", MarkerArray)
         cls.candidates = Latest("/nbv_explorer/candidates", PoseArray)
         cls.octomap = Latest("/nbv_explorer/octomap", Octomap)
 
     def test_0_graph(self):
-        topics = subprocess.run(["rostopic", "list"], capture_output=True, text=True, timeout=20).stdout.split()
+        topics = subprocess.run(["rostopic", "list"], capture_output=True, text=True, timeout=H.within(20)).stdout.split()
         for t in ["/cloud", "/joint_states", "/arm_controller/command", "/nbv_explorer/markers",
                   "/nbv_explorer/candidates", "/nbv_explorer/path", "/nbv_explorer/octomap",
                   "/nbv_explorer/explore/goal", "/nbv_explorer/explore/feedback", "/nbv_explorer/explore/result"]:
             self.assertIn(t, topics)
-        info = subprocess.run(["rosnode", "info", "/nbv_explorer"], capture_output=True, text=True, timeout=20).stdout
+        info = subprocess.run(["rosnode", "info", "/nbv_explorer"], capture_output=True, text=True, timeout=H.within(20)).stdout
         for s in ["/nbv_explorer/next_best_view", "/nbv_explorer/save_map", "/nbv_explorer/reset"]:
             self.assertIn(s, info)
         self.assertIn("/cloud [sensor_msgs/PointCloud2]", info)
@@ -168,7 +168,7 @@ class NodeTest(unittest.TestCase):
         # The map's type is octomap_msgs/Octomap to the byte: the definition's md5 as rosmsg computes
         # it from ros/octomap_msgs, and the one the generated Python class carries.
         md5 = subprocess.run(["rosmsg", "md5", "octomap_msgs/Octomap"], capture_output=True, text=True,
-                             timeout=20).stdout.strip()
+                             timeout=H.within(20)).stdout.strip()
         self.assertEqual(md5, OCTOMAP_MD5)
         self.assertEqual(Octomap._md5sum, OCTOMAP_MD5)
 
@@ -178,28 +178,28 @@ class NodeTest(unittest.TestCase):
         self.assertIn("no map yet", r.message)
         self.world.cloud = None
         t = time.time()
-        r = self.nbv(3)
+        r = self.nbv(3, False)
         self.assertFalse(r.ok)
         self.assertIn("no usable cloud on '/cloud'", r.message)
         self.assertLess(time.time() - t, 10)
 
     def test_2_no_transform_is_dropped_counted_and_named(self):
         self.world.cloud = ("nowhere_optical", WALL)
-        r = self.nbv(3)
+        r = self.nbv(3, False)
         self.assertFalse(r.ok)
         self.assertIn("no transform from 'nowhere_optical' to 'world'", r.message)
         self.assertIn("tf_timeout", r.message)
 
     def test_3_all_nan_cloud_is_not_a_frame(self):
         self.world.cloud = ("test_camera", NAN)
-        r = self.nbv(3)
+        r = self.nbv(3, False)
         self.assertFalse(r.ok)
         self.assertIn("has no finite point (all 200 NaN or infinite)", r.message)
 
     def test_4_next_best_view_map_and_markers(self):
         self.world.cloud = ("test_camera", WALL)
         before = self.octomap.count
-        r = self.nbv(5)
+        r = self.nbv(5, False)
         self.assertTrue(r.ok, r.message)
         self.assertGreater(len(r.poses), 0)
         self.assertLessEqual(len(r.poses), 5)
@@ -208,9 +208,20 @@ class NodeTest(unittest.TestCase):
         self.assertEqual(list(r.joint_names), JOINTS)
         self.assertEqual(len(r.joint_positions), 6 * len(r.poses))
         self.assertEqual(r.header.frame_id, "world")
-        # The same state ranks the same (the engine's seeded streams): a second call agrees.
-        again = self.nbv(5)
+        self.assertEqual(r.path_candidate, -1)  # no path unless asked
+        self.assertEqual(len(r.path.points), 0)
+        # The same state ranks the same (the engine's seeded streams): a second call agrees, and
+        # one that plans too gives the path from the arm's joints to the planned candidate's.
+        again = self.nbv(5, True)
         self.assertEqual(list(again.scores), list(r.scores))
+        self.assertGreaterEqual(again.path_candidate, 0, again.message)
+        self.assertIn("planned", again.message)
+        self.assertEqual(list(again.path.joint_names), JOINTS)
+        first, last, k = again.path.points[0], again.path.points[-1], again.path_candidate
+        for j in range(6):
+            self.assertAlmostEqual(first.positions[j], Q0[j], delta=1e-9)
+            self.assertAlmostEqual(last.positions[j], again.joint_positions[6 * k + j], delta=1e-9)
+        self.assertGreater(last.time_from_start.to_sec(), 0)
         cand = self.candidates.wait(10)
         self.assertIsNotNone(cand)
         self.assertGreaterEqual(len(cand.poses), len(r.poses))
@@ -239,7 +250,7 @@ class NodeTest(unittest.TestCase):
 
     def test_5_bad_goal_config_is_named(self):
         self.client.send_goal(ExploreGoal(config_overrides_yaml="stop: {max_iterations: 0}\n"))
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(30)))
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(H.within(30, "waiting for the goal's result"))))
         self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
         text = self.client.get_goal_status_text()
         self.assertIn("config_overrides_yaml", text)
@@ -253,7 +264,7 @@ class NodeTest(unittest.TestCase):
         feedback = []
         t = time.time()
         self.client.send_goal(ExploreGoal(max_iterations=4), feedback_cb=feedback.append)
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(90)), "no result: the node hangs")
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(H.within(90, "waiting for the goal's result"))), "no result: the node hangs")
         res = self.client.get_result()
         self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
         self.assertEqual(res.stop_reason, "arm_failure")
@@ -262,7 +273,7 @@ class NodeTest(unittest.TestCase):
         self.assertEqual(res.iterations, 2)  # kArmFaultLimit faults in a row
         stages = {f.stage for f in feedback}
         self.assertTrue({"start", "sample", "evaluate", "plan", "move", "iteration"} <= stages, stages)
-        end = time.time() + 5  # the last stop may still be on its way to this subscriber
+        end = time.time() + H.within(5)  # the last stop may still be on its way to this subscriber
         while True:
             with self.world.lock:
                 cmds = list(self.world.commands)
@@ -288,16 +299,16 @@ class NodeTest(unittest.TestCase):
         moving = threading.Event()
         self.client.send_goal(ExploreGoal(max_iterations=4, config_overrides_yaml="seed: 11\n"),
                               feedback_cb=lambda f: f.stage == "move" and moving.set())
-        self.assertTrue(moving.wait(60), "never reached a move")
+        self.assertTrue(moving.wait(H.within(60, "waiting for a move")), "never reached a move")
         with self.world.lock:
             n_before = len(self.world.commands)
         t = time.time()
         self.client.cancel_goal()
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(30)), "no result after preempt: hang")
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(H.within(30, "waiting for the goal's result"))), "no result after preempt: hang")
         self.assertLess(time.time() - t, 10)
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
         self.assertEqual(self.client.get_result().stop_reason, "interrupted")
-        end = time.time() + 5
+        end = time.time() + H.within(5)
         stopped = False
         while not stopped and time.time() < end:
             with self.world.lock:
@@ -326,20 +337,20 @@ class StartupTest(unittest.TestCase):
             f.write("seed: 7\nstop:\n  max_iterations: 0\n")
         env = dict(os.environ)
         r = subprocess.run([NODE, "__name:=nbv_explorer_bad", "_config_file:=" + bad], capture_output=True,
-                           text=True, timeout=60, env=env)
+                           text=True, timeout=H.within(60), env=env)
         self.assertEqual(r.returncode, 2, r.stderr)
         node_line = [l for l in r.stderr.splitlines() if l.startswith("error: ")]
         self.assertEqual(len(node_line), 1, r.stderr)
         self.assertIn("stop.max_iterations", node_line[0])
         if NBV:
             cli = subprocess.run([NBV, "explore", "--config", bad, "--print-config"], capture_output=True, text=True,
-                                 timeout=60)
+                                 timeout=H.within(60))
             self.assertEqual(cli.returncode, 2)
             self.assertEqual(node_line[0], [l for l in cli.stderr.splitlines() if l.startswith("error: ")][0])
 
     def test_missing_volume(self):
         r = subprocess.run([NODE, "__name:=nbv_explorer_novol", "_config_file:=" + CONFIG], capture_output=True,
-                           text=True, timeout=60)
+                           text=True, timeout=H.within(60))
         self.assertEqual(r.returncode, 2, r.stderr)
         self.assertIn("~exploration_volume/min", r.stderr)
 

@@ -5,8 +5,8 @@
      run config, so camera, noise and robot agree; the explorer gets the scene's exploration
      volume from the scene file itself (below). -->
 <launch>
-  <arg name="scene" default="$(find nbv_sim)/../../scenes/shelf_cabinet.yaml" doc="scene FILE (absolute path)"/>
-  <arg name="config_file" default="$(find nbv_sim)/../../configs/default.yaml"
+  <arg name="scene" default="$(env NBV_DATA_DIR)/scenes/shelf_cabinet.yaml" doc="scene FILE (absolute path)"/>
+  <arg name="config_file" default="$(env NBV_DATA_DIR)/configs/default.yaml"
        doc="run config YAML, as nbv explore --config"/>
   <arg name="seed" default="" doc="the simulator's seed override (the explorer's seed is the config's)"/>
   <arg name="cloud_rate_hz" default="5.0"/>

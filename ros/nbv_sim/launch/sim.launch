@@ -8,7 +8,7 @@
   <arg name="seed" default="" doc="overrides the config's seed (empty: the config's)"/>
   <arg name="cloud_rate_hz" default="5.0"/>
   <arg name="joint_state_rate_hz" default="50.0"/>
-  <arg name="urdf" default="$(find nbv_sim)/../../robots/ur10e.urdf" doc="the scene's robot URDF, for robot_state_publisher"/>
+  <arg name="urdf" default="$(env NBV_DATA_DIR)/robots/ur10e.urdf" doc="the scene's robot URDF, for robot_state_publisher"/>
   <!-- failure injection (tests) -->
   <arg name="drop_commands" default="false"/>
   <arg name="nan_clouds" default="false"/>
