@@ -79,9 +79,11 @@ def main():
         fail("the install space's setup.bash sets NBV_DATA_DIR=%r, not the engine's %s"
              % (env.get("NBV_DATA_DIR"), data))
     for pkg in ("nbv_explorer", "nbv_sim"):
-        r = subprocess.run(["rospack", "find", pkg], env=env, capture_output=True, text=True, timeout=CALL_S)
+        # rospkg, what roslaunch's $(find) uses (Debian has no rospack binary).
+        r = subprocess.run(["/usr/bin/python3", "-c", "import rospkg, sys; print(rospkg.RosPack().get_path(sys.argv[1]))",
+                            pkg], env=env, capture_output=True, text=True, timeout=CALL_S)
         if not r.stdout.strip().startswith(install):
-            fail("rospack finds %s at %r, not in the install space %s" % (pkg, r.stdout.strip(), install))
+            fail("rospkg finds %s at %r, not in the install space %s: %s" % (pkg, r.stdout.strip(), install, r.stderr))
     for launch in ("nbv_explorer/launch/explorer.launch", "nbv_sim/launch/sim.launch",
                    "nbv_sim/launch/explore_sim.launch"):
         if not os.path.exists(os.path.join(install, "share", launch)):
