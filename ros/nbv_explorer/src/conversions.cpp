@@ -159,10 +159,10 @@ trajectory::JointLimits scaledLimits(const std::vector<std::string>& joint_names
 }
 
 trajectory_msgs::JointTrajectory toJointTrajectory(const trajectory::Trajectory& traj,
-                                                   const std::vector<std::string>& joint_names) {
+                                                   const std::vector<std::string>& joint_names, bool with_start) {
   trajectory_msgs::JointTrajectory msg;
   msg.joint_names = joint_names;
-  for (std::size_t i = 1; i < traj.points.size(); ++i) {
+  for (std::size_t i = with_start ? 0 : 1; i < traj.points.size(); ++i) {
     const trajectory::TrajectoryPoint& p = traj.points[i];
     trajectory_msgs::JointTrajectoryPoint out;
     out.positions.assign(p.q.data(), p.q.data() + p.q.size());

@@ -60,10 +60,12 @@ trajectory::JointLimits scaledLimits(const std::vector<std::string>& joint_names
 
 /// A timed path (nbv::trajectory::parameterise) as a JointTrajectory for a joint trajectory
 /// controller: points[1..] (points[0], at t = 0, is where the arm is, which the controller takes
-/// as the start itself), each with positions, velocities and accelerations, the last at rest.
-/// header.stamp = 0: "start now".
+/// as the start itself), each with positions, velocities and accelerations, the last at rest;
+/// with `with_start`, points[0] too (MoveIt's convention, for a caller that checks or replans the
+/// whole path). header.stamp = 0: "start now".
 trajectory_msgs::JointTrajectory toJointTrajectory(const trajectory::Trajectory& traj,
-                                                   const std::vector<std::string>& joint_names);
+                                                   const std::vector<std::string>& joint_names,
+                                                   bool with_start = false);
 
 /// `overrides` merged over `base` (YAML text each; maps merged key by key, recursively, anything
 /// else replaced), as YAML text. Empty text = an empty map. InputError naming `what` when either is

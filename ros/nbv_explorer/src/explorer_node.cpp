@@ -390,7 +390,7 @@ bool ExplorerNode::nextBestView(nbv_explorer::NextBestView::Request& req, nbv_ex
           static_cast<std::size_t>(std::find(prop.order.begin(), prop.order.end(), *prop.record.chosen) - prop.order.begin());
       res.path_candidate = static_cast<std::int32_t>(rank);
       n = std::max(n, rank + 1);
-      res.path = arm_.trajectoryFor(prop.path);
+      res.path = arm_.trajectoryFor(prop.path, /*with_start=*/true);
     }
     for (std::size_t k = 0; k < n; ++k) {
       const exploration::CandidateRecord& c = prop.record.candidates[prop.order[k]];

@@ -361,9 +361,9 @@ std::string RosArm::controllerFault() {
   return why;
 }
 
-trajectory_msgs::JointTrajectory RosArm::trajectoryFor(const std::vector<VectorX>& path) const {
+trajectory_msgs::JointTrajectory RosArm::trajectoryFor(const std::vector<VectorX>& path, bool with_start) const {
   if (!robot_) throw RunError("arm: no robot model");
-  return toJointTrajectory(trajectory::parameterise(path, limits_), robot_->jointNames());
+  return toJointTrajectory(trajectory::parameterise(path, limits_), robot_->jointNames(), with_start);
 }
 
 exploration::ExecutionResult RosArm::followPath(const std::vector<VectorX>& path,

@@ -139,9 +139,10 @@ class RosArm : public exploration::ArmInterface {
   /// completed = false with the reason.
   exploration::ExecutionResult followPath(const std::vector<VectorX>& path,
                                           const std::function<void(std::size_t)>& at_waypoint) override;
-  /// The trajectory followPath() sends for `path` (parameterised within the scaled limits), for a
-  /// caller that executes it itself (~next_best_view's planned path). RunError before setRobot().
-  trajectory_msgs::JointTrajectory trajectoryFor(const std::vector<VectorX>& path) const;
+  /// The trajectory followPath() sends for `path` (parameterised within the scaled limits), with
+  /// its start at t = 0 too when `with_start` (~next_best_view's planned path, for a caller that
+  /// executes or checks it itself). RunError before setRobot().
+  trajectory_msgs::JointTrajectory trajectoryFor(const std::vector<VectorX>& path, bool with_start = false) const;
   /// Stops a motion in progress at once (a preempted goal); cleared by clearAbort().
   void abort() { abort_ = true; }
   void clearAbort() { abort_ = false; }

@@ -70,8 +70,8 @@ class Advisor(unittest.TestCase):
         assert cls.js is not None, "no joint_states from nbv_sim:\n" + H.tail("sim")
 
     def check_path(self, advice):
-        """~next_best_view's planned path: from where the arm is to the planned candidate's joints,
-        at rest at both ends, strictly increasing in time, within the scaled limits."""
+        """~next_best_view's planned path: from where the arm is (at t = 0), at rest at both ends,
+        strictly increasing in time, within the scaled limits (where it ends: after the capture)."""
         names, n = list(advice.joint_names), len(advice.joint_names)
         path = advice.path
         self.assertGreaterEqual(advice.path_candidate, 0, advice.message)
@@ -79,10 +79,9 @@ class Advisor(unittest.TestCase):
         self.assertEqual(list(path.joint_names), names)
         self.assertGreaterEqual(len(path.points), 2)
         now = dict(zip(self.js.name, self.js.position))
-        k = advice.path_candidate
         for j, name in enumerate(names):
             self.assertAlmostEqual(path.points[0].positions[j], now[name], delta=1e-3)
-            self.assertAlmostEqual(path.points[-1].positions[j], advice.joint_positions[k * n + j], delta=1e-9)
+        self.assertEqual(path.points[0].time_from_start.to_sec(), 0)
         for end in (path.points[0], path.points[-1]):
             self.assertTrue(all(abs(v) < 1e-9 for v in end.velocities + end.accelerations), "not at rest at an end")
         for a, b in zip(path.points, path.points[1:]):
@@ -124,6 +123,11 @@ class Advisor(unittest.TestCase):
             self.execute(advice.path)
             got = self.capture(0.0)
             self.assertTrue(got.ok, got.message)
+            # The path ended at the advised camera pose (within the arm's arrival tolerance).
+            want, at = advice.poses[advice.path_candidate].position, got.camera_pose.position
+            off = ((want.x - at.x) ** 2 + (want.y - at.y) ** 2 + (want.z - at.z) ** 2) ** 0.5
+            FIGURES["max_pose_offset_m"] = max(FIGURES.get("max_pose_offset_m", 0.0), off)
+            self.assertLess(off, 0.02, "the planned path ended %.3f m from the advised pose" % off)
             distance += got.pose_distance_m
             known = got.known_fraction
         else:

@@ -217,11 +217,12 @@ class NodeTest(unittest.TestCase):
         self.assertGreaterEqual(again.path_candidate, 0, again.message)
         self.assertIn("planned", again.message)
         self.assertEqual(list(again.path.joint_names), JOINTS)
-        first, last, k = again.path.points[0], again.path.points[-1], again.path_candidate
+        first, last = again.path.points[0], again.path.points[-1]
         for j in range(6):
             self.assertAlmostEqual(first.positions[j], Q0[j], delta=1e-9)
-            self.assertAlmostEqual(last.positions[j], again.joint_positions[6 * k + j], delta=1e-9)
+        self.assertEqual(first.time_from_start.to_sec(), 0)
         self.assertGreater(last.time_from_start.to_sec(), 0)
+        self.assertTrue(all(v == 0 for v in first.velocities + last.velocities), "not at rest at an end")
         cand = self.candidates.wait(10)
         self.assertIsNotNone(cand)
         self.assertGreaterEqual(len(cand.poses), len(r.poses))

@@ -252,7 +252,8 @@ TEST(ProposedViews, WithAPathPlanTheNextStepsPathAndChangeNothing) {
     ASSERT_TRUE(p.record.chosen) << "iteration " << it;
     ASSERT_GE(p.path.size(), 2u);
     EXPECT_TRUE(p.path.front().isApprox(r.arm.joints(), 1e-12));
-    EXPECT_TRUE(p.path.back() == p.record.candidates[*p.record.chosen].candidate.joints);
+    // At the chosen view (the camera line may end in another IK branch of the same pose).
+    EXPECT_TRUE(r.world.robot.cameraPose(p.path.back()).isApprox(p.record.candidates[*p.record.chosen].candidate.T_W_C, 1e-6));
     ASSERT_EQ(r.explorer.step(&r.rec), StopReason::None);
     ASSERT_EQ(plain.explorer.step(&plain.rec), StopReason::None);
     ASSERT_EQ(r.arm.paths.size(), static_cast<std::size_t>(it + 1));

@@ -77,9 +77,10 @@ struct ViewProposal {
   bool done = false;
   /// Only with proposeViews(ProposalPath::Plan): the joint path step() would move, from the arm's
   /// current configuration (a retreat along the last path first, when step() would take one) to
-  /// record.candidates[*record.chosen], the first in `order` the planner reached within
-  /// stop.max_plan_attempts (each tried candidate's plan_status says how it went). Empty, with
-  /// record.chosen unset, when every attempt failed.
+  /// the camera pose of record.candidates[*record.chosen], the first in `order` the planner reached
+  /// within stop.max_plan_attempts (each tried candidate's plan_status says how it went). A path
+  /// along the camera's straight line may end in another IK solution of that pose than the
+  /// candidate's `joints`. Empty, with record.chosen unset, when every attempt failed.
   std::vector<VectorX> path;
 };
 
