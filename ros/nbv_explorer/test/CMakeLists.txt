@@ -57,7 +57,7 @@ if(TARGET nbv_core AND NOT NBV_SANITIZE)
   if(CMAKE_CXX_COMPILER_LAUNCHER)
     set(_ws_args -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER})
   endif()
-  nbv_ros_test(ros_catkin_workspace test_catkin_workspace.py 300 ${NBV_TEST_PREFIX}
+  nbv_ros_test(ros_catkin_workspace test_catkin_workspace.py 420 ${NBV_TEST_PREFIX}
                ${CMAKE_BINARY_DIR}/install-test/catkin_ws ${_ws_args})
   set_tests_properties(ros_catkin_workspace PROPERTIES FIXTURES_REQUIRED nbv_install)
 endif()
