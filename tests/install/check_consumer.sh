@@ -2,14 +2,26 @@
 # ctest install_consumer: builds tests/install/consumer against the installed nbv (PREFIX, from
 # install_engine). Engine only with the simulator's packages made unfindable, so find_package(nbv)
 # must not ask for them and the program must not link them; then with COMPONENTS simulation.
+#   check_consumer.sh PREFIX WORK PACKAGE...   (the simulation set's own packages, from CMake)
 set -euo pipefail
 PREFIX=$1 WORK=$2
+shift 2
+HIDDEN=("$@")
+[ ${#HIDDEN[@]} -gt 0 ] || { echo "FAIL: no simulation-only package given"; exit 1; }
 HERE=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$WORK" && mkdir -p "$WORK"
-# The simulator's dependencies (libs/{scene,sensor_sim,judge,simulation} nbv_dependency lines).
-HIDDEN=(embree assimp fcl PNG OpenSSL)
 NO_SIM=()
-for p in "${HIDDEN[@]}"; do NO_SIM+=("-DCMAKE_DISABLE_FIND_PACKAGE_$p=ON"); done
+LIBS=()
+for p in "${HIDDEN[@]}"; do
+  NO_SIM+=("-DCMAKE_DISABLE_FIND_PACKAGE_$p=ON")
+  # The shared library a package's name stands for, as ldd shows it.
+  case "$p" in
+    OpenSSL) LIBS+=(libcrypto libssl) ;;
+    ZLIB) LIBS+=('libz\.') ;;
+    *) LIBS+=("lib$(echo "$p" | tr '[:upper:]' '[:lower:]')") ;;
+  esac
+done
+echo "engine only, with these unfindable: ${HIDDEN[*]}"
 GEN=(); command -v ninja >/dev/null && GEN=(-G Ninja)
 if ! cmake -S "$HERE/consumer" -B "$WORK/engine" "${GEN[@]}" -DCMAKE_PREFIX_PATH="$PREFIX" "${NO_SIM[@]}" \
      >"$WORK/engine.log" 2>&1; then
@@ -17,8 +29,8 @@ if ! cmake -S "$HERE/consumer" -B "$WORK/engine" "${GEN[@]}" -DCMAKE_PREFIX_PATH
 fi
 cmake --build "$WORK/engine" >>"$WORK/engine.log" 2>&1 || { cat "$WORK/engine.log"; echo "FAIL: the engine consumer does not build"; exit 1; }
 "$WORK/engine/engine_user" || { echo "FAIL: engine_user"; exit 1; }
-# (libccd is not looked for: Debian's libompl.so itself needs it.)
-if ldd "$WORK/engine/engine_user" | grep -Ei 'embree|assimp|libfcl|libpng|libcrypto'; then
+# (libccd, FCL's, is not among them: Debian's libompl.so itself needs it.)
+if ldd "$WORK/engine/engine_user" | grep -E "$(IFS='|'; echo "${LIBS[*]}")"; then
   echo "FAIL: an engine-only program links the simulator's libraries (above)"; exit 1
 fi
 cmake -S "$HERE/consumer" -B "$WORK/sim" "${GEN[@]}" -DCMAKE_PREFIX_PATH="$PREFIX" -DWITH_SIMULATION=ON >"$WORK/sim.log" 2>&1 \
