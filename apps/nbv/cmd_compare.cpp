@@ -1,11 +1,14 @@
 // `nbv compare`: every strategy on the same scenes and seeds (issue 11). Each run is a child
 // `nbv explore` of this same binary, one per core: a run is then exactly what `nbv explore`
 // writes (its run directory opens in the report), a crash stays inside its run, and no
-// process-wide state (the explore command's signal handlers, log levels) is shared. The table of
+// process-wide state (the explore command's signal handlers, log levels) is shared. A Python
+// strategy (`py:module:function`) is a child `python3 -m nbv explore --ranking` for the same
+// reason: the CLI links no interpreter, and that command writes the run `nbv explore` would. The table of
 // strategies, the resume rule and the tables live in nbv::compare; this wires them together.
 #include <unistd.h>
 
 #include <climits>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -89,13 +92,6 @@ simulation::RunConfig strategyConfig(const compare::Strategy& s, const std::stri
   }
 }
 
-std::string selfExe() {
-  char buf[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw std::runtime_error("cannot find the nbv binary (/proc/self/exe)");
-  return std::string(buf, static_cast<std::size_t>(n));
-}
-
 /// The log's last non-empty line: what a failed child said last.
 std::string lastLine(const std::string& log) {
   std::ifstream in(log);
@@ -103,6 +99,29 @@ std::string lastLine(const std::string& log) {
   while (std::getline(in, line))
     if (!line.empty()) last = line;
   return last;
+}
+
+/// The interpreter of Python strategies: $NBV_PYTHON, else Debian's own (docs/PYTHON.md).
+std::string pythonExe() {
+  const char* p = std::getenv("NBV_PYTHON");
+  return p && *p ? p : "/usr/bin/python3";
+}
+
+/// A Python strategy's ranking must import before any run starts, as a bad config fails first.
+void checkPythonRanking(const compare::Strategy& s, const fs::path& out_dir) {
+  const std::string log = (out_dir / "configs" / (s.name + ".check.log")).string();
+  const compare::ChildResult r = compare::runChild({pythonExe(), "-m", "nbv", "check-ranking", s.python_ranking}, log);
+  if (r.code != 0)
+    throw InputError("--strategies", "", "strategy " + s.name + ": " + lastLine(log) + " (" + pythonExe() +
+                                             " -m nbv check-ranking " + s.python_ranking + "; PYTHONPATH must reach " +
+                                             "the nbv package and the module)");
+}
+
+std::string selfExe() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw std::runtime_error("cannot find the nbv binary (/proc/self/exe)");
+  return std::string(buf, static_cast<std::size_t>(n));
 }
 
 std::string figures(const compare::RunResult& r) {
@@ -137,6 +156,12 @@ int runCompare(const CompareOptions& o) {
   const fs::path out_dir = fs::absolute(o.out);
   for (const auto& s : strategies)
     writeFileAtomically((out_dir / "configs" / (s.name + ".yaml")).string(), simulation::toYaml(configs[s.name]));
+  std::map<std::string, std::string> python_ranking;
+  for (const auto& s : strategies)
+    if (!s.python_ranking.empty()) {
+      checkPythonRanking(s, out_dir);
+      python_ranking[s.name] = s.python_ranking;
+    }
 
   std::vector<std::string> scene_labels, strategy_names;
   for (const auto& s : scenes) scene_labels.push_back(s.label);
@@ -175,10 +200,18 @@ int runCompare(const CompareOptions& o) {
         fs::remove_all(r.dir);
         fs::create_directories(fs::path(r.dir).parent_path());
         const std::string log = r.dir + ".log";
-        std::vector<std::string> argv = {exe,      "explore", "--scene", sceneArg(r.scene),
+        const auto py = python_ranking.find(r.strategy);
+        std::vector<std::string> argv = {"explore", "--scene", sceneArg(r.scene),
                                          "--config", (out_dir / "configs" / (r.strategy + ".yaml")).string(),
                                          "--seed",   std::to_string(r.seed), "--out", r.dir, "--quiet"};
-        if (!o.run_reports) argv.push_back("--no-report");
+        if (py != python_ranking.end()) {
+          // python3 -m nbv explore writes no report (`nbv report DIR` does).
+          argv.insert(argv.begin(), {pythonExe(), "-m", "nbv"});
+          argv.insert(argv.end(), {"--ranking", py->second});
+        } else {
+          argv.insert(argv.begin(), exe);
+          if (!o.run_reports) argv.push_back("--no-report");
+        }
         const compare::ChildResult child = compare::runChild(argv, log);
         cpu_s[k] = child.cpu_s;
         if (compare::runState(r.dir, expected(r)) != compare::RunState::Finished)
@@ -224,7 +257,8 @@ void registerCompare(CLI::App& app) {
   auto* cmd = app.add_subcommand("compare", "run strategies side by side on the same scenes and seeds, write "
                                             "results.csv, summary.md and compare.html");
   cmd->add_option("--scenes", o->scenes, "built-in scene names or scene files, comma-separated");
-  cmd->add_option("--strategies", o->strategies, "strategy names, comma-separated, or all (--list-strategies)")
+  cmd->add_option("--strategies", o->strategies, "strategy names, comma-separated, or all (--list-strategies); "
+                 "py:package.module:function[@STRATEGY] runs a Python ranking (docs/PYTHON.md)")
       ->capture_default_str();
   cmd->add_option("--seeds", o->seeds, "seeds: N, A-B, or a comma list of those")->capture_default_str();
   cmd->add_option("--config", o->config, "base run config the strategies are overlays of (default configs/default.yaml)");

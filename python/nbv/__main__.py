@@ -3,8 +3,11 @@ shape, so a comparison can run a researcher's metric as one more child command.
 
     python3 -m nbv explore --scene S --config F --seed N --out DIR --ranking package.module:function
 
+    python3 -m nbv check-ranking package.module:function
+
 ``--ranking`` names a callable ``(map, candidates) -> utilities`` (docs/PYTHON.md) by module
-path; without it the run is `nbv explore`'s. Exit codes as `nbv explore`: 0 success, 1 the run
+path; without it the run is `nbv explore`'s. ``check-ranking`` only loads it (`nbv compare` does, before
+any run of a ``py:`` strategy starts). Exit codes as `nbv explore`: 0 success, 1 the run
 failed, 2 bad input.
 """
 import argparse
@@ -43,7 +46,16 @@ def main(argv=None):
     ex.add_argument("--no-oracle", action="store_true")
     ex.add_argument("--cache-dir", default=None)
     ex.add_argument("--quiet", action="store_true")
+    ck = sub.add_parser("check-ranking", help="load a ranking by module path and exit (2 when it cannot)")
+    ck.add_argument("ranking", help="package.module:function")
     a = ap.parse_args(argv)
+    if a.command == "check-ranking":
+        try:
+            load_callable(a.ranking)
+        except ValueError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
+        return 0
     try:
         ranking = load_callable(a.ranking) if a.ranking else None
         e = nbv.Explorer(a.scene, a.config, out=a.out, seed=a.seed, oracle=not a.no_oracle,

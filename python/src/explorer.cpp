@@ -139,20 +139,19 @@ class PyExplorer {
     init();
   }
 
+  /// To a stop condition. Ctrl-C (SIGINT) ends it at the next iteration boundary, after that
+  /// iteration's checkpoint, with KeyboardInterrupt: the directory resumes (Explorer.resume).
   py::dict run() {
     requireNotDone();
     exploration::RunSummary s;
     guarded([&] {
       py::gil_scoped_release release;
-      if (begun_) {
-        StopReason r = StopReason::None;
-        while (r == StopReason::None) r = run_->step(&observer_);
-        s = run_->finish(r, &observer_);
-      } else {
-        s = run_->run(&observer_);
-      }
+      // Explorer::run continues an explorer that step() has begun.
+      s = run_->run(&observer_, [this] { checkSignals(); });
     });
-    return finished(s);
+    py::dict d = finished(s);
+    raisePendingInterrupt();
+    return d;
   }
 
   /// One iteration: its record (None when the iteration stopped before recording one).
@@ -178,6 +177,7 @@ class PyExplorer {
       });
       finished(s);
     }
+    raisePendingInterrupt();
     return rec;
   }
 
@@ -188,9 +188,11 @@ class PyExplorer {
     }
     if (!PyCallable_Check(fn.ptr())) throw py::type_error("ranking: expected a callable (map, candidates) -> utilities");
     auto error = error_;
+    auto interrupt = interrupt_;
     const int dof = dof_;
     py::object f = fn;
-    run_->explorer().setRankingHook([f, error, dof](const map::OccupancyMap& m,
+    simulation::SimulatedRun* run = run_.get();
+    run_->explorer().setRankingHook([f, error, interrupt, run, dof](const map::OccupancyMap& m,
                                                     const std::vector<exploration::CandidateRecord>& cs,
                                                     const std::vector<evaluation::ViewEvaluation>&) {
       py::gil_scoped_acquire gil;
@@ -207,6 +209,13 @@ class PyExplorer {
         u.assign(a.data(), a.data() + a.size());
       } catch (py::error_already_set& e) {
         *alive = false;
+        if (e.matches(PyExc_KeyboardInterrupt)) {
+          // Ctrl-C while Python ran the callback: the loop drops this iteration at its next
+          // stage boundary, so the previous checkpoint stays the run's state.
+          *interrupt = std::make_shared<py::error_already_set>(std::move(e));
+          run->requestStop();
+          return std::vector<double>(cs.size(), 0.0);
+        }
         const std::string what = e.what();
         *error = std::make_shared<py::error_already_set>(std::move(e));
         throw InputError("", "ranking", what);
@@ -234,6 +243,23 @@ class PyExplorer {
     dof_ = run_->world().robot().dof();
     observer_ = RecordObserver(dof_);
     error_ = std::make_shared<std::shared_ptr<py::error_already_set>>();
+    interrupt_ = std::make_shared<std::shared_ptr<py::error_already_set>>();
+  }
+  /// Between iterations (the loop's thread, which is Python's main thread when run() was called
+  /// there): Python's own SIGINT handler only sets a flag while the loop runs without the GIL,
+  /// so it is polled here; a KeyboardInterrupt asks the loop to stop before the next iteration.
+  void checkSignals() {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      *interrupt_ = std::make_shared<py::error_already_set>();
+      run_->requestStop();
+    }
+  }
+  void raisePendingInterrupt() {
+    if (!*interrupt_) return;
+    auto e = std::move(*interrupt_);
+    *interrupt_ = nullptr;
+    throw py::error_already_set(std::move(*e));
   }
   void requireNotDone() const {
     if (done_) throw py::value_error("Explorer: the run has finished; make a new Explorer");
@@ -263,6 +289,7 @@ class PyExplorer {
   std::unique_ptr<simulation::SimulatedRun> run_;
   RecordObserver observer_{0};
   std::shared_ptr<std::shared_ptr<py::error_already_set>> error_;
+  std::shared_ptr<std::shared_ptr<py::error_already_set>> interrupt_;  // a Ctrl-C seen in the loop
   int dof_ = 0;
   bool begun_ = false;
   bool done_ = false;

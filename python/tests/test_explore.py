@@ -159,3 +159,51 @@ def test_stop_and_resume_gives_the_same_run(cli_run, tmp_path):
     same_run(str(out), cli_run)
     with pytest.raises(FileNotFoundError, match="run_dir"):
         nbv.Explorer.resume(tmp_path / "nothing")
+
+
+def _interrupt_from_a_thread(e):
+    """SIGINT to this process once the loop has recorded its first iteration: the loop runs
+    without the GIL, so the signal lands while the engine works."""
+    import signal
+    import threading
+    import time
+
+    def watch():
+        while len(e.records) < 1:
+            time.sleep(0.002)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    t = threading.Thread(target=watch, daemon=True)
+    t.start()
+    return t
+
+
+@pytest.mark.parametrize("where", ["engine", "ranking"])
+def test_ctrl_c_stops_at_an_iteration_boundary_and_resumes(cli_run, tmp_path, where):
+    # Ctrl-C while the engine runs (polled between iterations) or while Python runs the ranking
+    # callback: run() raises KeyboardInterrupt, the summary says interrupted, and Explorer.resume
+    # continues the directory into the uninterrupted run.
+    import json
+    import signal
+
+    out = tmp_path / "r"
+    calls = []
+
+    def ranking(m, c):
+        calls.append(1)
+        if where == "ranking" and len(calls) == 2:
+            signal.raise_signal(signal.SIGINT)
+        return c["score"]
+
+    e = nbv.Explorer(SCENE, FAST, out=out, seed=7, oracle=False, ranking=ranking)
+    watcher = _interrupt_from_a_thread(e) if where == "engine" else None
+    with pytest.raises(KeyboardInterrupt):
+        e.run()
+    if watcher:
+        watcher.join()
+    summary = json.load(open(out / "summary.json"))
+    assert summary["status"] == "interrupted" and e.summary["stop_reason"] == "interrupted"
+    assert 1 <= e.summary["iterations"] < 4
+    s = nbv.Explorer.resume(out).run()
+    assert s["stop_reason"] != "interrupted"
+    same_run(str(out), cli_run)

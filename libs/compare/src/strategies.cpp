@@ -66,22 +66,51 @@ std::vector<std::string> splitList(const std::string& text, const std::string& w
   return out;
 }
 
+namespace {
+
+std::string knownNames() {
+  std::string names;
+  for (const Strategy& s : strategies()) names += (names.empty() ? "" : ", ") + s.name;
+  return names;
+}
+
+const Strategy& builtIn(const std::string& name, const std::string& what) {
+  for (const Strategy& s : strategies())
+    if (s.name == name) return s;
+  throw InputError(what, "", "unknown strategy '" + name + "' (known: " + knownNames() + ", or all)");
+}
+
+/// `py:package.module:function[@base]`: the base strategy's config, ranked by the function.
+Strategy pythonStrategy(const std::string& item, const std::string& what) {
+  const std::string spec = item.substr(std::char_traits<char>::length(kPythonStrategyPrefix));
+  const std::size_t at = spec.find('@');
+  const std::string ranking = spec.substr(0, at);
+  const std::size_t colon = ranking.find(':');
+  if (colon == 0 || colon == std::string::npos || colon + 1 == ranking.size())
+    throw InputError(what, "", "'" + item + "': expected py:package.module:function or py:package.module:function@STRATEGY");
+  const Strategy& base = builtIn(at == std::string::npos ? "default" : spec.substr(at + 1), what);
+  return {item, base.config_file, base.settings,
+          "Python ranking " + ranking + " over the " + base.name + " strategy's config", ranking};
+}
+
+}  // namespace
+
 std::vector<Strategy> selectStrategies(const std::string& list, const std::string& what) {
   const auto& all = strategies();
   if (list == "all") return all;
   std::set<std::string> wanted;
+  std::vector<Strategy> python;
   for (const std::string& name : splitList(list, what)) {
-    const bool known = std::any_of(all.begin(), all.end(), [&](const Strategy& s) { return s.name == name; });
-    if (!known) {
-      std::string names;
-      for (const Strategy& s : all) names += (names.empty() ? "" : ", ") + s.name;
-      throw InputError(what, "", "unknown strategy '" + name + "' (known: " + names + ", or all)");
+    if (name.rfind(kPythonStrategyPrefix, 0) == 0) {
+      if (wanted.insert(name).second) python.push_back(pythonStrategy(name, what));
+      continue;
     }
-    wanted.insert(name);
+    wanted.insert(builtIn(name, what).name);
   }
   std::vector<Strategy> out;
   for (const Strategy& s : all)
     if (wanted.count(s.name)) out.push_back(s);
+  out.insert(out.end(), python.begin(), python.end());
   return out;
 }
 

@@ -93,10 +93,14 @@ exploration::ExplorationObserver* SimulatedRun::observers(exploration::Explorati
   return observer_list_.get();
 }
 
-exploration::RunSummary SimulatedRun::run(exploration::ExplorationObserver* observer) {
+exploration::RunSummary SimulatedRun::run(exploration::ExplorationObserver* observer,
+                                          const std::function<void()>& between_iterations) {
   // After the first frame and after every completed iteration the run can be resumed from disk.
   // An interrupted step completed nothing, so the checkpoint before it is already the run's state.
-  return explorer_->run(observers(observer), [this] { checkpoint(); });
+  return explorer_->run(observers(observer), [this, &between_iterations] {
+    checkpoint();
+    if (between_iterations) between_iterations();
+  });
 }
 
 exploration::StopReason SimulatedRun::begin(exploration::ExplorationObserver* observer) {

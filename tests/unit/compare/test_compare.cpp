@@ -160,6 +160,25 @@ TEST(CompareStrategies, Select) {
   expectInputError([] { selectStrategies(""); }, {"--strategies"});
 }
 
+TEST(CompareStrategies, PythonStrategiesTakeTheirBaseStrategysConfig) {
+  const auto s = selectStrategies("py:my.metrics:gain@uv,uv,py:m:f,py:m:f");
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s[0].name, "uv");  // built-ins first, in the table's order, then Python ones as given
+  EXPECT_TRUE(s[0].python_ranking.empty());
+  EXPECT_EQ(s[1].name, "py:my.metrics:gain@uv");
+  EXPECT_EQ(s[1].python_ranking, "my.metrics:gain");
+  EXPECT_EQ(s[1].config_file, byName("uv").config_file);
+  ASSERT_EQ(s[1].settings.size(), byName("uv").settings.size());
+  for (std::size_t i = 0; i < s[1].settings.size(); ++i) EXPECT_EQ(s[1].settings[i].value, byName("uv").settings[i].value);
+  EXPECT_EQ(s[2].name, "py:m:f");
+  EXPECT_EQ(s[2].python_ranking, "m:f");
+  EXPECT_TRUE(s[2].settings.empty());  // `default`'s config
+  expectInputError([] { selectStrategies("py:nomodule"); }, {"--strategies", "'py:nomodule'", "package.module:function"});
+  expectInputError([] { selectStrategies("py::f"); }, {"--strategies", "py:package.module:function"});
+  expectInputError([] { selectStrategies("py:m:"); }, {"--strategies", "py:package.module:function"});
+  expectInputError([] { selectStrategies("py:m:f@bogus"); }, {"--strategies", "unknown strategy 'bogus'"});
+}
+
 TEST(CompareSeeds, Parse) {
   EXPECT_EQ(parseSeeds("1-6"), (std::vector<std::uint64_t>{1, 2, 3, 4, 5, 6}));
   EXPECT_EQ(parseSeeds("7"), (std::vector<std::uint64_t>{7}));

@@ -24,14 +24,23 @@ struct Strategy {
   std::string config_file;
   std::vector<Setting> settings;
   std::string description;  ///< one line for --list-strategies --verbose and docs
+  /// A Python ranking, "package.module:function" (docs/PYTHON.md), run by `python3 -m nbv explore
+  /// --ranking`; empty for the built-in strategies, run by `nbv explore`.
+  std::string python_ranking;
 };
+
+/// The prefix of a Python strategy in --strategies: `py:package.module:function` ranks the
+/// candidates of the `default` strategy's config by the function, `py:package.module:function@S`
+/// those of strategy S (its evaluator, scorer and so its stop rule). Its name is the item itself.
+inline constexpr const char* kPythonStrategyPrefix = "py:";
 
 /// Every strategy, in the order of tables and plots: paper, default, per_pixel, the seven metrics
 /// of Delmerico et al. 2018 (oa, uv, rsv, rse, pc, vgaf, ae), random, frontier.
 const std::vector<Strategy>& strategies();
 
-/// "all" or a comma-separated list of names (kept in the table's order, duplicates once).
-/// Throws InputError naming `what` (the option) and the unknown name, listing the known ones.
+/// "all" or a comma-separated list of names (kept in the table's order, duplicates once), then the
+/// Python strategies (kPythonStrategyPrefix) in the order given. Throws InputError naming `what`
+/// (the option) and the unknown name, listing the known ones, or the malformed Python item.
 std::vector<Strategy> selectStrategies(const std::string& list, const std::string& what = "--strategies");
 
 /// A YAML document: `base_yaml` (a config file's text; `name` names it in errors) with every

@@ -46,7 +46,10 @@ class SimulatedRun {
   /// Runs to a stop condition with Explorer::run, saving the checkpoint after the first frame
   /// and after every completed iteration. `observer` (may be null) is told every event after the
   /// run writer. A world failure ends the run with a named stop reason; InputError propagates.
-  exploration::RunSummary run(exploration::ExplorationObserver* observer = nullptr);
+  /// `between_iterations` (may be empty) is called after each checkpoint, when the run directory
+  /// is resumable: the place a front end reacts to its own stop request (Python's Ctrl-C).
+  exploration::RunSummary run(exploration::ExplorationObserver* observer = nullptr,
+                              const std::function<void()>& between_iterations = {});
 
   /// The same run one iteration at a time (a notebook, a GUI): begin() takes the first frame
   /// (nothing for a resumed run), step() does one iteration; each saves the checkpoint when it
