@@ -42,6 +42,8 @@ struct CompareOptions {
   std::string out;
   bool list = false;
   bool run_reports = false;
+  std::string protocol = "stop";
+  double exclude_visited_m = 0.1;
 };
 
 /// One core per run: the engine's threaded stages run on one thread (results do not depend on it).
@@ -78,10 +80,12 @@ std::vector<SceneArg> resolveScenes(const std::string& list) {
 
 /// A strategy's effective run config: its file (or the base) with its keys and the one-core keys
 /// set, read by the simulator's own loader, whose errors name the key and the value.
-simulation::RunConfig strategyConfig(const compare::Strategy& s, const std::string& base_file) {
+simulation::RunConfig strategyConfig(const compare::Strategy& s, const std::string& base_file,
+                                     const std::vector<compare::Setting>& protocol) {
   const std::string file = s.config_file.empty() ? base_file : dataPath(s.config_file);
   std::vector<compare::Setting> settings = s.settings;
   settings.insert(settings.end(), kOneCore.begin(), kOneCore.end());
+  settings.insert(settings.end(), protocol.begin(), protocol.end());
   std::string what = file;
   for (const auto& k : s.settings) what += " + " + k.key + ": " + k.value;
   try {
@@ -149,10 +153,11 @@ int runCompare(const CompareOptions& o) {
   const auto seeds = compare::parseSeeds(o.seeds);
   const auto scenes = resolveScenes(o.scenes);
   const std::string base_file = o.config.empty() ? dataPath("configs/default.yaml") : o.config;
+  const auto protocol = compare::protocolSettings(o.protocol, o.exclude_visited_m);
 
   // Every strategy's config is read before any run starts: a bad one fails the command alone.
   std::map<std::string, simulation::RunConfig> configs;
-  for (const auto& s : strategies) configs[s.name] = strategyConfig(s, base_file);
+  for (const auto& s : strategies) configs[s.name] = strategyConfig(s, base_file, protocol);
   const fs::path out_dir = fs::absolute(o.out);
   for (const auto& s : strategies)
     writeFileAtomically((out_dir / "configs" / (s.name + ".yaml")).string(), simulation::toYaml(configs[s.name]));
@@ -235,7 +240,7 @@ int runCompare(const CompareOptions& o) {
                 compare::formatDuration(cpu_total / static_cast<double>(todo.size())).c_str());
   std::vector<compare::RunResult> results;
   for (const auto& r : grid) results.push_back(compare::readRunResult(r.dir, r.scene, r.strategy, r.seed));
-  const std::string title = "nbv compare: " + o.scenes + " (seeds " + o.seeds + ")";
+  const std::string title = "nbv compare: " + o.scenes + " (seeds " + o.seeds + ", protocol " + o.protocol + ")";
   writeFileAtomically((out_dir / "results.csv").string(), compare::resultsCsv(results));
   writeFileAtomically((out_dir / "summary.md").string(),
                          compare::summaryMarkdown(results, scene_labels, strategy_names, title));
@@ -264,6 +269,13 @@ void registerCompare(CLI::App& app) {
   cmd->add_option("--config", o->config, "base run config the strategies are overlays of (default configs/default.yaml)");
   cmd->add_option("--jobs", o->jobs, "runs at a time (default: one per core)");
   cmd->add_option("--out", o->out, "output directory: runs/, configs/, results.csv, summary.md, compare.html");
+  cmd->add_option("--protocol", o->protocol,
+                  "stop (each strategy's own ending: Eq. 2's threshold, the stall rule) or budget:N (N views, no "
+                  "threshold or stall rule, views near a visited one excluded: the reference harness's)")
+      ->capture_default_str();
+  cmd->add_option("--exclude-visited-m", o->exclude_visited_m,
+                  "budget:N: candidates whose camera is within this distance of a visited view's are dropped")
+      ->capture_default_str();
   cmd->add_flag("--list-strategies", o->list, "print the strategies' names, one per line, and exit");
   cmd->add_flag("--run-reports", o->run_reports, "also write each run's report.html (slower)");
   cmd->callback([o] {

@@ -1,13 +1,13 @@
-// The comparison page of `nbv compare` (docs/COMPARE.md): per scene, observable known fraction
-// vs views and vs metres, one curve per strategy (mean over seeds) with a band (min..max over the
+// The comparison page of `nbv compare` (docs/COMPARE.md): per scene, summary.md's table, then
+// observable known fraction vs views and vs metres, one curve per strategy (mean over seeds) with a band (min..max over the
 // seeds). Drawn with the report's own plot frame, line and band (plots.js); data decoded as the
 // report's (data.js). Bundled into one classic script and inlined by writeComparePage().
 import { loadEmbeddedData } from './data.js';
 import { frame, line, band } from './plots.js';
 
-// Twelve distinguishable colours, one per strategy of the table, fixed across scenes.
+// Distinguishable colours, one per strategy of the grid in its order, fixed across scenes.
 const COLORS = ['#4da3ff', '#f0a030', '#b3de69', '#e5534b', '#d25bff', '#8dd3c7', '#ffd21f', '#ff8fc8', '#3d6bff',
-  '#00c2a8', '#c9ced8', '#a58bff'];
+  '#00c2a8', '#c9ced8', '#a58bff', '#ff6f3c', '#7fc97f', '#e0a0ff', '#9ab0c8'];
 
 const AXES = [
   { key: 'views', title: 'Observable known vs views', xLabel: 'views visited', integerX: true, points: true },
@@ -35,6 +35,25 @@ function legend(strategies, colorOf) {
   return box;
 }
 
+// The scene's table of summary.md (the same cells), so the page reads like the table.
+function summaryTable(table) {
+  const t = document.createElement('table');
+  t.className = 'compare-summary';
+  const head = t.createTHead().insertRow();
+  for (const c of table.columns) {
+    const th = document.createElement('th');
+    th.textContent = c;
+    head.appendChild(th);
+  }
+  const body = t.createTBody();
+  for (const row of table.rows) {
+    const tr = body.insertRow();
+    tr.dataset.strategy = row[0];
+    for (const c of row) tr.insertCell().textContent = c;
+  }
+  return t;
+}
+
 function buildScene(root, scene, colorOf) {
   const sec = document.createElement('section');
   sec.className = 'scene';
@@ -44,6 +63,7 @@ function buildScene(root, scene, colorOf) {
   h.textContent = scene.name;
   sec.appendChild(h);
   root.appendChild(sec);
+  if (scene.table && scene.table.rows.length) sec.appendChild(summaryTable(scene.table));
   if (!scene.strategies.length) {
     const p = document.createElement('p');
     p.className = 'notes';

@@ -69,6 +69,9 @@ RunResult readRunResult(const std::string& run_dir, const std::string& scene, co
   r.observable_known_fraction = field<double>(s, "observable_known_fraction");
   r.collisions = field<int>(s, "collisions");
   r.stop_reason = s.value("stop_reason", "");
+  // The start frame at distance 0, so every run's curve is a step function from x = 0 (runs written
+  // before summary.json had the key start at their first iteration).
+  if (const auto start = field<double>(s, "start_observable_known_fraction")) r.curve.push_back({0, 0, 0, *start});
   double compute_s = 0;
   int timed = 0, views = 0;
   const json rows = s.value("per_iteration", json::array());
@@ -200,29 +203,45 @@ std::vector<const RunResult*> select(const std::vector<RunResult>& results, cons
 
 }  // namespace
 
+SummaryTable summaryTable(const std::vector<RunResult>& results, const std::string& scene,
+                          const std::vector<std::string>& strategies) {
+  SummaryTable t;
+  t.columns = {"strategy",      "runs",          "iterations",         "pose distance m", "camera path m",
+               "views to 90 %", "views to 95 %", "views to 99 %",      "observable known %", "collisions",
+               "compute s / iteration", "stop reasons"};
+  for (const std::string& strategy : strategies) {
+    const auto runs = select(results, scene, strategy, true);
+    if (runs.empty() && select(results, scene, strategy, false).empty()) continue;
+    t.rows.push_back({strategy, std::to_string(runs.size()), meanSdText(collect(runs, &RunResult::iterations), 2),
+                      meanSdText(collect(runs, &RunResult::pose_distance_m), 2),
+                      meanSdText(collect(runs, &RunResult::camera_path_m), 2), viewsToText(runs, &RunResult::views_to_90),
+                      viewsToText(runs, &RunResult::views_to_95), viewsToText(runs, &RunResult::views_to_99),
+                      meanSdText(collect(runs, &RunResult::observable_known_fraction, 100), 2),
+                      meanSdText(collect(runs, &RunResult::collisions), 2),
+                      meanSdText(collect(runs, &RunResult::compute_s_per_iteration), 3), stopReasons(runs)});
+  }
+  return t;
+}
+
 std::string summaryMarkdown(const std::vector<RunResult>& results, const std::vector<std::string>& scenes,
                             const std::vector<std::string>& strategies, const std::string& title) {
   std::ostringstream o;
   o << "# " << title << "\n\n";
   o << "Mean ± sample sd over the seeds of each strategy; views to 90/95/99 % observable known over the "
        "runs that reached the level (k/n: how many did). Compute: sample + evaluate + plan per iteration.\n";
+  const auto row = [&o](const std::vector<std::string>& cells) {
+    o << "|";
+    for (const std::string& c : cells) o << " " << c << " |";
+    o << "\n";
+  };
   for (const std::string& scene : scenes) {
     o << "\n## " << scene << "\n\n";
-    o << "| strategy | runs | iterations | pose distance m | camera path m | views to 90 % | views to 95 % | "
-         "views to 99 % | observable known % | collisions | compute s / iteration | stop reasons |\n";
-    o << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const std::string& strategy : strategies) {
-      const auto runs = select(results, scene, strategy, true);
-      if (runs.empty() && select(results, scene, strategy, false).empty()) continue;
-      o << "| " << strategy << " | " << runs.size() << " | " << meanSdText(collect(runs, &RunResult::iterations), 2)
-        << " | " << meanSdText(collect(runs, &RunResult::pose_distance_m), 2) << " | "
-        << meanSdText(collect(runs, &RunResult::camera_path_m), 2) << " | "
-        << viewsToText(runs, &RunResult::views_to_90) << " | " << viewsToText(runs, &RunResult::views_to_95) << " | "
-        << viewsToText(runs, &RunResult::views_to_99) << " | "
-        << meanSdText(collect(runs, &RunResult::observable_known_fraction, 100), 2) << " | "
-        << meanSdText(collect(runs, &RunResult::collisions), 2) << " | "
-        << meanSdText(collect(runs, &RunResult::compute_s_per_iteration), 3) << " | " << stopReasons(runs) << " |\n";
-    }
+    const SummaryTable t = summaryTable(results, scene, strategies);
+    row(t.columns);
+    o << "|";
+    for (std::size_t i = 0; i < t.columns.size(); ++i) o << "---|";
+    o << "\n";
+    for (const auto& r : t.rows) row(r);
   }
   std::vector<std::string> missing;
   for (const RunResult& r : results)
@@ -309,7 +328,8 @@ json comparePageData(const std::vector<RunResult>& results, const std::vector<st
                      const std::vector<std::string>& strategies, const std::string& title) {
   json data = {{"format", "nbv-compare/1"}, {"title", title}, {"strategies", strategies}, {"scenes", json::array()}};
   for (const std::string& scene : scenes) {
-    json s = {{"name", scene}, {"strategies", json::array()}};
+    const SummaryTable table = summaryTable(results, scene, strategies);
+    json s = {{"name", scene}, {"table", {{"columns", table.columns}, {"rows", table.rows}}}, {"strategies", json::array()}};
     for (const std::string& strategy : strategies) {
       const auto runs = select(results, scene, strategy, true);
       if (runs.empty()) continue;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <limits>
 #include <set>
 
@@ -37,13 +38,16 @@ const std::vector<Strategy>& strategies() {
       {"default", "", {}, "the base config (--config, configs/default.yaml): our best configuration"},
       {"per_pixel", "", {{"evaluation.type", "per_pixel"}, {"evaluation.pixel_stride", kPixelStride}},
        "per-pixel ray casting counting unknown voxels, scored by Eq. 2"},
-      metric("oa", "occlusion aware: unknown voxels weighted by the visibility along the ray (Delmerico et al. 2018)"),
-      metric("uv", "unobserved voxel: unknown voxels the rays reach (Delmerico et al. 2018)"),
+      metric("oa", "occlusion aware: voxel entropy weighted by the reference code's visibility prod P_o (Delmerico et al. 2018)"),
+      metric("uv", "unobserved voxel: unknown voxels the rays reach, reference visibility (Delmerico et al. 2018)"),
       metric("rsv", "rear side voxel: unknown voxels right behind an occupied one (Delmerico et al. 2018)"),
-      metric("rse", "rear side entropy: the rear side voxels' entropy, visibility weighted (Delmerico et al. 2018)"),
+      metric("rse", "rear side entropy: the rear side voxels' entropy, reference visibility (Delmerico et al. 2018)"),
       metric("pc", "proximity count: unknown voxels weighted by their closeness to occupied ones (Delmerico et al. 2018)"),
       metric("vgaf", "Vasquez-Gomez area factor: balance of occupied and unknown area seen (Delmerico et al. 2018)"),
       metric("ae", "average entropy: mean entropy of the voxels the rays traverse (Delmerico et al. 2018)"),
+      metric("oa_paper", "occlusion aware with the paper's visibility prod (1 - P_o)"),
+      metric("uv_paper", "unobserved voxel with the paper's visibility prod (1 - P_o)"),
+      metric("rse_paper", "rear side entropy with the paper's visibility prod (1 - P_o)"),
       {"random", "", {{"scoring.type", "random"}}, "a uniformly random valid candidate (the floor)"},
       metric("frontier", "the candidate that sees the most frontier voxels (free next to unknown)"),
   };
@@ -112,6 +116,23 @@ std::vector<Strategy> selectStrategies(const std::string& list, const std::strin
     if (wanted.count(s.name)) out.push_back(s);
   out.insert(out.end(), python.begin(), python.end());
   return out;
+}
+
+std::vector<Setting> protocolSettings(const std::string& protocol, double exclude_visited_m, const std::string& what) {
+  if (protocol == "stop") return {};
+  const std::string prefix = "budget:";
+  const std::string n = protocol.rfind(prefix, 0) == 0 ? protocol.substr(prefix.size()) : "";
+  const bool digits = !n.empty() && n.size() <= 5 && std::all_of(n.begin(), n.end(), [](unsigned char c) { return std::isdigit(c); });
+  if (!digits || std::stoi(n) < 1 || std::stoi(n) > 10000)
+    throw InputError(what, "", "'" + protocol + "': expected stop or budget:N (N views, 1 to 10000)");
+  if (!(exclude_visited_m >= 0))
+    throw InputError("--exclude-visited-m", "", "must be >= 0 m, got " + std::to_string(exclude_visited_m));
+  char d[32];
+  std::snprintf(d, sizeof d, "%.17g", exclude_visited_m);
+  return {{"stop.max_iterations", std::to_string(std::stoi(n))},
+          {"stop.score_threshold", "0"},
+          {"stop.stall_iterations", "0"},
+          {"sampling.exclude_visited_m", d}};
 }
 
 std::string applySettings(const std::string& base_yaml, const std::string& name, const std::vector<Setting>& settings) {

@@ -25,10 +25,13 @@ struct TypeEntry {
   const char* description;
 };
 constexpr TypeEntry kTypes[] = {
-    {Metric::OcclusionAware, "oa", "occlusion aware: unknown voxels weighted by the visibility along the ray (Delmerico et al. 2018)"},
-    {Metric::UnobservedVoxel, "uv", "unobserved voxel: unknown voxels the rays reach (Delmerico et al. 2018)"},
+    {Metric::OcclusionAware, "oa", "occlusion aware: every voxel's entropy weighted by the visibility along the ray, the reference code's P_v = prod P_o (Delmerico et al. 2018)"},
+    {Metric::OcclusionAwarePaper, "oa_paper", "occlusion aware with the paper's visibility P_v = prod (1 - P_o)"},
+    {Metric::UnobservedVoxel, "uv", "unobserved voxel: unknown voxels the rays reach, visibility weighted, the reference code's P_v (Delmerico et al. 2018)"},
+    {Metric::UnobservedVoxelPaper, "uv_paper", "unobserved voxel with the paper's visibility P_v = prod (1 - P_o)"},
     {Metric::RearSideVoxel, "rsv", "rear side voxel: unknown voxels right behind an occupied one (Delmerico et al. 2018)"},
-    {Metric::RearSideEntropy, "rse", "rear side entropy: the rear side voxels' entropy, visibility weighted (Delmerico et al. 2018)"},
+    {Metric::RearSideEntropy, "rse", "rear side entropy: the rear side voxels' entropy, visibility weighted, the reference code's P_v (Delmerico et al. 2018)"},
+    {Metric::RearSideEntropyPaper, "rse_paper", "rear side entropy with the paper's visibility P_v = prod (1 - P_o)"},
     {Metric::ProximityCount, "pc", "proximity count: unknown voxels weighted by their closeness to occupied ones (Delmerico et al. 2018)"},
     {Metric::VasquezGomezAreaFactor, "vgaf", "Vasquez-Gomez area factor: balance of occupied and unknown area seen (Delmerico et al. 2018)"},
     {Metric::AverageEntropy, "ae", "average entropy: mean entropy of the voxels the rays traverse (Delmerico et al. 2018)"},
@@ -48,7 +51,7 @@ std::vector<EvaluatorEntry> metricEvaluators() {
   for (const TypeEntry& e : kTypes)
     out.push_back({e.type, e.description, true,
                    [m = e.metric](const EvaluationConfig& c, const sensor::CameraIntrinsics& camera) -> std::unique_ptr<ViewEvaluator> {
-                     return std::make_unique<MetricEvaluator>(m, camera, c.pixel_stride);
+                     return std::make_unique<MetricEvaluator>(m, camera, c.pixel_stride, c.metric_thresholds);
                    }});
   return out;
 }
@@ -88,8 +91,16 @@ namespace {
 const VoxelIndex kSixSteps[6] = {VoxelIndex(1, 0, 0),  VoxelIndex(-1, 0, 0), VoxelIndex(0, 1, 0),
                                  VoxelIndex(0, -1, 0), VoxelIndex(0, 0, 1),  VoxelIndex(0, 0, -1)};
 
-/// Occupied / inside / unknown flags of every filter voxel, on the walk grid.
-void buildFlags(const map::OccupancyMap& map, const map::VoxelGrid& walk, MapLayers& out) {
+/// P_o of an exploration voxel: its log-odds, or the reference's prior when never observed.
+double occupancy(const map::OccupancyMap& map, const VoxelIndex& idx, VoxelState st) {
+  if (st != VoxelState::Unknown)
+    if (const std::optional<float> l = map.logOdds(idx)) return 1.0 / (1.0 + std::exp(-static_cast<double>(*l)));
+  return MetricConstants::kUnknownPrior;
+}
+
+/// Occupied / inside / never-observed flags of every filter voxel on the walk grid, and the
+/// metrics' unknown and surface classes of the exploration voxels by their P_o.
+void buildFlags(const map::OccupancyMap& map, const map::VoxelGrid& walk, const MetricThresholds& t, MapLayers& out) {
   const map::VoxelGrid& f = map.filterGrid();
   const map::VoxelGrid& e = map.explorationGrid();
   const VoxelState* dense = map.denseFilterStates();
@@ -100,7 +111,11 @@ void buildFlags(const map::OccupancyMap& map, const map::VoxelGrid& walk, MapLay
         const VoxelIndex idx = f.min_index + VoxelIndex(x, y, z);
         const VoxelState st = dense ? dense[f.linear(idx)] : map.state(idx);
         std::uint8_t fl = st == VoxelState::Occupied ? L::kOccupied : 0;
-        if (e.contains(idx)) fl |= L::kInside | (st == VoxelState::Unknown ? L::kUnknown : 0);
+        if (e.contains(idx)) {
+          const double p = occupancy(map, idx, st);
+          fl |= L::kInside | (st == VoxelState::Unknown ? L::kNever : 0);
+          fl |= static_cast<std::uint8_t>(p > t.unknown_max ? L::kSurface : p >= t.unknown_min ? L::kUnknown : 0);
+        }
         out.flags[walk.linear(idx)] = fl;
       }
 }
@@ -113,9 +128,7 @@ void buildProbabilities(const map::OccupancyMap& map, MapLayers& out) {
   out.p_occ.resize(n);
   out.entropy.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    double p = MetricConstants::kUnknownPrior;
-    if (states[i] != VoxelState::Unknown)
-      if (const std::optional<float> l = map.logOdds(e.fromLinear(i))) p = 1.0 / (1.0 + std::exp(-static_cast<double>(*l)));
+    const double p = occupancy(map, e.fromLinear(i), states[i]);
     out.p_occ[i] = static_cast<float>(p);
     out.entropy[i] = static_cast<float>(entropy(p));
   }
@@ -181,7 +194,7 @@ void buildOcclusion(const map::OccupancyMap& map, const map::VoxelGrid& walk, Ma
 
 MapLayers buildMapLayers(const map::OccupancyMap& map, const map::VoxelGrid& walk, const ContextNeeds& needs) {
   MapLayers out;
-  buildFlags(map, walk, out);
+  buildFlags(map, walk, needs.thresholds, out);
   if (needs.probabilities) buildProbabilities(map, out);
   if (needs.frontier) markFrontier(map, walk, out);
   if (needs.occlusion) buildOcclusion(map, walk, out);
@@ -206,61 +219,76 @@ struct MetricCursor {
 };
 
 /// Per-ray state machines of the metrics, one struct each: voxel() for each measurement before the
-/// end, endOccupied() for an occupied end point in the exploration volume, endRay() once per ray
-/// (after endOccupied when there is one). value() is the view's gain.
+/// end, endOccupied() for an end point in the exploration volume (a voxel of the map's Occupied),
+/// endRay() once per ray that enters the walk (after endOccupied when there is one), missRay() for
+/// a ray that misses the volume. value() is the view's gain. `f` are the voxel's MapLayers flags.
 struct Ray {
   const L& lay;
+  void missRay() {}
 };
 
+/// The visibility P_v after a measurement of P_o = p: the reference code's P_v *= p, or the
+/// paper's P_v *= 1 - p (metrics.hpp).
+template <bool kPaper>
+double seenThrough(double p) {
+  return kPaper ? 1.0 - p : p;
+}
+
 /// Occlusion aware: sum over rays of sum_x P_v(x) H(x), the end point included.
+template <bool kPaper>
 struct OcclusionAware : Ray {
   double g = 0, pv = 1;
   void begin() { pv = 1; }
   void voxel(std::uint8_t, std::int64_t el) {
     g += pv * lay.entropy[el];
-    pv *= 1.0 - lay.p_occ[el];
+    pv *= seenThrough<kPaper>(lay.p_occ[el]);
   }
-  void endOccupied(std::int64_t el) { voxel(0, el); }
+  void endOccupied(std::uint8_t f, std::int64_t el) { voxel(f, el); }
   void endRay() {}
   double value() const { return g; }
 };
 
-/// Unobserved voxel: P_v(x) H(x) for the unknown x only (P_v over every measurement before it).
+/// Unobserved voxel: P_v(x) H(x) for the x unknown to the metrics, the end point included (P_v
+/// over every measurement before it).
+template <bool kPaper>
 struct UnobservedVoxel : Ray {
   double g = 0, pv = 1;
   void begin() { pv = 1; }
   void voxel(std::uint8_t f, std::int64_t el) {
     if (f & L::kUnknown) g += pv * lay.entropy[el];
-    pv *= 1.0 - lay.p_occ[el];
+    pv *= seenThrough<kPaper>(lay.p_occ[el]);
   }
-  void endOccupied(std::int64_t) {}
+  void endOccupied(std::uint8_t f, std::int64_t el) { voxel(f, el); }
   void endRay() {}
   double value() const { return g; }
 };
 
-/// Rear side voxel: 1 per ray whose occupied end point comes right after an unknown voxel, i.e. a
-/// surface the ray would see from its unobserved rear side.
+/// Rear side voxel: 1 per ray whose end point is a surface (above the unknown band) right after an
+/// unknown voxel, i.e. a surface the ray would see from its unobserved rear side.
 struct RearSideVoxel : Ray {
   double g = 0;
   bool prev_unknown = false;
   void begin() { prev_unknown = false; }
   void voxel(std::uint8_t f, std::int64_t) { prev_unknown = (f & L::kUnknown) != 0; }
-  void endOccupied(std::int64_t) { g += prev_unknown ? 1.0 : 0.0; }
+  void endOccupied(std::uint8_t f, std::int64_t) { g += prev_unknown && (f & L::kSurface) ? 1.0 : 0.0; }
   void endRay() {}
   double value() const { return g; }
 };
 
-/// Rear side entropy: for a ray ending on an occupied voxel, P_v H summed over the run of unknown
-/// voxels directly before it (a known voxel restarts the run) plus P_v H of the end point; rays
-/// that end on nothing add nothing.
+/// Rear side entropy: for a ray ending on a surface (P_o above the unknown band, the reference's
+/// isOccupied), P_v H summed over the run of unknown voxels directly before it (a known voxel
+/// restarts the run) plus P_v H of the end point; other rays add nothing.
+template <bool kPaper>
 struct RearSideEntropy : Ray {
   double g = 0, pv = 1, run = 0;
   void begin() { pv = 1, run = 0; }
   void voxel(std::uint8_t f, std::int64_t el) {
     run = (f & L::kUnknown) ? run + pv * lay.entropy[el] : 0.0;
-    pv *= 1.0 - lay.p_occ[el];
+    pv *= seenThrough<kPaper>(lay.p_occ[el]);
   }
-  void endOccupied(std::int64_t el) { g += run + pv * lay.entropy[el]; }
+  void endOccupied(std::uint8_t f, std::int64_t el) {
+    if (f & L::kSurface) g += run + pv * lay.entropy[el];
+  }
   void endRay() {}
   double value() const { return g; }
 };
@@ -272,15 +300,17 @@ struct ProximityCount : Ray {
   void voxel(std::uint8_t f, std::int64_t el) {
     if (f & L::kOccluded) g += lay.max_dist - lay.occ_dist[el];
   }
-  void endOccupied(std::int64_t) {}
+  void endOccupied(std::uint8_t, std::int64_t) {}
   void endRay() {}
   double value() const { return g; }
 };
 
-/// Vasquez-Gomez area factor: each ray is registered once, at its first occplane (occluded
-/// unknown) voxel, or at its occupied end point, which counts as "occupied" when the voxel before
-/// it was free (or an unknown voxel before any known one: the space next to the sensor), or else
-/// as "unobserved" at its end. The gain is f(occupied / all; 0.2) + f(occplane / all; 0.8).
+/// Vasquez-Gomez area factor: each ray is registered once, at its first occplane (occluded,
+/// never observed) voxel, or at its end point when that is a surface (above the unknown band),
+/// which counts as "occupied" when the voxel before it was free (or never observed before any
+/// known one: the space next to the sensor); every other ray, a ray that misses the exploration
+/// volume included (the reference's void ray), is "unobserved". The gain is
+/// f(occupied / all; 0.2) + f(occplane / all; 0.8) over all rays of the view.
 /// The reference never resets its "no known voxel so far" flag between rays, so after the first
 /// ray that meets a known voxel it treats leading unknown space as not free; we reset it per ray,
 /// as its comment intends.
@@ -290,7 +320,7 @@ struct VasquezGomez : Ray {
   void begin() { registered = false, no_known = true, prev_free = true; }
   void voxel(std::uint8_t f, std::int64_t) {
     if (registered) return;
-    if (f & L::kUnknown) {
+    if (f & L::kNever) {
       if (f & L::kOccluded) {
         occplane += 1;
         registered = true;
@@ -299,14 +329,15 @@ struct VasquezGomez : Ray {
       return;
     }
     no_known = false;
-    prev_free = true;  // a free voxel (occupied ones end the ray)
+    prev_free = !(f & L::kUnknown);  // seen, but still in the unknown band: not free
   }
-  void endOccupied(std::int64_t) {
-    if (registered) return;
+  void endOccupied(std::uint8_t f, std::int64_t) {
+    if (registered || !(f & L::kSurface)) return;
     occupied += prev_free ? 1.0 : 0.0;
     registered = true;
   }
   void endRay() { unobserved += registered ? 0.0 : 1.0; }
+  void missRay() { unobserved += 1; }
   double value() const {
     const double sum = occupied + occplane + unobserved;
     if (sum == 0) return 0;
@@ -324,8 +355,8 @@ struct AverageEntropy : Ray {
     h += lay.entropy[el];
     n += 1;
   }
-  void endOccupied(std::int64_t el) {
-    voxel(0, el);
+  void endOccupied(std::uint8_t f, std::int64_t el) {
+    voxel(f, el);
     total_h += h;
     total_n += n;
   }
@@ -345,7 +376,7 @@ struct FrontierCount : Ray {
     g += s != epoch ? 1.0 : 0.0;
     s = epoch;
   }
-  void endOccupied(std::int64_t) {}
+  void endOccupied(std::uint8_t, std::int64_t) {}
   void endRay() {}
   double value() const { return g; }
 };
@@ -378,14 +409,17 @@ std::size_t castRays(const EvaluationContext& ctx, const sensor::CameraIntrinsic
     double t0, t1;  // the segment PerPixelEvaluator walks
     map::ray::Ray ray;
     MetricCursor c;
-    if (!frame.start((R * r_C).normalized(), ray, c, t0, t1)) continue;
+    if (!frame.start((R * r_C).normalized(), ray, c, t0, t1)) {
+      m.missRay();
+      continue;
+    }
     m.begin();
     auto visit = [&](const MetricCursor& v) {
       ++steps;
       const std::uint8_t f = static_cast<std::uint64_t>(v.wl) < n_flags ? flags[v.wl] : 0;
       const bool measured = (f & L::kInside) && v.depth > min_r && v.depth <= max_r;
       if (f & L::kOccupied) {
-        if (measured) m.endOccupied(v.el);
+        if (measured) m.endOccupied(f, v.el);
         return false;
       }
       if (measured) m.voxel(f, v.el);
@@ -399,8 +433,9 @@ std::size_t castRays(const EvaluationContext& ctx, const sensor::CameraIntrinsic
 
 }  // namespace
 
-MetricEvaluator::MetricEvaluator(Metric metric, const sensor::CameraIntrinsics& camera, int pixel_stride)
-    : metric_(metric), camera_(camera), counts_(camera) {
+MetricEvaluator::MetricEvaluator(Metric metric, const sensor::CameraIntrinsics& camera, int pixel_stride,
+                                 MetricThresholds thresholds)
+    : metric_(metric), thresholds_(thresholds), camera_(camera), counts_(camera) {
   camera_.validate("evaluation camera");
   if (pixel_stride < 1)
     throw InputError("", "evaluation.pixel_stride", "must be >= 1, got " + std::to_string(pixel_stride));
@@ -411,8 +446,11 @@ MetricEvaluator::MetricEvaluator(Metric metric, const sensor::CameraIntrinsics& 
 ContextNeeds MetricEvaluator::needs() const {
   ContextNeeds n;
   n.flags = true;
-  n.probabilities = metric_ == Metric::OcclusionAware || metric_ == Metric::UnobservedVoxel ||
-                    metric_ == Metric::RearSideEntropy || metric_ == Metric::AverageEntropy;
+  n.thresholds = thresholds_;
+  n.probabilities = metric_ == Metric::OcclusionAware || metric_ == Metric::OcclusionAwarePaper ||
+                    metric_ == Metric::UnobservedVoxel || metric_ == Metric::UnobservedVoxelPaper ||
+                    metric_ == Metric::RearSideEntropy || metric_ == Metric::RearSideEntropyPaper ||
+                    metric_ == Metric::AverageEntropy;
   n.occlusion = metric_ == Metric::ProximityCount || metric_ == Metric::VasquezGomezAreaFactor;
   n.frontier = metric_ == Metric::Frontier;
   return n;
@@ -432,10 +470,13 @@ double MetricEvaluator::metricValue(const EvaluationContext& ctx, const Isometry
     value = m.value();
   };
   switch (metric_) {
-    case Metric::OcclusionAware: run(OcclusionAware{{*lay}}); break;
-    case Metric::UnobservedVoxel: run(UnobservedVoxel{{*lay}}); break;
+    case Metric::OcclusionAware: run(OcclusionAware<false>{{*lay}}); break;
+    case Metric::OcclusionAwarePaper: run(OcclusionAware<true>{{*lay}}); break;
+    case Metric::UnobservedVoxel: run(UnobservedVoxel<false>{{*lay}}); break;
+    case Metric::UnobservedVoxelPaper: run(UnobservedVoxel<true>{{*lay}}); break;
     case Metric::RearSideVoxel: run(RearSideVoxel{{*lay}}); break;
-    case Metric::RearSideEntropy: run(RearSideEntropy{{*lay}}); break;
+    case Metric::RearSideEntropy: run(RearSideEntropy<false>{{*lay}}); break;
+    case Metric::RearSideEntropyPaper: run(RearSideEntropy<true>{{*lay}}); break;
     case Metric::ProximityCount: run(ProximityCount{{*lay}}); break;
     case Metric::VasquezGomezAreaFactor: run(VasquezGomez{{*lay}}); break;
     case Metric::AverageEntropy: run(AverageEntropy{{*lay}}); break;

@@ -169,6 +169,7 @@ struct Explorer::Impl {
       st.inner_outer = map::computeInnerOuter(*map);
       const Isometry3 T_start = robot.cameraPose(arm.joints());
       st.last_view_W = T_start.translation();
+      if (cfg.sampling.exclude_visited_m > 0) st.visited_W.push_back(st.last_view_W);
       if (obs) obs->onStart(*map, T_start);
       return StopReason::None;
     });
@@ -373,7 +374,22 @@ struct Explorer::Impl {
         views::sampleViews(*map, unknown, rec.clusters, robot, cfg.camera, q_now, cfg.sampling, sample_rng,
                            [&checker](const VectorX& q) { return checker.isValid(q); }, weights);
     rec.sampling = sampled.stats;
+    excludeVisited(sampled.candidates);
     return sampled;
+  }
+
+  /// sampling.exclude_visited_m: drops the candidates near a visited view (the sampling order of
+  /// the others is kept, so the run stays seeded).
+  void excludeVisited(std::vector<views::Candidate>& cs) const {
+    const double d = cfg.sampling.exclude_visited_m;
+    if (d <= 0) return;
+    cs.erase(std::remove_if(cs.begin(), cs.end(),
+                            [&](const views::Candidate& c) {
+                              return std::any_of(st.visited_W.begin(), st.visited_W.end(), [&](const Vec3& v) {
+                                return (c.T_W_C.translation() - v).norm() < d;
+                              });
+                            }),
+             cs.end());
   }
 
   /// Every candidate's evaluation (counts and metric) and Eq. 2 gain (with the learnt weights).
@@ -479,6 +495,7 @@ struct Explorer::Impl {
     const Vec3 view_W = robot.cameraPose(path.back()).translation();
     rec.pose_distance_m = (view_W - st.last_view_W).norm();
     st.last_view_W = view_W;
+    if (cfg.sampling.exclude_visited_m > 0) st.visited_W.push_back(view_W);
     for (const auto& idx : unknown_before)
       if (map->state(idx) != map::VoxelState::Unknown) rec.realized_voxels.push_back(idx);
     return true;

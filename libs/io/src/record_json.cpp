@@ -53,6 +53,12 @@ void JsonReader::decode(const char* key, const json& j, std::vector<VectorX>& v)
   for (const auto& q : rows) v.push_back(Eigen::Map<const VectorX>(q.data(), static_cast<Eigen::Index>(q.size())));
 }
 
+void JsonReader::decode(const char* key, const json& j, std::vector<Vec3>& v) const {
+  if (!j.is_array()) throw InputError(file_, key, "expected a list of [x, y, z]");
+  v.assign(j.size(), Vec3::Zero());
+  for (std::size_t i = 0; i < j.size(); ++i) decode(key, j[i], v[i]);
+}
+
 void JsonReader::decode(const char* key, const json& j, std::vector<std::pair<std::size_t, std::size_t>>& v) const {
   std::vector<std::vector<std::size_t>> pairs;
   decode(key, j, pairs);

@@ -133,6 +133,7 @@ class JsonReader {
   }
   void decode(const char* key, const nlohmann::json& j, Vec3& v) const;
   void decode(const char* key, const nlohmann::json& j, std::vector<VectorX>& v) const;
+  void decode(const char* key, const nlohmann::json& j, std::vector<Vec3>& v) const;
   void decode(const char* key, const nlohmann::json& j, std::vector<std::pair<std::size_t, std::size_t>>& v) const;
   void decode(const char* key, const nlohmann::json& j, scoring::VisibilityWeights::MissMap& v) const;
 

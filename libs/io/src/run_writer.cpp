@@ -183,6 +183,7 @@ void RunWriter::onStart(const map::OccupancyMap& map, const Isometry3& T_W_C) {
   if (judges_.observable_known_fraction) {
     start_observable_known_ = judges_.observable_known_fraction(map);
     summary_["observable_known_fraction"] = *start_observable_known_;
+    summary_["start_observable_known_fraction"] = *start_observable_known_;
     updateViewsTo(*start_observable_known_, 0);
   }
   writeTotals();

@@ -67,11 +67,11 @@ const Strategy& byName(const std::string& name) {
 
 // ------------------------------------------------------------------------------ the table
 
-TEST(CompareStrategies, TheTwelveInOrder) {
+TEST(CompareStrategies, TheFifteenInOrder) {
   std::vector<std::string> names;
   for (const auto& s : strategies()) names.push_back(s.name);
   EXPECT_EQ(names, (std::vector<std::string>{"paper", "default", "per_pixel", "oa", "uv", "rsv", "rse", "pc", "vgaf",
-                                             "ae", "random", "frontier"}));
+                                             "ae", "oa_paper", "uv_paper", "rse_paper", "random", "frontier"}));
 }
 
 TEST(CompareStrategies, Overlays) {
@@ -84,7 +84,7 @@ TEST(CompareStrategies, Overlays) {
   EXPECT_EQ(byName("per_pixel").settings[0].value, "per_pixel");
   EXPECT_EQ(byName("per_pixel").settings[1].key, "evaluation.pixel_stride");  // the metrics' ray grid
   EXPECT_EQ(byName("per_pixel").settings[1].value, "4");
-  for (const char* m : {"oa", "uv", "rsv", "rse", "pc", "vgaf", "ae", "frontier"}) {
+  for (const char* m : {"oa", "uv", "rsv", "rse", "pc", "vgaf", "ae", "oa_paper", "uv_paper", "rse_paper", "frontier"}) {
     const Strategy& s = byName(m);
     EXPECT_TRUE(s.config_file.empty()) << m;
     ASSERT_EQ(s.settings.size(), 3u) << m;
@@ -150,7 +150,7 @@ TEST(CompareStrategies, ApplySettingsBadBase) {
 }
 
 TEST(CompareStrategies, Select) {
-  EXPECT_EQ(selectStrategies("all").size(), 12u);
+  EXPECT_EQ(selectStrategies("all").size(), 15u);
   const auto two = selectStrategies("random,paper,random");
   ASSERT_EQ(two.size(), 2u);
   EXPECT_EQ(two[0].name, "paper");  // the table's order
@@ -177,6 +177,28 @@ TEST(CompareStrategies, PythonStrategiesTakeTheirBaseStrategysConfig) {
   expectInputError([] { selectStrategies("py::f"); }, {"--strategies", "py:package.module:function"});
   expectInputError([] { selectStrategies("py:m:"); }, {"--strategies", "py:package.module:function"});
   expectInputError([] { selectStrategies("py:m:f@bogus"); }, {"--strategies", "unknown strategy 'bogus'"});
+}
+
+TEST(CompareProtocols, BudgetTurnsTheStopRulesOffAndExcludesVisitedViews) {
+  EXPECT_TRUE(protocolSettings("stop", 0.1).empty());
+  const auto b = protocolSettings("budget:20", 0.1);
+  ASSERT_EQ(b.size(), 4u);
+  EXPECT_EQ(b[0].key, "stop.max_iterations");
+  EXPECT_EQ(b[0].value, "20");
+  EXPECT_EQ(b[1].key, "stop.score_threshold");
+  EXPECT_EQ(b[1].value, "0");
+  EXPECT_EQ(b[2].key, "stop.stall_iterations");
+  EXPECT_EQ(b[2].value, "0");
+  EXPECT_EQ(b[3].key, "sampling.exclude_visited_m");
+  // The real loader takes them.
+  const auto c = simulation::parseRunConfig(applySettings(readText(dataPath("configs/default.yaml")), "default.yaml", b), "t");
+  EXPECT_EQ(c.exploration.stop.max_iterations, 20);
+  EXPECT_EQ(c.exploration.stop.score_threshold, 0.0);
+  EXPECT_EQ(c.exploration.stop.stall_iterations, 0);
+  EXPECT_DOUBLE_EQ(c.exploration.sampling.exclude_visited_m, 0.1);
+  for (const char* bad : {"budget", "budget:", "budget:0", "budget:x", "budget:100000", "fixed"})
+    expectInputError([&] { protocolSettings(bad, 0.1); }, {"--protocol", bad});
+  expectInputError([] { protocolSettings("budget:5", -1); }, {"--exclude-visited-m"});
 }
 
 TEST(CompareSeeds, Parse) {
@@ -430,4 +452,51 @@ TEST(CompareCurves, BandOverSeeds) {
   EXPECT_EQ(page["scenes"][0]["strategies"][0]["seeds"], json::array({1, 2}));
   EXPECT_TRUE(page["scenes"][0]["strategies"][0]["views"]["mean"][0].is_null());
   EXPECT_DOUBLE_EQ(page["scenes"][0]["strategies"][0]["views"]["mean"][3].get<double>(), 0.95);
+}
+
+// Issue 27: a run's curve starts at its start frame (distance 0, 0 views), so the mean over seeds
+// is taken over every seed at every x. Two seeds: A 0.90 at the start, 0.95 after view 1 (0.2 m);
+// B 0.80 at the start, 0.99 after view 1 (1.0 m). Without the start points the mean at 0.2..1.0 m
+// is A alone (0.95), then (0.95 + 0.99) / 2 = 0.97; at 0 nothing. With them: 0.85 at 0, 0.875 at
+// 0.2 m (0.95 + 0.80), 0.97 from 1.0 m: non-decreasing.
+TEST(CompareCurves, EachRunIsAStepFunctionFromItsStartFrame) {
+  const fs::path d = freshDir("start");
+  const auto write = [&](const std::string& name, double start, double after, double dist) {
+    json s = {{"status", "ok"}, {"views", 1}, {"start_observable_known_fraction", start}};
+    s["per_iteration"] = json::array({{{"visited", true}, {"observable_known_fraction", after},
+                                       {"pose_distance_m", dist}, {"camera_path_m", dist}}});
+    fs::create_directories(d / name);
+    std::ofstream(d / name / "summary.json") << s.dump();
+    return readRunResult((d / name).string(), "sc", "st", 1);
+  };
+  const RunResult a = write("a", 0.90, 0.95, 0.2), b = write("b", 0.80, 0.99, 1.0);
+  ASSERT_EQ(a.curve.size(), 2u);
+  EXPECT_EQ(a.curve[0].views, 0);
+  EXPECT_EQ(a.curve[0].pose_distance_m, 0.0);
+  EXPECT_EQ(a.curve[0].observable_known, 0.90);
+  const BandCurve c = coverageByDistance({&a, &b}, &CoveragePoint::pose_distance_m, 6);  // x 0, 0.2, ... 1.0
+  EXPECT_EQ(c.n, (std::vector<int>{2, 2, 2, 2, 2, 2}));
+  EXPECT_DOUBLE_EQ(c.mean[0], 0.85);
+  EXPECT_DOUBLE_EQ(c.mean[1], 0.875);
+  EXPECT_DOUBLE_EQ(c.mean[5], 0.97);
+  for (std::size_t i = 1; i < c.mean.size(); ++i) EXPECT_GE(c.mean[i], c.mean[i - 1]) << i;
+  const BandCurve v = coverageByViews({&a, &b});
+  EXPECT_DOUBLE_EQ(v.mean[0], 0.85);
+  EXPECT_DOUBLE_EQ(v.mean[1], 0.97);
+  fs::remove_all(d);
+}
+
+TEST(CompareTables, ThePageShowsSummaryMdsTable) {
+  RunResult a = result("s", "x", 1, 2, std::nullopt, {{1, 1.0, 2.0, 0.5}});
+  RunResult b = result("s", "x", 2, 3, std::nullopt, {{1, 0.5, 1.0, 0.7}});
+  const std::string md = summaryMarkdown({a, b}, {"s"}, {"x"}, "t");
+  const json page = comparePageData({a, b}, {"s"}, {"x"}, "t");
+  const json& table = page["scenes"][0]["table"];
+  ASSERT_EQ(table["rows"].size(), 1u);
+  std::string line = "|";
+  for (const auto& cell : table["rows"][0]) line += " " + cell.get<std::string>() + " |";
+  EXPECT_NE(md.find(line + "\n"), std::string::npos) << line << "\n" << md;
+  std::string header = "|";
+  for (const auto& cell : table["columns"]) header += " " + cell.get<std::string>() + " |";
+  EXPECT_NE(md.find(header + "\n"), std::string::npos) << header;
 }

@@ -1,6 +1,9 @@
 // The information-gain metrics of Delmerico et al. 2018 and the frontier count on hand-built maps
 // whose value is known in closed form: single voxel lines observed by single rays, so every
-// voxel's state and probability along the evaluated ray is known.
+// voxel's state and probability along the evaluated ray is known. The preference tests
+// (MetricPreference) state which of two views each metric must prefer, with the values worked out
+// by hand from the reference code's rules (uzh-rpg/rpg_ig_active_reconstruction, ig/*.inl): the
+// literals below were computed from the formulas in their comments, not by this implementation.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -50,13 +53,22 @@ std::unique_ptr<map::OccupancyMap> rowMap() {
   return m;
 }
 
+/// rowMap seen by four identical scans: the free voxels at P_o 0.16495 (four misses, below the
+/// unknown band), the surface at 0.96737 (four hits, above it).
+std::unique_ptr<map::OccupancyMap> wellObservedRowMap() {
+  auto m = evaltest::emptyMap(kRes);
+  for (int i = 0; i < 4; ++i) observeRay(*m, Vec3(-0.3, kY, kZ), Vec3(0.525, kY, kZ));
+  return m;
+}
+
 double pOf(const map::OccupancyMap& m, const VoxelIndex& v) {
   const std::optional<float> l = m.logOdds(v);
   return l ? 1.0 / (1.0 + std::exp(-static_cast<double>(*l))) : 0.5;
 }
 
-double metricOf(Metric metric, const map::OccupancyMap& m, const Isometry3& T, int width = 1) {
-  const MetricEvaluator ev(metric, narrowCamera(width));
+double metricOf(Metric metric, const map::OccupancyMap& m, const Isometry3& T, int width = 1,
+                MetricThresholds thresholds = {}) {
+  const MetricEvaluator ev(metric, narrowCamera(width), 1, thresholds);
   const EvaluationContext ctx(m, ev.needs());
   const ViewEvaluation e = ev.evaluate(ctx, T);
   EXPECT_TRUE(e.metric.has_value());
@@ -92,38 +104,96 @@ TEST(Metrics, EntropyAndAreaFactor) {
   }
 }
 
-TEST(Metrics, SeenFromTheObservedSide) {
+TEST(Metrics, TheWellObservedMapIsWhatTheTestsAssume) {
+  auto m = wellObservedRowMap();
+  EXPECT_NEAR(pOf(*m, VoxelIndex(3, 0, 10)), 0.164948, 1e-5);   // 1 / (1 + exp(4 ln 1.5))
+  EXPECT_NEAR(pOf(*m, VoxelIndex(10, 0, 10)), 0.967365, 1e-5);  // 1 / (1 + exp(-4 ln(7/3)))
+  EXPECT_EQ(m->state(VoxelIndex(11, 0, 10)), map::VoxelState::Unknown);
+}
+
+// Issue 27's example. Front: ten voxels seen free once (P_o 0.4, H 0.67301), then the surface
+// seen once (0.7, H 0.61086). Rear: nine never-observed voxels (0.5, H ln 2), then the surface.
+//   reference P_v = prod P_o:     front sum_{k<10} 0.4^k H(0.4) + 0.4^10 H(0.7) = 1.12163
+//   paper     P_v = prod (1-P_o): front sum_{k<10} 0.6^k H(0.4) + 0.6^10 H(0.7) = 1.67605
+//   both: rear sum_{k<9} 0.5^k ln 2 + 0.5^9 H(0.7) = 1.38478
+// The reference prefers the view into the unknown; the paper's form the view through known free
+// space (the sum tends to H(p)/p through space of P_o = p).
+TEST(MetricPreference, OcclusionAwareReferencePrefersTheUnknownThePaperFormTheFreeSpace) {
   auto m = rowMap();
-  const double pf = pOf(*m, VoxelIndex(0, 0, 10)), po = pOf(*m, VoxelIndex(10, 0, 10));
-  // Ten free voxels (P_v = (1 - pf)^k), then the occupied end point.
-  double oa = 0;
-  for (int k = 0; k < 10; ++k) oa += std::pow(1 - pf, k) * entropy(pf);
-  oa += std::pow(1 - pf, 10) * entropy(po);
-  EXPECT_NEAR(metricOf(Metric::OcclusionAware, *m, kFront), oa, 1e-5);
-  EXPECT_NEAR(metricOf(Metric::UnobservedVoxel, *m, kFront), 0.0, 1e-12);  // nothing unknown on the ray
-  EXPECT_EQ(metricOf(Metric::RearSideVoxel, *m, kFront), 0.0);             // free before the surface
-  // The run of unknown voxels is empty: only the end point's P_v H.
-  EXPECT_NEAR(metricOf(Metric::RearSideEntropy, *m, kFront), std::pow(1 - pf, 10) * entropy(po), 1e-6);
-  EXPECT_NEAR(metricOf(Metric::AverageEntropy, *m, kFront), (10 * entropy(pf) + entropy(po)) / 11, 1e-6);
+  const double front = metricOf(Metric::OcclusionAware, *m, kFront), rear = metricOf(Metric::OcclusionAware, *m, kBehind);
+  EXPECT_NEAR(front, 1.12163, 1e-4);
+  EXPECT_NEAR(rear, 1.38478, 1e-4);
+  EXPECT_GT(rear, front);
+  const double pfront = metricOf(Metric::OcclusionAwarePaper, *m, kFront);
+  EXPECT_NEAR(pfront, 1.67605, 1e-4);
+  EXPECT_NEAR(metricOf(Metric::OcclusionAwarePaper, *m, kBehind), 1.38478, 1e-4);
+  EXPECT_GT(pfront, rear);
+}
+
+// UV counts only voxels in the unknown band [0.2, 0.8], the end point included. Seen once, every
+// voxel of the row is in the band, so UV equals OA above: reference 1.12163 < 1.38478, paper
+// 1.67605 > 1.38478. Seen four times, the free voxels (0.16495) and the surface (0.96737) are
+// known: front 0; rear sum_{k<9} 0.5^k ln 2 = 1.38359.
+TEST(MetricPreference, UnobservedVoxelCountsTheUnknownBand) {
+  auto once = rowMap();
+  EXPECT_NEAR(metricOf(Metric::UnobservedVoxel, *once, kFront), 1.12163, 1e-4);
+  EXPECT_NEAR(metricOf(Metric::UnobservedVoxel, *once, kBehind), 1.38478, 1e-4);
+  EXPECT_NEAR(metricOf(Metric::UnobservedVoxelPaper, *once, kFront), 1.67605, 1e-4);
+  auto four = wellObservedRowMap();
+  EXPECT_NEAR(metricOf(Metric::UnobservedVoxel, *four, kFront), 0.0, 1e-12);
+  EXPECT_NEAR(metricOf(Metric::UnobservedVoxel, *four, kBehind), 1.38359, 1e-4);
+  // The band is configurable: from 0.1 up, the free voxels (0.16495, H 0.44657) are unknown again:
+  //   reference sum_{k<10} 0.16495^k H(0.16495) = 0.53624, paper sum 0.83505^k H = 2.26713.
+  const MetricThresholds wide{0.1, 0.8};
+  EXPECT_NEAR(metricOf(Metric::UnobservedVoxel, *four, kFront, 1, wide), 0.53624, 1e-4);
+  EXPECT_NEAR(metricOf(Metric::UnobservedVoxelPaper, *four, kFront, 1, wide), 2.26713, 1e-4);
+}
+
+// RSE and RSV count an end point only when it is a surface, P_o > 0.8 (the reference's
+// isOccupied): seen once (0.7) nothing. Seen four times, rear: the unknown run
+// sum_{k<9} 0.5^k ln 2 plus 0.5^9 H(0.96737) (H 0.14365) = 1.38387; front: no unknown run, the
+// end point behind ten free voxels, reference 0.16495^10 H = 2.1e-9, paper 0.83505^10 H = 0.02371.
+TEST(MetricPreference, RearSideMetricsNeedASurfaceAboveTheBand) {
+  auto once = rowMap();
+  EXPECT_EQ(metricOf(Metric::RearSideEntropy, *once, kBehind), 0.0);
+  EXPECT_EQ(metricOf(Metric::RearSideVoxel, *once, kBehind), 0.0);
+  auto four = wellObservedRowMap();
+  const double rear = metricOf(Metric::RearSideEntropy, *four, kBehind);
+  EXPECT_NEAR(rear, 1.38387, 1e-4);
+  EXPECT_NEAR(metricOf(Metric::RearSideEntropy, *four, kFront), 2.1e-9, 1e-9);
+  EXPECT_NEAR(metricOf(Metric::RearSideEntropyPaper, *four, kFront), 0.02371, 1e-4);
+  EXPECT_NEAR(metricOf(Metric::RearSideEntropyPaper, *four, kBehind), 1.38387, 1e-4);
+  EXPECT_EQ(metricOf(Metric::RearSideVoxel, *four, kBehind), 1.0);
+  EXPECT_EQ(metricOf(Metric::RearSideVoxel, *four, kFront), 0.0);
+}
+
+// AE: mean entropy of the rays' voxels, end point included. Front (10 H(0.4) + H(0.7)) / 11 =
+// 0.66736; rear (9 ln 2 + H(0.7)) / 10 = 0.68492. PC: the unknown voxels x 11..16 behind the
+// surface at 1..6 steps, maxDist 2 x 0.3 / 0.05 = 12: 11 + 10 + 9 + 8 + 7 + 6 = 51 from the rear,
+// 0 from the front.
+TEST(MetricPreference, AverageEntropyAndProximityCountPreferTheRear) {
+  auto m = rowMap();
+  EXPECT_NEAR(metricOf(Metric::AverageEntropy, *m, kFront), 0.66736, 1e-4);
+  EXPECT_NEAR(metricOf(Metric::AverageEntropy, *m, kBehind), 0.68492, 1e-4);
+  EXPECT_EQ(metricOf(Metric::ProximityCount, *m, kBehind), 51.0);
   EXPECT_EQ(metricOf(Metric::ProximityCount, *m, kFront), 0.0);
 }
 
-TEST(Metrics, SeenFromTheRearSide) {
-  auto m = rowMap();
-  const double po = pOf(*m, VoxelIndex(10, 0, 10)), ln2 = std::log(2.0);
-  // Nine unknown voxels (x 19..11, p = 0.5, P_v = 0.5^k), then the occupied voxel from behind.
-  double uv = 0;
-  for (int k = 0; k < 9; ++k) uv += std::pow(0.5, k) * ln2;
-  EXPECT_NEAR(metricOf(Metric::UnobservedVoxel, *m, kBehind), uv, 1e-6);
-  EXPECT_NEAR(metricOf(Metric::OcclusionAware, *m, kBehind), uv + std::pow(0.5, 9) * entropy(po), 1e-6);
-  EXPECT_EQ(metricOf(Metric::RearSideVoxel, *m, kBehind), 1.0);
-  EXPECT_NEAR(metricOf(Metric::RearSideEntropy, *m, kBehind), uv + std::pow(0.5, 9) * entropy(po), 1e-6);
-  EXPECT_NEAR(metricOf(Metric::AverageEntropy, *m, kBehind), (9 * ln2 + entropy(po)) / 10, 1e-6);
-  // Occluded: the unknown voxels within 0.3 m (6 steps) of the surface, x 11..16 at distance
-  // 1..6; maxDist = 2 x 0.3 / 0.05 = 12 cells.
-  EXPECT_NEAR(metricOf(Metric::ProximityCount, *m, kBehind), 11 + 10 + 9 + 8 + 7 + 6, 1e-9);
-  // The ray is registered at its first occplane voxel (x 16): one occplane ray out of one.
-  EXPECT_NEAR(metricOf(Metric::VasquezGomezAreaFactor, *m, kBehind), areaFactor(1.0, 0.8), 1e-12);
+// VGAF's denominator counts every ray: a two-pixel camera outside the filter volume at
+// (-0.7, 0.025, 0.525), one ray along the well-observed row (free, then the surface: "occupied"),
+// one at atan 8 to the side that misses both volumes (the reference's void ray: "unobserved").
+// occupied 1/2: f(0.5; 0.2) = -2/m^3 x^3 + (3a+3)/m^3 x^2 - 6a/m^3 x + (3a-1)/m^3 with a 0.2,
+// m -0.8, x 0.5 = 0.48828 - 1.75781 + 1.17188 + 0.78125 = 0.68359; f(0; 0.8) = 0. Dropping the
+// missing ray would give occupied 1/1, f(1; 0.2) = 0.
+TEST(MetricPreference, VasquezGomezCountsRaysThatMissTheVolume) {
+  auto m = wellObservedRowMap();
+  sensor::CameraIntrinsics cam = narrowCamera(2);
+  cam.fx = cam.fy = 0.125;  // pixel 1 at x_C = 1 / 0.125 = 8
+  cam.cx = 0.5;             // pixel 0 on the optical axis
+  const Isometry3 T = lookAt(Vec3(-0.7, kY, kZ), Vec3(1.0, kY, kZ));
+  const MetricEvaluator ev(Metric::VasquezGomezAreaFactor, cam);
+  const EvaluationContext ctx(*m, ev.needs());
+  EXPECT_NEAR(ev.evaluate(ctx, T).metric.value_or(-1), 0.68359, 1e-4);
 }
 
 TEST(Metrics, RearSideVoxelCountsEveryRayThatMeetsTheWallFromBehind) {
@@ -135,6 +205,7 @@ TEST(Metrics, RearSideVoxelCountsEveryRayThatMeetsTheWallFromBehind) {
   for (int y = -3; y <= 3; ++y)
     for (int z = 7; z <= 13; ++z) pc.points_W.push_back(m->explorationGrid().center(VoxelIndex(10, y, z)).cast<float>());
   m->integrate(pc);
+  m->integrate(pc);  // twice: P_o 0.845, a surface above the unknown band
   for (int y = -3; y <= 3; ++y)
     for (int z = 7; z <= 13; ++z) ASSERT_EQ(m->state(VoxelIndex(10, y, z)), map::VoxelState::Occupied);
   sensor::CameraIntrinsics cam = sensor::CameraIntrinsics::fromFov(4, 3, 10.0, 8.0, 0.01, 3.0);
@@ -150,10 +221,10 @@ TEST(Metrics, RearSideVoxelCountsEveryRayThatMeetsTheWallFromBehind) {
 }
 
 TEST(Metrics, VasquezGomezSharesOfTwoRays) {
-  // Two rays from the boundary between rows y 0 and y 1: one along the observed row (free, then
-  // the surface: "occupied"), one along the unknown row y 1, whose voxels x 5..15 lie within 6
-  // steps of the surface (occplane from x 5 on).
-  auto m = rowMap();
+  // Two rays from the boundary between rows y 0 and y 1: one along the well-observed row (free,
+  // then the surface: "occupied"), one along the unknown row y 1, whose voxels x 5..15 lie within
+  // 6 steps of the surface (occplane from x 5 on).
+  auto m = wellObservedRowMap();
   const Isometry3 T = lookAt(Vec3(-0.3, 0.05, kZ), Vec3(1.0, 0.05, kZ));
   const double expected = areaFactor(0.5, 0.2) + areaFactor(0.5, 0.8);
   // The reference's cubics at x = 0.5 (alpha 0.2: the mirror branch; alpha 0.8: the first one).
@@ -187,7 +258,7 @@ TEST(Metrics, CountsAreAlgorithm1sAndThreadCountIndependent) {
   const VoxelSortingEvaluator pp(cam);
   std::vector<Isometry3> poses;
   for (int i = 0; i < 6; ++i) poses.push_back(evaltest::randomFrontPose(rng));
-  for (const char* type : {"oa", "uv", "rsv", "rse", "pc", "vgaf", "ae", "frontier"}) {
+  for (const char* type : {"oa", "oa_paper", "uv", "uv_paper", "rsv", "rse", "rse_paper", "pc", "vgaf", "ae", "frontier"}) {
     EvaluationConfig c;
     c.type = type;
     c.pixel_stride = 2;
@@ -213,7 +284,7 @@ TEST(Metrics, CountsAreAlgorithm1sAndThreadCountIndependent) {
 }
 
 TEST(Metrics, TypeNames) {
-  for (const char* type : {"oa", "uv", "rsv", "rse", "pc", "vgaf", "ae", "frontier"}) {
+  for (const char* type : {"oa", "oa_paper", "uv", "uv_paper", "rsv", "rse", "rse_paper", "pc", "vgaf", "ae", "frontier"}) {
     ASSERT_TRUE(metricFromType(type)) << type;
     EXPECT_STREQ(typeName(*metricFromType(type)), type);
   }

@@ -539,6 +539,36 @@ TEST(Explorer, StallStopsWhenViewsRevealTooLittle) {
   EXPECT_EQ(s.views, 1);
 }
 
+// sampling.exclude_visited_m (compare's budget protocol): no candidate of any iteration lies within
+// the distance of the start or of an earlier visited view, and the loop state keeps them all.
+TEST(Explorer, CandidatesNearAVisitedViewAreDropped) {
+  ExplorationConfig c = smallConfig();
+  c.sampling.exclude_visited_m = 0.25;
+  LoopRun r(c);
+  const Vec3 start = r.world.robot.cameraPose(r.world.q0).translation();
+  const RunSummary s = r.go();
+  ASSERT_GE(s.views, 2) << s.error;
+  std::vector<Vec3> visited{start};
+  std::size_t near_without_rule = 0;
+  for (const IterationRecord& it : r.rec.records) {
+    for (const CandidateRecord& cand : it.candidates)
+      for (const Vec3& v : visited) EXPECT_GE((cand.candidate.T_W_C.translation() - v).norm(), 0.25) << it.iteration;
+    if (it.visited) visited.push_back(r.world.robot.cameraPose(it.joint_path.back()).translation());
+  }
+  EXPECT_EQ(r.explorer.state().visited_W.size(), visited.size());
+  // Without the rule, the same run has candidates that close (the test can fail).
+  LoopRun plain(smallConfig());
+  plain.go();
+  std::vector<Vec3> seen{start};
+  for (const IterationRecord& it : plain.rec.records) {
+    for (const CandidateRecord& cand : it.candidates)
+      for (const Vec3& v : seen) near_without_rule += (cand.candidate.T_W_C.translation() - v).norm() < 0.25;
+    if (it.visited) seen.push_back(plain.world.robot.cameraPose(it.joint_path.back()).translation());
+  }
+  EXPECT_GT(near_without_rule, 0u);
+  EXPECT_TRUE(plain.explorer.state().visited_W.empty());
+}
+
 TEST(Explorer, NoCandidatesWhenNoPoseIsHighEnough) {
   ExplorationConfig c = smallConfig();
   c.sampling.min_height_m = 50.0;

@@ -34,7 +34,7 @@ struct RunResult {
   std::optional<int> collisions;
   std::optional<double> compute_s_per_iteration;  ///< mean of sample + evaluate + plan
   std::string stop_reason;
-  std::vector<CoveragePoint> curve;  ///< iterations with an observable known fraction
+  std::vector<CoveragePoint> curve;  ///< the start frame, then iterations with an observable known fraction
 };
 
 /// The figures of run_dir/summary.json. A missing or unreadable file gives status "error" with
@@ -55,6 +55,15 @@ struct MeanSd {
 };
 std::optional<MeanSd> meanSd(const std::vector<double>& values);
 
+/// One scene's table of summary.md, also shown above the curves of compare.html: the column
+/// names and one row of cells per strategy with runs (in `strategies` order).
+struct SummaryTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+};
+SummaryTable summaryTable(const std::vector<RunResult>& results, const std::string& scene,
+                          const std::vector<std::string>& strategies);
+
 /// summary.md: one table per scene (in `scenes` order), one row per strategy (in `strategies`
 /// order) with mean +- sd over its seeds; views to 90/95/99 % over the runs that reached the level
 /// with how many did. Runs with status "error" are left out and listed.
@@ -62,7 +71,9 @@ std::string summaryMarkdown(const std::vector<RunResult>& results, const std::ve
                             const std::vector<std::string>& strategies, const std::string& title);
 
 /// A strategy's curve over seeds on a common x grid: mean and band (min..max over the seeds).
-/// A seed contributes from its first point on and keeps its final value after it stopped.
+/// A seed contributes from its first point on (its start frame at x = 0 when summary.json has
+/// start_observable_known_fraction, so each seed is a step function over every x and the mean of
+/// non-decreasing runs is non-decreasing) and keeps its final value after it stopped.
 struct BandCurve {
   std::vector<double> x, mean, lo, hi;
   std::vector<int> n;  ///< seeds contributing at each x
@@ -75,7 +86,8 @@ BandCurve coverageByViews(const std::vector<const RunResult*>& runs);
 BandCurve coverageByDistance(const std::vector<const RunResult*>& runs, double CoveragePoint::*distance,
                              int samples = 60);
 
-/// The data compare.html embeds (docs/COMPARE.md): per scene, per strategy, the three band curves.
+/// The data compare.html embeds (docs/COMPARE.md): per scene its summary table, and per strategy
+/// the three band curves.
 nlohmann::json comparePageData(const std::vector<RunResult>& results, const std::vector<std::string>& scenes,
                                const std::vector<std::string>& strategies, const std::string& title);
 

@@ -35,7 +35,8 @@ struct Strategy {
 inline constexpr const char* kPythonStrategyPrefix = "py:";
 
 /// Every strategy, in the order of tables and plots: paper, default, per_pixel, the seven metrics
-/// of Delmerico et al. 2018 (oa, uv, rsv, rse, pc, vgaf, ae), random, frontier.
+/// of Delmerico et al. 2018 (oa, uv, rsv, rse, pc, vgaf, ae; the reference code's visibility), oa,
+/// uv and rse with the paper's visibility (oa_paper, uv_paper, rse_paper), random, frontier.
 const std::vector<Strategy>& strategies();
 
 /// "all" or a comma-separated list of names (kept in the table's order, duplicates once), then the
@@ -47,6 +48,15 @@ std::vector<Strategy> selectStrategies(const std::string& list, const std::strin
 /// setting applied in order, sections and keys created as needed. Throws InputError when the
 /// text is not YAML, or a setting's section is there but not a map.
 std::string applySettings(const std::string& base_yaml, const std::string& name, const std::vector<Setting>& settings);
+
+/// The keys a comparison protocol sets over every strategy (docs/COMPARE.md, Protocols):
+///  - "stop": none, the config's own ending (Eq. 2's threshold and the stall rule);
+///  - "budget:N": the reference harness's (max_calls N, discard_visited): N iterations
+///    (stop.max_iterations; each visits a view unless the run ends), Eq. 2's threshold and the stall
+///    rule off, and candidates within `exclude_visited_m` of a visited view dropped.
+/// Throws InputError naming `what` and the value otherwise (N in [1, 10000]).
+std::vector<Setting> protocolSettings(const std::string& protocol, double exclude_visited_m,
+                                      const std::string& what = "--protocol");
 
 /// Seeds from "N", "A-B" (inclusive) or a comma list of those, in the given order without
 /// repeats. Throws InputError naming `what` and the part that is not a seed or an empty range.

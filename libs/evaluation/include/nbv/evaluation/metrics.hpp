@@ -15,15 +15,22 @@
 //  - Measurements: only voxels of the exploration volume whose centre depth is in (min_range,
 //    max_range] carry information; the others are transparent (an occupied one still ends the ray,
 //    contributing nothing).
-//  - States: unknown = never observed (the map's Unknown), occupied = the map's Occupied, else
-//    free. The reference classifies by probability bounds instead (uncertain in [0.2, 0.8]); with
-//    OctoMap's hit probability 0.7 a once-seen surface would stay "uncertain" there, and the metric
-//    and the map (and our stop rule's counts) would disagree on what is unknown.
+//  - Classes (the reference's Utils, EvaluationConfig::metric_thresholds): a voxel whose P_o is in
+//    the band [0.2, 0.8] is unknown to the metrics (a never-observed voxel has the prior 0.5; a
+//    voxel seen free once, P_o 0.4, or a surface seen once, 0.7, is still unknown), above 0.8
+//    occupied, below 0.2 free. Rays end at the map's occupied voxels (P_o > 0.5), as the sensor
+//    and the reference's castRay; an end point counts as an occupied surface (RSV, RSE, VGAF) only
+//    above 0.8. Algorithm 1's counts and the stop rule keep the map's own classes.
 //  - Probabilities: P_o from OccupancyMap::logOdds, p = 1 / (1 + exp(-l)); unknown voxels take the
 //    reference's prior p_unknown_prior = 0.5. Entropy in nats: H(x) = -P_o ln P_o - (1 - P_o) ln(1 - P_o).
-//  - Visibility likelihood: P_v(x_n) = prod_{i<n} (1 - P_o(x_i)) over the measurements before x_n on
-//    the ray, as the paper defines it. The reference code multiplies by P_o instead (p_vis_ *=
-//    p_occ; uzh-rpg/rpg_ig_active_reconstruction issue #9), which would make free space occlude.
+//  - Visibility likelihood, two conventions, both named (docs/STRATEGIES.md):
+//      oa, uv, rse:   P_v(x_n) = prod_{i<n} P_o(x_i), the reference code's (p_vis_ *= p_occ;
+//                     its issue #9), the one its published results came from;
+//      oa_paper, uv_paper, rse_paper: P_v(x_n) = prod_{i<n} (1 - P_o(x_i)), as the paper writes it.
+//    Under the paper's form a ray's sum of P_v H tends to H(p)/p through space of P_o = p: 3.07
+//    through clamped free space (p 0.1192), 1.39 through unknown space, so views through known
+//    free space outscore views into the unknown; the reference's product damps a ray after a few
+//    free voxels instead.
 //  - Gain of a view: G_v = sum over the view's rays of the ray's sum of I(x), so a voxel
 //    met by several rays counts once per ray, as in the reference (except for frontier, which
 //    counts distinct voxels).
@@ -53,10 +60,13 @@ namespace nbv::evaluation {
 
 /// The metrics (evaluation.type in parentheses).
 enum class Metric {
-  OcclusionAware,          ///< (oa)   occlusion aware VI: I_o(x) = P_v(x) H(x), every measurement on the ray
-  UnobservedVoxel,         ///< (uv)   unobserved voxel VI: I_u(x) = P_v(x) H(x) if x is unknown, else 0
+  OcclusionAware,          ///< (oa)   occlusion aware VI: I_o(x) = P_v(x) H(x), every measurement on the ray (reference P_v)
+  OcclusionAwarePaper,     ///< (oa_paper) the same with the paper's P_v
+  UnobservedVoxel,         ///< (uv)   unobserved voxel VI: I_u(x) = P_v(x) H(x) if x is unknown, else 0 (reference P_v)
+  UnobservedVoxelPaper,    ///< (uv_paper) the same with the paper's P_v
   RearSideVoxel,           ///< (rsv)  rear side voxel VI: I_b(x) = 1 if x is an occupied end point directly after an unknown voxel on the ray
-  RearSideEntropy,         ///< (rse)  rear side entropy VI: P_v H summed over the unknown run just before an occupied end point, plus the end point's
+  RearSideEntropy,         ///< (rse)  rear side entropy VI: P_v H summed over the unknown run just before an occupied end point, plus the end point's (reference P_v)
+  RearSideEntropyPaper,    ///< (rse_paper) the same with the paper's P_v
   ProximityCount,          ///< (pc)   proximity count VI: I_p(x) = maxDist - occDist(x) for occluded unknown x
   VasquezGomezAreaFactor,  ///< (vgaf) Vasquez-Gomez area factor: f(occupied share; 0.2) + f(occplane share; 0.8) of the rays (Vasquez-Gomez et al. 2014)
   AverageEntropy,          ///< (ae)   average entropy: mean H over the voxels of the rays that end on an occupied voxel
@@ -96,6 +106,8 @@ struct MapLayers {
   static constexpr std::uint8_t kUnknown = 4;   ///< unknown voxel of the exploration volume
   static constexpr std::uint8_t kFrontier = 8;  ///< free exploration voxel with an unknown exploration 6-neighbour (needs.frontier)
   static constexpr std::uint8_t kOccluded = 16; ///< unknown exploration voxel with occ_dist > 0 (needs.occlusion)
+  static constexpr std::uint8_t kNever = 32;    ///< never-observed exploration voxel (the map's Unknown)
+  static constexpr std::uint8_t kSurface = 64;  ///< exploration voxel above thresholds.unknown_max (occupied to the metrics)
   std::vector<std::uint8_t> flags;
   std::vector<float> p_occ;             ///< P_o (0.5 for unknown), when needs.probabilities
   std::vector<float> entropy;           ///< H(P_o), when needs.probabilities
@@ -111,7 +123,8 @@ MapLayers buildMapLayers(const map::OccupancyMap& map, const map::VoxelGrid& wal
 /// Algorithm 1's counts. Thread safety: evaluate() is const and may be called concurrently.
 class MetricEvaluator final : public ViewEvaluator {
  public:
-  MetricEvaluator(Metric metric, const sensor::CameraIntrinsics& camera, int pixel_stride = 1);
+  MetricEvaluator(Metric metric, const sensor::CameraIntrinsics& camera, int pixel_stride = 1,
+                  MetricThresholds thresholds = {});
   ViewEvaluation evaluate(const EvaluationContext& ctx, const Isometry3& T_W_C) const override;
   std::string name() const override { return typeName(metric_); }
   ContextNeeds needs() const override;
@@ -122,6 +135,7 @@ class MetricEvaluator final : public ViewEvaluator {
 
  private:
   Metric metric_;
+  MetricThresholds thresholds_;
   sensor::CameraIntrinsics camera_;
   VoxelSortingEvaluator counts_;
   std::vector<Vec3> rays_C_;  // unnormalised pixel rays, z = 1 (PerPixelEvaluator's)

@@ -45,11 +45,22 @@ struct ViewEvaluation {
 /// Per-voxel layers some evaluators read besides the states (built by EvaluationContext only when
 /// an evaluator asks for them, ViewEvaluator::needs()): occupancy probabilities and entropies, the
 /// frontier flags, the occlusion distances (nbv/evaluation/metrics.hpp).
+/// How the metrics class a voxel by its occupancy probability P_o (never observed: the prior 0.5),
+/// the reference code's rule (rpg_ig_active_reconstruction's Utils: p_unknown_lower_bound and
+/// p_unknown_upper_bound): unknown when P_o is in [unknown_min, unknown_max], occupied above
+/// unknown_max, free below unknown_min. Rays still end at the map's occupied voxels (P_o > 0.5), as
+/// the sensor and the reference's castRay do.
+struct MetricThresholds {
+  double unknown_min = 0.2;
+  double unknown_max = 0.8;
+};
+
 struct ContextNeeds {
   bool flags = false;          ///< per-voxel flags (occupied, inside, unknown)
   bool probabilities = false;  ///< and occupancy probabilities and entropies
   bool frontier = false;       ///< and frontier flags
   bool occlusion = false;      ///< and occlusion distances
+  MetricThresholds thresholds; ///< the metrics' unknown and occupied classes (flags)
   bool any() const { return flags || probabilities || frontier || occlusion; }
 };
 struct MapLayers;
@@ -138,6 +149,7 @@ struct EvaluationConfig {
   std::string type = "voxel_sorting";
   int pixel_stride = 1;                ///< per-pixel evaluators: one ray every `pixel_stride` pixels per axis
   unsigned threads = 0;                ///< evaluateAll threads, 0 = all cores
+  MetricThresholds metric_thresholds;  ///< the metrics' voxel classes (not Algorithm 1's counts)
 
   /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
   void validate(const std::string& where) const;
@@ -153,6 +165,14 @@ void declare(V& v, EvaluationConfig& c) {
   v("pixel_stride", c.pixel_stride, "per-pixel evaluators (per_pixel and the metrics): one ray every this many pixels per axis",
     Check::atLeast(1));
   v("threads", c.threads, "evaluateAll threads, 0 = all cores");
+  v("metric_unknown_min", c.metric_thresholds.unknown_min,
+    "metrics: a voxel whose occupancy probability is in [metric_unknown_min, metric_unknown_max] is unknown, "
+    "below it free (the reference code's p_unknown_lower_bound)",
+    Check::range(0.0, 0.5));
+  v("metric_unknown_max", c.metric_thresholds.unknown_max,
+    "metrics: above this occupancy probability a voxel is occupied (rear side end points, VGAF); the reference "
+    "code's p_unknown_upper_bound",
+    Check::range(0.5, 1.0));
 }
 /// Errors in a file name the key path ("evaluation.type").
 constexpr config::ErrorStyle errorStyle(const EvaluationConfig*) { return config::ErrorStyle::KeyPath; }

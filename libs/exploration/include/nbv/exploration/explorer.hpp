@@ -36,6 +36,8 @@ struct LoopState {
   RunSummary summary;                 ///< totals of the completed iterations
   map::InnerOuterVolume inner_outer;  ///< Eq. 2's denominator, fixed after the first frame
   Vec3 last_view_W = Vec3::Zero();    ///< camera position of the last visited view (or the start)
+  /// Camera positions of the start and every visited view, kept when sampling.exclude_visited_m > 0.
+  std::vector<Vec3> visited_W;
   std::vector<std::size_t> revealed;  ///< StopRule's memory
   std::vector<std::pair<std::size_t, std::size_t>> outcomes;  ///< StopRule's calibration memory
   std::vector<VectorX> last_path;     ///< the last executed joint path (retreatPath)
@@ -57,6 +59,8 @@ DeclarationOf<S, LoopState> declare(V& v, S& s) {
     sub("outer_m3", s.inner_outer.outer_m3, L, "outer volume");
   });
   v("last_view_W", s.last_view_W, L, "camera position of the last visited view (or the start)");
+  // Absent in checkpoints of runs without sampling.exclude_visited_m (and those written before it).
+  v("visited_W", s.visited_W, L | kOmitEmpty, "camera positions of the start and the visited views (sampling.exclude_visited_m)");
   v("revealed", s.revealed, L, "the stop rule's memory: voxels revealed per iteration");
   // Absent in checkpoints written before the calibrated stop (stop.calibrated_views) existed.
   v("outcomes", s.outcomes, L | kOmitEmpty, "the calibrated stop's memory: [expected, expected and realised]");

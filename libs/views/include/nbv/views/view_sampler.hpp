@@ -43,6 +43,10 @@ struct SamplingConfig {
   std::optional<double> min_distance_to_target_m;  ///< camera to cluster centroid; none = camera min range
   int ik_max_restarts = 5;               ///< random IK restarts after the seeded attempt
   unsigned threads = 0;                  ///< 0 = all cores; results do not depend on it
+  /// The exploration loop drops the candidates whose camera lies within this distance of a view
+  /// it has visited (the start pose included): the reference harness's discard_visited on our
+  /// continuous view space (`nbv compare --protocol budget:N`). 0 = off (the default).
+  double exclude_visited_m = 0;
 
   void validate(const std::string& where) const;
 };
@@ -70,6 +74,9 @@ void declare(V& v, SamplingConfig& c) {
     "camera to cluster centroid, lower bound; none = the camera's min range", Check::atLeast(0));
   v("ik_max_restarts", c.ik_max_restarts, "random IK restarts after the seeded attempt", Check::atLeast(0));
   v("threads", c.threads, "0 = all cores; results do not depend on it");
+  v("exclude_visited_m", c.exclude_visited_m,
+    "the loop drops candidates whose camera is within this distance of a visited view's (the start included); 0 = off",
+    Check::atLeast(0));
   v.rule("max_reach_m", !c.max_reach_m || *c.max_reach_m > c.min_reach_m,
          "must exceed min_reach_m, got " + config::num(c.max_reach_m.value_or(0)));
 }
