@@ -99,5 +99,5 @@ TEST(Registries, AllowedValuesAndErrorsComeFromTheRegistry) {
     EXPECT_EQ(scoring::rankingOf(s), entry.ranking);
     EXPECT_NO_THROW(s.validate("scoring")) << entry.name;
   }
-  EXPECT_EQ(evaluation::metricTypesText(), "oa, uv, rsv, rse, pc, vgaf, ae or frontier");
+  EXPECT_EQ(evaluation::metricTypesText(), "oa, oa_paper, uv, uv_paper, rsv, rse, rse_paper, pc, vgaf, ae or frontier");
 }

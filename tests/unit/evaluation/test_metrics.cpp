@@ -175,7 +175,7 @@ TEST(MetricPreference, AverageEntropyAndProximityCountPreferTheRear) {
   auto m = rowMap();
   EXPECT_NEAR(metricOf(Metric::AverageEntropy, *m, kFront), 0.66736, 1e-4);
   EXPECT_NEAR(metricOf(Metric::AverageEntropy, *m, kBehind), 0.68492, 1e-4);
-  EXPECT_EQ(metricOf(Metric::ProximityCount, *m, kBehind), 51.0);
+  EXPECT_NEAR(metricOf(Metric::ProximityCount, *m, kBehind), 51.0, 1e-9);
   EXPECT_EQ(metricOf(Metric::ProximityCount, *m, kFront), 0.0);
 }
 
@@ -188,8 +188,10 @@ TEST(MetricPreference, AverageEntropyAndProximityCountPreferTheRear) {
 TEST(MetricPreference, VasquezGomezCountsRaysThatMissTheVolume) {
   auto m = wellObservedRowMap();
   sensor::CameraIntrinsics cam = narrowCamera(2);
-  cam.fx = cam.fy = 0.125;  // pixel 1 at x_C = 1 / 0.125 = 8
-  cam.cx = 0.5;             // pixel 0 on the optical axis
+  // Rays through (u + 1 - cx) / fx (the evaluators pass u + 0.5 to pixelRay, which adds 0.5 again):
+  // pixel 0 on the optical axis, pixel 1 at x_C = 1 / 0.125 = 8.
+  cam.fx = cam.fy = 0.125;
+  cam.cx = cam.cy = 1.0;
   const Isometry3 T = lookAt(Vec3(-0.7, kY, kZ), Vec3(1.0, kY, kZ));
   const MetricEvaluator ev(Metric::VasquezGomezAreaFactor, cam);
   const EvaluationContext ctx(*m, ev.needs());
@@ -204,8 +206,10 @@ TEST(Metrics, RearSideVoxelCountsEveryRayThatMeetsTheWallFromBehind) {
   pc.origin_W = Vec3(-0.4, 0.0, 0.5);
   for (int y = -3; y <= 3; ++y)
     for (int z = 7; z <= 13; ++z) pc.points_W.push_back(m->explorationGrid().center(VoxelIndex(10, y, z)).cast<float>());
-  m->integrate(pc);
-  m->integrate(pc);  // twice: P_o 0.845, a surface above the unknown band
+  // Four times: the wall at P_o 0.967 (a surface above the unknown band), the space in front of it
+  // at 0.165 (free; seen free twice, 0.31, it would still be unknown, and the front view would be a
+  // rear side view under the reference's rules).
+  for (int i = 0; i < 4; ++i) m->integrate(pc);
   for (int y = -3; y <= 3; ++y)
     for (int z = 7; z <= 13; ++z) ASSERT_EQ(m->state(VoxelIndex(10, y, z)), map::VoxelState::Occupied);
   sensor::CameraIntrinsics cam = sensor::CameraIntrinsics::fromFov(4, 3, 10.0, 8.0, 0.01, 3.0);
