@@ -19,8 +19,10 @@ def test_python_strategy_in_the_grid_equals_its_builtin(tmp_path):
     env["PYTHONPATH"] = os.pathsep.join([os.path.dirname(__file__), env.get("PYTHONPATH", "")])
     env["NBV_CACHE_DIR"] = str(tmp_path / "cache")
     env["NBV_TEST_UV_CONFIG"] = str(out / "configs" / "uv.yaml")
+    env["NBV_TEST_CALLS"] = str(tmp_path / "calls")
     r = compare(out, "uv,py:uv_ranking:uv@uv", env)
     assert r.returncode == 0, r.stdout + r.stderr
+    assert (tmp_path / "calls").read_text().count("\n") >= 1, "the Python cell ranked with Python"
     runs = out / "runs" / "scene_small"
     same_run(str(runs / "py:uv_ranking:uv@uv" / "seed_7"), str(runs / "uv" / "seed_7"))
     rows = nbv.compare_results(out)["rows"]
