@@ -195,7 +195,8 @@ def test_ctrl_c_stops_at_an_iteration_boundary_and_resumes(cli_run, tmp_path, wh
             signal.raise_signal(signal.SIGINT)
         return c["score"]
 
-    e = nbv.Explorer(SCENE, FAST, out=out, seed=7, oracle=False, ranking=ranking)
+    # No Python runs in the loop's thread in the engine case: the signal is seen between iterations.
+    e = nbv.Explorer(SCENE, FAST, out=out, seed=7, oracle=False, ranking=ranking if where == "ranking" else None)
     watcher = _interrupt_from_a_thread(e) if where == "engine" else None
     with pytest.raises(KeyboardInterrupt):
         e.run()

@@ -9,7 +9,7 @@
    iteration). The per-iteration difference minus the callable's own Python time is what the
    door adds (the candidates' arrays, the lent map). Target: about zero.
 
-    PYTHONPATH=build/python /usr/bin/python3 python/bench_python.py [--resolutions 0.04 0.02]
+    PYTHONPATH=build/python /usr/bin/python3 benchmarks/bench_python.py [--resolutions 0.04 0.02]
         [--repeats 5] [--scene shelf_cabinet] [--json]
 
 Medians over --repeats calls (evaluate) and over iterations x repeats (ranking).
