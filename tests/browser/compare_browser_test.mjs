@@ -2,7 +2,8 @@
 // harness (harness.mjs): Debian's chromium, headless, loads DIR/compare.html from file:// and
 // checks, each independently able to fail:
 //   1. no console errors, no page errors, no request leaving the file (no network, no server);
-//   2. one section per scene of DIR/results.csv, each with the three coverage plots;
+//   2. one section per scene of DIR/results.csv, each with summary.md's table above the three
+//      coverage plots;
 //   3. each plot has one curve per strategy of that scene in results.csv, and a band per strategy
 //      that ran more than one seed; the views plot has a point per view count with a value;
 //   4. what the page draws is not one colour: the plots, rendered by chromium, read back as pixels
@@ -36,6 +37,10 @@ console.log(`compare page ${page_file}: ${fs.statSync(page_file).size} bytes; ${
 await runBrowserTest({ npmDir, file: page_file, chromium, width: 1400, height: 1000, what: 'page' }, async (page, check) => {
   const shown = await page.evaluate(() => [...document.querySelectorAll('section.scene')].map((sec) => ({
     scene: sec.dataset.scene,
+    table: [...sec.querySelectorAll('table.compare-summary tbody tr')].map((tr) => tr.dataset.strategy),
+    // DOCUMENT_POSITION_FOLLOWING (4): the plots come after the table.
+    tableAbove: !!sec.querySelector('table.compare-summary') &&
+      (sec.querySelector('table.compare-summary').compareDocumentPosition(sec.querySelector('.compare-plots')) & 4) !== 0,
     plots: [...sec.querySelectorAll('.plot')].map((p) => ({
       axis: p.dataset.axis,
       curves: Object.fromEntries([...p.querySelectorAll('g.series')].map((g) => [g.dataset.strategy, {
@@ -53,6 +58,8 @@ await runBrowserTest({ npmDir, file: page_file, chromium, width: 1400, height: 1
     const names = Object.keys(want).sort();
     check(JSON.stringify(s.plots.map((p) => p.axis)) === JSON.stringify(['views', 'camera_path_m', 'pose_distance_m']),
       `${s.scene}: plots of coverage vs views, camera path and pose distance`);
+    check(JSON.stringify([...s.table].sort()) === JSON.stringify(names) && s.tableAbove,
+      `${s.scene}: summary.md's table, one row per strategy, above the plots (${s.table.join(', ')})`);
     const multiSeed = names.filter((n) => want[n].length > 1).length;
     for (const p of s.plots) {
       check(JSON.stringify(Object.keys(p.curves).sort()) === JSON.stringify(names),

@@ -142,7 +142,7 @@ TEST(CompareCli, TinyGridFilesResumeAndRedo) {
 TEST(CompareCli, ListStrategies) {
   const auto r = runNbv("compare --list-strategies");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_EQ(r.output, "paper\ndefault\nper_pixel\noa\nuv\nrsv\nrse\npc\nvgaf\nae\nrandom\nfrontier\n");
+  EXPECT_EQ(r.output, "paper\ndefault\nper_pixel\noa\nuv\nrsv\nrse\npc\nvgaf\nae\noa_paper\nuv_paper\nrse_paper\nrandom\nfrontier\n");
 }
 
 TEST(CompareCli, BadInputIsExitTwoNamingIt) {
