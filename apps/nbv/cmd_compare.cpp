@@ -4,7 +4,10 @@
 // no process-wide state (the explore command's signal handlers, log levels) is shared. The grid
 // runs here (`--jobs N`) or as a Slurm job array (`--emit slurm`, each task `--cell K`), and
 // `--collect` writes the tables of whatever has finished: all three go through the same grid file,
-// cell runner and table writer. The table of strategies, the grid, the resume rule, the job script
+// cell runner and table writer. A Python
+// strategy (`py:module:function`) is a child `python3 -m nbv explore --ranking` for the same
+// reason as a child `nbv explore`: the CLI links no interpreter, and that command writes the run
+// `nbv explore` would. The table of strategies, the grid, the resume rule, the job script
 // and the tables live in nbv::compare; this wires them together.
 #include <unistd.h>
 
@@ -49,6 +52,8 @@ struct CompareOptions {
   std::string emit;               ///< "slurm": write the job array instead of running
   std::optional<long long> cell;  ///< run this one cell of the grid in --out
   std::string collect;            ///< the grid directory to collect
+  std::string protocol = "stop";
+  double exclude_visited_m = 0.1;
 };
 
 /// One core per run: the engine's threaded stages run on one thread (results do not depend on it).
@@ -81,10 +86,12 @@ std::vector<compare::GridScene> resolveScenes(const std::string& list) {
 
 /// A strategy's effective run config: its file (or the base) with its keys and the one-core keys
 /// set, read by the simulator's own loader, whose errors name the key and the value.
-simulation::RunConfig strategyConfig(const compare::Strategy& s, const std::string& base_file) {
+simulation::RunConfig strategyConfig(const compare::Strategy& s, const std::string& base_file,
+                                     const std::vector<compare::Setting>& protocol) {
   const std::string file = s.config_file.empty() ? base_file : dataPath(s.config_file);
   std::vector<compare::Setting> settings = s.settings;
   settings.insert(settings.end(), kOneCore.begin(), kOneCore.end());
+  settings.insert(settings.end(), protocol.begin(), protocol.end());
   std::string what = file;
   for (const auto& k : s.settings) what += " + " + k.key + ": " + k.value;
   try {
@@ -95,13 +102,6 @@ simulation::RunConfig strategyConfig(const compare::Strategy& s, const std::stri
   }
 }
 
-std::string selfExe() {
-  char buf[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw std::runtime_error("cannot find the nbv binary (/proc/self/exe)");
-  return std::string(buf, static_cast<std::size_t>(n));
-}
-
 /// The log's last non-empty line: what a failed child said last.
 std::string lastLine(const std::string& log) {
   std::ifstream in(log);
@@ -109,6 +109,29 @@ std::string lastLine(const std::string& log) {
   while (std::getline(in, line))
     if (!line.empty()) last = line;
   return last;
+}
+
+/// The interpreter of Python strategies: $NBV_PYTHON, else Debian's own (docs/PYTHON.md).
+std::string pythonExe() {
+  const char* p = std::getenv("NBV_PYTHON");
+  return p && *p ? p : "/usr/bin/python3";
+}
+
+/// A Python strategy's ranking must import before any run starts, as a bad config fails first.
+void checkPythonRanking(const compare::Strategy& s, const fs::path& out_dir) {
+  const std::string log = (out_dir / "configs" / (s.name + ".check.log")).string();
+  const compare::ChildResult r = compare::runChild({pythonExe(), "-m", "nbv", "check-ranking", s.python_ranking}, log);
+  if (r.code != 0)
+    throw InputError("--strategies", "", "strategy " + s.name + ": " + lastLine(log) + " (" + pythonExe() +
+                                             " -m nbv check-ranking " + s.python_ranking + "; PYTHONPATH must reach " +
+                                             "the nbv package and the module)");
+}
+
+std::string selfExe() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw std::runtime_error("cannot find the nbv binary (/proc/self/exe)");
+  return std::string(buf, static_cast<std::size_t>(n));
 }
 
 std::string figures(const compare::RunResult& r) {
@@ -130,6 +153,8 @@ struct Grid {
   fs::path dir;
   std::vector<compare::GridRun> runs;
   std::map<std::string, simulation::RunConfig> configs;
+  /// The Python strategies' rankings (`py:module:function`), by strategy name.
+  std::map<std::string, std::string> python_ranking;
 
   fs::path configFile(const std::string& strategy) const { return dir / "configs" / (strategy + ".yaml"); }
   /// The config.yaml of a finished run of this grid (the resume rule's comparison).
@@ -167,16 +192,23 @@ Grid planFromOptions(const CompareOptions& o) {
   Grid g;
   g.spec.seeds = compare::parseSeeds(o.seeds);
   g.spec.scenes = resolveScenes(o.scenes);
-  g.spec.title = "nbv compare: " + o.scenes + " (seeds " + o.seeds + ")";
   g.spec.run_reports = o.run_reports;
   const std::string base_file = o.config.empty() ? dataPath("configs/default.yaml") : o.config;
+  const auto protocol = compare::protocolSettings(o.protocol, o.exclude_visited_m);
+  g.spec.title = "nbv compare: " + o.scenes + " (seeds " + o.seeds + ", protocol " + o.protocol + ")";
+  // Every strategy's config is read before any run starts: a bad one fails the command alone.
   for (const auto& s : strategies) {
-    g.configs[s.name] = strategyConfig(s, base_file);
+    g.configs[s.name] = strategyConfig(s, base_file, protocol);
     g.spec.strategies.push_back(s.name);
   }
   g.dir = fs::absolute(o.out);
   for (const auto& s : strategies)
     writeFileAtomically(g.configFile(s.name).string(), simulation::toYaml(g.configs[s.name]));
+  for (const auto& s : strategies)
+    if (!s.python_ranking.empty()) {
+      checkPythonRanking(s, g.dir);
+      g.python_ranking[s.name] = s.python_ranking;
+    }
   writeFileAtomically(compare::gridFile(g.dir.string()), compare::gridSpecJson(g.spec));
   g.runs = compare::planGrid(g.dir.string(), g.spec);
   return g;
@@ -191,6 +223,8 @@ Grid readGrid(const std::string& dir) {
   for (const auto& name : g.spec.strategies) {
     const std::string file = g.configFile(name).string();
     g.configs[name] = simulation::parseRunConfig(readFile(file, "config of strategy " + name), file);
+    for (const auto& s : compare::selectStrategies(name))  // a Python strategy's name says its ranking
+      if (!s.python_ranking.empty()) g.python_ranking[name] = s.python_ranking;
   }
   g.runs = compare::planGrid(g.dir.string(), g.spec);
   return g;
@@ -203,10 +237,18 @@ compare::ChildResult runCell(const Grid& g, std::size_t k, const std::string& ex
   fs::remove_all(r.dir);
   fs::create_directories(fs::path(r.dir).parent_path());
   const std::string log = r.dir + ".log";
-  std::vector<std::string> argv = {exe,      "explore", "--scene", g.sceneArg(r.scene),
+  std::vector<std::string> argv = {"explore",  "--scene", g.sceneArg(r.scene),
                                    "--config", g.configFile(r.strategy).string(),
                                    "--seed",   std::to_string(r.seed), "--out", r.dir, "--quiet"};
-  if (!g.spec.run_reports) argv.push_back("--no-report");
+  const auto py = g.python_ranking.find(r.strategy);
+  if (py != g.python_ranking.end()) {
+    // python3 -m nbv explore writes no report (`nbv report DIR` does).
+    argv.insert(argv.begin(), {pythonExe(), "-m", "nbv"});
+    argv.insert(argv.end(), {"--ranking", py->second});
+  } else {
+    argv.insert(argv.begin(), exe);
+    if (!g.spec.run_reports) argv.push_back("--no-report");
+  }
   const compare::ChildResult child = compare::runChild(argv, log);
   if (compare::runState(r.dir, g.expected(r)) != compare::RunState::Finished)
     throw std::runtime_error("exit code " + std::to_string(child.code) + ", no finished run (" + lastLine(log) +
@@ -379,12 +421,20 @@ void registerCompare(CLI::App& app) {
   auto* cmd = app.add_subcommand("compare", "run strategies side by side on the same scenes and seeds, write "
                                             "results.csv, summary.md and compare.html");
   cmd->add_option("--scenes", o->scenes, "built-in scene names or scene files, comma-separated");
-  cmd->add_option("--strategies", o->strategies, "strategy names, comma-separated, or all (--list-strategies)")
+  cmd->add_option("--strategies", o->strategies, "strategy names, comma-separated, or all (--list-strategies); "
+                 "py:package.module:function[@STRATEGY] runs a Python ranking (docs/PYTHON.md)")
       ->capture_default_str();
   cmd->add_option("--seeds", o->seeds, "seeds: N, A-B, or a comma list of those")->capture_default_str();
   cmd->add_option("--config", o->config, "base run config the strategies are overlays of (default configs/default.yaml)");
   cmd->add_option("--jobs", o->jobs, "runs at a time (default: one per core)");
   cmd->add_option("--out", o->out, "output directory: runs/, configs/, results.csv, summary.md, compare.html");
+  cmd->add_option("--protocol", o->protocol,
+                  "stop (each strategy's own ending: Eq. 2's threshold, the stall rule) or budget:N (N views, no "
+                  "threshold or stall rule, views near a visited one excluded: the reference harness's)")
+      ->capture_default_str();
+  cmd->add_option("--exclude-visited-m", o->exclude_visited_m,
+                  "budget:N: candidates whose camera is within this distance of a visited view's are dropped")
+      ->capture_default_str();
   cmd->add_flag("--list-strategies", o->list, "print the strategies' names, one per line, and exit");
   cmd->add_flag("--run-reports", o->run_reports, "also write each run's report.html (slower)");
   cmd->add_option("--emit", o->emit, "write a job script over the grid's unfinished cells instead of running them: "
@@ -396,7 +446,8 @@ void registerCompare(CLI::App& app) {
                                   "finished cells and list the missing ones (exit code 1 while any is missing)");
   // A cell and a collection read the grid from its directory: the options that define one are refused.
   for (CLI::Option* from_dir : {cell, collect})
-    for (const char* defining : {"--scenes", "--strategies", "--seeds", "--config", "--jobs", "--run-reports", "--emit"})
+    for (const char* defining : {"--scenes", "--strategies", "--seeds", "--config", "--jobs", "--run-reports", "--emit",
+                                 "--protocol", "--exclude-visited-m"})
       from_dir->excludes(defining);
   cell->excludes(collect);
   collect->excludes("--out");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <limits>
 #include <set>
 
@@ -37,13 +38,16 @@ const std::vector<Strategy>& strategies() {
       {"default", "", {}, "the base config (--config, configs/default.yaml): our best configuration"},
       {"per_pixel", "", {{"evaluation.type", "per_pixel"}, {"evaluation.pixel_stride", kPixelStride}},
        "per-pixel ray casting counting unknown voxels, scored by Eq. 2"},
-      metric("oa", "occlusion aware: unknown voxels weighted by the visibility along the ray (Delmerico et al. 2018)"),
-      metric("uv", "unobserved voxel: unknown voxels the rays reach (Delmerico et al. 2018)"),
+      metric("oa", "occlusion aware: voxel entropy weighted by the reference code's visibility prod P_o (Delmerico et al. 2018)"),
+      metric("uv", "unobserved voxel: unknown voxels the rays reach, reference visibility (Delmerico et al. 2018)"),
       metric("rsv", "rear side voxel: unknown voxels right behind an occupied one (Delmerico et al. 2018)"),
-      metric("rse", "rear side entropy: the rear side voxels' entropy, visibility weighted (Delmerico et al. 2018)"),
+      metric("rse", "rear side entropy: the rear side voxels' entropy, reference visibility (Delmerico et al. 2018)"),
       metric("pc", "proximity count: unknown voxels weighted by their closeness to occupied ones (Delmerico et al. 2018)"),
       metric("vgaf", "Vasquez-Gomez area factor: balance of occupied and unknown area seen (Delmerico et al. 2018)"),
       metric("ae", "average entropy: mean entropy of the voxels the rays traverse (Delmerico et al. 2018)"),
+      metric("oa_paper", "occlusion aware with the paper's visibility prod (1 - P_o)"),
+      metric("uv_paper", "unobserved voxel with the paper's visibility prod (1 - P_o)"),
+      metric("rse_paper", "rear side entropy with the paper's visibility prod (1 - P_o)"),
       {"random", "", {{"scoring.type", "random"}}, "a uniformly random valid candidate (the floor)"},
       metric("frontier", "the candidate that sees the most frontier voxels (free next to unknown)"),
   };
@@ -66,23 +70,69 @@ std::vector<std::string> splitList(const std::string& text, const std::string& w
   return out;
 }
 
+namespace {
+
+std::string knownNames() {
+  std::string names;
+  for (const Strategy& s : strategies()) names += (names.empty() ? "" : ", ") + s.name;
+  return names;
+}
+
+const Strategy& builtIn(const std::string& name, const std::string& what) {
+  for (const Strategy& s : strategies())
+    if (s.name == name) return s;
+  throw InputError(what, "", "unknown strategy '" + name + "' (known: " + knownNames() + ", or all)");
+}
+
+/// `py:package.module:function[@base]`: the base strategy's config, ranked by the function.
+Strategy pythonStrategy(const std::string& item, const std::string& what) {
+  const std::string spec = item.substr(std::char_traits<char>::length(kPythonStrategyPrefix));
+  const std::size_t at = spec.find('@');
+  const std::string ranking = spec.substr(0, at);
+  const std::size_t colon = ranking.find(':');
+  if (colon == 0 || colon == std::string::npos || colon + 1 == ranking.size())
+    throw InputError(what, "", "'" + item + "': expected py:package.module:function or py:package.module:function@STRATEGY");
+  const Strategy& base = builtIn(at == std::string::npos ? "default" : spec.substr(at + 1), what);
+  return {item, base.config_file, base.settings,
+          "Python ranking " + ranking + " over the " + base.name + " strategy's config", ranking};
+}
+
+}  // namespace
+
 std::vector<Strategy> selectStrategies(const std::string& list, const std::string& what) {
   const auto& all = strategies();
   if (list == "all") return all;
   std::set<std::string> wanted;
+  std::vector<Strategy> python;
   for (const std::string& name : splitList(list, what)) {
-    const bool known = std::any_of(all.begin(), all.end(), [&](const Strategy& s) { return s.name == name; });
-    if (!known) {
-      std::string names;
-      for (const Strategy& s : all) names += (names.empty() ? "" : ", ") + s.name;
-      throw InputError(what, "", "unknown strategy '" + name + "' (known: " + names + ", or all)");
+    if (name.rfind(kPythonStrategyPrefix, 0) == 0) {
+      if (wanted.insert(name).second) python.push_back(pythonStrategy(name, what));
+      continue;
     }
-    wanted.insert(name);
+    wanted.insert(builtIn(name, what).name);
   }
   std::vector<Strategy> out;
   for (const Strategy& s : all)
     if (wanted.count(s.name)) out.push_back(s);
+  out.insert(out.end(), python.begin(), python.end());
   return out;
+}
+
+std::vector<Setting> protocolSettings(const std::string& protocol, double exclude_visited_m, const std::string& what) {
+  if (protocol == "stop") return {};
+  const std::string prefix = "budget:";
+  const std::string n = protocol.rfind(prefix, 0) == 0 ? protocol.substr(prefix.size()) : "";
+  const bool digits = !n.empty() && n.size() <= 5 && std::all_of(n.begin(), n.end(), [](unsigned char c) { return std::isdigit(c); });
+  if (!digits || std::stoi(n) < 1 || std::stoi(n) > 10000)
+    throw InputError(what, "", "'" + protocol + "': expected stop or budget:N (N views, 1 to 10000)");
+  if (!(exclude_visited_m >= 0))
+    throw InputError("--exclude-visited-m", "", "must be >= 0 m, got " + std::to_string(exclude_visited_m));
+  char d[32];
+  std::snprintf(d, sizeof d, "%.17g", exclude_visited_m);
+  return {{"stop.max_iterations", std::to_string(std::stoi(n))},
+          {"stop.score_threshold", "0"},
+          {"stop.stall_iterations", "0"},
+          {"sampling.exclude_visited_m", d}};
 }
 
 std::string applySettings(const std::string& base_yaml, const std::string& name, const std::vector<Setting>& settings) {
