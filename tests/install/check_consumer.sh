@@ -29,8 +29,10 @@ if ! cmake -S "$HERE/consumer" -B "$WORK/engine" "${GEN[@]}" -DCMAKE_PREFIX_PATH
 fi
 cmake --build "$WORK/engine" >>"$WORK/engine.log" 2>&1 || { cat "$WORK/engine.log"; echo "FAIL: the engine consumer does not build"; exit 1; }
 "$WORK/engine/engine_user" || { echo "FAIL: engine_user"; exit 1; }
-# (libccd, FCL's, is not among them: Debian's libompl.so itself needs it.)
-if ldd "$WORK/engine/engine_user" | grep -E "$(IFS='|'; echo "${LIBS[*]}")"; then
+# The program's own NEEDED entries (the engine's libraries are static, so every shared library they
+# link is one of them), not ldd's whole closure: a library an engine dependency loads in turn is
+# that dependency's (libz is assimp's; libccd, FCL's, is Debian's libompl.so's).
+if readelf -d "$WORK/engine/engine_user" | grep NEEDED | grep -E "$(IFS='|'; echo "${LIBS[*]}")"; then
   echo "FAIL: an engine-only program links the simulator's libraries (above)"; exit 1
 fi
 cmake -S "$HERE/consumer" -B "$WORK/sim" "${GEN[@]}" -DCMAKE_PREFIX_PATH="$PREFIX" -DWITH_SIMULATION=ON >"$WORK/sim.log" 2>&1 \
