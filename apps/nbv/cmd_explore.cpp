@@ -7,6 +7,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "commands.hpp"
@@ -74,26 +75,31 @@ struct ExploreOptions {
   std::string cache_dir;
   bool no_report = false;
   bool print_config = false;
+  bool force = false;
 };
 
 // SIGINT/SIGTERM: the first asks the loop to stop at its next safe point (between stages, never
-// during a map update or a motion), the second exits at once. A signal handler can reach nothing
-// but process-wide state, so this is the CLI's only global; the library has none.
+// during a map update or a motion; during the set-up, at the oracle's next batch), the second
+// exits at once. A signal handler can reach nothing but process-wide state, so this is the CLI's
+// only global; the library has none.
 std::atomic<exploration::Explorer*> g_explorer{nullptr};
 volatile std::sig_atomic_t g_signal = 0;
+volatile std::sig_atomic_t g_signals = 0;  // how many came (the test hook waits for a count)
 
 extern "C" void onStopSignal(int sig) {
   if (g_signal != 0) _exit(128 + sig);
   g_signal = sig;
+  g_signals = g_signals + 1;
   if (exploration::Explorer* e = g_explorer.load()) e->requestStop();
 }
 
-/// Installs the handlers for its lifetime and points them at one explorer.
+/// Installs the handlers for its lifetime, from before the set-up on; attach() points them at
+/// the loop once it exists (a signal that came during the set-up stops it at its first boundary).
 class StopSignals {
  public:
-  explicit StopSignals(exploration::Explorer& e) {
+  StopSignals() {
     g_signal = 0;
-    g_explorer.store(&e);
+    g_signals = 0;
     struct sigaction sa {};
     sa.sa_handler = onStopSignal;
     sigemptyset(&sa.sa_mask);
@@ -107,11 +113,50 @@ class StopSignals {
   }
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
+  void attach(exploration::Explorer& e) {
+    g_explorer.store(&e);
+    if (g_signal != 0) e.requestStop();
+  }
+  static bool requested() { return g_signal != 0; }
   /// 128 + the signal that stopped the run (130 SIGINT, 143 SIGTERM), 0 when none did.
   static int exitCode() { return g_signal ? 128 + g_signal : 0; }
 
  private:
   struct sigaction old_int_ {}, old_term_ {};
+};
+
+/// Test hook, read only here and only for the signal tests (docs/RELIABILITY.md):
+/// NBV_TEST_HOLD=ITERATION:STAGE:SIGNALS holds the run once, when iteration ITERATION reaches the
+/// stage boundary STAGE ("sample", "evaluate", "plan", "move"; or "oracle" with ITERATION 0: the
+/// set-up's first stop check, inside the coverage oracle's computation when it is computed),
+/// until SIGNALS signals have come (at most 60 s). It says so on
+/// stderr ("test hook: holding at ..."), so that a test sends its signals while the loop is known
+/// to stand at that boundary. Unset: nothing.
+class TestHold : public exploration::ExplorationObserver {
+ public:
+  TestHold() {
+    const char* v = std::getenv("NBV_TEST_HOLD");
+    if (!v || !*v) return;
+    char stage[32] = {};
+    if (std::sscanf(v, "%d:%31[a-z]:%d", &iteration_, stage, &signals_) != 3)
+      throw InputError("NBV_TEST_HOLD", "", std::string("expected ITERATION:STAGE:SIGNALS, got '") + v + "'");
+    stage_ = stage;
+  }
+  void onStage(int iteration, const char* stage) override { hold(iteration, stage); }
+  /// The oracle's stop check: holds there once when asked to.
+  void atOracle() { hold(0, "oracle"); }
+
+ private:
+  void hold(int iteration, const char* stage) {
+    if (done_ || stage_.empty() || iteration != iteration_ || stage_ != stage) return;
+    done_ = true;
+    std::fprintf(stderr, "test hook: holding at iteration %d, stage %s, until %d signal(s)\n", iteration, stage, signals_);
+    std::fflush(stderr);
+    for (int i = 0; i < 6000 && g_signals < signals_; ++i) usleep(10000);
+  }
+  std::string stage_;
+  int iteration_ = -1, signals_ = 1;
+  bool done_ = false;
 };
 
 int runExplore(const ExploreOptions& o) {
@@ -120,29 +165,37 @@ int runExplore(const ExploreOptions& o) {
   const bool resuming = !o.resume.empty();
 
   // Bad input is reported before anything is written, except that a given --out still gets a
-  // summary.json saying what was wrong (never the run being resumed: it keeps what it had).
+  // summary.json saying what was wrong (never the run being resumed: it keeps what it had, and
+  // never a directory that is not this run's: io::claimNewRunDirectory).
   const std::string out_dir = resuming ? o.resume : o.out.empty() ? "runs/explore" : o.out;
   std::unique_ptr<simulation::SimulatedRun> run;
+  bool setup_recorded = false;  // SimulatedRun's constructor records its own set-up failures
+  StopSignals signals;
   try {
-    if (resuming && (!o.config.empty() || o.seed || !o.out.empty() || o.scene != scene::kDefaultScene))
+    TestHold hold;
+    if (resuming && (!o.config.empty() || o.seed || !o.out.empty() || o.scene != scene::kDefaultScene || o.force))
       throw InputError("--resume", "", "continues the run with its own scene, config, seed and directory; "
-                                       "drop --scene, --config, --seed and --out");
+                                       "drop --scene, --config, --seed, --out and --force");
     // Coverage judged for half a run is no figure: a resumed run keeps the oracle choice it began with.
     if (resuming && o.no_oracle)
       throw InputError("--resume", "--no-oracle", "continues the run with its own coverage oracle choice; drop --no-oracle");
     simulation::OracleOptions oracle;
     oracle.cache_dir = o.no_oracle_cache ? "" : o.cache_dir.empty() ? simulation::defaultCacheDir() : o.cache_dir;
     if (!o.quiet) oracle.log = [](const std::string& line) { std::printf("%s\n", line.c_str()); };
+    oracle.stop_requested = [&hold] {
+      hold.atOracle();
+      return StopSignals::requested();
+    };
     if (resuming) {
-      const io::ResumableRun resumable = io::openForResume(o.resume);
       if (o.print_config) {
-        std::cout << simulation::toYaml(simulation::loadRunConfig(resumable.config_file));
+        std::cout << simulation::toYaml(simulation::loadRunConfig(io::openForResume(o.resume).config_file));
         return kOk;
       }
-      run = std::make_unique<simulation::SimulatedRun>(resumable, oracle);
+      run = std::make_unique<simulation::SimulatedRun>(o.resume, oracle);
     } else {
       simulation::SimulatedRunOptions opts;
       opts.config = o.config.empty() ? simulation::parseRunConfig("", "defaults") : simulation::loadRunConfig(o.config);
+      opts.config_file = o.config;
       if (o.seed) opts.config.exploration.seed = *o.seed;
       if (o.print_config) {
         std::cout << simulation::toYaml(opts.config);
@@ -150,19 +203,22 @@ int runExplore(const ExploreOptions& o) {
       }
       opts.scene = o.scene;
       opts.out_dir = out_dir;
+      opts.force = o.force;
       opts.oracle = !o.no_oracle;
       opts.oracle_options = oracle;
+      setup_recorded = true;
       run = std::make_unique<simulation::SimulatedRun>(opts);
     }
 
     ProgressPrinter progress(tty);
+    std::vector<exploration::ExplorationObserver*> list{&hold};
+    if (!o.quiet) list.push_back(&progress);
+    exploration::ObserverList observers(list);
     exploration::RunSummary summary;
-    {
-      const StopSignals signals(run->explorer());
-      if (resuming && !o.quiet)
-        std::printf("resumed %s after iteration %d\n", out_dir.c_str(), run->explorer().state().summary.iterations);
-      summary = run->run(o.quiet ? nullptr : &progress);
-    }
+    signals.attach(run->explorer());
+    if (resuming && !o.quiet)
+      std::printf("resumed %s after iteration %d\n", out_dir.c_str(), run->explorer().state().summary.iterations);
+    summary = run->run(&observers);
     for (const std::string& line : run->collisionSummary()) spdlog::error("ground-truth collision: {}", line);
 
     // A report that could not be written is in summary.json and the exit code, never silent.
@@ -185,14 +241,37 @@ int runExplore(const ExploreOptions& o) {
     return failed ? kRunFailed : kOk;
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
-    const std::string message = std::string("bad input: ") + e.what();
     try {
-      // An explicit --out always ends with a summary.json saying what went wrong.
-      if (run && !resuming) run->writer().writeFailure(message);
-      else if (!resuming && !o.out.empty()) io::RunWriter(out_dir, io::RunMetadata{}, io::RunJudges{}).writeFailure(message);
+      // An explicit --out that is this run's ends with a summary.json saying what went wrong.
+      const std::string message = std::string("bad input: ") + e.what();
+      if (run && !resuming) {
+        run->writer().writeFailure(message);
+      } else if (!resuming && !o.out.empty() && !setup_recorded) {
+        const io::RunDirectoryLock lock = io::claimNewRunDirectory(out_dir, false);
+        io::RunWriter(out_dir, io::RunMetadata{}, io::RunJudges{}).writeFailure(message);
+      }
     } catch (const std::exception&) {
     }
     return kBadInput;
+  } catch (const Interrupted& e) {
+    // A signal during the set-up: a new run's summary.json says interrupted (SimulatedRun wrote
+    // it); a resumed run keeps what it had.
+    std::cerr << "interrupted: " << e.what() << (resuming ? "" : " (nothing to resume: run it again)") << "\n";
+    return StopSignals::exitCode() ? StopSignals::exitCode() : kRunFailed;
+  } catch (const IoError& e) {
+    // The disk, not the input: summary.json says io_error when it can still be written, and the
+    // last checkpoint is intact, so the run resumes once the cause is gone.
+    std::cerr << "error: " << e.what() << "\n";
+    if (run) {
+      try {
+        run->writer().writeIoError(e.what());
+      } catch (const std::exception& again) {
+        std::cerr << "error: summary.json could not record it either: " << again.what() << "\n";
+      }
+      std::cerr << "the run resumes from its last checkpoint once the cause is gone: nbv explore --resume " << out_dir
+                << "\n";
+    }
+    return kRunFailed;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     if (run && !resuming) run->writer().writeFailure(e.what());
@@ -208,7 +287,12 @@ void registerExplore(CLI::App& app) {
   cmd->add_option("--scene", opts->scene, "built-in scene name or scene YAML file")->capture_default_str();
   cmd->add_option("--config", opts->config, "run configuration YAML (see configs/default.yaml)");
   cmd->add_option("--seed", opts->seed, "random seed (overrides the config's seed)");
-  cmd->add_option("--out", opts->out, "output directory (default runs/explore)");
+  cmd->add_option("--out", opts->out,
+                  "output directory (default runs/explore): new or empty, else refused unless --force "
+                  "(docs/RUN_OUTPUT.md, The run directory)");
+  cmd->add_flag("--force", opts->force,
+                "delete the run directory already in --out first (never a directory that is not a run's, "
+                "never one a running nbv holds)");
   cmd->add_option("--resume", opts->resume,
                   "continue an interrupted run directory from its last completed iteration (its own scene, config and seed)");
   cmd->add_flag("--quiet", opts->quiet, "print nothing but errors");

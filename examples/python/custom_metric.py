@@ -37,7 +37,8 @@ def configs(base, out):
 
 def run(scene, name, seed, out, config):
     ranking = near_and_rich if name == "near_and_rich" else None
-    e = nbv.Explorer(scene, config, out=os.path.join(out, os.path.splitext(os.path.basename(scene))[0], name, f"seed_{seed}"), seed=seed, ranking=ranking)
+    e = nbv.Explorer(scene, config, out=os.path.join(out, os.path.splitext(os.path.basename(scene))[0], name, f"seed_{seed}"), seed=seed, ranking=ranking,
+                     force=True)  # replaces an earlier run of the example
     s = e.run()
     return nbv.read_run(e.out), s
 

@@ -24,7 +24,7 @@ def main():
     ap.add_argument("--out", default="runs/python_explore")
     a = ap.parse_args()
 
-    explorer = nbv.Explorer(a.scene, a.config, out=a.out, seed=a.seed)
+    explorer = nbv.Explorer(a.scene, a.config, out=a.out, seed=a.seed, force=True)  # replaces an earlier run there
     while not explorer.done:
         r = explorer.step()
         if r is not None:

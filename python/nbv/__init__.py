@@ -24,12 +24,19 @@ class Explorer:
     dict of the same keys; out: the run directory (default: a new temporary directory); seed
     overrides config's; oracle: judge coverage with the coverage oracle; cache_dir: where cached
     oracles live (default as ``nbv explore``). ranking: a callable ``(map, candidates) ->
-    utilities`` ranking every iteration's candidates (see set_ranking).
+    utilities`` ranking every iteration's candidates (see set_ranking). force: delete a run
+    directory already in ``out`` (as ``nbv explore --force``).
+
+    The run directory belongs to this Explorer while it lives (the rule of ``nbv explore --out``,
+    docs/RUN_OUTPUT.md): ValueError naming it when another run holds it (with that run's pid) or
+    when it is not empty and not this run's. A disk that cannot be written raises OSError, and the
+    directory stays resumable (Explorer.resume).
     """
 
-    def __init__(self, scene=None, config=None, out=None, seed=None, oracle=True, cache_dir=None, ranking=None):
+    def __init__(self, scene=None, config=None, out=None, seed=None, oracle=True, cache_dir=None, ranking=None,
+                 force=False):
         self.out = os.fspath(out) if out is not None else tempfile.mkdtemp(prefix="nbv_run_")
-        self._run = _Explorer(scene, config, self.out, seed, oracle, cache_dir)
+        self._run = _Explorer(scene, config, self.out, seed, oracle, cache_dir, force)
         if ranking is not None:
             self.set_ranking(ranking)
 

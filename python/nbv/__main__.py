@@ -43,15 +43,19 @@ def main(argv=None):
     ex.add_argument("--no-oracle", action="store_true")
     ex.add_argument("--cache-dir", default=None)
     ex.add_argument("--quiet", action="store_true")
+    ex.add_argument("--force", action="store_true", help="delete a run directory already in --out")
     a = ap.parse_args(argv)
     try:
         ranking = load_callable(a.ranking) if a.ranking else None
         e = nbv.Explorer(a.scene, a.config, out=a.out, seed=a.seed, oracle=not a.no_oracle,
-                         cache_dir=a.cache_dir, ranking=ranking)
+                         cache_dir=a.cache_dir, ranking=ranking, force=a.force)
         s = e.run()
     except (ValueError, TypeError, FileNotFoundError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except OSError as err:  # a disk that cannot be written: the run directory stays resumable
+        print(f"error: {err}", file=sys.stderr)
+        return 1
     if not a.quiet:
         print(f"finished: {s['stop_reason']} after {s['views']} views ({s['iterations']} iterations), "
               f"known {100 * s['final_stats']['known_fraction']:.1f}%, pose distance {s['pose_distance_m']:.2f} m")

@@ -113,9 +113,12 @@ class RecordObserver : public exploration::ExplorationObserver {
 class PyExplorer {
  public:
   PyExplorer(const py::object& scene, const py::object& config, const std::string& out,
-             const std::optional<std::uint64_t>& seed, bool oracle, const py::object& cache_dir) {
+             const std::optional<std::uint64_t>& seed, bool oracle, const py::object& cache_dir, bool force) {
     simulation::SimulatedRunOptions o;
     o.config = runConfigFrom(config);
+    if (py::isinstance<py::str>(config) || py::hasattr(config, "__fspath__"))
+      o.config_file = py::str(py::module_::import("os").attr("fspath")(config));
+    o.force = force;
     if (seed) o.config.exploration.seed = *seed;
     o.scene = scene.is_none() ? std::string(scene::kDefaultScene) : py::str(scene).cast<std::string>();
     o.out_dir = out;
@@ -134,7 +137,7 @@ class PyExplorer {
     oo.cache_dir = cache_dir.is_none() ? simulation::defaultCacheDir() : py::str(cache_dir).cast<std::string>();
     {
       py::gil_scoped_release release;
-      run_ = std::make_unique<simulation::SimulatedRun>(io::openForResume(dir), oo);
+      run_ = std::make_unique<simulation::SimulatedRun>(dir, oo);
     }
     init();
   }
@@ -254,6 +257,9 @@ class PyExplorer {
   }
   py::dict finished(const exploration::RunSummary& s) {
     done_ = true;
+    // The run is over: its directory may be resumed (when interrupted) or reused at once, also
+    // while this object (and its map) lives on.
+    run_->releaseDirectory();
     py::dict d = summaryDict(s);
     d["collisions"] = run_->collisions();
     summary_ = d;
@@ -274,8 +280,9 @@ class PyExplorer {
 void bindExplorer(py::module_& m) {
   py::class_<PyExplorer>(m, "_Explorer")
       .def(py::init<const py::object&, const py::object&, const std::string&, const std::optional<std::uint64_t>&, bool,
-                    const py::object&>(),
-           py::arg("scene"), py::arg("config"), py::arg("out"), py::arg("seed"), py::arg("oracle"), py::arg("cache_dir"))
+                    const py::object&, bool>(),
+           py::arg("scene"), py::arg("config"), py::arg("out"), py::arg("seed"), py::arg("oracle"), py::arg("cache_dir"),
+           py::arg("force"))
       .def(py::init<const std::string&, const py::object&>(), py::arg("resume"), py::arg("cache_dir"))
       .def("run", &PyExplorer::run)
       .def("step", &PyExplorer::step)

@@ -149,6 +149,9 @@ PYBIND11_MODULE(_nbv, m) {
       if (p) std::rethrow_exception(p);
     } catch (const nbv::InputError& e) {
       input_error(e.what());
+    } catch (const nbv::IoError& e) {
+      // A disk that is full or refuses a write: the run directory stays resumable.
+      PyErr_SetString(PyExc_OSError, e.what());
     }
   });
   nbv::python::bindMap(m);

@@ -2,6 +2,7 @@
 final.bt; step() gives the same run as run(); read_run reads the directory; a Python metric
 that reproduces `uv` gives uv's run."""
 import os
+import re
 
 import numpy as np
 import pytest
@@ -117,6 +118,19 @@ def test_bad_explorer_input(tmp_path):
         nbv.read_run(tmp_path / "nothing")
     with pytest.raises(FileNotFoundError, match="compare_dir"):
         nbv.compare_results(tmp_path / "nothing")
+
+
+def test_a_run_directory_belongs_to_one_run(tmp_path):
+    # The CLI's rule through SimulatedRun: a second Explorer on a held directory is refused naming
+    # it and the holder's pid; a finished run lets go of it, and then a new run needs force.
+    out = tmp_path / "held"
+    e = nbv.Explorer(SCENE, FAST, out=out, seed=7, oracle=False)
+    with pytest.raises(ValueError, match=re.escape(str(out)) + f".*pid {os.getpid()}"):
+        nbv.Explorer(SCENE, FAST, out=out, seed=7, oracle=False)
+    e.run()
+    with pytest.raises(ValueError, match="--force"):
+        nbv.Explorer(SCENE, FAST, out=out, seed=7, oracle=False)
+    assert nbv.Explorer(SCENE, FAST, out=out, seed=7, oracle=False, force=True).run()["iterations"] >= 1
 
 
 def test_module_path_ranking_from_the_command_line(cli_run, tmp_path):

@@ -2,7 +2,9 @@
 // fault_shim.cpp) just before its k-th file write or rename, for every k the run makes. After each
 // kill every file in the run directory parses, and `nbv explore --resume` finishes the run into
 // exactly the uninterrupted one (final.bt and poses.csv byte for byte); a run killed before its
-// first checkpoint is refused by --resume with exit 2, never resumed into something else.
+// first checkpoint is refused by --resume with exit 2, never resumed into something else. The same
+// shim makes the k-th write fail instead (ENOSPC from then on, or EIO once): the run ends with
+// io_error and exit 1, leaves no temporary, and resumes into the same run once the disk is fine.
 #include <gtest/gtest.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -179,4 +181,92 @@ TEST(CrashAtAnyPoint, EveryKillLeavesParsableFilesAndResumesIntoTheSameRun) {
   std::printf("%d kill points: %d resumed into the same run, %d refused before the first checkpoint, %d already complete\n",
               events, resumed, refused, finished);
   EXPECT_GT(resumed, 0);
+}
+
+namespace {
+
+bool anyTemporary(const fs::path& dir) {
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp") != std::string::npos) return true;
+  return false;
+}
+
+struct IoSweep {
+  int events = 0, resumed = 0, refused = 0, recorded = 0;
+};
+
+// Every k of a run: the k-th write or rename fails with `action` (NBV_FAULT_ACTION).
+IoSweep sweepFailedWrites(const std::string& action) {
+  const fs::path warm = workDir() / "io_warm", whole = workDir() / "io_whole", count = workDir() / "io_count";
+  IoSweep sweep;
+  if (!fs::exists(whole)) {
+    EXPECT_EQ(run(exploreArgs(warm), env({}), workDir() / "io_warm.log"), 0);
+    EXPECT_EQ(run(exploreArgs(whole), env({"NBV_FAULT_COUNT_FILE=" + count.string()}), workDir() / "io_whole.log"), 0);
+  }
+  sweep.events = std::stoi(readFile(count));
+  for (int k = 1; k <= sweep.events; ++k) {
+    SCOPED_TRACE(action + " at event " + std::to_string(k) + " of " + std::to_string(sweep.events));
+    const fs::path out = workDir() / ("io_" + action + std::to_string(k));
+    const fs::path log = out.string() + ".log";
+    EXPECT_EQ(run(exploreArgs(out), env({"NBV_FAULT_AT=" + std::to_string(k), "NBV_FAULT_ACTION=" + action}), log), 1)
+        << readFile(log);
+    const std::string printed = readFile(log);
+    EXPECT_NE(printed.find(action == "eio" ? "Input/output error" : "No space left on device"), std::string::npos)
+        << printed;
+    EXPECT_FALSE(anyTemporary(out));
+    EXPECT_EQ(unparsable(out), "");
+    const std::string status =
+        fs::exists(out / "summary.json") ? json::parse(readFile(out / "summary.json")).value("status", "") : "";
+    // A transient error leaves the summary saying so (unless it hit the directory's set-up, before
+    // any summary existed); a full disk cannot take that write either.
+    if (action == "eio" && !status.empty()) {
+      EXPECT_EQ(status, "io_error");
+      sweep.recorded += status == "io_error";
+    }
+    const int code = run({"explore", "--resume", out.string(), "--quiet", "--no-report"}, env({}), out.string() + ".r.log");
+    if (fs::exists(out / "checkpoint" / "state.json") && (status == "running" || status == "io_error")) {
+      EXPECT_EQ(code, 0) << readFile(out.string() + ".r.log");
+      EXPECT_EQ(readFile(out / "final.bt"), readFile(whole / "final.bt"));
+      EXPECT_EQ(readFile(out / "poses.csv"), readFile(whole / "poses.csv"));
+      ++sweep.resumed;
+    } else {
+      EXPECT_EQ(code, 2) << readFile(out.string() + ".r.log");  // failed before its first checkpoint
+      ++sweep.refused;
+    }
+    fs::remove_all(out);
+  }
+  std::printf("%s at each of %d writes: %d resumed into the same run, %d refused before the first checkpoint, "
+              "%d summaries said io_error\n",
+              action.c_str(), sweep.events, sweep.resumed, sweep.refused, sweep.recorded);
+  return sweep;
+}
+
+}  // namespace
+
+TEST(IoErrorAtAnyPoint, ATransientEioIsIoErrorInTheSummaryAndResumesIntoTheSameRun) {
+  const IoSweep s = sweepFailedWrites("eio");
+  EXPECT_GT(s.resumed, 0);
+  EXPECT_GT(s.recorded, 0);
+}
+
+TEST(IoErrorAtAnyPoint, AFullDiskExitsOneLeavingNoTemporaryAndResumesIntoTheSameRun) {
+  const IoSweep s = sweepFailedWrites("enospc");
+  EXPECT_GT(s.resumed, 0);
+}
+
+// A report that cannot be written (ENOSPC on report.html only) is recorded in summary.json and
+// makes the exit non-zero; the run itself is complete.
+TEST(ReportFailure, IsInTheSummaryAndTheExitCode) {
+  const fs::path out = workDir() / "report_fails";
+  std::vector<std::string> args = exploreArgs(out);
+  args.erase(std::find(args.begin(), args.end(), "--no-report"));
+  const fs::path log = out.string() + ".log";
+  EXPECT_EQ(run(args, env({"NBV_FAULT_AT=1", "NBV_FAULT_ACTION=enospc", "NBV_FAULT_PATH=report.html"}), log), 1)
+      << readFile(log);
+  const json s = json::parse(readFile(out / "summary.json"));
+  EXPECT_EQ(s["status"], "ok");
+  ASSERT_TRUE(s.contains("report_error"));
+  EXPECT_NE(s["report_error"].get<std::string>().find("No space left on device"), std::string::npos) << s["report_error"];
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+  EXPECT_FALSE(anyTemporary(out));
 }

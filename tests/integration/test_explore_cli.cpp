@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "nbv/io/run_writer.hpp"
@@ -396,6 +397,44 @@ TEST(ExploreBadInput, AStartConfigurationInCollisionIsExitTwoNamingTheLink) {
   const json s = readJson(dir / "out" / "summary.json");
   EXPECT_EQ(s["status"], "failed");
   EXPECT_NE(s["error"].get<std::string>().find("robot.start_joints"), std::string::npos);
+}
+
+// A resolution that does not fit the scene's exploration volume (too coarse: no voxel centre in
+// it; too fine: the filter volume over 2^31 voxels) is exit 2 naming the config file, the key,
+// the volume and the scene file, and summary.json says so.
+TEST(ExploreBadInput, AResolutionThatDoesNotFitTheVolumeNamesTheConfigFileTheKeyAndTheScene) {
+  const fs::path dir = freshDir("badres");
+  fs::create_directories(dir);
+  const std::string scene = kSrc + "/tests/data/scene_small.yaml";
+  for (const auto& [name, yaml, what] :
+       {std::tuple<std::string, std::string, std::string>{"coarse", "map: {resolution_m: 5}\n", "5 m is too coarse"},
+        {"fine", "map: {resolution_m: 0.001, filter_scale: 3}\n", "0.001 m is too fine"}}) {
+    const fs::path cfg = dir / (name + ".yaml"), out = dir / name;
+    std::ofstream(cfg) << yaml;
+    const Result r = run("explore --quiet --no-oracle --scene " + scene + " --config " + cfg.string() + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(cfg.string() + ": map.resolution_m: " + what), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("0.6 x 0.8 x 0.5 m"), std::string::npos) << r.output;  // the volume
+    EXPECT_NE(r.output.find("scene_small.yaml's"), std::string::npos) << r.output;
+    const json s = readJson(out / "summary.json");
+    EXPECT_EQ(s["status"], "failed");
+    EXPECT_NE(s["error"].get<std::string>().find("map.resolution_m"), std::string::npos);
+  }
+}
+
+// A scene path that is not UTF-8 cannot be recorded in summary.json (JSON is UTF-8): exit 2 with
+// a message saying so, and the given --out still gets a valid summary.json saying what failed.
+TEST(ExploreBadInput, ASceneFileNameThatIsNotUtf8IsExitTwoWithASummary) {
+  const fs::path dir = freshDir("utf8");
+  fs::create_directories(dir);
+  const std::string scene = (dir / "scene_\xff\xfe.yaml").string();
+  fs::copy_file(kSrc + "/tests/data/scene_small.yaml", scene);
+  const Result r = run("explore --quiet --no-oracle --scene '" + scene + "' --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("is not valid UTF-8"), std::string::npos) << r.output;
+  const json s = readJson(dir / "out" / "summary.json");
+  EXPECT_EQ(s["status"], "failed");
+  EXPECT_NE(s["error"].get<std::string>().find("is not valid UTF-8"), std::string::npos) << s["error"];
 }
 
 // Issue 12: `nbv evaluate` reads its config through the same loader as explore, so a misspelt

@@ -1,12 +1,14 @@
 // SIGINT/SIGTERM on a running `nbv explore`: the run stops at a safe point, keeps every file
 // complete (status "interrupted", final.bt, iterations.csv, report.html), exits 130/143, and
-// `nbv explore --resume` finishes it into exactly the run an uninterrupted process makes.
+// `nbv explore --resume` finishes it into exactly the run an uninterrupted process makes; a second
+// signal, a signal during the set-up, and a run directory held by another run.
 #include <gtest/gtest.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -51,9 +53,11 @@ std::vector<std::string> exploreArgs(const fs::path& out) {
           configFile().string(), "--seed", "5", "--quiet", "--out", out.string()};
 }
 
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+// `env`: NAME=value settings of the child only (the test hook NBV_TEST_HOLD).
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log, const std::vector<std::string>& env = {}) {
   const pid_t pid = fork();
   if (pid == 0) {
+    for (const auto& e : env) putenv(const_cast<char*>(e.c_str()));
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -188,31 +192,137 @@ TEST_F(InterruptResume, SigtermExits143AndResumesTooEvenTwice) {
   expectSameRunAsWhole(out);
 }
 
-TEST_F(InterruptResume, AKilledRunLeavesCompleteFilesAndResumesFromItsLastCheckpoint) {
-  // SIGKILL at an arbitrary point (no handler runs), and a second SIGINT (exits at once): each
-  // file is either the old or the new complete one, and the run resumes from its checkpoint.
-  for (const bool twice : {false, true}) {
-    const fs::path out = freshDir(twice ? "twice" : "kill");
-    const pid_t pid = spawn(exploreArgs(out), out.string() + ".log");
-    ASSERT_TRUE(signalAfterIteration(pid, out, 1, twice ? SIGINT : SIGKILL));
-    if (twice) kill(pid, SIGINT);
-    const int code = waitExit(pid);
-    EXPECT_EQ(code, twice ? 130 : 128 + SIGKILL);
-    const json s = readJson(out / "summary.json");  // parses: never half written
-    if (s["status"] == "running") {
-      EXPECT_NO_THROW(readJson(out / "checkpoint" / "state.json"));
-      ASSERT_EQ(runToEnd({kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}, out.string() + ".r.log"), 0)
-          << readFile(out.string() + ".r.log");
-      expectSameRunAsWhole(out);
-    } else {
-      EXPECT_EQ(s["status"], "interrupted");  // the first SIGINT's stop completed before the second came
-    }
+// The test hook NBV_TEST_HOLD (cmd_explore.cpp) holds the loop at a stage boundary and says so on
+// stderr; returns false when the run ended or never got there.
+bool waitUntilHeld(pid_t pid, const fs::path& log) {
+  for (int i = 0; i < 3000; ++i) {
+    if (readFile(log).find("test hook: holding") != std::string::npos) return true;
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  return false;
+}
+
+bool anyTemporary(const fs::path& dir) {
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp") != std::string::npos) return true;
+  return false;
+}
+
+// One signal while the loop stands before iteration 1's plan stage: the loop plans (a stage is
+// never cut short), stops at the next boundary and drops the unfinished iteration; the run is
+// interrupted after exactly iteration 0, and resumes into the uninterrupted run.
+TEST_F(InterruptResume, AFirstSignalAtAHeldStageStopsAtTheNextBoundary) {
+  const fs::path out = freshDir("held_once"), log = out.string() + ".log";
+  const pid_t pid = spawn(exploreArgs(out), log, {"NBV_TEST_HOLD=1:plan:1"});
+  ASSERT_TRUE(waitUntilHeld(pid, log)) << readFile(log);
+  kill(pid, SIGINT);
+  EXPECT_EQ(waitExit(pid), 130) << readFile(log);
+  const json s = readJson(out / "summary.json");
+  EXPECT_EQ(s["status"], "interrupted");
+  EXPECT_EQ(s["iterations"], 1);
+  EXPECT_FALSE(fs::exists(out / "iterations" / "iter_001.json"));
+  EXPECT_TRUE(fs::exists(out / "final.bt"));
+  EXPECT_EQ(readJson(out / "checkpoint" / "state.json")["loop"]["summary"]["iterations"], 1);
+  EXPECT_FALSE(anyTemporary(out));
+  ASSERT_EQ(runToEnd({kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}, out.string() + ".r.log"), 0)
+      << readFile(out.string() + ".r.log");
+  expectSameRunAsWhole(out);
+}
+
+// A second signal exits at once (exit 128 + signal, no handler work): the first asked for a stop
+// that the held loop never reached, so summary.json still says running, no final.bt or report is
+// written, the checkpoint is iteration 0's, no temporary is left, and the run resumes from it
+// into the uninterrupted run.
+TEST_F(InterruptResume, ASecondSignalAtAHeldStageExitsAtOnceLeavingTheLastCheckpoint) {
+  for (const int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
+    const fs::path out = freshDir(sig == SIGINT ? "twice_int" : "twice_term"), log = out.string() + ".log";
+    const pid_t pid = spawn(exploreArgs(out), log, {"NBV_TEST_HOLD=1:plan:2"});
+    ASSERT_TRUE(waitUntilHeld(pid, log)) << readFile(log);
+    kill(pid, sig);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the first is handled (the loop stays held)
+    kill(pid, sig);
+    EXPECT_EQ(waitExit(pid), 128 + sig) << readFile(log);
+    const json s = readJson(out / "summary.json");
+    EXPECT_EQ(s["status"], "running");
+    EXPECT_EQ(s["iterations"], 1);
+    EXPECT_FALSE(fs::exists(out / "final.bt"));
+    EXPECT_FALSE(fs::exists(out / "report.html"));
+    EXPECT_EQ(readJson(out / "checkpoint" / "state.json")["loop"]["summary"]["iterations"], 1);
+    EXPECT_FALSE(anyTemporary(out));
+    ASSERT_EQ(runToEnd({kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}, out.string() + ".r.log"),
+              0)
+        << readFile(out.string() + ".r.log");
+    expectSameRunAsWhole(out);
+  }
+}
+
+// SIGTERM during the set-up, while the coverage oracle is computed (held there by the test hook,
+// the cache off so that it is computed): the oracle stops at its next batch, and summary.json
+// says interrupted, with no checkpoint. --resume refuses it (nothing to resume); a new run on the
+// same --out starts without --force (it holds nothing to keep).
+TEST_F(InterruptResume, SigtermDuringTheSetUpWritesAnInterruptedSummary) {
+  const fs::path out = freshDir("setup"), log = out.string() + ".log";
+  std::vector<std::string> args = exploreArgs(out);
+  args.erase(std::find(args.begin(), args.end(), "--quiet"));
+  args.push_back("--no-oracle-cache");
+  const pid_t pid = spawn(args, log, {"NBV_TEST_HOLD=0:oracle:1"});
+  ASSERT_TRUE(waitUntilHeld(pid, log)) << readFile(log);
+  kill(pid, SIGTERM);
+  EXPECT_EQ(waitExit(pid), 143) << readFile(log);
+  EXPECT_EQ(readFile(log).find("observable voxels from"), std::string::npos) << "the oracle ran to its end: " << readFile(log);
+  const json s = readJson(out / "summary.json");
+  EXPECT_EQ(s["status"], "interrupted");
+  EXPECT_EQ(s["stop_reason"], "interrupted");
+  EXPECT_EQ(s["iterations"], 0);
+  EXPECT_FALSE(fs::exists(out / "checkpoint"));
+  EXPECT_FALSE(anyTemporary(out));
+  EXPECT_EQ(runToEnd({kNbv, "explore", "--resume", out.string(), "--quiet"}, out.string() + ".r.log"), 2);
+  EXPECT_NE(readFile(out.string() + ".r.log").find("no checkpoint"), std::string::npos) << readFile(out.string() + ".r.log");
+  std::vector<std::string> again = exploreArgs(out);
+  again.push_back("--no-report");
+  ASSERT_EQ(runToEnd(again, out.string() + ".again.log"), 0) << readFile(out.string() + ".again.log");
+  expectSameRunAsWhole(out);
+}
+
+// A run directory belongs to one run: while a run holds --out (held by the test hook), a second
+// run on it and a --resume of it are refused naming the directory and the holder's pid, and
+// write nothing there; once it is interrupted, a new run on it is refused unless --force.
+TEST_F(InterruptResume, ARunDirectoryHeldByARunIsRefusedNamingItsPid) {
+  const fs::path out = freshDir("held_dir"), log = out.string() + ".log";
+  const pid_t pid = spawn(exploreArgs(out), log, {"NBV_TEST_HOLD=1:sample:1"});
+  ASSERT_TRUE(waitUntilHeld(pid, log)) << readFile(log);
+  const std::string iter0 = readFile(out / "iterations" / "iter_000.json");
+  const std::vector<std::vector<std::string>> others = {
+      exploreArgs(out), {kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}};
+  for (const auto& args : others) {
+    const fs::path other_log = out.string() + ".other.log";
+    EXPECT_EQ(runToEnd(args, other_log), 2) << readFile(other_log);
+    const std::string m = readFile(other_log);
+    EXPECT_NE(m.find(out.string()), std::string::npos) << m;
+    EXPECT_NE(m.find("pid " + std::to_string(pid)), std::string::npos) << m;
+  }
+  EXPECT_EQ(readFile(out / "iterations" / "iter_000.json"), iter0);  // the holder's files
+  kill(pid, SIGINT);
+  ASSERT_EQ(waitExit(pid), 130) << readFile(log);
+  EXPECT_EQ(readJson(out / "summary.json")["status"], "interrupted");
+
+  EXPECT_EQ(runToEnd(exploreArgs(out), out.string() + ".new.log"), 2);
+  const std::string m = readFile(out.string() + ".new.log");
+  EXPECT_NE(m.find("status 'interrupted', 1 iterations"), std::string::npos) << m;
+  EXPECT_NE(m.find("--force"), std::string::npos) << m;
+  std::vector<std::string> forced = exploreArgs(out);
+  forced.push_back("--force");
+  forced.push_back("--no-report");
+  ASSERT_EQ(runToEnd(forced, out.string() + ".force.log"), 0) << readFile(out.string() + ".force.log");
+  expectSameRunAsWhole(out);
 }
 
 TEST_F(InterruptResume, AFinishedRunIsNotResumedAndResumeTakesNoOtherRunOptions) {
   EXPECT_EQ(runToEnd({kNbv, "explore", "--resume", whole_.string(), "--quiet"}, whole_.string() + ".again.log"), 2);
-  EXPECT_NE(readFile(whole_.string() + ".again.log").find("only an interrupted or killed run resumes"), std::string::npos);
+  EXPECT_NE(readFile(whole_.string() + ".again.log").find("only an interrupted or killed run"), std::string::npos);
   EXPECT_EQ(runToEnd({kNbv, "explore", "--resume", whole_.string(), "--seed", "3"}, whole_.string() + ".opt.log"), 2);
   EXPECT_NE(readFile(whole_.string() + ".opt.log").find("--resume"), std::string::npos);
   const fs::path none = freshDir("none");
@@ -267,18 +377,6 @@ TEST_F(InterruptResume, AnEditedConfigOrSceneOrNoOracleIsRefusedNamingWhatChange
   EXPECT_EQ(s["status"], "ok");
   EXPECT_GT(s["observable_voxels"].get<int>(), 0);
   EXPECT_FALSE(s["observable_known_fraction"].is_null());
-}
-
-// A report that cannot be written is recorded in summary.json and makes the exit non-zero.
-TEST(ReportFailure, IsInTheSummaryAndTheExitCode) {
-  const fs::path out = freshDir("report_fails");
-  fs::create_directories(out / "report.html" / "in_the_way");  // the report's rename cannot replace it
-  std::vector<std::string> args = exploreArgs(out);
-  EXPECT_EQ(runToEnd(args, out.string() + ".log"), 1) << readFile(out.string() + ".log");
-  const json s = readJson(out / "summary.json");
-  EXPECT_EQ(s["status"], "ok");  // the run itself is complete
-  ASSERT_TRUE(s.contains("report_error"));
-  EXPECT_FALSE(s["report_error"].get<std::string>().empty());
 }
 
 }  // namespace

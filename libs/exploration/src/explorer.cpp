@@ -135,7 +135,8 @@ struct Explorer::Impl {
     return t;
   }
 
-  /// Runs `body`, turning a failure of the world into its stop reason (InputError propagates).
+  /// Runs `body`, turning a failure of the world into its stop reason (InputError and IoError
+  /// propagate).
   template <typename F>
   StopReason guarded(const char* what, F&& body) {
     try {
@@ -144,6 +145,8 @@ struct Explorer::Impl {
       return StopReason::Interrupted;
     } catch (const InputError&) {
       throw;
+    } catch (const IoError&) {
+      throw;  // an observer's disk is full: the front end's to record, the run stays resumable
     } catch (const SensorFailure& e) {
       return fail(what, e, StopReason::SensorFailure);
     } catch (const std::exception& e) {

@@ -48,15 +48,12 @@ void saveCheckpoint(const std::string& run_dir, const exploration::LoopState& lo
   const fs::path dir = fs::path(run_dir) / "checkpoint";
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir.string(), "", "cannot create the checkpoint directory: " + ec.message());
-  // The map goes to a file named by its iteration, then state.json (atomically) names it, then
-  // the older maps go: whenever the process dies, state.json is the old or the new one, and the
-  // map it names is complete.
+  if (ec) throw IoError(dir.string(), "cannot create the checkpoint directory", ec.value());
+  // The map goes to a file named by its iteration (atomically), then state.json (atomically)
+  // names it, then the older maps go: whenever the process dies or a write fails, state.json is
+  // the old or the new one, and the map it names is complete.
   const std::string map_name = "map_" + std::to_string(loop.summary.iterations) + ".ot";
-  const fs::path map_tmp = dir / ("map_" + std::to_string(loop.summary.iterations) + ".tmp.ot");  // save wants .ot
-  map.save(map_tmp.string());
-  fs::rename(map_tmp, dir / map_name, ec);
-  if (ec) throw InputError((dir / map_name).string(), "", "cannot write the checkpoint map: " + ec.message());
+  map.save((dir / map_name).string());
   const json j = {{"format", kFormat}, {"map", map_name}, {"loop", toJson(loop)}, {"front_end", front_end},
                   {"writer", writer}};
   writeJsonFile((dir / "state.json").string(), j);

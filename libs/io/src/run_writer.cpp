@@ -39,7 +39,11 @@ std::vector<std::int64_t> runLengthDecode(const std::vector<std::int64_t>& rle) 
   return out;
 }
 
-void writeJsonFile(const std::string& path, const json& j) { writeFileAtomically(path, j.dump(1) + "\n"); }
+void writeJsonFile(const std::string& path, const json& j) {
+  // A string that is not UTF-8 (a message quoting a user's path) is written with U+FFFD in place
+  // of its bad bytes rather than losing the whole file.
+  writeFileAtomically(path, j.dump(1, ' ', false, json::error_handler_t::replace) + "\n");
+}
 
 namespace {
 
@@ -100,7 +104,7 @@ RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges)
     : out_dir_(std::move(out_dir)), meta_(std::move(meta)), judges_(std::move(judges)) {
   std::error_code ec;
   fs::create_directories(fs::path(out_dir_) / "iterations", ec);
-  if (ec) throw InputError(out_dir_, "--out", "cannot create directory: " + ec.message());
+  if (ec) throw IoError(out_dir_, "cannot create the run directory", ec.value());
   summary_ = {{"format", "nbv-run/1"},       {"status", "running"},        {"error", nullptr},
               {"scene", meta_.scene},        {"scene_file", meta_.scene_file}, {"seed", meta_.seed},
               {"config", meta_.config},      {"iterations", 0},            {"views", 0},
@@ -290,15 +294,9 @@ void RunWriter::onFinish(const exploration::RunSummary& s, const map::OccupancyM
     summary_["status"] = "failed";
     if (summary_["error"].is_null()) summary_["error"] = "the arm collided with the scene";
   }
-  try {
-    // Through a temporary that keeps the .bt extension (save picks the format by it).
-    const fs::path tmp = fs::path(out_dir_) / "final.tmp.bt", bt = fs::path(out_dir_) / "final.bt";
-    map.save(tmp.string());
-    fs::rename(tmp, bt);
-  } catch (const std::exception& e) {
-    summary_["status"] = "failed";
-    summary_["error"] = std::string("could not write final.bt: ") + e.what();
-  }
+  // An IoError (a full disk) propagates: the front end records io_error, and the run resumes
+  // from its checkpoint once the cause is gone.
+  map.save((fs::path(out_dir_) / "final.bt").string());
   writeSummary();
   writeCsv();
 }
@@ -307,6 +305,19 @@ void RunWriter::writeFailure(const std::string& message) {
   summary_["status"] = "failed";
   summary_["error"] = message;
   summary_["stop_reason"] = "error";
+  writeSummary();
+}
+
+void RunWriter::writeIoError(const std::string& message) {
+  summary_["status"] = "io_error";
+  summary_["error"] = message;
+  writeSummary();
+}
+
+void RunWriter::writeInterrupted(const std::string& message) {
+  summary_["status"] = "interrupted";
+  summary_["stop_reason"] = "interrupted";
+  summary_["error"] = message;
   writeSummary();
 }
 

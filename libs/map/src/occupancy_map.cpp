@@ -45,28 +45,32 @@ void MapConfig::validate(const std::string& where) const { config::validate(*thi
 
 MapConfig loadMapConfig(const YamlReader& r) { return config::load<MapConfig>(r); }
 
+std::optional<std::string> resolutionProblem(const MapConfig& config, const Aabb& exploration_volume) {
+  const Aabb filter_volume = exploration_volume.scaledAboutCenter(config.filter_scale);
+  const auto size = [](const Aabb& b) {
+    const Vec3 d = b.size();
+    return num(d.x()) + " x " + num(d.y()) + " x " + num(d.z()) + " m";
+  };
+  if (VoxelGrid::covering(exploration_volume, config.resolution_m).count() == 0)
+    return config::num(config.resolution_m) + " m is too coarse: the exploration_volume (" + size(exploration_volume) +
+           ") holds no voxel centre at this resolution";
+  if (const std::size_t n = VoxelGrid::covering(filter_volume, config.resolution_m).count(); n > (std::size_t(1) << 31))
+    return config::num(config.resolution_m) + " m is too fine: the point-cloud filter volume (" + size(filter_volume) +
+           ", exploration_volume x map.filter_scale " + config::num(config.filter_scale) + ") would need " +
+           std::to_string(n) + " voxels (max 2^31)";
+  return std::nullopt;
+}
+
 OccupancyMap::OccupancyMap(const MapConfig& config, const Aabb& exploration_volume)
     : config_(config), exploration_volume_(exploration_volume) {
   config_.validate("map config");
   const Vec3 s = exploration_volume.size();
   if (!exploration_volume.min.allFinite() || !exploration_volume.max.allFinite() || (s.array() <= 0.0).any())
     throw InputError("", "exploration_volume", "must be a non-empty finite box");
+  if (auto problem = resolutionProblem(config_, exploration_volume_)) throw InputError("", "map.resolution_m", *problem);
   filter_volume_ = exploration_volume.scaledAboutCenter(config_.filter_scale);
   exploration_grid_ = VoxelGrid::covering(exploration_volume_, config_.resolution_m);
   filter_grid_ = VoxelGrid::covering(filter_volume_, config_.resolution_m);
-  const auto size = [](const Aabb& b) {
-    const Vec3 d = b.size();
-    return num(d.x()) + " x " + num(d.y()) + " x " + num(d.z()) + " m";
-  };
-  if (exploration_grid_.count() == 0)
-    throw InputError("", "map.resolution_m",
-                     config::num(config_.resolution_m) + " m is too coarse: the exploration_volume (" + size(exploration_volume_) +
-                         ") holds no voxel centre at this resolution");
-  if (filter_grid_.count() > (std::size_t(1) << 31))
-    throw InputError("", "map.resolution_m",
-                     config::num(config_.resolution_m) + " m is too fine: the point-cloud filter volume (" + size(filter_volume_) +
-                         ", exploration_volume x map.filter_scale " + config::num(config_.filter_scale) + ") would need " +
-                         std::to_string(filter_grid_.count()) + " voxels (max 2^31)");
 }
 
 std::string OccupancyMap::gridSnapWarning() const {

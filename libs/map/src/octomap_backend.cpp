@@ -7,6 +7,7 @@
 
 #include "internal.hpp"
 #include "octree_keys.hpp"
+#include "nbv/core/atomic_file.hpp"
 #include "nbv/core/error.hpp"
 
 namespace nbv::map::detail {
@@ -23,8 +24,9 @@ void configureTree(octomap::OcTree& t, const MapConfig& c) {
 
 void writeTree(octomap::OcTree& tree, const std::string& path) {
   const bool binary = isBinaryOctreePath(path);
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(path, "", "cannot open for writing");
+  // Into memory, then one atomic write: a failed or killed save leaves the old file (or none) and
+  // no temporary, and a full disk is an IoError naming the file and the cause.
+  std::ostringstream out(std::ios::binary);
   // Both headers print the resolution with the stream's precision: all digits, so the file reads
   // back at exactly the configured resolution_m (6 digits made 0.1000004 unreadable).
   out.precision(17);
@@ -45,8 +47,8 @@ void writeTree(octomap::OcTree& tree, const std::string& path) {
   } else {
     ok = tree.write(out);
   }
-  out.flush();
-  if (!ok || !out) throw InputError(path, "", "write failed");
+  if (!ok || !out) throw std::runtime_error(path + ": OctoMap could not serialise the tree");
+  writeFileAtomically(path, out.str());
 }
 
 class OctomapMap final : public MapBackend {

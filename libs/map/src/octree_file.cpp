@@ -182,9 +182,10 @@ OctreeFileInfo validateOctreeFile(const std::string& bytes, const std::string& f
 
 }  // namespace detail
 
-std::unique_ptr<OccupancyMap> loadOccupancyMap(const std::string& file, const MapConfig& config,
-                                               const Aabb& exploration_volume) {
-  config.validate("map config");
+namespace {
+
+std::unique_ptr<OccupancyMap> loadNamedFile(const std::string& file, const MapConfig& config,
+                                            const Aabb& exploration_volume) {
   const bool binary = detail::isBinaryOctreePath(file);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, "", "cannot open for reading");
@@ -241,6 +242,23 @@ std::unique_ptr<OccupancyMap> loadOccupancyMap(const std::string& file, const Ma
   }
   map->finishLoad();
   return map;
+}
+
+}  // namespace
+
+std::unique_ptr<OccupancyMap> loadOccupancyMap(const std::string& file, const MapConfig& config,
+                                               const Aabb& exploration_volume) {
+  config.validate("map config");
+  // Every refusal names the file, also those of the map it would be loaded into (a resolution
+  // too coarse for the volume) and OctoMap's own exceptions.
+  try {
+    return loadNamedFile(file, config, exploration_volume);
+  } catch (const InputError& e) {
+    if (std::string(e.what()).rfind(file + ": ", 0) == 0) throw;
+    throw InputError(file, "", std::string("cannot be loaded: ") + e.what());
+  } catch (const std::exception& e) {
+    throw InputError(file, "", std::string("cannot be loaded: ") + e.what());
+  }
 }
 
 }  // namespace nbv::map

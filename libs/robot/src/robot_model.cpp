@@ -537,8 +537,8 @@ struct RobotModel::Impl {
   }
 
   /// The robot file's joint_limits: an acceleration per joint (none in a URDF), and a velocity
-  /// that may only tighten the URDF's. InputError naming the file and joint for a joint the chain
-  /// does not move.
+  /// that may only tighten the URDF's. InputError naming the robot file, the URDF file and the
+  /// joint for a joint the chain does not move.
   void applyJointLimits(const RobotConfig& cfg) {
     max_acceleration = VectorX::Constant(static_cast<Eigen::Index>(urdf.joint_names.size()),
                                          std::numeric_limits<double>::infinity());
@@ -546,7 +546,8 @@ struct RobotModel::Impl {
       const auto it = std::find(urdf.joint_names.begin(), urdf.joint_names.end(), joint);
       if (it == urdf.joint_names.end())
         throw InputError(cfg.file, "joint_limits." + joint,
-                         "not a movable joint of the chain " + cfg.base_link + ".." + cfg.tip_link);
+                         "the URDF " + cfg.urdf_file + " has no movable joint '" + joint + "' in the chain " +
+                             cfg.base_link + ".." + cfg.tip_link);
       const auto j = static_cast<Eigen::Index>(it - urdf.joint_names.begin());
       if (va.first > 0) urdf.max_velocity(j) = std::min(urdf.max_velocity(j), va.first);
       if (va.second > 0) max_acceleration(j) = va.second;

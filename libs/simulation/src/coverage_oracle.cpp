@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
 #include "nbv/core/rng.hpp"
 #include "nbv/sensor_sim/depth_renderer.hpp"
@@ -27,7 +28,7 @@ CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const rob
                                        const judge::CollisionJudge& judge,
                                        const sensor::CameraIntrinsics& camera,
                                        const map::MapConfig& map_config, const Aabb& volume,
-                                       const OracleConfig& cfg) {
+                                       const OracleConfig& cfg, const std::function<bool()>& stop_requested) {
   cfg.validate("oracle");
   const map::MapConfig mc = mapConfig(map_config);
   auto truth = map::makeOccupancyMap(mc, volume);
@@ -48,6 +49,7 @@ CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const rob
   std::size_t attempt = 0;
   while (oracle.poses_used_ < static_cast<std::size_t>(cfg.n_poses) &&
          attempt < static_cast<std::size_t>(cfg.max_attempts)) {
+    if (stop_requested && stop_requested()) throw Interrupted("interrupted while computing the coverage oracle");
     const std::size_t n = std::min<std::size_t>(batch, static_cast<std::size_t>(cfg.max_attempts) - attempt);
     std::vector<std::optional<PointCloud>> clouds(n);
     parallelFor(n, threads, [&](std::size_t k) {

@@ -294,7 +294,7 @@ CachedOracle loadOrComputeOracle(const std::string& key, const std::string& cach
   try {
     if (ec) throw InputError(cache_dir, "", "cannot create the cache directory: " + ec.message());
     r.oracle.save(r.file, key);
-  } catch (const InputError& e) {
+  } catch (const std::runtime_error& e) {  // InputError or IoError (a full disk, a read-only cache)
     // The run does not need the cache; the next one recomputes.
     spdlog::warn("coverage oracle cache: not stored: {}", e.what());
     r.file.clear();

@@ -51,7 +51,7 @@ void SimWorld::attachOracle(const OracleOptions& options) {
       options.log("coverage oracle: sensing the true scene from " + std::to_string(config_.oracle.n_poses) +
                   " reachable poses...");
     return CoverageOracle::compute(*caster_, *robot_, *judge_, config_.exploration.camera, config_.exploration.map,
-                                   scene_.exploration_volume, config_.oracle);
+                                   scene_.exploration_volume, config_.oracle, options.stop_requested);
   });
   oracle_ = std::move(cached.oracle);
   if (options.log) {

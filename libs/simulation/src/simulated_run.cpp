@@ -4,12 +4,55 @@
 #include "nbv/io/checkpoint.hpp"
 
 namespace nbv::simulation {
+namespace {
 
-SimulatedRun::SimulatedRun(const SimulatedRunOptions& o) {
-  build(o.config, o.scene, o.out_dir, o.config.oracle_enabled && o.oracle, o.oracle_options, nullptr);
+bool validUtf8(const std::string& s) {
+  try {
+    (void)nlohmann::json(s).dump();
+    return true;
+  } catch (const nlohmann::json::type_error&) {
+    return false;
+  }
 }
 
-SimulatedRun::SimulatedRun(const io::ResumableRun& run, const OracleOptions& oracle_options) {
+}  // namespace
+
+SimulatedRun::SimulatedRun(const SimulatedRunOptions& o) : lock_(io::claimNewRunDirectory(o.out_dir, o.force)) {
+  try {
+    build(o.config, o.config_file, o.scene, o.out_dir, o.config.oracle_enabled && o.oracle, o.oracle_options, nullptr);
+  } catch (const InputError& e) {
+    recordSetupEnd(o, false, std::string("bad input: ") + e.what());
+    throw;
+  } catch (const Interrupted& e) {
+    recordSetupEnd(o, true, e.what());
+    throw;
+  }
+}
+
+void SimulatedRun::recordSetupEnd(const SimulatedRunOptions& o, bool interrupted, const std::string& message) {
+  try {
+    std::unique_ptr<io::RunWriter> fresh;
+    if (!writer_) {
+      io::RunMetadata meta;
+      meta.scene = world_ ? world_->scene().name : o.scene;
+      meta.scene_file = world_ ? world_->scene().file : "";
+      meta.seed = o.config.exploration.seed;
+      fresh = std::make_unique<io::RunWriter>(o.out_dir, meta, io::RunJudges{});
+    }
+    io::RunWriter& w = writer_ ? *writer_ : *fresh;
+    interrupted ? w.writeInterrupted(message) : w.writeFailure(message);
+  } catch (const std::exception&) {
+    // The set-up's own error is the one to report; a directory that cannot take it is told by it.
+  }
+}
+
+SimulatedRun::SimulatedRun(const std::string& dir, const OracleOptions& oracle_options)
+    : lock_(io::claimRunDirectoryToResume(dir)) {
+  // Read under the lock: no other process moves the run on while it is resumed.
+  resumeFrom(io::openForResume(dir), oracle_options);
+}
+
+void SimulatedRun::resumeFrom(const io::ResumableRun& run, const OracleOptions& oracle_options) {
   const RunConfig config = loadRunConfig(run.config_file);
   // The simulator's own state in the checkpoint: where the arm is, how many frames the camera took
   // (its noise is seeded per frame) and the collisions the judge saw before.
@@ -28,7 +71,7 @@ SimulatedRun::SimulatedRun(const io::ResumableRun& run, const OracleOptions& ora
   // which its start recorded as observable voxels.
   world_ = std::make_unique<SimWorld>(run.scene_file, config);
   io::checkResumedRunIsUnchanged(run, toJson(config), world_->digest());
-  build(config, run.scene_file, run.dir, run.summary.value("observable_voxels", 0) > 0, oracle_options,
+  build(config, run.config_file, run.scene_file, run.dir, run.summary.value("observable_voxels", 0) > 0, oracle_options,
         &run.checkpoint.writer);
   explorer_->resume(run.checkpoint.loop, map::loadOccupancyMap(run.checkpoint.map_file, config.exploration.map,
                                                                world_->scene().exploration_volume));
@@ -36,15 +79,31 @@ SimulatedRun::SimulatedRun(const io::ResumableRun& run, const OracleOptions& ora
 
 SimulatedRun::~SimulatedRun() = default;
 
-void SimulatedRun::build(const RunConfig& config, const std::string& scene, const std::string& out_dir, bool oracle,
-                         const OracleOptions& oracle_options, const nlohmann::json* writer_state) {
+void SimulatedRun::build(const RunConfig& config, const std::string& config_file, const std::string& scene,
+                         const std::string& out_dir, bool oracle, const OracleOptions& oracle_options,
+                         const nlohmann::json* writer_state) {
+  // summary.json records the scene's path: JSON strings are UTF-8, and a path that is not could
+  // neither be written nor found again by --resume.
+  if (!validUtf8(scene))
+    throw InputError("scene", "", nlohmann::json(scene).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                                      " is not valid UTF-8 (invalid bytes shown as U+FFFD); a run directory records "
+                                      "its scene's path in JSON: rename the file or pass another path");
   if (!world_) world_ = std::make_unique<SimWorld>(scene, config);
+  // The map refuses a resolution that does not fit the volume naming the key; here the files are
+  // known too: the config's and the scene's, whose exploration_volume it is.
+  if (auto problem = map::resolutionProblem(config.exploration.map, world_->scene().exploration_volume))
+    throw InputError(config_file.empty() ? std::string("(the default config)") : config_file, "map.resolution_m",
+                     *problem + "; the exploration_volume is " + world_->scene().file + "'s");
   const robot::RobotModel& robot = world_->robot();
   if (!resumed_) q_start_ = world_->startJoints();
   if (q_start_.size() != robot.dof())
     throw InputError(out_dir, "checkpoint/state.json front_end.arm_joints",
                      "has " + std::to_string(q_start_.size()) + " joints, the robot " + std::to_string(robot.dof()));
+  // A stop asked during the set-up: the oracle checks between its batches, and here is the last
+  // check before anything of the run is written.
   if (oracle) world_->attachOracle(oracle_options);
+  if (oracle_options.stop_requested && oracle_options.stop_requested())
+    throw Interrupted("interrupted during the run's set-up");
 
   arm_ = std::make_unique<SimulatedArm>(robot, q_start_, &world_->judge());
   camera_ = std::make_unique<SimulatedCamera>(world_->renderer(), robot, *arm_, world_->cameraSeed());

@@ -5,6 +5,8 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -46,15 +48,16 @@ std::vector<std::string> leftovers(const fs::path& dir, const std::vector<std::s
   return out;
 }
 
-// The message of the InputError `f` throws; fails the test when it throws nothing.
+// The message of the IoError `f` throws (a system failure, never bad input); fails the test when
+// it throws nothing else.
 template <typename F>
-std::string inputError(F f) {
+std::string ioError(F f) {
   try {
     f();
-  } catch (const nbv::InputError& e) {
+  } catch (const nbv::IoError& e) {
     return e.what();
   }
-  ADD_FAILURE() << "no InputError";
+  ADD_FAILURE() << "no IoError";
   return {};
 }
 
@@ -85,11 +88,12 @@ TEST(AtomicFile, AFailedWriteKeepsTheOldFileAndLeavesNoTemporary) {
   struct rlimit small = saved;
   small.rlim_cur = 4096;
   ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
-  const std::string msg = inputError([&] { writeFileAtomically(f.string(), std::string(1 << 20, 'x')); });
+  const std::string msg = ioError([&] { writeFileAtomically(f.string(), std::string(1 << 20, 'x')); });
   setrlimit(RLIMIT_FSIZE, &saved);
   signal(SIGXFSZ, old_handler);
   EXPECT_NE(msg.find(f.string()), std::string::npos) << msg;
   EXPECT_NE(msg.find("write failed"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(std::strerror(EFBIG)), std::string::npos) << msg;  // the system's cause
   EXPECT_EQ(readFile(f), "old\n");
   EXPECT_EQ(leftovers(d, {"state.json"}), std::vector<std::string>{});
 }
@@ -97,7 +101,7 @@ TEST(AtomicFile, AFailedWriteKeepsTheOldFileAndLeavesNoTemporary) {
 TEST(AtomicFile, ATargetThatCannotBeReplacedKeepsItAndLeavesNoTemporary) {
   const fs::path d = freshDir("rename");
   fs::create_directories(d / "report.html" / "in_the_way");
-  const std::string msg = inputError([&] { writeFileAtomically((d / "report.html").string(), "<html>"); });
+  const std::string msg = ioError([&] { writeFileAtomically((d / "report.html").string(), "<html>"); });
   EXPECT_NE(msg.find((d / "report.html").string()), std::string::npos) << msg;
   EXPECT_NE(msg.find("cannot replace the file"), std::string::npos) << msg;
   EXPECT_TRUE(fs::is_directory(d / "report.html" / "in_the_way"));
@@ -108,14 +112,14 @@ TEST(AtomicFile, AnUnopenableTemporaryOrAParentThatIsAFileIsNamed) {
   const fs::path d = freshDir("open");
   // The name fits NAME_MAX, its temporary (".tmp.<pid>.<n>" appended) does not.
   const fs::path long_name = d / std::string(250, 'n');
-  std::string msg = inputError([&] { writeFileAtomically(long_name.string(), "x"); });
+  std::string msg = ioError([&] { writeFileAtomically(long_name.string(), "x"); });
   EXPECT_NE(msg.find(long_name.string()), std::string::npos) << msg;
   EXPECT_NE(msg.find("cannot open for writing"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(long_name));
 
   std::ofstream(d / "plain") << "a file, not a directory";
   const fs::path under = d / "plain" / "x.json";
-  msg = inputError([&] { writeFileAtomically(under.string(), "x"); });
+  msg = ioError([&] { writeFileAtomically(under.string(), "x"); });
   EXPECT_NE(msg.find(under.string()), std::string::npos) << msg;
   EXPECT_NE(msg.find("cannot create its directory"), std::string::npos) << msg;
   EXPECT_EQ(readFile(d / "plain"), "a file, not a directory");

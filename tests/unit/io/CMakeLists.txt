@@ -1,4 +1,4 @@
-nbv_add_test(test_io SOURCES test_io.cpp test_checkpoint.cpp DEPS nbv::io nbv::simulation)
+nbv_add_test(test_io SOURCES test_io.cpp test_checkpoint.cpp test_run_directory.cpp DEPS nbv::io nbv::simulation)
 
 # Link-line proof of the io split and of the one collision path (issue 13): a program using the run
 # writer, the engine's config and the planner's collision checker links nbv::io + nbv::exploration

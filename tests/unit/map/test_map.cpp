@@ -715,6 +715,23 @@ void writeAll(const std::string& path, const std::string& bytes) {
 
 class BadFiles : public ::testing::TestWithParam<std::string> {};
 
+// A file that is fine but cannot become a map of the asked volume (a resolution too coarse for it)
+// is refused naming the file as well as the key: the map's own refusal knows no file.
+TEST(MapFiles, ARefusalOfTheMapItWouldBecomeNamesTheFile) {
+  const MapConfig c = cfg("fast", 0.5);
+  const std::string file = tmpPath("coarse.bt");
+  makeOccupancyMap(c, Aabb{Vec3(0, 0, 0), Vec3(2, 2, 2)})->save(file);
+  try {
+    loadOccupancyMap(file, c, Aabb{Vec3(0.1, 0.1, 0.1), Vec3(0.2, 0.2, 0.2)});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind(file + ": ", 0), 0u) << m;
+    EXPECT_NE(m.find("map.resolution_m: 0.5 m is too coarse"), std::string::npos) << m;
+  }
+  std::remove(file.c_str());
+}
+
 TEST_P(BadFiles, AreRejectedBeforeOctomapParsesThem) {
   const std::string ext = GetParam();
   const bool bt = ext == "bt";

@@ -163,7 +163,7 @@ TEST(RobotModel, AccelerationLimitsComeFromTheRobotFileAndItsVelocitiesOnlyTight
   EXPECT_DOUBLE_EQ(some.velocityLimits()(3), 3.1416) << "a looser velocity than the URDF's is not taken";
   const std::string unknown = dir.write("u.yaml", "urdf: arm.urdf\njoint_limits: {gripper_joint: {acceleration: 1}}\n");
   expectInputError([&] { RobotModel(loadRobotConfig(unknown), Isometry3::Identity()); },
-                   {"u.yaml", "joint_limits.gripper_joint"});
+                   {"u.yaml", "joint_limits.gripper_joint", (dir.path / "arm.urdf").string(), "'gripper_joint'"});
   const std::string bad = dir.write("b.yaml", "urdf: arm.urdf\njoint_limits: {elbow_joint: {acceleration: -1}}\n");
   expectInputError([&] { loadRobotConfig(bad); }, {"b.yaml", "joint_limits.elbow_joint.acceleration"});
 }

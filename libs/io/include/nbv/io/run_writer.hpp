@@ -36,7 +36,8 @@ struct RunJudges {
 /// Observer that persists everything; also usable after a failure via writeFailure().
 class RunWriter : public exploration::ExplorationObserver {
  public:
-  /// Creates out_dir (and iterations/); InputError naming it when it cannot be created.
+  /// Creates out_dir (and iterations/); IoError naming it when it cannot be created. The front end
+  /// claims the directory first (io::claimNewRunDirectory, run_directory.hpp).
   RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges);
   /// Continues the run directory of an interrupted run from `state` (a state() of the writer that
   /// wrote it, saved in its checkpoint): the records after that state are dropped and the files
@@ -51,6 +52,13 @@ class RunWriter : public exploration::ExplorationObserver {
   void onFinish(const exploration::RunSummary& summary, const map::OccupancyMap& map) override;
   /// Records a failure that happened outside the loop (set-up, bad input) in summary.json.
   void writeFailure(const std::string& message);
+  /// Records status io_error and the message (a file the run could not write, nbv::IoError):
+  /// everything else stays as the last complete write left it, so the run resumes from its
+  /// checkpoint. Throws IoError itself when summary.json cannot be written either.
+  void writeIoError(const std::string& message);
+  /// Records status and stop_reason interrupted for a run stopped during its set-up (before the
+  /// loop began, so there is no checkpoint to resume from).
+  void writeInterrupted(const std::string& message);
   /// Records in summary.json that report.html could not be written (report_error), after the
   /// run finished; the run's own status stays what it was.
   void writeReportFailure(const std::string& message);

@@ -184,7 +184,8 @@ class OccupancyMap {
   VolumeStats stats() const;
 
   /// Writes .bt (binary, max-likelihood states) or .ot (full log-odds), chosen by extension;
-  /// readable by octovis and octomap_server. InputError on an unknown extension or write failure.
+  /// readable by octovis and octomap_server. Atomic (nbv::writeFileAtomically): the old file or
+  /// the whole new one. InputError on an unknown extension, IoError when it cannot be written.
   virtual void save(const std::string& path) const = 0;
   /// Writes the centres of the occupied voxels of the filter volume as a PLY point cloud.
   void exportOccupiedPly(const std::string& path) const;
@@ -200,6 +201,13 @@ class OccupancyMap {
   Aabb exploration_volume_, filter_volume_;
   VoxelGrid exploration_grid_, filter_grid_;
 };
+
+/// What is wrong with `config.resolution_m` for `exploration_volume` (a non-empty finite box):
+/// too coarse (no voxel centre in the volume) or too fine (the filter volume over 2^31 voxels),
+/// naming the value, the volume's size and the voxel count; nullopt when it is fine. The map's
+/// constructor refuses the same (InputError at map.resolution_m); front ends call it first to
+/// name their config file too.
+std::optional<std::string> resolutionProblem(const MapConfig& config, const Aabb& exploration_volume);
 
 /// A map of the configured backend; InputError on a bad config or an empty exploration volume.
 std::unique_ptr<OccupancyMap> makeOccupancyMap(const MapConfig& config, const Aabb& exploration_volume);

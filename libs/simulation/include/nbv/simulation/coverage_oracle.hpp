@@ -4,6 +4,7 @@
 // ground-truth scene, noise off, from a dense random set of such poses into a map of the same
 // configuration; the voxels that map knows are "observable".
 
+#include <functional>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -56,11 +57,14 @@ class CoverageOracle {
   static map::MapConfig mapConfig(const map::MapConfig& run_map);
 
   /// Senses the scene from cfg.n_poses random reachable poses looking into the volume, into a map
-  /// of mapConfig(map_config).
+  /// of mapConfig(map_config). `stop_requested` (may be empty) is asked before each batch of
+  /// poses; when it returns true the computation ends with nbv::Interrupted (a signal during a
+  /// run's set-up), having changed nothing.
   static CoverageOracle compute(const scene::RayCaster& caster, const robot::RobotModel& robot,
                                 const judge::CollisionJudge& judge,
                                 const sensor::CameraIntrinsics& camera, const map::MapConfig& map_config,
-                                const Aabb& exploration_volume, const OracleConfig& cfg);
+                                const Aabb& exploration_volume, const OracleConfig& cfg,
+                                const std::function<bool()>& stop_requested = {});
 
   /// |known(map) ∩ observable| / |observable|; 0 when nothing is observable. The map must use
   /// the same exploration grid.

@@ -26,6 +26,9 @@ struct OracleOptions {
   std::string cache_dir;
   /// Told a line when the oracle is computed and when it is ready; null: silent.
   std::function<void(const std::string&)> log;
+  /// Asked while the oracle is computed (and by SimulatedRun between its set-up steps); true:
+  /// the set-up ends with nbv::Interrupted. Empty: never. Called on the set-up's thread.
+  std::function<bool()> stop_requested;
 };
 
 /// The scene, the robot at its base pose, the ray caster and depth renderer of `config`, and the

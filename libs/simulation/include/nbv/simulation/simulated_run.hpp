@@ -22,7 +22,12 @@ namespace nbv::simulation {
 struct SimulatedRunOptions {
   std::string scene = scene::kDefaultScene;  ///< a built-in scene name or a scene YAML file
   RunConfig config;                          ///< effective config (its seed is the run's)
-  std::string out_dir;                       ///< the run directory (created)
+  /// The file `config` was read from, for messages (empty: defaults or built in code).
+  std::string config_file;
+  std::string out_dir;                       ///< the run directory (io::claimNewRunDirectory's rule)
+  /// Delete a run directory already in out_dir (never a directory that is not a run's, never one
+  /// a running process holds).
+  bool force = false;
   /// Judge coverage with the oracle (also needs config.oracle_enabled).
   bool oracle = true;
   OracleOptions oracle_options;
@@ -31,14 +36,21 @@ struct SimulatedRunOptions {
 /// A run in progress. Not thread-safe, except requestStop() (async-signal-safe).
 class SimulatedRun {
  public:
-  /// A new run: sets up and checks the world (InputError naming the file and key), attaches the
-  /// oracle when asked, and creates the run directory with its summary.json and config.yaml.
+  /// A new run: claims the run directory first (io::claimNewRunDirectory: InputError, nothing
+  /// written, when another run holds it or it is not this run's), then sets up and checks the
+  /// world (InputError naming the file and key), attaches the oracle when asked, and writes
+  /// summary.json and config.yaml. A set-up that fails for bad input or is interrupted
+  /// (oracle_options.stop_requested: nbv::Interrupted) leaves summary.json saying so (status
+  /// failed or interrupted) before the exception propagates. The directory stays held by this
+  /// object for its life.
   explicit SimulatedRun(const SimulatedRunOptions& options);
-  /// Continues the interrupted run `run` (io::openForResume) with its own scene, config and seed,
-  /// and the oracle choice it began with: the arm where it was, the camera's noise streams after
-  /// the frames already taken, the loop and the writer from the checkpoint. InputError naming what
-  /// changed when the config (config.yaml) or the world is not the one the run began with.
-  SimulatedRun(const io::ResumableRun& run, const OracleOptions& oracle_options);
+  /// Continues the interrupted run in `dir` (io::openForResume, read after the directory is
+  /// claimed: InputError naming the holder's pid when a process runs it) with its own scene,
+  /// config and seed, and the oracle choice it began with: the arm where it was, the camera's
+  /// noise streams after the frames already taken, the loop and the writer from the checkpoint.
+  /// InputError naming what changed when the config (config.yaml) or the world is not the one the
+  /// run began with; such a refusal writes nothing.
+  SimulatedRun(const std::string& dir, const OracleOptions& oracle_options);
   ~SimulatedRun();
   SimulatedRun(const SimulatedRun&) = delete;
   SimulatedRun& operator=(const SimulatedRun&) = delete;
@@ -55,6 +67,11 @@ class SimulatedRun {
   exploration::StopReason step(exploration::ExplorationObserver* observer = nullptr);
   exploration::RunSummary finish(exploration::StopReason reason, exploration::ExplorationObserver* observer = nullptr);
 
+  /// Ends this run's hold on its directory (io::RunDirectoryLock) before the object dies: for a
+  /// front end that keeps the object after finish() (the Python Explorer keeps its map). Nothing
+  /// may be written into the directory after it.
+  void releaseDirectory() { lock_ = io::RunDirectoryLock(); }
+
   /// The loop stops at its next safe point (StopReason::Interrupted). Lock-free, async-signal-safe.
   void requestStop() noexcept { explorer_->requestStop(); }
 
@@ -69,11 +86,17 @@ class SimulatedRun {
   std::vector<std::string> collisionSummary() const;
 
  private:
-  void build(const RunConfig& config, const std::string& scene, const std::string& out_dir, bool oracle,
-             const OracleOptions& oracle_options, const nlohmann::json* writer_state);
+  void build(const RunConfig& config, const std::string& config_file, const std::string& scene,
+             const std::string& out_dir, bool oracle, const OracleOptions& oracle_options,
+             const nlohmann::json* writer_state);
   void checkpoint();
   exploration::ExplorationObserver* observers(exploration::ExplorationObserver* extra);
 
+  void resumeFrom(const io::ResumableRun& run, const OracleOptions& oracle_options);
+  /// Records in summary.json how a set-up ended that never reached the loop.
+  void recordSetupEnd(const SimulatedRunOptions& o, bool interrupted, const std::string& message);
+
+  io::RunDirectoryLock lock_;  ///< first: held before anything is written, released last
   std::unique_ptr<SimWorld> world_;
   std::unique_ptr<SimulatedArm> arm_;
   std::unique_ptr<SimulatedCamera> camera_;
