@@ -406,15 +406,17 @@ TEST(ExploreBadInput, AResolutionThatDoesNotFitTheVolumeNamesTheConfigFileTheKey
   const fs::path dir = freshDir("badres");
   fs::create_directories(dir);
   const std::string scene = kSrc + "/tests/data/scene_small.yaml";
-  for (const auto& [name, yaml, what] :
-       {std::tuple<std::string, std::string, std::string>{"coarse", "map: {resolution_m: 5}\n", "5 m is too coarse"},
-        {"fine", "map: {resolution_m: 0.001, filter_scale: 3}\n", "0.001 m is too fine"}}) {
+  // The volume named: the exploration volume (too coarse), the filter volume it spans (too fine).
+  for (const auto& [name, yaml, what, volume] :
+       {std::tuple<std::string, std::string, std::string, std::string>{"coarse", "map: {resolution_m: 5}\n",
+                                                                       "5 m is too coarse", "0.6 x 0.8 x 0.5 m"},
+        {"fine", "map: {resolution_m: 0.001, filter_scale: 3}\n", "0.001 m is too fine", "1.8 x 2.4 x 1.5 m"}}) {
     const fs::path cfg = dir / (name + ".yaml"), out = dir / name;
     std::ofstream(cfg) << yaml;
     const Result r = run("explore --quiet --no-oracle --scene " + scene + " --config " + cfg.string() + " --out " + out.string());
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find(cfg.string() + ": map.resolution_m: " + what), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("0.6 x 0.8 x 0.5 m"), std::string::npos) << r.output;  // the volume
+    EXPECT_NE(r.output.find(volume), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("scene_small.yaml's"), std::string::npos) << r.output;
     const json s = readJson(out / "summary.json");
     EXPECT_EQ(s["status"], "failed");
