@@ -6,7 +6,9 @@ The same run means: poses.csv and final.bt byte for byte, and summary.json, iter
 iterations/iter_NNN.json equal once the wall-clock fields are set aside (keys ending in _ms or
 _time_s, and the summary's per_iteration timings). --ignore KEY also sets aside a summary.json key
 whose meaning a documented format change altered (e.g. world_sha256 after a robot file gained a
-section); the views, poses and maps are never ignored. Prints SAME RUN or DIFFERENT with the first
+section); --new-config-keys sets aside config keys (summary.json's "config") that only one side
+has, as a newer binary that declared new keys writes them, while every key both have must still be
+equal; the views, poses and maps are never ignored. Prints SAME RUN or DIFFERENT with the first
 difference per pair; exits 1 when any pair differs or a run is missing from either side.
 """
 import csv
@@ -53,6 +55,16 @@ def csv_rows(path):
 
 
 IGNORED = set()
+NEW_CONFIG_KEYS = [False]
+
+
+def common_keys(a, b):
+    """a and b with the dict keys only one of them has removed, recursively."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        keys = set(a) & set(b)
+        pairs = {k: common_keys(a[k], b[k]) for k in keys}
+        return {k: p[0] for k, p in pairs.items()}, {k: p[1] for k, p in pairs.items()}
+    return a, b
 
 
 def summary(path):
@@ -68,8 +80,10 @@ def compare_run(a, b):
             return f'{name} only on one side'
         if os.path.exists(pa) and open(pa, 'rb').read() != open(pb, 'rb').read():
             return f'{name} differs'
-    d = first_difference(summary(os.path.join(a, 'summary.json')), summary(os.path.join(b, 'summary.json')),
-                         'summary.json')
+    sa, sb = summary(os.path.join(a, 'summary.json')), summary(os.path.join(b, 'summary.json'))
+    if NEW_CONFIG_KEYS[0] and 'config' in sa and 'config' in sb:
+        sa['config'], sb['config'] = common_keys(sa['config'], sb['config'])
+    d = first_difference(sa, sb, 'summary.json')
     if d:
         return d
     ca, cb = os.path.join(a, 'iterations.csv'), os.path.join(b, 'iterations.csv')
@@ -105,7 +119,13 @@ def run_dirs(root):
 
 
 def main(argv):
-    while len(argv) > 2 and argv[1] == '--ignore':
+    while len(argv) > 1 and argv[1] in ('--ignore', '--new-config-keys'):
+        if argv[1] == '--new-config-keys':
+            NEW_CONFIG_KEYS[0] = True
+            argv = argv[:1] + argv[2:]
+            continue
+        if len(argv) < 3:
+            break
         IGNORED.add(argv[2])
         argv = argv[:1] + argv[3:]
     if len(argv) != 3:
