@@ -18,13 +18,21 @@ using map::VoxelState;
 
 ViewEvaluator::~ViewEvaluator() = default;
 
+namespace {
+bool sameGrid(const map::VoxelGrid& a, const map::VoxelGrid& b) {
+  return a.min_index == b.min_index && a.dims == b.dims && a.resolution_m == b.resolution_m;
+}
+}  // namespace
+
 EvaluationContext::EvaluationContext(const map::OccupancyMap& map, const ContextNeeds& needs)
     : EvaluationContext(map, map::UnknownSet::of(map), needs) {}
 
 EvaluationContext::EvaluationContext(const map::OccupancyMap& map, const map::UnknownSet& unknown,
-                                     const ContextNeeds& needs)
-    : map_(&map), dense_(map.denseFilterStates()) {
+                                     const ContextNeeds& needs, const NoReturnSpace* no_return)
+    : map_(&map), dense_(map.denseFilterStates()), no_return_(no_return) {
   const map::VoxelGrid& g = map.explorationGrid();
+  if (no_return && !sameGrid(no_return->filterGrid(), map.filterGrid()))
+    throw std::logic_error("evaluation: the no-return space was built on another filter grid than the map's");
   if (g.count() >= 0xffffffffULL)
     throw InputError("evaluation: exploration grid of " + std::to_string(g.count()) +
                      " voxels exceeds the 32-bit index this evaluator uses");
@@ -58,6 +66,9 @@ EvaluationContext::EvaluationContext(const map::OccupancyMap& map, const map::Un
         const VoxelIndex idx = f.min_index + VoxelIndex(x, y, z);
         const VoxelState st = dense_ ? dense_[row + static_cast<std::size_t>(x)] : map.state(idx);
         if (st == VoxelState::Occupied && dense_) walk_codes_[walk_row + static_cast<std::size_t>(x)] = kWalkOccupied;
+        if (st == VoxelState::Unknown && dense_ && no_return && !g.contains(idx))
+          walk_codes_[walk_row + static_cast<std::size_t>(x)] =
+              static_cast<std::uint8_t>(kWalkOutsideUnknown | (no_return->contains(idx) ? kWalkNoReturn : 0));
         if (st != VoxelState::Occupied || g.contains(idx)) continue;
         lo = lo.cwiseMin(idx);
         hi = hi.cwiseMax(idx);
@@ -66,7 +77,9 @@ EvaluationContext::EvaluationContext(const map::OccupancyMap& map, const map::Un
     }
   if (any) outside_occluders_ = Aabb{lo.cast<double>() * f.resolution_m, (hi + VoxelIndex::Ones()).cast<double>() * f.resolution_m};
   if (dense_)
-    for (const VoxelIndex& v : unknown.voxels) walk_codes_[walk_grid_.linear(v)] = kWalkUnknown;
+    for (const VoxelIndex& v : unknown.voxels)
+      walk_codes_[walk_grid_.linear(v)] =
+          static_cast<std::uint8_t>(kWalkUnknown | (no_return && no_return->contains(v) ? kWalkNoReturn : 0));
   if (needs.any()) layers_ = std::make_shared<const MapLayers>(buildMapLayers(map, walk_grid_, needs));
 }
 
@@ -192,26 +205,34 @@ struct StateQueries {
   const map::OccupancyMap* map;
   const map::VoxelGrid* filter;
   const map::VoxelGrid* exploration;
+  const NoReturnSpace* no_return;
   std::uint8_t operator()(const EvalCursor& c) const {
     const VoxelIndex v = c.voxel();
     // Outside the filter volume a voxel is unknown, neither counted nor occluding.
     if (!filter->contains(v)) return EvaluationContext::kWalkNothing;
     const VoxelState st = map->state(v);
     if (st == VoxelState::Occupied) return EvaluationContext::kWalkOccupied;
-    // (unknown outside the exploration volume: ignored)
-    return st == VoxelState::Unknown && exploration->contains(v) ? EvaluationContext::kWalkUnknown
-                                                                  : EvaluationContext::kWalkNothing;
+    if (st != VoxelState::Unknown) return EvaluationContext::kWalkNothing;
+    const bool inside = exploration->contains(v);
+    // Unknown outside the exploration volume: only a return prediction reads it.
+    if (!no_return) return inside ? EvaluationContext::kWalkUnknown : EvaluationContext::kWalkNothing;
+    return static_cast<std::uint8_t>((inside ? EvaluationContext::kWalkUnknown : EvaluationContext::kWalkOutsideUnknown) |
+                                     (no_return->contains(v) ? EvaluationContext::kWalkNoReturn : 0));
   }
 };
 
 WalkCodes walkCodes(const EvaluationContext& ctx) { return WalkCodes{ctx.walkCodes().data(), ctx.walkCodes().size()}; }
 StateQueries stateQueries(const EvaluationContext& ctx) {
-  return StateQueries{&ctx.map(), &ctx.filterGrid(), &ctx.explorationGrid()};
+  return StateQueries{&ctx.map(), &ctx.filterGrid(), &ctx.explorationGrid(), ctx.noReturnSpace()};
 }
 
-/// Geometry shared by the walks of one evaluation (WalkFrame, also the metrics').
+/// Geometry shared by the walks of one evaluation (WalkFrame, also the metrics'), and the return
+/// prediction's: the no-return space, if any, and the filter volume's box.
 struct Walker : detail::WalkFrame {
-  using WalkFrame::WalkFrame;
+  const NoReturnSpace* no_return;
+  Aabb fbox;
+  Walker(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam, const Isometry3& T_W_C)
+      : WalkFrame(ctx, cam, T_W_C), no_return(ctx.noReturnSpace()), fbox(ctx.filterGrid().bounds()) {}
 
   /// One ray from the camera origin along unit `dir` up to depth max_range (Algorithm 1 inner
   /// loop, or the per-pixel reference: see the Mode policies). With MarkVisitedWalkOn and
@@ -227,7 +248,7 @@ struct Walker : detail::WalkFrame {
     map::ray::Ray r;
     EvalCursor c;
     if (!start(dir, r, c, t0, t1)) return;
-    bool seen_unknown = false;
+    bool seen_unknown = false, occluded = false;
     std::size_t steps = 0;
     const std::size_t spare = s.stamp.size() - Scratch::kSpareSlots;
     std::uint32_t* stamp = s.stamp.data();
@@ -236,7 +257,12 @@ struct Walker : detail::WalkFrame {
     reserveRegistrations(s, 4 + static_cast<std::size_t>((t1 - t0) * dir.cwiseAbs().sum() / res) + 3);
     std::int64_t* reg_key = s.reg_key.data();
     std::uint8_t* reg_post = s.reg_post.data();
-    std::size_t n_reg = s.n_reg;
+    const std::size_t n_start = s.n_reg;
+    std::size_t n_reg = n_start;
+    // With a no-return space: the registrations up to the last unknown voxel no no-return ray
+    // crossed. That voxel may hold a surface the ray returns from; those before it are then seen.
+    std::size_t n_keep = n_start;
+    const bool predict = no_return != nullptr;
     // Until the first occupied voxel: unknown voxels in the depth range are registered unless
     // registered before (stamp base + 1); with Mode::kMarkVisited every unknown voxel is marked
     // visited (stamp >= base). Written without branches but the walk's end: which voxel is
@@ -244,8 +270,11 @@ struct Walker : detail::WalkFrame {
     auto clear = [&](const EvalCursor& v) {
       ++steps;
       const std::uint8_t code = source(v);
-      if (code == EvaluationContext::kWalkOccupied) return false;
-      const bool unknown = code == EvaluationContext::kWalkUnknown;
+      if (code == EvaluationContext::kWalkOccupied) {
+        occluded = true;
+        return false;
+      }
+      const bool unknown = (code & EvaluationContext::kWalkUnknown) != 0;
       const std::size_t si = unknown ? static_cast<std::size_t>(v.el) : spare + (steps & (Scratch::kSpareSlots - 1));
       const std::uint32_t st = stamp[si];
       const bool in_range = unknown & (v.depth > min_r) & (v.depth <= max_r);
@@ -256,16 +285,27 @@ struct Walker : detail::WalkFrame {
       reg_post[n_reg] = seen_unknown;
       n_reg += fresh;
       seen_unknown |= in_range;
+      if (predict) n_keep = unknown & ((code & EvaluationContext::kWalkNoReturn) == 0) ? n_reg : n_keep;
       return true;
     };
     using map::ray::Bound;
     if (clear(c)) map::ray::walk<Bound::Entry>(r, t1, c, clear);
+    if (predict && !occluded && n_reg > n_keep && returnsNothing(dir, r, c, t1, source, steps)) {
+      // Taken back: visited (no ray of their own), but a ray that does return may register them.
+      for (std::size_t i = n_keep; i < n_reg; ++i) {
+        EvalCursor k;
+        k.key = reg_key[i];
+        stamp[static_cast<std::size_t>(egrid_linear(k.voxel()))] = base;
+      }
+      out.no_return_voxels += n_reg - n_keep;
+      n_reg = n_keep;
+    }
     s.n_reg = n_reg;
     // Stopped at an occupied voxel (or at t1, then the walk below ends at once).
-    if (Mode::kMarkVisited) {
+    if (Mode::kMarkVisited && occluded) {
       map::ray::walk<Bound::Entry>(r, std::min(t1, cut_t), c, [&](const EvalCursor& v) {
         ++steps;
-        const std::size_t si = source(v) == EvaluationContext::kWalkUnknown
+        const std::size_t si = (source(v) & EvaluationContext::kWalkUnknown) != 0
                                    ? static_cast<std::size_t>(v.el)
                                    : spare + (steps & (Scratch::kSpareSlots - 1));
         stamp[si] = std::max(stamp[si], base);
@@ -273,6 +313,39 @@ struct Walker : detail::WalkFrame {
       });
     }
     out.ray_steps += steps;
+  }
+
+ private:
+  std::int64_t egrid_linear(const VoxelIndex& v) const {
+    const VoxelIndex e = v - emin;
+    return e.x() + esx * e.y() + esxy * e.z();
+  }
+
+  /// The return prediction (no_return_space.hpp) for a ray that left the exploration grid at
+  /// parameter t1 without meeting an occupied voxel: walks on from the cursor to the sensor's range
+  /// or the filter volume's edge. True when it meets no occupied voxel and crosses the no-return
+  /// space, or reaches the range inside the filter volume through known free space only.
+  template <typename Source>
+  bool returnsNothing(const Vec3& dir, map::ray::Ray& r, EvalCursor& c, double t1, const Source& source,
+                      std::size_t& steps) const {
+    const double t_range = max_r / dir.dot(zc);
+    if (t1 >= t_range) return false;  // the range ends inside the exploration grid, in unknown space
+    double u0 = 0, u1 = t_range;
+    detail::clipToBox(o, dir, fbox, u0, u1);
+    const bool reaches_range = u1 >= t_range;
+    bool crossed_space = false, crossed_unknown = false, occupied = false;
+    map::ray::walk<map::ray::Bound::Entry>(r, u1, c, [&](const EvalCursor& v) {
+      ++steps;
+      const std::uint8_t code = source(v);
+      if (code == EvaluationContext::kWalkOccupied) {
+        occupied = true;
+        return false;
+      }
+      crossed_space |= (code & EvaluationContext::kWalkNoReturn) != 0;
+      crossed_unknown |= (code & EvaluationContext::kWalkOutsideUnknown) != 0;
+      return true;
+    });
+    return !occupied && (crossed_space || (reaches_range && !crossed_unknown));
   }
 };
 

@@ -71,6 +71,7 @@ struct Explorer::Impl {
   std::optional<SelfFilter> self_filter;  // sensor.self_filter
   planning::MotionPlanner planner;
   scoring::VisibilityWeights visibility;
+  std::optional<evaluation::NoReturnSpace> no_return_space;  // ExplorationConfig::predictsReturns
   StopRule stop_rule;
   Rng root;
   LoopState st;  // its revealed and misses live in stop_rule and visibility; state() gathers them
@@ -96,6 +97,12 @@ struct Explorer::Impl {
         stop_rule(cfg.stop, map->explorationGrid().count()),
         root(cfg.seed) {
     if (cfg.sensor.self_filter) self_filter.emplace(robot, cfg.sensor.self_filter_padding_m);
+    if (cfg.predictsReturns()) no_return_space.emplace(map->filterGrid());
+  }
+
+  /// The iteration's evaluation context, with the no-return space when evaluations use it.
+  evaluation::EvaluationContext context(const map::UnknownSet& unknown) const {
+    return evaluation::EvaluationContext(*map, unknown, evaluator->needs(), no_return_space ? &*no_return_space : nullptr);
   }
 
   void checkStop() const {
@@ -137,6 +144,7 @@ struct Explorer::Impl {
     }
     t.integrate_ms = sw.elapsedMs();
     t.no_return_missed = visibility.recordNoReturn(cloud->origin_W, no_return, *map);
+    if (no_return_space) no_return_space->record(cloud->origin_W, no_return, *map);
     return t;
   }
 
@@ -229,7 +237,7 @@ struct Explorer::Impl {
 
     if (obs) obs->onStage(rec.iteration, "evaluate");
     sw.reset();
-    const evaluation::EvaluationContext ctx(*map, unknown, evaluator->needs());
+    const evaluation::EvaluationContext ctx = context(unknown);
     const Evaluated ev = evaluate(sampled, ctx);
     const std::vector<std::size_t> order =
         rank(rec, sampled, ev, T_now);
@@ -268,7 +276,7 @@ struct Explorer::Impl {
     const planning::CollisionChecker checker(robot, *map, cfg.planning.collision);
     const views::SamplingResult sampled = sample(p.record, unknown, checker, q_now);
     if (sampled.candidates.empty()) return p;
-    const evaluation::EvaluationContext ctx(*map, unknown, evaluator->needs());
+    const evaluation::EvaluationContext ctx = context(unknown);
     const Evaluated ev = evaluate(sampled, ctx);
     p.order = rank(p.record, sampled, ev, robot.cameraPose(q_now));
     p.done = p.order.empty() || stop_rule.stopValue(p.record) < cfg.stop.score_threshold;
@@ -297,7 +305,7 @@ struct Explorer::Impl {
                            Eigen::AngleAxisd(proposed_best->rotation().transpose() * c.T_W_C.rotation()).angle() <=
                                M_PI / 180;
       if (advised)
-        expected = evaluator->evaluate(evaluation::EvaluationContext(*map, evaluator->needs()), c.T_W_C).expected_voxels;
+        expected = evaluator->evaluate(context(map::UnknownSet::of(*map)), c.T_W_C).expected_voxels;
       try {
         c.self_filtered_points = senseOnce().self_filtered;
       } catch (const SensorFailure& e) {
@@ -521,6 +529,7 @@ struct Explorer::Impl {
     s.outcomes = stop_rule.outcomes();
     s.misses = visibility.missDirections();
     s.no_return_misses = visibility.noReturnDirections();
+    if (no_return_space) s.no_return_space = no_return_space->indices();
     return s;
   }
 
@@ -533,11 +542,16 @@ struct Explorer::Impl {
     total.reset();
     map = std::move(m);
     visibility.restoreMisses(std::move(s.misses), std::move(s.no_return_misses));
+    if (no_return_space) no_return_space->restore(s.no_return_space);
+    else if (!s.no_return_space.empty())
+      throw InputError("resume: the checkpoint holds a no-return space, but this config does not predict returns "
+                       "(learning.no_return_space)");
     stop_rule.restoreRevealed(std::move(s.revealed));
     stop_rule.restoreOutcomes(std::move(s.outcomes));
     st = std::move(s);
     st.misses.clear();
     st.no_return_misses.clear();
+    st.no_return_space.clear();
     st.revealed.clear();
     st.outcomes.clear();
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "nbv/core/error.hpp"
+#include "nbv/evaluation/no_return_space.hpp"
 #include "nbv/map/ray_walker.hpp"
 
 namespace nbv::scoring {
@@ -53,52 +54,24 @@ std::size_t VisibilityWeights::recordNoReturn(const Vec3& origin_W, const std::v
     std::fill(frame_mark_.begin(), frame_mark_.end(), 0);
     frame_ = 1;
   }
-  const double res = grid_.resolution_m;
-  const Aabb box = grid_.bounds();
-  const std::size_t stride = (ends_W.size() + kNoReturnRaysPerFrame - 1) / kNoReturnRaysPerFrame;
   std::size_t n = 0;
-  for (std::size_t i = 0; i < ends_W.size(); i += stride) {
-    const Vec3 d = ends_W[i].cast<double>() - origin_W;
-    const double length = d.norm();
-    if (!(length > 0)) continue;
-    const Vec3 dir = d / length;
-    // The part of the ray inside the exploration grid (slab test); only there can a voxel learn.
-    double t0 = 0, t1 = length;
-    for (int a = 0; a < 3 && t0 <= t1; ++a) {
-      if (dir[a] == 0) {
-        if (origin_W[a] < box.min[a] || origin_W[a] > box.max[a]) t1 = -1;
-        continue;
-      }
-      double ta = (box.min[a] - origin_W[a]) / dir[a], tb = (box.max[a] - origin_W[a]) / dir[a];
-      if (ta > tb) std::swap(ta, tb);
-      t0 = std::max(t0, ta);
-      t1 = std::min(t1, tb);
-    }
-    if (!(t0 < t1)) continue;
+  // Only the exploration grid: only there can a voxel learn.
+  evaluation::walkNoReturnRays(origin_W, ends_W, kNoReturnRaysPerFrame, grid_.bounds(), grid_.resolution_m,
+                               [&](const Vec3& dir, const map::VoxelIndex& v) {
+    if (!grid_.contains(v)) return;
+    const std::size_t li = grid_.linear(v);
+    if (frame_mark_[li] == frame_) return;
+    frame_mark_[li] = frame_;
+    if (map.state(v) != map::VoxelState::Unknown) return;
     const Vec3f dir_f = dir.cast<float>();
-    auto visit = [&](const map::VoxelIndex& v) {
-      if (!grid_.contains(v)) return;
-      const std::size_t li = grid_.linear(v);
-      if (frame_mark_[li] == frame_) return;
-      frame_mark_[li] = frame_;
-      if (map.state(v) != map::VoxelState::Unknown) return;
-      std::vector<Vec3f>& dirs = no_return_[static_cast<std::uint32_t>(li)];
-      if (dirs.empty() && misses_.find(static_cast<std::uint32_t>(li)) == misses_.end()) ++discounted_;
-      for (const Vec3f& m : dirs)
-        if (static_cast<double>(m.dot(dir_f)) >= cos_half_no_return_cone_) return;
-      if (dirs.size() >= kMaxDirections) return;
-      dirs.push_back(dir_f);
-      ++n;
-    };
-    map::VoxelIndex key;
-    map::ray::Ray r = map::ray::startAt(origin_W, dir, t0, res, key);
-    map::ray::KeyCursor c(key, r);
-    visit(c.key);
-    map::ray::walk<map::ray::Bound::Entry>(r, t1, c, [&](const map::ray::KeyCursor& k) {
-      visit(k.key);
-      return true;
-    });
-  }
+    std::vector<Vec3f>& dirs = no_return_[static_cast<std::uint32_t>(li)];
+    if (dirs.empty() && misses_.find(static_cast<std::uint32_t>(li)) == misses_.end()) ++discounted_;
+    for (const Vec3f& m : dirs)
+      if (static_cast<double>(m.dot(dir_f)) >= cos_half_no_return_cone_) return;
+    if (dirs.size() >= kMaxDirections) return;
+    dirs.push_back(dir_f);
+    ++n;
+  });
   return n;
 }
 

@@ -342,3 +342,110 @@ TEST(EvaluationContext, ReadsTheIterationsUnknownSnapshot) {
   const auto& codes = single.walkCodes();
   EXPECT_EQ(std::count(codes.begin(), codes.end(), EvaluationContext::kWalkUnknown), 1);
 }
+
+namespace {
+
+/// The no-return rays of a camera at T_W_C that sees nothing: one per `step`-th pixel of `cam`,
+/// each to the sensor's range (depth max_range_m), as the renderer reports them.
+std::vector<Vec3f> skyRays(const sensor::CameraIntrinsics& cam, const Isometry3& T_W_C, int step = 4) {
+  std::vector<Vec3f> ends;
+  for (int v = 0; v < cam.height; v += step)
+    for (int u = 0; u < cam.width; u += step)
+      ends.push_back((T_W_C * (cam.pixelRay(u + 0.5, v + 0.5) * cam.max_range_m)).cast<float>());
+  return ends;
+}
+
+}  // namespace
+
+TEST(NoReturnSpace, RecordsTheUnknownFilterVoxelsTheRaysCrossAndRestores) {
+  auto m = evaltest::emptyMap(0.05);
+  NoReturnSpace space(m->filterGrid());
+  const Vec3 o(0.5, 0.0, 0.3);
+  // One ray straight up through the exploration volume's top (z = 1) to the filter volume's (1.5).
+  const std::size_t added = space.record(o, {Vec3f(0.525f, 0.025f, 3.8f)}, *m);
+  EXPECT_EQ(added, space.size());
+  for (double z = 0.325; z < 1.5; z += 0.05) {
+    const VoxelIndex v = m->filterGrid().indexOf(Vec3(0.525, 0.025, z));
+    EXPECT_TRUE(space.contains(v)) << z;
+  }
+  EXPECT_FALSE(space.contains(m->filterGrid().indexOf(Vec3(0.575, 0.025, 1.2))));
+  EXPECT_EQ(space.size(), 24u);  // z 0.3 .. 1.5 in 5 cm voxels
+  // The same ray again adds nothing; a known voxel never joins.
+  EXPECT_EQ(space.record(o, {Vec3f(0.525f, 0.025f, 3.8f)}, *m), 0u);
+  NoReturnSpace copy(m->filterGrid());
+  copy.restore(space.indices());
+  EXPECT_EQ(copy.indices(), space.indices());
+  EXPECT_THROW(copy.restore({5, 3}), InputError);
+  EXPECT_THROW(copy.restore({static_cast<std::uint32_t>(m->filterGrid().count())}), InputError);
+}
+
+TEST(NoReturnSpace, ARayThatEndsInItRevealsNothingUnlessASurfaceIsWithinRange) {
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  VoxelSortingEvaluator ev(cam);
+  // A camera in the exploration volume looking up at open sky: above the volume's top (z = 1)
+  // the filter volume reaches z = 1.5, then nothing within the 3.5 m range.
+  const Isometry3 T = lookAt(Vec3(0.5, 0.0, 0.3), Vec3(0.52, 0.01, 1.3));
+  auto m = evaltest::emptyMap(0.05);
+  NoReturnSpace space(m->filterGrid());
+  const map::UnknownSet unknown = map::UnknownSet::of(*m);
+  const ViewEvaluation paper = ev.evaluate(EvaluationContext(*m, unknown), T);
+  ASSERT_GT(paper.expected(), 500u);
+  // An empty space: the rays leave through unknown space nothing crossed, so they may return.
+  const ViewEvaluation none = ev.evaluate(EvaluationContext(*m, unknown, {}, &space), T);
+  EXPECT_EQ(none.expected_voxels, paper.expected_voxels);
+  EXPECT_EQ(none.no_return_voxels, 0u);
+  // The frame from there returned nothing: the same view now expects (almost) nothing.
+  space.record(T.translation(), skyRays(cam, T), *m);
+  const ViewEvaluation sky = ev.evaluate(EvaluationContext(*m, unknown, {}, &space), T);
+  EXPECT_LT(sky.expected(), paper.expected() / 50);
+  EXPECT_GT(sky.no_return_voxels, paper.expected() / 2);
+  // A ceiling within range, seen from above the volume (its rays stay outside the volume): the
+  // rays that meet it return, whatever space they cross first.
+  const std::vector<Aabb> ceiling{Aabb{Vec3(-0.5, -1.0, 1.40), Vec3(1.5, 1.0, 1.45)}};
+  for (double x = 0.1; x < 1.0; x += 0.2)
+    for (double y = -0.4; y < 0.5; y += 0.2)
+      m->integrate(evaltest::renderBoxes(lookAt(Vec3(x, y, 1.02), Vec3(x + 0.01, y + 0.01, 2.0)), ceiling));
+  const map::UnknownSet unknown2 = map::UnknownSet::of(*m);
+  const ViewEvaluation paper2 = ev.evaluate(EvaluationContext(*m, unknown2), T);
+  const ViewEvaluation roof = ev.evaluate(EvaluationContext(*m, unknown2, {}, &space), T);
+  EXPECT_GT(roof.expected(), paper2.expected() / 2);
+  const IdxSet all = toSet(paper2.expected_voxels);
+  for (const VoxelIndex& v : roof.expected_voxels) EXPECT_TRUE(all.count(v)) << v.transpose();
+}
+
+TEST(NoReturnSpace, ARayThatReachesItsRangeThroughKnownFreeSpaceRevealsNothing) {
+  auto cam = sensor::CameraIntrinsics::defaults();
+  cam.max_range_m = 0.9;  // from z = 0.3 up to z ~ 1.2: past the volume's top, inside the filter volume
+  VoxelSortingEvaluator ev(cam);
+  const Isometry3 T = lookAt(Vec3(0.5, 0.0, 0.3), Vec3(0.52, 0.01, 1.3));
+  auto m = evaltest::emptyMap(0.05);
+  // No-return rays crossed the volume above the camera (they are cut at its top, z = 1, so that
+  // nothing outside it joins the space): no surface there.
+  NoReturnSpace space(m->filterGrid());
+  std::vector<Vec3f> inside = skyRays(cam, T);
+  for (Vec3f& e : inside) {
+    const Vec3 d = e.cast<double>() - T.translation();
+    e = (T.translation() + d * ((0.99 - T.translation().z()) / d.z())).cast<float>();
+  }
+  space.record(T.translation(), inside, *m);
+  ASSERT_GT(space.size(), 500u);
+  // Above the top the space is unknown and no no-return ray crossed it: a surface may be there.
+  const ViewEvaluation paper = ev.evaluate(EvaluationContext(*m, map::UnknownSet::of(*m)), T);
+  ASSERT_GT(paper.expected(), 500u);
+  EXPECT_EQ(ev.evaluate(EvaluationContext(*m, map::UnknownSet::of(*m), {}, &space), T).expected_voxels,
+            paper.expected_voxels);
+  // Frames from beside the volume, tilted up so that no ray dips into it, carve the space above
+  // its top free (far points carve up to the filter volume's edge): a wall beyond the filter
+  // volume, and beyond the upward camera's range, returns them.
+  const std::vector<Aabb> wall{Aabb{Vec3(2.0, -3.0, -0.5), Vec3(2.1, 3.0, 4.0)}};
+  for (double y = -0.9; y < 1.0; y += 0.3)
+    m->integrate(evaltest::renderBoxes(lookAt(Vec3(-0.45, y, 1.02), Vec3(0.55, y + 0.01, 1.02 + std::tan(0.41))), wall,
+                                       320, 240));
+  const map::UnknownSet unknown = map::UnknownSet::of(*m);
+  const ViewEvaluation paper2 = ev.evaluate(EvaluationContext(*m, unknown), T);
+  const ViewEvaluation ends = ev.evaluate(EvaluationContext(*m, unknown, {}, &space), T);
+  ASSERT_GT(paper2.expected(), 500u);
+  // Now the rays end in free space within the filter volume: nothing returns them.
+  EXPECT_LT(ends.expected(), paper2.expected() / 5);
+  EXPECT_GE(ends.expected() + ends.no_return_voxels, paper2.expected());
+}

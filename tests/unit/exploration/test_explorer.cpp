@@ -328,6 +328,7 @@ TEST(Explorer, NoReturnRaysTeachTheLearningAndReachTheMapOnlyWhenItClears) {
   c.stop.max_iterations = 1;
   ExplorationConfig off = c;
   off.learning.no_return = false;
+  off.learning.no_return_space = false;
   ExplorationConfig clear = off;
   clear.sensor.no_return = "clear_to_max_range";
   ASSERT_TRUE(c.reportsNoReturn());
@@ -355,6 +356,18 @@ TEST(Explorer, NoReturnRaysTeachTheLearningAndReachTheMapOnlyWhenItClears) {
   ASSERT_EQ(learning.rec.records.size(), 1u);
   EXPECT_GT(learning.rec.records[0].no_return_missed_voxels, 0u);
   EXPECT_EQ(plain.rec.records[0].no_return_missed_voxels, 0u);
+  // The rays also make the no-return space the evaluations predict returns from, which a
+  // resumed run gets back.
+  const LoopState s = learning.explorer.state();
+  EXPECT_GT(s.no_return_space.size(), 0u);
+  EXPECT_EQ(plain.explorer.state().no_return_space.size(), 0u);
+  EXPECT_TRUE(clearing.explorer.state().no_return_space.empty()) << "where the map clears, every ray returns";
+  const std::string ot = (std::filesystem::temp_directory_path() / "nbv_test_no_return_space.ot").string();
+  learning.explorer.map().save(ot);
+  LoopRun again(c);
+  again.explorer.resume(s, map::loadOccupancyMap(ot, c.map, again.world.sc.exploration_volume));
+  std::remove(ot.c_str());
+  EXPECT_EQ(again.explorer.state().no_return_space, s.no_return_space);
 }
 
 TEST(Explorer, SameRunForAnyThreadCount) {
@@ -413,6 +426,7 @@ TEST(Explorer, ResumedRunReachesTheSameMapAsAnUninterruptedOne) {
   const LoopState a = resumed.state(), b = whole.explorer.state();
   EXPECT_EQ(a.revealed, b.revealed);
   EXPECT_EQ(a.misses, b.misses);
+  EXPECT_EQ(a.no_return_space, b.no_return_space);
   EXPECT_EQ(a.last_path, b.last_path);
   EXPECT_EQ(a.last_view_W, b.last_view_W);
   EXPECT_EQ(a.inner_outer.inner, b.inner_outer.inner);

@@ -14,6 +14,7 @@
 #include "nbv/core/registry.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/map/unknown_set.hpp"
+#include "nbv/evaluation/no_return_space.hpp"
 #include "nbv/sensor/camera.hpp"
 
 namespace nbv::evaluation {
@@ -33,6 +34,9 @@ struct ViewEvaluation {
   /// Audit trail, filled only when VoxelSortingEvaluator::setRecordRayTargets(true): for each
   /// expected voxel, the target voxel of the ray that registered it.
   std::vector<map::VoxelIndex> registered_by_target;
+  /// Voxels a ray reached before any occupied voxel but not counted, because the ray is predicted
+  /// to return nothing (the context's NoReturnSpace); each once per pose at most per ray.
+  std::size_t no_return_voxels = 0;
   std::size_t ray_steps = 0;       ///< voxels traversed by all rays (DDA steps)
   std::size_t rays_cast = 0;
   std::size_t frustum_voxels = 0;  ///< unknown exploration voxels whose centre is in the frustum
@@ -74,7 +78,11 @@ class EvaluationContext {
  public:
   /// @param unknown the iteration's snapshot of `map`'s unknown voxels (map::UnknownSet::of(map)),
   /// the one clustering and sampling read.
-  EvaluationContext(const map::OccupancyMap& map, const map::UnknownSet& unknown, const ContextNeeds& needs = {});
+  /// @param no_return where rays return nothing (nbv/evaluation/no_return_space.hpp), built on
+  /// `map`'s grids; nullptr: every ray that reaches a voxel is predicted to return, as in the paper.
+  /// Held by reference, like `map`.
+  EvaluationContext(const map::OccupancyMap& map, const map::UnknownSet& unknown, const ContextNeeds& needs = {},
+                    const NoReturnSpace* no_return = nullptr);
   /// Takes its own snapshot of the unknown voxels (for callers without an iteration's).
   explicit EvaluationContext(const map::OccupancyMap& map, const ContextNeeds& needs = {});
 
@@ -100,15 +108,24 @@ class EvaluationContext {
   /// The filter grid padded by two voxels per side: a walk clipped to the filter volume starts and
   /// ends at most one voxel beyond it.
   const map::VoxelGrid& walkGrid() const { return walk_grid_; }
-  static constexpr std::uint8_t kWalkNothing = 0;   ///< free, outside the filter volume, or unknown outside the exploration volume
+  // Flags: a voxel's code is one of 0, kWalkOccupied, kWalkUnknown or kWalkOutsideUnknown, the
+  // last two possibly with kWalkNoReturn.
+  static constexpr std::uint8_t kWalkNothing = 0;   ///< free, outside the filter volume, or (without a no-return space) unknown outside the exploration volume
   static constexpr std::uint8_t kWalkOccupied = 1;  ///< occupied voxel of the filter volume
   static constexpr std::uint8_t kWalkUnknown = 2;   ///< unknown voxel of the exploration volume
+  /// With a no-return space only: the unknown voxel is in it.
+  static constexpr std::uint8_t kWalkNoReturn = 4;
+  /// With a no-return space only: unknown voxel of the filter volume outside the exploration volume.
+  static constexpr std::uint8_t kWalkOutsideUnknown = 8;
+  /// The no-return space the walks predict returns from (nullptr: none, every ray returns).
+  const NoReturnSpace* noReturnSpace() const { return no_return_; }
   /// The layers asked for at construction (nullptr when none were).
   const MapLayers* layers() const { return layers_.get(); }
 
  private:
   const map::OccupancyMap* map_;
   const map::VoxelState* dense_;
+  const NoReturnSpace* no_return_;
   std::optional<Aabb> outside_occluders_;
   map::VoxelGrid walk_grid_;
   std::vector<std::uint8_t> walk_codes_;
@@ -197,6 +214,10 @@ std::unique_ptr<ViewEvaluator> makeEvaluator(const EvaluationConfig& config,
 ///     occupied voxel matters, so the walk starts where the ray meets the exploration grid or the
 ///     box of the occupied voxels outside it (EvaluationContext::outsideOccluderBox), whichever
 ///     comes first, and ends where it leaves the exploration grid.
+///     Given a NoReturnSpace (EvaluationContext), a ray that registered voxels and left the
+///     exploration grid without meeting an occupied voxel is followed on to its far end or the
+///     filter volume's edge; when it is predicted to return nothing (no_return_space.hpp) its
+///     registrations are taken back (those voxels stay visited, and a later ray may register them).
 ///     Every unknown exploration voxel passed is marked visited (no ray of its own); those with
 ///     centre depth in (min_range, max_range] are registered in passing order (first / posterior)
 ///     unless registered before. After an occupied voxel (any voxel of the filter volume) the ray

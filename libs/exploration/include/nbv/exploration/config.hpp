@@ -119,7 +119,12 @@ struct ExplorationConfig {
   /// clears along them (sensor.no_return: clear_to_max_range), or the learning reads them
   /// (learning.no_return). Under sensor.no_return: ignore the loop takes them out of the cloud
   /// before the map sees it, so the map is the same as without them.
-  bool reportsNoReturn() const { return sensor.clearsNoReturn() || (learning.enabled && learning.no_return); }
+  bool reportsNoReturn() const {
+    return sensor.clearsNoReturn() || (learning.enabled && (learning.no_return || learning.no_return_space));
+  }
+  /// Whether evaluations predict which rays return (learning.no_return_space): only where the
+  /// map does not clear along no-return rays, since there every ray's voxels are revealed.
+  bool predictsReturns() const { return learning.enabled && learning.no_return_space && !sensor.clearsNoReturn(); }
 };
 
 /// The engine's top level of a run config file: the seed, then one section per component, in

@@ -43,6 +43,8 @@ struct LoopState {
   std::vector<VectorX> last_path;     ///< the last executed joint path (retreatPath)
   scoring::VisibilityWeights::MissMap misses;  ///< the learnt visibility (VisibilityWeights)
   scoring::VisibilityWeights::MissMap no_return_misses;  ///< its no-return misses
+  /// The no-return space (evaluation::NoReturnSpace::indices(); learning.no_return_space).
+  std::vector<std::uint32_t> no_return_space;
   int consecutive_arm_faults = 0;
 };
 
@@ -70,6 +72,9 @@ DeclarationOf<S, LoopState> declare(V& v, S& s) {
   // Absent in checkpoints written before learning.no_return existed.
   v("no_return_misses", s.no_return_misses, L | kOmitEmpty,
     "the learnt visibility's no-return misses (learning.no_return), the same way");
+  // Absent in checkpoints written before learning.no_return_space existed.
+  v("no_return_space", s.no_return_space, L | kOmitEmpty,
+    "where rays return nothing (learning.no_return_space): filter-grid linear indices, ascending");
   v("consecutive_arm_faults", s.consecutive_arm_faults, L, "arm faults in a row");
 }
 

@@ -48,6 +48,10 @@ struct VisibilityLearningConfig {
   /// no-return ray tells about its own line only, and a view a little steeper may find the floor
   /// or an object behind the voxel within range where that ray found nothing.
   double no_return_cone_deg = 10.0;
+  /// Predict which rays return (nbv/evaluation/no_return_space.hpp): the space outside the
+  /// exploration volume that no-return rays crossed is kept, and a ray predicted to end there
+  /// with nothing within range reveals nothing. Off when the sensor clears along no-return rays.
+  bool no_return_space = true;
 
   void validate(const std::string& where) const;
 };
@@ -63,6 +67,8 @@ void declare(V& v, VisibilityLearningConfig& c) {
   v("no_return", c.no_return, "learn from no-return pixels: an unknown voxel their ray crossed is missed from its direction");
   v("no_return_cone_deg", c.no_return_cone_deg, "half-angle of the cone of directions a no-return miss discounts, degrees",
     Check::range(0, 180, true, false));
+  v("no_return_space", c.no_return_space,
+    "predict which rays return: a ray that would end, with nothing within range, in space no-return rays crossed reveals nothing");
 }
 /// Errors in a file name the key path ("learning.miss_discount").
 constexpr config::ErrorStyle errorStyle(const VisibilityLearningConfig*) { return config::ErrorStyle::KeyPath; }
