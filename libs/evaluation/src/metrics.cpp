@@ -439,8 +439,7 @@ MetricEvaluator::MetricEvaluator(Metric metric, const sensor::CameraIntrinsics& 
   camera_.validate("evaluation camera");
   if (pixel_stride < 1)
     throw InputError("", "evaluation.pixel_stride", "must be >= 1, got " + std::to_string(pixel_stride));
-  for (int v = 0; v < camera_.height; v += pixel_stride)
-    for (int u = 0; u < camera_.width; u += pixel_stride) rays_C_.push_back(camera_.pixelRay(u + 0.5, v + 0.5));
+  rays_C_ = camera_.pixelRays(pixel_stride);
 }
 
 ContextNeeds MetricEvaluator::needs() const {

@@ -36,6 +36,13 @@ Vec3 CameraIntrinsics::pixelRay(double u, double v) const {
   return Vec3((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1.0);
 }
 
+std::vector<Vec3> CameraIntrinsics::pixelRays(int stride) const {
+  std::vector<Vec3> rays;
+  for (int v = 0; v < height; v += stride)
+    for (int u = 0; u < width; u += stride) rays.push_back(pixelRay(u, v));
+  return rays;
+}
+
 std::optional<Eigen::Vector2d> CameraIntrinsics::project(const Vec3& p_C) const {
   if (!(p_C.z() > 0)) return std::nullopt;
   return Eigen::Vector2d(fx * p_C.x() / p_C.z() + cx, fy * p_C.y() / p_C.z() + cy);

@@ -26,14 +26,13 @@ DepthRenderer::DepthRenderer(const scene::RayCaster& caster, sensor::CameraIntri
   unit_rays_C_.resize(n);
   ray_z_.resize(n);
   float min_z = 1.0f;
-  for (int v = 0; v < intr_.height; ++v)
-    for (int u = 0; u < intr_.width; ++u) {
-      const Vec3 d = intr_.pixelRay(u, v).normalized();
-      const std::size_t i = static_cast<std::size_t>(v) * intr_.width + u;
-      unit_rays_C_[i] = d.cast<float>();
-      ray_z_[i] = static_cast<float>(d.z());
-      min_z = std::min(min_z, ray_z_[i]);
-    }
+  const std::vector<Vec3> rays = intr_.pixelRays();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 d = rays[i].normalized();
+    unit_rays_C_[i] = d.cast<float>();
+    ray_z_[i] = static_cast<float>(d.z());
+    min_z = std::min(min_z, ray_z_[i]);
+  }
   // Slightly past the far limit so a surface exactly at max range is still found.
   t_max_ = static_cast<float>(intr_.max_range_m * 1.001) / min_z;
 }

@@ -188,10 +188,10 @@ TEST(MetricPreference, AverageEntropyAndProximityCountPreferTheRear) {
 TEST(MetricPreference, VasquezGomezCountsRaysThatMissTheVolume) {
   auto m = wellObservedRowMap();
   sensor::CameraIntrinsics cam = narrowCamera(2);
-  // Rays through (u + 1 - cx) / fx (the evaluators pass u + 0.5 to pixelRay, which adds 0.5 again):
-  // pixel 0 on the optical axis, pixel 1 at x_C = 1 / 0.125 = 8.
+  // Rays through the pixel centres, x_C = (u + 0.5 - cx) / fx: pixel 0 on the optical axis, pixel 1
+  // at x_C = 1 / 0.125 = 8.
   cam.fx = cam.fy = 0.125;
-  cam.cx = cam.cy = 1.0;
+  cam.cx = cam.cy = 0.5;
   const Isometry3 T = lookAt(Vec3(-0.7, kY, kZ), Vec3(1.0, kY, kZ));
   const MetricEvaluator ev(Metric::VasquezGomezAreaFactor, cam);
   const EvaluationContext ctx(*m, ev.needs());
@@ -297,4 +297,30 @@ TEST(Metrics, TypeNames) {
   EvaluationConfig c;
   c.type = "oaa";
   EXPECT_THROW(c.validate("cfg"), InputError);
+}
+
+TEST(Metrics, EachRayPassesThroughItsPixelCentre) {
+  // The renderer's pixel (u, v) is the ray through (u + 0.5, v + 0.5) of CameraIntrinsics::project;
+  // the per-pixel evaluators must walk the same rays, on every stride.
+  sensor::CameraIntrinsics cam;
+  cam.width = 7;
+  cam.height = 5;
+  cam.fx = 6.0;
+  cam.fy = 5.0;
+  cam.cx = 3.1;  // off-centre, so that a ray shifted by half a pixel cannot land on another centre
+  cam.cy = 2.3;
+  for (const int stride : {1, 2, 3}) {
+    const MetricEvaluator metric(Metric::OcclusionAware, cam, stride);
+    const PerPixelEvaluator per_pixel(cam, stride);
+    for (const std::vector<Vec3>* rays : {&metric.pixelRays(), &per_pixel.pixelRays()}) {
+      const int cols = (cam.width + stride - 1) / stride, rows = (cam.height + stride - 1) / stride;
+      ASSERT_EQ(rays->size(), static_cast<std::size_t>(cols * rows));
+      for (int k = 0; k < cols * rows; ++k) {
+        const auto px = cam.project((*rays)[k]);
+        ASSERT_TRUE(px.has_value());
+        EXPECT_NEAR(px->x(), stride * (k % cols) + 0.5, 1e-12) << "stride " << stride << " ray " << k;
+        EXPECT_NEAR(px->y(), stride * (k / cols) + 0.5, 1e-12) << "stride " << stride << " ray " << k;
+      }
+    }
+  }
 }

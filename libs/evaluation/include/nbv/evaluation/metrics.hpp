@@ -129,6 +129,8 @@ class MetricEvaluator final : public ViewEvaluator {
   std::string name() const override { return typeName(metric_); }
   ContextNeeds needs() const override;
   Metric metric() const { return metric_; }
+  /// The metric's rays, in C with z = 1: CameraIntrinsics::pixelRays(pixel_stride), the renderer's.
+  const std::vector<Vec3>& pixelRays() const { return rays_C_; }
   /// The metric alone (no counts), for tests and benchmarks; ray_steps receives the metric
   /// walk's DDA steps when given.
   double metricValue(const EvaluationContext& ctx, const Isometry3& T_W_C, std::size_t* ray_steps = nullptr) const;

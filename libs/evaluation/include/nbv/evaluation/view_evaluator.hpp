@@ -232,6 +232,8 @@ class PerPixelEvaluator final : public ViewEvaluator {
   ViewEvaluation evaluate(const EvaluationContext& ctx, const Isometry3& T_W_C) const override;
   static constexpr const char* kType = "per_pixel";  ///< its evaluation.type
   std::string name() const override { return pixel_stride_ == 1 ? kType : kType + std::string("_stride") + std::to_string(pixel_stride_); }
+  /// The rays walked, in C with z = 1: CameraIntrinsics::pixelRays(pixel_stride), the renderer's.
+  const std::vector<Vec3>& pixelRays() const { return rays_C_; }
 
  private:
   sensor::CameraIntrinsics camera_;

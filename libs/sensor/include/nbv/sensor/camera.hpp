@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <optional>
+#include <vector>
 
 #include "nbv/core/types.hpp"
 #include "nbv/core/config.hpp"
@@ -26,9 +27,13 @@ struct CameraIntrinsics {
   /// The documented default camera.
   static CameraIntrinsics defaults() { return fromFov(640, 480, 58.0, 45.0); }
 
-  /// Direction in C through the centre of pixel (u, v) (pixel centres at integer + 0.5),
-  /// scaled so that z = 1.
+  /// Direction in C through the centre of the pixel with indices (u, v), scaled so that z = 1.
+  /// The centre is at (u + 0.5, v + 0.5) in the continuous image coordinates of project(): pass
+  /// the indices, not the centre.
   Vec3 pixelRay(double u, double v) const;
+  /// pixelRay of every `stride`-th pixel per axis from (0, 0), row by row: the one pixel grid of
+  /// the renderer (stride 1) and the per-pixel evaluators.
+  std::vector<Vec3> pixelRays(int stride = 1) const;
   /// Projects p_C to pixel coordinates (continuous); nullopt when behind the camera.
   std::optional<Eigen::Vector2d> project(const Vec3& p_C) const;
   double hfovRad() const;
