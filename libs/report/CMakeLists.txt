@@ -61,6 +61,6 @@ nbv_report_page(compare ${_src}/src/compare.js ${_src}/src/compare_template.html
 nbv_add_module(report
   SOURCES src/report.cpp src/compare_page.cpp src/encode.cpp ${_gen}/report_assets.cpp ${_gen}/compare_assets.cpp
   PUBLIC_DEPS nbv::core
-  PRIVATE_DEPS nbv::scene nlohmann_json::nlohmann_json ZLIB::ZLIB
+  PRIVATE_DEPS nbv::scene nbv::io nlohmann_json::nlohmann_json ZLIB::ZLIB
   EXPORT_SET simulation)
 target_include_directories(nbv_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -61,25 +61,62 @@ py::dict candidatesDict(const std::vector<exploration::CandidateRecord>& cs, int
   return d;
 }
 
+py::array_t<double> pointsArray(const std::vector<Vec3>& p) {
+  py::array_t<double> out({static_cast<py::ssize_t>(p.size()), py::ssize_t(3)});
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int k = 0; k < 3; ++k) out.mutable_data(static_cast<py::ssize_t>(i), k)[0] = p[i][k];
+  return out;
+}
+
+/// A record as a dict: a visitor of its declaration (records.hpp), so every declared field, the
+/// in-memory ones included, reaches Python under its declared key. Voxel and cluster lists become
+/// their counts, poses (N,7) and paths (N,dof) / (N,3) arrays, the candidates columns; a judge's
+/// figure (precision, recall, observable_known_fraction: the run writer's) is None.
+class DictWriter {
+ public:
+  DictWriter(py::dict& d, int dof) : d_(d), dof_(dof) {}
+  template <typename T>
+  void operator()(const char* key, const T& value, unsigned /*sinks*/, const char* /*doc*/) {
+    d_[key] = convert(value);
+  }
+  void pose(const Isometry3&, unsigned, const char*) {}  // candidates only: their poses column
+  template <typename Fill>
+  void object(const char* key, unsigned, const char*, Fill&& fill) {
+    py::dict sub;
+    DictWriter w(sub, dof_);
+    fill(w);
+    d_[key] = sub;
+  }
+
+ private:
+  template <typename T>
+  py::object convert(const T& v) const {
+    if constexpr (std::is_enum_v<T>) {
+      using exploration::toString;
+      return py::str(toString(v));
+    } else {
+      return py::cast(v);
+    }
+  }
+  template <typename T>
+  py::object convert(const std::optional<T>& v) const {
+    return v ? convert(*v) : py::none();
+  }
+  py::object convert(const std::vector<map::VoxelIndex>& v) const { return py::int_(v.size()); }
+  py::object convert(const std::vector<map::Cluster>& v) const { return py::int_(v.size()); }
+  py::object convert(const std::vector<Isometry3>& T) const { return posesArray(T); }
+  py::object convert(const std::vector<VectorX>& q) const { return jointsArray(q, dof_); }
+  py::object convert(const std::vector<Vec3>& p) const { return pointsArray(p); }
+  py::object convert(const std::vector<exploration::CandidateRecord>& c) const { return candidatesDict(c, dof_); }
+
+  py::dict& d_;
+  int dof_;
+};
+
 py::dict recordDict(const IterationRecord& r, int dof) {
   py::dict d;
-  d["iteration"] = r.iteration;
-  d["visited"] = r.visited;
-  d["best_score"] = r.best_score;
-  d["chosen"] = r.chosen ? py::cast(*r.chosen) : py::none();
-  d["candidates"] = candidatesDict(r.candidates, dof);
-  d["n_clusters"] = r.clusters.size();
-  d["expected_voxels"] = r.expected_voxels.size();
-  d["expected_realized"] = r.expected_realized;
-  d["realized_voxels"] = r.realized_voxels.size();
-  d["sensing_poses"] = posesArray(r.sensing_poses);
-  d["joint_path"] = jointsArray(r.joint_path, dof);
-  d["plan_attempts"] = r.plan_attempts, d["plan_failures"] = r.plan_failures;
-  d["pose_distance_m"] = r.pose_distance_m, d["camera_path_m"] = r.camera_path_m;
-  d["joint_distance_rad"] = r.joint_distance_rad, d["camera_rotation_rad"] = r.camera_rotation_rad;
-  d["sample_ms"] = r.sample_ms, d["eval_ms"] = r.eval_ms, d["plan_ms"] = r.plan_ms, d["move_ms"] = r.move_ms;
-  d["capture_ms"] = r.capture_ms, d["integrate_ms"] = r.integrate_ms;
-  d["fault"] = r.fault;
+  DictWriter w(d, dof);
+  exploration::declare(w, r);
   d["stats_after"] = volumeStatsDict(r.stats_after);
   return d;
 }

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import nbv
-from conftest import FAST, SCENE, nbv_cli
+from conftest import FAST, SCENE, SRC, nbv_cli
 
 # The uv strategy of `nbv compare` (libs/compare/src/strategies.cpp) over the fast test config.
 UV_OVERLAY = "evaluation:\n  type: uv\n  pixel_stride: 4\nscoring:\n  type: metric\n"
@@ -46,6 +46,29 @@ def test_run_equals_cli(cli_run, tmp_path):
     visited = [r for r in e.records if r["visited"]]
     chosen = np.array([r["candidates"]["poses"][r["chosen"]][:3] for r in visited])
     np.testing.assert_allclose(chosen, run["poses"][:, :3], atol=1e-3)
+
+
+def declared_record_keys():
+    """The iteration record's declared keys, from docs/RUN_OUTPUT.md's tables, which are generated
+    from the declaration (records.hpp): the iterations.csv columns and the iter_NNN.json keys."""
+    text = open(os.path.join(SRC, "docs", "RUN_OUTPUT.md")).read()
+    keys = set()
+    for title in ("### iterations.csv columns", "### iterations/iter_NNN.json (IterationRecord)"):
+        table = text[text.index(title):].split("\n\n")[1]
+        keys |= set(re.findall(r"^\| `([a-z0-9_]+)`", table, re.M))
+    return keys - {"cluster_labels_rle", "map_after_rle"}  # the writer's map encodings, no record fields
+
+
+def test_a_record_has_every_declared_field(cli_run, tmp_path):
+    e = nbv.Explorer(SCENE, FAST, out=tmp_path / "py", seed=7, oracle=False)
+    r = e.step()
+    keys = declared_record_keys()
+    assert {"iteration", "n_reachable", "clusters", "sampling", "camera_path"} <= keys
+    assert keys <= set(r), f"declared but not in the record: {sorted(keys - set(r))}"
+    assert r["n_reachable"] == len(r["candidates"]["score"])
+    assert r["sampling"]["kept"] == r["n_reachable"]
+    assert r["camera_path"].shape == (r["joint_path"].shape[0], 3)
+    assert r["precision"] is None  # the run writer's judgement
 
 
 def test_step_equals_run(cli_run, tmp_path):

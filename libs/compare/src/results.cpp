@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "nbv/core/error.hpp"
+#include "nbv/io/field_reader.hpp"
+#include "nbv/io/run_writer.hpp"
 
 namespace nbv::compare {
 
@@ -58,35 +60,45 @@ RunResult readRunResult(const std::string& run_dir, const std::string& scene, co
     return r;
   }
   r.status = status;
-  if (s.contains("error") && s["error"].is_string()) r.error = s["error"].get<std::string>();
-  r.iterations = field<int>(s, "iterations");
-  r.views = field<int>(s, "views");
-  r.pose_distance_m = field<double>(s, "pose_distance_m");
-  r.camera_path_m = field<double>(s, "camera_path_m");
-  r.views_to_90 = field<int>(s, "views_to_90");
-  r.views_to_95 = field<int>(s, "views_to_95");
-  r.views_to_99 = field<int>(s, "views_to_99");
-  r.observable_known_fraction = field<double>(s, "observable_known_fraction");
-  r.collisions = field<int>(s, "collisions");
-  r.stop_reason = s.value("stop_reason", "");
+  // The fields are the run writer's declarations (records.hpp, io::WriterTotals): a run written
+  // before a field existed lacks it, and the figure stays empty.
+  exploration::RunSummary totals;
+  io::WriterTotals judged;
+  io::FieldReader totals_read(s, exploration::kSummary | exploration::kSummaryEnd);
+  exploration::declare(totals_read, totals);
+  io::declare(totals_read, judged);
+  if (!totals.error.empty()) r.error = totals.error;
+  r.iterations = totals_read.ifRead(totals.iterations);
+  r.views = totals_read.ifRead(totals.views);
+  r.pose_distance_m = totals_read.ifRead(totals.pose_distance_m);
+  r.camera_path_m = totals_read.ifRead(totals.camera_path_m);
+  r.views_to_90 = judged.views_to[0];
+  r.views_to_95 = judged.views_to[1];
+  r.views_to_99 = judged.views_to[2];
+  r.observable_known_fraction = judged.observable_known_fraction;
+  r.collisions = totals_read.ifRead(judged.collisions);
+  r.stop_reason = totals_read.text(totals.stop_reason);
   // The start frame at distance 0, so every run's curve is a step function from x = 0 (runs written
   // before summary.json had the key start at their first iteration).
-  if (const auto start = field<double>(s, "start_observable_known_fraction")) r.curve.push_back({0, 0, 0, *start});
+  if (judged.start_observable_known_fraction) r.curve.push_back({0, 0, 0, *judged.start_observable_known_fraction});
   double compute_s = 0;
   int timed = 0, views = 0;
   const json rows = s.value("per_iteration", json::array());
   for (const json& row : rows) {
-    const auto sample = field<double>(row, "sample_ms"), eval = field<double>(row, "eval_ms"),
-               plan = field<double>(row, "plan_ms");
+    exploration::IterationRecord rec;
+    exploration::IterationJudgement j;
+    io::FieldReader row_read(row, exploration::kIterationRow);
+    exploration::declare(row_read, rec, j);
+    r.rows.push_back(row_read.values());
+    const auto sample = row_read.ifRead(rec.sample_ms), eval = row_read.ifRead(rec.eval_ms),
+               plan = row_read.ifRead(rec.plan_ms);
     if (sample && eval && plan) {
       compute_s += (*sample + *eval + *plan) / 1000.0;
       ++timed;
     }
-    if (row.value("visited", false)) ++views;
-    const auto okf = field<double>(row, "observable_known_fraction");
-    if (!okf) continue;
-    r.curve.push_back({views, field<double>(row, "pose_distance_m").value_or(0),
-                       field<double>(row, "camera_path_m").value_or(0), *okf});
+    if (rec.visited) ++views;
+    if (!j.observable_known_fraction) continue;
+    r.curve.push_back({views, rec.totals.pose_distance_m, rec.totals.camera_path_m, *j.observable_known_fraction});
   }
   if (timed > 0) r.compute_s_per_iteration = compute_s / timed;
   return r;

@@ -122,7 +122,8 @@ std::string keyList(const std::vector<detail::DocLister::Row>& rows, unsigned si
 template <typename S>
 std::vector<detail::DocLister::Row> docRows(const S& s) {
   detail::DocLister d;
-  exploration::declare(d, s);
+  using exploration::declare;
+  declare(d, s);
   return d.rows;
 }
 
@@ -134,8 +135,9 @@ std::string recordFieldReference() {
   const CandidateRecord candidate_example;
   const RunSummary summary_example;
   const LoopState loop_example;
+  const WriterTotals writer_example;
   const auto record = docRows(record_example), candidate = docRows(candidate_example),
-             summary = docRows(summary_example), loop = docRows(loop_example);
+             summary = docRows(summary_example), loop = docRows(loop_example), writer = docRows(writer_example);
   return "### iterations.csv columns and summary.json per_iteration rows (IterationRecord), in order\n\n" +
          table(record, kIterationRow, "column") + "\n### iterations/iter_NNN.json (IterationRecord)\n\n" +
          table(record, kIterationFile, "key") +
@@ -145,9 +147,11 @@ std::string recordFieldReference() {
          table(candidate, kIterationFile, "key") + "\n### summary.json totals (RunSummary)\n\n" +
          table(summary, kSummary | kSummaryEnd, "key",
                [](unsigned sinks) { return std::string(sinks & kSummary ? "after every iteration" : "at the end"); }) +
+         "\n### summary.json, the run writer's own figures (io::WriterTotals)\n\n" + table(writer, kSummary, "key") +
          "\n### checkpoint/state.json loop (LoopState)\n\n" + table(loop, kLoopCheckpoint, "key") +
          "\n`loop.summary` holds these RunSummary fields: " + keyList(summary, kLoopCheckpoint) +
-         "; `writer` the writer's totals: " + keyList(summary, kWriterCheckpoint) + ", besides its own (summary.json as written so far, poses.csv's lines, the prediction sums, views_to).\n";
+         "; `writer` the writer's totals: " + keyList(summary, kWriterCheckpoint) + ", its own (WriterTotals): " +
+         keyList(writer, kWriterState) + ", and `summary`, summary.json as written so far.\n";
 }
 
 }  // namespace nbv::io

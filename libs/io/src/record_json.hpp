@@ -73,6 +73,12 @@ class JsonWriter {
   nlohmann::json encode(const VectorX& v) const { return vec(v); }
   nlohmann::json encode(const Isometry3& T) const { return detail::pose(T); }
   nlohmann::json encode(const std::pair<std::size_t, std::size_t>& p) const { return {p.first, p.second}; }
+  template <typename T, std::size_t N>
+  nlohmann::json encode(const T (&a)[N]) const {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& x : a) out.push_back(encode(x));
+    return out;
+  }
   nlohmann::json encode(const exploration::CandidateRecord& c) const {
     nlohmann::json j;
     JsonWriter w(j, sink_, grid_);
@@ -130,6 +136,21 @@ class JsonReader {
     } catch (const nlohmann::json::exception& e) {
       throw InputError(file_, key, std::string("malformed: ") + e.what());
     }
+  }
+  template <typename T>
+  void decode(const char* key, const nlohmann::json& j, std::optional<T>& v) const {
+    if (j.is_null()) {
+      v.reset();
+      return;
+    }
+    T x{};
+    decode(key, j, x);
+    v = x;
+  }
+  template <typename T, std::size_t N>
+  void decode(const char* key, const nlohmann::json& j, T (&v)[N]) const {
+    if (!j.is_array() || j.size() != N) throw InputError(file_, key, "expected a list of " + std::to_string(N));
+    for (std::size_t i = 0; i < N; ++i) decode(key, j[i], v[i]);
   }
   void decode(const char* key, const nlohmann::json& j, Vec3& v) const;
   void decode(const char* key, const nlohmann::json& j, std::vector<VectorX>& v) const;

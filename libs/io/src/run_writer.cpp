@@ -67,8 +67,6 @@ json clusterLabelsRle(const map::VoxelGrid& grid, const std::vector<map::Cluster
   return runLengthEncode(labels);
 }
 
-json optional(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-json optional(const std::optional<int>& v) { return v ? json(*v) : json(nullptr); }
 
 std::vector<std::size_t> sortedLinear(const map::VoxelGrid& grid, const std::vector<map::VoxelIndex>& voxels) {
   std::vector<std::size_t> idx;
@@ -119,17 +117,11 @@ RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges)
 }
 
 json RunWriter::state() const {
-  json views_to = json::array();
-  for (const auto& v : views_to_) views_to.push_back(optional(v));
-  json j = {{"summary", summary_},
-            {"pose_lines", pose_lines_},
-            {"hits", hits_},
-            {"expected", expected_},
-            {"realized", realized_},
-            {"start_observable_known", start_observable_known_ ? json(*start_observable_known_) : json(nullptr)},
-            {"views_to", views_to}};
-  detail::JsonWriter w(j, exploration::kWriterCheckpoint);
-  exploration::declare(w, std::as_const(totals_));
+  json j = {{"summary", summary_}};
+  detail::JsonWriter totals(j, exploration::kWriterCheckpoint);
+  exploration::declare(totals, std::as_const(totals_));
+  detail::JsonWriter own(j, kWriterState);
+  declare(own, std::as_const(own_));
   return j;
 }
 
@@ -137,15 +129,11 @@ RunWriter::RunWriter(std::string out_dir, RunMetadata meta, RunJudges judges, co
     : out_dir_(std::move(out_dir)), meta_(std::move(meta)), judges_(std::move(judges)) {
   try {
     summary_ = st.at("summary");
-    pose_lines_ = st.at("pose_lines").get<std::vector<std::string>>();
-    detail::JsonReader totals(st, exploration::kWriterCheckpoint, out_dir_ + ": checkpoint/state.json writer");
+    const std::string where = out_dir_ + ": checkpoint/state.json writer";
+    detail::JsonReader totals(st, exploration::kWriterCheckpoint, where);
     exploration::declare(totals, totals_);
-    hits_ = st.at("hits").get<std::size_t>();
-    expected_ = st.at("expected").get<std::size_t>();
-    realized_ = st.at("realized").get<std::size_t>();
-    if (!st.at("start_observable_known").is_null()) start_observable_known_ = st.at("start_observable_known").get<double>();
-    for (int l = 0; l < 3; ++l)
-      if (!st.at("views_to").at(l).is_null()) views_to_[l] = st.at("views_to").at(l).get<int>();
+    detail::JsonReader own(st, kWriterState, where);
+    declare(own, own_);
     for (const json& row : summary_.at("per_iteration")) rows_.push_back(row);
   } catch (const json::exception& e) {
     throw InputError(out_dir_, "checkpoint/state.json writer", std::string("not a run writer state: ") + e.what());
@@ -185,10 +173,8 @@ void RunWriter::onStart(const map::OccupancyMap& map, const Isometry3& T_W_C) {
   const auto st = map.stats();
   summary_["known_fraction"] = st.knownFraction();
   if (judges_.observable_known_fraction) {
-    start_observable_known_ = judges_.observable_known_fraction(map);
-    summary_["observable_known_fraction"] = *start_observable_known_;
-    summary_["start_observable_known_fraction"] = *start_observable_known_;
-    updateViewsTo(*start_observable_known_, 0);
+    own_.start_observable_known_fraction = own_.observable_known_fraction = judges_.observable_known_fraction(map);
+    updateViewsTo(*own_.start_observable_known_fraction, 0);
   }
   writeTotals();
   writeSummary();
@@ -196,17 +182,14 @@ void RunWriter::onStart(const map::OccupancyMap& map, const Isometry3& T_W_C) {
 
 void RunWriter::updateViewsTo(double observable_known_fraction, int views) {
   for (int l = 0; l < 3; ++l)
-    if (!views_to_[l] && observable_known_fraction >= kViewsToLevels[l]) views_to_[l] = views;
+    if (!own_.views_to[l] && observable_known_fraction >= kViewsToLevels[l]) own_.views_to[l] = views;
 }
 
 void RunWriter::writeTotals() {
   detail::JsonWriter w(summary_, exploration::kWriterCheckpoint);
   exploration::declare(w, std::as_const(totals_));
-  PredictionStats p;
-  p.hits = hits_, p.expected = expected_, p.realized = realized_;
-  summary_["precision"] = optional(p.precision());
-  summary_["recall"] = optional(p.recall());
-  for (int l = 0; l < 3; ++l) summary_[kViewsToKeys[l]] = optional(views_to_[l]);
+  detail::JsonWriter own(summary_, exploration::kSummary);
+  declare(own, std::as_const(own_));
 }
 
 void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::OccupancyMap& map) {
@@ -214,7 +197,8 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
   if (rec.chosen && rec.visited) appendPose(rec);
   json row;
   detail::JsonWriter w(row, exploration::kIterationRow);
-  exploration::declare(w, rec, judge(rec, map));
+  const exploration::IterationJudgement judgement = judge(rec, map);
+  exploration::declare(w, rec, judgement);
   rows_.push_back(row);
   summary_["per_iteration"].push_back(row);
   // The loop's totals; the writer sums only what it judges (prediction, views_to).
@@ -222,8 +206,8 @@ void RunWriter::onIteration(const exploration::IterationRecord& rec, const map::
   detail::JsonWriter totals(summary_, exploration::kSummary);
   exploration::declare(totals, std::as_const(totals_));
   summary_["known_fraction"] = row["known_fraction"];
-  summary_["observable_known_fraction"] = row["observable_known_fraction"];
-  if (judges_.collisions) summary_["collisions"] = judges_.collisions();
+  own_.observable_known_fraction = judgement.observable_known_fraction;
+  if (judges_.collisions) own_.collisions = judges_.collisions();
   writeTotals();
   writeSummary();
   writeCsv();
@@ -248,17 +232,18 @@ void RunWriter::appendPose(const exploration::IterationRecord& rec) {
   const auto& c = rec.candidates[*rec.chosen];
   const Isometry3& T = rec.sensing_poses.empty() ? c.candidate.T_W_C : rec.sensing_poses.back();
   const VectorX& joints = rec.joint_path.empty() ? c.candidate.joints : rec.joint_path.back();
-  if (pose_lines_.empty()) {
+  auto& pose_lines = own_.pose_lines;
+  if (pose_lines.empty()) {
     std::string header = "iteration,x,y,z,qw,qx,qy,qz,score";
     for (Eigen::Index j = 0; j < joints.size(); ++j) header += ",q" + std::to_string(j + 1);
-    pose_lines_.push_back(header);
+    pose_lines.push_back(header);
   }
   const Quat q(T.rotation());
   const Vec3 t = T.translation();
   std::string line = std::to_string(rec.iteration);
   for (double v : {t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z(), c.score}) line += "," + json(v).dump();
   for (Eigen::Index j = 0; j < joints.size(); ++j) line += "," + json(joints[j]).dump();
-  pose_lines_.push_back(line);
+  pose_lines.push_back(line);
   writePoses();
 }
 
@@ -272,9 +257,9 @@ exploration::IterationJudgement RunWriter::judge(const exploration::IterationRec
   // The prediction is judged only where the view was visited (otherwise nothing was realised).
   if (rec.visited) {
     const PredictionStats pred = predictionStats(map.explorationGrid(), rec.expected_voxels, rec.realized_voxels);
-    hits_ += pred.hits;
-    expected_ += pred.expected;
-    realized_ += pred.realized;
+    own_.prediction.hits += pred.hits;
+    own_.prediction.expected += pred.expected;
+    own_.prediction.realized += pred.realized;
     j.precision = pred.precision();
     j.recall = pred.recall();
   }
@@ -288,10 +273,10 @@ void RunWriter::onFinish(const exploration::RunSummary& s, const map::OccupancyM
   totals_ = s;
   detail::JsonWriter totals(summary_, exploration::kSummary | exploration::kSummaryEnd);
   exploration::declare(totals, std::as_const(totals_));
+  if (judges_.observable_known_fraction) own_.observable_known_fraction = judges_.observable_known_fraction(map);
+  if (judges_.collisions) own_.collisions = judges_.collisions();
   writeTotals();
-  if (judges_.observable_known_fraction) summary_["observable_known_fraction"] = judges_.observable_known_fraction(map);
-  if (judges_.collisions) summary_["collisions"] = judges_.collisions();
-  if (summary_["collisions"].get<int>() > 0) {
+  if (own_.collisions > 0) {
     summary_["status"] = "failed";
     if (summary_["error"].is_null()) summary_["error"] = "the arm collided with the scene";
   }
@@ -356,9 +341,9 @@ void RunWriter::writeCsv() const {
 }
 
 void RunWriter::writePoses() const {
-  if (pose_lines_.empty()) return;
+  if (own_.pose_lines.empty()) return;
   std::string text;
-  for (const auto& l : pose_lines_) text += l + "\n";
+  for (const auto& l : own_.pose_lines) text += l + "\n";
   writeFileAtomically((fs::path(out_dir_) / "poses.csv").string(), text);
 }
 

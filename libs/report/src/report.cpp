@@ -13,6 +13,8 @@
 #include "encode.hpp"
 #include "nbv/core/atomic_file.hpp"
 #include "nbv/core/error.hpp"
+#include "nbv/io/field_reader.hpp"
+#include "nbv/exploration/records.hpp"
 #include "nbv/scene/scene.hpp"
 #include "report_assets.hpp"
 
@@ -23,6 +25,20 @@ using nlohmann::json;
 using namespace detail;
 
 namespace {
+
+/// The scalar fields `file` has of a record's declaration in the iteration file (records.hpp), so
+/// a field declared there reaches the report; lists and poses get the report's own encodings. A
+/// run written before a field existed lacks it, and so does its report.
+template <typename Record>
+json declaredScalars(const json& file) {
+  const Record declared{};
+  io::FieldReader r(file, exploration::kIterationFile);
+  exploration::declare(r, declared);
+  json out = json::object();
+  for (const auto& [key, value] : r.values().items())
+    if (value.is_primitive()) out[key] = value;
+  return out;
+}
 
 json readJsonFile(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -184,7 +200,7 @@ ReportInfo buildReport(const std::string& run_dir, const std::string& out_html, 
     reading = f;
     const json j = readJsonFile(file);
     if (!j.is_object()) throw InputError(f, "", "expected a JSON object");
-    json out;
+    json out = declaredScalars<exploration::IterationRecord>(j);
     out["iteration"] = it;
     out["clusters"] = json::array();
     for (const auto& c : j.value("clusters", json::array()))
@@ -201,24 +217,16 @@ ReportInfo buildReport(const std::string& run_dir, const std::string& out_html, 
     out["candidates"] = json::array();
     const json& cands = j.value("candidates", json::array());
     for (const auto& c : cands) {
-      out["candidates"].push_back({{"position", roundedVector(c.value("position", json()), 4)},
-                                   {"quaternion", roundedVector(c.value("quaternion", json()), 5)},
-                                   {"cluster", c.value("cluster", json())},
-                                   {"score", c.value("score", json())},
-                                   {"n_first", c.value("n_first", json())},
-                                   {"n_posterior", c.value("n_posterior", json())},
-                                   {"plan_status", c.value("plan_status", json())}});
-      if (c.contains("metric")) out["candidates"].back()["metric"] = c["metric"];  // metric evaluations only
+      json candidate = declaredScalars<exploration::CandidateRecord>(c);
+      candidate["position"] = roundedVector(c.value("position", json()), 4);
+      candidate["quaternion"] = roundedVector(c.value("quaternion", json()), 5);
+      out["candidates"].push_back(std::move(candidate));
     }
     const json chosen = j.value("chosen", json());
     if (!chosen.is_null() && (!chosen.is_number_integer() || chosen.get<long long>() < 0 ||
                               chosen.get<long long>() >= static_cast<long long>(cands.size())))
       throw InputError(f, "chosen", "index " + chosen.dump() + " outside the " + std::to_string(cands.size()) + " candidates");
     out["chosen"] = chosen;
-    out["visited"] = j.value("visited", json());  // null in runs written before it existed
-    out["best_score"] = j.value("best_score", json());
-    out["pose_distance_m"] = j.value("pose_distance_m", json());
-    out["camera_path_m"] = j.value("camera_path_m", json());
     out["expected_d"] = deltaEncodeIndices(j.value("expected_voxels", json::array()), grid.count, f, "expected_voxels");
     out["realized_d"] = deltaEncodeIndices(j.value("realized_voxels", json::array()), grid.count, f, "realized_voxels");
     json path = json::array();

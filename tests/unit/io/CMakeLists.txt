@@ -18,11 +18,14 @@ add_test(NAME io_links_engine_only
 set_tests_properties(io_links_engine_only PROPERTIES LABELS unit)
 
 # IterationRecord's declaration with one extra line (records.hpp, NBV_TEST_EXTRA_RECORD_FIELD): the
-# io sources are compiled into this test with it (not linked from nbv::io), and the test finds the
-# field in every file a run writes and in what a resume reads back.
+# io sources and compare's reader are compiled into this test with it (not linked from nbv::io and
+# nbv::compare), and the test finds the field in every file a run writes, in what a resume reads
+# back and in what nbv compare reads.
 nbv_add_test(test_record_field
   SOURCES test_record_field.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../../../libs/io/src/run_writer.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/../../../libs/io/src/checkpoint.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../../../libs/io/src/record_json.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/../../../libs/compare/src/results.cpp
   DEPS nbv::exploration nbv::sensor_sim nbv::scene nlohmann_json::nlohmann_json)
-target_include_directories(test_record_field PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../libs/io/include)
+target_include_directories(test_record_field PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../libs/io/include
+                                                     ${CMAKE_CURRENT_SOURCE_DIR}/../../../libs/compare/include)
 target_compile_definitions(test_record_field PRIVATE NBV_TEST_EXTRA_RECORD_FIELD)

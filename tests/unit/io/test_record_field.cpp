@@ -2,13 +2,15 @@
 // (records.hpp: test_extra = 10 * iteration + 7, iteration file and iteration rows). The io sources
 // are compiled into this test with it, so that line alone must reach every file a run writes and
 // what a resumed run reads back: the iteration files, iterations.csv's header and rows,
-// summary.json's per_iteration, the checkpoint's writer state, and the writer resumed from it.
+// summary.json's per_iteration, the checkpoint's writer state, and the writer resumed from it; and
+// nbv compare's reader of summary.json (libs/compare/src/results.cpp, compiled in as well).
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "nbv/compare/results.hpp"
 #include "nbv/exploration/explorer.hpp"
 #include "nbv/io/checkpoint.hpp"
 #include "nbv/io/run_writer.hpp"
@@ -102,6 +104,14 @@ TEST(RecordDeclaration, AnExtraFieldReachesEveryOutputAndTheResume) {
   EXPECT_EQ(readJson(dir / "summary.json").at("per_iteration").at(1).at("test_extra"), 17);
   const json state = readJson(dir / "checkpoint" / "state.json");
   EXPECT_EQ(state.at("writer").at("summary").at("per_iteration").at(0).at("test_extra"), 7);
+  // nbv compare reads the rows through the declaration too (a run with no status is not a result:
+  // mark it finished as the writer would).
+  json summary = readJson(dir / "summary.json");
+  summary["status"] = "ok";
+  io::writeJsonFile((dir / "summary.json").string(), summary);
+  const compare::RunResult result = compare::readRunResult(dir.string(), "shelf_cabinet", "default", 7);
+  ASSERT_EQ(result.rows.size(), 2u) << result.error;
+  EXPECT_EQ(result.rows[1].value("test_extra", json()), 17);
 
   // --resume: the writer takes its rows back from the checkpoint (rewriting iterations.csv from
   // them) and the loop goes on from the saved state.

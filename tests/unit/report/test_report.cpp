@@ -179,6 +179,29 @@ TEST(Report, FixtureDecodesToTheRunFiles) {
   }
 }
 
+TEST(Report, EveryDeclaredScalarOfTheIterationFilesReachesTheReport) {
+  // The iteration files' scalars come from the record declarations (records.hpp): a declared key
+  // the report has no code of its own for reaches its data, an undeclared one does not.
+  const fs::path dir = copyFixture("ok");
+  const fs::path file = dir / "iterations" / "iter_001.json";
+  json it = readJson(file);
+  it["retreat_states"] = 3;                  // IterationRecord
+  it["fault"] = "arm stopped at waypoint 2";  // IterationRecord
+  it["not_declared"] = 1;
+  it["candidates"][0]["utility"] = 0.5;      // CandidateRecord
+  it["candidates"][0]["not_declared"] = 1;
+  std::ofstream(file) << it.dump();
+  const json data = embeddedData(readText(fs::path(writeReport(dir.string()).html_file)));
+  const json& got = data["iterations"][1];
+  EXPECT_EQ(got.value("retreat_states", json()), 3);
+  EXPECT_EQ(got.value("fault", json()), "arm stopped at waypoint 2");
+  EXPECT_EQ(got.value("visited", json()), it["visited"]);
+  EXPECT_FALSE(got.contains("not_declared"));
+  EXPECT_EQ(got["candidates"][0].value("utility", json()), 0.5);
+  EXPECT_FALSE(got["candidates"][0].contains("not_declared"));
+  EXPECT_FALSE(data["iterations"][0].contains("retreat_states"));  // a file without the key: none
+}
+
 TEST(Report, MeshFromTheSceneFileOrANote) {
   const fs::path dir = copyFixture("mesh");
   ReportInfo info = writeReport(dir.string());

@@ -35,9 +35,12 @@ struct RunResult {
   std::optional<double> compute_s_per_iteration;  ///< mean of sample + evaluate + plan
   std::string stop_reason;
   std::vector<CoveragePoint> curve;  ///< the start frame, then iterations with an observable known fraction
+  /// summary.json's per_iteration rows: the declared row fields each has (io::FieldReader::values).
+  std::vector<nlohmann::json> rows;
 };
 
-/// The figures of run_dir/summary.json. A missing or unreadable file gives status "error" with
+/// The figures of run_dir/summary.json, read through the run writer's declarations (records.hpp,
+/// io::WriterTotals), so runs written before a field existed leave it empty. A missing or unreadable file gives status "error" with
 /// the reason in `error` (the grid reports it; the tables leave the run out).
 RunResult readRunResult(const std::string& run_dir, const std::string& scene, const std::string& strategy,
                         std::uint64_t seed);

@@ -193,10 +193,13 @@ struct IterationJudgement {
   std::optional<double> precision, recall, observable_known_fraction;
 };
 
-/// IterationRecord's fields. The iterations.csv columns (kIterationRow) are in this order: new
-/// ones go last, so that readers that count columns keep working.
-template <class V>
-void declare(V& v, const IterationRecord& r, const IterationJudgement& j = {}) {
+/// IterationRecord's fields, with the judgement's. The iterations.csv columns (kIterationRow) are
+/// in this order: new ones go last, so that readers that count columns keep working. `R` and `J`
+/// are const for writers; readers (io::FieldReader) fill the fields of their file.
+template <class V, class R, class J>
+std::enable_if_t<std::is_same_v<std::remove_const_t<R>, IterationRecord> &&
+                 std::is_same_v<std::remove_const_t<J>, IterationJudgement>>
+declare(V& v, R& r, J& j) {
   constexpr unsigned F = kIterationFile, C = kIterationRow;
   v("iteration", r.iteration, F | C, "the loop's iteration, from 0");
   v("visited", r.visited, F | C, "the chosen view was visited (the move ran); 1/0 in the CSV");
@@ -256,6 +259,13 @@ void declare(V& v, const IterationRecord& r, const IterationJudgement& j = {}) {
   // A test build's extra field (tests/unit/io test_record_field): one line reaches every output.
   v("test_extra", r.iteration * 10 + 7, F | C, "test builds only");
 #endif
+}
+
+/// IterationRecord's fields without a judgement (the iteration file has none).
+template <class V>
+void declare(V& v, const IterationRecord& r) {
+  const IterationJudgement none;
+  declare(v, r, none);
 }
 
 /// Adds one iteration to the run's totals: the only place they are summed.

@@ -33,6 +33,64 @@ struct RunJudges {
   std::size_t observable_voxels = 0;
 };
 
+/// The observable known fractions views_to_90/95/99 refer to.
+inline constexpr double kViewsToLevels[3] = {0.90, 0.95, 0.99};
+
+/// Precision and recall of one prediction, on exploration-grid linear indices: precision =
+/// |expected & realized| / |expected|, recall = |expected & realized| / |realized| (each nullopt
+/// when its denominator is 0). Duplicates and voxels outside the grid are ignored.
+struct PredictionStats {
+  std::size_t expected = 0, realized = 0, hits = 0;
+  std::optional<double> precision() const {
+    return expected ? std::optional<double>(double(hits) / double(expected)) : std::nullopt;
+  }
+  std::optional<double> recall() const {
+    return realized ? std::optional<double>(double(hits) / double(realized)) : std::nullopt;
+  }
+};
+
+/// The kWriterState sink: the checkpoint's writer state alone (never summary.json).
+inline constexpr unsigned kWriterState = 1u << 6;
+
+/// The writer's own figures beside the loop's totals: what its judges said of the whole run,
+/// declared once like the records (nbv/exploration/records.hpp). summary.json (kSummary) and the
+/// checkpoint's writer state (kWriterState) are written from this list and read back from it: by
+/// the resume, and by the readers of run directories (io::FieldReader: nbv compare, the report).
+struct WriterTotals {
+  /// Prediction of the visited iterations: sums of |expected & realized|, |expected|, |realized|.
+  PredictionStats prediction;
+  /// Observable known fraction the start frame reached (nullopt without the judge).
+  std::optional<double> start_observable_known_fraction;
+  /// After the last iteration, or of the final map once the run has finished (nullopt: no judge).
+  std::optional<double> observable_known_fraction;
+  /// Views visited until the observable known fraction first reached kViewsToLevels[i] (90, 95,
+  /// 99 %); nullopt while not reached.
+  std::optional<int> views_to[3];
+  int collisions = 0;                   ///< the collision judge's count (0 without one)
+  std::vector<std::string> pose_lines;  ///< poses.csv, header first once a view was visited
+};
+
+/// WriterTotals' fields. The checkpoint keys are those of the writer states saved before this
+/// declaration, so that their runs still resume.
+template <class V, class S>
+exploration::DeclarationOf<S, WriterTotals> declare(V& v, S& w) {
+  constexpr unsigned A = exploration::kSummary, K = kWriterState, O = exploration::kOmitEmpty;
+  v("precision", w.prediction.precision(), A, "share of the expected voxels realised, over the visited views");
+  v("recall", w.prediction.recall(), A, "share of the realised voxels expected, over the visited views");
+  v("views_to_90", w.views_to[0], A, "views visited until the observable known fraction reached 90 % (simulator); null: never");
+  v("views_to_95", w.views_to[1], A, "the same for 95 %");
+  v("views_to_99", w.views_to[2], A, "the same for 99 %");
+  v("observable_known_fraction", w.observable_known_fraction, A, "the coverage oracle's figure after the last iteration, at the end of the final map (simulator)");
+  v("start_observable_known_fraction", w.start_observable_known_fraction, A | O, "the coverage oracle's figure of the start frame (simulator)");
+  v("collisions", w.collisions, A, "collisions of the arm with the scene (simulator's judge); a run with any has status failed");
+  v("hits", w.prediction.hits, K, "sum of |expected & realized| over the visited views");
+  v("expected", w.prediction.expected, K, "sum of |expected|");
+  v("realized", w.prediction.realized, K, "sum of |realized|");
+  v("start_observable_known", w.start_observable_known_fraction, K, "start_observable_known_fraction");
+  v("views_to", w.views_to, K, "views_to_90/95/99");
+  v("pose_lines", w.pose_lines, K, "poses.csv's lines, header first");
+}
+
 /// Observer that persists everything; also usable after a failure via writeFailure().
 class RunWriter : public exploration::ExplorationObserver {
  public:
@@ -79,36 +137,13 @@ class RunWriter : public exploration::ExplorationObserver {
   RunJudges judges_;
   nlohmann::json summary_;
   std::vector<nlohmann::json> rows_;
-  std::vector<std::string> pose_lines_;  ///< poses.csv, header first once a view was visited
   /// The loop's totals as of the last record (IterationRecord::totals) or the finished run.
   exploration::RunSummary totals_;
-  /// Prediction of the visited iterations: sums of |expected & realized|, |expected|, |realized|.
-  std::size_t hits_ = 0, expected_ = 0, realized_ = 0;
-  /// Observable known fraction the start frame reached (nullopt without the judge).
-  std::optional<double> start_observable_known_;
-  /// views_to_90/95/99: views visited until the observable known fraction first reached
-  /// kViewsToLevels[i]; nullopt while not reached.
-  std::optional<int> views_to_[3];
+  WriterTotals own_;  ///< the writer's own figures
   void updateViewsTo(double observable_known_fraction, int views);
   void writeTotals();
 };
 
-/// The observable known fractions views_to_90/95/99 refer to.
-inline constexpr double kViewsToLevels[3] = {0.90, 0.95, 0.99};
-inline constexpr const char* kViewsToKeys[3] = {"views_to_90", "views_to_95", "views_to_99"};
-
-/// Precision and recall of one prediction, on exploration-grid linear indices: precision =
-/// |expected & realized| / |expected|, recall = |expected & realized| / |realized| (each nullopt
-/// when its denominator is 0). Duplicates and voxels outside the grid are ignored.
-struct PredictionStats {
-  std::size_t expected = 0, realized = 0, hits = 0;
-  std::optional<double> precision() const {
-    return expected ? std::optional<double>(double(hits) / double(expected)) : std::nullopt;
-  }
-  std::optional<double> recall() const {
-    return realized ? std::optional<double>(double(hits) / double(realized)) : std::nullopt;
-  }
-};
 PredictionStats predictionStats(const map::VoxelGrid& grid, const std::vector<map::VoxelIndex>& expected,
                                 const std::vector<map::VoxelIndex>& realized);
 
