@@ -14,6 +14,8 @@ PACKAGES=(
   liboctomap-dev libompl-dev libfcl-dev libccd-dev libboost-dev libboost-serialization-dev
   libboost-filesystem-dev libboost-system-dev libboost-program-options-dev libtbb-dev libpng-dev
   zlib1g-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
+  # `nbv human`'s local page (apps/nbv/cmd_human.cpp): cpp-httplib, compiled (Debian's 0.11).
+  libcpp-httplib-dev
   # clang and its runtimes build the fuzzers; llvm carries llvm-ar and llvm-ranlib, which CMake
   # takes for a clang build whenever they exist, so every machine builds the fuzzers alike.
   clang libclang-rt-dev llvm

@@ -11,6 +11,7 @@
 // and the tables live in nbv::compare; this wires them together.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <climits>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -52,6 +54,7 @@ struct CompareOptions {
   std::string emit;               ///< "slurm": write the job array instead of running
   std::optional<long long> cell;  ///< run this one cell of the grid in --out
   std::string collect;            ///< the grid directory to collect
+  std::vector<std::string> include_runs;  ///< run directories beside the grid (nbv human's runs)
   std::string protocol = "stop";
   double exclude_visited_m = 0.1;
 };
@@ -155,6 +158,8 @@ struct Grid {
   std::map<std::string, simulation::RunConfig> configs;
   /// The Python strategies' rankings (`py:module:function`), by strategy name.
   std::map<std::string, std::string> python_ranking;
+  /// Finished run directories outside the grid shown beside its strategies (--include-runs).
+  std::vector<std::string> include_runs;
 
   fs::path configFile(const std::string& strategy) const { return dir / "configs" / (strategy + ".yaml"); }
   /// The config.yaml of a finished run of this grid (the resume rule's comparison).
@@ -287,10 +292,28 @@ std::vector<MissingCell> writeTables(const Grid& g) {
   }
   std::vector<std::string> scene_labels;
   for (const auto& s : g.spec.scenes) scene_labels.push_back(s.label);
+  // Runs from outside the grid (a person's, nbv human) as strategies of their own, on the grid's
+  // scene they explored: matched by the scene's label, argument or file.
+  std::vector<std::string> strategies = g.spec.strategies;
+  for (const std::string& dir : g.include_runs) {
+    compare::RunResult r = compare::readIncludedRun(dir);
+    const nlohmann::json s = nlohmann::json::parse(std::ifstream(fs::path(dir) / "summary.json"));
+    const std::string file = s.value("scene_file", std::string());
+    std::error_code ec;
+    const auto same = [&](const compare::GridScene& sc) {
+      return sc.label == r.scene || sc.arg == r.scene || (!file.empty() && fs::equivalent(sc.arg, file, ec));
+    };
+    const auto sc = std::find_if(g.spec.scenes.begin(), g.spec.scenes.end(), same);
+    if (sc == g.spec.scenes.end())
+      throw InputError(dir + "/summary.json", "scene", "'" + r.scene + "' is none of the grid's scenes (--scenes)");
+    r.scene = sc->label;
+    if (std::find(strategies.begin(), strategies.end(), r.strategy) == strategies.end()) strategies.push_back(r.strategy);
+    results.push_back(std::move(r));
+  }
   writeFileAtomically((g.dir / "results.csv").string(), compare::resultsCsv(results));
   writeFileAtomically((g.dir / "summary.md").string(),
-                      compare::summaryMarkdown(results, scene_labels, g.spec.strategies, g.spec.title));
-  report::writeComparePage(compare::comparePageData(results, scene_labels, g.spec.strategies, g.spec.title).dump(),
+                      compare::summaryMarkdown(results, scene_labels, strategies, g.spec.title));
+  report::writeComparePage(compare::comparePageData(results, scene_labels, strategies, g.spec.title).dump(),
                            (g.dir / "compare.html").string());
   std::printf("wrote %s/results.csv, summary.md, compare.html\n", g.dir.c_str());
   return missing;
@@ -404,12 +427,17 @@ int runCompare(const CompareOptions& o) {
     for (const auto& s : compare::strategies()) std::cout << s.name << "\n";
     return kOk;
   }
-  if (!o.collect.empty()) return collect(readGrid(o.collect));
+  if (!o.collect.empty()) {
+    Grid g = readGrid(o.collect);
+    g.include_runs = o.include_runs;
+    return collect(g);
+  }
   if (o.cell) {
     if (o.out.empty()) throw InputError("--out", "", "required with --cell (the grid's directory)");
     return runOneCell(readGrid(o.out), *o.cell);
   }
-  const Grid g = planFromOptions(o);
+  Grid g = planFromOptions(o);
+  g.include_runs = o.include_runs;
   if (o.emit == "slurm") return emitSlurm(g, o.jobs);
   return runLocal(g, o.jobs);
 }
@@ -425,6 +453,9 @@ void registerCompare(CLI::App& app) {
                  "py:package.module:function[@STRATEGY] runs a Python ranking (docs/PYTHON.md)")
       ->capture_default_str();
   cmd->add_option("--seeds", o->seeds, "seeds: N, A-B, or a comma list of those")->capture_default_str();
+  cmd->add_option("--include-runs", o->include_runs,
+                  "finished run directories shown beside the strategies on their scene, as the strategy of their "
+                  "summary's explorer and condition (nbv human's runs: human:blind, human:assisted)");
   cmd->add_option("--config", o->config, "base run config the strategies are overlays of (default configs/default.yaml)");
   cmd->add_option("--jobs", o->jobs, "runs at a time (default: one per core)");
   cmd->add_option("--out", o->out, "output directory: runs/, configs/, results.csv, summary.md, compare.html");

@@ -19,5 +19,6 @@ void registerExplore(CLI::App& app);
 void registerReport(CLI::App& app);
 void registerCompare(CLI::App& app);
 void registerIntegrate(CLI::App& app);
+void registerHuman(CLI::App& app);
 
 }  // namespace nbv::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   nbv::cli::registerReport(app);
   nbv::cli::registerCompare(app);
   nbv::cli::registerIntegrate(app);
+  nbv::cli::registerHuman(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

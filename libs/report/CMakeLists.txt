@@ -51,7 +51,7 @@ endfunction()
 
 # The report (three.js included).
 nbv_report_page(report ${_src}/src/main.js ${_src}/src/template.html "${_src}/src/style.css" reportTemplate
-                ${_src}/src/main.js ${_src}/src/data.js ${_src}/src/plots.js)
+                ${_src}/src/main.js ${_src}/src/data.js ${_src}/src/plots.js ${_src}/src/human.js)
 # The comparison page of `nbv compare`: its own entry over the same plots.js and data.js, the
 # report's stylesheet plus compare.css.
 nbv_report_page(compare ${_src}/src/compare.js ${_src}/src/compare_template.html

@@ -5,6 +5,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { loadEmbeddedData, expandRle, deltaDecode, MapFrames, UNKNOWN, FREE, OCCUPIED } from './data.js';
 import { buildPlots } from './plots.js';
+import { withThinkTimes, liveSession, pendingIteration, attachHumanPanel } from './human.js';
 
 const COLORS = {
   occupied: 0xe04545, free: 0x3cc35f, unknown: 0xff9a2e, expected: 0x3d6bff, realized: 0xd25bff,
@@ -115,7 +116,7 @@ function buildHeader(data) {
 /** Per-iteration rows for the plots: summary.per_iteration, else what the iteration files give. */
 function plotRows(data) {
   const rows = data.summary.per_iteration;
-  if (Array.isArray(rows) && rows.length > 0) return rows;
+  if (Array.isArray(rows) && rows.length > 0) return withThinkTimes(rows, data.summary.think_time_s);
   return data.iterations.map((it) => ({
     iteration: it.iteration, best_score: it.best_score, predicted_voxels: it.expected_d.length, realized_voxels: it.realized_d.length,
   }));
@@ -429,7 +430,7 @@ class Viewer {
     if (it && it.candidates.length) {
       const scores = it.candidates.map((c) => c.score).filter((s) => typeof s === 'number');
       const hi = Math.max(...scores), lo = Math.min(...scores);
-      info.scoreRange = [lo, hi];
+      info.scoreRange = scores.length ? [lo, hi] : null;  // none shown: the blind condition of nbv human
       const colorOf = (n) => {
         const s = it.candidates[n].score;
         if (typeof s !== 'number') return new THREE.Color(0x777777);
@@ -583,6 +584,9 @@ function buildLegend(toggles, onChange, hasMesh, roomParts) {
 
 async function main() {
   const data = await loadEmbeddedData();
+  // Served by `nbv human`: the iteration waiting for the person's choice is shown last.
+  const live = await liveSession();
+  if (live && live.proposal) data.iterations.push(pendingIteration(live.proposal));
   buildHeader(data);
   const N = data.iterations.length;
   const setPlotCursor = buildPlots($('plots'), plotRows(data), { threshold: data.summary.threshold });
@@ -591,7 +595,7 @@ async function main() {
   const toggles = {};
   let current = 0;
   const slider = $('slider');
-  slider.max = String(N);
+  slider.max = String(live ? Math.max(0, N - 1) : N);  // live: no 'final map' frame, the pending one is last
   const info = $('iter-info');
   const render = () => {
     const f = Number(slider.value);
@@ -676,6 +680,10 @@ async function main() {
     tip.classList.add('pinned');
   });
 
+  if (live) {
+    slider.value = slider.max;
+    attachHumanPanel({ live, viewer, pending: live.proposal ? N - 1 : null, current: () => current });
+  }
   render();
   $('loading').classList.add('hidden');
   // For scripts driving the page (the browser test): world point -> canvas pixel (CSS units).

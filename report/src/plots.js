@@ -129,7 +129,7 @@ const num = (v) => (typeof v === 'number' && Number.isFinite(v) ? v : NaN);
  * Builds all plots from the per-iteration rows and returns setIteration(i) that moves the cursors.
  * rows: [{iteration, known_fraction, observable_known_fraction, pose_distance_m, camera_path_m, best_score,
  * predicted_voxels, realized_voxels, precision, recall, sample_ms, eval_ms, plan_ms, move_ms, capture_ms,
- * integrate_ms} (capture_ms, the camera's frames, is absent from runs written before it existed)]
+ * integrate_ms, think_time_s} (think_time_s only for runs a person chose, nbv human; capture_ms, the camera's frames, is absent from runs written before it existed)]
  */
 export function buildPlots(container, rows, { threshold = null } = {}) {
   container.innerHTML = '';
@@ -188,6 +188,17 @@ export function buildPlots(container, rows, { threshold = null } = {}) {
       const show = () => { for (const [k, b] of Object.entries(boxes)) b.style.display = k === sel.value ? '' : 'none'; };
       sel.addEventListener('change', show);
       show();
+    }
+  }
+  // A person's think time per view (nbv human: summary think_time_s, on the visited rows).
+  {
+    const tt = rows.map((r) => num(r.think_time_s));
+    if (tt.some(Number.isFinite)) {
+      const f = frame(container, { id: 'plot-think-time', title: 'Think time per view (nbv human)', xLabel: 'iteration',
+        yLabel: 'seconds', xDomain: xDom, yDomain: [0, Math.max(1, ...tt.filter(Number.isFinite)) * 1.1], integerX: true,
+        legend: [{ name: 'page shown to choice', color: '#c6ff4a' }] });
+      line(f.svg, f.sx, f.sy, it, tt, '#c6ff4a', 'think', false, it);
+      cursors.push({ f, x: (i) => i });
     }
   }
   // Best score with the stop threshold (log scale when the scores span decades).

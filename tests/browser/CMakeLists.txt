@@ -72,3 +72,14 @@ else()
             ${_out}/compare_page.png ${NBV_CHROMIUM})
   set_tests_properties(browser_compare_page PROPERTIES FIXTURES_REQUIRED nbv_browser_compare LABELS browser TIMEOUT 300)
 endif()
+
+# `nbv human` driven by a scripted person (docs/HUMAN.md): picks by a rule in the assisted and the
+# blind condition; the run equals `nbv explore`'s; a refused choice; a closed tab resumes.
+if(TARGET nbv)
+  add_test(NAME browser_human
+    COMMAND ${CMAKE_COMMAND} -E env NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}
+            ${NBV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/human_browser_test.mjs ${NBV_REPORT_NPM_DIR} $<TARGET_FILE:nbv>
+            ${PROJECT_SOURCE_DIR}/tests/data/scene_small.yaml ${PROJECT_SOURCE_DIR}/tests/data/config_fast.yaml
+            ${_out}/human ${NBV_CHROMIUM} ${_out}/human_page.png)
+  set_tests_properties(browser_human PROPERTIES LABELS browser TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

@@ -8,20 +8,10 @@ import path from 'node:path';
 import { createRequire } from 'node:module';
 import { pathToFileURL } from 'node:url';
 
-/**
- * Opens `file` in chromium (window `width` x `height`), waits until the page sets
- * document.body.dataset.ready = '1' or shows `.loading.error`, calls body(page, check) and exits.
- * check(ok, what) prints PASS/FAIL; any FAIL or exception makes the exit code 1.
- */
-export async function runBrowserTest({ npmDir, file, chromium = '/usr/bin/chromium', width = 1600, height = 1000, what = 'page' },
-  body) {
+/** Debian's chromium, headless, through the report's puppeteer-core; its profile in a temporary directory. */
+export async function launchChromium({ npmDir, chromium = '/usr/bin/chromium', width = 1600, height = 1000 }) {
   const require = createRequire(path.join(path.resolve(npmDir), 'package.json'));
   const puppeteer = require('puppeteer-core');
-  const failures = [];
-  const check = (ok, text) => {
-    console.log(`${ok ? 'PASS' : 'FAIL'}: ${text}`);
-    if (!ok) failures.push(text);
-  };
   const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'nbv-chromium-'));
   const browser = await puppeteer.launch({
     executablePath: chromium,
@@ -32,6 +22,22 @@ export async function runBrowserTest({ npmDir, file, chromium = '/usr/bin/chromi
     defaultViewport: { width, height },
     protocolTimeout: 120000,
   });
+  return { browser, userDataDir };
+}
+
+/**
+ * Opens `file` in chromium (window `width` x `height`), waits until the page sets
+ * document.body.dataset.ready = '1' or shows `.loading.error`, calls body(page, check) and exits.
+ * check(ok, what) prints PASS/FAIL; any FAIL or exception makes the exit code 1.
+ */
+export async function runBrowserTest({ npmDir, file, chromium = '/usr/bin/chromium', width = 1600, height = 1000, what = 'page' },
+  body) {
+  const failures = [];
+  const check = (ok, text) => {
+    console.log(`${ok ? 'PASS' : 'FAIL'}: ${text}`);
+    if (!ok) failures.push(text);
+  };
+  const { browser, userDataDir } = await launchChromium({ npmDir, chromium, width, height });
   let exitCode = 0;
   try {
     const page = await browser.newPage();

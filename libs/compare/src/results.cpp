@@ -69,6 +69,8 @@ RunResult readRunResult(const std::string& run_dir, const std::string& scene, co
   r.observable_known_fraction = field<double>(s, "observable_known_fraction");
   r.collisions = field<int>(s, "collisions");
   r.stop_reason = s.value("stop_reason", "");
+  r.wall_s = field<double>(s, "total_time_s");
+  r.think_s = field<double>(s, "think_time_total_s");
   // The start frame at distance 0, so every run's curve is a step function from x = 0 (runs written
   // before summary.json had the key start at their first iteration).
   if (const auto start = field<double>(s, "start_observable_known_fraction")) r.curve.push_back({0, 0, 0, *start});
@@ -92,11 +94,29 @@ RunResult readRunResult(const std::string& run_dir, const std::string& scene, co
   return r;
 }
 
+RunResult readIncludedRun(const std::string& run_dir) {
+  const fs::path file = fs::path(run_dir) / "summary.json";
+  json s;
+  try {
+    std::ifstream in(file);
+    if (!in) throw InputError(file.string(), "", "missing: --include-runs takes run directories");
+    s = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), "", std::string("not valid JSON: ") + e.what());
+  }
+  const auto text = [&](const char* key) { return s.contains(key) && s[key].is_string() ? s[key].get<std::string>() : std::string(); };
+  const std::string explorer = text("explorer");
+  const std::string strategy = explorer.empty() ? "explore" : explorer + (text("condition").empty() ? "" : ":" + text("condition"));
+  RunResult r = readRunResult(run_dir, text("scene"), strategy, s.value("seed", std::uint64_t{0}));
+  if (r.status == "error") throw InputError(file.string(), "status", r.error);
+  return r;
+}
+
 const std::vector<std::string>& csvColumns() {
   static const std::vector<std::string> columns = {
       "scene", "strategy", "seed", "status", "iterations", "views", "pose_distance_m", "camera_path_m",
       "views_to_90", "views_to_95", "views_to_99", "observable_known_fraction", "collisions",
-      "compute_s_per_iteration", "stop_reason"};
+      "compute_s_per_iteration", "stop_reason", "wall_s", "think_s"};
   return columns;
 }
 
@@ -131,7 +151,7 @@ std::string resultsCsv(const std::vector<RunResult>& results) {
         csvText(r.scene), csvText(r.strategy), std::to_string(r.seed), r.status, cell(r.iterations), cell(r.views),
         cell(r.pose_distance_m), cell(r.camera_path_m), cell(r.views_to_90), cell(r.views_to_95), cell(r.views_to_99),
         cell(r.observable_known_fraction), cell(r.collisions), cell(r.compute_s_per_iteration, "%.4f"),
-        csvText(r.stop_reason)};
+        csvText(r.stop_reason), cell(r.wall_s, "%.3f"), cell(r.think_s, "%.3f")};
     std::string line;
     for (std::size_t n = 0; n < cells.size(); ++n) line += (n ? "," : "") + cells[n];
     out += line + "\n";
@@ -208,7 +228,7 @@ SummaryTable summaryTable(const std::vector<RunResult>& results, const std::stri
   SummaryTable t;
   t.columns = {"strategy",      "runs",          "iterations",         "pose distance m", "camera path m",
                "views to 90 %", "views to 95 %", "views to 99 %",      "observable known %", "collisions",
-               "compute s / iteration", "stop reasons"};
+               "compute s / iteration", "stop reasons", "views", "wall s", "think s"};
   for (const std::string& strategy : strategies) {
     const auto runs = select(results, scene, strategy, true);
     if (runs.empty() && select(results, scene, strategy, false).empty()) continue;
@@ -218,7 +238,9 @@ SummaryTable summaryTable(const std::vector<RunResult>& results, const std::stri
                       viewsToText(runs, &RunResult::views_to_95), viewsToText(runs, &RunResult::views_to_99),
                       meanSdText(collect(runs, &RunResult::observable_known_fraction, 100), 2),
                       meanSdText(collect(runs, &RunResult::collisions), 2),
-                      meanSdText(collect(runs, &RunResult::compute_s_per_iteration), 3), stopReasons(runs)});
+                      meanSdText(collect(runs, &RunResult::compute_s_per_iteration), 3), stopReasons(runs),
+                      meanSdText(collect(runs, &RunResult::views), 2), meanSdText(collect(runs, &RunResult::wall_s), 1),
+                      collect(runs, &RunResult::think_s).empty() ? "–" : meanSdText(collect(runs, &RunResult::think_s), 1)});
   }
   return t;
 }

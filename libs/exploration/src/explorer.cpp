@@ -30,6 +30,7 @@ const char* toString(StopReason r) {
     case StopReason::SensorFailure: return "sensor_failure";
     case StopReason::ArmFailure: return "arm_failure";
     case StopReason::Interrupted: return "interrupted";
+    case StopReason::ChooserStopped: return "stopped_by_chooser";
     case StopReason::Error: return "error";
   }
   return "unknown";
@@ -148,6 +149,8 @@ struct Explorer::Impl {
       return body();
     } catch (const Interrupt&) {
       return StopReason::Interrupted;
+    } catch (const StopExploring&) {
+      return StopReason::ChooserStopped;
     } catch (const InputError&) {
       throw;
     } catch (const IoError&) {

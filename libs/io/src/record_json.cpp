@@ -134,6 +134,8 @@ std::string recordFieldReference() {
   const CandidateRecord candidate_example;
   const RunSummary summary_example;
   const LoopState loop_example;
+  const ChooserRecord chooser_example;
+  const auto chooser = docRows(chooser_example);
   const auto record = docRows(record_example), candidate = docRows(candidate_example),
              summary = docRows(summary_example), loop = docRows(loop_example);
   return "### iterations.csv columns and summary.json per_iteration rows (IterationRecord), in order\n\n" +
@@ -145,6 +147,8 @@ std::string recordFieldReference() {
          table(candidate, kIterationFile, "key") + "\n### summary.json totals (RunSummary)\n\n" +
          table(summary, kSummary | kSummaryEnd, "key",
                [](unsigned sinks) { return std::string(sinks & kSummary ? "after every iteration" : "at the end"); }) +
+         "\n### summary.json chooser (ChooserRecord): runs whose views a person chose (`nbv human`)\n\n" +
+         table(chooser, kSummary, "key") +
          "\n### checkpoint/state.json loop (LoopState)\n\n" + table(loop, kLoopCheckpoint, "key") +
          "\n`loop.summary` holds these RunSummary fields: " + keyList(summary, kLoopCheckpoint) +
          "; `writer` the writer's totals: " + keyList(summary, kWriterCheckpoint) + ", besides its own (summary.json as written so far, poses.csv's lines, the prediction sums, views_to).\n";

@@ -281,6 +281,12 @@ exploration::IterationJudgement RunWriter::judge(const exploration::IterationRec
   return j;
 }
 
+void RunWriter::setChooser(const exploration::ChooserRecord& chooser) {
+  detail::JsonWriter w(summary_, exploration::kSummary);
+  exploration::declare(w, chooser);
+  writeSummary();
+}
+
 void RunWriter::onFinish(const exploration::RunSummary& s, const map::OccupancyMap& map) {
   summary_["status"] = exploration::isFailure(s.stop_reason)                   ? "failed"
                        : s.stop_reason == exploration::StopReason::Interrupted ? "interrupted"

@@ -512,6 +512,34 @@ TEST(CompareTables, ReadRunResultFromSummary) {
   fs::remove_all(d);
 }
 
+TEST(CompareTables, IncludedHumanRunIsAStrategyWithThinkTimeApart) {
+  const fs::path d = freshDir("included");
+  json s = {{"status", "ok"}, {"scene", "shelf"}, {"seed", 3}, {"iterations", 2}, {"views", 2}, {"pose_distance_m", 1.0},
+            {"camera_path_m", 2.0}, {"observable_known_fraction", 0.9}, {"collisions", 0}, {"stop_reason", "stopped_by_chooser"},
+            {"error", nullptr}, {"total_time_s", 40.0}, {"explorer", "human"}, {"condition", "blind"},
+            {"think_time_s", {10.0, 20.0}}, {"think_time_total_s", 30.0}, {"per_iteration", json::array()}};
+  std::ofstream(d / "summary.json") << s.dump();
+  const RunResult r = readIncludedRun(d.string());
+  EXPECT_EQ(r.strategy, "human:blind");
+  EXPECT_EQ(r.scene, "shelf");
+  EXPECT_EQ(r.seed, 3u);
+  EXPECT_EQ(r.wall_s, 40.0);
+  EXPECT_EQ(r.think_s, 30.0);
+  RunResult engine = result("shelf", "default", 1, 4, 3);
+  engine.wall_s = 5.0;
+  const std::string md = summaryMarkdown({engine, r}, {"shelf"}, {"default", "human:blind"}, "t");
+  EXPECT_NE(md.find("| human:blind | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 40.0 ± 0.0 | 30.0 ± 0.0 |"), std::string::npos) << md;  // wall, then think apart
+  EXPECT_NE(md.find("| 5.0 ± 0.0 | – |"), std::string::npos) << md;           // the engine thinks no time
+  const std::string csv = resultsCsv({r});
+  EXPECT_NE(csv.find(",40.000,30.000\n"), std::string::npos) << csv;
+  // An unfinished or missing run is refused by name, not left out silently.
+  std::ofstream(d / "summary.json") << json{{"status", "interrupted"}}.dump();
+  EXPECT_THROW(readIncludedRun(d.string()), InputError);
+  EXPECT_THROW(readIncludedRun((d / "none").string()), InputError);
+  fs::remove_all(d);
+}
+
 TEST(CompareCurves, BandOverSeeds) {
   // Seed 1: 0.5 after view 1, 0.9 after view 2 (then stops). Seed 2: 0.7, 0.8, 1.0 after 3 views.
   RunResult a = result("s", "x", 1, 2, std::nullopt, {{1, 1.0, 2.0, 0.5}, {2, 2.0, 4.0, 0.9}});

@@ -319,6 +319,28 @@ TEST(RankingHook, ReordersCandidatesAndKeepsEq2Scores) {
   EXPECT_EQ(hooked.explorer.proposeViews().order, p.order);
 }
 
+// A chooser that judges the scene explored (a person's Stop at `nbv human`) throws StopExploring
+// from the hook: the run ends there with its own reason, not a failure, and the iteration in
+// progress is dropped (the records end with the last visited view).
+TEST(RankingHook, StopExploringEndsTheRunAsTheChoosersDecision) {
+  LoopRun run(smallConfig());
+  int calls = 0;
+  run.explorer.setRankingHook([&calls](const map::OccupancyMap&, const std::vector<CandidateRecord>& cs,
+                                       const std::vector<evaluation::ViewEvaluation>&) {
+    if (++calls == 2) throw StopExploring{};
+    std::vector<double> u;
+    for (const CandidateRecord& r : cs) u.push_back(r.utility);
+    return u;
+  });
+  const RunSummary s = run.go();
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(s.stop_reason, StopReason::ChooserStopped);
+  EXPECT_STREQ(toString(s.stop_reason), "stopped_by_chooser");
+  EXPECT_FALSE(isFailure(s.stop_reason));
+  EXPECT_EQ(s.iterations, 1);
+  EXPECT_EQ(run.rec.records.size(), 1u);
+}
+
 // The no-return rays of a frame reach the learning and, under sensor.no_return: ignore, never the
 // map: the map after the start frame is the same with the learning reading them or not, and
 // differs when the map clears along them. Every frame gets a fan of no-return rays through the

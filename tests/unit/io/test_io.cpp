@@ -221,6 +221,27 @@ TEST(RunWriter, FailureBeforeTheLoopLeavesAValidSummary) {
   EXPECT_EQ(j["error"], "bad input: x");
 }
 
+TEST(RunWriter, ChooserRecordGoesToTheSummaryAndItsState) {
+  const auto dir = std::filesystem::temp_directory_path() / "nbv_test_io_chooser";
+  std::filesystem::remove_all(dir);
+  io::RunWriter w(dir.string(), io::RunMetadata{}, io::RunJudges{});
+  const auto summary = [&] {
+    std::ifstream in(dir / "summary.json");
+    return nlohmann::json::parse(in);
+  };
+  EXPECT_FALSE(summary().contains("explorer"));  // an autonomous run has none of its keys
+  w.setChooser({"human", "assisted", {1.5, 2.25}, 3.75});
+  const auto j = summary();
+  EXPECT_EQ(j["explorer"], "human");
+  EXPECT_EQ(j["condition"], "assisted");
+  EXPECT_EQ(j["think_time_s"], (nlohmann::json{1.5, 2.25}));
+  EXPECT_EQ(j["think_time_total_s"], 3.75);
+  // A resumed writer keeps it (the checkpoint's writer state).
+  io::RunWriter resumed(dir.string(), io::RunMetadata{}, io::RunJudges{}, w.state());
+  EXPECT_EQ(resumed.summary()["think_time_s"], (nlohmann::json{1.5, 2.25}));
+  std::filesystem::remove_all(dir);
+}
+
 namespace {
 
 std::vector<std::map<std::string, std::string>> readCsv(const std::filesystem::path& file) {

@@ -34,6 +34,8 @@ struct RunResult {
   std::optional<int> collisions;
   std::optional<double> compute_s_per_iteration;  ///< mean of sample + evaluate + plan
   std::string stop_reason;
+  std::optional<double> wall_s;   ///< summary total_time_s: the run's wall time, think time included
+  std::optional<double> think_s;  ///< summary think_time_total_s: a person's part of it (nbv human)
   std::vector<CoveragePoint> curve;  ///< the start frame, then iterations with an observable known fraction
 };
 
@@ -41,6 +43,11 @@ struct RunResult {
 /// the reason in `error` (the grid reports it; the tables leave the run out).
 RunResult readRunResult(const std::string& run_dir, const std::string& scene, const std::string& strategy,
                         std::uint64_t seed);
+
+/// A run directory outside the grid (`nbv compare --include-runs`): its scene and seed from its
+/// summary.json, its strategy the summary's `explorer` and `condition` ("human:blind"), else
+/// "explore". InputError naming the file when it has no finished summary.json.
+RunResult readIncludedRun(const std::string& run_dir);
 
 /// The column names of results.csv, in order.
 const std::vector<std::string>& csvColumns();

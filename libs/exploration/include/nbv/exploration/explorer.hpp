@@ -123,10 +123,15 @@ struct CaptureResult {
 /// returns one utility per candidate, higher first. It replaces
 /// only the order the planner tries: every candidate's Eq. 2 score, best_score and so the stop
 /// rule (paper 3.6) stay the engine's. A wrong number of utilities or a non-finite one is an
-/// InputError naming "ranking".
+/// InputError naming "ranking". The hook may throw StopExploring to end the run there
+/// (StopReason::ChooserStopped, a decision, not a failure): the iteration in progress is dropped, as
+/// after requestStop(), so the run's records end with the last visited view.
 using RankingHook = std::function<std::vector<double>(const map::OccupancyMap& map,
                                                       const std::vector<CandidateRecord>& candidates,
                                                       const std::vector<evaluation::ViewEvaluation>& evals)>;
+
+/// Thrown by a RankingHook whose chooser (a person at `nbv human`) judges the scene explored.
+struct StopExploring {};
 
 /// Runs one exploration. run() does it all; start(), step() and finish() are the same loop one
 /// iteration at a time for front ends that interleave it with their own work (a ROS action server

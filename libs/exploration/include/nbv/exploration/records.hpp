@@ -63,6 +63,7 @@ enum class StopReason {
   SensorFailure,        ///< the camera gave no frame, kSenseAttempts times in a row
   ArmFailure,           ///< the arm stopped short of its goal kArmFaultLimit times in a row
   Interrupted,          ///< Explorer::requestStop (SIGINT/SIGTERM, a preempted action)
+  ChooserStopped,       ///< the ranking hook's chooser ended the run (StopExploring: a person's Stop)
   Error,
 };
 const char* toString(StopReason r);
@@ -105,6 +106,25 @@ DeclarationOf<S, RunSummary> declare(V& v, S& s) {
   v("known_fraction", s.final_stats.knownFraction(), E, "known fraction of the exploration volume (after each iteration: the last row's)");
   v("known_volume_m3", s.final_stats.knownVolume(), E, "known volume at the end");
   v("unknown_volume_m3", s.final_stats.unknownVolume(), E, "unknown volume at the end");
+}
+
+/// Who chose a run's views when not the engine's ranking: a person at `nbv human` (docs/HUMAN.md).
+/// io::RunWriter::setChooser writes it to summary.json; an autonomous run has none of its keys.
+struct ChooserRecord {
+  std::string explorer;               ///< "human"
+  std::string condition;              ///< "blind" (scores hidden) or "assisted" (scores shown)
+  /// One per iteration from 0 the person chose in: from the page showing its candidates to the choice.
+  std::vector<double> think_time_s;
+  double think_time_total_s = 0;      ///< their sum: the part of total_time_s the person spent thinking
+};
+
+template <class V, class S>
+DeclarationOf<S, ChooserRecord> declare(V& v, S& s) {
+  constexpr unsigned A = kSummary;
+  v("explorer", s.explorer, A, "who chose the views: human (nbv human); absent for the engine's own ranking");
+  v("condition", s.condition, A, "blind (candidates without scores) or assisted (with their scores)");
+  v("think_time_s", s.think_time_s, A, "per iteration from 0 (the person's choices): seconds from the page showing the candidates to the choice");
+  v("think_time_total_s", s.think_time_total_s, A, "sum of think_time_s, part of total_time_s");
 }
 
 /// One evaluated candidate view.

@@ -63,6 +63,10 @@ class RunWriter : public exploration::ExplorationObserver {
   /// run finished; the run's own status stays what it was.
   void writeReportFailure(const std::string& message);
 
+  /// Records who chose the views (`nbv human`) in summary.json, now and in every later write (it
+  /// is part of state(), so a resumed run keeps it).
+  void setChooser(const exploration::ChooserRecord& chooser);
+
   const nlohmann::json& summary() const { return summary_; }
   const std::string& outDir() const { return out_dir_; }
 
