@@ -77,11 +77,17 @@ RunResult readRunResult(const std::string& run_dir, const std::string& scene, co
   double compute_s = 0;
   int timed = 0, views = 0;
   const json rows = s.value("per_iteration", json::array());
+  // A person's think time (nbv human: iteration n's is think_time_s[n]) is spent in the ranking,
+  // inside eval_ms: it is the person's, not the engine's compute.
+  const json think = s.value("think_time_s", json::array());
+  std::size_t n = 0;
   for (const json& row : rows) {
     const auto sample = field<double>(row, "sample_ms"), eval = field<double>(row, "eval_ms"),
                plan = field<double>(row, "plan_ms");
+    const double thought = n < think.size() && think[n].is_number() ? think[n].get<double>() : 0.0;
+    ++n;
     if (sample && eval && plan) {
-      compute_s += (*sample + *eval + *plan) / 1000.0;
+      compute_s += (*sample + *eval + *plan) / 1000.0 - thought;
       ++timed;
     }
     if (row.value("visited", false)) ++views;

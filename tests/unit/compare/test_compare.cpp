@@ -517,7 +517,10 @@ TEST(CompareTables, IncludedHumanRunIsAStrategyWithThinkTimeApart) {
   json s = {{"status", "ok"}, {"scene", "shelf"}, {"seed", 3}, {"iterations", 2}, {"views", 2}, {"pose_distance_m", 1.0},
             {"camera_path_m", 2.0}, {"observable_known_fraction", 0.9}, {"collisions", 0}, {"stop_reason", "stopped_by_chooser"},
             {"error", nullptr}, {"total_time_s", 40.0}, {"explorer", "human"}, {"condition", "blind"},
-            {"think_time_s", {10.0, 20.0}}, {"think_time_total_s", 30.0}, {"per_iteration", json::array()}};
+            {"think_time_s", {10.0, 20.0}}, {"think_time_total_s", 30.0}};
+  // The think time is inside eval_ms (the ranking): the engine's compute leaves it out.
+  s["per_iteration"] = json::array({{{"visited", true}, {"sample_ms", 100}, {"eval_ms", 10200}, {"plan_ms", 100}},
+                                    {{"visited", true}, {"sample_ms", 100}, {"eval_ms", 20200}, {"plan_ms", 100}}});
   std::ofstream(d / "summary.json") << s.dump();
   const RunResult r = readIncludedRun(d.string());
   EXPECT_EQ(r.strategy, "human:blind");
@@ -525,6 +528,7 @@ TEST(CompareTables, IncludedHumanRunIsAStrategyWithThinkTimeApart) {
   EXPECT_EQ(r.seed, 3u);
   EXPECT_EQ(r.wall_s, 40.0);
   EXPECT_EQ(r.think_s, 30.0);
+  EXPECT_NEAR(r.compute_s_per_iteration.value(), 0.4, 1e-9);
   RunResult engine = result("shelf", "default", 1, 4, 3);
   engine.wall_s = 5.0;
   const std::string md = summaryMarkdown({engine, r}, {"shelf"}, {"default", "human:blind"}, "t");
