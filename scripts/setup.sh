@@ -41,6 +41,8 @@ PACKAGES+=(
   cyclonedds-dev cyclonedds-tools rosidl-tools python3-rosidl python3-empy python3-lark
   rosidl-generator-c-cpp librosidl-runtime-c-cpp-dev librosidl-typesupport-interface-dev
   librosidl-typesupport-introspection-c-cpp-dev librcutils-dev
+  # tf2's BufferCore (the node's /tf buffer): ROS's transform cache, middleware-free.
+  libtf2-dev libgeometry-msgs-dev libroscpp-core-dev
 )
 # Browser tests (the report) need chromium, node and npm. The image may already carry a Node.js
 # package that bundles npm and conflicts with Debian's npm package, so Debian's npm is added only

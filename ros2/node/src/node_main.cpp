@@ -1,0 +1,170 @@
+// nbv_ros2: the exploration engine as a ROS 2 node over Cyclone DDS (docs/ROS2.md). It joins the
+// domain ROS_DOMAIN_ID names (Cyclone reads CYCLONEDDS_URI), takes clouds, joint_states and tf from
+// the graph, commands the arm on the controller's trajectory topic, runs one exploration through
+// the shared loop (Explorer::run) into a run directory, and serves the map transient-local on
+// /nbv_explorer/octomap until it is stopped (SIGINT or SIGTERM). A thin layer: every decision is
+// the engine's.
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "interfaces.hpp"
+#include "nbv/core/data_path.hpp"
+#include "nbv/core/error.hpp"
+#include "nbv/core/yaml.hpp"
+#include "nbv/exploration/explorer.hpp"
+#include "nbv/io/engine_config.hpp"
+#include "nbv/io/run_writer.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<nbv::exploration::Explorer*> g_running{nullptr};
+
+extern "C" void onSignal(int) {
+  g_stop = true;
+  if (auto* e = g_running.load()) e->requestStop();
+}
+
+// Sections of `nbv explore --config` that belong to the simulator: accepted, so one file serves
+// both front ends, and ignored here (as the ROS 1 node does).
+const std::vector<std::string> kSimulatorSections = {"noise", "oracle"};
+
+struct Options {
+  std::string config_file, robot_file = nbv::dataPath("robots/ur10e.yaml"), base_frame, run_dir;
+  std::vector<double> volume_min, volume_max;
+  double robot_tf_timeout_s = 5.0;
+  nbv::ros2::CameraParams camera;
+  nbv::ros2::ArmParams arm;
+};
+
+// The map on /nbv_explorer/octomap after the first frame and every iteration.
+class MapPublisher : public nbv::exploration::ExplorationObserver {
+ public:
+  MapPublisher(nbv::ros2::Participant& p, const std::string& frame)
+      : writer_(p, nbv::ros2::topicSpec(nbv::ros2::explorerTopics(), "/nbv_explorer/octomap")), frame_(frame) {}
+  void onStart(const nbv::map::OccupancyMap& m, const nbv::Isometry3&) override { publish(m); }
+  void onIteration(const nbv::exploration::IterationRecord& r, const nbv::map::OccupancyMap& m) override {
+    if (!r.fault.empty()) last_fault_ = r.fault;
+    publish(m);
+  }
+  void onFinish(const nbv::exploration::RunSummary&, const nbv::map::OccupancyMap& m) override { publish(m); }
+  const std::string& lastFault() const { return last_fault_; }
+
+ private:
+  void publish(const nbv::map::OccupancyMap& m) { writer_.write(&nbv::ros2::octomapMessage(m, frame_, nbv::ros2::now())->msg); }
+  nbv::ros2::Writer writer_;
+  std::string frame_;
+  std::string last_fault_;
+};
+
+int run(const Options& o) {
+  using namespace nbv;
+  exploration::ExplorationConfig cfg =
+      o.config_file.empty() ? io::readExplorationConfig(YamlReader::fromString("", "defaults"))
+                            : io::readExplorationConfig(YamlReader::fromFile(o.config_file), kSimulatorSections);
+  cfg.validate(o.config_file.empty() ? "defaults" : o.config_file);
+  const robot::RobotConfig robot_config = robot::loadRobotConfig(o.robot_file);
+  const std::string base_frame = o.base_frame.empty() ? robot_config.base_link : o.base_frame;
+  const Aabb volume{Vec3(o.volume_min[0], o.volume_min[1], o.volume_min[2]),
+                    Vec3(o.volume_max[0], o.volume_max[1], o.volume_max[2])};
+  if (!(volume.min.array() < volume.max.array()).all())
+    throw InputError("--exploration-volume-min/max", "", "min must be below max on every axis");
+
+  const auto& topics = ros2::explorerTopics();
+  ros2::Participant participant(ros2::domainFromEnvironment());
+  ros2::Subscriptions subs(participant);
+  ros2::TfBuffer tf(subs, topics);
+  ros2::Ros2Camera camera(subs, topics, tf, o.camera);
+  ros2::Ros2Arm arm(participant, subs, topics, o.arm);
+  MapPublisher maps(participant, o.camera.world_frame);
+  subs.start();
+  std::cerr << "nbv_ros2: on ROS domain " << ros2::domainFromEnvironment() << ", config "
+            << (o.config_file.empty() ? "defaults" : o.config_file) << ", world frame '" << o.camera.world_frame << "'\n";
+
+  // The robot where tf says its base is, as the ROS 1 node places it.
+  std::string err;
+  const auto T_W_B = tf.waitFor(o.camera.world_frame, base_frame, 0, o.robot_tf_timeout_s, &err);
+  if (!T_W_B)
+    throw RunError("no transform from the robot's base frame '" + base_frame + "' to the world frame '" +
+                   o.camera.world_frame + "' within " + std::to_string(o.robot_tf_timeout_s) +
+                   " s (--robot-tf-timeout): " + err);
+  const robot::RobotModel robot(robot_config, *T_W_B);
+  arm.setRobot(&robot, robot_config.file);
+  if (!arm.waitForJointStates(o.arm.joint_states_timeout_s))
+    throw RunError("no joint_states with the arm's joints on /joint_states within " +
+                   std::to_string(o.arm.joint_states_timeout_s) + " s (--joint-states-timeout)");
+
+  exploration::Explorer explorer(cfg, robot, volume, camera, arm);
+  io::RunMetadata meta{"ros2", "", cfg.seed, io::toJson(cfg), io::toYaml(cfg), /*world_digest=*/""};
+  io::RunWriter writer(o.run_dir, meta, io::RunJudges{});
+  exploration::ObserverList observers({&writer, &maps});
+  g_running = &explorer;
+  if (g_stop) explorer.requestStop();
+  exploration::RunSummary summary;
+  try {
+    summary = explorer.run(&observers);
+  } catch (const std::exception& e) {
+    g_running = nullptr;
+    writer.writeFailure(e.what());
+    throw;
+  }
+  g_running = nullptr;
+  const ros2::CameraCounts cc = camera.counts();
+  std::string message = std::string(exploration::toString(summary.stop_reason)) + " after " +
+                        std::to_string(summary.iterations) + " iterations";
+  if (!summary.error.empty()) message += ": " + summary.error;
+  if (summary.stop_reason == exploration::StopReason::SensorFailure && !cc.last_problem.empty())
+    message += " (camera: " + cc.last_problem + ")";
+  if (summary.stop_reason == exploration::StopReason::ArmFailure && !maps.lastFault().empty())
+    message += " (last fault: " + maps.lastFault() + ")";
+  std::cerr << "nbv_ros2: " << message << ", known " << 100 * summary.final_stats.knownFraction() << " %, clouds "
+            << cc.received << " received, " << cc.integrated << " integrated, " << cc.dropped_no_tf
+            << " dropped without transform, " << cc.dropped_no_finite_point << " with no finite point; run directory "
+            << o.run_dir << "\n";
+  // A ROS node stays on the graph: the map stays served (transient local) until it is stopped.
+  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  return exploration::isFailure(summary.stop_reason) ? 3 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"nbv_ros2: next-best-view exploration as a ROS 2 node over Cyclone DDS (docs/ROS2.md)"};
+  app.add_option("--config", o.config_file, "the engine's config file, as `nbv explore --config`")->check(CLI::ExistingFile);
+  app.add_option("--robot-file", o.robot_file, "the robot file (robots/*.yaml)")->check(CLI::ExistingFile);
+  app.add_option("--base-frame", o.base_frame, "the robot's base frame in tf (default: the robot file's base link)");
+  app.add_option("--world-frame", o.camera.world_frame, "the map's frame");
+  app.add_option("--exploration-volume-min", o.volume_min, "x y z in the world frame (m)")->expected(3)->required();
+  app.add_option("--exploration-volume-max", o.volume_max, "x y z in the world frame (m)")->expected(3)->required();
+  app.add_option("--run-dir", o.run_dir, "the run directory (docs/RUN_OUTPUT.md)")->required();
+  app.add_option("--robot-tf-timeout", o.robot_tf_timeout_s, "wait for world -> base (s)")->check(CLI::PositiveNumber);
+  app.add_option("--tf-timeout", o.camera.tf_timeout_s, "a cloud's transform may come this late (s)")->check(CLI::PositiveNumber);
+  app.add_option("--cloud-timeout", o.camera.cloud_timeout_s, "a capture gives up after (s)")->check(CLI::PositiveNumber);
+  app.add_option("--joint-states-timeout", o.arm.joint_states_timeout_s, "joint_states older than this while moving: a fault (s)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--stall-timeout", o.arm.stall_timeout_s, "no progress for this long: an arm fault (s)")->check(CLI::PositiveNumber);
+  app.add_option("--velocity-scale", o.arm.velocity_scale, "fraction of the velocity limits")->check(CLI::Range(1e-6, 1.0));
+  app.add_option("--acceleration-scale", o.arm.acceleration_scale, "fraction of the acceleration limits")
+      ->check(CLI::Range(1e-6, 1.0));
+  app.add_option("--goal-tolerance", o.arm.goal_tolerance_rad, "arrived when every joint is within this (rad)")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  try {
+    return run(o);
+  } catch (const nbv::InputError& e) {
+    // The CLI's wording and exit code for bad input (apps/nbv/main.cpp).
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
