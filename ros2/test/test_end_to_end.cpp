@@ -1,0 +1,330 @@
+// The whole loop over DDS (docs/ROS2.md): nbv_ros2_sim (the built-in simulator with its judge)
+// and nbv_ros2 as two processes on a private ROS domain, loopback UDP only, started and stopped by
+// the test. The node explores tests/data/scene_small.yaml with the CLI's config and seed and must
+// end within 2 points of the CLI's run of the same scene, with no collision; the names and types
+// on the wire are read from Cyclone's discovery (DCPSPublication, DCPSSubscription) and held
+// against ROS 2's mapping rules, not against the node's own table; the map served transient-local
+// is OctoMap's binary of the run's final map. Then the failures named as the ROS 1 node names
+// them: no camera transform, clouds with no finite point. Every wait is bounded and named.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <octomap/OcTree.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "nbv/ros2/graph.hpp"
+#include "octomap_msgs/msg/dds_/Octomap_.h"
+
+namespace {
+
+const std::string kData = NBV_SOURCE_DIR;
+const std::string kScene = kData + "/tests/data/scene_small.yaml";
+const std::string kConfig = kData + "/tests/data/config_fast.yaml";
+// Loopback only, unicast discovery; clouds of 640 x 480 points are ~3 MB of best-effort
+// fragments, so the receive buffer is raised to what the kernel allows here (net.core.rmem_max).
+const std::string kLoopback =
+    "<General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
+    "<AllowMulticast>false</AllowMulticast></General>"
+    "<Discovery><ParticipantIndex>auto</ParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+    "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MiB\"/></Internal>";
+
+using Clock = std::chrono::steady_clock;
+
+bool waitUntil(double timeout_s, const std::function<bool()>& done) {
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (Clock::now() < end) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return done();
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string tmpDir(const std::string& name) {
+  std::string t = "/tmp/nbv_ros2_e2e_" + name + "_XXXXXX";
+  if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp");
+  return t;
+}
+
+// A child process with its own log, on the test's domain; stopped (SIGTERM, then SIGKILL) by id.
+class Process {
+ public:
+  Process(const std::vector<std::string>& argv, const std::string& log, std::uint32_t domain) : log_(log) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      setenv("ROS_DOMAIN_ID", std::to_string(domain).c_str(), 1);
+      setenv("CYCLONEDDS_URI", ("<CycloneDDS><Domain id=\"any\">" + kLoopback + "</Domain></CycloneDDS>").c_str(), 1);
+      setenv("NBV_DATA_DIR", kData.c_str(), 1);
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      std::vector<char*> args;
+      for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      execv(args[0], args.data());
+      _exit(127);
+    }
+  }
+  ~Process() { stop(); }
+  // The exit code after SIGTERM (-1: it had to be killed).
+  int stop(double timeout_s = 10) {
+    if (pid_ <= 0) return code_;
+    kill(pid_, SIGTERM);
+    if (!waitUntil(timeout_s, [&] { return reaped(); })) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+      code_ = -1;
+    }
+    pid_ = 0;
+    return code_;
+  }
+  bool running() { return pid_ > 0 && !reaped(); }
+  std::string tail() const {
+    const std::string s = slurp(log_);
+    return s.size() > 3000 ? s.substr(s.size() - 3000) : s;
+  }
+
+ private:
+  bool reaped() {
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) != pid_) return false;
+    code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    pid_ = 0;
+    return true;
+  }
+  pid_t pid_ = 0;
+  int code_ = -1;
+  std::string log_;
+};
+
+// Every endpoint of other participants the observer's discovery has seen:
+// (publication?, DDS topic, DDS type, participant key).
+using Endpoint = std::tuple<bool, std::string, std::string, std::string>;
+
+std::string key(const dds_guid_t& g) { return std::string(reinterpret_cast<const char*>(g.v), 12); }
+
+class Observer {
+ public:
+  explicit Observer(std::uint32_t domain) : participant_(domain, kLoopback) {
+    pubs_ = dds_create_reader(participant_.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+    subs_ = dds_create_reader(participant_.handle(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
+    dds_guid_t self;
+    dds_get_guid(participant_.handle(), &self);
+    self_ = key(self);
+  }
+  const std::set<Endpoint>& poll() {
+    collect(pubs_, true);
+    collect(subs_, false);
+    return seen_;
+  }
+  std::set<Endpoint> of(const std::string& participant) {
+    std::set<Endpoint> out;
+    for (const Endpoint& e : poll())
+      if (std::get<3>(e) == participant) out.insert(e);
+    return out;
+  }
+  nbv::ros2::Participant& participant() { return participant_; }
+
+ private:
+  void collect(dds_entity_t reader, bool publication) {
+    void* samples[64] = {nullptr};
+    dds_sample_info_t infos[64];
+    const int n = dds_take(reader, samples, infos, 64, 64);
+    for (int i = 0; i < n; ++i) {
+      const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      if (!infos[i].valid_data) continue;
+      const std::string p(reinterpret_cast<const char*>(e->participant_key.v), 12);
+      if (p != self_) seen_.insert({publication, e->topic_name, e->type_name, p});
+    }
+    if (n > 0) dds_return_loan(reader, samples, n);
+  }
+  nbv::ros2::Participant participant_;
+  dds_entity_t pubs_, subs_;
+  std::string self_;
+  std::set<Endpoint> seen_;
+};
+
+// ROS 2's mapping (design article "Topic and Service name mapping to DDS"; rosidl_generator_dds_idl):
+// topic /a/b is rt/a/b; type pkg/msg/T is pkg::msg::dds_::T_.
+Endpoint ros2Endpoint(bool publication, const std::string& ros_topic, const std::string& ros_type,
+                      const std::string& participant) {
+  std::string type = ros_type;
+  for (std::size_t at; (at = type.find('/')) != std::string::npos;) type.replace(at, 1, "::");
+  const std::size_t last = type.rfind("::");
+  type = type.substr(0, last) + "::dds_::" + type.substr(last + 2) + "_";
+  return {publication, "rt" + ros_topic, type, participant};
+}
+
+void print(const char* who, const std::set<Endpoint>& endpoints) {
+  for (const Endpoint& e : endpoints)
+    std::cout << "[ discover ] " << who << (std::get<0>(e) ? " pub " : " sub ") << std::get<1>(e) << "  "
+              << std::get<2>(e) << "\n";
+}
+
+struct Cell {
+  std::string dir;
+  std::unique_ptr<Process> sim, node;
+  std::string participant_sim;
+};
+
+// The node's run directory's summary once the run has ended (status no longer running).
+nlohmann::json finishedSummary(const std::string& run_dir, Process& node, double timeout_s, std::string& why) {
+  nlohmann::json s;
+  const bool ended = waitUntil(timeout_s, [&] {
+    try {
+      s = nlohmann::json::parse(slurp(run_dir + "/summary.json"));
+      return s.value("status", "running") != "running";
+    } catch (const std::exception&) {
+      return !node.running();
+    }
+  });
+  if (!ended) why = "the node's run did not end within " + std::to_string(timeout_s) + " s:\n" + node.tail();
+  else if (!s.is_object()) why = "the node ended without a run directory's summary:\n" + node.tail();
+  return s;
+}
+
+std::vector<std::string> nodeArgs(const std::string& run_dir) {
+  return {NBV_ROS2_BIN, "--config", kConfig, "--exploration-volume-min", "0.7", "-0.4", "0.4",
+          "--exploration-volume-max", "1.3", "0.4", "0.9", "--run-dir", run_dir, "--tf-timeout", "0.5",
+          "--cloud-timeout", "2", "--stall-timeout", "1.5", "--velocity-scale", "1.0"};
+}
+
+std::vector<std::string> simArgs(const std::string& dir, std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {NBV_ROS2_SIM_BIN, "--scene", kScene, "--config", kConfig, "--report", dir + "/judge.json"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) {
+  constexpr std::uint32_t kDomain = 226;  // private to this test
+  const std::string dir = tmpDir("ok");
+  // The CLI's run of the same scene, config and seed: the reference.
+  Process cli({NBV_CLI_BIN, "explore", "--quiet", "--no-report", "--scene", kScene, "--config", kConfig, "--out",
+               dir + "/cli"},
+              dir + "/cli.log", kDomain);
+  ASSERT_TRUE(waitUntil(120, [&] { return !cli.running(); })) << "the CLI's reference run did not end in 120 s";
+  const nlohmann::json ref = nlohmann::json::parse(slurp(dir + "/cli/summary.json"));
+
+  Observer observer(kDomain);
+  Process sim(simArgs(dir), dir + "/sim.log", kDomain);
+  // The simulator's endpoints first, so the node's are told apart by participant.
+  std::string sim_participant;
+  ASSERT_TRUE(waitUntil(30, [&] {
+    for (const Endpoint& e : observer.poll())
+      if (std::get<1>(e) == "rt/joint_states") sim_participant = std::get<3>(e);
+    return !sim_participant.empty() && observer.of(sim_participant).size() >= 5;
+  })) << "the simulator's five endpoints were not discovered in 30 s:\n" << sim.tail();
+  Process node(nodeArgs(dir + "/ros2"), dir + "/node.log", kDomain);
+  std::string node_participant;
+  ASSERT_TRUE(waitUntil(30, [&] {
+    for (const Endpoint& e : observer.poll())
+      if (std::get<3>(e) != sim_participant) node_participant = std::get<3>(e);
+    return !node_participant.empty() && observer.of(node_participant).size() >= 6;
+  })) << "the node's six endpoints were not discovered in 30 s:\n" << node.tail();
+
+  const std::set<Endpoint> want_sim = {
+      ros2Endpoint(true, "/cloud", "sensor_msgs/msg/PointCloud2", sim_participant),
+      ros2Endpoint(true, "/joint_states", "sensor_msgs/msg/JointState", sim_participant),
+      ros2Endpoint(true, "/tf", "tf2_msgs/msg/TFMessage", sim_participant),
+      ros2Endpoint(true, "/tf_static", "tf2_msgs/msg/TFMessage", sim_participant),
+      ros2Endpoint(false, "/arm_controller/joint_trajectory", "trajectory_msgs/msg/JointTrajectory", sim_participant)};
+  const std::set<Endpoint> want_node = {
+      ros2Endpoint(false, "/cloud", "sensor_msgs/msg/PointCloud2", node_participant),
+      ros2Endpoint(false, "/joint_states", "sensor_msgs/msg/JointState", node_participant),
+      ros2Endpoint(false, "/tf", "tf2_msgs/msg/TFMessage", node_participant),
+      ros2Endpoint(false, "/tf_static", "tf2_msgs/msg/TFMessage", node_participant),
+      ros2Endpoint(true, "/arm_controller/joint_trajectory", "trajectory_msgs/msg/JointTrajectory", node_participant),
+      ros2Endpoint(true, "/nbv_explorer/octomap", "octomap_msgs/msg/Octomap", node_participant)};
+  print("sim ", observer.of(sim_participant));
+  print("node", observer.of(node_participant));
+  EXPECT_EQ(observer.of(sim_participant), want_sim);
+  EXPECT_EQ(observer.of(node_participant), want_node);
+
+  std::string why;
+  const nlohmann::json s = finishedSummary(dir + "/ros2", node, 150, why);
+  ASSERT_TRUE(why.empty()) << why;
+  ASSERT_EQ(s.value("status", ""), "ok") << node.tail();
+  const double known = s["known_fraction"], ref_known = ref["known_fraction"];
+  std::cout << "[ e2e      ] nbv_ros2: " << s["iterations"] << " iterations, known " << known << ", "
+            << s["stop_reason"] << ", " << s["total_time_s"] << " s; CLI: " << ref["iterations"] << " iterations, known "
+            << ref_known << ", " << ref["stop_reason"] << ", " << ref["total_time_s"] << " s\n";
+  EXPECT_GE(s["iterations"].get<int>(), 3);
+  EXPECT_LE(std::abs(known - ref_known), 0.02) << "ROS 2 " << known << " vs CLI " << ref_known;
+
+  // The map, joined late and transient local, is OctoMap's binary of the run's final map.
+  nbv::ros2::TopicSpec octomap{};
+  for (const auto& t : nbv::ros2::explorerTopics())
+    if (t.ros_name == "/nbv_explorer/octomap") octomap = t;
+  octomap.direction = nbv::ros2::Direction::Subscribe;
+  const dds_entity_t maps = observer.participant().endpoint(octomap);
+  void* samples[1] = {nullptr};
+  dds_sample_info_t info;
+  int n = 0;
+  ASSERT_TRUE(waitUntil(10, [&] { return (n = dds_take(maps, samples, &info, 1, 1)) > 0; }))
+      << "no map on rt/nbv_explorer/octomap within 10 s of joining";
+  const auto* m = static_cast<const octomap_msgs_msg_dds__Octomap_*>(samples[0]);
+  octomap::OcTree final_map(0.1);
+  ASSERT_TRUE(final_map.readBinary(dir + "/ros2/final.bt"));
+  std::stringstream bytes;
+  final_map.writeBinaryData(bytes);
+  EXPECT_STREQ(m->id_, "OcTree");
+  EXPECT_TRUE(m->binary_);
+  EXPECT_EQ(m->resolution_, final_map.getResolution());
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(m->data_._buffer), m->data_._length), bytes.str());
+  dds_return_loan(maps, samples, n);
+
+  EXPECT_EQ(node.stop(), 0) << node.tail();
+  sim.stop();
+  const nlohmann::json judge = nlohmann::json::parse(slurp(dir + "/judge.json"));
+  std::cout << "[ e2e      ] judge: " << judge.dump() << "\n";
+  EXPECT_EQ(judge["collisions"], 0);
+  EXPECT_GT(judge["states_checked"].get<int>(), 0);
+  EXPECT_GE(judge["trajectories"]["executed"].get<int>(), 3);
+}
+
+// A failure of the world ends the run as the ROS 1 node ends it: sensor_failure, the camera's
+// reason named in the node's words.
+void expectSensorFailure(std::uint32_t domain, const std::string& name, const std::vector<std::string>& sim_flags,
+                         const std::string& named) {
+  const std::string dir = tmpDir(name);
+  Process sim(simArgs(dir, sim_flags), dir + "/sim.log", domain);
+  Process node(nodeArgs(dir + "/ros2"), dir + "/node.log", domain);
+  std::string why;
+  const nlohmann::json s = finishedSummary(dir + "/ros2", node, 60, why);
+  ASSERT_TRUE(why.empty()) << why;
+  EXPECT_EQ(s.value("stop_reason", ""), "sensor_failure") << node.tail();
+  EXPECT_EQ(s.value("status", ""), "failed");
+  EXPECT_NE(node.tail().find(named), std::string::npos) << "expected '" << named << "' in:\n" << node.tail();
+  EXPECT_EQ(node.stop(), 3) << "a failed run's exit code";
+}
+
+TEST(Ros2EndToEnd, NoCameraTransformIsASensorFailureNamingTheFrames) {
+  expectSensorFailure(227, "no_tf", {"--no-tf"}, "no transform from 'camera_optical_frame' to 'world'");
+}
+
+TEST(Ros2EndToEnd, CloudsWithNoFinitePointAreASensorFailureNamed) {
+  expectSensorFailure(228, "nan", {"--nan-clouds"}, "has no finite point");
+}
+
+}  // namespace
