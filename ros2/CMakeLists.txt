@@ -54,7 +54,7 @@ add_custom_command(OUTPUT ${_sources}
 # Both descriptions of every type in one library: Cyclone's (dds/) and rosidl's (c/,
 # introspection_c/). Generated C is not ours to warn about.
 add_library(nbv_ros2_interfaces STATIC ${_sources})
-target_include_directories(nbv_ros2_interfaces PUBLIC ${_gen}/dds ${_gen}/c ${_gen}/introspection_c)
+target_include_directories(nbv_ros2_interfaces PUBLIC ${_gen}/dds ${_gen}/c ${_gen}/introspection_c ${_gen}/rpc)
 target_include_directories(nbv_ros2_interfaces SYSTEM PUBLIC ${_rosidl_includes})
 target_link_libraries(nbv_ros2_interfaces PUBLIC CycloneDDS::ddsc ${NBV_ROSIDL_INTROSPECTION_C}
   ${NBV_ROSIDL_RUNTIME_C} ${NBV_RCUTILS})

@@ -6,7 +6,7 @@ target_include_directories(test_ros2_wire PRIVATE ${_gen})
 # The node's topics seen through Cyclone's discovery over loopback (a private domain, ~1 s).
 nbv_add_test(test_ros2_discovery SOURCES test_discovery.cpp DEPS nbv_ros2_graph LABELS ros2)
 # Both processes over DDS end to end, against the CLI's run (~90 s; loopback, private domains).
-nbv_add_test(test_ros2_end_to_end SOURCES test_end_to_end.cpp DEPS nbv_ros2_graph octomap octomath LABELS ros2)
+nbv_add_test(test_ros2_end_to_end SOURCES test_end_to_end.cpp DEPS nbv_ros2_node_io octomap octomath LABELS ros2)
 target_compile_definitions(test_ros2_end_to_end PRIVATE NBV_ROS2_BIN="$<TARGET_FILE:nbv_ros2>"
   NBV_ROS2_SIM_BIN="$<TARGET_FILE:nbv_ros2_sim>" NBV_CLI_BIN="$<TARGET_FILE:nbv>")
 add_dependencies(test_ros2_end_to_end nbv_ros2 nbv_ros2_sim nbv)

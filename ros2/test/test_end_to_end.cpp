@@ -27,7 +27,11 @@
 #include <tuple>
 #include <vector>
 
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include "nbv/ros2/endpoints.hpp"
 #include "nbv/ros2/graph.hpp"
+#include "nbv_explorer/srv/SaveMap_rpc.h"
 #include "octomap_msgs/msg/dds_/Octomap_.h"
 
 namespace {
@@ -240,8 +244,8 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
   ASSERT_TRUE(waitUntil(30, [&] {
     for (const Endpoint& e : observer.poll())
       if (std::get<3>(e) != sim_participant) node_participant = std::get<3>(e);
-    return !node_participant.empty() && observer.of(node_participant).size() >= 6;
-  })) << "the node's six endpoints were not discovered in 30 s:\n" << node.tail();
+    return !node_participant.empty() && observer.of(node_participant).size() >= 8;
+  })) << "the node's eight endpoints were not discovered in 30 s:\n" << node.tail();
 
   const std::set<Endpoint> want_sim = {
       ros2Endpoint(true, "/cloud", "sensor_msgs/msg/PointCloud2", sim_participant),
@@ -255,7 +259,11 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
       ros2Endpoint(false, "/tf", "tf2_msgs/msg/TFMessage", node_participant),
       ros2Endpoint(false, "/tf_static", "tf2_msgs/msg/TFMessage", node_participant),
       ros2Endpoint(true, "/arm_controller/joint_trajectory", "trajectory_msgs/msg/JointTrajectory", node_participant),
-      ros2Endpoint(true, "/nbv_explorer/octomap", "octomap_msgs/msg/Octomap", node_participant)};
+      ros2Endpoint(true, "/nbv_explorer/octomap", "octomap_msgs/msg/Octomap", node_participant),
+      // rmw_cyclonedds' service topics: rq/<service>Request and rr/<service>Reply, with the
+      // request and response types' DDS names.
+      {false, "rq/nbv_explorer/save_mapRequest", "nbv_explorer::srv::dds_::SaveMap_Request_", node_participant},
+      {true, "rr/nbv_explorer/save_mapReply", "nbv_explorer::srv::dds_::SaveMap_Response_", node_participant}};
   print("sim ", observer.of(sim_participant));
   print("node", observer.of(node_participant));
   EXPECT_EQ(observer.of(sim_participant), want_sim);
@@ -293,6 +301,59 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
   EXPECT_EQ(m->resolution_, final_map.getResolution());
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(m->data_._buffer), m->data_._length), bytes.str());
   dds_return_loan(maps, samples, n);
+
+  // save_map as an rmw_cyclonedds client calls it: the request behind the RMW's request header,
+  // the reply found by its guid and sequence number. The reply's bytes are read raw and checked
+  // against the framing of rmw_cyclonedds' serdata.hpp, not through the generated wrapper.
+  {
+    const nbv::ros2::RpcType request(nbv_rpc_nbv_explorer_srv_SaveMap_Request__desc,
+                                     nbv_explorer_srv_dds__SaveMap_Request__desc);
+    const nbv::ros2::RpcType reply(nbv_rpc_nbv_explorer_srv_SaveMap_Response__desc,
+                                   nbv_explorer_srv_dds__SaveMap_Response__desc);
+    using nbv::ros2::Direction;
+    using nbv::ros2::QosProfile;
+    auto& p = observer.participant();
+    const dds_entity_t replies = p.endpoint("rr/nbv_explorer/save_mapReply", reply.get(), QosProfile::Reliable,
+                                            Direction::Subscribe);
+    const dds_entity_t requests = p.endpoint("rq/nbv_explorer/save_mapRequest", request.get(),
+                                             QosProfile::Reliable, Direction::Publish);
+    ASSERT_TRUE(waitUntil(10, [&] {
+      dds_publication_matched_status_t st;
+      return dds_get_publication_matched_status(requests, &st) == 0 && st.current_count > 0;
+    })) << "the node's save_map request reader did not match within 10 s";
+    const std::string saved = dir + "/saved.bt";
+    nbv_rpc_nbv_explorer_srv_SaveMap_Request_ req{};
+    req.guid = 0x0123456789abcdefULL;
+    req.seq = 28;
+    req.request.path_ = const_cast<char*>(saved.c_str());
+    ASSERT_EQ(dds_write(requests, &req), DDS_RETCODE_OK);
+    ddsi_serdata* sd = nullptr;
+    dds_sample_info_t sinfo;
+    ASSERT_TRUE(waitUntil(20, [&] { return dds_takecdr(replies, &sd, 1, &sinfo, DDS_ANY_STATE) == 1; }))
+        << "no save_map reply within 20 s:\n" << node.tail();
+    std::vector<std::uint8_t> b(ddsi_serdata_size(sd));
+    ddsi_serdata_to_ser(sd, 0, b.size(), b.data());
+    ddsi_serdata_unref(sd);
+    ASSERT_GE(b.size(), 28u);
+    std::uint64_t guid;
+    std::int64_t seq;
+    std::uint32_t length;
+    std::memcpy(&guid, &b[4], 8);
+    std::memcpy(&seq, &b[12], 8);
+    std::memcpy(&length, &b[24], 4);
+    EXPECT_EQ(b[0], 0x00);  // CDR, little endian
+    EXPECT_EQ(b[1], 0x01);
+    EXPECT_EQ(guid, req.guid);
+    EXPECT_EQ(seq, req.seq);
+    EXPECT_EQ(b[20], 1) << "ok";
+    const std::string message(reinterpret_cast<const char*>(&b[28]), std::min<std::size_t>(length, b.size() - 28));
+    EXPECT_EQ(message, std::string("wrote " + saved).append(1, '\0'));
+    octomap::OcTree saved_map(0.1);
+    ASSERT_TRUE(saved_map.readBinary(saved)) << "save_map wrote no map";
+    std::stringstream saved_bytes;
+    saved_map.writeBinaryData(saved_bytes);
+    EXPECT_EQ(saved_bytes.str(), bytes.str()) << "the saved map is not the run's final map";
+  }
 
   EXPECT_EQ(node.stop(), 0) << node.tail();
   sim.stop();

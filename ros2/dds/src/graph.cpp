@@ -27,6 +27,11 @@ std::string ddsTopicName(const std::string& ros_topic) {
   return "rt" + ros_topic;
 }
 
+ServiceTopics ddsServiceTopics(const std::string& ros_service) {
+  const std::string name = ddsTopicName(ros_service).substr(2);  // the checks; "rt" dropped
+  return {"rq" + name + "Request", "rr" + name + "Reply"};
+}
+
 namespace {
 
 struct Profile {
@@ -85,17 +90,21 @@ Participant::~Participant() {
 }
 
 dds_entity_t Participant::endpoint(const TopicSpec& spec) {
-  const std::string name = ddsTopicName(spec.ros_name);
-  dds_qos_t* qos = makeQos(spec.qos);
+  return endpoint(ddsTopicName(spec.ros_name), spec.type, spec.qos, spec.direction);
+}
+
+dds_entity_t Participant::endpoint(const std::string& name, const dds_topic_descriptor_t* type, QosProfile profile,
+                                   Direction direction) {
+  dds_qos_t* qos = makeQos(profile);
   // The topic gets no QoS of its own, as in rmw_cyclonedds: endpoints of different profiles on one
   // topic (a transient-local and a volatile reader) must not conflict over the topic's QoS.
-  const dds_entity_t topic = dds_create_topic(participant_, spec.type, name.c_str(), nullptr, nullptr);
+  const dds_entity_t topic = dds_create_topic(participant_, type, name.c_str(), nullptr, nullptr);
   dds_entity_t e = topic;
   if (topic > 0)
-    e = spec.direction == Direction::Publish ? dds_create_writer(participant_, topic, qos, nullptr)
-                                             : dds_create_reader(participant_, topic, qos, nullptr);
+    e = direction == Direction::Publish ? dds_create_writer(participant_, topic, qos, nullptr)
+                                        : dds_create_reader(participant_, topic, qos, nullptr);
   dds_delete_qos(qos);
-  if (e < 0) throw std::runtime_error("DDS topic " + name + " (" + spec.type->m_typename + "): " + dds_strretcode(e));
+  if (e < 0) throw std::runtime_error("DDS topic " + name + " (" + type->m_typename + "): " + dds_strretcode(e));
   return e;
 }
 

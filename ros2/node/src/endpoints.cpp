@@ -26,7 +26,10 @@ Subscriptions::~Subscriptions() { stop(); }
 void Subscriptions::add(const TopicSpec& spec, std::function<void(const void*)> cb) {
   TopicSpec s = spec;
   s.direction = Direction::Subscribe;
-  const dds_entity_t reader = participant_.endpoint(s);
+  add(participant_.endpoint(s), std::move(cb));
+}
+
+void Subscriptions::add(dds_entity_t reader, std::function<void(const void*)> cb) {
   const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
   dds_waitset_attach(waitset_, cond, static_cast<dds_attach_t>(readers_.size() + 1));
   readers_.push_back({reader, std::move(cb)});
@@ -58,6 +61,11 @@ void Subscriptions::loop() {
     }
   }
 }
+
+RpcType::RpcType(const dds_topic_descriptor_t& wire, const dds_topic_descriptor_t& ros)
+    : desc_{wire.m_size,  wire.m_align, wire.m_flagset & ~std::uint32_t(DDS_TOPIC_XTYPES_METADATA),
+            wire.m_nkeys, ros.m_typename, wire.m_keys, wire.m_nops, wire.m_ops, wire.m_meta, {nullptr, 0},
+            {nullptr, 0}, wire.restrict_data_representation} {}
 
 Writer::Writer(Participant& participant, const TopicSpec& spec) : name_(spec.ros_name) {
   TopicSpec s = spec;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <thread>
 
 #include "interfaces.hpp"
@@ -19,6 +20,7 @@
 #include "nbv/exploration/explorer.hpp"
 #include "nbv/io/engine_config.hpp"
 #include "nbv/io/run_writer.hpp"
+#include "nbv_explorer/srv/SaveMap_rpc.h"
 
 namespace {
 
@@ -62,6 +64,34 @@ class MapPublisher : public nbv::exploration::ExplorationObserver {
   std::string last_fault_;
 };
 
+// The explorer the services reach, guarded: the loop holds the mutex except between iterations.
+struct Shared {
+  std::mutex mutex;
+  nbv::exploration::Explorer* explorer = nullptr;
+  bool started = false;  // its first frame is in the map
+};
+
+using SaveMapRequest = nbv_rpc_nbv_explorer_srv_SaveMap_Request_;
+using SaveMapReply = nbv_rpc_nbv_explorer_srv_SaveMap_Response_;
+
+// ~save_map (ROS 1's service, same definition): writes the current map, .bt or .ot by extension.
+void saveMap(Shared& shared, const SaveMapRequest& req, SaveMapReply& res, nbv::ros2::SampleStorage& storage) {
+  std::string message;
+  try {
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    const std::string path = req.request.path_ ? req.request.path_ : "";
+    if (!shared.explorer || !shared.started) throw nbv::RunError("no map yet (the exploration has not taken its first frame)");
+    if (path.empty()) throw nbv::InputError("path", "", "empty (give a .bt or .ot file)");
+    shared.explorer->map().save(path);
+    res.response.ok_ = true;
+    message = "wrote " + path;
+  } catch (const std::exception& e) {
+    res.response.ok_ = false;
+    message = e.what();
+  }
+  res.response.message_ = storage.text(message);
+}
+
 int run(const Options& o) {
   using namespace nbv;
   exploration::ExplorationConfig cfg =
@@ -82,6 +112,16 @@ int run(const Options& o) {
   ros2::Ros2Camera camera(subs, topics, tf, o.camera);
   ros2::Ros2Arm arm(participant, subs, topics, o.arm);
   MapPublisher maps(participant, o.camera.world_frame);
+  Shared shared;
+  static const ros2::RpcType save_request(nbv_rpc_nbv_explorer_srv_SaveMap_Request__desc,
+                                          nbv_explorer_srv_dds__SaveMap_Request__desc);
+  static const ros2::RpcType save_reply(nbv_rpc_nbv_explorer_srv_SaveMap_Response__desc,
+                                        nbv_explorer_srv_dds__SaveMap_Response__desc);
+  ros2::ServiceServer<SaveMapRequest, SaveMapReply> save_map(
+      participant, subs, "/nbv_explorer/save_map", save_request, save_reply,
+      [&shared](const SaveMapRequest& req, SaveMapReply& res, ros2::SampleStorage& storage) {
+        saveMap(shared, req, res, storage);
+      });
   subs.start();
   std::cerr << "nbv_ros2: on ROS domain " << ros2::domainFromEnvironment() << ", config "
             << (o.config_file.empty() ? "defaults" : o.config_file) << ", world frame '" << o.camera.world_frame << "'\n";
@@ -106,14 +146,29 @@ int run(const Options& o) {
   g_running = &explorer;
   if (g_stop) explorer.requestStop();
   exploration::RunSummary summary;
-  try {
-    summary = explorer.run(&observers);
-  } catch (const std::exception& e) {
+  std::unique_lock<std::mutex> lock(shared.mutex);
+  shared.explorer = &explorer;
+  // Every service call stays out of the loop's way: the map is theirs between iterations only.
+  auto release = [&] {
     g_running = nullptr;
+    shared.started = true;
+    if (lock.owns_lock()) lock.unlock();
+  };
+  try {
+    summary = explorer.run(&observers, [&] {
+      shared.started = true;
+      lock.unlock();
+      std::this_thread::yield();
+      lock.lock();
+    });
+  } catch (const std::exception& e) {
+    release();
     writer.writeFailure(e.what());
+    std::lock_guard<std::mutex> gone(shared.mutex);
+    shared.explorer = nullptr;
     throw;
   }
-  g_running = nullptr;
+  release();
   const ros2::CameraCounts cc = camera.counts();
   std::string message = std::string(exploration::toString(summary.stop_reason)) + " after " +
                         std::to_string(summary.iterations) + " iterations";
@@ -128,6 +183,10 @@ int run(const Options& o) {
             << o.run_dir << "\n";
   // A ROS node stays on the graph: the map stays served (transient local) until it is stopped.
   while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  {
+    std::lock_guard<std::mutex> gone(shared.mutex);
+    shared.explorer = nullptr;
+  }
   return exploration::isFailure(summary.stop_reason) ? 3 : 0;
 }
 

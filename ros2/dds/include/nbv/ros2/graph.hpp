@@ -24,9 +24,16 @@ std::uint32_t domainFromEnvironment();
 // empty tokens, a trailing "/" or characters outside [A-Za-z0-9_/] throw std::invalid_argument.
 std::string ddsTopicName(const std::string& ros_topic);
 
+// The request and reply topics of a fully qualified ROS service name, as rmw_cyclonedds names them:
+// "/a/b" -> {"rq/a/bRequest", "rr/a/bReply"}. Bad names throw as ddsTopicName does.
+struct ServiceTopics {
+  std::string request, reply;
+};
+ServiceTopics ddsServiceTopics(const std::string& ros_service);
+
 enum class QosProfile {
   SensorData,     // rmw_qos_profile_sensor_data: best effort, volatile, keep last 5
-  Reliable,       // rmw_qos_profile_default: reliable, volatile, keep last 10 (commands)
+  Reliable,       // rmw_qos_profile_default and _services_default: reliable, volatile, keep last 10
   Tf,             // tf2_ros DynamicBroadcasterQoS/DynamicListenerQoS: reliable, volatile, last 100
   TransientLocal  // tf2_ros StaticBroadcasterQoS and latched maps: reliable, transient local, last 1
 };
@@ -64,6 +71,9 @@ class Participant {
   // throws std::invalid_argument for a bad ROS name and std::runtime_error naming the topic and
   // type when Cyclone refuses.
   dds_entity_t endpoint(const TopicSpec& spec);
+  // The same on a DDS topic named as given (a service's rq/ or rr/ topic).
+  dds_entity_t endpoint(const std::string& dds_topic, const dds_topic_descriptor_t* type, QosProfile qos,
+                        Direction direction);
 
  private:
   dds_entity_t domain_ = 0;
