@@ -211,6 +211,14 @@ TEST(Ros2Graph, RosTopicNamesMapToRtAndBadNamesAreRefusedByName) {
   }
 }
 
+// rmw_cyclonedds' service topics (rmw_node.cpp): "rq" + name + "Request", "rr" + name + "Reply".
+TEST(Ros2Graph, RosServiceNamesMapToRqRequestAndRrReply) {
+  const nbv::ros2::ServiceTopics t = nbv::ros2::ddsServiceTopics("/nbv_explorer/save_map");
+  EXPECT_EQ(t.request, "rq/nbv_explorer/save_mapRequest");
+  EXPECT_EQ(t.reply, "rr/nbv_explorer/save_mapReply");
+  EXPECT_THROW(nbv::ros2::ddsServiceTopics("save_map"), std::invalid_argument);
+}
+
 TEST(Ros2Graph, RosDomainIdIsReadAsRclDoesAndBadValuesNameTheVariable) {
   unsetenv("ROS_DOMAIN_ID");
   EXPECT_EQ(nbv::ros2::domainFromEnvironment(), 0u);
