@@ -31,6 +31,7 @@
 
 #include "nbv/ros2/endpoints.hpp"
 #include "nbv/ros2/graph.hpp"
+#include "nbv_explorer/srv/Capture_rpc.h"
 #include "nbv_explorer/srv/SaveMap_rpc.h"
 #include "octomap_msgs/msg/dds_/Octomap_.h"
 
@@ -244,8 +245,8 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
   ASSERT_TRUE(waitUntil(30, [&] {
     for (const Endpoint& e : observer.poll())
       if (std::get<3>(e) != sim_participant) node_participant = std::get<3>(e);
-    return !node_participant.empty() && observer.of(node_participant).size() >= 8;
-  })) << "the node's eight endpoints were not discovered in 30 s:\n" << node.tail();
+    return !node_participant.empty() && observer.of(node_participant).size() >= 10;
+  })) << "the node's ten endpoints were not discovered in 30 s:\n" << node.tail();
 
   const std::set<Endpoint> want_sim = {
       ros2Endpoint(true, "/cloud", "sensor_msgs/msg/PointCloud2", sim_participant),
@@ -263,7 +264,9 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
       // rmw_cyclonedds' service topics: rq/<service>Request and rr/<service>Reply, with the
       // request and response types' DDS names.
       {false, "rq/nbv_explorer/save_mapRequest", "nbv_explorer::srv::dds_::SaveMap_Request_", node_participant},
-      {true, "rr/nbv_explorer/save_mapReply", "nbv_explorer::srv::dds_::SaveMap_Response_", node_participant}};
+      {true, "rr/nbv_explorer/save_mapReply", "nbv_explorer::srv::dds_::SaveMap_Response_", node_participant},
+      {false, "rq/nbv_explorer/captureRequest", "nbv_explorer::srv::dds_::Capture_Request_", node_participant},
+      {true, "rr/nbv_explorer/captureReply", "nbv_explorer::srv::dds_::Capture_Response_", node_participant}};
   print("sim ", observer.of(sim_participant));
   print("node", observer.of(node_participant));
   EXPECT_EQ(observer.of(sim_participant), want_sim);
@@ -378,6 +381,71 @@ void expectSensorFailure(std::uint32_t domain, const std::string& name, const st
   EXPECT_EQ(s.value("status", ""), "failed");
   EXPECT_NE(node.tail().find(named), std::string::npos) << "expected '" << named << "' in:\n" << node.tail();
   EXPECT_EQ(node.stop(), 3) << "a failed run's exit code";
+}
+
+// Advisor mode over the wire: the user's motion stack moves the arm; capture waits for the joints
+// to settle and integrates one frame. Called as an rmw_cyclonedds client calls a service.
+TEST(Ros2EndToEnd, AdvisorCaptureIntegratesAFrameOverTheWire) {
+  constexpr std::uint32_t kDomain = 225;  // private to this test
+  const std::string dir = tmpDir("advisor");
+  Process sim(simArgs(dir), dir + "/sim.log", kDomain);
+  std::vector<std::string> args = nodeArgs(dir + "/ros2");
+  args.push_back("--advisor");
+  Process node(args, dir + "/node.log", kDomain);
+  nbv::ros2::Participant client(kDomain, kLoopback);
+  const nbv::ros2::RpcType request(nbv_rpc_nbv_explorer_srv_Capture_Request__desc,
+                                   nbv_explorer_srv_dds__Capture_Request__desc);
+  const nbv::ros2::RpcType reply(nbv_rpc_nbv_explorer_srv_Capture_Response__desc,
+                                 nbv_explorer_srv_dds__Capture_Response__desc);
+  using nbv::ros2::Direction;
+  using nbv::ros2::QosProfile;
+  const dds_entity_t replies =
+      client.endpoint("rr/nbv_explorer/captureReply", reply.get(), QosProfile::Reliable, Direction::Subscribe);
+  const dds_entity_t requests =
+      client.endpoint("rq/nbv_explorer/captureRequest", request.get(), QosProfile::Reliable, Direction::Publish);
+  ASSERT_TRUE(waitUntil(30, [&] {
+    dds_publication_matched_status_t st;
+    return dds_get_publication_matched_status(requests, &st) == 0 && st.current_count > 0;
+  })) << "the node's capture request reader did not match within 30 s:\n" << node.tail();
+  double known_before = 0;
+  std::int64_t seq = 0;
+  const auto ready_by = Clock::now() + std::chrono::seconds(30);
+  for (int k = 1; k <= 2; ++k) {
+    SCOPED_TRACE("capture " + std::to_string(k));
+    nbv_rpc_nbv_explorer_srv_Capture_Request_ req{};
+    req.guid = 0xfeedULL;
+    req.seq = ++seq;
+    req.request.settle_s_ = 0.2;
+    ASSERT_EQ(dds_write(requests, &req), DDS_RETCODE_OK);
+    void* samples[1] = {nullptr};
+    dds_sample_info_t info;
+    ASSERT_TRUE(waitUntil(30, [&] { return dds_take(replies, samples, &info, 1, 1) == 1; }))
+        << "no capture reply within 30 s:\n" << node.tail();
+    const auto* r = static_cast<const nbv_rpc_nbv_explorer_srv_Capture_Response_*>(samples[0]);
+    // The server answers from the start; until the node has its tf and joint_states it says so.
+    if (!r->response.ok_ && std::string(r->response.message_).rfind("not ready", 0) == 0 && Clock::now() < ready_by) {
+      dds_return_loan(replies, samples, 1);
+      --k;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      continue;
+    }
+    EXPECT_EQ(r->guid, req.guid);
+    EXPECT_EQ(r->seq, seq);
+    EXPECT_TRUE(r->response.ok_) << r->response.message_;
+    EXPECT_STREQ(r->response.header_.frame_id_, "world");
+    EXPECT_GE(r->response.known_fraction_, known_before);
+    if (k == 1) {
+      EXPECT_GT(r->response.known_fraction_, 0.0);
+    }
+    if (k == 1) {
+      EXPECT_GT(r->response.revealed_voxels_, 0u);
+    }
+    EXPECT_GT(r->response.camera_pose_.position_.z_, 0.0);
+    std::cout << "[ advisor  ] capture " << k << ": " << r->response.message_ << "\n";
+    known_before = r->response.known_fraction_;
+    dds_return_loan(replies, samples, 1);
+  }
+  EXPECT_EQ(node.stop(), 0) << node.tail();
 }
 
 TEST(Ros2EndToEnd, NoCameraTransformIsASensorFailureNamingTheFrames) {

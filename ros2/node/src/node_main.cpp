@@ -6,6 +6,7 @@
 // the engine's.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -20,6 +21,7 @@
 #include "nbv/exploration/explorer.hpp"
 #include "nbv/io/engine_config.hpp"
 #include "nbv/io/run_writer.hpp"
+#include "nbv_explorer/srv/Capture_rpc.h"
 #include "nbv_explorer/srv/SaveMap_rpc.h"
 
 namespace {
@@ -40,6 +42,10 @@ struct Options {
   std::string config_file, robot_file = nbv::dataPath("robots/ur10e.yaml"), base_frame, run_dir;
   std::vector<double> volume_min, volume_max;
   double robot_tf_timeout_s = 5.0;
+  // Advisor mode (the ROS 1 node's ~capture): no exploration at start-up; the user's motion stack
+  // moves the arm and calls capture, which waits for the joints to settle and integrates a frame.
+  bool advisor = false;
+  double capture_settle_s = 0.3, capture_settle_tolerance_rad = 0.002, capture_timeout_s = 10.0;
   nbv::ros2::CameraParams camera;
   nbv::ros2::ArmParams arm;
 };
@@ -56,9 +62,9 @@ class MapPublisher : public nbv::exploration::ExplorationObserver {
   }
   void onFinish(const nbv::exploration::RunSummary&, const nbv::map::OccupancyMap& m) override { publish(m); }
   const std::string& lastFault() const { return last_fault_; }
+  void publish(const nbv::map::OccupancyMap& m) { writer_.write(&nbv::ros2::octomapMessage(m, frame_, nbv::ros2::now())->msg); }
 
  private:
-  void publish(const nbv::map::OccupancyMap& m) { writer_.write(&nbv::ros2::octomapMessage(m, frame_, nbv::ros2::now())->msg); }
   nbv::ros2::Writer writer_;
   std::string frame_;
   std::string last_fault_;
@@ -92,6 +98,67 @@ void saveMap(Shared& shared, const SaveMapRequest& req, SaveMapReply& res, nbv::
   res.response.message_ = storage.text(message);
 }
 
+using CaptureRequest = nbv_rpc_nbv_explorer_srv_Capture_Request_;
+using CaptureReply = nbv_rpc_nbv_explorer_srv_Capture_Response_;
+
+// Waits until the joints stay within tolerance_rad for settle_s; RunError after timeout_s.
+void waitForStillArm(const nbv::ros2::Ros2Arm& arm, double settle_s, double tolerance_rad, double timeout_s) {
+  const double end = nbv::ros2::now() + timeout_s;
+  nbv::VectorX anchor = arm.joints();
+  double still_since = nbv::ros2::now();
+  for (;;) {
+    const nbv::VectorX q = arm.joints();
+    if ((q - anchor).cwiseAbs().maxCoeff() > tolerance_rad) {
+      anchor = q;
+      still_since = nbv::ros2::now();
+    } else if (nbv::ros2::now() - still_since >= settle_s) {
+      return;
+    }
+    if (nbv::ros2::now() > end)
+      throw nbv::RunError("the arm did not settle within capture_timeout_s = " + std::to_string(timeout_s) +
+                          " s (joints moving by more than " + std::to_string(tolerance_rad) + " rad)");
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+// ~capture (ROS 1's Capture.srv): after the joints settle, one frame at the arm's pose.
+void capture(Shared& shared, const Options& o, const nbv::ros2::Ros2Arm& arm, const nbv::ros2::Ros2Camera& camera,
+             MapPublisher& maps, const CaptureRequest& req, CaptureReply& res, nbv::ros2::SampleStorage& storage) {
+  std::string message;
+  auto& r = res.response;
+  try {
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    if (!o.advisor) throw nbv::RunError("busy: the node explores by itself (not --advisor)");
+    if (!shared.explorer) throw nbv::RunError("not ready: the node is still setting up (tf, joint_states)");
+    const double settle = req.request.settle_s_;
+    if (!(settle >= 0) || !std::isfinite(settle))
+      throw nbv::InputError("settle_s", "", "must be >= 0 and finite, got " + std::to_string(settle));
+    waitForStillArm(arm, settle > 0 ? settle : o.capture_settle_s, o.capture_settle_tolerance_rad, o.capture_timeout_s);
+    const nbv::exploration::CaptureResult c = shared.explorer->capture(nbv::exploration::CaptureKind::View);
+    shared.started = true;
+    maps.publish(shared.explorer->map());
+    r.revealed_voxels_ = c.revealed;
+    r.unknown_voxels_ = c.stats_after.unknown;
+    r.known_fraction_ = c.stats_after.knownFraction();
+    r.pose_distance_m_ = c.pose_distance_m;
+    r.self_filtered_points_ = c.self_filtered_points;
+    r.header_.stamp_ = nbv::ros2::toStamp(nbv::ros2::now());
+    r.header_.frame_id_ = storage.text(o.camera.world_frame);
+    const Eigen::Quaterniond q(c.T_W_C.rotation());
+    r.camera_pose_.position_ = {c.T_W_C.translation().x(), c.T_W_C.translation().y(), c.T_W_C.translation().z()};
+    r.camera_pose_.orientation_ = {q.x(), q.y(), q.z(), q.w()};
+    r.ok_ = true;
+    message = "revealed " + std::to_string(c.revealed) + " voxels, known " +
+              std::to_string(100 * r.known_fraction_) + " %";
+  } catch (const std::exception& e) {
+    r.ok_ = false;
+    message = e.what();
+    if (!camera.counts().last_problem.empty()) message += " (camera: " + camera.counts().last_problem + ")";
+  }
+  if (!r.header_.frame_id_) r.header_.frame_id_ = storage.text("");
+  r.message_ = storage.text(message);
+}
+
 int run(const Options& o) {
   using namespace nbv;
   exploration::ExplorationConfig cfg =
@@ -113,16 +180,29 @@ int run(const Options& o) {
   ros2::Ros2Arm arm(participant, subs, topics, o.arm);
   MapPublisher maps(participant, o.camera.world_frame);
   Shared shared;
+  // Service calls on their own thread: a capture waits for joint_states and clouds, which the
+  // topics' thread delivers meanwhile.
+  ros2::Subscriptions calls(participant);
   static const ros2::RpcType save_request(nbv_rpc_nbv_explorer_srv_SaveMap_Request__desc,
                                           nbv_explorer_srv_dds__SaveMap_Request__desc);
   static const ros2::RpcType save_reply(nbv_rpc_nbv_explorer_srv_SaveMap_Response__desc,
                                         nbv_explorer_srv_dds__SaveMap_Response__desc);
   ros2::ServiceServer<SaveMapRequest, SaveMapReply> save_map(
-      participant, subs, "/nbv_explorer/save_map", save_request, save_reply,
+      participant, calls, "/nbv_explorer/save_map", save_request, save_reply,
       [&shared](const SaveMapRequest& req, SaveMapReply& res, ros2::SampleStorage& storage) {
         saveMap(shared, req, res, storage);
       });
+  static const ros2::RpcType capture_request(nbv_rpc_nbv_explorer_srv_Capture_Request__desc,
+                                             nbv_explorer_srv_dds__Capture_Request__desc);
+  static const ros2::RpcType capture_reply(nbv_rpc_nbv_explorer_srv_Capture_Response__desc,
+                                           nbv_explorer_srv_dds__Capture_Response__desc);
+  ros2::ServiceServer<CaptureRequest, CaptureReply> capture_service(
+      participant, calls, "/nbv_explorer/capture", capture_request, capture_reply,
+      [&](const CaptureRequest& req, CaptureReply& res, ros2::SampleStorage& storage) {
+        capture(shared, o, arm, camera, maps, req, res, storage);
+      });
   subs.start();
+  calls.start();
   std::cerr << "nbv_ros2: on ROS domain " << ros2::domainFromEnvironment() << ", config "
             << (o.config_file.empty() ? "defaults" : o.config_file) << ", world frame '" << o.camera.world_frame << "'\n";
 
@@ -145,6 +225,17 @@ int run(const Options& o) {
   exploration::ObserverList observers({&writer, &maps});
   g_running = &explorer;
   if (g_stop) explorer.requestStop();
+  if (o.advisor) {
+    {
+      std::lock_guard<std::mutex> lock(shared.mutex);
+      shared.explorer = &explorer;
+    }
+    std::cerr << "nbv_ros2: advisor mode: waiting for /nbv_explorer/capture calls\n";
+    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::lock_guard<std::mutex> gone(shared.mutex);
+    shared.explorer = nullptr;
+    return 0;
+  }
   exploration::RunSummary summary;
   std::unique_lock<std::mutex> lock(shared.mutex);
   shared.explorer = &explorer;
@@ -212,6 +303,11 @@ int main(int argc, char** argv) {
   app.add_option("--acceleration-scale", o.arm.acceleration_scale, "fraction of the acceleration limits")
       ->check(CLI::Range(1e-6, 1.0));
   app.add_option("--goal-tolerance", o.arm.goal_tolerance_rad, "arrived when every joint is within this (rad)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--advisor", o.advisor, "advisor mode: no exploration at start-up; /nbv_explorer/capture integrates a frame");
+  app.add_option("--capture-settle", o.capture_settle_s, "capture: joints still for this long first (s)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--capture-timeout", o.capture_timeout_s, "capture: the joints must settle within (s)")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, onSignal);

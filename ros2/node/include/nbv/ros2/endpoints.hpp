@@ -93,13 +93,14 @@ class ServiceServer {
       : reply_(p.endpoint(ddsServiceTopics(ros_service).reply, reply.get(), QosProfile::Reliable, Direction::Publish)) {
     const dds_entity_t reader =
         p.endpoint(ddsServiceTopics(ros_service).request, request.get(), QosProfile::Reliable, Direction::Subscribe);
-    subs.add(reader, [this, handler = std::move(handler)](const void* sample) {
+    // The callback outlives this object in `subs`: it holds the writer's handle, not `this`.
+    subs.add(reader, [reply = reply_, handler = std::move(handler)](const void* sample) {
       const auto& req = *static_cast<const Request*>(sample);
       Outgoing<Response> out;
       out.msg.guid = req.guid;
       out.msg.seq = req.seq;
       handler(req, out.msg, out.storage);
-      dds_write(reply_, &out.msg);
+      dds_write(reply, &out.msg);
     });
   }
 
