@@ -32,6 +32,7 @@
 #include "nbv/ros2/endpoints.hpp"
 #include "nbv/ros2/graph.hpp"
 #include "nbv_explorer/srv/Capture_rpc.h"
+#include "nbv_explorer/srv/NextBestView_rpc.h"
 #include "nbv_explorer/srv/SaveMap_rpc.h"
 #include "octomap_msgs/msg/dds_/Octomap_.h"
 
@@ -245,8 +246,8 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
   ASSERT_TRUE(waitUntil(30, [&] {
     for (const Endpoint& e : observer.poll())
       if (std::get<3>(e) != sim_participant) node_participant = std::get<3>(e);
-    return !node_participant.empty() && observer.of(node_participant).size() >= 10;
-  })) << "the node's ten endpoints were not discovered in 30 s:\n" << node.tail();
+    return !node_participant.empty() && observer.of(node_participant).size() >= 12;
+  })) << "the node's twelve endpoints were not discovered in 30 s:\n" << node.tail();
 
   const std::set<Endpoint> want_sim = {
       ros2Endpoint(true, "/cloud", "sensor_msgs/msg/PointCloud2", sim_participant),
@@ -266,7 +267,9 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
       {false, "rq/nbv_explorer/save_mapRequest", "nbv_explorer::srv::dds_::SaveMap_Request_", node_participant},
       {true, "rr/nbv_explorer/save_mapReply", "nbv_explorer::srv::dds_::SaveMap_Response_", node_participant},
       {false, "rq/nbv_explorer/captureRequest", "nbv_explorer::srv::dds_::Capture_Request_", node_participant},
-      {true, "rr/nbv_explorer/captureReply", "nbv_explorer::srv::dds_::Capture_Response_", node_participant}};
+      {true, "rr/nbv_explorer/captureReply", "nbv_explorer::srv::dds_::Capture_Response_", node_participant},
+      {false, "rq/nbv_explorer/next_best_viewRequest", "nbv_explorer::srv::dds_::NextBestView_Request_", node_participant},
+      {true, "rr/nbv_explorer/next_best_viewReply", "nbv_explorer::srv::dds_::NextBestView_Response_", node_participant}};
   print("sim ", observer.of(sim_participant));
   print("node", observer.of(node_participant));
   EXPECT_EQ(observer.of(sim_participant), want_sim);
@@ -445,6 +448,48 @@ TEST(Ros2EndToEnd, AdvisorCaptureIntegratesAFrameOverTheWire) {
     known_before = r->response.known_fraction_;
     dds_return_loan(replies, samples, 1);
   }
+
+  // next_best_view: the ranked candidates and the planned path to the best reachable one.
+  const nbv::ros2::RpcType nbv_request(nbv_rpc_nbv_explorer_srv_NextBestView_Request__desc,
+                                       nbv_explorer_srv_dds__NextBestView_Request__desc);
+  const nbv::ros2::RpcType nbv_reply(nbv_rpc_nbv_explorer_srv_NextBestView_Response__desc,
+                                     nbv_explorer_srv_dds__NextBestView_Response__desc);
+  const dds_entity_t nbv_replies =
+      client.endpoint("rr/nbv_explorer/next_best_viewReply", nbv_reply.get(), QosProfile::Reliable, Direction::Subscribe);
+  const dds_entity_t nbv_requests =
+      client.endpoint("rq/nbv_explorer/next_best_viewRequest", nbv_request.get(), QosProfile::Reliable, Direction::Publish);
+  ASSERT_TRUE(waitUntil(10, [&] {
+    dds_publication_matched_status_t st;
+    return dds_get_publication_matched_status(nbv_requests, &st) == 0 && st.current_count > 0;
+  })) << "the node's next_best_view request reader did not match within 10 s";
+  nbv_rpc_nbv_explorer_srv_NextBestView_Request_ ask{};
+  ask.guid = 0xbeefULL;
+  ask.seq = 7;
+  ask.request.max_candidates_ = 3;
+  ask.request.plan_path_ = true;
+  ASSERT_EQ(dds_write(nbv_requests, &ask), DDS_RETCODE_OK);
+  void* got[1] = {nullptr};
+  dds_sample_info_t got_info;
+  ASSERT_TRUE(waitUntil(60, [&] { return dds_take(nbv_replies, got, &got_info, 1, 1) == 1; }))
+      << "no next_best_view reply within 60 s:\n" << node.tail();
+  const auto* v = static_cast<const nbv_rpc_nbv_explorer_srv_NextBestView_Response_*>(got[0]);
+  EXPECT_EQ(v->guid, ask.guid);
+  EXPECT_EQ(v->seq, ask.seq);
+  ASSERT_TRUE(v->response.ok_) << v->response.message_;
+  const std::uint32_t n = v->response.poses_._length;
+  EXPECT_GE(n, 1u);
+  EXPECT_EQ(v->response.scores_._length, n);
+  EXPECT_EQ(v->response.utilities_._length, n);
+  EXPECT_EQ(v->response.joint_names_._length, 6u);
+  EXPECT_EQ(v->response.joint_positions_._length, 6 * n);
+  for (std::uint32_t i = 1; i < n; ++i) EXPECT_GE(v->response.utilities_._buffer[i - 1], v->response.utilities_._buffer[i]);
+  ASSERT_GE(v->response.path_candidate_, 0) << v->response.message_;
+  EXPECT_LT(static_cast<std::uint32_t>(v->response.path_candidate_), n);
+  EXPECT_GE(v->response.path_.points_._length, 2u);
+  EXPECT_EQ(v->response.path_.joint_names_._length, 6u);
+  std::cout << "[ advisor  ] next_best_view: " << v->response.message_ << "; " << n << " returned, path of "
+            << v->response.path_.points_._length << " points to candidate " << v->response.path_candidate_ << "\n";
+  dds_return_loan(nbv_replies, got, 1);
   EXPECT_EQ(node.stop(), 0) << node.tail();
 }
 

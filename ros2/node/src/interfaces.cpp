@@ -200,6 +200,11 @@ bool Ros2Arm::waitForJointStates(double timeout_s) const {
   return cv_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] { return !last_names_.empty(); });
 }
 
+trajectory::Trajectory Ros2Arm::timed(const std::vector<VectorX>& path) const {
+  if (!robot_) throw RunError("arm: no robot model");
+  return trajectory::parameterise(path, limits_);
+}
+
 void Ros2Arm::stop() {
   // An empty trajectory: the controller holds position (joint_trajectory_controller's rule).
   trajectory::Trajectory none;
@@ -211,7 +216,7 @@ exploration::ExecutionResult Ros2Arm::followPath(const std::vector<VectorX>& pat
   exploration::ExecutionResult result;
   if (!robot_) throw RunError("arm: no robot model");
   if (path.empty()) return result;
-  const trajectory::Trajectory traj = trajectory::parameterise(path, limits_);
+  const trajectory::Trajectory traj = timed(path);
   const std::size_t last = path.size() - 1;
   std::size_t reached = 0;
   auto fail = [&](const std::string& why) {

@@ -93,6 +93,9 @@ class Ros2Arm : public exploration::ArmInterface {
   exploration::ExecutionResult followPath(const std::vector<VectorX>& path,
                                           const std::function<void(std::size_t)>& at_waypoint) override;
   bool waitForJointStates(double timeout_s) const;
+  // The trajectory followPath() sends for `path`, within the scaled limits (next_best_view's
+  // planned path). RunError before setRobot().
+  trajectory::Trajectory timed(const std::vector<VectorX>& path) const;
 
  private:
   void onJointStates(const sensor_msgs_msg_dds__JointState_& msg);

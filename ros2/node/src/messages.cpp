@@ -39,13 +39,6 @@ void header(std_msgs_msg_dds__Header_& h, SampleStorage& storage, const std::str
   h.frame_id_ = storage.text(frame_id);
 }
 
-template <class Seq>
-void fillStrings(Seq& seq, SampleStorage& storage, const std::vector<std::string>& names) {
-  std::vector<char*> ptrs;
-  for (const std::string& n : names) ptrs.push_back(storage.text(n));
-  fill(seq, storage, std::move(ptrs));
-}
-
 std::vector<double> values(const VectorX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 geometry_msgs_msg_dds__Transform_ toTransform(const Isometry3& T) {
@@ -186,25 +179,36 @@ std::vector<StampedTransform> fromTfMessage(const tf2_msgs_msg_dds__TFMessage_& 
   return out;
 }
 
+geometry_msgs_msg_dds__Pose_ toPose(const Isometry3& T) {
+  const geometry_msgs_msg_dds__Transform_ t = toTransform(T);
+  return {{t.translation_.x_, t.translation_.y_, t.translation_.z_}, t.rotation_};
+}
+
 std::unique_ptr<Outgoing<trajectory_msgs_msg_dds__JointTrajectory_>> jointTrajectoryMessage(
     const trajectory::Trajectory& traj, const std::vector<std::string>& joint_names) {
   auto out = std::make_unique<Outgoing<trajectory_msgs_msg_dds__JointTrajectory_>>();
-  header(out->msg.header_, out->storage, "", 0.0);
-  fillStrings(out->msg.joint_names_, out->storage, joint_names);
+  fillJointTrajectory(out->msg, out->storage, traj, joint_names);
+  return out;
+}
+
+void fillJointTrajectory(trajectory_msgs_msg_dds__JointTrajectory_& msg, SampleStorage& storage,
+                         const trajectory::Trajectory& traj, const std::vector<std::string>& joint_names,
+                         bool with_start) {
+  header(msg.header_, storage, "", 0.0);
+  fillStrings(msg.joint_names_, storage, joint_names);
   std::vector<trajectory_msgs_msg_dds__JointTrajectoryPoint_> points;
-  for (std::size_t i = 1; i < traj.points.size(); ++i) {
+  for (std::size_t i = with_start ? 0 : 1; i < traj.points.size(); ++i) {
     const trajectory::TrajectoryPoint& p = traj.points[i];
     trajectory_msgs_msg_dds__JointTrajectoryPoint_ pt{};
-    fill(pt.positions_, out->storage, values(p.q));
-    fill(pt.velocities_, out->storage, values(p.qd));
-    fill(pt.accelerations_, out->storage, values(p.qdd));
-    fill(pt.effort_, out->storage, std::vector<double>{});
+    fill(pt.positions_, storage, values(p.q));
+    fill(pt.velocities_, storage, values(p.qd));
+    fill(pt.accelerations_, storage, values(p.qdd));
+    fill(pt.effort_, storage, std::vector<double>{});
     const builtin_interfaces_msg_dds__Time_ t = toStamp(p.t);
     pt.time_from_start_ = {t.sec_, t.nanosec_};
     points.push_back(pt);
   }
-  fill(out->msg.points_, out->storage, std::move(points));
-  return out;
+  fill(msg.points_, storage, std::move(points));
 }
 
 std::unique_ptr<Outgoing<octomap_msgs_msg_dds__Octomap_>> octomapMessage(const map::OccupancyMap& map,

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -22,6 +23,7 @@
 #include "nbv/io/engine_config.hpp"
 #include "nbv/io/run_writer.hpp"
 #include "nbv_explorer/srv/Capture_rpc.h"
+#include "nbv_explorer/srv/NextBestView_rpc.h"
 #include "nbv_explorer/srv/SaveMap_rpc.h"
 
 namespace {
@@ -74,6 +76,7 @@ class MapPublisher : public nbv::exploration::ExplorationObserver {
 struct Shared {
   std::mutex mutex;
   nbv::exploration::Explorer* explorer = nullptr;
+  const nbv::robot::RobotModel* robot = nullptr;  // set with explorer
   bool started = false;  // its first frame is in the map
 };
 
@@ -159,6 +162,69 @@ void capture(Shared& shared, const Options& o, const nbv::ros2::Ros2Arm& arm, co
   r.message_ = storage.text(message);
 }
 
+using NbvRequest = nbv_rpc_nbv_explorer_srv_NextBestView_Request_;
+using NbvReply = nbv_rpc_nbv_explorer_srv_NextBestView_Response_;
+
+// ~next_best_view (ROS 1's NextBestView.srv): the ranked candidates of the next iteration, and
+// with plan_path the timed path to the first the planner reaches; nothing moves.
+void nextBestView(Shared& shared, const Options& o, const nbv::ros2::Ros2Arm& arm, MapPublisher& maps, const NbvRequest& req, NbvReply& res, nbv::ros2::SampleStorage& storage) {
+  using namespace nbv;
+  std::string message;
+  auto& r = res.response;
+  r.path_candidate_ = -1;
+  std::vector<geometry_msgs_msg_dds__Pose_> poses;
+  std::vector<double> scores, utilities, joints;
+  trajectory::Trajectory path;
+  std::vector<std::string> names;
+  try {
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    if (!o.advisor) throw RunError("busy: the node explores by itself (not --advisor)");
+    if (!shared.explorer) throw RunError("not ready: the node is still setting up (tf, joint_states)");
+    names = shared.robot->jointNames();
+    if (!shared.started) {
+      const exploration::StopReason first = shared.explorer->start(nullptr);
+      if (first != exploration::StopReason::None)
+        throw RunError(std::string("the first frame failed: ") + exploration::toString(first));
+      shared.started = true;
+      maps.publish(shared.explorer->map());
+    }
+    const exploration::ViewProposal prop = shared.explorer->proposeViews(
+        req.request.plan_path_ ? exploration::ProposalPath::Plan : exploration::ProposalPath::None);
+    std::size_t n = req.request.max_candidates_ ? std::min<std::size_t>(req.request.max_candidates_, prop.order.size())
+                                                : prop.order.size();
+    if (prop.record.chosen) {
+      const auto rank = static_cast<std::size_t>(std::find(prop.order.begin(), prop.order.end(), *prop.record.chosen) -
+                                                 prop.order.begin());
+      r.path_candidate_ = static_cast<std::int32_t>(rank);
+      n = std::max(n, rank + 1);
+      path = arm.timed(prop.path);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      const exploration::CandidateRecord& c = prop.record.candidates[prop.order[k]];
+      poses.push_back(ros2::toPose(c.candidate.T_W_C));
+      scores.push_back(c.score);
+      utilities.push_back(c.utility);
+      joints.insert(joints.end(), c.candidate.joints.data(), c.candidate.joints.data() + c.candidate.joints.size());
+    }
+    r.ok_ = true;
+    r.done_ = prop.done;
+    message = std::to_string(prop.order.size()) + " candidates" +
+              (prop.order.empty() ? " (no reachable candidate view)" : ", best score " + std::to_string(prop.record.best_score));
+  } catch (const std::exception& e) {
+    r.ok_ = false;
+    message = e.what();
+  }
+  r.message_ = storage.text(message);
+  r.header_.stamp_ = ros2::toStamp(ros2::now());
+  r.header_.frame_id_ = storage.text(o.camera.world_frame);
+  ros2::fill(r.poses_, storage, std::move(poses));
+  ros2::fill(r.scores_, storage, std::move(scores));
+  ros2::fill(r.utilities_, storage, std::move(utilities));
+  ros2::fillStrings(r.joint_names_, storage, names);
+  ros2::fill(r.joint_positions_, storage, std::move(joints));
+  ros2::fillJointTrajectory(r.path_, storage, path, names, /*with_start=*/true);
+}
+
 int run(const Options& o) {
   using namespace nbv;
   exploration::ExplorationConfig cfg =
@@ -201,6 +267,15 @@ int run(const Options& o) {
       [&](const CaptureRequest& req, CaptureReply& res, ros2::SampleStorage& storage) {
         capture(shared, o, arm, camera, maps, req, res, storage);
       });
+  static const ros2::RpcType nbv_request(nbv_rpc_nbv_explorer_srv_NextBestView_Request__desc,
+                                         nbv_explorer_srv_dds__NextBestView_Request__desc);
+  static const ros2::RpcType nbv_reply(nbv_rpc_nbv_explorer_srv_NextBestView_Response__desc,
+                                       nbv_explorer_srv_dds__NextBestView_Response__desc);
+  ros2::ServiceServer<NbvRequest, NbvReply> nbv_service(
+      participant, calls, "/nbv_explorer/next_best_view", nbv_request, nbv_reply,
+      [&](const NbvRequest& req, NbvReply& res, ros2::SampleStorage& storage) {
+        nextBestView(shared, o, arm, maps, req, res, storage);
+      });
   subs.start();
   calls.start();
   std::cerr << "nbv_ros2: on ROS domain " << ros2::domainFromEnvironment() << ", config "
@@ -229,6 +304,7 @@ int run(const Options& o) {
     {
       std::lock_guard<std::mutex> lock(shared.mutex);
       shared.explorer = &explorer;
+      shared.robot = &robot;
     }
     std::cerr << "nbv_ros2: advisor mode: waiting for /nbv_explorer/capture calls\n";
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -239,6 +315,7 @@ int run(const Options& o) {
   exploration::RunSummary summary;
   std::unique_lock<std::mutex> lock(shared.mutex);
   shared.explorer = &explorer;
+  shared.robot = &robot;
   // Every service call stays out of the loop's way: the map is theirs between iterations only.
   auto release = [&] {
     g_running = nullptr;

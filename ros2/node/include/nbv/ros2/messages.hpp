@@ -14,6 +14,7 @@
 #include "nbv/core/types.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/trajectory/time_parameterisation.hpp"
+#include "geometry_msgs/msg/dds_/Pose_.h"
 #include "octomap_msgs/msg/dds_/Octomap_.h"
 #include "sensor_msgs/msg/dds_/JointState_.h"
 #include "sensor_msgs/msg/dds_/PointCloud2_.h"
@@ -97,9 +98,23 @@ std::unique_ptr<Outgoing<tf2_msgs_msg_dds__TFMessage_>> tfMessage(const std::vec
 std::vector<StampedTransform> fromTfMessage(const tf2_msgs_msg_dds__TFMessage_& msg);
 
 // A timed path as a JointTrajectory for a joint trajectory controller: points[1..] (points[0] is
-// where the arm is), header.stamp = 0 ("start now"); as the ROS 1 node's toJointTrajectory.
+// where the arm is), header.stamp = 0 ("start now"); with `with_start` points[0] too (MoveIt's
+// convention, for a caller that checks the whole path); as the ROS 1 node's toJointTrajectory.
+// The message's strings and sequences live in `storage`.
+void fillJointTrajectory(trajectory_msgs_msg_dds__JointTrajectory_& msg, SampleStorage& storage,
+                         const trajectory::Trajectory& traj, const std::vector<std::string>& joint_names,
+                         bool with_start = false);
 std::unique_ptr<Outgoing<trajectory_msgs_msg_dds__JointTrajectory_>> jointTrajectoryMessage(
     const trajectory::Trajectory& traj, const std::vector<std::string>& joint_names);
+// T as geometry_msgs/Pose.
+geometry_msgs_msg_dds__Pose_ toPose(const Isometry3& T);
+// The strings in `storage`, as a sequence of C strings.
+template <class Seq>
+void fillStrings(Seq& seq, SampleStorage& storage, const std::vector<std::string>& names) {
+  std::vector<char*> ptrs;
+  for (const std::string& n : names) ptrs.push_back(storage.text(n));
+  fill(seq, storage, std::move(ptrs));
+}
 
 // The map as octomap_msgs/Octomap (binary, id "OcTree"), payload from OctoMap's
 // OcTree::writeBinaryData: octomap_msgs::binaryMapToMsg's bytes for the same tree.
