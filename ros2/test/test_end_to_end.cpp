@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -67,9 +68,23 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
+// A fresh directory for one test's files, removed when the test passed (kept for a failure).
 std::string tmpDir(const std::string& name) {
   std::string t = "/tmp/nbv_ros2_e2e_" + name + "_XXXXXX";
   if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp");
+  // gtest owns the listener; it acts once, at the end of the test that made the directory.
+  struct Cleanup : testing::EmptyTestEventListener {
+    std::string dir, test;
+    void OnTestEnd(const testing::TestInfo& info) override {
+      if (dir.empty() || info.name() != test) return;
+      if (info.result()->Passed()) std::filesystem::remove_all(dir);
+      dir.clear();
+    }
+  };
+  auto* cleanup = new Cleanup;
+  cleanup->dir = t;
+  cleanup->test = testing::UnitTest::GetInstance()->current_test_info()->name();
+  testing::UnitTest::GetInstance()->listeners().Append(cleanup);
   return t;
 }
 

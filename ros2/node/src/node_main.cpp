@@ -278,6 +278,15 @@ int run(const Options& o) {
       });
   subs.start();
   calls.start();
+  // The callbacks' targets (tf, camera, arm, the map, the services' state) were made after the
+  // Subscriptions and die before them: both threads are stopped first, whichever way run() ends.
+  struct StopThreads {
+    ros2::Subscriptions &calls, &subs;
+    ~StopThreads() {
+      calls.stop();
+      subs.stop();
+    }
+  } stop_threads{calls, subs};
   std::cerr << "nbv_ros2: on ROS domain " << ros2::domainFromEnvironment() << ", config "
             << (o.config_file.empty() ? "defaults" : o.config_file) << ", world frame '" << o.camera.world_frame << "'\n";
 
