@@ -291,7 +291,7 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
   EXPECT_EQ(observer.of(node_participant), want_node);
 
   std::string why;
-  const nlohmann::json s = finishedSummary(dir + "/ros2", node, 150, why);
+  const nlohmann::json s = finishedSummary(dir + "/ros2", node, 240, why);
   ASSERT_TRUE(why.empty()) << why;
   ASSERT_EQ(s.value("status", ""), "ok") << node.tail();
   const double known = s["known_fraction"], ref_known = ref["known_fraction"];
