@@ -49,7 +49,7 @@ endif()
 
 # Modules in dependency order (see docs/ARCHITECTURE.md).
 # collision_reference (FCL) is linked by tests and benchmarks only, never by an engine module.
-foreach(m core trajectory scene sensor sensor_sim robot map views evaluation scoring planning collision_reference judge
+foreach(m core trajectory robot robot_meshes scene sensor sensor_sim map views evaluation scoring planning collision_reference judge
           exploration simulation io report compare)
   add_subdirectory(libs/${m})
 endforeach()

@@ -33,6 +33,7 @@
 #include "nbv/planning/collision_checker.hpp"
 #include "nbv/planning/motion_planner.hpp"
 #include "nbv/robot/robot_model.hpp"
+#include "nbv/robot_meshes/robot_meshes.hpp"
 #include "nbv/sensor_sim/depth_renderer.hpp"
 
 using namespace nbv;
@@ -158,6 +159,7 @@ struct ArmFixture {
 const ArmFixture& armFixture(int arm) {
   static const std::array<ArmFixture, 2> fixtures = [] {
     std::array<ArmFixture, 2> out;
+    robot_meshes::install();
     const scene::Scene fr3_scene = scene::loadScene(std::string(NBV_SOURCE_DIR) + "/scenes/fr3/shelf_cabinet.yaml");
     const std::string files[2] = {std::string(NBV_SOURCE_DIR) + "/benchmarks/fr3_primitives.yaml",
                                   fr3_scene.robot.robot_file};

@@ -11,6 +11,7 @@
 
 #include "nbv/collision_reference/fcl_reference.hpp"
 #include "nbv/robot/robot_model.hpp"
+#include "nbv/robot_meshes/robot_meshes.hpp"
 
 using namespace nbv;
 using namespace nbv::robot;
@@ -198,6 +199,7 @@ BENCHMARK_CAPTURE(BM_IkUnreachableInside, kdl, IkSolver::Kdl)->Unit(benchmark::k
 /// plus up to 0.05 rad per joint (arg 1, consecutive views). `success` = a solution was returned,
 /// `near` = within 0.05 rad (L2) of the target's configuration: the redundant arm kept its posture.
 void BM_Fr3Ik(benchmark::State& state) {
+  robot_meshes::install();
   static const RobotModel robot(loadRobotConfig(std::string(NBV_SOURCE_DIR) + "/robots/fr3.yaml"),
                                 Isometry3::Identity());
   Rng cfg(21), noise(22);

@@ -1,15 +1,17 @@
-# nbv_add_module(NAME SOURCES src... PUBLIC_DEPS ... PRIVATE_DEPS ... [EXPORT_SET engine|simulation])
+# nbv_add_module(NAME SOURCES src... PUBLIC_DEPS ... PRIVATE_DEPS ... [EXPORT_SET engine|robot_meshes|simulation])
 # Creates library target nbv_<NAME> with alias nbv::<NAME>, public headers under
 # libs/<NAME>/include, the project's warning set, and registers it for export: the `engine` set
-# (default) is what find_package(nbv) gives a front end on a real robot; the `simulation` set
-# (the simulator, the judges, the report and compare) is find_package(nbv COMPONENTS simulation).
+# (default) is what find_package(nbv) gives a front end on a real robot; `robot_meshes` (assimp, the
+# URDF mesh loader) is find_package(nbv COMPONENTS robot_meshes); the `simulation` set (the
+# simulator, the judges, the report and compare, which need robot_meshes) is
+# find_package(nbv COMPONENTS simulation).
 function(nbv_add_module NAME)
   cmake_parse_arguments(ARG "" "EXPORT_SET" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   if(NOT ARG_EXPORT_SET)
     set(ARG_EXPORT_SET engine)
   endif()
-  if(NOT ARG_EXPORT_SET MATCHES "^(engine|simulation)$")
-    message(FATAL_ERROR "nbv_add_module(${NAME}): EXPORT_SET must be engine or simulation, not ${ARG_EXPORT_SET}")
+  if(NOT ARG_EXPORT_SET MATCHES "^(engine|robot_meshes|simulation)$")
+    message(FATAL_ERROR "nbv_add_module(${NAME}): EXPORT_SET must be engine, robot_meshes or simulation, not ${ARG_EXPORT_SET}")
   endif()
   add_library(nbv_${NAME} ${ARG_SOURCES})
   add_library(nbv::${NAME} ALIAS nbv_${NAME})
@@ -24,9 +26,9 @@ function(nbv_add_module NAME)
 endfunction()
 
 # nbv_dependency(SET PACKAGE [ARGS...]): find_package(PACKAGE ARGS... REQUIRED) for this build, and
-# the same find_dependency() in the installed package config for export set SET (engine or
-# simulation): the modules' static libraries carry their private dependencies in their link
-# interface, so the config finds exactly what the set's modules find, written once, here.
+# the same find_dependency() in the installed package config for export set SET (engine,
+# robot_meshes or simulation): the modules' static libraries carry their private dependencies in
+# their link interface, so the config finds exactly what the set's modules find, written once, here.
 macro(nbv_dependency SET)
   find_package(${ARGN} REQUIRED)
   string(REPLACE ";" " " _nbv_dependency "${ARGN}")

@@ -1,7 +1,9 @@
 # `cmake --install BUILD --component nbv` installs the engine's libraries, headers, data and this
 # package config, so that a front end outside the tree can
 #   find_package(nbv REQUIRED)                          # nbv::core ... nbv::io, the engine's deps only
-#   find_package(nbv REQUIRED COMPONENTS simulation)    # + nbv::simulation, scene, judge, ... (Embree, FCL)
+#   find_package(nbv REQUIRED COMPONENTS robot_meshes)  # + nbv::robot_meshes, URDF mesh files (assimp)
+#   find_package(nbv REQUIRED COMPONENTS simulation)    # + robot_meshes, nbv::simulation, scene, judge,
+#                                                       #   ... (Embree, FCL)
 # (docs/INSTALL.md; ctest install_consumer builds such a project against a fresh install).
 include(CMakePackageConfigHelpers)
 set(NBV_INSTALL_CMAKE_DIR lib/cmake/nbv)
@@ -23,14 +25,20 @@ function(nbv_find_dependency_lines SET OUT)
 endfunction()
 
 get_property(_nbv_engine GLOBAL PROPERTY NBV_EXPORTED_TARGETS_engine)
+get_property(_nbv_meshes GLOBAL PROPERTY NBV_EXPORTED_TARGETS_robot_meshes)
 get_property(_nbv_simulation GLOBAL PROPERTY NBV_EXPORTED_TARGETS_simulation)
 get_property(_nbv_engine_deps GLOBAL PROPERTY NBV_DEPENDENCIES_engine)
+get_property(_nbv_meshes_deps GLOBAL PROPERTY NBV_DEPENDENCIES_robot_meshes)
 nbv_find_dependency_lines(engine NBV_ENGINE_DEPENDENCIES)
-nbv_find_dependency_lines(simulation NBV_SIMULATION_DEPENDENCIES ${_nbv_engine_deps})
+nbv_find_dependency_lines(robot_meshes NBV_ROBOT_MESHES_DEPENDENCIES ${_nbv_engine_deps})
+nbv_find_dependency_lines(simulation NBV_SIMULATION_DEPENDENCIES ${_nbv_engine_deps} ${_nbv_meshes_deps})
 
 install(TARGETS ${_nbv_engine} EXPORT nbvTargets COMPONENT nbv
   ARCHIVE DESTINATION lib LIBRARY DESTINATION lib RUNTIME DESTINATION bin)
 install(EXPORT nbvTargets NAMESPACE nbv:: DESTINATION ${NBV_INSTALL_CMAKE_DIR} COMPONENT nbv)
+install(TARGETS ${_nbv_meshes} EXPORT nbvRobotMeshesTargets COMPONENT nbv
+  ARCHIVE DESTINATION lib LIBRARY DESTINATION lib RUNTIME DESTINATION bin)
+install(EXPORT nbvRobotMeshesTargets NAMESPACE nbv:: DESTINATION ${NBV_INSTALL_CMAKE_DIR} COMPONENT nbv)
 if(_nbv_simulation)
   install(TARGETS ${_nbv_simulation} EXPORT nbvSimulationTargets COMPONENT nbv
     ARCHIVE DESTINATION lib LIBRARY DESTINATION lib RUNTIME DESTINATION bin)

@@ -13,7 +13,7 @@ find_package(pybind11 CONFIG REQUIRED)
 
 pybind11_add_module(nbv_python MODULE src/module.cpp src/map.cpp src/evaluate.cpp src/explorer.cpp)
 set_target_properties(nbv_python PROPERTIES OUTPUT_NAME _nbv LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/nbv)
-target_link_libraries(nbv_python PRIVATE nbv::core nbv::scene nbv::robot nbv::map nbv::views nbv::evaluation
+target_link_libraries(nbv_python PRIVATE nbv::core nbv::scene nbv::robot nbv::robot_meshes nbv::map nbv::views nbv::evaluation
                       nbv::scoring nbv::planning nbv::exploration nbv::simulation nbv::io)
 nbv_set_warnings(nbv_python)
 

@@ -4,8 +4,10 @@
 
 #include "commands.hpp"
 #include "nbv/core/error.hpp"
+#include "nbv/robot_meshes/robot_meshes.hpp"
 
 int main(int argc, char** argv) {
+  nbv::robot_meshes::install();  // every command accepts an arm whose URDF has collision meshes
   CLI::App app{"nbv: autonomous next-best-view scene exploration (Santos et al. 2020)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "nbv 0.1.0");

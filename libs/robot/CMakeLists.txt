@@ -3,12 +3,12 @@
 # is not linked here (the FCL self-collision reference is nbv::collision_reference, for tests only).
 nbv_dependency(engine urdfdom)
 nbv_dependency(engine orocos_kdl)
-# assimp reads URDF collision meshes (src/mesh_cover.cpp); the engine sees only their capsule covers.
-nbv_dependency(engine assimp)
+# URDF collision meshes are read through a registered loader (mesh_loader.hpp): assimp is
+# nbv::robot_meshes', not the engine's.
 
 nbv_add_module(robot
   SOURCES src/robot_config.cpp src/urdf_chain.cpp src/robot_model.cpp src/ur_kinematics.cpp
     src/mesh_cover.cpp
   PUBLIC_DEPS nbv::core
-  PRIVATE_DEPS urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES} assimp::assimp)
+  PRIVATE_DEPS urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
 target_include_directories(nbv_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

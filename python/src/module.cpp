@@ -3,6 +3,7 @@
 
 #include "common.hpp"
 #include "nbv/core/error.hpp"
+#include "nbv/robot_meshes/robot_meshes.hpp"
 #include "nbv/scene/scene.hpp"
 
 namespace nbv::python {
@@ -142,6 +143,7 @@ Aabb volumeFrom(const py::object& scene, const py::object& volume) {
 PYBIND11_MODULE(_nbv, m) {
   namespace py = pybind11;
   m.doc() = "nbv-explorer: the map, Algorithm 1, Eq. 2 and the exploration loop (docs/PYTHON.md)";
+  nbv::robot_meshes::install();  // nbv.RobotModel and friends accept URDF collision meshes
   // InputError is bad input by definition: ValueError, whose message names the file/key/argument.
   static py::exception<nbv::InputError> input_error(m, "InputError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {

@@ -1,13 +1,13 @@
-# nbv_explorer: the engine over ROS 1 (docs/ROS.md). Links the engine (io + exploration) and
-# nothing of the simulator: no judge, no Embree, no FCL (ctest
-# nbv_explorer_links_engine_only). Built inside the project's tree (ros/CMakeLists.txt,
+# nbv_explorer: the engine over ROS 1 (docs/ROS.md). Links the engine (io + exploration) and the
+# URDF mesh loader (robot_meshes: a real arm's description has collision meshes), and nothing of
+# the simulator: no judge, no Embree, no FCL (ctest nbv_explorer_links_engine_only). Built inside the project's tree (ros/CMakeLists.txt,
 # NBV_BUILD_ROS=ON), or in a catkin workspace against an installed engine (find_package(nbv);
 # docs/ROS.md "Install", ctest ros_catkin_workspace).
 cmake_minimum_required(VERSION 3.16...3.22)
 project(nbv_explorer LANGUAGES CXX)
 
 if(NOT TARGET nbv::io)
-  find_package(nbv 0.1 REQUIRED)
+  find_package(nbv 0.1 REQUIRED COMPONENTS robot_meshes)
   set(CMAKE_CXX_STANDARD 17)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
   if(NOT DEFINED CATKIN_ENABLE_TESTING)
@@ -52,7 +52,7 @@ add_executable(nbv_explorer_node src/node_main.cpp)
 set_target_properties(nbv_explorer_node PROPERTIES OUTPUT_NAME nbv_explorer
                       RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 target_compile_definitions(nbv_explorer_node PRIVATE NBV_EXPLORER_VERSION="${nbv_explorer_VERSION}")
-target_link_libraries(nbv_explorer_node PRIVATE nbv_explorer_ros)
+target_link_libraries(nbv_explorer_node PRIVATE nbv_explorer_ros nbv::robot_meshes)
 install(TARGETS nbv_explorer_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

@@ -4,10 +4,13 @@
 set(NBV_TEST_PREFIX ${CMAKE_BINARY_DIR}/install-test/prefix CACHE INTERNAL "the install tests' prefix")
 add_test(NAME install_engine COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_engine.sh ${CMAKE_BINARY_DIR} ${NBV_TEST_PREFIX})
 set_tests_properties(install_engine PROPERTIES LABELS install TIMEOUT 120 FIXTURES_SETUP nbv_install)
-# The simulation set's own packages (its nbv_dependency() lines whose package the engine set does
-# not also find): the engine-only consumer must configure and link with each made unfindable.
+# The robot_meshes and simulation sets' own packages (their nbv_dependency() lines whose package the
+# engine set does not also find, assimp among them): the engine-only consumer must configure and
+# link with each made unfindable.
 get_property(_engine_deps GLOBAL PROPERTY NBV_DEPENDENCIES_engine)
 get_property(_simulation_deps GLOBAL PROPERTY NBV_DEPENDENCIES_simulation)
+get_property(_meshes_deps GLOBAL PROPERTY NBV_DEPENDENCIES_robot_meshes)
+list(APPEND _simulation_deps ${_meshes_deps})
 set(_engine_packages)
 foreach(_d ${_engine_deps})
   string(REGEX MATCH "^[^ ]+" _p "${_d}")

@@ -2,11 +2,7 @@
 #include "mesh_cover.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
 #include <algorithm>
-#include <assimp/Importer.hpp>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -15,6 +11,7 @@
 #include <tuple>
 
 #include "nbv/core/error.hpp"
+#include "nbv/robot/mesh_loader.hpp"
 #include "nbv/robot/shape_geometry.hpp"
 
 namespace nbv::robot::detail {
@@ -102,34 +99,44 @@ double volume(const std::vector<CollisionShape>& cover) {
   return v;
 }
 
+MeshLoader& registeredLoader() {
+  static MeshLoader loader;
+  return loader;
+}
+std::mutex& loaderMutex() {
+  static std::mutex m;
+  return m;
+}
+
 CoveredMesh readMesh(const std::string& mesh_file, const Vec3& scale, const std::string& urdf_file,
                      const std::string& field) {
   if (!std::filesystem::is_regular_file(mesh_file))
     throw InputError(urdf_file, field, "mesh file not found: '" + mesh_file + "'");
-  Assimp::Importer importer;
-  // PreTransformVertices bakes the node hierarchy (DAE, glTF) into the vertices, as the scene's
-  // mesh reader does, so every format ends up as plain triangles in the file's frame.
-  const aiScene* s = importer.ReadFile(mesh_file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                      aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (!s || !s->mRootNode)
-    throw InputError(urdf_file, field, "cannot read mesh '" + mesh_file + "': " + importer.GetErrorString());
-  CoveredMesh out;
-  for (unsigned mi = 0; mi < s->mNumMeshes; ++mi) {
-    const aiMesh* m = s->mMeshes[mi];
-    const int offset = static_cast<int>(out.vertices.size());
-    for (unsigned v = 0; v < m->mNumVertices; ++v) {
-      const Vec3 p = Vec3(m->mVertices[v].x, m->mVertices[v].y, m->mVertices[v].z).cwiseProduct(scale);
-      if (!p.allFinite())
-        throw InputError(urdf_file, field, "mesh '" + mesh_file + "' has a vertex that is not finite");
-      out.vertices.push_back(p);
-    }
-    for (unsigned f = 0; f < m->mNumFaces; ++f) {
-      const aiFace& face = m->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
-      out.triangles.push_back({offset + static_cast<int>(face.mIndices[0]), offset + static_cast<int>(face.mIndices[1]),
-                               offset + static_cast<int>(face.mIndices[2])});
-    }
+  MeshLoader loader;
+  {
+    std::lock_guard<std::mutex> lock(loaderMutex());
+    loader = registeredLoader();
   }
+  if (!loader)
+    throw InputError(urdf_file, field,
+                     "mesh '" + mesh_file +
+                         "' cannot be read: no mesh loader is registered (the engine reads no mesh format "
+                         "itself; link nbv::robot_meshes and call nbv::robot_meshes::install())");
+  MeshTriangles read = loader(mesh_file, urdf_file, field);
+  CoveredMesh out;
+  out.vertices.reserve(read.vertices.size());
+  for (const Vec3& v : read.vertices) {
+    const Vec3 p = v.cwiseProduct(scale);
+    if (!p.allFinite())
+      throw InputError(urdf_file, field, "mesh '" + mesh_file + "' has a vertex that is not finite");
+    out.vertices.push_back(p);
+  }
+  const int n = static_cast<int>(out.vertices.size());
+  for (const auto& t : read.triangles)
+    for (int i : t)
+      if (i < 0 || i >= n)
+        throw InputError(urdf_file, field, "mesh '" + mesh_file + "' has a triangle index out of range");
+  out.triangles = std::move(read.triangles);
   if (out.triangles.empty()) throw InputError(urdf_file, field, "mesh '" + mesh_file + "' contains no triangles");
   out.cover = coverCapsules(out.vertices, out.triangles);
   return out;
@@ -183,3 +190,17 @@ const CoveredMesh& readCoveredMesh(const std::string& mesh_file, const Vec3& sca
 }
 
 }  // namespace nbv::robot::detail
+
+namespace nbv::robot {
+
+void setMeshLoader(MeshLoader loader) {
+  std::lock_guard<std::mutex> lock(detail::loaderMutex());
+  detail::registeredLoader() = std::move(loader);
+}
+
+bool hasMeshLoader() {
+  std::lock_guard<std::mutex> lock(detail::loaderMutex());
+  return static_cast<bool>(detail::registeredLoader());
+}
+
+}  // namespace nbv::robot

@@ -1,6 +1,7 @@
 #pragma once
-// URDF collision meshes: read with assimp and covered by capsules the engine's exact tests handle.
-// Private to nbv_robot; assimp stays in mesh_cover.cpp.
+// URDF collision meshes: read through the registered MeshLoader (mesh_loader.hpp) and covered by
+// capsules the engine's exact tests handle.
+// Private to nbv_robot.
 
 #include <array>
 #include <string>
@@ -15,7 +16,7 @@ namespace nbv::robot::detail {
 /// planner's check time is what the cover must keep close to the primitives'.
 constexpr int kMaxCoverCapsules = 3;
 
-/// A mesh file's triangles (assimp, node transforms baked in) scaled by `scale`, and their capsule
+/// A mesh file's triangles (the registered loader's, node transforms baked in) scaled by `scale`, and their capsule
 /// cover (coverCapsules), in the file's frame. Read and covered once per (file, size, mtime, scale)
 /// in a process: every RobotModel built from the same URDF shares the result.
 struct CoveredMesh {

@@ -1,42 +1,18 @@
 #include "mesh_io.hpp"
 
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
-#include <assimp/Importer.hpp>
-#include <filesystem>
-
 #include "nbv/core/error.hpp"
+#include "nbv/robot_meshes/robot_meshes.hpp"
 
 namespace nbv::scene::detail {
 
 TriangleMesh readMeshFile(const std::string& mesh_file, const std::string& scene_file,
                           const std::string& field) {
-  if (!std::filesystem::is_regular_file(mesh_file))
-    throw InputError(scene_file, field, "mesh file not found: '" + mesh_file + "'");
-  Assimp::Importer importer;
-  // PreTransformVertices bakes the node hierarchy (DAE, glTF) into the vertices, so every format
-  // ends up as plain triangles in the file's frame.
-  const aiScene* s = importer.ReadFile(
-      mesh_file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                     aiProcess_PreTransformVertices | aiProcess_SortByPType);
-  if (!s || !s->mRootNode)
-    throw InputError(scene_file, field,
-                     "cannot read mesh '" + mesh_file + "': " + importer.GetErrorString());
+  const robot::MeshTriangles read = robot_meshes::readMeshFile(mesh_file, scene_file, field);
   TriangleMesh out;
-  for (unsigned mi = 0; mi < s->mNumMeshes; ++mi) {
-    const aiMesh* m = s->mMeshes[mi];
-    const int offset = static_cast<int>(out.vertices_W.size());
-    for (unsigned v = 0; v < m->mNumVertices; ++v)
-      out.vertices_W.emplace_back(m->mVertices[v].x, m->mVertices[v].y, m->mVertices[v].z);
-    for (unsigned f = 0; f < m->mNumFaces; ++f) {
-      const aiFace& face = m->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
-      out.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
-                                 offset + static_cast<int>(face.mIndices[1]),
-                                 offset + static_cast<int>(face.mIndices[2]));
-    }
-  }
+  out.vertices_W.reserve(read.vertices.size());
+  for (const Vec3& v : read.vertices) out.vertices_W.push_back(v.cast<float>());  // assimp's floats, exact
+  out.triangles.reserve(read.triangles.size());
+  for (const auto& t : read.triangles) out.triangles.emplace_back(t[0], t[1], t[2]);
   if (out.triangles.empty())
     throw InputError(scene_file, field, "mesh '" + mesh_file + "' contains no triangles");
   // A NaN or infinite vertex would give the object a NaN judge box and NaN rays in the renderer:

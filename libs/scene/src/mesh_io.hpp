@@ -1,5 +1,5 @@
 #pragma once
-// The one seam to assimp: reads any mesh format it knows into our TriangleMesh.
+// A scene's mesh object: any format nbv::robot_meshes (assimp) reads, as our TriangleMesh.
 
 #include <string>
 

@@ -7,6 +7,7 @@
 #include "nbv/core/error.hpp"
 #include "nbv/core/rng.hpp"
 #include "nbv/core/timer.hpp"
+#include "nbv/robot_meshes/robot_meshes.hpp"
 #include "nbv/simulation/oracle_cache.hpp"
 
 namespace nbv::simulation {
@@ -14,6 +15,8 @@ namespace nbv::simulation {
 SimWorld::SimWorld(const std::string& scene_name_or_file, const RunConfig& config)
     : config_(config), scene_(scene::loadScene(scene_name_or_file)),
       robot_config_(robot::loadRobotConfig(scene_.robot.robot_file)) {
+  // The simulator reads the scene's meshes with the same reader; an arm's URDF meshes too.
+  robot_meshes::install();
   robot_ = std::make_unique<robot::RobotModel>(robot_config_, scene_.robot.T_W_B);
   scene::checkStartJoints(scene_, robot_->dof());
   q0_ = Eigen::Map<const VectorX>(scene_.robot.start_joints.data(), robot_->dof());

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "conversions.hpp"
 #include "nbv/core/data_path.hpp"
@@ -255,15 +256,29 @@ std::unique_ptr<exploration::Explorer> ExplorerNode::makeExplorer(const explorat
   return std::make_unique<exploration::Explorer>(config, r, p_.exploration_volume, camera_, arm_);
 }
 
-std::string ExplorerNode::newRunDir() {
+std::pair<std::string, io::RunDirectoryLock> ExplorerNode::claimRunDir() {
   namespace fs = std::filesystem;
+  // Enough for any run directory shared by a few nodes; a bound so a directory we may never write
+  // ends the goal with a named error instead of a search.
+  constexpr int kMaxSkippedRunDirs = 1000;
   if (p_.run_dir.empty()) {
     std::string tmpl = (fs::temp_directory_path() / "nbv_explorer_XXXXXX").string();
     if (!::mkdtemp(tmpl.data())) throw RunError("cannot create a run directory under " + fs::temp_directory_path().string());
     p_.run_dir = tmpl;
     ROS_INFO("nbv_explorer: run directories under %s (~run_dir)", p_.run_dir.c_str());
   }
-  return (fs::path(p_.run_dir) / ("goal_" + std::to_string(++goals_))).string();
+  std::string refused;
+  for (int skipped = 0; skipped < kMaxSkippedRunDirs; ++skipped) {
+    const std::string dir = (fs::path(p_.run_dir) / ("goal_" + std::to_string(++goals_))).string();
+    try {
+      return {dir, io::claimNewRunDirectory(dir, /*force=*/false)};
+    } catch (const InputError& e) {
+      refused = e.what();
+      ROS_INFO("nbv_explorer: skipping run directory %s: %s", dir.c_str(), e.what());
+    }
+  }
+  throw RunError("no free run directory under ~run_dir " + p_.run_dir + " after " + std::to_string(kMaxSkippedRunDirs) +
+                 " tries; the last: " + refused);
 }
 
 void ExplorerNode::onPreempt() {
@@ -285,6 +300,7 @@ void ExplorerNode::execute(const nbv_explorer::ExploreGoalConstPtr& goal) {
   };
   std::unique_lock<std::mutex> lock(explorer_mutex_);
   std::unique_ptr<io::RunWriter> writer;
+  io::RunDirectoryLock run_lock;  // held until the goal ends, as the CLI holds its --out
   try {
     exploration::ExplorationConfig cfg = goalConfig(p_, goal->config_overrides_yaml);
     if (goal->max_iterations > 0) cfg.stop.max_iterations = static_cast<int>(goal->max_iterations);
@@ -292,7 +308,8 @@ void ExplorerNode::execute(const nbv_explorer::ExploreGoalConstPtr& goal) {
     explorer_started_ = false;
     explorer_ = makeExplorer(cfg);
     explorer_config_ = cfg;
-    const std::string dir = newRunDir();
+    std::string dir;
+    std::tie(dir, run_lock) = claimRunDir();
     io::RunMetadata meta{"ros", "", cfg.seed, io::toJson(cfg), io::toYaml(cfg), /*world_digest=*/""};
     writer = std::make_unique<io::RunWriter>(dir, meta, io::RunJudges{});
     ROS_INFO("nbv_explorer: goal %d: exploring (up to %d iterations), run directory %s", goals_,

@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "nbv/exploration/explorer.hpp"
+#include "nbv/io/run_directory.hpp"
 #include "nbv/robot/robot_model.hpp"
 #include "ros_interfaces.hpp"
 
@@ -80,7 +81,12 @@ class ExplorerNode {
   const robot::RobotModel& robot();
   /// A new Explorer (new map) on `config`, after the first joint_states.
   std::unique_ptr<exploration::Explorer> makeExplorer(const exploration::ExplorationConfig& config);
-  std::string newRunDir();
+  /// The next goal's run directory, claimed by the CLI's rule (io::claimNewRunDirectory: its
+  /// run.lock held until the returned lock is dropped): goal_K under ~run_dir for the first K
+  /// after the last one used whose directory may take a new run. A directory another run holds,
+  /// or one with an earlier run's results, is skipped, so two nodes, or a restarted node, on one
+  /// ~run_dir never write into the same directory. RunError after 1000 refusals in a row.
+  std::pair<std::string, io::RunDirectoryLock> claimRunDir();
 
   ros::NodeHandle nh_, pnh_;
   NodeParams p_;

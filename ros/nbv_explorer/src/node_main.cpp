@@ -6,6 +6,7 @@
 
 #include "explorer_node.hpp"
 #include "nbv/core/error.hpp"
+#include "nbv/robot_meshes/robot_meshes.hpp"
 
 int main(int argc, char** argv) {
   if (argc == 2 && std::strcmp(argv[1], "--version") == 0) {
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   ros::init(argc, argv, "nbv_explorer");
+  nbv::robot_meshes::install();  // a real arm's URDF describes its collision geometry as meshes
   ros::NodeHandle nh, pnh("~");
   std::unique_ptr<nbv::ros_node::ExplorerNode> node;
   try {

@@ -5,6 +5,7 @@ arrives, a goal preempted mid-move). The world is this test: tf (a static base a
 joint_states of an arm that holds still, and point clouds it publishes. Every process it starts
 is stopped when it ends (rosharness)."""
 
+import json
 import os
 import re
 import struct
@@ -257,6 +258,34 @@ class NodeTest(unittest.TestCase):
         self.assertIn("config_overrides_yaml", text)
         self.assertIn("max_iterations", text)
         self.assertEqual(self.client.get_result().stop_reason, "error")
+
+    def test_6a_run_directories_take_the_clis_lock(self):
+        # The next goal directories are held by another "run" (this test, with the CLI's flock on
+        # run.lock): the node must skip them, and hold its own directory's lock while it runs.
+        import fcntl
+        runs = os.path.join(H.tmp, "runs")
+        held = {}
+        for k in range(1, 13):
+            d = os.path.join(runs, "goal_%d" % k)
+            if os.path.exists(d):
+                continue
+            os.makedirs(d)
+            f = open(os.path.join(d, "run.lock"), "w")
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            held[d] = f
+        self.assertTrue(held)
+        self.world.cloud = ("test_camera", WALL)
+        self.client.send_goal(ExploreGoal(max_iterations=1))
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(H.within(60, "waiting for the goal's result"))))
+        run_dir = json.loads(self.client.get_result().summary_json)["ros"]["run_dir"]
+        for f in held.values():
+            f.close()
+        self.assertNotIn(os.path.normpath(run_dir), {os.path.normpath(d) for d in held})
+        self.assertTrue(os.path.isfile(os.path.join(run_dir, "run.lock")))
+        self.assertTrue(os.path.isfile(os.path.join(run_dir, "summary.json")))
+        # Released when the goal ended.
+        with open(os.path.join(run_dir, "run.lock")) as f:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
 
     def test_6_arm_that_never_arrives_ends_the_run_named(self):
         self.world.cloud = ("test_camera", WALL)

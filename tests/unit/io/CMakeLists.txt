@@ -4,14 +4,14 @@ nbv_add_test(test_io SOURCES test_io.cpp test_checkpoint.cpp test_run_directory.
 # writer, the engine's config and the planner's collision checker links nbv::io + nbv::exploration
 # + nbv::planning + nbv::robot only, and with them no simulator part, no ray caster (Embree), no
 # scene, no ground-truth judge, and no FCL or its libccd (FCL is nbv::collision_reference, for
-# tests and benchmarks only). assimp is allowed: nbv::robot reads a real arm's URDF collision
-# meshes with it (issue 31), which a front end on that arm needs. libccd is checked on the link line
-# only: OMPL's ODE loads it on its own (libompl.so -> libode.so.8 -> libccd.so.2), FCL or not.
+# tests and benchmarks only), and no assimp: a URDF's collision meshes are read by nbv::robot_meshes,
+# which a front end on such an arm links and registers (robot/mesh_loader.hpp). libccd is checked on
+# the link line only: OMPL's ODE loads it on its own (libompl.so -> libode.so.8 -> libccd.so.2), FCL or not.
 add_executable(engine_link_probe engine_link_probe.cpp)
 target_link_libraries(engine_link_probe PRIVATE nbv::io nbv::exploration nbv::planning nbv::robot)
 nbv_set_warnings(engine_link_probe)
 set(_forbidden embree nbv_judge nbv_simulation nbv_sensor_sim nbv_scene nbv_collision_reference libpng
-    fcl link:ccd)
+    fcl link:ccd assimp nbv_robot_meshes)
 add_test(NAME io_links_engine_only
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_engine_links.sh $<TARGET_FILE:engine_link_probe>
           ${CMAKE_MAKE_PROGRAM} ${CMAKE_BINARY_DIR} engine_link_probe ${_forbidden})

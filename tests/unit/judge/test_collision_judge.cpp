@@ -4,6 +4,7 @@
 #include "../planning/planning_test_util.hpp"
 #include "nbv/judge/collision_judge.hpp"
 #include "nbv/planning/collision_checker.hpp"
+#include "nbv/robot_meshes/robot_meshes.hpp"
 
 namespace nbv::judge {
 namespace {
@@ -59,6 +60,7 @@ TEST(CollisionJudge, PaddingReachesANearbyBox) {
 // box just beyond the flat end of the FR3's link-7 cylinder lies inside the cover (the capsule's cap)
 // and outside the mesh. With a padding the padded cover stands in for the mesh and finds it.
 TEST(CollisionJudge, MeshLinksAreJudgedByTheirMeshes) {
+  robot_meshes::install();
   const robot::RobotModel robot(robot::loadRobotConfig(std::string(NBV_SOURCE_DIR) + "/robots/fr3.yaml"),
                                 Isometry3::Identity());
   VectorX q(7);

@@ -11,8 +11,10 @@
 
 #include "../../common/expect_input_error.hpp"
 #include "nbv/collision_reference/fcl_reference.hpp"
+#include "nbv/robot/mesh_loader.hpp"
 #include "nbv/robot/robot_model.hpp"
 #include "nbv/robot/shape_geometry.hpp"
+#include "nbv/robot_meshes/robot_meshes.hpp"
 
 namespace fs = std::filesystem;
 using namespace nbv;
@@ -22,7 +24,22 @@ namespace {
 
 std::string robotFile(const std::string& name) { return std::string(NBV_SOURCE_DIR) + "/robots/" + name + ".yaml"; }
 
-RobotModel load(const std::string& name) { return RobotModel(loadRobotConfig(robotFile(name)), Isometry3::Identity()); }
+RobotModel load(const std::string& name) {
+  robot_meshes::install();
+  return RobotModel(loadRobotConfig(robotFile(name)), Isometry3::Identity());
+}
+
+/// robots/fr3.yaml with its URDF and meshes copied to a fresh directory: paths no earlier test
+/// read, so the process's mesh cache cannot answer for the loader.
+RobotConfig freshFr3Copy(const fs::path& dir) {
+  fs::remove_all(dir);
+  fs::create_directories(dir / "meshes");
+  fs::copy_file(std::string(NBV_SOURCE_DIR) + "/robots/fr3.urdf", dir / "fr3.urdf");
+  fs::copy(std::string(NBV_SOURCE_DIR) + "/robots/meshes/fr3", dir / "meshes" / "fr3", fs::copy_options::recursive);
+  RobotConfig cfg = loadRobotConfig(robotFile("fr3"));
+  cfg.urdf_file = (dir / "fr3.urdf").string();
+  return cfg;
+}
 
 /// Craig's modified DH link transform Rx(alpha) Tx(a) Rz(theta) Tz(d) (Franka's convention).
 Isometry3 mdh(double a, double d, double alpha, double theta) {
@@ -239,7 +256,50 @@ TEST(MeshCover, FclOnTheMeshesFindsNoCollisionTheCoverMisses) {
   EXPECT_GT(self_fcl, 20);
 }
 
+TEST(MeshLoader, WithoutOneAMeshUrdfNamesTheUrdfTheLinkAndTheMesh) {
+  const fs::path dir = fs::temp_directory_path() / ("nbv_no_loader_" + std::to_string(::getpid()));
+  const RobotConfig cfg = freshFr3Copy(dir);
+  setMeshLoader({});
+  ASSERT_FALSE(hasMeshLoader());
+  test::expectInputError([&] { RobotModel(cfg, Isometry3::Identity()); },
+                         {cfg.urdf_file, "link fr3_link0 collision", (dir / "meshes/fr3/link0.obj").string(),
+                          "no mesh loader", "nbv::robot_meshes"});
+  // A URDF of primitives needs none.
+  EXPECT_NO_THROW(load("ur10e"));
+  robot_meshes::install();
+  EXPECT_TRUE(hasMeshLoader());
+  EXPECT_NO_THROW(RobotModel(cfg, Isometry3::Identity()));
+  fs::remove_all(dir);
+}
+
+TEST(MeshLoader, TheRegisteredLoaderReadsEveryMesh) {
+  const fs::path dir = fs::temp_directory_path() / ("nbv_own_loader_" + std::to_string(::getpid()));
+  const RobotConfig cfg = freshFr3Copy(dir);
+  // A loader of the front end's own: every mesh becomes one triangle, so each cover is one capsule
+  // whose length is the triangle's long side.
+  std::vector<std::string> read;
+  setMeshLoader([&](const std::string& file, const std::string& owner, const std::string&) {
+    EXPECT_EQ(owner, cfg.urdf_file);
+    read.push_back(file);
+    return MeshTriangles{{Vec3(0, 0, 0), Vec3(0.3, 0, 0), Vec3(0, 0.01, 0)}, {{0, 1, 2}}};
+  });
+  const RobotModel robot(cfg, Isometry3::Identity());
+  robot_meshes::install();
+  EXPECT_EQ(read.size(), 8u);  // fr3_link0 .. fr3_link7
+  ASSERT_EQ(robot.collisionMeshes().size(), 8u);
+  EXPECT_EQ(robot.collisionMeshes()[0].vertices_L.size(), 3u);
+  int covers = 0;
+  for (const CollisionShape& s : robot.collisionShapes())
+    if (s.mesh >= 0) {
+      ++covers;
+      EXPECT_NEAR(s.length_m, 0.3, 0.02);
+    }
+  EXPECT_EQ(covers, 8);
+  fs::remove_all(dir);
+}
+
 TEST(MeshCover, MissingMeshNamesTheUrdfAndTheLink) {
+  robot_meshes::install();
   const fs::path dir = fs::temp_directory_path() / ("nbv_mesh_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::string urdf;

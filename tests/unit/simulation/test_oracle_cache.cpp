@@ -16,6 +16,7 @@
 #include "nbv/judge/collision_judge.hpp"
 #include "nbv/scene/ray_caster.hpp"
 #include "nbv/robot/robot_model.hpp"
+#include "nbv/robot_meshes/robot_meshes.hpp"
 #include "nbv/simulation/oracle_cache.hpp"
 
 namespace nbv::simulation {
@@ -177,6 +178,7 @@ TEST(OracleCache, EveryInputChangesTheKey) {
 // A URDF's collision meshes are inputs of the robot like the URDF itself: the world digest (and so
 // the oracle key, which hashes the same fields) changes when one of them changes.
 TEST(OracleCache, ACollisionMeshOfTheRobotIsAnInput) {
+  robot_meshes::install();
   const fs::path dir = fs::temp_directory_path() / ("nbv_mesh_key_" + std::to_string(::getpid()));
   fs::create_directories(dir / "meshes");
   const fs::path robots = fs::path(NBV_SOURCE_DIR) / "robots";
