@@ -12,3 +12,16 @@ nbv_add_module(robot
   PUBLIC_DEPS nbv::core
   PRIVATE_DEPS urdfdom::urdfdom_model ${orocos_kdl_LIBRARIES})
 target_include_directories(nbv_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+# liborocos-kdl first among every consumer's NEEDED libraries, so that the dynamic loader searches
+# it before libompl: libompl.so exports its own instantiations of Eigen::JacobiSVD<MatrixXd>, and
+# loaded first they interpose KDL's, whose LMA IK solver (ik: kdl, e.g. the FR3) then aborts in an
+# Eigen assertion (SVDBase::matrixU). Link order alone cannot do it: CMake places a shared library
+# after every static library that needs it, and planning (OMPL) needs robot. Link options come
+# before the libraries on the link line. Test: KdlBesideOmpl (test_planning).
+find_library(NBV_KDL_LIBRARY ${orocos_kdl_LIBRARIES})  # a plain library name, no imported target
+if(NOT NBV_KDL_LIBRARY)
+  message(FATAL_ERROR "liborocos-kdl (${orocos_kdl_LIBRARIES}) not found")
+endif()
+# --no-as-needed: the toolchain links --as-needed, which would drop a library named before the
+# objects that use it (and list it again later).
+target_link_options(nbv_robot INTERFACE "LINKER:--push-state,--no-as-needed" ${NBV_KDL_LIBRARY} "LINKER:--pop-state")

@@ -171,7 +171,10 @@ int sampleCluster(const SamplingFrame& f, const map::OccupancyMap& map, const ma
     std::vector<Attempt> att(static_cast<std::size_t>(batch));
     parallelFor(att.size(), f.cfg->threads, [&](std::size_t i) {
       Rng r = cluster_rng.fork(static_cast<std::uint64_t>(next) + i);
-      att[i].outcome = attempt(f, cluster.centroid_W, cluster_centres, c, r, att[i].cand);
+      Vec3 target = cluster.centroid_W;
+      if (f.cfg->look_at == "cluster_voxel" && !cluster_centres.empty())
+        target = cluster_centres[static_cast<std::size_t>(r.uniformInt(0, static_cast<std::int64_t>(cluster_centres.size()) - 1))];
+      att[i].outcome = attempt(f, target, cluster_centres, c, r, att[i].cand);
     });
     for (Attempt& a : att) {
       ++res.stats.attempts;

@@ -32,6 +32,11 @@ struct SamplingConfig {
   /// learnt_sqrt_size). Every cluster keeps at least one.
   std::string quota = "equal";
   int max_attempts_per_candidate = 40;   ///< a cluster with quota q gets q * this attempts
+  /// What each attempt looks at. "centroid": its cluster's centroid (paper 3.3). "cluster_voxel":
+  /// an unknown voxel of its cluster drawn at random, so that the views of a cluster larger than
+  /// what one frustum covers from within the arm's reach spread over it (a short-reach arm looking
+  /// at a deep cluster's centroid sees only its middle).
+  std::string look_at = "centroid";
   bool front_hemisphere = true;          ///< paper 3.3: keep the arm from occluding the volume
   /// Direction of the front hemisphere; none = horizontal direction from the shoulder to the
   /// exploration volume's centre (so it works for any scene placement).
@@ -63,6 +68,8 @@ void declare(V& v, SamplingConfig& c) {
     Check::oneOf({"equal", "size", "sqrt_size", "learnt_size", "learnt_sqrt_size"}));
   v("max_attempts_per_candidate", c.max_attempts_per_candidate,
     "a cluster with quota q gets q x this attempts (at most 10000)", Check::range(1, 10000));
+  v("look_at", c.look_at, "what an attempt looks at: centroid (its cluster's, paper 3.3) or cluster_voxel (a random unknown voxel of its cluster)",
+    Check::oneOf({"centroid", "cluster_voxel"}));
   v("front_hemisphere", c.front_hemisphere, "keep views in front of the arm (paper 3.3)");
   v("front_direction_W", c.front_direction_W,
     "front direction; none = horizontal, shoulder to the volume's centre", Check::nonZero());
