@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <limits>
 
 #include "nbv/core/data_path.hpp"
 #include "nbv/core/error.hpp"
@@ -318,4 +320,40 @@ TEST(SamplingConfig, LoadsAndRejects) {
   EXPECT_THROW(loadSamplingConfig(YamlReader::fromString("n_candidates: 0\n", "s.yaml")), InputError);
   EXPECT_THROW(loadSamplingConfig(YamlReader::fromString("min_reach_m: 1.0\nmax_reach_m: 0.5\n", "s.yaml")), InputError);
   EXPECT_THROW(loadSamplingConfig(YamlReader::fromString("front_direction_W: [0, 0, 0]\n", "s.yaml")), InputError);
+}
+
+// look_at: cluster_voxel aims each candidate at one of its cluster's unknown voxels, drawn at
+// random: every optical axis passes through an unknown voxel centre, and they spread over the
+// cluster instead of all meeting at its centroid.
+TEST(Sampling, LookAtClusterVoxelAimsAtUnknownVoxelsOfTheCluster) {
+  World& w = world();
+  ASSERT_EQ(w.clusters.size(), 1u);
+  SamplingConfig cfg;
+  cfg.n_candidates = 20;
+  cfg.look_at = "cluster_voxel";
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  Rng rng(5);
+  const SamplingResult r = sampleViews(*w.map, w.clusters, w.robot, cam, w.q0, cfg, rng);
+  ASSERT_EQ(r.candidates.size(), 20u);
+  const map::VoxelGrid& eg = w.map->explorationGrid();
+  int off_centroid = 0;
+  for (const Candidate& c : r.candidates) {
+    const Vec3 p = c.T_W_C.translation(), z = c.T_W_C.linear().col(2);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const map::VoxelIndex& v : w.clusters[0].voxels) {
+      const Vec3 d = eg.center(v) - p;
+      nearest = std::min(nearest, (d - d.dot(z) * z).norm());
+    }
+    EXPECT_LT(nearest, 1e-9) << "the axis passes through an unknown voxel centre";
+    const Vec3 dc = w.clusters[0].centroid_W - p;
+    if ((dc - dc.dot(z) * z).norm() > 0.05) ++off_centroid;
+  }
+  EXPECT_GE(off_centroid, 10);
+  EXPECT_THROW(
+      [] {
+        SamplingConfig bad;
+        bad.look_at = "voxel";
+        bad.validate("sampling");
+      }(),
+      InputError);
 }
