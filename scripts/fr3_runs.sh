@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The 7-DOF FR3-class arm (robots/fr3.yaml) on the three built-in scenes (scenes/fr3/*.yaml: the
-# same scenes, the FR3 at the same base pose with its own start joints), default config.
-#   NBV=build/apps/nbv/nbv bash scripts/fr3_runs.sh [--out DIR] [--seeds "1 2 3"] [--scenes "..."]
+# same scenes, the FR3 at the same base pose with its own start joints), the default config, or
+# --config FILE (e.g. one with sampling.look_at: cluster_voxel, docs/ROBOT.md).
+#   NBV=build/apps/nbv/nbv bash scripts/fr3_runs.sh [--out DIR] [--seeds "1 2 3"] [--scenes "..."] [--config FILE]
 # Prints one line per run: observable known fraction (the target: >= 0.99), collisions counted by
 # the judge on the original meshes (target 0), views and Table 1's metres. Runs that already have
 # a summary.json are not rerun.
@@ -11,11 +12,13 @@ NBV=${NBV:-build/apps/nbv/nbv}
 OUT=runs/fr3
 SEEDS="1 2 3"
 SCENES="shelf_cabinet occluded_chair bin_picking"
+CONFIG=configs/default.yaml
 while [[ $# -gt 0 ]]; do
   case $1 in
     --out) OUT=$2; shift 2 ;;
     --seeds) SEEDS=$2; shift 2 ;;
     --scenes) SCENES=$2; shift 2 ;;
+    --config) CONFIG=$2; shift 2 ;;
     *) echo "unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -23,7 +26,7 @@ printf "%-16s %4s %10s %10s %6s %8s\n" scene seed observable collisions views me
 for scene in $SCENES; do
   for seed in $SEEDS; do
     dir=$OUT/$scene/seed_$seed
-    [[ -f $dir/summary.json ]] || "$NBV" explore --scene "scenes/fr3/$scene.yaml" --seed "$seed" --out "$dir" --quiet --no-report
+    [[ -f $dir/summary.json ]] || "$NBV" explore --scene "scenes/fr3/$scene.yaml" --config "$CONFIG" --seed "$seed" --out "$dir" --quiet --no-report
     /usr/bin/python3 - "$dir/summary.json" "$scene" "$seed" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
