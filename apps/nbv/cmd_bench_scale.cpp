@@ -45,7 +45,8 @@ struct BenchScaleOptions {
 // The stages of IterationRecord, as summary.json per_iteration names them.
 const std::pair<const char*, const char*> kStages[] = {{"sample_ms", "sample"},   {"eval_ms", "evaluate"},
                                                        {"plan_ms", "plan"},       {"move_ms", "move"},
-                                                       {"capture_ms", "capture"}, {"integrate_ms", "integrate"}};
+                                                       {"capture_ms", "capture"}, {"integrate_ms", "integrate"},
+                                                       {"between_ms", "checkpoint"}};
 
 struct ChildResult {
   int exit_code = -1;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
@@ -73,6 +74,7 @@ struct Explorer::Impl {
   scoring::VisibilityWeights visibility;
   StopRule stop_rule;
   Rng root;
+  double between_ms = 0;  // Explorer::run's between_iterations before the next step (its record's)
   LoopState st;  // its revealed and misses live in stop_rule and visibility; state() gathers them
   Stopwatch total;
   std::atomic<bool> stop_requested{false};
@@ -191,6 +193,7 @@ struct Explorer::Impl {
         return r;
       IterationRecord rec;
       rec.iteration = st.summary.iterations;
+      rec.between_ms = std::exchange(between_ms, 0.0);
       const StopReason reason = iterate(rec, unknown, obs);
       rec.stats_after = map->stats();
       accumulate(rec);
@@ -560,7 +563,11 @@ Explorer::~Explorer() = default;
 RunSummary Explorer::run(ExplorationObserver* observer, const std::function<void()>& between_iterations) {
   StopReason reason = impl_->started ? StopReason::None : start(observer);
   while (reason == StopReason::None) {
-    if (between_iterations) between_iterations();
+    if (between_iterations) {
+      Stopwatch sw;
+      between_iterations();
+      impl_->between_ms = sw.elapsedMs();
+    }
     reason = step(observer);
   }
   return finish(reason, observer);

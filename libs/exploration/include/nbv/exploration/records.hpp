@@ -182,6 +182,9 @@ struct IterationRecord {
   /// capture_ms (CameraInterface::capture, the simulator's rendering) and integrate_ms (the map).
   double sample_ms = 0, eval_ms = 0, plan_ms = 0, move_ms = 0, integrate_ms = 0;
   double capture_ms = 0;
+  /// Wall time of Explorer::run's between_iterations just before this iteration: the front
+  /// end's work between two iterations (SimulatedRun's checkpoint of the previous one).
+  double between_ms = 0;
   map::VolumeStats stats_after;
   /// The run's totals after this iteration (accumulate): the writer's cumulative figures.
   RunSummary totals;
@@ -242,6 +245,8 @@ void declare(V& v, const IterationRecord& r, const IterationJudgement& j = {}) {
   v("missed_voxels", r.missed_voxels, F, "expected voxels still unknown after the move");
   v("no_return_missed_voxels", r.no_return_missed_voxels, F | C,
     "unknown voxels the move's no-return pixels crossed, each learnt as missed from that direction");
+  v("between_ms", r.between_ms, C,
+    "wall time of the front end's work before this iteration (Explorer::run's between_iterations: the checkpoint) (timing)");
   v("retreat_states", r.retreat_states, F, "path states spent leaving the way the arm came");
   v("fault", r.fault, F, "a fault of the world and what the loop did; null when none");
   v("arm_deviation_rad", r.arm_deviation_rad, F, "largest joint difference of the reported end configuration");
