@@ -145,7 +145,10 @@ std::string recordFieldReference() {
          table(candidate, kIterationFile, "key") + "\n### summary.json totals (RunSummary)\n\n" +
          table(summary, kSummary | kSummaryEnd, "key",
                [](unsigned sinks) { return std::string(sinks & kSummary ? "after every iteration" : "at the end"); }) +
-         "\n### checkpoint/state.json loop (LoopState)\n\n" + table(loop, kLoopCheckpoint, "key") +
+         "\n### checkpoint/state.json loop (LoopState)\n\n" +
+         table(loop, kLoopCheckpoint, "key", [](unsigned sinks) {
+           return std::string(sinks & kCheckpointBinary ? "binary files (a section each)" : "state.json");
+         }) +
          "\n`loop.summary` holds these RunSummary fields: " + keyList(summary, kLoopCheckpoint) +
          "; `writer` the writer's totals: " + keyList(summary, kWriterCheckpoint) + ", besides its own (summary.json as written so far, poses.csv's lines, the prediction sums, views_to).\n";
 }

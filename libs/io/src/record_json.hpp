@@ -29,14 +29,15 @@ struct IsOptional<std::optional<T>> : std::true_type {};
 /// linear indices of `grid` (only the iteration file has them).
 class JsonWriter {
  public:
-  JsonWriter(nlohmann::json& out, unsigned sink, const map::VoxelGrid* grid = nullptr)
-      : out_(out), sink_(sink), grid_(grid) {
+  /// Fields carrying a flag of `exclude` are left out (kCheckpointBinary: written elsewhere).
+  JsonWriter(nlohmann::json& out, unsigned sink, const map::VoxelGrid* grid = nullptr, unsigned exclude = 0)
+      : out_(out), sink_(sink), grid_(grid), exclude_(exclude) {
     if (!out_.is_object()) out_ = nlohmann::json::object();
   }
 
   template <typename T>
   void operator()(const char* key, const T& value, unsigned sinks, const char* /*doc*/) {
-    if (!(sinks & sink_)) return;
+    if (!(sinks & sink_) || (sinks & exclude_)) return;
     if constexpr (IsOptional<T>::value)
       if (!value && (sinks & exploration::kOmitEmpty)) return;
     out_[key] = encode(value);
@@ -49,7 +50,7 @@ class JsonWriter {
   void object(const char* key, unsigned sinks, const char* /*doc*/, Fill&& fill) {
     if (!(sinks & sink_)) return;
     nlohmann::json sub = nlohmann::json::object();
-    JsonWriter w(sub, sink_, grid_);
+    JsonWriter w(sub, sink_, grid_, exclude_);
     fill(w);
     out_[key] = std::move(sub);
   }
@@ -92,6 +93,7 @@ class JsonWriter {
   nlohmann::json& out_;
   unsigned sink_;
   const map::VoxelGrid* grid_;
+  unsigned exclude_;
 };
 
 /// Reads the declared fields of `sink` from a JSON object: InputError naming `file` and the key
@@ -99,13 +101,15 @@ class JsonWriter {
 /// fields (passed as temporaries) are not read.
 class JsonReader {
  public:
-  JsonReader(const nlohmann::json& in, unsigned sink, std::string file) : in_(in), sink_(sink), file_(std::move(file)) {}
+  /// Fields carrying a flag of `exclude` are not read (kCheckpointBinary: read elsewhere).
+  JsonReader(const nlohmann::json& in, unsigned sink, std::string file, unsigned exclude = 0)
+      : in_(in), sink_(sink), file_(std::move(file)), exclude_(exclude) {}
 
   template <typename T>
   void operator()(const char* key, T&& value, unsigned sinks, const char* /*doc*/) {
     using U = std::remove_reference_t<T>;
     if constexpr (std::is_lvalue_reference_v<T> && !std::is_const_v<U> && !std::is_enum_v<U>) {
-      if (!(sinks & sink_)) return;
+      if (!(sinks & sink_) || (sinks & exclude_)) return;
       if (!in_.contains(key)) {
         if (sinks & exploration::kOmitEmpty) return;
         throw InputError(file_, key, "missing");
@@ -118,7 +122,7 @@ class JsonReader {
   void object(const char* key, unsigned sinks, const char* /*doc*/, Fill&& fill) {
     if (!(sinks & sink_)) return;
     if (!in_.contains(key)) throw InputError(file_, key, "missing");
-    JsonReader r(in_.at(key), sink_, file_);
+    JsonReader r(in_.at(key), sink_, file_, exclude_);
     fill(r);
   }
 
@@ -140,6 +144,7 @@ class JsonReader {
   const nlohmann::json& in_;
   unsigned sink_;
   std::string file_;
+  unsigned exclude_;
 };
 
 /// The keys a declaration writes to `sink`, in declaration order (sub-objects by their key).

@@ -51,6 +51,7 @@ class VoxelStore {
   static constexpr std::size_t kBlockVoxels = std::size_t(kBlock) * kBlock * kBlock;
 
   VoxelStore(const VoxelIndex& dims, bool sparse) : dims_(dims), sparse_(sparse) {
+    for (int a = 0; a < 3; ++a) tdims_[a] = (dims[a] + kMask) >> kShift;
     const std::size_t n = std::size_t(dims.x()) * std::size_t(dims.y()) * std::size_t(dims.z());
     if (!sparse_) {
       log_odds_.assign(n, std::numeric_limits<float>::quiet_NaN());
@@ -88,6 +89,43 @@ class VoxelStore {
     b.log_odds[o] = log_odds;
     b.state[o] = s;
   }
+
+  /// Makes a voxel unknown; allocates nothing.
+  void unset(std::int64_t x, std::int64_t y, std::int64_t z) {
+    if (!sparse_) {
+      const std::size_t i = dense(x, y, z);
+      log_odds_[i] = std::numeric_limits<float>::quiet_NaN();
+      states_[i] = VoxelState::Unknown;
+      return;
+    }
+    if (dir_[blockOf(x, y, z)] < 0) return;
+    Block& b = obtain(x, y, z);
+    const std::size_t o = offset(x, y, z);
+    b.log_odds[o] = std::numeric_limits<float>::quiet_NaN();
+    b.state[o] = VoxelState::Unknown;
+  }
+
+  /// Block (tile) index of local coordinates: the same 8^3 cut as OccupancyMap's tiles.
+  std::size_t tileOf(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return static_cast<std::size_t>((x >> kShift) + std::int64_t(tdims_[0]) * ((y >> kShift) + std::int64_t(tdims_[1]) * (z >> kShift)));
+  }
+  /// The log-odds of tile t (kBlockVoxels, NaN unknown): a block's own array when sparse (nullptr
+  /// if never written), else gathered into `scratch` (nullptr if all unknown, unless `all_unknown`).
+  const float* tile(std::size_t t, float* scratch, bool all_unknown) const {
+    if (sparse_) return dir_[t] < 0 ? nullptr : blockAt(static_cast<std::size_t>(dir_[t])).log_odds;
+    const int tx = int(t % std::size_t(tdims_[0])), ty = int(t / std::size_t(tdims_[0]) % std::size_t(tdims_[1])),
+              tz = int(t / (std::size_t(tdims_[0]) * std::size_t(tdims_[1])));
+    bool any = false;
+    for (std::size_t o = 0; o < kBlockVoxels; ++o) {
+      const int x = (tx << kShift) + int(o & kMask), y = (ty << kShift) + int((o >> kShift) & kMask),
+                z = (tz << kShift) + int(o >> (2 * kShift));
+      scratch[o] = x < dims_.x() && y < dims_.y() && z < dims_.z() ? log_odds_[dense(x, y, z)]
+                                                                   : std::numeric_limits<float>::quiet_NaN();
+      any |= !std::isnan(scratch[o]);
+    }
+    return any || all_unknown ? scratch : nullptr;
+  }
+  std::size_t tileCount() const { return std::size_t(tdims_[0]) * std::size_t(tdims_[1]) * std::size_t(tdims_[2]); }
 
   /// Calls f(x, y, z, log_odds) for every known voxel, in an order fixed by the grid.
   template <typename F>
@@ -162,6 +200,7 @@ class VoxelStore {
   std::vector<float> log_odds_;  // dense only
   std::vector<VoxelState> states_;
   int bdims_[3] = {0, 0, 0};     // sparse only
+  int tdims_[3] = {0, 0, 0};     // blocks per axis, dense or sparse (the tiles)
   std::vector<std::int32_t> dir_;
   // Blocks are allocated kSlab at a time (160 KiB, above glibc's mmap threshold), so they do not
   // fragment the heap between the evaluations' large short-lived vectors.
@@ -182,7 +221,8 @@ class FastMap final : public MapBackend {
         lo_(config_),
         n_(filter_grid_.count()),
         store_(filter_grid_.dims, exceedsBudget(filter_grid_, config_.dense_budget_mb)),
-        expl_states_(exploration_grid_.count(), VoxelState::Unknown) {
+        expl_states_(exploration_grid_.count(), VoxelState::Unknown),
+        tile_stamps_(store_.tileCount(), 0) {
     dims_ = filter_grid_.dims;
     pmin_ = filter_grid_.min_index - VoxelIndex::Constant(kPad);
     pdims_ = dims_ + VoxelIndex::Constant(2 * kPad);
@@ -224,7 +264,19 @@ class FastMap final : public MapBackend {
   }
   std::string backendName() const override { return "fast"; }
 
+  std::uint64_t changeCount() const override { return changes_; }
+  bool tracksChanges() const override { return true; }
+  void tiles(std::uint64_t since, const std::function<void(std::uint32_t, const float*)>& f) const override {
+    float scratch[VoxelStore::kBlockVoxels];
+    for (std::size_t t = 0; t < tile_stamps_.size(); ++t)
+      if (tile_stamps_[t] > since)
+        // A snapshot (since 0) leaves out what is all unknown; a change set keeps it (clear()).
+        if (const float* lo = store_.tile(t, scratch, since > 0)) f(static_cast<std::uint32_t>(t), lo);
+  }
+
   void clear() override {
+    ++changes_;
+    std::fill(tile_stamps_.begin(), tile_stamps_.end(), changes_);
     store_.clear();
     std::fill(expl_states_.begin(), expl_states_.end(), VoxelState::Unknown);
   }
@@ -233,8 +285,16 @@ class FastMap final : public MapBackend {
     if (!filter_grid_.contains(idx)) return;
     const VoxelIndex r = idx - filter_grid_.min_index;
     store_.set(r.x(), r.y(), r.z(), value, lo_.classify(value));
+    tile_stamps_[store_.tileOf(r.x(), r.y(), r.z())] = changes_ + 1;
+  }
+  void unloadVoxel(const VoxelIndex& idx) override {
+    if (!filter_grid_.contains(idx)) return;
+    const VoxelIndex r = idx - filter_grid_.min_index;
+    store_.unset(r.x(), r.y(), r.z());
+    tile_stamps_[store_.tileOf(r.x(), r.y(), r.z())] = changes_ + 1;
   }
   void finishLoad() override {
+    ++changes_;
     const VoxelGrid& g = exploration_grid_;
     for (std::size_t i = 0; i < g.count(); ++i) expl_states_[i] = state(g.fromLinear(i));
   }
@@ -290,6 +350,9 @@ class FastMap final : public MapBackend {
   VoxelStore store_;
   std::unique_ptr<std::atomic<std::uint8_t>[]> marks_;
   std::vector<VoxelState> expl_states_;
+  // changeCount() when each tile last changed: what a checkpoint since an earlier count writes.
+  std::vector<std::uint64_t> tile_stamps_;
+  std::uint64_t changes_ = 0;
   VoxelIndex dims_, pmin_, pdims_;
   std::int64_t pstride_[3];
   std::size_t pn_ = 0;
@@ -434,6 +497,7 @@ IntegrationStats FastMap::integrate(const PointCloud& cloud) {
   cutFreeRays(scan, config_, freeRayBox(filter_grid_));
   const std::size_t np = scan.size(), nf = scan.freeSize();
   if (np + nf == 0) return scan.stats;
+  ++changes_;
   const float* o = scan.origin;
   const double maxr = config_.max_range_m ? *config_.max_range_m : -1.0;
 
@@ -510,6 +574,7 @@ IntegrationStats FastMap::integrate(const PointCloud& cloud) {
     v = lo_.update(v, m == kMarkOccupied ? lo_.hit : lo_.miss);
     const VoxelState s = lo_.classify(v);
     store_.set(fx, fy, fz, v, s);
+    tile_stamps_[store_.tileOf(fx, fy, fz)] = changes_;
     const std::int64_t ex = x - eoff.x(), ey = y - eoff.y(), ez = z - eoff.z();
     if (ex >= 0 && ey >= 0 && ez >= 0 && ex < edims.x() && ey < edims.y() && ez < edims.z())
       expl_states_[static_cast<std::size_t>(ex + std::int64_t(edims.x()) * (ey + std::int64_t(edims.y()) * ez))] = s;

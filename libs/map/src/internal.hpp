@@ -118,6 +118,9 @@ class MapBackend : public OccupancyMap {
   virtual void loadVoxel(const VoxelIndex& idx, float log_odds) = 0;
   /// Rebuilds caches after a series of loadVoxel calls.
   virtual void finishLoad() = 0;
+  /// Makes one voxel unknown again (a tile's NaN, MapTileLoader); the octomap backend deletes
+  /// the node.
+  virtual void unloadVoxel(const VoxelIndex& idx) = 0;
 
  protected:
   MapBackend(const MapConfig& config, const Aabb& exploration_volume)

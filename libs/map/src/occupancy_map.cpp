@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <stdexcept>
 #include <sstream>
 
 #include "internal.hpp"
@@ -92,6 +94,69 @@ std::string OccupancyMap::gridSnapWarning() const {
          " m^3) is not whole voxels of map.resolution_m " + num(config_.resolution_m) +
          " m on the world grid: the map explores the voxels whose centres lie in it, the box " + text(grid) + " (" +
          num(grid.volume()) + " m^3), and measures volumes and coverage on that box";
+}
+
+VoxelIndex OccupancyMap::tileDims() const {
+  const VoxelIndex& d = filter_grid_.dims;
+  return VoxelIndex((d.x() + kTileSide - 1) / kTileSide, (d.y() + kTileSide - 1) / kTileSide,
+                    (d.z() + kTileSide - 1) / kTileSide);
+}
+
+std::size_t OccupancyMap::tileCount() const {
+  const VoxelIndex t = tileDims();
+  return std::size_t(t.x()) * std::size_t(t.y()) * std::size_t(t.z());
+}
+
+void OccupancyMap::tiles(std::uint64_t /*since*/, const std::function<void(std::uint32_t, const float*)>& f) const {
+  // Without change tracking: every tile with a known voxel, read voxel by voxel.
+  const VoxelIndex td = tileDims(), dims = filter_grid_.dims;
+  float lo[kTileVoxels];
+  std::uint32_t t = 0;
+  for (int tz = 0; tz < td.z(); ++tz)
+    for (int ty = 0; ty < td.y(); ++ty)
+      for (int tx = 0; tx < td.x(); ++tx, ++t) {
+        bool any = false;
+        for (std::size_t o = 0; o < kTileVoxels; ++o) {
+          const VoxelIndex l(tx * kTileSide + int(o & 7), ty * kTileSide + int((o >> 3) & 7), tz * kTileSide + int(o >> 6));
+          lo[o] = std::numeric_limits<float>::quiet_NaN();
+          if ((l.array() >= dims.array()).any()) continue;
+          if (const auto v = logOdds(filter_grid_.min_index + l)) lo[o] = *v, any = true;
+        }
+        if (any) f(t, lo);
+      }
+}
+
+MapTileLoader::MapTileLoader(const MapConfig& config, const Aabb& exploration_volume) {
+  config.validate("map config");
+  map_ = config.backend == "octomap" ? std::unique_ptr<OccupancyMap>(detail::makeOctomapBackend(config, exploration_volume))
+                                     : std::unique_ptr<OccupancyMap>(detail::makeFastBackend(config, exploration_volume));
+}
+
+MapTileLoader::~MapTileLoader() = default;
+
+std::size_t MapTileLoader::tileCount() const { return map_->tileCount(); }
+
+void MapTileLoader::setTile(std::uint32_t tile, const float* log_odds) {
+  if (tile >= map_->tileCount()) throw std::out_of_range("tile " + std::to_string(tile) + " beyond the grid's " +
+                                                         std::to_string(map_->tileCount()));
+  auto& m = static_cast<detail::MapBackend&>(*map_);
+  const VoxelIndex td = m.tileDims(), dims = m.filterGrid().dims;
+  const int tx = int(tile % std::uint32_t(td.x())), ty = int(tile / std::uint32_t(td.x()) % std::uint32_t(td.y())),
+            tz = int(tile / (std::uint32_t(td.x()) * std::uint32_t(td.y())));
+  for (std::size_t o = 0; o < OccupancyMap::kTileVoxels; ++o) {
+    const VoxelIndex l(tx * OccupancyMap::kTileSide + int(o & 7), ty * OccupancyMap::kTileSide + int((o >> 3) & 7),
+                       tz * OccupancyMap::kTileSide + int(o >> 6));
+    if ((l.array() >= dims.array()).any()) continue;
+    const VoxelIndex idx = m.filterGrid().min_index + l;
+    if (std::isnan(log_odds[o])) m.unloadVoxel(idx);
+    else m.loadVoxel(idx, log_odds[o]);
+  }
+}
+
+std::unique_ptr<OccupancyMap> MapTileLoader::finish() {
+  if (!map_) throw std::logic_error("MapTileLoader::finish called twice");
+  static_cast<detail::MapBackend&>(*map_).finishLoad();
+  return std::move(map_);
 }
 
 std::vector<VoxelIndex> OccupancyMap::unknownVoxels() const {

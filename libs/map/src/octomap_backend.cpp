@@ -148,6 +148,10 @@ class OctomapMap final : public MapBackend {
     tree_.setNodeValue(toKey(idx, key_offset_), log_odds, true);
   }
 
+  void unloadVoxel(const VoxelIndex& idx) override {
+    if (filter_grid_.contains(idx)) tree_.deleteNode(toKey(idx, key_offset_));
+  }
+
   void finishLoad() override {
     tree_.updateInnerOccupancy();
     tree_.prune();

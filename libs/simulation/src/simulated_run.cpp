@@ -73,8 +73,8 @@ void SimulatedRun::resumeFrom(const io::ResumableRun& run, const OracleOptions& 
   io::checkResumedRunIsUnchanged(run, toJson(config), world_->digest());
   build(config, run.config_file, run.scene_file, run.dir, run.summary.value("observable_voxels", 0) > 0, oracle_options,
         &run.checkpoint.writer);
-  explorer_->resume(run.checkpoint.loop, map::loadOccupancyMap(run.checkpoint.map_file, config.exploration.map,
-                                                               world_->scene().exploration_volume));
+  explorer_->resume(run.checkpoint.loop,
+                    io::loadCheckpointMap(run.checkpoint, config.exploration.map, world_->scene().exploration_volume));
 }
 
 SimulatedRun::~SimulatedRun() = default;
@@ -120,6 +120,7 @@ void SimulatedRun::build(const RunConfig& config, const std::string& config_file
   writer_ = writer_state ? std::make_unique<io::RunWriter>(out_dir, meta, judges, *writer_state)
                          : std::make_unique<io::RunWriter>(out_dir, meta, judges);
   explorer_ = std::make_unique<exploration::Explorer>(config.exploration, robot, sc.exploration_volume, *camera_, *arm_);
+  checkpoints_ = std::make_unique<io::CheckpointWriter>(writer_->outDir(), config.checkpoint);
 }
 
 int SimulatedRun::collisions() const { return collisions_before_ + static_cast<int>(arm_->collisions().size()); }
@@ -142,7 +143,7 @@ void SimulatedRun::checkpoint() {
   const nlohmann::json front_end = {{"arm_joints", std::vector<double>(q.data(), q.data() + q.size())},
                                     {"frames_captured", camera_->framesCaptured()},
                                     {"collisions", collisions()}};
-  io::saveCheckpoint(writer_->outDir(), explorer_->state(), explorer_->map(), front_end, writer_->state());
+  checkpoints_->save(explorer_->state(), explorer_->map(), front_end, writer_->state());
 }
 
 exploration::ExplorationObserver* SimulatedRun::observers(exploration::ExplorationObserver* extra) {

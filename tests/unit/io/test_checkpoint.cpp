@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "nbv/core/error.hpp"
 #include "nbv/io/checkpoint.hpp"
@@ -11,6 +12,7 @@
 namespace nbv::io {
 namespace {
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 exploration::LoopState sampleState() {
   exploration::LoopState s;
@@ -90,32 +92,157 @@ TEST(Checkpoint, MissingOrMalformedFieldsAreNamed) {
   EXPECT_TRUE(loopStateFromJson(j, "x").outcomes.empty());
 }
 
-TEST(Checkpoint, SavedMapAndStateReadBackAndOldMapsGo) {
-  const fs::path run = tempRun("save");
+map::MapConfig smallMapConfig() {
   map::MapConfig mc;
   mc.resolution_m = 0.1;
-  const Aabb volume{Vec3::Zero(), Vec3::Constant(1.0)};
-  auto m = map::makeOccupancyMap(mc, volume);
+  mc.dense_budget_mb = 0;  // sparse blocks: the tiles are the blocks
+  return mc;
+}
+const Aabb kVolume{Vec3::Zero(), Vec3::Constant(1.0)};
+
+PointCloud rayTo(const Vec3& origin, const Vec3f& end) {
   PointCloud c;
-  c.origin_W = Vec3(0.5, 0.5, 0.05);
-  c.points_W.push_back(Vec3f(0.5f, 0.5f, 0.85f));
-  m->integrate(c);
+  c.origin_W = origin;
+  c.points_W.push_back(end);
+  return c;
+}
+
+void expectSameVoxels(const map::OccupancyMap& a, const map::OccupancyMap& b) {
+  ASSERT_EQ(a.filterGrid().count(), b.filterGrid().count());
+  for (std::size_t i = 0; i < a.filterGrid().count(); ++i) {
+    const auto idx = a.filterGrid().fromLinear(i);
+    ASSERT_EQ(a.logOdds(idx), b.logOdds(idx)) << "voxel " << i;  // full log-odds, exactly
+  }
+  EXPECT_EQ(a.explorationStates(), b.explorationStates());
+}
+
+std::vector<std::string> chainNames(const fs::path& run) {
+  std::ifstream in(run / "checkpoint" / "state.json");
+  return nlohmann::json::parse(in).at("chain").get<std::vector<std::string>>();
+}
+
+TEST(Checkpoint, SavedMapAndStateReadBackAndOldFilesGo) {
+  for (const char* backend : {"fast", "octomap"}) {
+    SCOPED_TRACE(backend);
+    const fs::path run = tempRun(std::string("save_") + backend);
+    map::MapConfig mc = smallMapConfig();
+    mc.backend = backend;
+    auto m = map::makeOccupancyMap(mc, kVolume);
+    const PointCloud c = rayTo(Vec3(0.5, 0.5, 0.05), Vec3f(0.5f, 0.5f, 0.85f));
+    m->integrate(c);
+    exploration::LoopState s = sampleState();
+    s.summary.iterations = 2;
+    fs::create_directories(run / "checkpoint");
+    std::ofstream(run / "checkpoint" / "map_1.ot") << "a nbv-checkpoint/1 leftover";
+    saveCheckpoint(run.string(), s, *m, {{"frames", 9}}, {{"w", 1}});
+    s.summary.iterations = 3;
+    m->integrate(c);
+    saveCheckpoint(run.string(), s, *m, {{"frames", 12}}, {{"w", 2}});
+    const Checkpoint cp = loadCheckpoint(run.string());
+    EXPECT_EQ(cp.loop.summary.iterations, 3);
+    EXPECT_EQ(cp.front_end["frames"], 12);
+    EXPECT_EQ(cp.writer["w"], 2);
+    EXPECT_EQ(cp.loop.misses, s.misses);  // from the binary file, not state.json
+    EXPECT_EQ(chainNames(run), std::vector<std::string>{"full_3.nbvc"});
+    EXPECT_FALSE(fs::exists(run / "checkpoint" / "full_2.nbvc"));  // the older snapshot went
+    EXPECT_FALSE(fs::exists(run / "checkpoint" / "map_1.ot"));
+    std::ifstream in(run / "checkpoint" / "state.json");
+    EXPECT_FALSE(nlohmann::json::parse(in).at("loop").contains("misses"));
+    expectSameVoxels(*loadCheckpointMap(cp, mc, kVolume), *m);
+    fs::remove_all(run);
+  }
+}
+
+// A run's checkpoints: a full snapshot, then deltas of what changed (a delta is much smaller than
+// the whole), a new full one every full_every; each chain read back is the map and misses exactly.
+TEST(Checkpoint, DeltaChainsReadBackExactly) {
+  const fs::path run = tempRun("chain");
+  const map::MapConfig mc = smallMapConfig();
+  auto m = map::makeOccupancyMap(mc, kVolume);
+  CheckpointWriter writer(run.string(), CheckpointConfig{3});
   exploration::LoopState s = sampleState();
-  s.summary.iterations = 2;
-  saveCheckpoint(run.string(), s, *m, {{"frames", 9}}, {{"w", 1}});
-  s.summary.iterations = 3;
-  m->integrate(c);
-  saveCheckpoint(run.string(), s, *m, {{"frames", 12}}, {{"w", 2}});
-  const Checkpoint cp = loadCheckpoint(run.string());
-  EXPECT_EQ(cp.loop.summary.iterations, 3);
-  EXPECT_EQ(cp.front_end["frames"], 12);
-  EXPECT_EQ(cp.writer["w"], 2);
-  EXPECT_EQ(fs::path(cp.map_file).filename(), "map_3.ot");
-  EXPECT_FALSE(fs::exists(run / "checkpoint" / "map_2.ot"));  // the older map went
-  auto back = map::loadOccupancyMap(cp.map_file, mc, volume);
-  for (std::size_t i = 0; i < m->filterGrid().count(); ++i) {
-    const auto idx = m->filterGrid().fromLinear(i);
-    ASSERT_EQ(back->logOdds(idx), m->logOdds(idx)) << "voxel " << i;  // full log-odds, exactly
+  std::vector<std::vector<std::string>> chains;
+  std::vector<std::size_t> bytes;
+  for (int i = 0; i < 5; ++i) {
+    // Each scan sees a new column of the volume; the misses grow by one direction and one voxel.
+    for (int k = 0; k < 8; ++k)
+      m->integrate(rayTo(Vec3(0.05 + 0.1 * k, 0.05 + 0.2 * i, 0.05), Vec3f(0.05f + 0.1f * k, 0.05f + 0.2f * i, 0.95f)));
+    s.summary.iterations = i;
+    s.misses[42].push_back(Vec3f(0, 0, 1));
+    s.misses[static_cast<std::uint32_t>(100 + i)] = {Vec3f(1, 0, 0)};
+    s.no_return_misses[static_cast<std::uint32_t>(7 * i)] = {Vec3f(0, 1, 0)};
+    writer.save(s, *m, json::object(), json::object());
+    chains.push_back(chainNames(run));
+    bytes.push_back(writer.lastBytes());
+    const Checkpoint cp = loadCheckpoint(run.string());
+    EXPECT_EQ(cp.loop.misses, s.misses) << "checkpoint " << i;
+    EXPECT_EQ(cp.loop.no_return_misses, s.no_return_misses) << "checkpoint " << i;
+    EXPECT_EQ(cp.loop.revealed, s.revealed);
+    expectSameVoxels(*loadCheckpointMap(cp, mc, kVolume), *m);
+  }
+  EXPECT_EQ(chains[2], (std::vector<std::string>{"full_0.nbvc", "delta_1.nbvc", "delta_2.nbvc"}));
+  EXPECT_EQ(chains[4], (std::vector<std::string>{"full_3.nbvc", "delta_4.nbvc"}));
+  EXPECT_FALSE(fs::exists(run / "checkpoint" / "delta_2.nbvc"));
+  EXPECT_LT(bytes[4], bytes[3]) << "a delta writes what changed";
+  // Nothing changed: the header, the sections' names and the checksum.
+  s.summary.iterations = 5;
+  writer.save(s, *m, json::object(), json::object());
+  EXPECT_FALSE(writer.lastWasFull());
+  EXPECT_LT(writer.lastBytes(), 128u);  // header 76 bytes, two empty sections, checksum
+  expectSameVoxels(*loadCheckpointMap(loadCheckpoint(run.string()), mc, kVolume), *m);
+  fs::remove_all(run);
+}
+
+// Damage to any file of the chain is an InputError naming the file: truncated, a byte changed,
+// missing, or read into a map of another resolution.
+TEST(Checkpoint, DamagedChainFilesAreRefusedByName) {
+  const fs::path run = tempRun("damaged");
+  const map::MapConfig mc = smallMapConfig();
+  auto m = map::makeOccupancyMap(mc, kVolume);
+  CheckpointWriter writer(run.string(), CheckpointConfig{10});
+  exploration::LoopState s = sampleState();
+  for (int i = 0; i < 2; ++i) {
+    m->integrate(rayTo(Vec3(0.5, 0.5, 0.05), Vec3f(0.2f + 0.3f * i, 0.5f, 0.85f)));
+    s.summary.iterations = i;
+    writer.save(s, *m, json::object(), json::object());
+  }
+  const fs::path delta = run / "checkpoint" / "delta_1.nbvc";
+  std::string bytes;
+  {
+    std::ifstream in(delta, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const auto refused = [&](const std::string& content, const std::string& why) {
+    SCOPED_TRACE(why);
+    std::ofstream(delta, std::ios::binary | std::ios::trunc) << content;
+    try {
+      loadCheckpoint(run.string());
+      FAIL() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("delta_1.nbvc"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  refused(bytes.substr(0, bytes.size() / 2), "checksum");
+  refused(bytes.substr(0, 5), "NBVCKPT");
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x10;
+  refused(flipped, "checksum");
+  std::ofstream(delta, std::ios::binary | std::ios::trunc) << bytes;
+  map::MapConfig other = mc;
+  other.resolution_m = 0.05;
+  try {
+    loadCheckpointMap(loadCheckpoint(run.string()), other, kVolume);
+    FAIL() << "accepted another resolution";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
+  }
+  fs::remove(delta);
+  try {
+    loadCheckpoint(run.string());
+    FAIL() << "accepted a missing file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("delta_1.nbvc"), std::string::npos) << e.what();
   }
   fs::remove_all(run);
 }

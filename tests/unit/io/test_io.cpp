@@ -85,7 +85,7 @@ TEST(RunConfig, DumpAndReaderUseTheSameKeys) {
   const simulation::RunConfig d;
   const nlohmann::json j = simulation::toJson(d);
   EXPECT_EQ(config::keysOf(d), (std::vector<std::string>{"seed", "map", "camera", "sensor", "sampling", "evaluation", "scoring",
-                                                         "planning", "stop", "sensing", "learning", "noise", "oracle"}));
+                                                         "planning", "stop", "sensing", "learning", "noise", "oracle", "checkpoint"}));
   EXPECT_EQ(config::keysOf(d.exploration.planning).size(), j["planning"].size());
   EXPECT_EQ(config::keysOf(d.exploration.map).size(), j["map"].size());
   // Every dumped key reads back; a key only the dump knew would be an unknown-key error here.

@@ -108,7 +108,7 @@ TEST(RecordDeclaration, AnExtraFieldReachesEveryOutputAndTheResume) {
   fs::remove(dir / "iterations.csv");
   const io::Checkpoint cp = io::loadCheckpoint(dir.string());
   exploration::Explorer ex(c, robot, sc.exploration_volume, camera, arm);
-  ex.resume(cp.loop, map::loadOccupancyMap(cp.map_file, c.map, sc.exploration_volume));
+  ex.resume(cp.loop, io::loadCheckpointMap(cp, c.map, sc.exploration_volume));
   io::RunWriter w(dir.string(), io::RunMetadata{}, io::RunJudges{}, cp.writer);
   csv = lines(dir / "iterations.csv");
   ASSERT_EQ(csv.size(), 3u);

@@ -66,9 +66,9 @@ DeclarationOf<S, LoopState> declare(V& v, S& s) {
   // Absent in checkpoints written before the calibrated stop (stop.calibrated_views) existed.
   v("outcomes", s.outcomes, L | kOmitEmpty, "the calibrated stop's memory: [expected, expected and realised]");
   v("last_path", s.last_path, L, "the last executed joint path (rad)");
-  v("misses", s.misses, L, "the learnt visibility: {voxel, directions}, sorted by voxel");
+  v("misses", s.misses, L | kCheckpointBinary, "the learnt visibility: {voxel, directions}, sorted by voxel");
   // Absent in checkpoints written before learning.no_return existed.
-  v("no_return_misses", s.no_return_misses, L | kOmitEmpty,
+  v("no_return_misses", s.no_return_misses, L | kOmitEmpty | kCheckpointBinary,
     "the learnt visibility's no-return misses (learning.no_return), the same way");
   v("consecutive_arm_faults", s.consecutive_arm_faults, L, "arm faults in a row");
 }

@@ -46,6 +46,10 @@ enum RecordSink : unsigned {
   /// Modifier: an empty optional leaves the key out instead of writing null (and a reader accepts
   /// its absence: files written before the field existed).
   kOmitEmpty = 1u << 8,
+  /// Modifier of a kLoopCheckpoint field that grows with the map (the learnt misses): it goes to
+  /// the checkpoint's binary files (nbv-checkpoint/2: checkpoint/*.nbvc, what changed since the
+  /// last one), not to state.json.
+  kCheckpointBinary = 1u << 9,
 };
 
 /// The return type of a declaration that serves both `T` (readers) and `const T` (writers).

@@ -5,6 +5,7 @@
 // dense or in sparse blocks, the default). No OctoMap type appears in this header (DESIGN.md example 8).
 
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <optional>
@@ -195,6 +196,24 @@ class OccupancyMap {
   /// Forgets every observation (all voxels unknown again), keeping the allocated memory.
   virtual void clear() = 0;
 
+  /// Tiles: the filter grid cut into cubes of kTileSide^3 voxels from its minimum corner, for
+  /// snapshots that write what changed (io's binary checkpoint). Tile t = tx + nx * (ty + ny * tz)
+  /// with (nx, ny, nz) = tileDims(); voxel o of a tile = x | y << 3 | z << 6 in the tile's local
+  /// coordinates; voxels of a tile beyond the grid are unknown.
+  static constexpr int kTileSide = 8;
+  static constexpr std::size_t kTileVoxels = 512;
+  VoxelIndex tileDims() const;
+  std::size_t tileCount() const;
+  /// A counter that grows whenever voxels change (a scan, clear(), a load).
+  virtual std::uint64_t changeCount() const { return 0; }
+  /// Whether tiles(since) reports only the tiles changed after changeCount() was `since`;
+  /// otherwise every tile holding a known voxel is reported whatever `since` is.
+  virtual bool tracksChanges() const { return false; }
+  /// Calls f(tile, log_odds) in increasing tile order for each tile changed after changeCount()
+  /// was `since` (when tracksChanges(); 0 = every tile with a known voxel); log_odds holds the
+  /// tile's kTileVoxels values, NaN for unknown, valid during the call only.
+  virtual void tiles(std::uint64_t since, const std::function<void(std::uint32_t, const float*)>& f) const;
+
  protected:
   OccupancyMap(const MapConfig& config, const Aabb& exploration_volume);
   MapConfig config_;
@@ -218,6 +237,23 @@ std::unique_ptr<OccupancyMap> makeOccupancyMap(const MapConfig& config, const Aa
 /// config's.
 std::unique_ptr<OccupancyMap> loadOccupancyMap(const std::string& file, const MapConfig& config,
                                                const Aabb& exploration_volume);
+
+/// Builds a map from tiles (OccupancyMap::tiles; io's checkpoint chain): setTile() replaces the
+/// tile's voxels, NaN making a voxel unknown; finish() hands the map over once.
+class MapTileLoader {
+ public:
+  MapTileLoader(const MapConfig& config, const Aabb& exploration_volume);
+  ~MapTileLoader();
+  std::size_t tileCount() const;
+  /// The map being built, for its grids and tiles; its voxels are complete after finish() only.
+  const OccupancyMap& map() const { return *map_; }
+  /// std::out_of_range when `tile` >= tileCount().
+  void setTile(std::uint32_t tile, const float* log_odds);
+  std::unique_ptr<OccupancyMap> finish();
+
+ private:
+  std::unique_ptr<OccupancyMap> map_;
+};
 
 /// Writes the flagged voxels of `grid` (one flag per linear index; nonzero = occupied) to `out`
 /// as an OctoMap binary tree (.bt stream): occupied leaves at the clamping maximum, every other

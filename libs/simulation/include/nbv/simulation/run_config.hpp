@@ -7,6 +7,7 @@
 
 #include "nbv/core/config.hpp"
 #include "nbv/exploration/config.hpp"
+#include "nbv/io/checkpoint.hpp"
 #include "nbv/sensor_sim/depth_renderer.hpp"
 #include "nbv/simulation/coverage_oracle.hpp"
 
@@ -18,6 +19,7 @@ struct RunConfig {
   sensor_sim::DepthNoise noise;          ///< simulated camera noise (section `noise:`)
   bool oracle_enabled = true;            ///< compute observable_known_fraction (section `oracle:`)
   OracleConfig oracle;
+  io::CheckpointConfig checkpoint;       ///< how run directories keep their checkpoint (section `checkpoint:`)
 };
 
 /// The `oracle:` section: whether the run uses the oracle, then the oracle's own keys. Refers to
@@ -40,6 +42,7 @@ void declare(V& v, RunConfig& c) {
   v.section("noise", c.noise);
   OracleSection oracle{c.oracle_enabled, c.oracle};
   v.section("oracle", oracle);
+  v.section("checkpoint", c.checkpoint);
 }
 
 /// Parses a run config file; sections left out keep their defaults.

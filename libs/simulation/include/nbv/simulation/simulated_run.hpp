@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "nbv/exploration/explorer.hpp"
+#include "nbv/io/checkpoint.hpp"
 #include "nbv/io/run_directory.hpp"
 #include "nbv/io/run_writer.hpp"
 #include "nbv/simulation/run_config.hpp"
@@ -104,6 +105,7 @@ class SimulatedRun {
   std::unique_ptr<SimulatedArm> arm_;
   std::unique_ptr<SimulatedCamera> camera_;
   std::unique_ptr<io::RunWriter> writer_;
+  std::unique_ptr<io::CheckpointWriter> checkpoints_;
   std::unique_ptr<exploration::Explorer> explorer_;
   std::unique_ptr<exploration::ObserverList> observer_list_;
   VectorX q_start_;
