@@ -159,6 +159,13 @@ def checkpoint():
     put("checkpoint", "run", state + SEP + ot)
     put("checkpoint", "no_map", state)
     put("checkpoint", "bt_as_map", state + SEP + read(os.path.join(ROOT, "tests", "fuzz", "data", "occluded_chair_seed2.bt")))
+    # nbv-checkpoint/2 of the same run (checkpoint.full_every 10): state.json, then its chain.
+    state2 = read(os.path.join(ROOT, "tests", "fuzz", "data", "checkpoint2_state.json"))
+    chain = [read(os.path.join(ROOT, "tests", "fuzz", "data", "checkpoint2_%s.nbvc" % n))
+             for n in ("full_0", "delta_1", "delta_2")]
+    put("checkpoint", "chain", SEP.join([state2] + chain))
+    put("checkpoint", "chain_no_files", state2)
+    put("checkpoint", "chain_truncated_delta", SEP.join([state2, chain[0], chain[1][:len(chain[1]) // 2], chain[2]]))
 
 
 def oracle_cache():

@@ -169,6 +169,11 @@ TEST_F(InterruptResume, SigintKeepsACompleteRunDirectoryAndResumesIntoTheSameRun
   EXPECT_EQ(lines, done + 1);
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+  // The checkpoint is a chain (nbv-checkpoint/2): the full snapshot of the first frame, then a
+  // delta per iteration; the resume replays it.
+  const json state = readJson(out / "checkpoint" / "state.json");
+  ASSERT_EQ(state["chain"].size(), static_cast<std::size_t>(std::min(done, 9)) + 1) << state["chain"];
+  EXPECT_EQ(state["chain"][1], "delta_1.nbvc");
 
   ASSERT_EQ(runToEnd({kNbv, "explore", "--resume", out.string(), "--quiet", "--no-report"}, out.string() + ".resume.log"), 0)
       << readFile(out.string() + ".resume.log");

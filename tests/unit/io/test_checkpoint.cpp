@@ -164,9 +164,10 @@ TEST(Checkpoint, DeltaChainsReadBackExactly) {
   std::vector<std::vector<std::string>> chains;
   std::vector<std::size_t> bytes;
   for (int i = 0; i < 5; ++i) {
-    // Each scan sees a new column of the volume; the misses grow by one direction and one voxel.
-    for (int k = 0; k < 8; ++k)
-      m->integrate(rayTo(Vec3(0.05 + 0.1 * k, 0.05 + 0.2 * i, 0.05), Vec3f(0.05f + 0.1f * k, 0.05f + 0.2f * i, 0.95f)));
+    // Each scan sees a new row of the volume; the misses grow by one direction and one voxel.
+    PointCloud scan = rayTo(Vec3(0.45, 0.05 + 0.2 * i, 0.05), Vec3f(0.05f, 0.05f + 0.2f * i, 0.95f));
+    for (int k = 1; k < 8; ++k) scan.points_W.push_back(Vec3f(0.05f + 0.1f * k, 0.05f + 0.2f * i, 0.95f));
+    m->integrate(scan);
     s.summary.iterations = i;
     s.misses[42].push_back(Vec3f(0, 0, 1));
     s.misses[static_cast<std::uint32_t>(100 + i)] = {Vec3f(1, 0, 0)};
