@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -111,6 +112,16 @@ std::string unparsable(const fs::path& dir) {
       } else if (ext == ".bt" || ext == ".ot") {
         if (nbv::map::loadOccupancyMap(p.string(), mc, volume)->explorationGrid().count() == 0)
           throw std::runtime_error("an empty map");
+      } else if (ext == ".nbvc") {
+        // A checkpoint chain file (docs/RUN_OUTPUT.md): its magic, and its FNV-1a 64 trailer over
+        // every byte before it, so a torn write shows.
+        const std::string b = readFile(p);
+        if (b.size() < 16 || b.compare(0, 8, "NBVCKPT\n") != 0) throw std::runtime_error("no NBVCKPT header");
+        std::uint64_t h = 1469598103934665603ull, sum = 0;
+        for (std::size_t i = 0; i < b.size() - 8; ++i)
+          h = (h ^ static_cast<unsigned char>(b[i])) * 1099511628211ull;
+        std::memcpy(&sum, b.data() + b.size() - 8, 8);
+        if (sum != h) throw std::runtime_error("checksum does not match");
       } else if (ext == ".csv") {
         // Whole lines only, each with the header's number of fields (no field holds a comma).
         const std::string text = readFile(p);
