@@ -149,10 +149,22 @@ std::string recordFieldReference() {
          table(candidate, kIterationFile, "key") + "\n### summary.json totals (RunSummary)\n\n" +
          table(summary, kSummary | kSummaryEnd, "key",
                [](unsigned sinks) { return std::string(sinks & kSummary ? "after every iteration" : "at the end"); }) +
-         "\n### summary.json, the run writer's own figures (io::WriterTotals)\n\n" + table(writer, kSummary, "key") +
-         "\n### summary.json chooser (ChooserRecord): runs whose views a person chose (`nbv human`)\n\n" +
+         "
+### summary.json, the run writer's own figures (io::WriterTotals)
+
+" + table(writer, kSummary, "key") +
+         "
+### summary.json chooser (ChooserRecord): runs whose views a person chose (`nbv human`)
+
+" +
          table(chooser, kSummary, "key") +
-         "\n### checkpoint/state.json loop (LoopState)\n\n" + table(loop, kLoopCheckpoint, "key") +
+         "
+### checkpoint/state.json loop (LoopState)
+
+" +
+         table(loop, kLoopCheckpoint, "key", [](unsigned sinks) {
+           return std::string(sinks & kCheckpointBinary ? "binary files (a section each)" : "state.json");
+         }) +
          "\n`loop.summary` holds these RunSummary fields: " + keyList(summary, kLoopCheckpoint) +
          "; `writer` the writer's totals: " + keyList(summary, kWriterCheckpoint) + ", its own (WriterTotals): " +
          keyList(writer, kWriterState) + ", and `summary`, summary.json as written so far.\n";

@@ -46,6 +46,10 @@ enum RecordSink : unsigned {
   /// Modifier: an empty optional leaves the key out instead of writing null (and a reader accepts
   /// its absence: files written before the field existed).
   kOmitEmpty = 1u << 8,
+  /// Modifier of a kLoopCheckpoint field that grows with the map (the learnt misses): it goes to
+  /// the checkpoint's binary files (nbv-checkpoint/2: checkpoint/*.nbvc, what changed since the
+  /// last one), not to state.json.
+  kCheckpointBinary = 1u << 9,
 };
 
 /// The return type of a declaration that serves both `T` (readers) and `const T` (writers).
@@ -202,6 +206,9 @@ struct IterationRecord {
   /// capture_ms (CameraInterface::capture, the simulator's rendering) and integrate_ms (the map).
   double sample_ms = 0, eval_ms = 0, plan_ms = 0, move_ms = 0, integrate_ms = 0;
   double capture_ms = 0;
+  /// Wall time of Explorer::run's between_iterations just before this iteration: the front
+  /// end's work between two iterations (SimulatedRun's checkpoint of the previous one).
+  double between_ms = 0;
   map::VolumeStats stats_after;
   /// The run's totals after this iteration (accumulate): the writer's cumulative figures.
   RunSummary totals;
@@ -265,6 +272,8 @@ declare(V& v, R& r, J& j) {
   v("missed_voxels", r.missed_voxels, F, "expected voxels still unknown after the move");
   v("no_return_missed_voxels", r.no_return_missed_voxels, F | C,
     "unknown voxels the move's no-return pixels crossed, each learnt as missed from that direction");
+  v("between_ms", r.between_ms, C,
+    "wall time of the front end's work before this iteration (Explorer::run's between_iterations: the checkpoint) (timing)");
   v("retreat_states", r.retreat_states, F, "path states spent leaving the way the arm came");
   v("fault", r.fault, F, "a fault of the world and what the loop did; null when none");
   v("arm_deviation_rad", r.arm_deviation_rad, F, "largest joint difference of the reported end configuration");
