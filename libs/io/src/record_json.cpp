@@ -149,19 +149,10 @@ std::string recordFieldReference() {
          table(candidate, kIterationFile, "key") + "\n### summary.json totals (RunSummary)\n\n" +
          table(summary, kSummary | kSummaryEnd, "key",
                [](unsigned sinks) { return std::string(sinks & kSummary ? "after every iteration" : "at the end"); }) +
-         "
-### summary.json, the run writer's own figures (io::WriterTotals)
-
-" + table(writer, kSummary, "key") +
-         "
-### summary.json chooser (ChooserRecord): runs whose views a person chose (`nbv human`)
-
-" +
+         "\n### summary.json, the run writer's own figures (io::WriterTotals)\n\n" + table(writer, kSummary, "key") +
+         "\n### summary.json chooser (ChooserRecord): runs whose views a person chose (`nbv human`)\n\n" +
          table(chooser, kSummary, "key") +
-         "
-### checkpoint/state.json loop (LoopState)
-
-" +
+         "\n### checkpoint/state.json loop (LoopState)\n\n" +
          table(loop, kLoopCheckpoint, "key", [](unsigned sinks) {
            return std::string(sinks & kCheckpointBinary ? "binary files (a section each)" : "state.json");
          }) +
