@@ -1,7 +1,7 @@
 # End-to-end tests of the nbv binary on a small scene (label "integration").
 if(TARGET nbv)
   add_executable(test_integration test_explore_cli.cpp test_interrupt_resume.cpp test_compare_cli.cpp)
-  target_link_libraries(test_integration PRIVATE nbv::io nbv::map GTest::gtest GTest::gtest_main
+  target_link_libraries(test_integration PRIVATE nbv::io nbv::map nbv::compare GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json)
   target_compile_definitions(test_integration PRIVATE NBV_SOURCE_DIR="${NBV_SOURCE_DATA_DIR}"
                              NBV_BINARY="$<TARGET_FILE:nbv>")

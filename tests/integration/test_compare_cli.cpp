@@ -1,6 +1,7 @@
 // `nbv compare` end to end on a tiny grid (the small scene, the fast config, 2 strategies x 2
 // seeds): the files it writes, that a second invocation redoes nothing and gives the same table,
 // that a half-written run is redone, and that bad input is exit code 2 naming what is wrong.
+#include "nbv/compare/results.hpp"
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -39,18 +40,22 @@ std::string tinyGrid(const fs::path& out, const std::string& jobs = "2") {
          kSrc + "/tests/data/config_fast.yaml --jobs " + jobs + " --out " + out.string();
 }
 
-/// results.csv without its timing column: what must be the same from one invocation to the next.
+/// results.csv without its timing columns (compare::csvTimingColumns): what must be the same from
+/// one invocation to the next.
 std::string withoutTimings(const std::string& csv) {
   std::stringstream in(csv), out;
-  std::size_t timing = std::string::npos;
+  std::vector<bool> timing;
   for (std::string line; std::getline(in, line);) {
     std::vector<std::string> cells;
     std::stringstream ls(line);
     for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
-    if (timing == std::string::npos)
-      timing = static_cast<std::size_t>(std::find(cells.begin(), cells.end(), "compute_s_per_iteration") - cells.begin());
+    if (timing.empty())
+      for (const std::string& c : cells) {
+        const auto& t = nbv::compare::csvTimingColumns();
+        timing.push_back(std::find(t.begin(), t.end(), c) != t.end());
+      }
     for (std::size_t n = 0; n < cells.size(); ++n)
-      if (n != timing) out << cells[n] << ",";
+      if (n >= timing.size() || !timing[n]) out << cells[n] << ",";
     out << "\n";
   }
   return out.str();

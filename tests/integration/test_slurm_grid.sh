@@ -137,13 +137,13 @@ for k in 0 1 2 3; do grep -q "^cell $k of 4, " "$T/slurm_grid/slurm/cell_$k.out"
   echo "FAIL: cell $k's output:"; cat "$T/slurm_grid/slurm/cell_$k.out"; exit 1; }; done
 
 grid --jobs 2 --out "$T/local_grid"
-# results.csv without compute_s_per_iteration, the one timing column.
+# results.csv without its timing columns (compare::csvTimingColumns in libs/compare/src/results.cpp).
 strip() { python3 -c '
 import csv, sys
 rows = list(csv.reader(open(sys.argv[1])))
-drop = rows[0].index("compute_s_per_iteration")
+drop = {i for i, c in enumerate(rows[0]) if c in ("compute_s_per_iteration", "wall_s", "think_s")}
 for r in rows:
-    print(",".join(c for i, c in enumerate(r) if i != drop))' "$1"; }
+    print(",".join(c for i, c in enumerate(r) if i not in drop))' "$1"; }
 if ! diff <(strip "$T/local_grid/results.csv") <(strip "$T/slurm_grid/results.csv"); then
   echo "FAIL: the Slurm grid's results.csv differs from the local grid's (above: < local, > slurm)"
   exit 1

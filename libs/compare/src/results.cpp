@@ -140,6 +140,11 @@ const std::vector<std::string>& csvColumns() {
   return columns;
 }
 
+const std::vector<std::string>& csvTimingColumns() {
+  static const std::vector<std::string> columns = {"compute_s_per_iteration", "wall_s", "think_s"};
+  return columns;
+}
+
 namespace {
 
 std::string cell(const std::optional<int>& v) { return v ? std::to_string(*v) : ""; }

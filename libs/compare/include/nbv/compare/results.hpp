@@ -54,6 +54,9 @@ RunResult readIncludedRun(const std::string& run_dir);
 
 /// The column names of results.csv, in order.
 const std::vector<std::string>& csvColumns();
+/// The columns of csvColumns() that depend on the machine, not on the run: a grid run twice, or
+/// on a cluster, has the same results.csv but for them.
+const std::vector<std::string>& csvTimingColumns();
 
 /// results.csv: a header and one row per result in the given order; absent figures are empty.
 std::string resultsCsv(const std::vector<RunResult>& results);
