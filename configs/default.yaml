@@ -46,7 +46,7 @@ sensor:
 
 # nbv::views::SamplingConfig (libs/views/include/nbv/views/view_sampler.hpp), paper sec. 3.3.
 sampling:
-  n_candidates: 150         # N of Eq. 1 (the paper's value and Table 1's protocol; 600 measured, docs/EXPLORATION.md)
+  n_candidates: 600         # N of Eq. 1; the paper's (Table 1's protocol) is 150, configs/paper.yaml (docs/EXPLORATION.md)
   quota: equal              # Eq. 1's N / N_clusters each; beyond the paper: size, sqrt_size, learnt_size, learnt_sqrt_size
   max_attempts_per_candidate: 40
   look_at: centroid         # paper 3.3; cluster_voxel: a random unknown voxel of the cluster (docs/ROBOT.md, FR3)

@@ -46,8 +46,9 @@ struct StopConfig {
   /// voxels no reachable view can see (inside hollow obstacles, behind surfaces) and realise a few
   /// percent of them, so an uncalibrated score stays over the threshold for views that reveal
   /// almost nothing.
-  /// Default 0, as the paper; 2 is measured (ablation calibrated_stop, docs/EXPLORATION.md): with 150
-  /// candidates it stops some runs short of 99 %, so it is not the default yet.
+  /// Default 0, as the paper; 2 is measured (ablation calibrated_stop, docs/EXPLORATION.md): with
+  /// 600 candidates and the no-return space it stops open_cell seed 1 at 97.96 %, so it is not the
+  /// default.
   int calibrated_views = 0;
 
   /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.

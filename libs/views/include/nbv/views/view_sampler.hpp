@@ -22,8 +22,11 @@ namespace nbv::views {
 /// `sampling:` section. Positions are drawn uniformly in a spherical shell about the shoulder
 /// point T_W_B * shoulder_offset_B between min_reach_m and max_reach_m.
 struct SamplingConfig {
-  /// N of Eq. 1. The paper uses 150 (configs/paper.yaml); docs/EXPLORATION.md compares 600.
-  int n_candidates = 150;
+  /// N of Eq. 1. The paper uses 150 (configs/paper.yaml). The default, 600, is chosen by
+  /// measurement (docs/EXPLORATION.md, issue 22): every measured run of the built-in and open
+  /// scenes ends at >= 98.98 % observable known with no more views than at 150, for about 4x the
+  /// evaluation per iteration, which stays well under a second at 40 mm.
+  int n_candidates = 600;
   /// How N is shared among the clusters (clusterQuotas). "equal": Eq. 1, N / N_clusters each
   /// (the paper). Beyond the paper: "size", in proportion to the cluster's size; "sqrt_size", in
   /// proportion to its square root (a 4-voxel cluster gets fewer than a 4,000-voxel one, but not
