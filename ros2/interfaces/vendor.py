@@ -24,6 +24,7 @@ UPSTREAM = {
     "trajectory_msgs": ("ros2/common_interfaces", "humble", "trajectory_msgs"),
     "visualization_msgs": ("ros2/common_interfaces", "humble", "visualization_msgs"),
     "nav_msgs": ("ros2/common_interfaces", "humble", "nav_msgs"),
+    "std_srvs": ("ros2/common_interfaces", "humble", "std_srvs"),
     "tf2_msgs": ("ros2/geometry2", "humble", "tf2_msgs"),
     "control_msgs": ("ros-controls/control_msgs", "humble", "control_msgs"),
     "octomap_msgs": ("OctoMap/octomap_msgs", "ros2", ""),
@@ -34,7 +35,7 @@ ROOTS = [
     "sensor_msgs/msg/CameraInfo", "sensor_msgs/msg/JointState", "tf2_msgs/msg/TFMessage",
     "trajectory_msgs/msg/JointTrajectory", "control_msgs/action/FollowJointTrajectory",
     "visualization_msgs/msg/MarkerArray", "geometry_msgs/msg/PoseArray", "nav_msgs/msg/Path",
-    "octomap_msgs/msg/Octomap",
+    "octomap_msgs/msg/Octomap", "std_srvs/srv/Trigger",
     # Every action's services and feedback/status topics use these (rosidl's action expansion).
     "action_msgs/msg/GoalStatusArray", "action_msgs/srv/CancelGoal",
     "unique_identifier_msgs/msg/UUID",

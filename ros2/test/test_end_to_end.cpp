@@ -30,12 +30,16 @@
 
 #include <dds/ddsi/ddsi_serdata.h>
 
+#include "nbv/ros2/action.hpp"
 #include "nbv/ros2/endpoints.hpp"
 #include "nbv/ros2/graph.hpp"
+#include "nbv_explorer/action/Explore_rpc.h"
 #include "nbv_explorer/srv/Capture_rpc.h"
 #include "nbv_explorer/srv/NextBestView_rpc.h"
 #include "nbv_explorer/srv/SaveMap_rpc.h"
 #include "octomap_msgs/msg/dds_/Octomap_.h"
+#include "sensor_msgs/msg/dds_/JointState_.h"
+#include "std_srvs/srv/Trigger_rpc.h"
 
 namespace {
 
@@ -197,6 +201,24 @@ Endpoint ros2Endpoint(bool publication, const std::string& ros_topic, const std:
   return {publication, "rt" + ros_topic, type, participant};
 }
 
+// The Explore action and the reset service as rcl_action and rmw_cyclonedds name them: action /a
+// has services /a/_action/{send_goal,get_result,cancel_goal} (rq/...Request, rr/...Reply) and
+// topics /a/_action/{feedback,status}; an action's service types are pkg::action::dds_::
+// <Name>_SendGoal_Request_ and so on, its cancel service is action_msgs' CancelGoal.
+std::set<Endpoint> exploreActionAndReset(const std::string& participant) {
+  const std::string a = "nbv_explorer/explore/_action/", t = "nbv_explorer::action::dds_::Explore_";
+  return {{false, "rq/" + a + "send_goalRequest", t + "SendGoal_Request_", participant},
+          {true, "rr/" + a + "send_goalReply", t + "SendGoal_Response_", participant},
+          {false, "rq/" + a + "get_resultRequest", t + "GetResult_Request_", participant},
+          {true, "rr/" + a + "get_resultReply", t + "GetResult_Response_", participant},
+          {false, "rq/" + a + "cancel_goalRequest", "action_msgs::srv::dds_::CancelGoal_Request_", participant},
+          {true, "rr/" + a + "cancel_goalReply", "action_msgs::srv::dds_::CancelGoal_Response_", participant},
+          {true, "rt/" + a + "feedback", t + "FeedbackMessage_", participant},
+          {true, "rt/" + a + "status", "action_msgs::msg::dds_::GoalStatusArray_", participant},
+          {false, "rq/nbv_explorer/resetRequest", "std_srvs::srv::dds_::Trigger_Request_", participant},
+          {true, "rr/nbv_explorer/resetReply", "std_srvs::srv::dds_::Trigger_Response_", participant}};
+}
+
 void print(const char* who, const std::set<Endpoint>& endpoints) {
   for (const Endpoint& e : endpoints)
     std::cout << "[ discover ] " << who << (std::get<0>(e) ? " pub " : " sub ") << std::get<1>(e) << "  "
@@ -261,8 +283,8 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
   ASSERT_TRUE(waitUntil(30, [&] {
     for (const Endpoint& e : observer.poll())
       if (std::get<3>(e) != sim_participant) node_participant = std::get<3>(e);
-    return !node_participant.empty() && observer.of(node_participant).size() >= 12;
-  })) << "the node's twelve endpoints were not discovered in 30 s:\n" << node.tail();
+    return !node_participant.empty() && observer.of(node_participant).size() >= 22;
+  })) << "the node's 22 endpoints were not discovered in 30 s:\n" << node.tail();
 
   const std::set<Endpoint> want_sim = {
       ros2Endpoint(true, "/cloud", "sensor_msgs/msg/PointCloud2", sim_participant),
@@ -270,7 +292,7 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
       ros2Endpoint(true, "/tf", "tf2_msgs/msg/TFMessage", sim_participant),
       ros2Endpoint(true, "/tf_static", "tf2_msgs/msg/TFMessage", sim_participant),
       ros2Endpoint(false, "/arm_controller/joint_trajectory", "trajectory_msgs/msg/JointTrajectory", sim_participant)};
-  const std::set<Endpoint> want_node = {
+  std::set<Endpoint> want_node = {
       ros2Endpoint(false, "/cloud", "sensor_msgs/msg/PointCloud2", node_participant),
       ros2Endpoint(false, "/joint_states", "sensor_msgs/msg/JointState", node_participant),
       ros2Endpoint(false, "/tf", "tf2_msgs/msg/TFMessage", node_participant),
@@ -285,6 +307,7 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
       {true, "rr/nbv_explorer/captureReply", "nbv_explorer::srv::dds_::Capture_Response_", node_participant},
       {false, "rq/nbv_explorer/next_best_viewRequest", "nbv_explorer::srv::dds_::NextBestView_Request_", node_participant},
       {true, "rr/nbv_explorer/next_best_viewReply", "nbv_explorer::srv::dds_::NextBestView_Response_", node_participant}};
+  for (const Endpoint& e : exploreActionAndReset(node_participant)) want_node.insert(e);
   print("sim ", observer.of(sim_participant));
   print("node", observer.of(node_participant));
   EXPECT_EQ(observer.of(sim_participant), want_sim);
@@ -514,6 +537,276 @@ TEST(Ros2EndToEnd, NoCameraTransformIsASensorFailureNamingTheFrames) {
 
 TEST(Ros2EndToEnd, CloudsWithNoFinitePointAreASensorFailureNamed) {
   expectSensorFailure(228, "nan", {"--nan-clouds"}, "has no finite point");
+}
+
+// --- The Explore action (nbv_ros2 --wait-for-goals) as an rclcpp_action client drives it ---------
+
+NBV_ROS2_ACTION_TRAITS(Explore, nbv_explorer, Explore);
+using ExploreClient = nbv::ros2::ActionClient<Explore>;
+using nbv::ros2::GoalStatus;
+
+// The sim and a node waiting for goals on `domain`, a client whose server is ready.
+struct GoalCell {
+  GoalCell(std::uint32_t domain, const std::string& name, const std::vector<std::string>& sim_flags = {})
+      : dir(tmpDir(name)),
+        sim(simArgs(dir, sim_flags), dir + "/sim.log", domain),
+        node(goalArgs(dir), dir + "/node.log", domain),
+        client_participant(domain, kLoopback),
+        client(client_participant, "/nbv_explorer/explore") {}
+  static std::vector<std::string> goalArgs(const std::string& dir) {
+    std::vector<std::string> a = nodeArgs(dir + "/ros2");
+    a.push_back("--wait-for-goals");
+    return a;
+  }
+  // Sends a goal until the node, once it has its tf and joint_states, accepts one.
+  nbv::ros2::GoalId accepted(std::uint32_t max_iterations) {
+    Explore::Goal goal{};
+    goal.config_overrides_yaml_ = const_cast<char*>("");
+    goal.max_iterations_ = max_iterations;
+    const auto end = Clock::now() + std::chrono::seconds(40);
+    while (Clock::now() < end) {
+      if (!client.serverReady()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        continue;
+      }
+      const nbv::ros2::GoalId id = client.sendGoal(goal);
+      std::optional<bool> ok;
+      if (!waitUntil(10, [&] { return (ok = client.accepted()).has_value(); })) break;
+      if (*ok) return id;
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // not ready yet: rejected
+    }
+    ADD_FAILURE() << "no Explore goal accepted within 40 s:\n" << node.tail();
+    return {};
+  }
+  // The goal's result (get_result, answered when the goal ends), its feedback stages meanwhile.
+  bool result(const nbv::ros2::GoalId& id, double timeout_s, std::uint8_t& status, nlohmann::json& summary,
+              std::string& stop_reason, double& known, std::vector<std::string>* stages = nullptr) {
+    client.requestResult(id);
+    return waitUntil(timeout_s, [&] {
+      if (stages) client.takeFeedback(id, [&](const Explore::Feedback& f) { stages->push_back(f.stage_); });
+      return client.takeResult([&](const Explore::GetResultResponse& r) {
+        status = r.response.status_;
+        stop_reason = r.response.result_.stop_reason_;
+        known = r.response.result_.known_fraction_;
+        summary = nlohmann::json::parse(r.response.result_.summary_json_);
+      });
+    });
+  }
+  std::string dir;
+  Process sim, node;
+  nbv::ros2::Participant client_participant;
+  ExploreClient client;
+};
+
+TEST(Ros2Action, ExploreGoalEndsWithinTwoPointsOfTheCliWithFeedbackAndTheNamesOnTheWire) {
+  constexpr std::uint32_t kDomain = 224;  // private to this test
+  Observer observer(kDomain);
+  GoalCell cell(kDomain, "action");
+  const std::string& dir = cell.dir;
+  Process cli({NBV_CLI_BIN, "explore", "--quiet", "--no-report", "--scene", kScene, "--config", kConfig, "--out",
+               dir + "/cli"},
+              dir + "/cli.log", kDomain);
+  ASSERT_TRUE(waitUntil(120, [&] { return !cli.running(); })) << "the CLI's reference run did not end in 120 s";
+  const nlohmann::json ref = nlohmann::json::parse(slurp(dir + "/cli/summary.json"));
+
+  const nbv::ros2::GoalId id = cell.accepted(0);
+  ASSERT_FALSE(testing::Test::HasFailure());
+  // The action's endpoints from Cyclone's discovery, against rcl_action's and rmw's rules.
+  std::string node_participant;
+  std::set<Endpoint> want;
+  ASSERT_TRUE(waitUntil(20, [&] {
+    for (const Endpoint& e : observer.poll())
+      if (std::get<1>(e) == "rt/nbv_explorer/explore/_action/status" && std::get<0>(e)) node_participant = std::get<3>(e);
+    if (node_participant.empty()) return false;
+    want = exploreActionAndReset(node_participant);
+    const std::set<Endpoint> seen = observer.of(node_participant);
+    return std::includes(seen.begin(), seen.end(), want.begin(), want.end());
+  })) << "the node's action and reset endpoints were not all discovered in 20 s";
+  std::set<Endpoint> seen_action;
+  for (const Endpoint& e : observer.of(node_participant))
+    if (want.count(e)) seen_action.insert(e);
+  print("node", seen_action);
+  EXPECT_EQ(seen_action, want);
+
+  std::uint8_t status = 0;
+  nlohmann::json summary;
+  std::string stop_reason;
+  double known = 0;
+  std::vector<std::string> stages;
+  ASSERT_TRUE(cell.result(id, 240, status, summary, stop_reason, known, &stages))
+      << "no get_result reply within 240 s:\n" << cell.node.tail();
+  EXPECT_EQ(static_cast<GoalStatus>(status), GoalStatus::Succeeded) << stop_reason << "\n" << cell.node.tail();
+  EXPECT_EQ(cell.client.status(id), GoalStatus::Succeeded) << "the status topic's last word on the goal";
+  const double ref_known = ref["known_fraction"];
+  std::cout << "[ action   ] nbv_ros2 goal: " << summary["iterations"] << " iterations, known " << known << ", "
+            << stop_reason << ", " << stages.size() << " feedback messages; CLI: " << ref["iterations"]
+            << " iterations, known " << ref_known << ", " << ref["stop_reason"] << "\n";
+  EXPECT_EQ(stop_reason, ref["stop_reason"].get<std::string>());
+  EXPECT_LE(std::abs(known - ref_known), 0.02) << "ROS 2 goal " << known << " vs CLI " << ref_known;
+  EXPECT_EQ(summary.value("status", ""), "ok");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/ros2/goal_1/summary.json")) << "the goal's run directory";
+  ASSERT_FALSE(stages.empty()) << "no feedback on rt/nbv_explorer/explore/_action/feedback";
+  EXPECT_EQ(stages.front(), "start");
+  EXPECT_NE(std::find(stages.begin(), stages.end(), "move"), stages.end());
+  EXPECT_EQ(std::count(stages.begin(), stages.end(), "iteration"), summary["iterations"].get<int>());
+  EXPECT_EQ(cell.node.stop(), 0) << cell.node.tail();
+}
+
+// The arm's joints as the simulator publishes them.
+class JointWatch {
+ public:
+  explicit JointWatch(nbv::ros2::Participant& p) {
+    nbv::ros2::TopicSpec spec = nbv::ros2::topicSpec(nbv::ros2::explorerTopics(), "/joint_states");
+    reader_ = p.endpoint(spec);
+  }
+  std::vector<double> latest() {
+    void* samples[16] = {nullptr};
+    dds_sample_info_t infos[16];
+    int n;
+    while ((n = dds_take(reader_, samples, infos, 16, 16)) > 0) {
+      for (int i = 0; i < n; ++i) {
+        const auto* m = static_cast<const sensor_msgs_msg_dds__JointState_*>(samples[i]);
+        if (infos[i].valid_data) q_.assign(m->position_._buffer, m->position_._buffer + m->position_._length);
+      }
+      dds_return_loan(reader_, samples, n);
+    }
+    return q_;
+  }
+
+ private:
+  dds_entity_t reader_;
+  std::vector<double> q_;
+};
+
+double maxDiff(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return a.size() == b.size() ? d : 1e9;
+}
+
+template <class Req, class Res>
+std::pair<bool, std::string> call(nbv::ros2::Participant& p, const std::string& service, const nbv::ros2::RpcType& rq,
+                                  const nbv::ros2::RpcType& rr, const Req& req,
+                                  const std::function<std::pair<bool, std::string>(const Res&)>& read) {
+  using nbv::ros2::Direction;
+  using nbv::ros2::QosProfile;
+  const auto topics = nbv::ros2::ddsServiceTopics(service);
+  const dds_entity_t replies = p.endpoint(topics.reply, rr.get(), QosProfile::Reliable, Direction::Subscribe);
+  const dds_entity_t requests = p.endpoint(topics.request, rq.get(), QosProfile::Reliable, Direction::Publish);
+  if (!waitUntil(10, [&] {
+        dds_publication_matched_status_t st;
+        dds_subscription_matched_status_t rt;
+        return dds_get_publication_matched_status(requests, &st) == 0 && st.current_count > 0 &&
+               dds_get_subscription_matched_status(replies, &rt) == 0 && rt.current_count > 0;
+      }))
+    return {false, service + ": the node's request reader or reply writer did not match within 10 s"};
+  dds_write(requests, &req);
+  void* samples[1] = {nullptr};
+  dds_sample_info_t info;
+  if (!waitUntil(20, [&] { return dds_take(replies, samples, &info, 1, 1) == 1; }))
+    return {false, service + ": no reply within 20 s"};
+  const auto out = read(*static_cast<const Res*>(samples[0]));
+  dds_return_loan(replies, samples, 1);
+  dds_delete(requests);
+  dds_delete(replies);
+  return out;
+}
+
+std::pair<bool, std::string> reset(nbv::ros2::Participant& p) {
+  static const nbv::ros2::RpcType rq(nbv_rpc_std_srvs_srv_Trigger_Request__desc, std_srvs_srv_dds__Trigger_Request__desc);
+  static const nbv::ros2::RpcType rr(nbv_rpc_std_srvs_srv_Trigger_Response__desc, std_srvs_srv_dds__Trigger_Response__desc);
+  nbv_rpc_std_srvs_srv_Trigger_Request_ req{};
+  req.guid = 0x5e7ULL;
+  req.seq = 1;
+  return call<nbv_rpc_std_srvs_srv_Trigger_Request_, nbv_rpc_std_srvs_srv_Trigger_Response_>(
+      p, "/nbv_explorer/reset", rq, rr, req, [](const nbv_rpc_std_srvs_srv_Trigger_Response_& r) {
+        return std::pair<bool, std::string>(r.response.success_, r.response.message_);
+      });
+}
+
+std::pair<bool, std::string> saveMap(nbv::ros2::Participant& p, const std::string& path) {
+  static const nbv::ros2::RpcType rq(nbv_rpc_nbv_explorer_srv_SaveMap_Request__desc, nbv_explorer_srv_dds__SaveMap_Request__desc);
+  static const nbv::ros2::RpcType rr(nbv_rpc_nbv_explorer_srv_SaveMap_Response__desc, nbv_explorer_srv_dds__SaveMap_Response__desc);
+  nbv_rpc_nbv_explorer_srv_SaveMap_Request_ req{};
+  req.guid = 0x5a7eULL;
+  req.seq = 1;
+  req.request.path_ = const_cast<char*>(path.c_str());
+  return call<nbv_rpc_nbv_explorer_srv_SaveMap_Request_, nbv_rpc_nbv_explorer_srv_SaveMap_Response_>(
+      p, "/nbv_explorer/save_map", rq, rr, req, [](const nbv_rpc_nbv_explorer_srv_SaveMap_Response_& r) {
+        return std::pair<bool, std::string>(r.response.ok_, r.response.message_);
+      });
+}
+
+// A cancel during a motion: the arm had moved, stops at once (not at the end of its path), and the
+// goal ends canceled ("preempted") with stop reason interrupted. Reset is refused while the goal
+// runs and clears the map after it.
+TEST(Ros2Action, CanceledGoalStopsTheArmAndEndsCanceledAndResetClearsTheMap) {
+  constexpr std::uint32_t kDomain = 223;  // private to this test
+  GoalCell cell(kDomain, "cancel");
+  JointWatch joints(cell.client_participant);
+  const nbv::ros2::GoalId id = cell.accepted(0);
+  ASSERT_FALSE(testing::Test::HasFailure());
+  ASSERT_TRUE(waitUntil(20, [&] { return !joints.latest().empty(); })) << "no /joint_states within 20 s";
+  const std::vector<double> start = joints.latest();
+  // Wait for the first motion (feedback stage "move") and for the arm to be under way.
+  bool moving = false;
+  ASSERT_TRUE(waitUntil(120, [&] {
+    cell.client.takeFeedback(id, [&](const Explore::Feedback& f) { moving = moving || std::string(f.stage_) == "move"; });
+    return moving && maxDiff(joints.latest(), start) > 0.02;
+  })) << "the arm did not start its first motion within 120 s:\n" << cell.node.tail();
+  const auto busy = reset(cell.client_participant);
+  EXPECT_FALSE(busy.first);
+  EXPECT_NE(busy.second.find("busy"), std::string::npos) << busy.second;
+  cell.client.cancel(id);
+  std::optional<nbv::ros2::CancelCode> code;
+  ASSERT_TRUE(waitUntil(10, [&] { return (code = cell.client.cancelReply()).has_value(); }))
+      << "no cancel_goal reply within 10 s";
+  EXPECT_EQ(*code, nbv::ros2::CancelCode::None);
+  std::uint8_t status = 0;
+  nlohmann::json summary;
+  std::string stop_reason;
+  double known = 0;
+  ASSERT_TRUE(cell.result(id, 30, status, summary, stop_reason, known))
+      << "no get_result reply within 30 s of the cancel:\n" << cell.node.tail();
+  EXPECT_EQ(static_cast<GoalStatus>(status), GoalStatus::Canceled) << stop_reason << "\n" << cell.node.tail();
+  EXPECT_EQ(stop_reason, "interrupted");
+  // Stopped: the joints hold still once the goal has ended.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::vector<double> after = joints.latest();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  EXPECT_LT(maxDiff(joints.latest(), after), 1e-6) << "the arm kept moving after the canceled goal ended";
+  EXPECT_NE(cell.node.tail().find("stopped: the goal was canceled"), std::string::npos) << cell.node.tail();
+  std::cout << "[ action   ] canceled after moving " << maxDiff(after, start) << " rad (largest joint), "
+            << summary["iterations"] << " iterations\n";
+
+  const std::string bt = cell.dir + "/before_reset.bt";
+  const auto saved = saveMap(cell.client_participant, bt);
+  EXPECT_TRUE(saved.first) << saved.second;
+  const auto cleared = reset(cell.client_participant);
+  EXPECT_TRUE(cleared.first) << cleared.second;
+  EXPECT_EQ(cleared.second, "map and exploration state cleared");
+  const auto after_reset = saveMap(cell.client_participant, cell.dir + "/after_reset.bt");
+  EXPECT_FALSE(after_reset.first);
+  EXPECT_NE(after_reset.second.find("no map yet"), std::string::npos) << after_reset.second;
+  EXPECT_EQ(cell.node.stop(), 0) << cell.node.tail();
+}
+
+// A controller that drops every trajectory: the goal ends aborted, arm_failure, the stall named.
+TEST(Ros2Action, DroppedTrajectoriesAbortTheGoalNamingTheStall) {
+  constexpr std::uint32_t kDomain = 222;  // private to this test
+  GoalCell cell(kDomain, "abort", {"--drop-commands"});
+  const nbv::ros2::GoalId id = cell.accepted(0);
+  ASSERT_FALSE(testing::Test::HasFailure());
+  std::uint8_t status = 0;
+  nlohmann::json summary;
+  std::string stop_reason;
+  double known = 0;
+  ASSERT_TRUE(cell.result(id, 120, status, summary, stop_reason, known))
+      << "no get_result reply within 120 s:\n" << cell.node.tail();
+  EXPECT_EQ(static_cast<GoalStatus>(status), GoalStatus::Aborted) << stop_reason;
+  EXPECT_EQ(stop_reason, "arm_failure") << cell.node.tail();
+  EXPECT_NE(summary.dump().find("no progress along the path"), std::string::npos) << summary.dump();
+  EXPECT_EQ(cell.node.stop(), 0) << cell.node.tail();
 }
 
 }  // namespace

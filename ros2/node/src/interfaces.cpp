@@ -235,6 +235,7 @@ exploration::ExecutionResult Ros2Arm::followPath(const std::vector<VectorX>& pat
   double best_goal_error = std::numeric_limits<double>::infinity();
   constexpr double kProgressRad = 1e-3;
   for (;;) {
+    if (aborted_) return fail("stopped: the goal was canceled");
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (now() - last_arrival_ > p_.joint_states_timeout_s)

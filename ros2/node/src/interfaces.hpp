@@ -93,6 +93,10 @@ class Ros2Arm : public exploration::ArmInterface {
   exploration::ExecutionResult followPath(const std::vector<VectorX>& path,
                                           const std::function<void(std::size_t)>& at_waypoint) override;
   bool waitForJointStates(double timeout_s) const;
+  // Stops a motion in progress (an empty trajectory) and every later one until clearAbort(): a
+  // canceled goal's arm stops at once. Any thread.
+  void abort() { aborted_ = true; }
+  void clearAbort() { aborted_ = false; }
   // The trajectory followPath() sends for `path`, within the scaled limits (next_best_view's
   // planned path). RunError before setRobot().
   trajectory::Trajectory timed(const std::vector<VectorX>& path) const;
@@ -109,6 +113,7 @@ class Ros2Arm : public exploration::ArmInterface {
   std::vector<std::string> last_names_;
   std::vector<double> last_positions_;
   double last_arrival_ = 0;
+  std::atomic<bool> aborted_{false};
 };
 
 }  // namespace nbv::ros2

@@ -15,6 +15,7 @@
 #include <mutex>
 #include <thread>
 
+#include "explore_action.hpp"
 #include "interfaces.hpp"
 #include "nbv/core/data_path.hpp"
 #include "nbv/core/error.hpp"
@@ -47,6 +48,8 @@ struct Options {
   // Advisor mode (the ROS 1 node's ~capture): no exploration at start-up; the user's motion stack
   // moves the arm and calls capture, which waits for the joints to settle and integrates a frame.
   bool advisor = false;
+  // The ROS 1 node's behaviour: no exploration at start-up; each Explore goal runs one.
+  bool wait_for_goals = false;
   double capture_settle_s = 0.3, capture_settle_tolerance_rad = 0.002, capture_timeout_s = 10.0;
   nbv::ros2::CameraParams camera;
   nbv::ros2::ArmParams arm;
@@ -72,13 +75,7 @@ class MapPublisher : public nbv::exploration::ExplorationObserver {
   std::string last_fault_;
 };
 
-// The explorer the services reach, guarded: the loop holds the mutex except between iterations.
-struct Shared {
-  std::mutex mutex;
-  nbv::exploration::Explorer* explorer = nullptr;
-  const nbv::robot::RobotModel* robot = nullptr;  // set with explorer
-  bool started = false;  // its first frame is in the map
-};
+using nbv::ros2::Shared;
 
 using SaveMapRequest = nbv_rpc_nbv_explorer_srv_SaveMap_Request_;
 using SaveMapReply = nbv_rpc_nbv_explorer_srv_SaveMap_Response_;
@@ -276,6 +273,7 @@ int run(const Options& o) {
       [&](const NbvRequest& req, NbvReply& res, ros2::SampleStorage& storage) {
         nextBestView(shared, o, arm, maps, req, res, storage);
       });
+  ros2::ExploreServer explore(participant, calls, shared, arm, maps, cfg, o.run_dir);
   subs.start();
   calls.start();
   // The callbacks' targets (tf, camera, arm, the map, the services' state) were made after the
@@ -304,6 +302,26 @@ int run(const Options& o) {
                    std::to_string(o.arm.joint_states_timeout_s) + " s (--joint-states-timeout)");
 
   exploration::Explorer explorer(cfg, robot, volume, camera, arm);
+  {
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    shared.robot = &robot;
+    shared.make = [&](const exploration::ExplorationConfig& c) {
+      return std::make_unique<exploration::Explorer>(c, robot, volume, camera, arm);
+    };
+  }
+  // An explorer the services or a goal made refers to the robot and the camera: it goes first.
+  struct DropOwned {
+    Shared& shared;
+    ~DropOwned() {
+      std::lock_guard<std::mutex> gone(shared.mutex);
+      shared.explorer = nullptr;
+      shared.owned.reset();
+    }
+  } drop_owned{shared};
+  if (o.wait_for_goals) {
+    explore.serve(g_stop);
+    return 0;
+  }
   io::RunMetadata meta{"ros2", "", cfg.seed, io::toJson(cfg), io::toYaml(cfg), /*world_digest=*/""};
   io::RunWriter writer(o.run_dir, meta, io::RunJudges{});
   exploration::ObserverList observers({&writer, &maps});
@@ -325,10 +343,12 @@ int run(const Options& o) {
   std::unique_lock<std::mutex> lock(shared.mutex);
   shared.explorer = &explorer;
   shared.robot = &robot;
+  shared.exploring = true;
   // Every service call stays out of the loop's way: the map is theirs between iterations only.
   auto release = [&] {
     g_running = nullptr;
     shared.started = true;
+    shared.exploring = false;
     if (lock.owns_lock()) lock.unlock();
   };
   try {
@@ -390,7 +410,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-6, 1.0));
   app.add_option("--goal-tolerance", o.arm.goal_tolerance_rad, "arrived when every joint is within this (rad)")
       ->check(CLI::PositiveNumber);
-  app.add_flag("--advisor", o.advisor, "advisor mode: no exploration at start-up; /nbv_explorer/capture integrates a frame");
+  app.add_flag("--wait-for-goals", o.wait_for_goals,
+               "no exploration at start-up: each Explore goal on /nbv_explorer/explore runs one (the ROS 1 node's way)");
+  auto* advisor = app.add_flag("--advisor", o.advisor, "advisor mode: no exploration at start-up; /nbv_explorer/capture integrates a frame");
+  advisor->excludes("--wait-for-goals");
   app.add_option("--capture-settle", o.capture_settle_s, "capture: joints still for this long first (s)")
       ->check(CLI::PositiveNumber);
   app.add_option("--capture-timeout", o.capture_timeout_s, "capture: the joints must settle within (s)")
