@@ -7,7 +7,8 @@
 //   /tf            base -> tip at each joint state's stamp: robot_state_publisher's part, reduced
 //                  to the chain the camera hangs on;
 //   /tf_static     world -> base and tip -> camera (transient local);
-// and executes trajectory_msgs/JointTrajectory on /arm_controller/joint_trajectory as ros2_control's
+// and executes trajectory_msgs/JointTrajectory on /arm_controller/joint_trajectory, and the goals of
+// the FollowJointTrajectory action /arm_controller/follow_joint_trajectory, as ros2_control's
 // joint_trajectory_controller does (trajectory_player.hpp, shared with the ROS 1 simulator). The
 // ground-truth judge checks every state the arm passes through; its report goes to --report.
 #include <CLI/CLI.hpp>
@@ -26,6 +27,7 @@
 
 #include "nbv/core/error.hpp"
 #include "nbv/ros2/endpoints.hpp"
+#include "nbv/ros2/follow_joint_trajectory.hpp"
 #include "nbv/ros2/messages.hpp"
 #include "nbv/simulation/run_config.hpp"
 #include "nbv/simulation/sim_world.hpp"
@@ -43,7 +45,7 @@ struct Options {
   std::string scene = scene::kDefaultScene, config_file, report, world_frame = "world",
               camera_frame = "camera_optical_frame";
   double cloud_rate_hz = 5.0, joint_state_rate_hz = 50.0, judge_step_rad = 0.01;
-  bool no_tf = false, nan_clouds = false, drop_commands = false;
+  bool no_tf = false, nan_clouds = false, drop_commands = false, abort_trajectories = false;
 };
 
 // An arm frozen at one configuration: the camera thread renders from a snapshot of the moving arm.
@@ -68,7 +70,10 @@ class Sim {
         camera_(world_.renderer(), robot_, snapshot_, world_.cameraSeed()),
         participant_(ros2::domainFromEnvironment()), subs_(participant_),
         cloud_(participant_, spec("/cloud")), joints_(participant_, spec("/joint_states")),
-        tf_(participant_, spec("/tf")), tf_static_(participant_, spec("/tf_static")) {
+        tf_(participant_, spec("/tf")), tf_static_(participant_, spec("/tf_static")),
+        fjt_(participant_, subs_, "/arm_controller/follow_joint_trajectory",
+             [this](const ros2::GoalId& id, const ros2::FollowJointTrajectoryAction::Goal& g) { return onGoal(id, g); },
+             [this](const ros2::GoalId& id) { onCancel(id); }) {
     qd_ = VectorX::Zero(robot_.dof());
     subs_.add<trajectory_msgs_msg_dds__JointTrajectory_>(
         spec("/arm_controller/joint_trajectory"),
@@ -92,6 +97,7 @@ class Sim {
     auto next = std::chrono::steady_clock::now();
     while (!g_stop) {
       tick();
+      endGoals();
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
       std::this_thread::sleep_until(next);
     }
@@ -116,6 +122,61 @@ class Sim {
       std::cerr << "nbv_ros2_sim: trajectory rejected: " << why << "\n";
     }
     report_due_ = true;
+  }
+
+  // A FollowJointTrajectory goal: its trajectory is started as a command on the topic is (a new
+  // goal preempts the one in progress, which ends aborted); an invalid one is rejected.
+  bool onGoal(const ros2::GoalId& id, const ros2::FollowJointTrajectoryAction::Goal& goal) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++received_;
+    report_due_ = true;
+    if (o_.drop_commands) {
+      ++dropped_;
+      std::cerr << "nbv_ros2_sim: drop_commands is set: accepting a trajectory goal and ignoring it\n";
+      return true;
+    }
+    if (const std::string why = accept(goal.trajectory_); !why.empty()) {
+      ++rejected_;
+      std::cerr << "nbv_ros2_sim: trajectory goal rejected: " << why << "\n";
+      return false;
+    }
+    ++goals_;
+    if (goal_) ending_.push_back({*goal_, ros2::GoalStatus::Aborted, kInvalidGoal,
+                                   "Current goal cancelled due to new incoming action."});
+    goal_ = id;
+    starting_.push_back(id);
+    return true;
+  }
+
+  void onCancel(const ros2::GoalId& id) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (goal_ != id) return;
+    accept(trajectory_msgs_msg_dds__JointTrajectory_{});  // stop where the arm is
+    ending_.push_back({id, ros2::GoalStatus::Canceled, 0, ""});
+    goal_.reset();
+  }
+
+  // The goals' transitions, outside mutex_: the action server's callbacks take its own lock first.
+  void endGoals() {
+    std::vector<ros2::GoalId> starting;
+    std::vector<Ending> ending;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      starting.swap(starting_);
+      ending.swap(ending_);
+    }
+    for (const auto& id : starting) {
+      try {
+        fjt_.setExecuting(id);
+      } catch (const std::logic_error&) {
+        // canceled before it started
+      }
+    }
+    for (const Ending& e : ending)
+      fjt_.finish(e.id, e.status, [&](ros2::FollowJointTrajectoryAction::Result& r, ros2::SampleStorage& storage) {
+        r.error_code_ = e.error_code;
+        r.error_string_ = storage.text(e.error);
+      });
   }
 
   // Starts a trajectory (header.stamp 0 = now; a later stamp is not supported and is refused);
@@ -181,6 +242,16 @@ class Sim {
         player_.clear();
         qd_.setZero();
         ++executed_;
+        report_due_ = true;
+        if (goal_) ending_.push_back({*goal_, ros2::GoalStatus::Succeeded, 0, ""});
+        goal_.reset();
+      } else if (goal_ && o_.abort_trajectories && play_time_ > 0.3) {
+        // As the controller aborts a goal whose path tolerance is violated, mid-way.
+        player_.clear();
+        qd_.setZero();
+        ending_.push_back({*goal_, ros2::GoalStatus::Aborted, kPathToleranceViolated,
+                           "nbv_ros2_sim --abort-trajectories: path tolerance violated (failure injection)"});
+        goal_.reset();
         report_due_ = true;
       }
     }
@@ -254,7 +325,8 @@ class Sim {
                                 {"executed", executed_},
                                 {"dropped", dropped_},
                                 {"rejected", rejected_},
-                                {"preempted", preempted_}}},
+                                {"preempted", preempted_},
+                                {"action_goals", goals_}}},
                               {"clouds_published", clouds_.load()}};
     const std::string tmp = o_.report + ".tmp";
     std::ofstream(tmp) << r.dump() << "\n";
@@ -271,12 +343,26 @@ class Sim {
   ros2::Subscriptions subs_;
   ros2::Writer cloud_, joints_, tf_, tf_static_;
 
+  // control_msgs/action/FollowJointTrajectory's result codes.
+  static constexpr std::int32_t kPathToleranceViolated = -4, kInvalidGoal = -1;
+  struct Ending {
+    ros2::GoalId id;
+    ros2::GoalStatus status;
+    std::int32_t error_code;
+    std::string error;
+  };
+  ros2::ActionServer<ros2::FollowJointTrajectoryAction> fjt_;
+
   std::mutex mutex_;  // the arm's state, shared by the control loop and the command callback
+  std::optional<ros2::GoalId> goal_;  // the FollowJointTrajectory goal being played
+  std::vector<ros2::GoalId> starting_;
+  std::vector<Ending> ending_;
   ros_sim::TrajectoryPlayer player_;
   double play_time_ = 0, last_tick_ = 0;
   VectorX qd_;
   bool in_contact_ = false, report_due_ = false;
   std::size_t contacts_ = 0, received_ = 0, executed_ = 0, dropped_ = 0, rejected_ = 0, preempted_ = 0;
+  std::size_t goals_ = 0;  // FollowJointTrajectory goals started
   std::atomic<std::size_t> clouds_{0};
   VectorX snapshot_q_;
   double snapshot_stamp_ = 0;
@@ -299,6 +385,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-tf", o.no_tf, "failure injection: no tip -> camera transform");
   app.add_flag("--nan-clouds", o.nan_clouds, "failure injection: every cloud point is NaN");
   app.add_flag("--drop-commands", o.drop_commands, "failure injection: ignore every trajectory");
+  app.add_flag("--abort-trajectories", o.abort_trajectories,
+               "failure injection: abort every FollowJointTrajectory goal 0.3 s into it (PATH_TOLERANCE_VIOLATED)");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

@@ -201,23 +201,35 @@ Endpoint ros2Endpoint(bool publication, const std::string& ros_topic, const std:
   return {publication, "rt" + ros_topic, type, participant};
 }
 
-// The Explore action and the reset service as rcl_action and rmw_cyclonedds name them: action /a
-// has services /a/_action/{send_goal,get_result,cancel_goal} (rq/...Request, rr/...Reply) and
-// topics /a/_action/{feedback,status}; an action's service types are pkg::action::dds_::
-// <Name>_SendGoal_Request_ and so on, its cancel service is action_msgs' CancelGoal.
-std::set<Endpoint> exploreActionAndReset(const std::string& participant) {
-  const std::string a = "nbv_explorer/explore/_action/", t = "nbv_explorer::action::dds_::Explore_";
-  return {{false, "rq/" + a + "send_goalRequest", t + "SendGoal_Request_", participant},
-          {true, "rr/" + a + "send_goalReply", t + "SendGoal_Response_", participant},
-          {false, "rq/" + a + "get_resultRequest", t + "GetResult_Request_", participant},
-          {true, "rr/" + a + "get_resultReply", t + "GetResult_Response_", participant},
-          {false, "rq/" + a + "cancel_goalRequest", "action_msgs::srv::dds_::CancelGoal_Request_", participant},
-          {true, "rr/" + a + "cancel_goalReply", "action_msgs::srv::dds_::CancelGoal_Response_", participant},
-          {true, "rt/" + a + "feedback", t + "FeedbackMessage_", participant},
-          {true, "rt/" + a + "status", "action_msgs::msg::dds_::GoalStatusArray_", participant},
-          {false, "rq/nbv_explorer/resetRequest", "std_srvs::srv::dds_::Trigger_Request_", participant},
-          {true, "rr/nbv_explorer/resetReply", "std_srvs::srv::dds_::Trigger_Response_", participant}};
+// An action's endpoints as rcl_action and rmw_cyclonedds name them: action /a has services
+// /a/_action/{send_goal,get_result,cancel_goal} (rq/...Request, rr/...Reply) and topics
+// /a/_action/{feedback,status}; an action's service types are pkg::action::dds_::<Name>_SendGoal_
+// Request_ and so on (`type` = "pkg::action::dds_::<Name>_"), its cancel service is action_msgs'
+// CancelGoal. The server reads requests and writes replies, feedback and status; a client the
+// other way round.
+std::set<Endpoint> actionEndpoints(const std::string& ros_action, const std::string& type, bool server,
+                                   const std::string& participant) {
+  const std::string a = ros_action.substr(1) + "/_action/";
+  return {{!server, "rq/" + a + "send_goalRequest", type + "SendGoal_Request_", participant},
+          {server, "rr/" + a + "send_goalReply", type + "SendGoal_Response_", participant},
+          {!server, "rq/" + a + "get_resultRequest", type + "GetResult_Request_", participant},
+          {server, "rr/" + a + "get_resultReply", type + "GetResult_Response_", participant},
+          {!server, "rq/" + a + "cancel_goalRequest", "action_msgs::srv::dds_::CancelGoal_Request_", participant},
+          {server, "rr/" + a + "cancel_goalReply", "action_msgs::srv::dds_::CancelGoal_Response_", participant},
+          {server, "rt/" + a + "feedback", type + "FeedbackMessage_", participant},
+          {server, "rt/" + a + "status", "action_msgs::msg::dds_::GoalStatusArray_", participant}};
 }
+
+// The node's Explore action (served) and reset service.
+std::set<Endpoint> exploreActionAndReset(const std::string& participant) {
+  std::set<Endpoint> e = actionEndpoints("/nbv_explorer/explore", "nbv_explorer::action::dds_::Explore_", true, participant);
+  e.insert({false, "rq/nbv_explorer/resetRequest", "std_srvs::srv::dds_::Trigger_Request_", participant});
+  e.insert({true, "rr/nbv_explorer/resetReply", "std_srvs::srv::dds_::Trigger_Response_", participant});
+  return e;
+}
+
+const std::string kFjt = "/arm_controller/follow_joint_trajectory";
+const std::string kFjtType = "control_msgs::action::dds_::FollowJointTrajectory_";
 
 void print(const char* who, const std::set<Endpoint>& endpoints) {
   for (const Endpoint& e : endpoints)
@@ -276,8 +288,8 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
   ASSERT_TRUE(waitUntil(30, [&] {
     for (const Endpoint& e : observer.poll())
       if (std::get<1>(e) == "rt/joint_states") sim_participant = std::get<3>(e);
-    return !sim_participant.empty() && observer.of(sim_participant).size() >= 5;
-  })) << "the simulator's five endpoints were not discovered in 30 s:\n" << sim.tail();
+    return !sim_participant.empty() && observer.of(sim_participant).size() >= 13;
+  })) << "the simulator's 13 endpoints were not discovered in 30 s:\n" << sim.tail();
   Process node(nodeArgs(dir + "/ros2"), dir + "/node.log", kDomain);
   std::string node_participant;
   ASSERT_TRUE(waitUntil(30, [&] {
@@ -286,7 +298,7 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
     return !node_participant.empty() && observer.of(node_participant).size() >= 22;
   })) << "the node's 22 endpoints were not discovered in 30 s:\n" << node.tail();
 
-  const std::set<Endpoint> want_sim = {
+  std::set<Endpoint> want_sim = {
       ros2Endpoint(true, "/cloud", "sensor_msgs/msg/PointCloud2", sim_participant),
       ros2Endpoint(true, "/joint_states", "sensor_msgs/msg/JointState", sim_participant),
       ros2Endpoint(true, "/tf", "tf2_msgs/msg/TFMessage", sim_participant),
@@ -308,6 +320,7 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
       {false, "rq/nbv_explorer/next_best_viewRequest", "nbv_explorer::srv::dds_::NextBestView_Request_", node_participant},
       {true, "rr/nbv_explorer/next_best_viewReply", "nbv_explorer::srv::dds_::NextBestView_Response_", node_participant}};
   for (const Endpoint& e : exploreActionAndReset(node_participant)) want_node.insert(e);
+  for (const Endpoint& e : actionEndpoints(kFjt, kFjtType, true, sim_participant)) want_sim.insert(e);
   print("sim ", observer.of(sim_participant));
   print("node", observer.of(node_participant));
   EXPECT_EQ(observer.of(sim_participant), want_sim);
@@ -537,6 +550,74 @@ TEST(Ros2EndToEnd, NoCameraTransformIsASensorFailureNamingTheFrames) {
 
 TEST(Ros2EndToEnd, CloudsWithNoFinitePointAreASensorFailureNamed) {
   expectSensorFailure(228, "nan", {"--nan-clouds"}, "has no finite point");
+}
+
+// The arm as a FollowJointTrajectory client of the controller (--trajectory-action), served by the
+// simulator's joint_trajectory_controller stand-in: the same exploration as on the topic.
+TEST(Ros2EndToEnd, FollowJointTrajectoryClientExploresWithinTwoPointsOfTheCli) {
+  constexpr std::uint32_t kDomain = 221;  // private to this test
+  const std::string dir = tmpDir("fjt");
+  Process cli({NBV_CLI_BIN, "explore", "--quiet", "--no-report", "--scene", kScene, "--config", kConfig, "--out",
+               dir + "/cli"},
+              dir + "/cli.log", kDomain);
+  ASSERT_TRUE(waitUntil(120, [&] { return !cli.running(); })) << "the CLI's reference run did not end in 120 s";
+  const nlohmann::json ref = nlohmann::json::parse(slurp(dir + "/cli/summary.json"));
+  Observer observer(kDomain);
+  Process sim(simArgs(dir), dir + "/sim.log", kDomain);
+  std::vector<std::string> args = nodeArgs(dir + "/ros2");
+  args.insert(args.end(), {"--trajectory-action", kFjt});
+  Process node(args, dir + "/node.log", kDomain);
+  std::string node_participant;
+  std::set<Endpoint> want;
+  ASSERT_TRUE(waitUntil(30, [&] {
+    for (const Endpoint& e : observer.poll())
+      if (std::get<1>(e) == "rt/nbv_explorer/octomap") node_participant = std::get<3>(e);
+    if (node_participant.empty()) return false;
+    want = actionEndpoints(kFjt, kFjtType, false, node_participant);
+    const std::set<Endpoint> seen = observer.of(node_participant);
+    return std::includes(seen.begin(), seen.end(), want.begin(), want.end());
+  })) << "the node's FollowJointTrajectory client endpoints were not all discovered in 30 s:\n" << node.tail();
+  std::set<Endpoint> seen_client;
+  for (const Endpoint& e : observer.of(node_participant))
+    if (std::get<1>(e).find("follow_joint_trajectory") != std::string::npos) seen_client.insert(e);
+  print("node", seen_client);
+  EXPECT_EQ(seen_client, want);
+  std::string why;
+  const nlohmann::json s = finishedSummary(dir + "/ros2", node, 240, why);
+  ASSERT_TRUE(why.empty()) << why;
+  ASSERT_EQ(s.value("status", ""), "ok") << node.tail();
+  const double known = s["known_fraction"], ref_known = ref["known_fraction"];
+  std::cout << "[ fjt      ] nbv_ros2 by FollowJointTrajectory: " << s["iterations"] << " iterations, known " << known
+            << ", " << s["stop_reason"] << "; CLI: known " << ref_known << "\n";
+  EXPECT_GE(s["iterations"].get<int>(), 3);
+  EXPECT_LE(std::abs(known - ref_known), 0.02) << "ROS 2 " << known << " vs CLI " << ref_known;
+  EXPECT_EQ(node.stop(), 0) << node.tail();
+  sim.stop();
+  const nlohmann::json judge = nlohmann::json::parse(slurp(dir + "/judge.json"));
+  std::cout << "[ fjt      ] judge: " << judge.dump() << "\n";
+  EXPECT_EQ(judge["collisions"], 0);
+  EXPECT_GE(judge["trajectories"]["executed"].get<int>(), 3);
+  EXPECT_EQ(judge["trajectories"]["rejected"], 0);
+  EXPECT_EQ(judge["trajectories"]["action_goals"], judge["trajectories"]["executed"]) << "every motion a goal";
+}
+
+// The controller aborts every goal (PATH_TOLERANCE_VIOLATED): an arm failure, the controller's
+// error named.
+TEST(Ros2EndToEnd, AbortedTrajectoryGoalsAreAnArmFailureNamingTheControllersError) {
+  constexpr std::uint32_t kDomain = 220;  // private to this test
+  const std::string dir = tmpDir("fjt_abort");
+  Process sim(simArgs(dir, {"--abort-trajectories"}), dir + "/sim.log", kDomain);
+  std::vector<std::string> args = nodeArgs(dir + "/ros2");
+  args.insert(args.end(), {"--trajectory-action", kFjt});
+  Process node(args, dir + "/node.log", kDomain);
+  std::string why;
+  const nlohmann::json s = finishedSummary(dir + "/ros2", node, 120, why);
+  ASSERT_TRUE(why.empty()) << why;
+  EXPECT_EQ(s.value("stop_reason", ""), "arm_failure") << node.tail();
+  const std::string named = "ended the trajectory goal on /arm_controller/follow_joint_trajectory aborted "
+                            "(FollowJointTrajectory error_code -4: nbv_ros2_sim --abort-trajectories";
+  EXPECT_NE(node.tail().find(named), std::string::npos) << "expected '" << named << "' in:\n" << node.tail();
+  EXPECT_EQ(node.stop(), 3) << "a failed run's exit code";
 }
 
 // --- The Explore action (nbv_ros2 --wait-for-goals) as an rclcpp_action client drives it ---------

@@ -156,6 +156,8 @@ std::optional<PointCloud> Ros2Camera::capture() {
 
 Ros2Arm::Ros2Arm(Participant& participant, Subscriptions& subs, const std::vector<TopicSpec>& topics, ArmParams params)
     : p_(params), command_(participant, topicSpec(topics, "/arm_controller/joint_trajectory")) {
+  if (!p_.trajectory_action.empty())
+    fjt_ = std::make_unique<ActionClient<FollowJointTrajectoryAction>>(participant, p_.trajectory_action);
   subs.add<sensor_msgs_msg_dds__JointState_>(topicSpec(topics, "/joint_states"),
                                              [this](const sensor_msgs_msg_dds__JointState_& m) { onJointStates(m); });
 }
@@ -206,6 +208,12 @@ trajectory::Trajectory Ros2Arm::timed(const std::vector<VectorX>& path) const {
 }
 
 void Ros2Arm::stop() {
+  // A canceled goal: joint_trajectory_controller holds position.
+  if (fjt_ && fjt_goal_) {
+    fjt_->cancel(*fjt_goal_);
+    fjt_goal_.reset();
+    return;
+  }
   // An empty trajectory: the controller holds position (joint_trajectory_controller's rule).
   trajectory::Trajectory none;
   command_.write(&jointTrajectoryMessage(none, robot_->jointNames())->msg);
@@ -227,7 +235,11 @@ exploration::ExecutionResult Ros2Arm::followPath(const std::vector<VectorX>& pat
     std::cerr << "nbv_ros2: motion stopped: " << why << "\n";
     return result;
   };
-  if (traj.points.size() > 1) command_.write(&jointTrajectoryMessage(traj, robot_->jointNames())->msg);
+  if (traj.points.size() > 1 && fjt_) {
+    if (std::string why = sendGoal(traj); !why.empty()) return fail(why);
+  } else if (traj.points.size() > 1) {
+    command_.write(&jointTrajectoryMessage(traj, robot_->jointNames())->msg);
+  }
   if (at_waypoint) at_waypoint(0);
   // Progress is what joint_states show, not a schedule: a slowed controller is waited for as long
   // as the arm keeps moving along the path or towards the goal.
@@ -236,6 +248,20 @@ exploration::ExecutionResult Ros2Arm::followPath(const std::vector<VectorX>& pat
   constexpr double kProgressRad = 1e-3;
   for (;;) {
     if (aborted_) return fail("stopped: the goal was canceled");
+    if (fjt_goal_) {
+      std::string why;
+      fjt_->takeResult([&](const FollowJointTrajectoryAction::GetResultResponse& r) {
+        const auto status = static_cast<GoalStatus>(r.response.status_);
+        if (status != GoalStatus::Succeeded || r.response.result_.error_code_ != 0)
+          why = "the controller ended the trajectory goal on " + p_.trajectory_action + " " + toString(status) +
+                " (FollowJointTrajectory error_code " + std::to_string(r.response.result_.error_code_) + ": " +
+                (r.response.result_.error_string_ ? r.response.result_.error_string_ : "") + ")";
+      });
+      if (!why.empty()) {
+        fjt_goal_.reset();  // ended: nothing to cancel
+        return fail(why);
+      }
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (now() - last_arrival_ > p_.joint_states_timeout_s)
@@ -268,10 +294,31 @@ exploration::ExecutionResult Ros2Arm::followPath(const std::vector<VectorX>& pat
     }
     sleepMs(5);
   }
+  fjt_goal_.reset();
   while (reached + 1 < last && at_waypoint) at_waypoint(++reached);
   result.reached = last;
   if (at_waypoint && last > 0) at_waypoint(last);
   return result;
+}
+
+}  // namespace nbv::ros2
+
+namespace nbv::ros2 {
+
+std::string Ros2Arm::sendGoal(const trajectory::Trajectory& traj) {
+  if (!fjt_->serverReady()) return "no FollowJointTrajectory server on " + p_.trajectory_action;
+  Outgoing<FollowJointTrajectoryAction::Goal> goal;
+  fillJointTrajectory(goal.msg.trajectory_, goal.storage, traj, robot_->jointNames());
+  goal.msg.multi_dof_trajectory_.header_.frame_id_ = goal.storage.text("");
+  const GoalId id = fjt_->sendGoal(goal.msg);
+  std::optional<bool> accepted;
+  const double end = now() + p_.stall_timeout_s;
+  while (!(accepted = fjt_->accepted()) && now() < end) sleepMs(2);
+  if (!accepted) return "no answer to the trajectory goal on " + p_.trajectory_action + " within stall_timeout_s";
+  if (!*accepted) return "the controller rejected the trajectory goal on " + p_.trajectory_action;
+  fjt_goal_ = id;
+  fjt_->requestResult(id);
+  return {};
 }
 
 }  // namespace nbv::ros2

@@ -17,7 +17,9 @@
 
 #include "nbv/exploration/interfaces.hpp"
 #include "nbv/robot/robot_model.hpp"
+#include "nbv/ros2/action.hpp"
 #include "nbv/ros2/endpoints.hpp"
+#include "nbv/ros2/follow_joint_trajectory.hpp"
 #include "nbv/ros2/messages.hpp"
 #include "nbv/trajectory/time_parameterisation.hpp"
 
@@ -78,6 +80,10 @@ struct ArmParams {
   double velocity_scale = 0.5, acceleration_scale = 0.5;
   double stall_timeout_s = 10.0;       // no progress along the path for this long = an arm fault
   double joint_states_timeout_s = 2.0;  // joint_states older than this while moving = a fault
+  // Empty: trajectories on the controller's command topic. Else the controller's
+  // FollowJointTrajectory action (/<controller>/follow_joint_trajectory): each path is a goal, a
+  // rejected or aborted goal is an arm fault named with the controller's error, a stop cancels it.
+  std::string trajectory_action;
 };
 
 class Ros2Arm : public exploration::ArmInterface {
@@ -104,10 +110,14 @@ class Ros2Arm : public exploration::ArmInterface {
  private:
   void onJointStates(const sensor_msgs_msg_dds__JointState_& msg);
   void stop();
+  // The FollowJointTrajectory goal of `traj`, accepted; else why not.
+  std::string sendGoal(const trajectory::Trajectory& traj);
   ArmParams p_;
   const robot::RobotModel* robot_ = nullptr;
   trajectory::JointLimits limits_;
   Writer command_;
+  std::unique_ptr<ActionClient<FollowJointTrajectoryAction>> fjt_;
+  std::optional<GoalId> fjt_goal_;  // the goal in progress (the loop's thread only)
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;
   std::vector<std::string> last_names_;

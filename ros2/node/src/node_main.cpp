@@ -410,6 +410,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-6, 1.0));
   app.add_option("--goal-tolerance", o.arm.goal_tolerance_rad, "arrived when every joint is within this (rad)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--trajectory-action", o.arm.trajectory_action,
+                 "command the arm by this FollowJointTrajectory action (e.g. /arm_controller/follow_joint_trajectory) "
+                 "instead of the controller's topic");
   app.add_flag("--wait-for-goals", o.wait_for_goals,
                "no exploration at start-up: each Explore goal on /nbv_explorer/explore runs one (the ROS 1 node's way)");
   auto* advisor = app.add_flag("--advisor", o.advisor, "advisor mode: no exploration at start-up; /nbv_explorer/capture integrates a frame");

@@ -282,20 +282,26 @@ class ActionClient {
     req.request.goal_id_ = toUuid(id);
     req.request.goal_ = goal;
     write(send_goal_, &req, names_.send_goal);
+    send_goal_seq_ = req.seq;
     return id;
   }
   // The server's answer to the last sendGoal, once it came (nullopt until then).
-  std::optional<bool> accepted() { return takeReply<typename A::SendGoalResponse, bool>(send_goal_reply_, [](const auto& r) { return r.response.accepted_; }); }
+  std::optional<bool> accepted() {
+    return takeReply<typename A::SendGoalResponse, bool>(send_goal_reply_, send_goal_seq_,
+                                                         [](const auto& r) { return r.response.accepted_; });
+  }
   void requestResult(const GoalId& id) {
     typename A::GetResultRequest req{};
     req.guid = guid_;
     req.seq = ++seq_;
     req.request.goal_id_ = toUuid(id);
     write(get_result_, &req, names_.get_result);
+    result_seq_ = req.seq;
   }
-  // The get_result reply, once it came: read while Cyclone lends it; true when one was read.
+  // The reply to the last requestResult, once it came: read while Cyclone lends it; true when one
+  // was read.
   bool takeResult(const std::function<void(const typename A::GetResultResponse&)>& read) {
-    return takeReply<typename A::GetResultResponse, bool>(get_result_reply_, [&](const auto& r) {
+    return takeReply<typename A::GetResultResponse, bool>(get_result_reply_, result_seq_, [&](const auto& r) {
              read(r);
              return true;
            }).has_value();
@@ -306,10 +312,11 @@ class ActionClient {
     req.seq = ++seq_;
     req.request.goal_info_.goal_id_ = toUuid(id);
     write(cancel_, &req, names_.cancel_goal);
+    cancel_seq_ = req.seq;
   }
   std::optional<CancelCode> cancelReply() {
     return takeReply<nbv_rpc_action_msgs_srv_CancelGoal_Response_, CancelCode>(
-        cancel_reply_, [](const auto& r) { return static_cast<CancelCode>(r.response.return_code_); });
+        cancel_reply_, cancel_seq_, [](const auto& r) { return static_cast<CancelCode>(r.response.return_code_); });
   }
   // Every feedback message of goal `id` that has come since the last call.
   void takeFeedback(const GoalId& id, const std::function<void(const typename A::Feedback&)>& read) {
@@ -350,15 +357,16 @@ class ActionClient {
   static void write(dds_entity_t writer, const void* sample, const std::string& service) {
     if (dds_write(writer, sample) != DDS_RETCODE_OK) throw std::runtime_error("could not call " + service);
   }
-  // The reply to this client (rmw_cyclonedds' clients keep those with their own guid).
+  // The reply to this client's request `seq` (rmw_cyclonedds' clients keep those with their own
+  // guid; older replies are dropped).
   template <class Reply, class T, class F>
-  std::optional<T> takeReply(dds_entity_t reader, const F& get) {
+  std::optional<T> takeReply(dds_entity_t reader, std::int64_t seq, const F& get) {
     void* samples[1] = {nullptr};
     dds_sample_info_t info;
     while (dds_take(reader, samples, &info, 1, 1) == 1) {
       const auto* r = static_cast<const Reply*>(samples[0]);
       std::optional<T> out;
-      if (info.valid_data && r->guid == guid_) out = get(*r);
+      if (info.valid_data && r->guid == guid_ && r->seq == seq) out = get(*r);
       dds_return_loan(reader, samples, 1);
       if (out) return out;
     }
@@ -366,7 +374,7 @@ class ActionClient {
   }
   ActionNames names_;
   std::uint64_t guid_;
-  std::int64_t seq_ = 0;
+  std::int64_t seq_ = 0, send_goal_seq_ = -1, result_seq_ = -1, cancel_seq_ = -1;
   dds_entity_t send_goal_, send_goal_reply_, get_result_, get_result_reply_, cancel_, cancel_reply_, feedback_, status_;
   std::map<GoalId, GoalStatus> last_status_;
 };
