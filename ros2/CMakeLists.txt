@@ -87,10 +87,8 @@ target_include_directories(nbv_ros2 SYSTEM PRIVATE ${NBV_TF2_INCLUDE_DIR})
 target_link_libraries(nbv_ros2 PRIVATE nbv_ros2_node_io nbv::exploration nbv::io CLI11::CLI11 ${NBV_TF2} ${NBV_ROSTIME})
 nbv_set_warnings(nbv_ros2)
 
-# The ROS 1 simulator's trajectory player is ROS-free: one implementation of the controller's
-# interpolation for both simulators.
-add_executable(nbv_ros2_sim sim/sim_main.cpp ${PROJECT_SOURCE_DIR}/ros/nbv_sim/src/trajectory_player.cpp)
-target_include_directories(nbv_ros2_sim PRIVATE ${PROJECT_SOURCE_DIR}/ros/nbv_sim/src)
+# The controller's interpolation is nbv::trajectory's TrajectoryPlayer, shared with the ROS 1 simulator.
+add_executable(nbv_ros2_sim sim/sim_main.cpp)
 target_link_libraries(nbv_ros2_sim PRIVATE nbv_ros2_node_io nbv::simulation CLI11::CLI11)
 nbv_set_warnings(nbv_ros2_sim)
 

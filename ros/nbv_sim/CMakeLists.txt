@@ -48,7 +48,7 @@ set(NBV_DATA ${nbv_DATA_DIR})
 catkin_add_env_hooks(50.nbv_data SHELLS sh DIRECTORY ${nbv_CATKIN_HOOKS_DIR})
 catkin_package(CATKIN_DEPENDS ${_nbv_sim_deps})
 
-add_executable(nbv_sim src/nbv_sim_node.cpp src/trajectory_player.cpp)
+add_executable(nbv_sim src/nbv_sim_node.cpp)
 target_include_directories(nbv_sim SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(nbv_sim PRIVATE nbv::simulation nbv::scene nbv::sensor_sim nbv::judge nbv::robot
                       nbv::trajectory nbv::core ${catkin_LIBRARIES})
@@ -62,13 +62,6 @@ add_executable(nbv_sim_check test/sim_check.cpp)
 target_include_directories(nbv_sim_check SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(nbv_sim_check PRIVATE nbv::core ${catkin_LIBRARIES})
 target_compile_options(nbv_sim_check PRIVATE -Wall -Wextra)
-
-# The trajectory timing without ROS (label unit), when the project builds its tests.
-if(TARGET GTest::gtest_main)
-  add_executable(test_nbv_sim_trajectory test/test_trajectory_player.cpp src/trajectory_player.cpp)
-  target_link_libraries(test_nbv_sim_trajectory PRIVATE nbv::trajectory nbv::core GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(test_nbv_sim_trajectory PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
-endif()
 
 install(TARGETS nbv_sim nbv_sim_check RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -9,7 +9,7 @@
 //   /tf_static     world -> base and tip -> camera (transient local);
 // and executes trajectory_msgs/JointTrajectory on /arm_controller/joint_trajectory, and the goals of
 // the FollowJointTrajectory action /arm_controller/follow_joint_trajectory, as ros2_control's
-// joint_trajectory_controller does (trajectory_player.hpp, shared with the ROS 1 simulator). The
+// joint_trajectory_controller does (nbv/trajectory/trajectory_player.hpp, shared with the ROS 1 simulator). The
 // ground-truth judge checks every state the arm passes through; its report goes to --report.
 #include <CLI/CLI.hpp>
 
@@ -32,7 +32,7 @@
 #include "nbv/simulation/run_config.hpp"
 #include "nbv/simulation/sim_world.hpp"
 #include "nbv/simulation/simulated_robot.hpp"
-#include "trajectory_player.hpp"
+#include "nbv/trajectory/trajectory_player.hpp"
 
 namespace {
 
@@ -197,7 +197,7 @@ class Sim {
       if (c == msg.joint_names_._length) return "joint '" + names[j] + "' is missing from joint_names";
       column[j] = c;
     }
-    std::vector<ros_sim::TrajectoryKnot> knots;
+    std::vector<trajectory::TrajectoryKnot> knots;
     for (std::uint32_t i = 0; i < msg.points_._length; ++i) {
       const auto& pt = msg.points_._buffer[i];
       const std::uint32_t n = msg.joint_names_._length;
@@ -205,7 +205,7 @@ class Sim {
       const bool vel = pt.velocities_._length > 0, acc = pt.accelerations_._length > 0;
       if ((vel && pt.velocities_._length != n) || (acc && pt.accelerations_._length != n))
         return "point " + std::to_string(i) + " has the wrong number of velocities or accelerations";
-      ros_sim::TrajectoryKnot k;
+      trajectory::TrajectoryKnot k;
       k.t = pt.time_from_start_.sec_ + 1e-9 * pt.time_from_start_.nanosec_;
       k.q.resize(robot_.dof());
       if (vel) k.qd.resize(robot_.dof());
@@ -235,7 +235,7 @@ class Sim {
     const double t = ros2::now();
     if (player_.active()) {
       play_time_ += t - last_tick_;
-      const ros_sim::TrajectorySample s = player_.sample(play_time_);
+      const trajectory::TrajectorySample s = player_.sample(play_time_);
       moveTo(s.q);
       qd_ = s.qd;
       if (s.done) {
@@ -357,7 +357,7 @@ class Sim {
   std::optional<ros2::GoalId> goal_;  // the FollowJointTrajectory goal being played
   std::vector<ros2::GoalId> starting_;
   std::vector<Ending> ending_;
-  ros_sim::TrajectoryPlayer player_;
+  trajectory::TrajectoryPlayer player_;
   double play_time_ = 0, last_tick_ = 0;
   VectorX qd_;
   bool in_contact_ = false, report_due_ = false;

@@ -40,9 +40,12 @@
 #include "nbv/simulation/run_config.hpp"
 #include "nbv/simulation/sim_world.hpp"
 #include "nbv/simulation/simulated_robot.hpp"
-#include "trajectory_player.hpp"
+#include "nbv/trajectory/trajectory_player.hpp"
 
 namespace nbv::ros_sim {
+using trajectory::TrajectoryKnot;
+using trajectory::TrajectoryPlayer;
+using trajectory::TrajectorySample;
 namespace {
 
 /// The node's private parameters (docs/ROS_SIM.md).

@@ -3,8 +3,8 @@
 // joint_trajectory_controller: the arm starts from where it is when the command arrives, reaches
 // point i at start + time_from_start[i], quintic segments when every point carries velocities and
 // accelerations, cubic (Hermite) ones when every point carries velocities, linear ones otherwise,
-// and holds the last point. Free of ROS so it can be tested
-// without a master.
+// and holds the last point. Free of ROS: the controller both simulators (ros/nbv_sim, ros2/sim)
+// stand in for.
 
 #include <string>
 #include <vector>
@@ -12,7 +12,7 @@
 #include "nbv/core/types.hpp"
 #include "nbv/trajectory/time_parameterisation.hpp"
 
-namespace nbv::ros_sim {
+namespace nbv::trajectory {
 
 /// One knot: time (s, relative to the trajectory's start), positions and optional velocities.
 struct TrajectoryKnot {
@@ -48,4 +48,4 @@ class TrajectoryPlayer {
   enum class Interpolation { Linear, Cubic, Quintic } interpolation_ = Interpolation::Linear;
 };
 
-}  // namespace nbv::ros_sim
+}  // namespace nbv::trajectory

@@ -1,8 +1,8 @@
-#include "trajectory_player.hpp"
+#include "nbv/trajectory/trajectory_player.hpp"
 
 #include <cmath>
 
-namespace nbv::ros_sim {
+namespace nbv::trajectory {
 
 std::string TrajectoryPlayer::start(double t_now, const VectorX& q_now, const VectorX& qd_now,
                                     std::vector<TrajectoryKnot> knots) {
@@ -74,4 +74,4 @@ TrajectorySample TrajectoryPlayer::sample(double t) const {
   return s;
 }
 
-}  // namespace nbv::ros_sim
+}  // namespace nbv::trajectory

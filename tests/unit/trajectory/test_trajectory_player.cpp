@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "../src/trajectory_player.hpp"
+#include "nbv/trajectory/trajectory_player.hpp"
 
-namespace nbv::ros_sim {
+namespace nbv::trajectory {
 namespace {
 
 VectorX v1(double a) { return VectorX::Constant(1, a); }
@@ -94,4 +94,4 @@ TEST(TrajectoryPlayer, QuinticWhenEveryPointHasVelocitiesAndAccelerations) {
 }
 
 }  // namespace
-}  // namespace nbv::ros_sim
+}  // namespace nbv::trajectory
