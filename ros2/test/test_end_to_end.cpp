@@ -271,15 +271,20 @@ std::vector<std::string> simArgs(const std::string& dir, std::vector<std::string
   return a;
 }
 
+// The CLI's run of the same scene, config and seed into dir/cli: the reference's summary.
+nlohmann::json cliReference(const std::string& dir, std::uint32_t domain) {
+  Process cli({NBV_CLI_BIN, "explore", "--quiet", "--no-report", "--scene", kScene, "--config", kConfig, "--out",
+               dir + "/cli"},
+              dir + "/cli.log", domain);
+  if (!waitUntil(120, [&] { return !cli.running(); }))
+    throw std::runtime_error("the CLI's reference run did not end in 120 s:\n" + cli.tail());
+  return nlohmann::json::parse(slurp(dir + "/cli/summary.json"));
+}
+
 TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) {
   constexpr std::uint32_t kDomain = 226;  // private to this test
   const std::string dir = tmpDir("ok");
-  // The CLI's run of the same scene, config and seed: the reference.
-  Process cli({NBV_CLI_BIN, "explore", "--quiet", "--no-report", "--scene", kScene, "--config", kConfig, "--out",
-               dir + "/cli"},
-              dir + "/cli.log", kDomain);
-  ASSERT_TRUE(waitUntil(120, [&] { return !cli.running(); })) << "the CLI's reference run did not end in 120 s";
-  const nlohmann::json ref = nlohmann::json::parse(slurp(dir + "/cli/summary.json"));
+  const nlohmann::json ref = cliReference(dir, kDomain);
 
   Observer observer(kDomain);
   Process sim(simArgs(dir), dir + "/sim.log", kDomain);
@@ -557,11 +562,7 @@ TEST(Ros2EndToEnd, CloudsWithNoFinitePointAreASensorFailureNamed) {
 TEST(Ros2EndToEnd, FollowJointTrajectoryClientExploresWithinTwoPointsOfTheCli) {
   constexpr std::uint32_t kDomain = 221;  // private to this test
   const std::string dir = tmpDir("fjt");
-  Process cli({NBV_CLI_BIN, "explore", "--quiet", "--no-report", "--scene", kScene, "--config", kConfig, "--out",
-               dir + "/cli"},
-              dir + "/cli.log", kDomain);
-  ASSERT_TRUE(waitUntil(120, [&] { return !cli.running(); })) << "the CLI's reference run did not end in 120 s";
-  const nlohmann::json ref = nlohmann::json::parse(slurp(dir + "/cli/summary.json"));
+  const nlohmann::json ref = cliReference(dir, kDomain);
   Observer observer(kDomain);
   Process sim(simArgs(dir), dir + "/sim.log", kDomain);
   std::vector<std::string> args = nodeArgs(dir + "/ros2");
@@ -688,11 +689,7 @@ TEST(Ros2Action, ExploreGoalEndsWithinTwoPointsOfTheCliWithFeedbackAndTheNamesOn
   Observer observer(kDomain);
   GoalCell cell(kDomain, "action", {}, &observer.participant());
   const std::string& dir = cell.dir;
-  Process cli({NBV_CLI_BIN, "explore", "--quiet", "--no-report", "--scene", kScene, "--config", kConfig, "--out",
-               dir + "/cli"},
-              dir + "/cli.log", kDomain);
-  ASSERT_TRUE(waitUntil(120, [&] { return !cli.running(); })) << "the CLI's reference run did not end in 120 s";
-  const nlohmann::json ref = nlohmann::json::parse(slurp(dir + "/cli/summary.json"));
+  const nlohmann::json ref = cliReference(dir, kDomain);
 
   const nbv::ros2::GoalId id = cell.accepted(0);
   ASSERT_FALSE(testing::Test::HasFailure());
