@@ -76,20 +76,27 @@ find_package(octomap REQUIRED)
 find_library(NBV_TF2 tf2 REQUIRED)
 find_library(NBV_ROSTIME rostime REQUIRED)
 find_path(NBV_TF2_INCLUDE_DIR tf2/buffer_core.h REQUIRED)
-add_library(nbv_ros2_node_io STATIC node/src/messages.cpp node/src/endpoints.cpp)
+# The depth image conversion is the ROS 1 node's, ROS-free (one implementation for both nodes).
+add_library(nbv_ros2_node_io STATIC node/src/messages.cpp node/src/endpoints.cpp node/src/ros_arguments.cpp
+            ${PROJECT_SOURCE_DIR}/ros/nbv_explorer/src/depth_image.cpp)
 target_include_directories(nbv_ros2_node_io PUBLIC node/include)
-target_link_libraries(nbv_ros2_node_io PUBLIC nbv_ros2_graph nbv::map nbv::trajectory PRIVATE octomap octomath)
+# Only the ROS-free header of that directory is included (the rest needs ROS 1).
+target_include_directories(nbv_ros2_node_io PUBLIC ${PROJECT_SOURCE_DIR}/ros/nbv_explorer/src)
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(nbv_ros2_node_io PUBLIC nbv_ros2_graph nbv::map nbv::trajectory PRIVATE octomap octomath yaml-cpp)
 nbv_set_warnings(nbv_ros2_node_io)
 
 # nbv_ros2 links the engine and nothing of the simulator, as the ROS 1 node does.
-add_executable(nbv_ros2 node/src/node_main.cpp node/src/interfaces.cpp)
+add_executable(nbv_ros2 node/src/node_main.cpp node/src/interfaces.cpp node/src/cli_parameters.cpp)
 target_include_directories(nbv_ros2 SYSTEM PRIVATE ${NBV_TF2_INCLUDE_DIR})
-target_link_libraries(nbv_ros2 PRIVATE nbv_ros2_node_io nbv::exploration nbv::io CLI11::CLI11 ${NBV_TF2} ${NBV_ROSTIME})
+target_link_libraries(nbv_ros2 PRIVATE nbv_ros2_node_io nbv::exploration nbv::io CLI11::CLI11 yaml-cpp ${NBV_TF2}
+                      ${NBV_ROSTIME})
 nbv_set_warnings(nbv_ros2)
 
 # The ROS 1 simulator's trajectory player is ROS-free: one implementation of the controller's
 # interpolation for both simulators.
-add_executable(nbv_ros2_sim sim/sim_main.cpp ${PROJECT_SOURCE_DIR}/ros/nbv_sim/src/trajectory_player.cpp)
+add_executable(nbv_ros2_sim sim/sim_main.cpp sim/depth_images.cpp ${PROJECT_SOURCE_DIR}/ros/nbv_sim/src/trajectory_player.cpp
+               ${PROJECT_SOURCE_DIR}/ros/nbv_sim/src/depth_render.cpp)
 target_include_directories(nbv_ros2_sim PRIVATE ${PROJECT_SOURCE_DIR}/ros/nbv_sim/src)
 target_link_libraries(nbv_ros2_sim PRIVATE nbv_ros2_node_io nbv::simulation CLI11::CLI11)
 nbv_set_warnings(nbv_ros2_sim)

@@ -31,7 +31,7 @@ generate_messages(DEPENDENCIES actionlib_msgs std_msgs geometry_msgs trajectory_
 catkin_package(CATKIN_DEPENDS message_runtime ${_nbv_ros_deps})
 
 # The node's parts as a library, so the conversions' unit test links what the node runs.
-add_library(nbv_explorer_ros STATIC src/conversions.cpp src/ros_interfaces.cpp src/explorer_node.cpp)
+add_library(nbv_explorer_ros STATIC src/conversions.cpp src/depth_image.cpp src/ros_interfaces.cpp src/explorer_node.cpp)
 target_include_directories(nbv_explorer_ros PUBLIC src ${catkin_INCLUDE_DIRS})
 target_link_libraries(nbv_explorer_ros PUBLIC nbv::io nbv::exploration nbv::trajectory ${catkin_LIBRARIES} octomap octomath
                       yaml-cpp)

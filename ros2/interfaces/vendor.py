@@ -27,6 +27,7 @@ UPSTREAM = {
     "tf2_msgs": ("ros2/geometry2", "humble", "tf2_msgs"),
     "control_msgs": ("ros-controls/control_msgs", "humble", "control_msgs"),
     "octomap_msgs": ("OctoMap/octomap_msgs", "ros2", ""),
+    "rmw_dds_common": ("ros2/rmw_dds_common", "humble", "rmw_dds_common"),
 }
 # What the node publishes, subscribes to or calls; everything they reference follows.
 ROOTS = [
@@ -38,6 +39,8 @@ ROOTS = [
     # Every action's services and feedback/status topics use these (rosidl's action expansion).
     "action_msgs/msg/GoalStatusArray", "action_msgs/srv/CancelGoal",
     "unique_identifier_msgs/msg/UUID",
+    # What rmw_cyclonedds publishes on ros_discovery_info: the graph's node list (ros2 node list).
+    "rmw_dds_common/msg/ParticipantEntitiesInfo",
 ]
 PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
               "int32", "uint32", "int64", "uint64", "string", "wstring"}

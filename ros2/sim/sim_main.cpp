@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -30,6 +31,7 @@
 #include "nbv/simulation/run_config.hpp"
 #include "nbv/simulation/sim_world.hpp"
 #include "nbv/simulation/simulated_robot.hpp"
+#include "depth_images.hpp"
 #include "trajectory_player.hpp"
 
 namespace {
@@ -42,6 +44,7 @@ extern "C" void onSignal(int) { g_stop = true; }
 struct Options {
   std::string scene = scene::kDefaultScene, config_file, report, world_frame = "world",
               camera_frame = "camera_optical_frame";
+  std::string depth_images;  // empty, or each frame also as a depth image in this encoding
   double cloud_rate_hz = 5.0, joint_state_rate_hz = 50.0, judge_step_rad = 0.01;
   bool no_tf = false, nan_clouds = false, drop_commands = false;
 };
@@ -70,6 +73,8 @@ class Sim {
         cloud_(participant_, spec("/cloud")), joints_(participant_, spec("/joint_states")),
         tf_(participant_, spec("/tf")), tf_static_(participant_, spec("/tf_static")) {
     qd_ = VectorX::Zero(robot_.dof());
+    if (!o.depth_images.empty())
+      depth_ = std::make_unique<ros2::DepthImagePublisher>(participant_, o.depth_images, o.camera_frame);
     subs_.add<trajectory_msgs_msg_dds__JointTrajectory_>(
         spec("/arm_controller/joint_trajectory"),
         [this](const trajectory_msgs_msg_dds__JointTrajectory_& m) { onTrajectory(m); });
@@ -234,6 +239,7 @@ class Sim {
           for (const Vec3f& pw : cloud->points_W)
             points.push_back(o_.nan_clouds ? Vec3f(nan, nan, nan) : (T_C_W * pw.cast<double>()).cast<float>());
         cloud_.write(&ros2::cloudMessage(points, o_.camera_frame, stamp)->msg);
+        if (depth_) depth_->publish(cloud ? *cloud : PointCloud{}, T_C_W, world_.config().exploration.camera, stamp);
         ++clouds_;
       }
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
@@ -270,6 +276,7 @@ class Sim {
   ros2::Participant participant_;
   ros2::Subscriptions subs_;
   ros2::Writer cloud_, joints_, tf_, tf_static_;
+  std::unique_ptr<ros2::DepthImagePublisher> depth_;  // --depth-images
 
   std::mutex mutex_;  // the arm's state, shared by the control loop and the command callback
   ros_sim::TrajectoryPlayer player_;
@@ -296,6 +303,8 @@ int main(int argc, char** argv) {
   app.add_option("--camera-frame", o.camera_frame, "the clouds' frame");
   app.add_option("--cloud-rate", o.cloud_rate_hz, "clouds per second")->check(CLI::PositiveNumber);
   app.add_option("--joint-state-rate", o.joint_state_rate_hz, "joint states per second")->check(CLI::PositiveNumber);
+  app.add_option("--depth-images", o.depth_images, "also publish each frame on /depth/image (16UC1 or 32FC1) with "
+                 "/depth/camera_info")->check(CLI::IsMember({"16UC1", "32FC1"}));
   app.add_flag("--no-tf", o.no_tf, "failure injection: no tip -> camera transform");
   app.add_flag("--nan-clouds", o.nan_clouds, "failure injection: every cloud point is NaN");
   app.add_flag("--drop-commands", o.drop_commands, "failure injection: ignore every trajectory");

@@ -36,6 +36,7 @@
 #include "nbv_explorer/srv/NextBestView_rpc.h"
 #include "nbv_explorer/srv/SaveMap_rpc.h"
 #include "octomap_msgs/msg/dds_/Octomap_.h"
+#include "rmw_dds_common/msg/dds_/ParticipantEntitiesInfo_.h"
 
 namespace {
 
@@ -165,6 +166,14 @@ class Observer {
       if (std::get<3>(e) == participant) out.insert(e);
     return out;
   }
+  // The 16-byte GUIDs of a participant's writers (publication) or readers, with their DDS topics.
+  std::set<std::pair<std::string, std::string>> guids(const std::string& participant, bool publication) {
+    poll();
+    std::set<std::pair<std::string, std::string>> out;
+    for (const auto& [pub, topic, p, guid] : guids_)
+      if (pub == publication && p == participant) out.insert({topic, guid});
+    return out;
+  }
   nbv::ros2::Participant& participant() { return participant_; }
 
  private:
@@ -176,7 +185,10 @@ class Observer {
       const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
       if (!infos[i].valid_data) continue;
       const std::string p(reinterpret_cast<const char*>(e->participant_key.v), 12);
-      if (p != self_) seen_.insert({publication, e->topic_name, e->type_name, p});
+      if (p != self_) {
+        seen_.insert({publication, e->topic_name, e->type_name, p});
+        guids_.insert({publication, e->topic_name, p, std::string(reinterpret_cast<const char*>(e->key.v), 16)});
+      }
     }
     if (n > 0) dds_return_loan(reader, samples, n);
   }
@@ -184,6 +196,7 @@ class Observer {
   dds_entity_t pubs_, subs_;
   std::string self_;
   std::set<Endpoint> seen_;
+  std::set<std::tuple<bool, std::string, std::string, std::string>> guids_;
 };
 
 // ROS 2's mapping (design article "Topic and Service name mapping to DDS"; rosidl_generator_dds_idl):
@@ -237,15 +250,24 @@ std::vector<std::string> simArgs(const std::string& dir, std::vector<std::string
   return a;
 }
 
+// The CLI's run of the same scene, config and seed: the reference (its summary; null, with the
+// failure added, when it did not end in 120 s).
+nlohmann::json cliReference(const std::string& dir, std::uint32_t domain) {
+  Process cli({NBV_CLI_BIN, "explore", "--quiet", "--no-report", "--scene", kScene, "--config", kConfig, "--out",
+               dir + "/cli"},
+              dir + "/cli.log", domain);
+  if (!waitUntil(120, [&] { return !cli.running(); })) {
+    ADD_FAILURE() << "the CLI's reference run did not end in 120 s";
+    return nullptr;
+  }
+  return nlohmann::json::parse(slurp(dir + "/cli/summary.json"));
+}
+
 TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) {
   constexpr std::uint32_t kDomain = 226;  // private to this test
   const std::string dir = tmpDir("ok");
-  // The CLI's run of the same scene, config and seed: the reference.
-  Process cli({NBV_CLI_BIN, "explore", "--quiet", "--no-report", "--scene", kScene, "--config", kConfig, "--out",
-               dir + "/cli"},
-              dir + "/cli.log", kDomain);
-  ASSERT_TRUE(waitUntil(120, [&] { return !cli.running(); })) << "the CLI's reference run did not end in 120 s";
-  const nlohmann::json ref = nlohmann::json::parse(slurp(dir + "/cli/summary.json"));
+  const nlohmann::json ref = cliReference(dir, kDomain);
+  ASSERT_TRUE(ref.is_object());
 
   Observer observer(kDomain);
   Process sim(simArgs(dir), dir + "/sim.log", kDomain);
@@ -517,3 +539,169 @@ TEST(Ros2EndToEnd, CloudsWithNoFinitePointAreASensorFailureNamed) {
 }
 
 }  // namespace
+
+// The same loop with the camera as a depth camera: the simulator publishes each frame as a
+// 16UC1 sensor_msgs/Image with its CameraInfo, and the node (--depth-image, the ROS 1 node's
+// ~depth_image) reads those instead of the cloud. Within 2 points of the CLI, no collision.
+TEST(Ros2EndToEnd, DepthImagesExploreWithinTwoPointsOfTheCliWithNoCollision) {
+  constexpr std::uint32_t kDomain = 201;  // private to this test
+  const std::string dir = tmpDir("depth");
+  const nlohmann::json ref = cliReference(dir, kDomain);
+  ASSERT_TRUE(ref.is_object());
+  Observer observer(kDomain);
+  Process sim(simArgs(dir, {"--depth-images", "16UC1"}), dir + "/sim.log", kDomain);
+  std::vector<std::string> args = nodeArgs(dir + "/ros2");
+  args.push_back("--depth-image");
+  Process node(args, dir + "/node.log", kDomain);
+  std::string why;
+  const nlohmann::json s = finishedSummary(dir + "/ros2", node, 240, why);
+  ASSERT_TRUE(why.empty()) << why;
+  ASSERT_EQ(s.value("status", ""), "ok") << node.tail();
+  const double known = s["known_fraction"], ref_known = ref["known_fraction"];
+  std::cout << "[ e2e      ] nbv_ros2 --depth-image: " << s["iterations"] << " iterations, known " << known
+            << "; CLI: " << ref["iterations"] << " iterations, known " << ref_known << "\n";
+  EXPECT_GE(s["iterations"].get<int>(), 3);
+  EXPECT_LE(std::abs(known - ref_known), 0.02) << "ROS 2 depth images " << known << " vs CLI " << ref_known;
+  // The node read the images, not the clouds: its readers, as discovery shows them.
+  std::set<std::string> node_readers;
+  for (const Endpoint& e : observer.poll())
+    if (!std::get<0>(e) && std::get<2>(e).rfind("sensor_msgs::msg::dds_::", 0) == 0) node_readers.insert(std::get<1>(e));
+  EXPECT_EQ(node_readers, (std::set<std::string>{"rt/depth/image", "rt/depth/camera_info", "rt/joint_states"}));
+  EXPECT_EQ(node.stop(), 0) << node.tail();
+  sim.stop();
+  const nlohmann::json judge = nlohmann::json::parse(slurp(dir + "/judge.json"));
+  EXPECT_EQ(judge["collisions"], 0);
+  EXPECT_GE(judge["trajectories"]["executed"].get<int>(), 3);
+}
+
+// The node as `ros2 node list` finds it: rmw_dds_common/msg/ParticipantEntitiesInfo on
+// ros_discovery_info (rmw_cyclonedds' graph), decoded here and held against Cyclone's own
+// discovery of the node's participant, readers and writers; started with ROS 2's remapping
+// arguments, whose names must be the ones on the wire. No simulator: the node's endpoints exist
+// while it waits for tf.
+TEST(Ros2EndToEnd, RosDiscoveryInfoNamesTheNodeAndItsRemappedEndpoints) {
+  constexpr std::uint32_t kDomain = 202;  // private to this test
+  const std::string dir = tmpDir("discovery_info");
+  Observer observer(kDomain);
+  std::vector<std::string> args = nodeArgs(dir + "/ros2");
+  for (const char* a : {"--robot-tf-timeout", "60", "--ros-args", "-r", "__ns:=/cell_1", "-r", "__node:=explorer", "-r",
+                        "cloud:=/camera/depth/points", "-r", "~/octomap:=/map", "--"})
+    args.push_back(a);
+  Process node(args, dir + "/node.log", kDomain);
+  std::string node_participant;
+  ASSERT_TRUE(waitUntil(30, [&] {
+    for (const Endpoint& e : observer.poll())
+      if (std::get<1>(e) == "rt/camera/depth/points") node_participant = std::get<3>(e);
+    return !node_participant.empty() && observer.of(node_participant).size() >= 13;
+  })) << "the node's endpoints (with the remapped cloud topic) were not discovered in 30 s:\n" << node.tail();
+  // Remapping and the namespace as they are on the wire: relative names in /cell_1, private ones
+  // under /cell_1/explorer, tf absolute, the two rules applied.
+  std::set<std::string> topics;
+  for (const Endpoint& e : observer.of(node_participant)) topics.insert(std::get<1>(e));
+  for (const char* t : {"rt/camera/depth/points", "rt/map", "rt/cell_1/joint_states", "rt/tf", "rt/tf_static",
+                        "rt/cell_1/arm_controller/joint_trajectory", "rq/cell_1/explorer/save_mapRequest",
+                        "rr/cell_1/explorer/captureReply", "ros_discovery_info"})
+    EXPECT_EQ(topics.count(t), 1u) << t;
+  EXPECT_EQ(topics.count("rt/cloud"), 0u);
+  EXPECT_EQ(topics.count("rt/nbv_explorer/octomap"), 0u);
+
+  const dds_entity_t info_reader = observer.participant().endpoint(
+      "ros_discovery_info", &rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc,
+      nbv::ros2::QosProfile::TransientLocal, nbv::ros2::Direction::Subscribe);
+  auto gidText = [](const rmw_dds_common_msg_dds__Gid_& g) {
+    return std::string(reinterpret_cast<const char*>(g.data_), 24);
+  };
+  const std::string zeros(8, '\0');
+  std::string ns, name, participant_gid;
+  std::set<std::string> reader_gids, writer_gids;
+  // The latest sample of the node's participant (it republishes as endpoints are made).
+  ASSERT_TRUE(waitUntil(20, [&] {
+    void* samples[8] = {nullptr};
+    dds_sample_info_t infos[8];
+    const int n = dds_take(info_reader, samples, infos, 8, 8);
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto* m = static_cast<const rmw_dds_common_msg_dds__ParticipantEntitiesInfo_*>(samples[i]);
+      if (gidText(m->gid_).substr(0, 12) != node_participant || m->node_entities_info_seq_._length != 1) continue;
+      const auto& nd = m->node_entities_info_seq_._buffer[0];
+      participant_gid = gidText(m->gid_);
+      ns = nd.node_namespace_;
+      name = nd.node_name_;
+      reader_gids.clear();
+      writer_gids.clear();
+      for (std::uint32_t k = 0; k < nd.reader_gid_seq_._length; ++k) reader_gids.insert(gidText(nd.reader_gid_seq_._buffer[k]));
+      for (std::uint32_t k = 0; k < nd.writer_gid_seq_._length; ++k) writer_gids.insert(gidText(nd.writer_gid_seq_._buffer[k]));
+    }
+    if (n > 0) dds_return_loan(info_reader, samples, n);
+    return reader_gids.size() + writer_gids.size() + 1 >= observer.of(node_participant).size();
+  })) << "no complete ParticipantEntitiesInfo of the node on ros_discovery_info within 20 s";
+  EXPECT_EQ(ns, "/cell_1");
+  EXPECT_EQ(name, "explorer");
+  // rmw_cyclonedds' gid: the 16-byte GUID (here the participant's: prefix + entity id 0x1c1), zeros after.
+  EXPECT_EQ(participant_gid, node_participant + std::string("\x00\x00\x01\xc1", 4) + zeros);
+  // Every reader and writer of the node, as Cyclone's discovery has them, except the discovery
+  // writer itself (rmw_cyclonedds lists no entity of its own graph machinery).
+  std::set<std::string> want_readers, want_writers;
+  for (const auto& [topic, guid] : observer.guids(node_participant, false)) want_readers.insert(guid + zeros);
+  for (const auto& [topic, guid] : observer.guids(node_participant, true))
+    if (topic != "ros_discovery_info") want_writers.insert(guid + zeros);
+  std::cout << "[ e2e      ] ros_discovery_info: node " << ns << "/" << name << ", " << reader_gids.size()
+            << " readers, " << writer_gids.size() << " writers; discovery: " << want_readers.size() << " readers, "
+            << want_writers.size() << " writers\n";
+  EXPECT_EQ(reader_gids, want_readers);
+  EXPECT_EQ(writer_gids, want_writers);
+  node.stop();
+}
+
+// ROS 2's parameter file as the node's config source: a parameter named after an option is that
+// option (depth_image), any other is an engine config key (stop.max_iterations), both from one
+// file; the run shows both took effect.
+TEST(Ros2EndToEnd, ParametersFileSetsTheNodesOptionsAndTheEnginesConfig) {
+  constexpr std::uint32_t kDomain = 203;  // private to this test
+  const std::string dir = tmpDir("params");
+  const std::string params = dir + "/params.yaml";
+  std::ofstream(params) << "/**:\n  ros__parameters:\n    depth_image: true\n"
+                           "explorer:\n  ros__parameters:\n    stop:\n      max_iterations: 1\n"
+                           "other_node:\n  ros__parameters:\n    not_ours: 3\n";
+  Observer observer(kDomain);
+  Process sim(simArgs(dir, {"--depth-images", "32FC1"}), dir + "/sim.log", kDomain);
+  std::vector<std::string> args = nodeArgs(dir + "/ros2");
+  for (const char* a : {"--ros-args", "-r", "__node:=explorer", "--params-file"}) args.push_back(a);
+  args.push_back(params);
+  Process node(args, dir + "/node.log", kDomain);
+  std::string why;
+  const nlohmann::json s = finishedSummary(dir + "/ros2", node, 120, why);
+  ASSERT_TRUE(why.empty()) << why;
+  ASSERT_EQ(s.value("status", ""), "ok") << node.tail();
+  EXPECT_EQ(s["iterations"].get<int>(), 1) << "stop.max_iterations from the parameter file";
+  std::set<std::string> image_readers;
+  for (const Endpoint& e : observer.poll())
+    if (!std::get<0>(e) && std::get<1>(e).rfind("rt/depth/", 0) == 0) image_readers.insert(std::get<1>(e));
+  EXPECT_EQ(image_readers, (std::set<std::string>{"rt/depth/image", "rt/depth/camera_info"})) << "depth_image from the file";
+  EXPECT_EQ(node.stop(), 0) << node.tail();
+}
+
+// A key the config does not declare is refused by name, with the file (or -p argument) that gave it.
+TEST(Ros2EndToEnd, ParameterKeysTheConfigDoesNotDeclareAreRefusedByName) {
+  const std::string dir = tmpDir("bad_params");
+  const std::string params = dir + "/bad.yaml";
+  std::ofstream(params) << "nbv_explorer:\n  ros__parameters:\n    camera:\n      max_rnage_m: 2.0\n";
+  std::vector<std::string> args = nodeArgs(dir + "/ros2");
+  args.push_back("--ros-args");
+  args.push_back("--params-file");
+  args.push_back(params);
+  {
+    Process node(args, dir + "/node.log", 204);
+    ASSERT_TRUE(waitUntil(20, [&] { return !node.running(); })) << "the node did not refuse the file in 20 s";
+    EXPECT_EQ(node.stop(), 2) << node.tail();
+    EXPECT_NE(node.tail().find(params), std::string::npos) << node.tail();
+    EXPECT_NE(node.tail().find("max_rnage_m"), std::string::npos) << node.tail();
+  }
+  std::vector<std::string> p_args = nodeArgs(dir + "/ros2");
+  for (const char* a : {"--ros-args", "-p", "sampling.n_candidatez:=5"}) p_args.push_back(a);
+  Process node(p_args, dir + "/node_p.log", 204);
+  ASSERT_TRUE(waitUntil(20, [&] { return !node.running(); })) << "the node did not refuse -p in 20 s";
+  EXPECT_EQ(node.stop(), 2) << node.tail();
+  EXPECT_NE(node.tail().find("-p sampling.n_candidatez:=5"), std::string::npos) << node.tail();
+  EXPECT_NE(node.tail().find("n_candidatez"), std::string::npos) << node.tail();
+}

@@ -40,6 +40,7 @@
 #include "nbv/simulation/run_config.hpp"
 #include "nbv/simulation/sim_world.hpp"
 #include "nbv/simulation/simulated_robot.hpp"
+#include "depth_render.hpp"
 #include "trajectory_player.hpp"
 
 namespace nbv::ros_sim {
@@ -523,45 +524,25 @@ class SimNode {
   /// for (its ray through the pixel's centre), depth = its z; a pixel with no point is no return
   /// (also one whose surface was nearer than min range: a real sensor's 0 too).
   void publishDepth(const PointCloud& cloud, const Isometry3& T_C_W, const ros::Time& stamp) {
-    const sensor::CameraIntrinsics& in = cfg_.exploration.camera;
-    const bool mm = p_.depth_image == "16UC1";
+    ros_sim::DepthImageFrame frame = ros_sim::renderDepthImage(cloud, T_C_W, cfg_.exploration.camera, p_.depth_image);
     sensor_msgs::Image img;
     img.header.stamp = stamp;
     img.header.frame_id = p_.camera_frame;
-    img.width = static_cast<std::uint32_t>(in.width);
-    img.height = static_cast<std::uint32_t>(in.height);
-    img.encoding = p_.depth_image;
-    img.is_bigendian = __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__;
-    img.step = img.width * (mm ? 2 : 4);
-    std::vector<float> depth(std::size_t(in.width) * in.height, std::numeric_limits<float>::quiet_NaN());
-    for (const Vec3f& pw : cloud.points_W) {
-      const Vec3 pc = T_C_W * pw.cast<double>();
-      const auto uv = in.project(pc);
-      if (!uv) continue;
-      const int u = static_cast<int>(std::floor((*uv)(0))), v = static_cast<int>(std::floor((*uv)(1)));
-      if (u < 0 || v < 0 || u >= in.width || v >= in.height) continue;
-      depth[std::size_t(v) * in.width + u] = static_cast<float>(pc.z());
-    }
-    img.data.resize(std::size_t(img.step) * img.height);
-    for (std::size_t i = 0; i < depth.size(); ++i) {
-      if (mm) {
-        const std::uint16_t d =
-            std::isfinite(depth[i]) ? static_cast<std::uint16_t>(std::clamp(std::lround(depth[i] * 1000.0f), 1L, 65535L)) : 0;
-        std::memcpy(img.data.data() + 2 * i, &d, 2);
-      } else {
-        std::memcpy(img.data.data() + 4 * i, &depth[i], 4);
-      }
-    }
+    img.width = frame.width;
+    img.height = frame.height;
+    img.encoding = frame.encoding;
+    img.is_bigendian = frame.big_endian;
+    img.step = frame.step;
+    img.data = std::move(frame.data);
     sensor_msgs::CameraInfo info;
     info.header = img.header;
     info.width = img.width;
     info.height = img.height;
     info.distortion_model = "plumb_bob";
     info.D.assign(5, 0.0);
-    // ROS puts pixel centres at integers (x = (u - cx) z / fx), the engine at integer + 0.5.
-    info.K = {in.fx, 0, in.cx - 0.5, 0, in.fy, in.cy - 0.5, 0, 0, 1};
+    std::copy(frame.K.begin(), frame.K.end(), info.K.begin());
     info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    info.P = {in.fx, 0, in.cx - 0.5, 0, 0, in.fy, in.cy - 0.5, 0, 0, 0, 1, 0};
+    std::copy(frame.P.begin(), frame.P.end(), info.P.begin());
     info_pub_.publish(info);
     depth_pub_.publish(img);
   }

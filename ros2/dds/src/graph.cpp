@@ -1,6 +1,11 @@
 #include "nbv/ros2/graph.hpp"
 
+#include "rmw_dds_common/msg/dds_/ParticipantEntitiesInfo_.h"
+
 #include <cstdlib>
+#include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <stdexcept>
 
 namespace nbv::ros2 {
@@ -90,7 +95,57 @@ Participant::~Participant() {
 }
 
 dds_entity_t Participant::endpoint(const TopicSpec& spec) {
-  return endpoint(ddsTopicName(spec.ros_name), spec.type, spec.qos, spec.direction);
+  return endpoint(ddsTopicName(names_.resolve(spec.ros_name)), spec.type, spec.qos, spec.direction);
+}
+
+void Participant::setNames(NodeNames names) {
+  names.validate();
+  names_ = std::move(names);
+}
+
+namespace {
+
+const std::string kDeclaredPrivate = "/nbv_explorer/";
+
+bool validToken(const std::string& t) {
+  return !t.empty() && !std::isdigit(static_cast<unsigned char>(t[0])) &&
+         t.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos;
+}
+
+// rcl's expansion of a name given on the command line or declared: "~" is the node, "/" absolute,
+// anything else in the namespace.
+std::string expand(const NodeNames& n, const std::string& name) {
+  if (name == "~") return n.fullyQualified();
+  if (name.rfind("~/", 0) == 0) return n.fullyQualified() + name.substr(1);
+  if (!name.empty() && name[0] == '/') return name;
+  return (n.ns == "/" ? "/" : n.ns + "/") + name;
+}
+
+}  // namespace
+
+std::string NodeNames::fullyQualified() const { return (ns == "/" ? "/" : ns + "/") + name; }
+
+void NodeNames::validate() const {
+  if (!validToken(name))
+    throw std::invalid_argument("node name '" + name + "': must be letters, digits and '_', not starting with a digit");
+  bool ok = !ns.empty() && ns[0] == '/' && (ns == "/" || ns.back() != '/');
+  for (std::size_t at = 1; ok && at < ns.size();) {
+    const std::size_t end = std::min(ns.find('/', at), ns.size());
+    ok = validToken(ns.substr(at, end - at));
+    at = end + 1;
+  }
+  if (!ok) throw std::invalid_argument("node namespace '" + ns + "': must be '/' or '/' followed by '/'-separated tokens");
+}
+
+std::string NodeNames::resolve(const std::string& declared) const {
+  std::string as_node_sees;
+  if (declared.rfind(kDeclaredPrivate, 0) == 0) as_node_sees = "~/" + declared.substr(kDeclaredPrivate.size());
+  else if (declared == "/tf" || declared == "/tf_static") as_node_sees = declared;
+  else as_node_sees = declared.substr(declared.empty() || declared[0] != '/' ? 0 : 1);
+  const std::string resolved = expand(*this, as_node_sees);
+  for (const auto& [from, to] : remaps)
+    if (expand(*this, from) == resolved) return expand(*this, to);
+  return resolved;
 }
 
 dds_entity_t Participant::endpoint(const std::string& name, const dds_topic_descriptor_t* type, QosProfile profile,
@@ -105,7 +160,62 @@ dds_entity_t Participant::endpoint(const std::string& name, const dds_topic_desc
                                         : dds_create_reader(participant_, topic, qos, nullptr);
   dds_delete_qos(qos);
   if (e < 0) throw std::runtime_error("DDS topic " + name + " (" + type->m_typename + "): " + dds_strretcode(e));
+  (direction == Direction::Publish ? writers_ : readers_).push_back(e);
+  if (discovery_info_ > 0) publishEntities();
   return e;
+}
+
+std::array<std::uint8_t, 24> Participant::gid(dds_entity_t entity) {
+  // rmw_cyclonedds' convert_guid_to_gid: the GUID's 16 bytes at the front of RMW_GID_STORAGE_SIZE.
+  dds_guid_t guid;
+  if (dds_get_guid(entity, &guid) < 0) throw std::runtime_error("dds_get_guid failed");
+  std::array<std::uint8_t, 24> out{};
+  std::memcpy(out.data(), guid.v, sizeof guid.v);
+  return out;
+}
+
+void Participant::announceNode() {
+  if (discovery_info_ > 0) return;
+  dds_qos_t* qos = makeQos(QosProfile::TransientLocal);
+  const dds_entity_t topic = dds_create_topic(participant_, &rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc,
+                                              "ros_discovery_info", nullptr, nullptr);
+  discovery_info_ = topic > 0 ? dds_create_writer(participant_, topic, qos, nullptr) : topic;
+  dds_delete_qos(qos);
+  if (discovery_info_ < 0) {
+    const dds_return_t rc = discovery_info_;
+    discovery_info_ = 0;
+    throw std::runtime_error(std::string("DDS topic ros_discovery_info: ") + dds_strretcode(rc));
+  }
+  publishEntities();
+}
+
+void Participant::publishEntities() {
+  using Gid = rmw_dds_common_msg_dds__Gid_;
+  auto gids = [](const std::vector<dds_entity_t>& entities) {
+    std::vector<Gid> out(entities.size());
+    for (std::size_t i = 0; i < entities.size(); ++i) {
+      const auto g = gid(entities[i]);
+      std::memcpy(out[i].data_, g.data(), g.size());
+    }
+    return out;
+  };
+  std::vector<Gid> reader_gids = gids(readers_), writer_gids = gids(writers_);
+  // string<=256: Cyclone's bounded strings are char[257]; validate() keeps names to ROS's tokens.
+  rmw_dds_common_msg_dds__NodeEntitiesInfo_ node{};
+  if (names_.ns.size() >= sizeof node.node_namespace_ || names_.name.size() >= sizeof node.node_name_)
+    throw std::invalid_argument("node name or namespace longer than 256 characters (rmw_dds_common's bound)");
+  std::memcpy(node.node_namespace_, names_.ns.c_str(), names_.ns.size() + 1);
+  std::memcpy(node.node_name_, names_.name.c_str(), names_.name.size() + 1);
+  node.reader_gid_seq_ = {static_cast<std::uint32_t>(reader_gids.size()), static_cast<std::uint32_t>(reader_gids.size()),
+                          reader_gids.data(), false};
+  node.writer_gid_seq_ = {static_cast<std::uint32_t>(writer_gids.size()), static_cast<std::uint32_t>(writer_gids.size()),
+                          writer_gids.data(), false};
+  rmw_dds_common_msg_dds__ParticipantEntitiesInfo_ info{};
+  const auto self = gid(participant_);
+  std::memcpy(info.gid_.data_, self.data(), self.size());
+  info.node_entities_info_seq_ = {1, 1, &node, false};
+  const dds_return_t rc = dds_write(discovery_info_, &info);
+  if (rc < 0) throw std::runtime_error(std::string("ros_discovery_info: ") + dds_strretcode(rc));
 }
 
 }  // namespace nbv::ros2

@@ -82,13 +82,56 @@ std::optional<Isometry3> TfBuffer::waitFor(const std::string& target, const std:
 Ros2Camera::Ros2Camera(Subscriptions& subs, const std::vector<TopicSpec>& topics, const TfBuffer& tf,
                        CameraParams params)
     : p_(std::move(params)), tf_(tf) {
-  subs.add<sensor_msgs_msg_dds__PointCloud2_>(topicSpec(topics, "/cloud"), [this](const sensor_msgs_msg_dds__PointCloud2_& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++counts_.received;
-    pending_.push_back({toCloudFrame(m), now()});
-    while (pending_.size() > 20) pending_.pop_front();
-    cv_.notify_all();
-  });
+  if (p_.depth_image) {
+    subs.add<sensor_msgs_msg_dds__CameraInfo_>(topicSpec(topics, "/depth/camera_info"),
+                                               [this](const sensor_msgs_msg_dds__CameraInfo_& m) {
+                                                 std::lock_guard<std::mutex> lock(mutex_);
+                                                 latest_info_ = toCameraInfo(m);
+                                               });
+    subs.add<sensor_msgs_msg_dds__Image_>(topicSpec(topics, "/depth/image"), [this](const sensor_msgs_msg_dds__Image_& m) {
+      std::shared_ptr<const DepthFrame> image = toDepthFrame(m);
+      push({image->stamp, image->view.frame_id, nullptr, image, std::nullopt, now()});
+    });
+  } else {
+    subs.add<sensor_msgs_msg_dds__PointCloud2_>(topicSpec(topics, "/cloud"), [this](const sensor_msgs_msg_dds__PointCloud2_& m) {
+      auto cloud = std::make_shared<const CloudFrame>(toCloudFrame(m));
+      push({cloud->stamp, cloud->frame_id, cloud, nullptr, std::nullopt, now()});
+    });
+  }
+}
+
+void Ros2Camera::push(Pending frame) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++counts_.received;
+  if (frame.image) frame.info = latest_info_;
+  pending_.push_back(std::move(frame));
+  while (pending_.size() > 20) pending_.pop_front();
+  cv_.notify_all();
+}
+
+std::optional<PointCloud> Ros2Camera::toWorld(const Pending& f, const Isometry3& T_W_P) {
+  // Called with mutex_ held.
+  std::size_t non_finite = 0;
+  PointCloud cloud;
+  if (f.image) {
+    if (!f.info) {
+      drop(&CameraCounts::dropped_bad, "no CameraInfo on /depth/camera_info before the depth image at " +
+                                           stampText(f.stamp));
+      return std::nullopt;
+    }
+    // A depth image is in its optical frame: the rays start at its origin.
+    cloud = ros_common::depthImageToWorldCloud(f.image->view, *f.info, T_W_P, p_.no_return_depth_m, &non_finite);
+  } else {
+    cloud = toWorldCloud(*f.cloud, T_W_P, T_W_P.translation(), &non_finite);
+  }
+  if (!cloud.hasRays() && non_finite > 0) {
+    drop(&CameraCounts::dropped_no_finite_point,
+         std::string(f.image ? "the depth image" : "the cloud") + " at " + stampText(f.stamp) +
+             " has no finite point (" + std::to_string(non_finite) +
+             (f.image ? " pixels with no return)" : " NaN or infinite)"));
+    return std::nullopt;
+  }
+  return cloud;
 }
 
 CameraCounts Ros2Camera::counts() const {
@@ -112,16 +155,16 @@ std::optional<PointCloud> Ros2Camera::capture() {
     // whose transform has not come within tf_timeout_s of its arrival is dropped, named.
     while (!pending_.empty()) {
       Pending& f = pending_.front();
-      if (f.cloud.stamp < asked) {
+      if (f.stamp < asked) {
         pending_.pop_front();
         continue;
       }
       std::string err;
-      const std::optional<Isometry3> T_W_P = tf_.lookup(p_.world_frame, f.cloud.frame_id, f.cloud.stamp, &err);
+      const std::optional<Isometry3> T_W_P = tf_.lookup(p_.world_frame, f.frame_id, f.stamp, &err);
       if (!T_W_P) {
         if (now() - f.arrived <= p_.tf_timeout_s) break;  // its transform may still come
-        drop(&CameraCounts::dropped_no_tf, "no transform from '" + f.cloud.frame_id + "' to '" + p_.world_frame +
-                                               "' at " + stampText(f.cloud.stamp) + " within tf_timeout " +
+        drop(&CameraCounts::dropped_no_tf, "no transform from '" + f.frame_id + "' to '" + p_.world_frame +
+                                               "' at " + stampText(f.stamp) + " within tf_timeout " +
                                                std::to_string(p_.tf_timeout_s) + " s" + (err.empty() ? "" : ": " + err));
         pending_.pop_front();
         continue;
@@ -129,14 +172,8 @@ std::optional<PointCloud> Ros2Camera::capture() {
       const Pending frame = std::move(f);
       pending_.pop_front();
       try {
-        std::size_t non_finite = 0;
-        PointCloud cloud = toWorldCloud(frame.cloud, *T_W_P, T_W_P->translation(), &non_finite);
-        if (cloud.empty() && non_finite > 0) {
-          drop(&CameraCounts::dropped_no_finite_point,
-               "the cloud at " + stampText(frame.cloud.stamp) + " has no finite point (" + std::to_string(non_finite) +
-                   " NaN or infinite)");
-          continue;
-        }
+        std::optional<PointCloud> cloud = toWorld(frame, *T_W_P);
+        if (!cloud) continue;
         ++counts_.integrated;
         counts_.last_problem.clear();
         return cloud;
@@ -147,7 +184,8 @@ std::optional<PointCloud> Ros2Camera::capture() {
     cv_.wait_for(lock, std::chrono::milliseconds(10));
   }
   if (counts_.last_problem.empty())
-    counts_.last_problem = counts_.received == 0 ? "no cloud on /cloud within cloud_timeout " +
+    counts_.last_problem = counts_.received == 0 ? "no frame on " + std::string(p_.depth_image ? "/depth/image" : "/cloud") +
+                                                       " within cloud_timeout " +
                                                        std::to_string(p_.cloud_timeout_s) + " s"
                                                  : "no cloud stamped after the request within cloud_timeout " +
                                                        std::to_string(p_.cloud_timeout_s) + " s";

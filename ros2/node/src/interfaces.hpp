@@ -1,6 +1,7 @@
 // The engine's two windows on the world (nbv/exploration/interfaces.hpp) over ROS 2 topics, as
 // the ROS 1 node's RosCamera and RosArm are over ROS 1 (docs/ROS2.md):
-//   Ros2Camera: sensor_msgs/PointCloud2 in any frame, placed in the world by tf at its stamp;
+//   Ros2Camera: sensor_msgs/PointCloud2 in any frame (or a depth Image with its CameraInfo),
+//               placed in the world by tf at its stamp;
 //   Ros2Arm:    trajectory_msgs/JointTrajectory on the controller's command topic, followed on
 //               sensor_msgs/JointState.
 // Both block only on the caller's (the loop's) thread; the callbacks run on Subscriptions' thread.
@@ -44,6 +45,12 @@ struct CameraParams {
   std::string world_frame = "world";
   double tf_timeout_s = 0.5;     // a cloud whose transform has not come after this is dropped
   double cloud_timeout_s = 3.0;  // capture() gives up (no frame) after this
+  // Frames from /depth/image (16UC1 or 32FC1) with /depth/camera_info instead of /cloud (the ROS 1
+  // node's ~depth_image).
+  bool depth_image = false;
+  // > 0: a depth image's no-return pixels become rays ended at this depth (the config's
+  // sensor.no_return: clear_to_max_range, with the camera's max range).
+  double no_return_depth_m = 0;
 };
 
 struct CameraCounts {
@@ -65,10 +72,18 @@ class Ros2Camera : public exploration::CameraInterface {
   const TfBuffer& tf_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
+  // One frame as it came: a cloud, or a depth image with the CameraInfo current at its arrival.
   struct Pending {
-    CloudFrame cloud;
+    double stamp;
+    std::string frame_id;
+    std::shared_ptr<const CloudFrame> cloud;
+    std::shared_ptr<const DepthFrame> image;
+    std::optional<ros_common::CameraInfoView> info;
     double arrived;
   };
+  void push(Pending frame);
+  std::optional<PointCloud> toWorld(const Pending& frame, const Isometry3& T_W_P);
+  std::optional<ros_common::CameraInfoView> latest_info_;
   std::deque<Pending> pending_;
   CameraCounts counts_;
 };

@@ -3,6 +3,7 @@
 #include <octomap/OcTree.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -120,6 +121,56 @@ PointCloud toWorldCloud(const CloudFrame& cloud, const Isometry3& T_W_P, const V
       out.points_W.push_back((T_W_P * v).cast<float>());
     }
   if (non_finite) *non_finite = skipped;
+  return out;
+}
+
+std::unique_ptr<DepthFrame> toDepthFrame(const sensor_msgs_msg_dds__Image_& msg) {
+  auto f = std::make_unique<DepthFrame>();
+  f->stamp = seconds(msg.header_.stamp_);
+  f->data.assign(msg.data_._buffer, msg.data_._buffer + msg.data_._length);
+  f->view = {str(msg.header_.frame_id_), str(msg.encoding_), msg.width_, msg.height_, msg.step_,
+             msg.is_bigendian_ != 0, f->data.data(), f->data.size()};
+  return f;
+}
+
+ros_common::CameraInfoView toCameraInfo(const sensor_msgs_msg_dds__CameraInfo_& msg) {
+  ros_common::CameraInfoView info{msg.width_, msg.height_, msg.binning_x_, msg.binning_y_, msg.roi_.width_,
+                                  msg.roi_.height_, {}};
+  std::copy(std::begin(msg.k_), std::end(msg.k_), info.K.begin());
+  return info;
+}
+
+std::unique_ptr<Outgoing<sensor_msgs_msg_dds__Image_>> imageMessage(const std::string& encoding, std::uint32_t width,
+                                                                    std::uint32_t height, std::uint32_t step,
+                                                                    bool big_endian, std::vector<std::uint8_t> data,
+                                                                    const std::string& frame_id, double stamp) {
+  auto out = std::make_unique<Outgoing<sensor_msgs_msg_dds__Image_>>();
+  auto& m = out->msg;
+  header(m.header_, out->storage, frame_id, stamp);
+  m.width_ = width;
+  m.height_ = height;
+  m.step_ = step;
+  m.encoding_ = out->storage.text(encoding);
+  m.is_bigendian_ = big_endian;
+  fill(m.data_, out->storage, std::move(data));
+  return out;
+}
+
+std::unique_ptr<Outgoing<sensor_msgs_msg_dds__CameraInfo_>> cameraInfoMessage(std::uint32_t width, std::uint32_t height,
+                                                                              const std::array<double, 9>& K,
+                                                                              const std::array<double, 12>& P,
+                                                                              const std::string& frame_id, double stamp) {
+  auto out = std::make_unique<Outgoing<sensor_msgs_msg_dds__CameraInfo_>>();
+  auto& m = out->msg;
+  header(m.header_, out->storage, frame_id, stamp);
+  m.width_ = width;
+  m.height_ = height;
+  m.distortion_model_ = out->storage.text("plumb_bob");
+  fill(m.d_, out->storage, std::vector<double>(5, 0.0));
+  std::copy(K.begin(), K.end(), m.k_);
+  const double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  std::copy(std::begin(R), std::end(R), m.r_);
+  std::copy(P.begin(), P.end(), m.p_);
   return out;
 }
 

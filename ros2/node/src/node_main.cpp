@@ -10,11 +10,15 @@
 #include <algorithm>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "cli_parameters.hpp"
 #include "interfaces.hpp"
 #include "nbv/core/data_path.hpp"
 #include "nbv/core/error.hpp"
@@ -48,9 +52,47 @@ struct Options {
   // moves the arm and calls capture, which waits for the joints to settle and integrates a frame.
   bool advisor = false;
   double capture_settle_s = 0.3, capture_settle_tolerance_rad = 0.002, capture_timeout_s = 10.0;
+  // Advisor mode: after the first capture, a frame whenever the joints moved (the ROS 1 node's
+  // ~capture_while_moving).
+  bool capture_while_moving = false;
   nbv::ros2::CameraParams camera;
   nbv::ros2::ArmParams arm;
+  // ROS 2's side: the node's names and remapping rules, and the parameters that are engine config
+  // keys (ros_arguments.hpp, cli_parameters.hpp).
+  nbv::ros2::NodeNames names;
+  std::vector<nbv::ros2::Parameter> engine_params;
 };
+
+// The engine's config: the --config file (or the defaults) with the engine keys among the ROS 2
+// parameters over it. Each source is read alone first, so that an unknown key is named with the
+// file (or -p argument) that gave it.
+nbv::exploration::ExplorationConfig readConfig(const Options& o) {
+  using namespace nbv;
+  std::string base, name = o.config_file.empty() ? "defaults" : o.config_file;
+  if (!o.config_file.empty()) {
+    std::ifstream in(o.config_file);
+    std::stringstream text;
+    text << in.rdbuf();
+    base = text.str();
+    io::readExplorationConfig(YamlReader::fromString(base, o.config_file), kSimulatorSections);
+  }
+  std::vector<std::string> sources;
+  for (const ros2::Parameter& p : o.engine_params) {
+    if (std::find(sources.begin(), sources.end(), p.source) != sources.end()) continue;
+    sources.push_back(p.source);
+    std::vector<ros2::Parameter> from_source;
+    for (const ros2::Parameter& q : o.engine_params)
+      if (q.source == p.source) from_source.push_back(q);
+    io::readExplorationConfig(YamlReader::fromString(ros2::parametersAsYaml(from_source), p.source),
+                              kSimulatorSections);
+    name += " + " + p.source;
+  }
+  exploration::ExplorationConfig cfg =
+      io::readExplorationConfig(YamlReader::fromString(ros2::parametersAsYaml(o.engine_params, base), name),
+                                kSimulatorSections);
+  cfg.validate(name);
+  return cfg;
+}
 
 // The map on /nbv_explorer/octomap after the first frame and every iteration.
 class MapPublisher : public nbv::exploration::ExplorationObserver {
@@ -162,6 +204,35 @@ void capture(Shared& shared, const Options& o, const nbv::ros2::Ros2Arm& arm, co
   r.message_ = storage.text(message);
 }
 
+// capture_while_moving (the ROS 1 node's followMotion): once the first capture is in, every time
+// the joints have moved by more than capture_settle_tolerance_rad since the last look, the frame
+// now is integrated as one taken on the way (no view, no distance). Returns the frames integrated.
+std::size_t followMotion(Shared& shared, const Options& o, const nbv::ros2::Ros2Arm& arm) {
+  std::optional<nbv::VectorX> last;
+  std::size_t frames = 0;
+  double last_warning = 0;
+  while (!g_stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::lock_guard<std::mutex> lock(shared.mutex);
+    if (!shared.explorer || !shared.started) continue;
+    try {
+      const nbv::VectorX q = arm.joints();
+      if (last && (q - *last).cwiseAbs().maxCoeff() <= o.capture_settle_tolerance_rad) continue;
+      if (last) {
+        shared.explorer->capture(nbv::exploration::CaptureKind::OnTheWay);
+        ++frames;
+      }
+      last = q;
+    } catch (const std::exception& e) {
+      if (nbv::ros2::now() - last_warning > 5) {
+        std::cerr << "nbv_ros2: capture_while_moving: " << e.what() << "\n";
+        last_warning = nbv::ros2::now();
+      }
+    }
+  }
+  return frames;
+}
+
 using NbvRequest = nbv_rpc_nbv_explorer_srv_NextBestView_Request_;
 using NbvReply = nbv_rpc_nbv_explorer_srv_NextBestView_Response_;
 
@@ -227,10 +298,7 @@ void nextBestView(Shared& shared, const Options& o, const nbv::ros2::Ros2Arm& ar
 
 int run(const Options& o) {
   using namespace nbv;
-  exploration::ExplorationConfig cfg =
-      o.config_file.empty() ? io::readExplorationConfig(YamlReader::fromString("", "defaults"))
-                            : io::readExplorationConfig(YamlReader::fromFile(o.config_file), kSimulatorSections);
-  cfg.validate(o.config_file.empty() ? "defaults" : o.config_file);
+  const exploration::ExplorationConfig cfg = readConfig(o);
   const robot::RobotConfig robot_config = robot::loadRobotConfig(o.robot_file);
   const std::string base_frame = o.base_frame.empty() ? robot_config.base_link : o.base_frame;
   const Aabb volume{Vec3(o.volume_min[0], o.volume_min[1], o.volume_min[2]),
@@ -240,9 +308,12 @@ int run(const Options& o) {
 
   const auto& topics = ros2::explorerTopics();
   ros2::Participant participant(ros2::domainFromEnvironment());
+  participant.setNames(o.names);
   ros2::Subscriptions subs(participant);
   ros2::TfBuffer tf(subs, topics);
-  ros2::Ros2Camera camera(subs, topics, tf, o.camera);
+  ros2::CameraParams camera_params = o.camera;
+  camera_params.no_return_depth_m = cfg.reportsNoReturn() ? cfg.camera.max_range_m : 0.0;
+  ros2::Ros2Camera camera(subs, topics, tf, camera_params);
   ros2::Ros2Arm arm(participant, subs, topics, o.arm);
   MapPublisher maps(participant, o.camera.world_frame);
   Shared shared;
@@ -276,6 +347,7 @@ int run(const Options& o) {
       [&](const NbvRequest& req, NbvReply& res, ros2::SampleStorage& storage) {
         nextBestView(shared, o, arm, maps, req, res, storage);
       });
+  participant.announceNode();
   subs.start();
   calls.start();
   // The callbacks' targets (tf, camera, arm, the map, the services' state) were made after the
@@ -316,6 +388,10 @@ int run(const Options& o) {
       shared.robot = &robot;
     }
     std::cerr << "nbv_ros2: advisor mode: waiting for /nbv_explorer/capture calls\n";
+    if (o.capture_while_moving) {
+      const std::size_t frames = followMotion(shared, o, arm);
+      std::cerr << "nbv_ros2: capture_while_moving: " << frames << " frames integrated on the way\n";
+    }
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     std::lock_guard<std::mutex> gone(shared.mutex);
     shared.explorer = nullptr;
@@ -390,12 +466,33 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-6, 1.0));
   app.add_option("--goal-tolerance", o.arm.goal_tolerance_rad, "arrived when every joint is within this (rad)")
       ->check(CLI::PositiveNumber);
+  app.add_flag("--depth-image", o.camera.depth_image,
+               "frames from /depth/image + /depth/camera_info (16UC1 or 32FC1) instead of /cloud");
   app.add_flag("--advisor", o.advisor, "advisor mode: no exploration at start-up; /nbv_explorer/capture integrates a frame");
+  app.add_flag("--capture-while-moving", o.capture_while_moving,
+               "advisor mode: after the first capture, integrate a frame whenever the joints moved");
   app.add_option("--capture-settle", o.capture_settle_s, "capture: joints still for this long first (s)")
       ->check(CLI::PositiveNumber);
   app.add_option("--capture-timeout", o.capture_timeout_s, "capture: the joints must settle within (s)")
       ->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  // ROS 2's arguments first (--ros-args ... [--]); the parameters that are options become arguments.
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    const nbv::ros2::RosArguments ros = nbv::ros2::takeRosArguments(args);
+    o.names = ros.names;
+    const std::vector<std::string> given =
+        nbv::ros2::optionArguments(app, nbv::ros2::nodeParameters(ros), args, o.engine_params);
+    args.insert(args.begin(), given.begin(), given.end());
+  } catch (const nbv::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  std::reverse(args.begin(), args.end());  // CLI11 takes a vector in reverse order
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   try {

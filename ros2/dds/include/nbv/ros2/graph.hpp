@@ -6,8 +6,10 @@
 //  - QoS profiles are rmw's (rmw/qos_profiles.h) and tf2_ros's, mapped as rmw_cyclonedds does.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <dds/dds.h>
@@ -57,6 +59,24 @@ struct TopicSpec {
 // depth images, joint states, tf) and the outputs (the trajectory command, the map, the markers).
 const std::vector<TopicSpec>& explorerTopics();
 
+// A node's name, namespace and remapping rules (ROS 2's `--ros-args -r from:=to`, `-r __node:=`,
+// `-r __ns:=`), and how they turn the names the node declares into the names on the wire. The
+// declared names are explorerTopics()' and the services': "/nbv_explorer/x" is private (rclcpp's
+// "~/x": under the node's namespace and name), "/tf" and "/tf_static" are absolute (tf2_ros's own
+// names), every other is relative ("/cloud" is "cloud": in the node's namespace), as the ROS 1
+// node's private, tf and relative names. The defaults (nbv_explorer in "/", no rule) resolve every
+// declared name to itself.
+struct NodeNames {
+  std::string name = "nbv_explorer", ns = "/";
+  std::vector<std::pair<std::string, std::string>> remaps;  // from, to; the first that matches wins
+  // The fully qualified name on the wire of a declared name.
+  std::string resolve(const std::string& declared) const;
+  // "/ns/name".
+  std::string fullyQualified() const;
+  // std::invalid_argument naming the node name or namespace when either is not a valid ROS name.
+  void validate() const;
+};
+
 // A participant on the ROS domain. Optional config is Cyclone XML (CYCLONEDDS_URI's form), for
 // tests that keep to the loopback interface; empty = Cyclone's defaults and CYCLONEDDS_URI.
 class Participant {
@@ -67,6 +87,17 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   dds_entity_t handle() const { return participant_; }
+  // The node this participant speaks for; its names resolve every endpoint's ROS name.
+  void setNames(NodeNames names);
+  const NodeNames& names() const { return names_; }
+  // Announces the node on ros_discovery_info as rmw_cyclonedds does (rmw_dds_common's graph: what
+  // `ros2 node list` and `ros2 topic info -v` read): one rmw_dds_common/msg/ParticipantEntitiesInfo
+  // with the participant's gid and one node (names()) holding the gids of every reader and writer
+  // made so far, republished whenever another is made. Reliable, transient local, keep last 1, on
+  // the DDS topic "ros_discovery_info" (no rt/ prefix: avoid_ros_namespace_conventions).
+  void announceNode();
+  // The 24 bytes of an entity's rmw gid as rmw_cyclonedds makes it: the 16-byte DDS GUID, zeros after.
+  static std::array<std::uint8_t, 24> gid(dds_entity_t entity);
   // A new writer (Publish) or reader (Subscribe) on the spec's DDS topic with the profile's QoS;
   // throws std::invalid_argument for a bad ROS name and std::runtime_error naming the topic and
   // type when Cyclone refuses.
@@ -77,7 +108,11 @@ class Participant {
 
  private:
   dds_entity_t domain_ = 0;
+  void publishEntities();
   dds_entity_t participant_ = 0;
+  NodeNames names_;
+  std::vector<dds_entity_t> readers_, writers_;
+  dds_entity_t discovery_info_ = 0;  // after announceNode()
 };
 
 }  // namespace nbv::ros2

@@ -90,9 +90,10 @@ class ServiceServer {
   using Handler = std::function<void(const Request&, Response&, SampleStorage&)>;
   ServiceServer(Participant& p, Subscriptions& subs, const std::string& ros_service, const RpcType& request,
                 const RpcType& reply, Handler handler)
-      : reply_(p.endpoint(ddsServiceTopics(ros_service).reply, reply.get(), QosProfile::Reliable, Direction::Publish)) {
-    const dds_entity_t reader =
-        p.endpoint(ddsServiceTopics(ros_service).request, request.get(), QosProfile::Reliable, Direction::Subscribe);
+      : reply_(p.endpoint(ddsServiceTopics(p.names().resolve(ros_service)).reply, reply.get(), QosProfile::Reliable,
+                          Direction::Publish)) {
+    const dds_entity_t reader = p.endpoint(ddsServiceTopics(p.names().resolve(ros_service)).request, request.get(),
+                                           QosProfile::Reliable, Direction::Subscribe);
     // The callback outlives this object in `subs`: it holds the writer's handle, not `this`.
     subs.add(reader, [reply = reply_, handler = std::move(handler)](const void* sample) {
       const auto& req = *static_cast<const Request*>(sample);

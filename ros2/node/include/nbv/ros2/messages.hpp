@@ -5,6 +5,7 @@
 // (Subscriptions) and converted at once into owned C++ values.
 #pragma once
 
+#include <array>
 #include <deque>
 #include <memory>
 #include <string>
@@ -14,6 +15,9 @@
 #include "nbv/core/types.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/trajectory/time_parameterisation.hpp"
+#include "depth_image.hpp"
+#include "sensor_msgs/msg/dds_/CameraInfo_.h"
+#include "sensor_msgs/msg/dds_/Image_.h"
 #include "geometry_msgs/msg/dds_/Pose_.h"
 #include "octomap_msgs/msg/dds_/Octomap_.h"
 #include "sensor_msgs/msg/dds_/JointState_.h"
@@ -79,6 +83,26 @@ CloudFrame toCloudFrame(const sensor_msgs_msg_dds__PointCloud2_& msg);
 // than row_step x height.
 PointCloud toWorldCloud(const CloudFrame& cloud, const Isometry3& T_W_P, const Vec3& origin_W,
                         std::size_t* non_finite = nullptr);
+
+// A depth image as it came off the wire, owned (the view's data points into `data`).
+struct DepthFrame {
+  double stamp = 0;
+  ros_common::DepthImageView view;
+  std::vector<std::uint8_t> data;
+};
+std::unique_ptr<DepthFrame> toDepthFrame(const sensor_msgs_msg_dds__Image_& msg);
+ros_common::CameraInfoView toCameraInfo(const sensor_msgs_msg_dds__CameraInfo_& msg);
+
+// A depth image (16UC1 or 32FC1) in frame_id and its CameraInfo (plumb_bob, no distortion,
+// R = identity), as a depth camera driver publishes them; K and P row-major.
+std::unique_ptr<Outgoing<sensor_msgs_msg_dds__Image_>> imageMessage(const std::string& encoding, std::uint32_t width,
+                                                                    std::uint32_t height, std::uint32_t step,
+                                                                    bool big_endian, std::vector<std::uint8_t> data,
+                                                                    const std::string& frame_id, double stamp);
+std::unique_ptr<Outgoing<sensor_msgs_msg_dds__CameraInfo_>> cameraInfoMessage(std::uint32_t width, std::uint32_t height,
+                                                                              const std::array<double, 9>& K,
+                                                                              const std::array<double, 12>& P,
+                                                                              const std::string& frame_id, double stamp);
 
 // points_P (in the frame frame_id) as a dense float32 x/y/z PointCloud2.
 std::unique_ptr<Outgoing<sensor_msgs_msg_dds__PointCloud2_>> cloudMessage(const std::vector<Vec3f>& points_P,
