@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -424,13 +425,16 @@ void expectSensorFailure(std::uint32_t domain, const std::string& name, const st
 }
 
 // Advisor mode over the wire: the user's motion stack moves the arm; capture waits for the joints
-// to settle and integrates one frame. Called as an rmw_cyclonedds client calls a service.
+// to settle and integrates one frame. Called as an rmw_cyclonedds client calls a service. Then the
+// test, as the user's stack, sends next_best_view's path to the controller; with
+// --capture-while-moving the node integrates frames while the arm moves.
 TEST(Ros2EndToEnd, AdvisorCaptureIntegratesAFrameOverTheWire) {
   constexpr std::uint32_t kDomain = 225;  // private to this test
   const std::string dir = tmpDir("advisor");
   Process sim(simArgs(dir), dir + "/sim.log", kDomain);
   std::vector<std::string> args = nodeArgs(dir + "/ros2");
   args.push_back("--advisor");
+  args.push_back("--capture-while-moving");
   Process node(args, dir + "/node.log", kDomain);
   nbv::ros2::Participant client(kDomain, kLoopback);
   const nbv::ros2::RpcType request(nbv_rpc_nbv_explorer_srv_Capture_Request__desc,
@@ -526,8 +530,24 @@ TEST(Ros2EndToEnd, AdvisorCaptureIntegratesAFrameOverTheWire) {
   EXPECT_EQ(v->response.path_.joint_names_._length, 6u);
   std::cout << "[ advisor  ] next_best_view: " << v->response.message_ << "; " << n << " returned, path of "
             << v->response.path_.points_._length << " points to candidate " << v->response.path_candidate_ << "\n";
+  const nbv::ros2::Writer command(client, nbv::ros2::topicSpec(nbv::ros2::explorerTopics(), "/arm_controller/joint_trajectory"));
+  ASSERT_TRUE(command.waitForReaders(1, 10)) << "the simulator's controller did not match within 10 s";
+  command.write(&v->response.path_);
   dds_return_loan(nbv_replies, got, 1);
+  ASSERT_TRUE(waitUntil(60, [&] {
+    try {
+      return nlohmann::json::parse(slurp(dir + "/judge.json"))["trajectories"]["executed"].get<int>() >= 1;
+    } catch (const std::exception&) {
+      return false;
+    }
+  })) << "the simulator did not execute the path within 60 s:\n" << sim.tail();
   EXPECT_EQ(node.stop(), 0) << node.tail();
+  const std::string log = node.tail();
+  const std::size_t at = log.find("capture_while_moving: ");
+  ASSERT_NE(at, std::string::npos) << log;
+  const int frames = std::atoi(log.c_str() + at + std::strlen("capture_while_moving: "));
+  std::cout << "[ advisor  ] capture_while_moving: " << frames << " frames integrated while the arm moved\n";
+  EXPECT_GE(frames, 1) << log;
 }
 
 TEST(Ros2EndToEnd, NoCameraTransformIsASensorFailureNamingTheFrames) {
