@@ -5,7 +5,9 @@
 // on the wire are read from Cyclone's discovery (DCPSPublication, DCPSSubscription) and held
 // against ROS 2's mapping rules, not against the node's own table; the map served transient-local
 // is OctoMap's binary of the run's final map. Then the failures named as the ROS 1 node names
-// them: no camera transform, clouds with no finite point. Every wait is bounded and named.
+// them: no camera transform, clouds with no finite point. Then the inputs and names of ROS 2's
+// side: depth images, parameter files, remapping and ros_discovery_info. Every wait is bounded and
+// named.
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -284,8 +286,8 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
   ASSERT_TRUE(waitUntil(30, [&] {
     for (const Endpoint& e : observer.poll())
       if (std::get<3>(e) != sim_participant) node_participant = std::get<3>(e);
-    return !node_participant.empty() && observer.of(node_participant).size() >= 12;
-  })) << "the node's twelve endpoints were not discovered in 30 s:\n" << node.tail();
+    return !node_participant.empty() && observer.of(node_participant).size() >= 13;
+  })) << "the node's thirteen endpoints were not discovered in 30 s:\n" << node.tail();
 
   const std::set<Endpoint> want_sim = {
       ros2Endpoint(true, "/cloud", "sensor_msgs/msg/PointCloud2", sim_participant),
@@ -307,7 +309,9 @@ TEST(Ros2EndToEnd, ExploresTheSmallSceneWithinTwoPointsOfTheCliWithNoCollision) 
       {false, "rq/nbv_explorer/captureRequest", "nbv_explorer::srv::dds_::Capture_Request_", node_participant},
       {true, "rr/nbv_explorer/captureReply", "nbv_explorer::srv::dds_::Capture_Response_", node_participant},
       {false, "rq/nbv_explorer/next_best_viewRequest", "nbv_explorer::srv::dds_::NextBestView_Request_", node_participant},
-      {true, "rr/nbv_explorer/next_best_viewReply", "nbv_explorer::srv::dds_::NextBestView_Response_", node_participant}};
+      {true, "rr/nbv_explorer/next_best_viewReply", "nbv_explorer::srv::dds_::NextBestView_Response_", node_participant},
+      // rmw_cyclonedds' graph announcement: no rt/ prefix (avoid_ros_namespace_conventions).
+      {true, "ros_discovery_info", "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_", node_participant}};
   print("sim ", observer.of(sim_participant));
   print("node", observer.of(node_participant));
   EXPECT_EQ(observer.of(sim_participant), want_sim);
