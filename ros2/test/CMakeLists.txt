@@ -10,3 +10,5 @@ nbv_add_test(test_ros2_end_to_end SOURCES test_end_to_end.cpp DEPS nbv_ros2_node
 target_compile_definitions(test_ros2_end_to_end PRIVATE NBV_ROS2_BIN="$<TARGET_FILE:nbv_ros2>"
   NBV_ROS2_SIM_BIN="$<TARGET_FILE:nbv_ros2_sim>" NBV_CLI_BIN="$<TARGET_FILE:nbv>")
 add_dependencies(test_ros2_end_to_end nbv_ros2 nbv_ros2_sim nbv)
+# ROS 2's arguments, parameter files and name resolution, without DDS (milliseconds).
+nbv_add_test(test_ros2_arguments SOURCES test_ros_arguments.cpp DEPS nbv_ros2_node_io LABELS ros2)
