@@ -12,3 +12,5 @@ target_compile_definitions(test_ros2_end_to_end PRIVATE NBV_ROS2_BIN="$<TARGET_F
 add_dependencies(test_ros2_end_to_end nbv_ros2 nbv_ros2_sim nbv)
 # rcl_action's goal rules and names, without DDS (fast).
 nbv_add_test(test_ros2_action SOURCES test_action.cpp DEPS nbv_ros2_node_io LABELS ros2)
+# ROS 2's arguments, parameter files and name resolution, without DDS (milliseconds).
+nbv_add_test(test_ros2_arguments SOURCES test_ros_arguments.cpp DEPS nbv_ros2_node_io LABELS ros2)
