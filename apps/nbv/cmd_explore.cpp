@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
+#include <memory>
 
 #include "commands.hpp"
 #include "nbv/core/error.hpp"
@@ -74,6 +76,7 @@ struct ExploreOptions {
   bool no_oracle_cache = false;
   std::string cache_dir;
   bool no_report = false;
+  std::string place;  // --place FILE
   bool print_config = false;
   bool force = false;
 };
@@ -159,6 +162,22 @@ class TestHold : public exploration::ExplorationObserver {
   bool done_ = false;
 };
 
+/// --place FILE: the placed views of FILE (a human run's summary.json, ChooserRecord::placed_views)
+/// are chosen at their iterations, through the loop's ChoiceHook as `nbv human` chooses them; the
+/// other iterations keep the engine's ranking.
+void visitPlacedViews(exploration::Explorer& explorer, const std::string& file) {
+  auto placed = std::make_shared<std::map<int, Isometry3>>();
+  for (const exploration::PlacedView& v : io::readChooser(file).placed_views)
+    if (!placed->emplace(v.iteration, exploration::poseOf(v, file)).second)
+      throw InputError(file, "placed_views", "two views placed at iteration " + std::to_string(v.iteration));
+  if (placed->empty()) throw InputError(file, "placed_views", "holds no placed view");
+  explorer.setChoiceHook([placed](const exploration::ChoiceContext& c) {
+    exploration::Choice choice;
+    if (const auto it = placed->find(c.iteration); it != placed->end()) choice.placed = it->second;
+    return choice;
+  });
+}
+
 int runExplore(const ExploreOptions& o) {
   const bool tty = !o.quiet && isatty(fileno(stdout));
   if (o.quiet) spdlog::set_level(spdlog::level::err);
@@ -216,6 +235,7 @@ int runExplore(const ExploreOptions& o) {
     exploration::ObserverList observers(list);
     exploration::RunSummary summary;
     signals.attach(run->explorer());
+    if (!o.place.empty()) visitPlacedViews(run->explorer(), o.place);
     if (resuming && !o.quiet)
       std::printf("resumed %s after iteration %d\n", out_dir.c_str(), run->explorer().state().summary.iterations);
     summary = run->run(&observers);
@@ -301,6 +321,9 @@ void registerExplore(CLI::App& app) {
   cmd->add_option("--cache-dir", opts->cache_dir,
                   "where cached coverage oracles live (default $NBV_CACHE_DIR, else $XDG_CACHE_HOME/nbv-explorer, "
                   "else ~/.cache/nbv-explorer)");
+  cmd->add_option("--place", opts->place,
+                  "visit the views a person placed (a human run's summary.json, placed_views) at their iterations; "
+                  "the others are the engine's (docs/HUMAN.md)");
   cmd->add_flag("--no-report", opts->no_report, "do not write report.html");
   cmd->add_flag("--print-config", opts->print_config, "print the effective configuration (YAML) and exit");
   cmd->callback([opts] {

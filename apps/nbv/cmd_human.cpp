@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -73,39 +74,90 @@ class Session {
     return j;
   }
 
-  /// The person's choice: a candidate index of the shown proposal, or Stop. The error when refused.
-  std::string choose(std::optional<int> candidate, bool stop) {
+  /// What the person decided (await()).
+  struct Decision {
+    enum Kind { Pick, Place, Stop, TabClosed } kind = Pick;
+    int candidate = -1;               ///< Pick
+    exploration::PlacedView placed;   ///< Place (its iteration is the loop's to set)
+    double think_s = 0;
+  };
+
+  /// The person's choice: a candidate index of the shown proposal, a placed view (already
+  /// checked), or Stop. The error when refused.
+  std::string choose(std::optional<int> candidate, std::optional<exploration::PlacedView> placed, bool stop) {
     std::lock_guard<std::mutex> lock(m_);
     if (!pending_) return "no iteration is waiting for a choice";
-    if (!stop) {
+    if (!stop && !placed) {
       const int n = static_cast<int>((*pending_)["candidates"].size());
       if (!candidate || *candidate < 0 || *candidate >= n)
         return "candidate must be an index of this iteration's candidates, 0.." + std::to_string(n - 1);
     }
-    choice_ = stop ? -1 : *candidate;
+    Decision d;
+    d.kind = stop ? Decision::Stop : placed ? Decision::Place : Decision::Pick;
+    if (placed) d.placed = *placed;
+    if (d.kind == Decision::Pick) d.candidate = *candidate;
+    choice_ = d;
     cv_.notify_all();
     return "";
   }
 
-  /// Loop thread: shows `proposal` and waits for the choice (nullopt: Stop; -2: the tab closed).
-  int await(json proposal, double& think_s) {
+  /// Server thread: the engine's check of a placed view (ChoiceContext::check), run on the loop's
+  /// thread while it waits for the choice, so that the map is never read while the loop changes
+  /// it. The refusal's reason, or "" when the view is accepted.
+  std::string check(const exploration::PlacedView& v) {
+    std::unique_lock<std::mutex> lock(m_);
+    const auto waiting = [&] { return pending_.has_value() && !choice_; };
+    cv_.wait_for(lock, std::chrono::seconds(30), [&] { return !check_request_ || !waiting(); });
+    if (!waiting() || check_request_) return "no iteration is waiting for a choice";
+    const std::uint64_t id = ++check_seq_;
+    check_request_ = v;
+    cv_.notify_all();
+    cv_.wait_for(lock, std::chrono::seconds(30), [&] { return check_done_ >= id || !waiting(); });
+    if (check_done_ < id) return "no iteration is waiting for a choice";
+    return check_reason_;
+  }
+
+  /// Loop thread: shows `proposal`, answers the page's checks with `check`, and waits for the
+  /// person's decision (TabClosed when the page stopped polling).
+  Decision await(json proposal, const std::function<exploration::PlacementCheck(const Isometry3&)>& check) {
     std::unique_lock<std::mutex> lock(m_);
     pending_ = std::move(proposal);
     shown_ = false;
     choice_.reset();
     phase_ = "choose";
     for (;;) {
-      if (cv_.wait_for(lock, std::chrono::milliseconds(200), [&] { return choice_.has_value(); })) break;
+      if (cv_.wait_for(lock, std::chrono::milliseconds(200), [&] { return choice_.has_value() || check_request_; })) {
+        if (choice_) break;
+        const exploration::PlacedView v = *check_request_;
+        const std::uint64_t id = check_seq_;
+        lock.unlock();
+        std::string reason;
+        try {
+          reason = check(exploration::poseOf(v, "the placed view")).reason;
+        } catch (const InputError& e) {
+          reason = e.what();
+        }
+        lock.lock();
+        check_reason_ = reason;
+        check_done_ = id;
+        check_request_.reset();
+        cv_.notify_all();
+        continue;
+      }
       // A page that connected and then stopped polling is a closed tab: the run is interrupted.
       if (last_seen_ && Clock::now() - *last_seen_ > std::chrono::duration<double>(idle_s_)) {
-        choice_ = -2;
+        choice_ = Decision{};
+        choice_->kind = Decision::TabClosed;
         break;
       }
     }
-    think_s = shown_ ? std::chrono::duration<double>(Clock::now() - shown_at_).count() : 0.0;
+    Decision d = *choice_;
+    d.think_s = shown_ ? std::chrono::duration<double>(Clock::now() - shown_at_).count() : 0.0;
     pending_.reset();
+    check_request_.reset();
     phase_ = "moving";
-    return *choice_;
+    cv_.notify_all();
+    return d;
   }
 
   void setPhase(const std::string& p) {
@@ -140,7 +192,10 @@ class Session {
   bool shown_ = false;
   Clock::time_point shown_at_;
   std::optional<Clock::time_point> last_seen_;
-  std::optional<int> choice_;
+  std::optional<Decision> choice_;
+  std::optional<exploration::PlacedView> check_request_;
+  std::uint64_t check_seq_ = 0, check_done_ = 0;
+  std::string check_reason_;
   int report_version_ = 0;
   std::string depth_png_;
 };
@@ -152,8 +207,27 @@ std::string readFile(const fs::path& p) {
   return s.str();
 }
 
-/// The candidates as the page shows them: pose always, the engine's figures only when assisted.
-json proposalJson(int iteration, const std::vector<exploration::CandidateRecord>& cands, bool assisted) {
+json poseJson(const Isometry3& T) {
+  const Quat q(T.rotation());
+  const Vec3 t = T.translation();
+  return {{"position", {t.x(), t.y(), t.z()}}, {"quaternion", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+/// A placed view as the page sends it: {position: [x, y, z], quaternion: [w, x, y, z]}.
+exploration::PlacedView placedViewOf(const json& j) {
+  exploration::PlacedView v;
+  if (!j.is_object() || !j.contains("position") || !j.contains("quaternion") || !j["position"].is_array() ||
+      j["position"].size() != 3 || !j["quaternion"].is_array() || j["quaternion"].size() != 4)
+    throw InputError("the placed view", "", "must be {position: [x, y, z], quaternion: [w, x, y, z]}");
+  for (int i = 0; i < 3; ++i) v.position[i] = j["position"][i].get<double>();
+  for (int i = 0; i < 4; ++i) v.quaternion[i] = j["quaternion"][i].get<double>();
+  return v;
+}
+
+/// The candidates as the page shows them (pose always, the engine's figures only when assisted)
+/// and the camera where it stands, where the gizmo of place mode starts.
+json proposalJson(int iteration, const std::vector<exploration::CandidateRecord>& cands, bool assisted,
+                  const Isometry3& camera) {
   json list = json::array();
   for (const auto& c : cands) {
     const Quat q(c.candidate.T_W_C.rotation());
@@ -167,7 +241,7 @@ json proposalJson(int iteration, const std::vector<exploration::CandidateRecord>
     }
     list.push_back(std::move(j));
   }
-  return {{"iteration", iteration}, {"candidates", std::move(list)}};
+  return {{"iteration", iteration}, {"candidates", std::move(list)}, {"camera", poseJson(camera)}};
 }
 
 int runHuman(const HumanOptions& o) {
@@ -186,7 +260,9 @@ int runHuman(const HumanOptions& o) {
   simulation::SimulatedRun run(opts);
 
   Session session(o.condition, o.idle_timeout_s);
-  exploration::ChooserRecord chooser{"human", o.condition, {}, 0};
+  exploration::ChooserRecord chooser;
+  chooser.explorer = "human";
+  chooser.condition = o.condition;
   run.writer().setChooser(chooser);
   const fs::path depth_file = fs::temp_directory_path() / ("nbv-human-depth-" + std::to_string(::getpid()) + ".png");
 
@@ -204,29 +280,38 @@ int runHuman(const HumanOptions& o) {
   };
 
   std::atomic<bool> tab_closed{false};
-  run.explorer().setRankingHook([&](const map::OccupancyMap&, const std::vector<exploration::CandidateRecord>& cands,
-                                    const std::vector<evaluation::ViewEvaluation>&) {
-    std::vector<double> u(cands.size());
-    for (std::size_t i = 0; i < cands.size(); ++i) u[i] = cands[i].utility;
-    if (cands.empty()) return u;
+  run.explorer().setChoiceHook([&](const exploration::ChoiceContext& ctx) {
+    exploration::Choice choice;
+    const std::vector<exploration::CandidateRecord>& cands = ctx.candidates;
+    if (cands.empty()) return choice;
     refreshPage();
-    double think_s = 0;
-    const int iteration = run.explorer().state().summary.iterations;
-    const int c = session.await(proposalJson(iteration, cands, o.condition == "assisted"), think_s);
-    if (c == -1) throw exploration::StopExploring{};
-    if (c == -2) {
+    const Isometry3 camera = run.world().robot().cameraPose(run.arm().joints());
+    Session::Decision d =
+        session.await(proposalJson(ctx.iteration, cands, o.condition == "assisted", camera), ctx.check);
+    if (d.kind == Session::Decision::Stop) throw exploration::StopExploring{};
+    if (d.kind == Session::Decision::TabClosed) {
       tab_closed = true;
       run.requestStop();  // the loop stops before planning: the run stays resumable
-      return u;
+      return choice;
     }
-    // The chosen view first; the others keep the engine's order, so a failed plan falls back as
-    // the loop would. The engine's own best keeps every utility as it was (the same records).
-    double top = *std::max_element(u.begin(), u.end());
-    if (u[c] < top) u[c] = top + std::max(1.0, std::abs(top));
-    chooser.think_time_s.push_back(think_s);
-    chooser.think_time_total_s += think_s;
+    if (d.kind == Session::Decision::Place) {
+      d.placed.iteration = ctx.iteration;
+      choice.placed = exploration::poseOf(d.placed, "the placed view");
+      chooser.placed_views.push_back(d.placed);
+      chooser.choices.push_back(exploration::ChooserRecord::kPlace);
+    } else {
+      // The chosen view first; the others keep the engine's order, so a failed plan falls back as
+      // the loop would. The engine's own best keeps every utility as it was (the same records).
+      std::vector<double>& u = choice.utilities;
+      for (const exploration::CandidateRecord& c : cands) u.push_back(c.utility);
+      const double top = *std::max_element(u.begin(), u.end());
+      if (u[d.candidate] < top) u[d.candidate] = top + std::max(1.0, std::abs(top));
+      chooser.choices.push_back(exploration::ChooserRecord::kPick);
+    }
+    chooser.think_time_s.push_back(d.think_s);
+    chooser.think_time_total_s += d.think_s;
     run.writer().setChooser(chooser);
-    return u;
+    return choice;
   });
 
   httplib::Server server;
@@ -260,12 +345,33 @@ int runHuman(const HumanOptions& o) {
       const bool stop = j.value("stop", false);
       std::optional<int> c;
       if (j.contains("candidate") && j["candidate"].is_number_integer()) c = j["candidate"].get<int>();
-      error = session.choose(c, stop);
+      std::optional<exploration::PlacedView> placed;
+      if (!stop && j.contains("place")) {
+        placed = placedViewOf(j["place"]);
+        error = session.check(*placed);  // refused as the live check refuses it
+      }
+      if (error.empty()) error = session.choose(c, placed, stop);
     } catch (const json::exception& e) {
       error = std::string("the request is not JSON: ") + e.what();
+    } catch (const InputError& e) {
+      error = e.what();
     }
     res.status = error.empty() ? 200 : 400;
     res.set_content(json{{"ok", error.empty()}, {"error", error.empty() ? json(nullptr) : json(error)}}.dump(),
+                    "application/json");
+  });
+  // Place mode's live check, called while the person drags the gizmo (debounced by the page).
+  server.Post("/api/check", [&](const httplib::Request& req, httplib::Response& res) {
+    session.seen();
+    std::string error;
+    try {
+      error = session.check(placedViewOf(json::parse(req.body)));
+    } catch (const json::exception& e) {
+      error = std::string("the request is not JSON: ") + e.what();
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+    res.set_content(json{{"ok", error.empty()}, {"reason", error.empty() ? json(nullptr) : json(error)}}.dump(),
                     "application/json");
   });
   if (!server.bind_to_port("127.0.0.1", o.port)) throw InputError("--port", std::to_string(o.port), "cannot listen on 127.0.0.1 there");

@@ -2,6 +2,13 @@
 // the iteration waiting for a person's choice (drawn by the report's own Viewer as the last
 // iteration), the live depth image, a choose button and Stop. A report opened from a file has
 // no server: liveSession() returns null and nothing here runs.
+//
+// Two ways to choose: pick one of the sampled candidates, or place a view of one's own by
+// dragging a camera gizmo (three.js TransformControls on the report's own 3D view), which the
+// server checks live against the engine (IK, the camera and the arm against the map, the
+// exploration workspace) and refuses with the reason.
+import * as THREE from 'three';
+import { TransformControls } from 'three/examples/jsm/controls/TransformControls.js';
 
 /** The server's state ({phase, condition, proposal?}), or null when the page is not served. */
 export async function liveSession() {
@@ -26,9 +33,66 @@ export function withThinkTimes(rows, thinkTimes) {
   return rows.map((r, n) => (n < thinkTimes.length ? { ...r, think_time_s: thinkTimes[n] } : r));
 }
 
-async function post(body) {
-  const r = await fetch('/api/choose', { method: 'POST', body: JSON.stringify(body), headers: { 'Content-Type': 'application/json' } });
+async function post(body, url = '/api/choose') {
+  const r = await fetch(url, { method: 'POST', body: JSON.stringify(body), headers: { 'Content-Type': 'application/json' } });
   return r.json();
+}
+
+// How long the pose must rest before the server checks it while the person drags.
+const CHECK_DEBOUNCE_MS = 150;
+
+/**
+ * Place mode: a camera frustum with a TransformControls gizmo in the viewer's scene (not in the
+ * per-iteration layers, which the slider rebuilds). `onPose(pose)` gets every pose the person
+ * leaves the gizmo at (debounced); `pose()` is the current one as the server takes it.
+ */
+function cameraGizmo(viewer, onPose) {
+  const body = new THREE.Group();
+  const lines = viewer.frustumLines([{ position: [0, 0, 0], quaternion: [1, 0, 0, 0] }], () => new THREE.Color(0xffffff), 2);
+  body.add(lines);
+  const solid = new THREE.Mesh(viewer.frustumGeometry(2), new THREE.MeshBasicMaterial({ color: 0xffffff, transparent: true,
+    opacity: 0.45, side: THREE.DoubleSide, depthWrite: false }));
+  body.add(solid);
+  body.visible = false;
+  viewer.scene.add(body);
+  const tc = new TransformControls(viewer.camera, viewer.renderer.domElement);
+  tc.setSpace('world');
+  const helper = tc.getHelper();
+  helper.visible = false;
+  viewer.scene.add(helper);
+  tc.addEventListener('change', () => viewer.requestRender());
+  tc.addEventListener('dragging-changed', (e) => { viewer.controls.enabled = !e.value; });
+  let timer = null;
+  const pose = () => ({ position: body.position.toArray(),
+    quaternion: [body.quaternion.w, body.quaternion.x, body.quaternion.y, body.quaternion.z] });
+  tc.addEventListener('objectChange', () => {
+    clearTimeout(timer);
+    timer = setTimeout(() => onPose(pose()), CHECK_DEBOUNCE_MS);
+  });
+  return {
+    tc, body, pose,
+    show(p) {
+      body.position.set(...p.position);
+      const q = p.quaternion;
+      body.quaternion.set(q[1], q[2], q[3], q[0]).normalize();
+      body.visible = true;
+      helper.visible = true;
+      tc.attach(body);
+      viewer.requestRender();
+      onPose(pose());
+    },
+    hide() { tc.detach(); body.visible = false; helper.visible = false; viewer.requestRender(); },
+    setColor(hex) { solid.material.color.setHex(hex); viewer.requestRender(); },
+    /** Canvas pixel (CSS units) of a point on the gizmo's `axis` ('X', 'Y', 'Z') translate handle. */
+    handle(axis) {
+      const cam = viewer.camera;
+      const factor = body.position.distanceTo(cam.position) * Math.min(1.9 * Math.tan(Math.PI * cam.fov / 360) / cam.zoom, 7);
+      const dir = { X: [1, 0, 0], Y: [0, 1, 0], Z: [0, 0, 1] }[axis];
+      const p = body.position.clone().add(new THREE.Vector3(...dir).multiplyScalar(0.45 * factor * tc.size / 4));
+      const v = p.project(cam), c = viewer.renderer.domElement;
+      return [(v.x + 1) / 2 * c.clientWidth, (1 - v.y) / 2 * c.clientHeight];
+    },
+  };
 }
 
 /**
@@ -41,7 +105,10 @@ export function attachHumanPanel({ live, viewer, pending, current }) {
   panel.className = 'panel human';
   panel.innerHTML = `<div class="row"><b>nbv human</b> · <span id="human-condition"></span> · <span id="human-phase"></span></div>
     <img id="human-depth" alt="live depth image" width="320">
-    <div class="row"><span id="human-selected">click a candidate in the view, or</span> <select id="human-list"></select></div>
+    <div class="row"><button id="human-mode-pick" class="on">Pick a candidate</button> <button id="human-mode-place">Place a view</button></div>
+    <div class="row" id="human-pick-row"><span id="human-selected">click a candidate in the view, or</span> <select id="human-list"></select></div>
+    <div class="row hidden" id="human-place-row"><span>drag the gizmo; </span><button id="human-gizmo-mode">rotate (R)</button>
+      <span id="human-place-status" class="mono"></span></div>
     <div class="row"><button id="human-go" disabled>Go to this view</button> <button id="human-stop">Stop: explored</button></div>
     <div id="human-message" class="mono"></div>`;
   document.getElementById('viewer-pane').appendChild(panel);
@@ -68,8 +135,62 @@ export function attachHumanPanel({ live, viewer, pending, current }) {
   });
   list.disabled = pending === null;
   list.addEventListener('change', () => { if (list.value !== '') select(Number(list.value)); });
+  // Place mode: the gizmo starts at the selected candidate, else where the camera is now.
+  let mode = 'pick';
+  let placed = null;  // {pose, ok, reason} of the last pose the server checked
+  let checks = 0;     // stale answers (the person dragged on) are dropped
+  const gizmo = cameraGizmo(viewer, async (pose) => {
+    const n = ++checks;
+    placed = { pose, ok: false, reason: 'checking' };
+    $('human-place-status').textContent = 'checking…';
+    document.body.dataset.humanCheck = 'checking';
+    gizmo.setColor(0xffffff);
+    $('human-go').disabled = true;
+    let r;
+    try {
+      r = await post(pose, '/api/check');
+    } catch (e) {
+      r = { ok: false, reason: 'the server has ended' };
+    }
+    if (n !== checks || mode !== 'place') return;
+    placed = { pose, ok: r.ok, reason: r.reason };
+    $('human-place-status').textContent = r.ok ? 'reachable: Go to place the camera here' : `refused: ${r.reason}`;
+    document.body.dataset.humanCheck = r.ok ? 'ok' : 'refused';
+    gizmo.setColor(r.ok ? 0x2dff6a : 0xff3b3b);
+    $('human-go').disabled = !r.ok;
+  });
+  const setMode = (m) => {
+    mode = m;
+    $('human-mode-pick').classList.toggle('on', m === 'pick');
+    $('human-mode-place').classList.toggle('on', m === 'place');
+    $('human-pick-row').classList.toggle('hidden', m !== 'pick');
+    $('human-place-row').classList.toggle('hidden', m !== 'place');
+    document.body.dataset.humanMode = m;
+    if (m === 'place') {
+      const c = live.proposal.candidates;
+      gizmo.show(selected !== null ? c[selected] : live.proposal.camera);
+    } else {
+      gizmo.hide();
+      $('human-go').disabled = selected === null;
+    }
+  };
+  const canChoose = pending !== null && live.proposal;
+  $('human-mode-pick').disabled = !canChoose;
+  $('human-mode-place').disabled = !canChoose;
+  $('human-mode-pick').addEventListener('click', () => setMode('pick'));
+  $('human-mode-place').addEventListener('click', () => setMode('place'));
+  const gizmoMode = (m) => {
+    gizmo.tc.setMode(m);
+    $('human-gizmo-mode').textContent = m === 'translate' ? 'rotate (R)' : 'move (T)';
+  };
+  $('human-gizmo-mode').addEventListener('click', () => gizmoMode(gizmo.tc.mode === 'translate' ? 'rotate' : 'translate'));
+  window.addEventListener('keydown', (ev) => {
+    if (mode !== 'place') return;
+    if (ev.key === 'r' || ev.key === 'R') gizmoMode('rotate');
+    if (ev.key === 't' || ev.key === 'T') gizmoMode('translate');
+  });
   viewer.renderer.domElement.addEventListener('click', (ev) => {
-    if (pending === null || current() !== pending) return;
+    if (mode !== 'pick' || pending === null || current() !== pending) return;
     const ci = viewer.pick(ev);
     if (ci !== null && ci !== undefined) select(ci);
   });
@@ -78,9 +199,12 @@ export function attachHumanPanel({ live, viewer, pending, current }) {
     const r = await post(body);
     if (!r.ok) { $('human-message').textContent = `refused: ${r.error}`; return; }
     pending = null;
+    gizmo.tc.enabled = false;
     phase(body.stop ? 'stopping' : 'moving');
   };
-  $('human-go').addEventListener('click', () => { if (selected !== null) send({ candidate: selected }); });
+  $('human-go').addEventListener('click', () => {
+    if (mode === 'place') { if (placed && placed.ok) send({ place: placed.pose }); } else if (selected !== null) send({ candidate: selected });
+  });
   $('human-stop').addEventListener('click', () => send({ stop: true }));
   // The poll keeps the session alive (a closed tab stops it) and reloads on the next iteration.
   const version = live.report_version;
@@ -102,5 +226,6 @@ export function attachHumanPanel({ live, viewer, pending, current }) {
   poll();
   // For the browser test: the pending candidates' positions and the choose call.
   window.nbvHuman = { pending, candidates: live.proposal ? live.proposal.candidates : [], condition: live.condition,
-    selected: () => selected };
+    selected: () => selected, gizmoHandle: (axis) => gizmo.handle(axis),
+    gizmo: () => ({ axis: gizmo.tc.axis, dragging: gizmo.tc.dragging, pose: gizmo.pose(), placed }) };
 }

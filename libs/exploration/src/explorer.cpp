@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <utility>
 
@@ -37,6 +38,18 @@ const char* toString(StopReason r) {
   return "unknown";
 }
 
+Isometry3 poseOf(const PlacedView& v, const std::string& where) {
+  const Vec3 p(v.position[0], v.position[1], v.position[2]);
+  Quat q(v.quaternion[0], v.quaternion[1], v.quaternion[2], v.quaternion[3]);
+  if (!p.allFinite()) throw InputError(where, "position", "must be finite");
+  if (!q.coeffs().allFinite() || q.norm() < 1e-9) throw InputError(where, "quaternion", "must be a finite, non-zero w x y z");
+  q.normalize();
+  Isometry3 T = Isometry3::Identity();
+  T.linear() = q.toRotationMatrix();
+  T.translation() = p;
+  return T;
+}
+
 bool isFailure(StopReason r) {
   return r == StopReason::Error || r == StopReason::SensorFailure || r == StopReason::ArmFailure;
 }
@@ -48,6 +61,7 @@ namespace {
 constexpr std::uint64_t kSamplingStream = 1;
 constexpr std::uint64_t kPlanningStream = 2;
 constexpr std::uint64_t kRankingStream = 3;  // scoring.type random
+constexpr std::uint64_t kPlacementStream = 4;  // the IK restarts of a placed view's check
 
 // The camera gave no frame kSenseAttempts times in a row.
 struct SensorFailure : RunError {
@@ -83,7 +97,7 @@ struct Explorer::Impl {
   bool started = false;  // start() or resume() ran: run() continues, capture() does not start again
   // The last proposal's best view, which an advisor-mode capture there learns from (capture()).
   std::optional<Isometry3> proposed_best;
-  RankingHook ranking_hook;
+  ChoiceHook choice_hook;
   struct Evaluated;
 
   Impl(ExplorationConfig c, const robot::RobotModel& r, const Aabb& volume, CameraInterface& cam,
@@ -245,8 +259,7 @@ struct Explorer::Impl {
     sw.reset();
     const evaluation::EvaluationContext ctx = context(unknown);
     const Evaluated ev = evaluate(sampled, ctx);
-    const std::vector<std::size_t> order =
-        rank(rec, sampled, ev, T_now);
+    const std::vector<std::size_t> order = rank(rec, sampled, ev, T_now, ctx, checker, q_now);
     rec.eval_ms = sw.elapsedMs();
     if (const StopReason r = stop_rule.beforeMove(rec); r != StopReason::None) return r;
     checkStop();
@@ -260,7 +273,7 @@ struct Explorer::Impl {
     // same pose, a deterministic evaluator: the same list) for the learning and the records.
     sw.reset();
     rec.expected_voxels =
-        std::move(evaluator->evaluate(ctx, sampled.candidates[*rec.chosen].T_W_C).expected_voxels);
+        std::move(evaluator->evaluate(ctx, rec.candidates[*rec.chosen].candidate.T_W_C).expected_voxels);
     rec.eval_ms += sw.elapsedMs();
     checkStop();
 
@@ -284,7 +297,7 @@ struct Explorer::Impl {
     if (sampled.candidates.empty()) return p;
     const evaluation::EvaluationContext ctx = context(unknown);
     const Evaluated ev = evaluate(sampled, ctx);
-    p.order = rank(p.record, sampled, ev, robot.cameraPose(q_now));
+    p.order = rank(p.record, sampled, ev, robot.cameraPose(q_now), ctx, checker, q_now);
     p.done = p.order.empty() || stop_rule.stopValue(p.record) < cfg.stop.score_threshold;
     if (!p.order.empty()) proposed_best = p.record.candidates[p.order.front()].candidate.T_W_C;
     if (with_path == ProposalPath::Plan && !p.order.empty()) {
@@ -333,25 +346,99 @@ struct Explorer::Impl {
   }
 
   /// Rank (paper 3.6): the engine's scores always (the stop rule reads them), then the
-  /// caller's utilities in place of the configured ones when a RankingHook is set.
+  /// chooser's decision when a ChoiceHook is set: its utilities in place of the configured ones,
+  /// and a view it placed, checked, evaluated and scored, tried first.
   std::vector<std::size_t> rank(IterationRecord& rec, const views::SamplingResult& sampled, const Evaluated& ev,
-                                const Isometry3& T_now) {
+                                const Isometry3& T_now, const evaluation::EvaluationContext& ctx,
+                                const planning::CollisionChecker& checker, const VectorX& q_now) {
     std::vector<std::size_t> order =
         rankCandidates(rec, sampled.candidates, ev.evals, ev.gains, rankInputs(rec.iteration, T_now));
-    if (!ranking_hook) return order;
-    const std::vector<double> u = ranking_hook(*map, rec.candidates, ev.evals);
-    if (u.size() != rec.candidates.size())
-      throw InputError("", "ranking", "returned " + std::to_string(u.size()) + " utilities for " +
-                                          std::to_string(rec.candidates.size()) + " candidates");
-    for (std::size_t i = 0; i < u.size(); ++i) {
-      if (!std::isfinite(u[i]))
-        throw InputError("", "ranking", "utility of candidate " + std::to_string(i) + " is not finite");
-      rec.candidates[i].utility = u[i];
+    if (!choice_hook) return order;
+    const int iteration = rec.iteration;
+    const ChoiceContext context{iteration, *map, rec.candidates, ev.evals, [&](const Isometry3& T_W_C) {
+                                  return checkPlacement(T_W_C, checker, q_now, iteration);
+                                }};
+    const Choice choice = choice_hook(context);
+    const std::vector<double>& u = choice.utilities;
+    if (!u.empty()) {
+      if (u.size() != rec.candidates.size())
+        throw InputError("", "ranking", "returned " + std::to_string(u.size()) + " utilities for " +
+                                            std::to_string(rec.candidates.size()) + " candidates");
+      for (std::size_t i = 0; i < u.size(); ++i) {
+        if (!std::isfinite(u[i]))
+          throw InputError("", "ranking", "utility of candidate " + std::to_string(i) + " is not finite");
+        rec.candidates[i].utility = u[i];
+      }
+      std::iota(order.begin(), order.end(), 0);
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return u[a] > u[b]; });
     }
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return u[a] > u[b]; });
+    if (choice.placed) {
+      const PlacementCheck pc = checkPlacement(*choice.placed, checker, q_now, iteration);
+      if (!pc.ok()) throw InputError("", "placed view", pc.reason);
+      const views::Candidate placed{*choice.placed, pc.joints, -1};
+      const evaluation::ViewEvaluation e = evaluator->evaluate(ctx, placed.T_W_C);
+      Rng random = root.fork(kPlacementStream).fork(static_cast<std::uint64_t>(iteration)).fork(1);
+      rec.candidates.push_back(scoreCandidate(placed, e, visibility.gain(e, placed.T_W_C.translation()),
+                                              rankInputs(iteration, T_now), random));
+      order.insert(order.begin(), rec.candidates.size() - 1);
+    }
     return order;
+  }
+
+  /// ChoiceContext::check: the sampler's tests of a view, then the camera's voxel, IK and the arm.
+  PlacementCheck checkPlacement(const Isometry3& T_W_C, const planning::CollisionChecker& checker,
+                                const VectorX& q_now, int iteration) const {
+    PlacementCheck out;
+    const Vec3 p = T_W_C.translation();
+    const auto num = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.2f", v);
+      return std::string(b);
+    };
+    // The camera's own voxel first: a pose inside a wall or in unseen space is refused as such,
+    // whatever the arm could do.
+    const map::VoxelIndex cam = map->filterGrid().indexOf(p);
+    const map::VoxelState cam_state = map->filterGrid().contains(cam) ? map->state(cam) : map::VoxelState::Free;
+    const auto space = [](map::VoxelState st) { return st == map::VoxelState::Occupied ? "occupied" : "unknown"; };
+    Rng rng = root.fork(kPlacementStream).fork(static_cast<std::uint64_t>(iteration));
+    const views::PoseCheck pc = views::checkViewPose(*map, robot, cfg.camera, q_now, cfg.sampling, T_W_C, rng,
+                                                     [&checker](const VectorX& q) { return checker.isValid(q); });
+    switch (pc.refusal) {
+      case views::PoseRefusal::OutsideReach:
+        out.reason = "outside the exploration workspace: the camera is " + num(pc.shoulder_distance_m) +
+                     " m from the shoulder, views lie " + num(pc.reach_m.first) + " to " + num(pc.reach_m.second) +
+                     " m from it (sampling.min_reach_m, max_reach_m)";
+        return out;
+      case views::PoseRefusal::OutOfHemisphere:
+        out.reason = "outside the exploration workspace: behind the arm (sampling.front_hemisphere)";
+        return out;
+      case views::PoseRefusal::TooLow:
+        out.reason = "outside the exploration workspace: below z = " + num(cfg.sampling.min_height_m) +
+                     " m (sampling.min_height_m)";
+        return out;
+      default: break;
+    }
+    if (cfg.planning.collision.isObstacle(cam_state, map->explorationGrid().contains(cam))) {
+      out.reason = std::string("camera in collision with ") + space(cam_state) + " space";
+      return out;
+    }
+    switch (pc.refusal) {
+      case views::PoseRefusal::Unreachable:
+        out.reason = "no IK solution";
+        return out;
+      case views::PoseRefusal::GoalInCollision: {
+        const std::optional<planning::CollisionInfo> hit = checker.firstCollision(pc.nearest_solution);
+        out.reason = "arm in collision at the IK solution";
+        if (hit) {
+          out.reason += ": " + hit->describe();
+          if (hit->voxel) out.reason += std::string(" (") + space(map->state(*hit->voxel)) + " space)";
+        }
+        return out;
+      }
+      default: break;
+    }
+    out.joints = pc.joints;
+    return out;
   }
 
   /// What iteration `iteration` ranks its candidates with, from the camera pose T_now: one
@@ -599,7 +686,11 @@ ViewProposal Explorer::proposeViews(ProposalPath path) { return impl_->propose(p
 CaptureResult Explorer::capture(CaptureKind kind, ExplorationObserver* observer) {
   return impl_->capture(kind, observer);
 }
-void Explorer::setRankingHook(RankingHook hook) { impl_->ranking_hook = std::move(hook); }
+void Explorer::setRankingHook(RankingHook hook) {
+  if (!hook) return setChoiceHook({});
+  setChoiceHook([hook = std::move(hook)](const ChoiceContext& c) { return Choice{hook(c.map, c.candidates, c.evals), {}}; });
+}
+void Explorer::setChoiceHook(ChoiceHook hook) { impl_->choice_hook = std::move(hook); }
 void Explorer::requestStop() noexcept { impl_->stop_requested.store(true, std::memory_order_relaxed); }
 LoopState Explorer::state() const { return impl_->state(); }
 void Explorer::resume(LoopState state, std::unique_ptr<map::OccupancyMap> map) {

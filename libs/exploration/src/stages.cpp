@@ -11,6 +11,32 @@
 
 namespace nbv::exploration {
 
+CandidateRecord scoreCandidate(const views::Candidate& candidate, const evaluation::ViewEvaluation& eval,
+                               const scoring::Gain& gain, const RankInputs& in, Rng& random) {
+  CandidateRecord c;
+  c.candidate = candidate;
+  c.n_first = eval.n_first;
+  c.n_posterior = eval.n_posterior;
+  const Vec3 p_W = c.candidate.T_W_C.translation();
+  c.score = in.scorer.score(gain, in.inner_outer, in.resolution_m);
+  c.travel_m = (p_W - in.camera_now_W).norm();
+  c.metric = eval.metric;
+  switch (in.ranking) {
+    case scoring::Ranking::Score:
+      c.utility = c.score * scoring::travelDiscount(c.travel_m, in.travel_cost_per_m);
+      break;
+    case scoring::Ranking::Metric:
+      if (!c.metric)
+        throw InputError("", "scoring.type", "metric ranks by the evaluation's metric, and this evaluation has none");
+      c.utility = *c.metric * scoring::travelDiscount(c.travel_m, in.travel_cost_per_m);
+      break;
+    case scoring::Ranking::Random:
+      c.utility = random.uniform();
+      break;
+  }
+  return c;
+}
+
 std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<views::Candidate>& candidates,
                                         const std::vector<evaluation::ViewEvaluation>& evals,
                                         const RankInputs& in) {
@@ -32,28 +58,8 @@ std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<
   rec.best_score = 0;
   Rng random(in.random_seed);
   for (std::size_t i = 0; i < evals.size(); ++i) {
-    CandidateRecord& c = rec.candidates[i];
-    c.candidate = candidates[i];
-    c.n_first = evals[i].n_first;
-    c.n_posterior = evals[i].n_posterior;
-    const Vec3 p_W = c.candidate.T_W_C.translation();
-    c.score = in.scorer.score(gains[i], in.inner_outer, in.resolution_m);
-    c.travel_m = (p_W - in.camera_now_W).norm();
-    c.metric = evals[i].metric;
-    switch (in.ranking) {
-      case scoring::Ranking::Score:
-        c.utility = c.score * scoring::travelDiscount(c.travel_m, in.travel_cost_per_m);
-        break;
-      case scoring::Ranking::Metric:
-        if (!c.metric)
-          throw InputError("", "scoring.type", "metric ranks by the evaluation's metric, and this evaluation has none");
-        c.utility = *c.metric * scoring::travelDiscount(c.travel_m, in.travel_cost_per_m);
-        break;
-      case scoring::Ranking::Random:
-        c.utility = random.uniform();
-        break;
-    }
-    rec.best_score = std::max(rec.best_score, c.score);
+    rec.candidates[i] = scoreCandidate(candidates[i], evals[i], gains[i], in, random);
+    rec.best_score = std::max(rec.best_score, rec.candidates[i].score);
   }
   std::vector<std::size_t> order(rec.candidates.size());
   std::iota(order.begin(), order.end(), 0);

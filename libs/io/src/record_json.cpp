@@ -1,6 +1,7 @@
 #include "record_json.hpp"
 
 #include <algorithm>
+#include <fstream>
 #include <functional>
 
 #include "nbv/io/run_writer.hpp"
@@ -87,6 +88,15 @@ void JsonReader::decode(const char* key, const json& j, scoring::VisibilityWeigh
   }
 }
 
+void JsonReader::decode(const char* key, const json& j, std::vector<exploration::PlacedView>& v) const {
+  if (!j.is_array()) throw InputError(file_, key, "malformed: expected a list of {iteration, position, quaternion}");
+  v.assign(j.size(), exploration::PlacedView{});
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    JsonReader entry(j[i], sink_, file_ + ": " + key + "[" + std::to_string(i) + "]");
+    exploration::declare(entry, v[i]);
+  }
+}
+
 const std::vector<std::string>& iterationRowKeys() {
   static const std::vector<std::string> keys = [] {
     KeyLister k(exploration::kIterationRow);
@@ -159,6 +169,22 @@ std::string recordFieldReference() {
          "\n`loop.summary` holds these RunSummary fields: " + keyList(summary, kLoopCheckpoint) +
          "; `writer` the writer's totals: " + keyList(summary, kWriterCheckpoint) + ", its own (WriterTotals): " +
          keyList(writer, kWriterState) + ", and `summary`, summary.json as written so far.\n";
+}
+
+exploration::ChooserRecord readChooser(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file, "", "cannot be read");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file, "", std::string("is not JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw InputError(file, "", "must hold a JSON object");
+  exploration::ChooserRecord c;
+  detail::JsonReader r(j, exploration::kSummary, file);
+  exploration::declare(r, c);
+  return c;
 }
 
 }  // namespace nbv::io

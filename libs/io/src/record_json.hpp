@@ -86,6 +86,12 @@ class JsonWriter {
     exploration::declare(w, c);
     return j;
   }
+  nlohmann::json encode(const exploration::PlacedView& p) const {
+    nlohmann::json j;
+    JsonWriter w(j, sink_, grid_);
+    exploration::declare(w, p);
+    return j;
+  }
   nlohmann::json encode(const std::vector<map::VoxelIndex>& voxels) const;
   nlohmann::json encode(const std::vector<map::Cluster>& clusters) const;
   nlohmann::json encode(const scoring::VisibilityWeights::MissMap& misses) const;
@@ -161,6 +167,7 @@ class JsonReader {
   void decode(const char* key, const nlohmann::json& j, std::vector<Vec3>& v) const;
   void decode(const char* key, const nlohmann::json& j, std::vector<std::pair<std::size_t, std::size_t>>& v) const;
   void decode(const char* key, const nlohmann::json& j, scoring::VisibilityWeights::MissMap& v) const;
+  void decode(const char* key, const nlohmann::json& j, std::vector<exploration::PlacedView>& v) const;
 
   const nlohmann::json& in_;
   unsigned sink_;

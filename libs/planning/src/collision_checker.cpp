@@ -76,8 +76,7 @@ struct CollisionChecker::Impl {
     for (std::size_t i = 0; i < n; ++i) {
       const map::VoxelIndex idx = grid.fromLinear(i);
       const map::VoxelState st = dense ? dense[i] : map.state(idx);
-      if (st == map::VoxelState::Occupied ||
-          (st == map::VoxelState::Unknown && config.unknown_is_obstacle && ex.contains(idx))) {
+      if (config.isObstacle(st, ex.contains(idx))) {
         obstacle[i] = 1;
         ++obstacle_count;
       }

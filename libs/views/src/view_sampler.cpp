@@ -104,29 +104,48 @@ SamplingFrame samplingFrame(const map::OccupancyMap& map, const robot::RobotMode
   return f;
 }
 
+/// The workspace tests of a camera position that every view passes: the front hemisphere and
+/// the minimum height (the reach shell holds by construction for a sampled one).
+Outcome workspace(const SamplingFrame& f, const Vec3& p) {
+  if (f.cfg->front_hemisphere && (p - f.shoulder).dot(f.front) <= 0) return Outcome::OutOfHemisphere;
+  if (p.z() < f.cfg->min_height_m) return Outcome::TooLow;
+  return Outcome::Kept;
+}
+
+/// The reach tests of a camera pose: some IK solution, and one that passes the goal check. `q`
+/// gets the valid solution nearest the current joints, `nearest` the nearest solution of all.
+Outcome solve(const SamplingFrame& f, const Isometry3& T, Rng& r, VectorX& q, VectorX& nearest) {
+  const std::vector<VectorX> solutions = f.robot->inverseKinematicsAll(T, *f.current_joints, r, f.ik);
+  if (solutions.empty()) return Outcome::Unreachable;
+  nearest = solutions.front();
+  // Nearest first: the first valid solution is the shortest move among the valid ones.
+  for (const VectorX& s : solutions) {
+    if (*f.goal_valid && !(*f.goal_valid)(s)) continue;
+    q = s;
+    return Outcome::Kept;
+  }
+  return Outcome::GoalInCollision;
+}
+
 /// One attempt (paper 3.3): a position uniform in the reach shell, looking at the cluster's
 /// centroid, kept when it sees an unknown centre and some IK solution passes the goal check.
 Outcome attempt(const SamplingFrame& f, const Vec3& target, const std::vector<Vec3>& cluster_centres, int cluster,
                 Rng& r, Candidate& out) {
-  const SamplingConfig& cfg = *f.cfg;
   const double u = r.uniform();
   const double r3 = f.r_min * f.r_min * f.r_min;
   const double rad = std::cbrt(u * (f.r_max * f.r_max * f.r_max - r3) + r3);
   const Vec3 p = f.shoulder + rad * r.unitVector();
-  if (cfg.front_hemisphere && (p - f.shoulder).dot(f.front) <= 0) return Outcome::OutOfHemisphere;
-  if (p.z() < cfg.min_height_m) return Outcome::TooLow;
+  if (const Outcome o = workspace(f, p); o != Outcome::Kept) return o;
   if ((target - p).norm() < std::max(f.min_dist, 1e-6)) return Outcome::TooClose;
   const Isometry3 T = lookAtPose(p, target, r);
   if (!plausible(sensor::Frustum(*f.camera, T), cluster_centres, *f.all_unknown)) return Outcome::Implausible;
-  const std::vector<VectorX> solutions = f.robot->inverseKinematicsAll(T, *f.current_joints, r, f.ik);
-  if (solutions.empty()) return Outcome::Unreachable;
-  // Nearest first: the first valid solution is the shortest move among the valid ones.
-  for (const VectorX& q : solutions) {
-    if (*f.goal_valid && !(*f.goal_valid)(q)) continue;
-    out = Candidate{T, q, cluster};
-    return Outcome::Kept;
+  VectorX nearest;
+  const Outcome o = solve(f, T, r, out.joints, nearest);
+  if (o == Outcome::Kept) {
+    out.T_W_C = T;
+    out.cluster = cluster;
   }
-  return Outcome::GoalInCollision;
+  return o;
 }
 
 void count(SamplingStats& stats, Outcome o) {
@@ -227,6 +246,33 @@ SamplingResult sampleViews(const map::OccupancyMap& map, const map::UnknownSet& 
     res.stats.kept_per_cluster[c] =
         sampleCluster(f, map, clusters[c], static_cast<int>(c), res.stats.quota_per_cluster[c], base.fork(c), res);
   return res;
+}
+
+PoseCheck checkViewPose(const map::OccupancyMap& map, const robot::RobotModel& robot,
+                        const sensor::CameraIntrinsics& camera, const VectorX& current_joints,
+                        const SamplingConfig& cfg, const Isometry3& T_W_C, Rng& rng, const GoalCheck& goal_valid) {
+  cfg.validate("sampling");
+  SamplingFrame f = samplingFrame(map, robot, camera, cfg);
+  f.current_joints = &current_joints;
+  f.goal_valid = &goal_valid;
+  PoseCheck c;
+  const Vec3 p = T_W_C.translation();
+  c.shoulder_distance_m = (p - f.shoulder).norm();
+  c.reach_m = {f.r_min, f.r_max};
+  if (c.shoulder_distance_m < f.r_min || c.shoulder_distance_m > f.r_max) {
+    c.refusal = PoseRefusal::OutsideReach;
+    return c;
+  }
+  Outcome o = workspace(f, p);
+  if (o == Outcome::Kept) o = solve(f, T_W_C, rng, c.joints, c.nearest_solution);
+  switch (o) {
+    case Outcome::OutOfHemisphere: c.refusal = PoseRefusal::OutOfHemisphere; break;
+    case Outcome::TooLow: c.refusal = PoseRefusal::TooLow; break;
+    case Outcome::Unreachable: c.refusal = PoseRefusal::Unreachable; break;
+    case Outcome::GoalInCollision: c.refusal = PoseRefusal::GoalInCollision; break;
+    default: c.refusal = PoseRefusal::None; break;
+  }
+  return c;
 }
 
 }  // namespace nbv::views

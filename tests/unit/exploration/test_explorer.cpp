@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <set>
+#include <string>
 
 #include "nbv/core/error.hpp"
 #include "nbv/exploration/explorer.hpp"
@@ -339,6 +341,90 @@ TEST(RankingHook, StopExploringEndsTheRunAsTheChoosersDecision) {
   EXPECT_FALSE(isFailure(s.stop_reason));
   EXPECT_EQ(s.iterations, 1);
   EXPECT_EQ(run.rec.records.size(), 1u);
+}
+
+// A chooser's own view (ChoiceHook's Choice::placed: `nbv human`'s place mode): the live check
+// refuses what the loop cannot go to with its reason (outside the workspace, the camera in
+// unknown or occupied space), accepts a reachable free pose with its IK solution, and the loop
+// evaluates and scores the accepted view, appends it (cluster -1), tries it first and visits it.
+TEST(ChoiceHook, APlacedViewIsCheckedThenScoredAndVisitedFirst) {
+  ExplorationConfig c = smallConfig();
+  c.stop.max_iterations = 2;
+  LoopRun run(c);
+  std::optional<Isometry3> placed;
+  std::size_t sampled = 0;
+  std::vector<std::string> reasons;
+  run.explorer.setChoiceHook([&](const ChoiceContext& ctx) {
+    Choice choice;
+    if (ctx.iteration != 0) return choice;  // the engine's ranking after the placed view
+    sampled = ctx.candidates.size();
+    Isometry3 far = ctx.candidates.front().candidate.T_W_C;
+    far.translation() += Vec3(0, 0, 5);
+    // The camera in the unknown voxel nearest a candidate's camera (within the workspace).
+    Isometry3 inside = ctx.candidates.front().candidate.T_W_C;
+    const map::VoxelGrid& g = ctx.map.explorationGrid();
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < g.count(); ++i) {
+      const Vec3 p = g.center(g.fromLinear(i));
+      const double d = (p - ctx.candidates.front().candidate.T_W_C.translation()).norm();
+      if (ctx.map.explorationStates()[i] == map::VoxelState::Unknown && d < nearest) {
+        nearest = d;
+        inside.translation() = p;
+      }
+    }
+    reasons = {ctx.check(far).reason, ctx.check(inside).reason};
+    // A reachable free pose: a sampled candidate's, moved 1 cm (the others at its side for
+    // a candidate the arm cannot reach moved).
+    for (const CandidateRecord& r : ctx.candidates) {
+      Isometry3 T = r.candidate.T_W_C;
+      T.translation() += Vec3(0, 0, 0.01);
+      const PlacementCheck pc = ctx.check(T);
+      if (!pc.ok()) continue;
+      EXPECT_EQ(pc.joints.size(), run.world.robot.dof());
+      EXPECT_TRUE(run.world.robot.cameraPose(pc.joints).isApprox(T, 1e-6));
+      EXPECT_EQ(ctx.check(T).joints, pc.joints) << "the check is deterministic";
+      placed = T;
+      break;
+    }
+    choice.placed = placed;
+    return choice;
+  });
+  ASSERT_EQ(run.explorer.start(&run.rec), StopReason::None);
+  ASSERT_EQ(run.explorer.step(&run.rec), StopReason::None);
+  ASSERT_EQ(reasons.size(), 2u);
+  EXPECT_EQ(reasons[0].rfind("outside the exploration workspace", 0), 0u) << reasons[0];
+  EXPECT_EQ(reasons[1], "camera in collision with unknown space");
+  ASSERT_TRUE(placed);
+  const IterationRecord& r = run.rec.records.at(0);
+  ASSERT_EQ(r.candidates.size(), sampled + 1);
+  EXPECT_EQ(r.sampledCandidates(), sampled);
+  const CandidateRecord& p = r.candidates.back();
+  EXPECT_EQ(p.candidate.cluster, -1);
+  EXPECT_TRUE(p.candidate.T_W_C.isApprox(*placed, 1e-12));
+  EXPECT_GT(p.n_first + p.n_posterior, 0u) << "evaluated like the sampled ones";
+  ASSERT_EQ(r.chosen, r.candidates.size() - 1) << "tried first";
+  EXPECT_TRUE(r.visited);
+  EXPECT_LT((run.world.robot.cameraPose(run.sim_arm.joints()).translation() - placed->translation()).norm(), 1e-3);
+  double best = 0;
+  for (std::size_t k = 0; k < sampled; ++k) best = std::max(best, r.candidates[k].score);
+  EXPECT_EQ(r.best_score, best) << "the stop rule reads the sampled candidates only";
+
+  // A placed view the check refuses is an InputError naming it and the reason.
+  LoopRun bad(c);
+  bad.explorer.setChoiceHook([](const ChoiceContext& ctx) {
+    Choice choice;
+    choice.placed = ctx.candidates.front().candidate.T_W_C;
+    choice.placed->translation() += Vec3(0, 0, 5);
+    return choice;
+  });
+  ASSERT_EQ(bad.explorer.start(&bad.rec), StopReason::None);
+  try {
+    bad.explorer.step(&bad.rec);
+    ADD_FAILURE() << "a refused placed view was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("placed view"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the exploration workspace"), std::string::npos) << e.what();
+  }
 }
 
 // The no-return rays of a frame reach the learning and, under sensor.no_return: ignore, never the

@@ -6,6 +6,8 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "nbv/exploration/config.hpp"
 #include "nbv/exploration/interfaces.hpp"
@@ -135,8 +137,51 @@ using RankingHook = std::function<std::vector<double>(const map::OccupancyMap& m
                                                       const std::vector<CandidateRecord>& candidates,
                                                       const std::vector<evaluation::ViewEvaluation>& evals)>;
 
-/// Thrown by a RankingHook whose chooser (a person at `nbv human`) judges the scene explored.
+/// Thrown by a RankingHook (or ChoiceHook) whose chooser (a person at `nbv human`) judges the
+/// scene explored.
 struct StopExploring {};
+
+/// Whether a camera pose a chooser would place is a view the loop can go to (ChoiceContext::check).
+struct PlacementCheck {
+  bool ok() const { return reason.empty(); }
+  /// Empty when accepted; else why not, beginning with one of "outside the exploration workspace",
+  /// "camera in collision with occupied space", "camera in collision with unknown space",
+  /// "no IK solution", "arm in collision".
+  std::string reason;
+  VectorX joints;  ///< accepted: the IK solution the plan goes to (the valid one nearest the arm's joints)
+};
+
+/// What a ChoiceHook sees of one iteration. The references are valid during the call only.
+struct ChoiceContext {
+  int iteration;
+  const map::OccupancyMap& map;
+  /// As a RankingHook's: the sampled candidates in sampling order, as the engine ranked them.
+  const std::vector<CandidateRecord>& candidates;
+  const std::vector<evaluation::ViewEvaluation>& evals;
+  /// Checks a camera pose against this iteration's map snapshot and arm configuration, as a
+  /// placed view is checked: the view sampler's workspace tests (views::checkViewPose: reach
+  /// shell, front hemisphere, minimum height), the camera's own voxel (an obstacle as the planner
+  /// sees it: occupied, or unknown in the exploration volume with planning.unknown_is_obstacle),
+  /// IK, and the arm at the IK solution (the planner's goal check). Deterministic: the IK's random
+  /// restarts come from the iteration's own stream. Call it on the hook's thread only.
+  std::function<PlacementCheck(const Isometry3& T_W_C)> check;
+};
+
+/// A chooser's decision for one iteration (ChoiceHook).
+struct Choice {
+  /// One per candidate, as a RankingHook returns; empty keeps the engine's ranking.
+  std::vector<double> utilities;
+  /// A view the chooser placed instead of picking one: it must pass ChoiceContext::check (an
+  /// InputError naming "placed view" and the reason otherwise). It is evaluated and scored like
+  /// the sampled candidates, appended to the iteration's candidates (cluster -1) and tried first;
+  /// when its plan fails (recorded as every failed plan is), the sampled ones follow in ranking
+  /// order. best_score and so the stop rule stay the sampled candidates'.
+  std::optional<Isometry3> placed;
+};
+
+/// A chooser that may rank the candidates (as a RankingHook) or place a view of its own (`nbv
+/// human`'s place mode, `nbv explore --place`); it may throw StopExploring.
+using ChoiceHook = std::function<Choice(const ChoiceContext& context)>;
 
 /// Runs one exploration. run() does it all; start(), step() and finish() are the same loop one
 /// iteration at a time for front ends that interleave it with their own work (a ROS action server
@@ -188,6 +233,10 @@ class Explorer {
   /// Ranks by `hook` from the next iteration on (step() and proposeViews()); empty: the configured
   /// ranking (scoring.type). Candidates with equal utilities keep sampling order.
   void setRankingHook(RankingHook hook);
+  /// Chooses by `hook` from the next iteration on: a RankingHook that may also place a view
+  /// (Choice::placed). It replaces a RankingHook, and setRankingHook replaces it; empty: the
+  /// configured ranking.
+  void setChoiceHook(ChoiceHook hook);
 
   /// Asks the loop to stop at its next safe point with StopReason::Interrupted. Lock-free and
   /// async-signal-safe.

@@ -113,22 +113,51 @@ DeclarationOf<S, RunSummary> declare(V& v, S& s) {
 }
 
 /// Who chose a run's views when not the engine's ranking: a person at `nbv human` (docs/HUMAN.md).
+/// A camera pose a chooser placed (Choice::placed) at one iteration, as it was given: the numbers
+/// the pose is made from (poseOf), so that a run visiting it again builds the same pose bit for bit.
+struct PlacedView {
+  int iteration = 0;
+  double position[3] = {0, 0, 0};
+  double quaternion[4] = {1, 0, 0, 0};  ///< w, x, y, z; normalised by poseOf
+};
+
+template <class V, class S>
+DeclarationOf<S, PlacedView> declare(V& v, S& s) {
+  constexpr unsigned A = kSummary;
+  v("iteration", s.iteration, A, "the iteration it was chosen in");
+  v("position", s.position, A, "camera optical centre in the world, m");
+  v("quaternion", s.quaternion, A, "camera orientation (optical frame), w x y z");
+}
+
+/// The camera pose of a placed view; InputError naming `where` for a zero or non-finite quaternion
+/// or a non-finite position.
+Isometry3 poseOf(const PlacedView& v, const std::string& where);
+
 /// io::RunWriter::setChooser writes it to summary.json; an autonomous run has none of its keys.
 struct ChooserRecord {
+  /// The words of `choices`, written here only.
+  static constexpr const char* kPick = "pick";    ///< one of the iteration's sampled candidates
+  static constexpr const char* kPlace = "place";  ///< a view the person placed (Choice::placed)
   std::string explorer;               ///< "human"
   std::string condition;              ///< "blind" (scores hidden) or "assisted" (scores shown)
   /// One per iteration from 0 the person chose in: from the page showing its candidates to the choice.
   std::vector<double> think_time_s;
   double think_time_total_s = 0;      ///< their sum: the part of total_time_s the person spent thinking
+  std::vector<std::string> choices;   ///< one per think_time_s: kPick or kPlace
+  std::vector<PlacedView> placed_views;  ///< the placed views, in order (`nbv explore --place` visits them again)
 };
 
 template <class V, class S>
 DeclarationOf<S, ChooserRecord> declare(V& v, S& s) {
-  constexpr unsigned A = kSummary;
+  // kOmitEmpty: a reader of the placed views (nbv explore --place) takes a file with only those.
+  constexpr unsigned A = kSummary | kOmitEmpty;
   v("explorer", s.explorer, A, "who chose the views: human (nbv human); absent for the engine's own ranking");
   v("condition", s.condition, A, "blind (candidates without scores) or assisted (with their scores)");
   v("think_time_s", s.think_time_s, A, "per iteration from 0 (the person's choices): seconds from the page showing the candidates to the choice");
   v("think_time_total_s", s.think_time_total_s, A, "sum of think_time_s, part of total_time_s");
+  v("choices", s.choices, A, "per choice, as think_time_s: pick (a sampled candidate) or place (a view the person placed)");
+  v("placed_views", s.placed_views, A,
+    "the placed views: {iteration, position, quaternion (w, x, y, z)} as the page sent them; nbv explore --place visits them again");
 }
 
 /// One evaluated candidate view.
@@ -149,7 +178,7 @@ template <class V>
 void declare(V& v, const CandidateRecord& c) {
   constexpr unsigned F = kIterationFile;
   v.pose(c.candidate.T_W_C, F, "the candidate's camera pose (optical frame in the world)");
-  v("cluster", c.candidate.cluster, F, "index of the cluster it was aimed at (paper 3.3)");
+  v("cluster", c.candidate.cluster, F, "index of the cluster it was aimed at (paper 3.3); -1: a view the chooser placed");
   v("score", c.score, F, "Eq. 2's score");
   v("n_first", c.n_first, F, "unknown voxels the view would see first (Algorithm 1)");
   v("n_posterior", c.n_posterior, F, "unknown voxels behind those (Algorithm 1)");
@@ -164,7 +193,14 @@ void declare(V& v, const CandidateRecord& c) {
 struct IterationRecord {
   int iteration = 0;
   std::vector<map::Cluster> clusters;
-  std::vector<CandidateRecord> candidates;   ///< in sampling order
+  /// In sampling order; a view the chooser placed (Choice::placed, cluster -1) last.
+  std::vector<CandidateRecord> candidates;
+  /// The sampled candidates' count: a placed view is not one.
+  std::size_t sampledCandidates() const {
+    std::size_t n = 0;
+    for (const CandidateRecord& c : candidates) n += c.candidate.cluster >= 0 ? 1 : 0;
+    return n;
+  }
   views::SamplingStats sampling;
   std::optional<std::size_t> chosen;         ///< index into candidates
   /// Best score among the candidates (all of them valid goals): the stop rule's value.
@@ -267,7 +303,7 @@ declare(V& v, R& r, J& j) {
     s("too_close", r.sampling.too_close, F, "closer than the minimum distance");
     s("too_low", r.sampling.too_low, F, "below the minimum height");
     s("goal_in_collision", r.sampling.goal_in_collision, F, "every IK solution collides");
-    s("kept", r.candidates.size(), F, "candidates kept");
+    s("kept", r.sampledCandidates(), F, "candidates kept (a placed view is not one)");
   });
   v("missed_voxels", r.missed_voxels, F, "expected voxels still unknown after the move");
   v("no_return_missed_voxels", r.no_return_missed_voxels, F | C,

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "nbv/core/rng.hpp"
 #include "nbv/core/types.hpp"
 #include "nbv/evaluation/view_evaluator.hpp"
 #include "nbv/exploration/config.hpp"
@@ -58,6 +59,11 @@ std::vector<std::size_t> shortestTour(const Vec3& start, const std::vector<Vec3>
 /// tour_size 1, `order` is unchanged. Positions are the candidates' camera centres.
 void tourFirst(std::vector<std::size_t>& order, const std::vector<CandidateRecord>& candidates,
                const Vec3& camera_now_W, int tour_size, double tour_min_ratio);
+
+/// One candidate's record as rankCandidates fills it: counts, Eq. 2 score, metric, travel and
+/// utility (Ranking::Random draws the utility from `random`). plan_status "not_tried".
+CandidateRecord scoreCandidate(const views::Candidate& candidate, const evaluation::ViewEvaluation& eval,
+                               const scoring::Gain& gain, const RankInputs& in, Rng& random);
 
 /// Rank (paper 3.6, Eq. 2 with the learnt visibility weights and the optional travel cost): fills
 /// rec.candidates (one per candidate, in sampling order) with score, metric, utility and travel,

@@ -159,6 +159,11 @@ std::vector<std::int64_t> runLengthDecode(const std::vector<std::int64_t>& rle);
 /// LoopState in explorer.hpp): the key, the file and the doc string of every field.
 std::string recordFieldReference();
 
+/// The chooser's record (ChooserRecord) that a JSON file holds: a human run's summary.json, or a
+/// file with only some of its keys (`{"placed_views": [...]}`). Absent keys stay empty; InputError
+/// naming the file and the key when the file cannot be read or a value is malformed.
+exploration::ChooserRecord readChooser(const std::string& file);
+
 /// Writes JSON to path atomically (nbv::writeFileAtomically), so a reader never sees half a file.
 void writeJsonFile(const std::string& path, const nlohmann::json& j);
 

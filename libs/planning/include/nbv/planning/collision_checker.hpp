@@ -55,6 +55,12 @@ struct CollisionConfig {
   bool mounting_plane = true;
 
   void validate(const std::string& where) const;
+  /// The one rule of what the map test treats as an obstacle: an occupied voxel, or an unknown one
+  /// inside the exploration volume when unknown_is_obstacle.
+  bool isObstacle(map::VoxelState state, bool in_exploration_volume) const {
+    return state == map::VoxelState::Occupied ||
+           (state == map::VoxelState::Unknown && unknown_is_obstacle && in_exploration_volume);
+  }
 };
 
 /// The collision keys, flat in the `planning:` section (nbv/core/config.hpp).

@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nbv/core/rng.hpp"
@@ -152,5 +153,34 @@ SamplingResult sampleViews(const map::OccupancyMap& map, const map::UnknownSet& 
                            const sensor::CameraIntrinsics& camera, const VectorX& current_joints,
                            const SamplingConfig& cfg, Rng& rng, const GoalCheck& goal_valid = {},
                            const std::vector<double>& cluster_weights = {});
+
+/// Why a camera pose someone placed (not sampled) is not a view the loop can go to: the sampler's
+/// own tests of a position and a pose, in its order (checkViewPose).
+enum class PoseRefusal {
+  None,
+  OutsideReach,     ///< outside the reach shell about the shoulder (min_reach_m .. max_reach_m)
+  OutOfHemisphere,  ///< behind the arm (front_hemisphere)
+  TooLow,           ///< below min_height_m
+  Unreachable,      ///< no IK solution
+  GoalInCollision,  ///< IK solutions, none of which passes the goal check
+};
+
+/// What checkViewPose found.
+struct PoseCheck {
+  PoseRefusal refusal = PoseRefusal::None;
+  VectorX joints;            ///< refusal None: the valid IK solution nearest the current joints
+  VectorX nearest_solution;  ///< GoalInCollision (and None): the IK solution nearest the current joints
+  double shoulder_distance_m = 0;         ///< the camera's distance from the reach shell's centre
+  std::pair<double, double> reach_m{0, 0};  ///< the reach shell's radii
+};
+
+/// The sampler's tests (the reach shell, the front hemisphere, the minimum height, IK, the goal
+/// check) applied to a given camera pose, as sampleViews applies them to a drawn one: a view a
+/// person placed passes the tests every sampled candidate passed. The distance to a target and
+/// the plausibility (sees an unknown voxel) are the sampler's way of drawing, not tests of a view,
+/// and are not applied. Same (pose, joints, rng state), same answer.
+PoseCheck checkViewPose(const map::OccupancyMap& map, const robot::RobotModel& robot,
+                        const sensor::CameraIntrinsics& camera, const VectorX& current_joints,
+                        const SamplingConfig& cfg, const Isometry3& T_W_C, Rng& rng, const GoalCheck& goal_valid = {});
 
 }  // namespace nbv::views
