@@ -78,6 +78,11 @@ function cameraGizmo(viewer, onPose) {
       body.visible = true;
       helper.visible = true;
       tc.attach(body);
+      // The view turns about the gizmo, which comes to the middle of the canvas (clear of the panels).
+      const shift = body.position.clone().sub(viewer.controls.target);
+      viewer.controls.target.add(shift);
+      viewer.camera.position.add(shift);
+      viewer.controls.update();
       viewer.requestRender();
       onPose(pose());
     },
