@@ -147,6 +147,15 @@ class JsonReader {
       throw InputError(file_, key, std::string("malformed: ") + e.what());
     }
   }
+  // The writer writes an empty string as null (JsonWriter::encode).
+  void decode(const char* key, const nlohmann::json& j, std::string& v) const {
+    if (j.is_null()) {
+      v.clear();
+      return;
+    }
+    if (!j.is_string()) throw InputError(file_, key, "malformed: expected a string");
+    v = j.get<std::string>();
+  }
   template <typename T>
   void decode(const char* key, const nlohmann::json& j, std::optional<T>& v) const {
     if (j.is_null()) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <filesystem>
@@ -239,6 +240,48 @@ TEST(RunWriter, ChooserRecordGoesToTheSummaryAndItsState) {
   // A resumed writer keeps it (the checkpoint's writer state).
   io::RunWriter resumed(dir.string(), io::RunMetadata{}, io::RunJudges{}, w.state());
   EXPECT_EQ(resumed.summary()["think_time_s"], (nlohmann::json{1.5, 2.25}));
+  std::filesystem::remove_all(dir);
+}
+
+// The placed views a human run records are read back exactly (nbv explore --place builds the same
+// pose from them); a file with only them is enough, and a malformed one is refused by name.
+TEST(RunWriter, PlacedViewsAreReadBackBitForBit) {
+  const auto dir = std::filesystem::temp_directory_path() / "nbv_test_io_placed";
+  std::filesystem::remove_all(dir);
+  io::RunWriter w(dir.string(), io::RunMetadata{}, io::RunJudges{});
+  exploration::ChooserRecord c;
+  c.explorer = "human";
+  c.choices = {exploration::ChooserRecord::kPlace, exploration::ChooserRecord::kPick};
+  exploration::PlacedView v;
+  v.iteration = 3;
+  const double p[3] = {0.1 + 0.2, 1.0 / 3.0, -0.7};
+  const double q[4] = {0.2376868251818818, -0.36162746451018063, 0.7066035356556661, -0.5598589049446364};
+  std::copy(p, p + 3, v.position);
+  std::copy(q, q + 4, v.quaternion);
+  c.placed_views = {v};
+  w.setChooser(c);
+  const exploration::ChooserRecord r = io::readChooser((dir / "summary.json").string());
+  EXPECT_EQ(r.choices, c.choices);
+  ASSERT_EQ(r.placed_views.size(), 1u);
+  EXPECT_EQ(r.placed_views[0].iteration, 3);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(r.placed_views[0].position[k], p[k]);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(r.placed_views[0].quaternion[k], q[k]);
+  EXPECT_TRUE(exploration::poseOf(r.placed_views[0], "x").isApprox(exploration::poseOf(v, "x"), 0));
+
+  const auto only = dir / "placed.json";
+  std::ofstream(only) << R"({"placed_views": [{"iteration": 0, "position": [1, 2, 3], "quaternion": [1, 0, 0, 0]}]})";
+  EXPECT_EQ(io::readChooser(only.string()).placed_views.size(), 1u);
+  std::ofstream(only) << R"({"placed_views": [{"iteration": 0, "position": [1, 2], "quaternion": [1, 0, 0, 0]}]})";
+  try {
+    io::readChooser(only.string());
+    ADD_FAILURE() << "a position of two numbers was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("placed_views[0]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("position"), std::string::npos) << e.what();
+  }
+  exploration::PlacedView zero;
+  zero.quaternion[0] = 0;
+  EXPECT_THROW(exploration::poseOf(zero, "x"), InputError);
   std::filesystem::remove_all(dir);
 }
 
