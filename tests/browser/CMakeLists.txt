@@ -73,7 +73,8 @@ else()
   set_tests_properties(browser_compare_page PROPERTIES FIXTURES_REQUIRED nbv_browser_compare LABELS browser TIMEOUT 300)
 endif()
 
-# `nbv human` driven by a scripted person (docs/HUMAN.md): picks by a rule in the assisted and the
+# `nbv human` driven by a scripted person (docs/HUMAN.md): places a view by dragging the gizmo (one
+# far placement refused with its reason), then picks by a rule in the assisted and the
 # blind condition; the run equals `nbv explore`'s; a refused choice; a closed tab resumes.
 if(TARGET nbv)
   add_test(NAME browser_human
