@@ -86,6 +86,12 @@ class JsonWriter {
     exploration::declare(w, c);
     return j;
   }
+  nlohmann::json encode(const exploration::PlacedView& p) const {
+    nlohmann::json j;
+    JsonWriter w(j, sink_, grid_);
+    exploration::declare(w, p);
+    return j;
+  }
   nlohmann::json encode(const std::vector<map::VoxelIndex>& voxels) const;
   nlohmann::json encode(const std::vector<map::Cluster>& clusters) const;
   nlohmann::json encode(const scoring::VisibilityWeights::MissMap& misses) const;
@@ -141,6 +147,15 @@ class JsonReader {
       throw InputError(file_, key, std::string("malformed: ") + e.what());
     }
   }
+  // The writer writes an empty string as null (JsonWriter::encode).
+  void decode(const char* key, const nlohmann::json& j, std::string& v) const {
+    if (j.is_null()) {
+      v.clear();
+      return;
+    }
+    if (!j.is_string()) throw InputError(file_, key, "malformed: expected a string");
+    v = j.get<std::string>();
+  }
   template <typename T>
   void decode(const char* key, const nlohmann::json& j, std::optional<T>& v) const {
     if (j.is_null()) {
@@ -161,6 +176,7 @@ class JsonReader {
   void decode(const char* key, const nlohmann::json& j, std::vector<Vec3>& v) const;
   void decode(const char* key, const nlohmann::json& j, std::vector<std::pair<std::size_t, std::size_t>>& v) const;
   void decode(const char* key, const nlohmann::json& j, scoring::VisibilityWeights::MissMap& v) const;
+  void decode(const char* key, const nlohmann::json& j, std::vector<exploration::PlacedView>& v) const;
 
   const nlohmann::json& in_;
   unsigned sink_;
