@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,6 +41,10 @@ struct BenchScaleOptions {
   int room_objects = 30;
   std::string json_file;
   std::string work_dir;
+  /// > 1: every case runs twice, exact and with evaluation.coarse_factor this (side by side).
+  int coarse_factor = 1;
+  bool coarse_check = false;  ///< evaluation.coarse_check in the coarse runs
+  int repeats = 1;            ///< runs per case and variant; the row holds the median wall time's
 };
 
 // The stages of IterationRecord, as summary.json per_iteration names them.
@@ -95,7 +100,7 @@ double logLogSlope(const std::vector<std::pair<double, double>>& xy) {
 }
 
 json runCase(const BenchScaleOptions& o, const std::string& spec, const fs::path& work, const simulation::RunConfig& base,
-             std::map<std::string, std::string>& scene_files) {
+             std::map<std::string, std::string>& scene_files, int coarse_factor, int repeat) {
   const auto at = spec.find('@');
   if (at == std::string::npos) throw InputError("--case", "", "expected SCENE@RESOLUTION_M, got '" + spec + "'");
   const std::string scene = spec.substr(0, at);
@@ -121,7 +126,11 @@ json runCase(const BenchScaleOptions& o, const std::string& spec, const fs::path
   }
   simulation::RunConfig cfg = base;
   cfg.exploration.map.resolution_m = res;
-  const std::string tag = name + "_" + std::to_string(static_cast<int>(std::lround(res * 1000))) + "mm";
+  cfg.exploration.evaluation.coarse_factor = coarse_factor;
+  if (coarse_factor > 1) cfg.exploration.evaluation.coarse_check = o.coarse_check;
+  const std::string tag = name + "_" + std::to_string(static_cast<int>(std::lround(res * 1000))) + "mm" +
+                          (coarse_factor > 1 ? "_coarse" + std::to_string(coarse_factor) : "") +
+                          (repeat > 0 ? "_r" + std::to_string(repeat) : "");
   const fs::path cfg_file = work / (tag + ".yaml"), out = work / tag;
   std::ofstream(cfg_file) << simulation::toYaml(cfg);
   fs::remove_all(out);
@@ -129,7 +138,8 @@ json runCase(const BenchScaleOptions& o, const std::string& spec, const fs::path
   const ChildResult child = runChild({"explore", "--scene", scene_arg, "--config", cfg_file.string(), "--seed",
                                       std::to_string(o.seed), "--no-oracle", "--no-report", "--quiet", "--out", out.string()},
                                      (work / (tag + ".log")).string());
-  json row{{"scene", name}, {"scene_file", scene_arg}, {"resolution_m", res}, {"exit_code", child.exit_code},
+  json row{{"scene", name}, {"scene_file", scene_arg}, {"resolution_m", res}, {"coarse_factor", coarse_factor},
+           {"exit_code", child.exit_code},
            {"wall_s", child.wall_s}, {"peak_rss_mb", child.peak_rss_mb}, {"run_dir", out.string()}};
   std::ifstream in(out / "summary.json");
   if (!in) {
@@ -156,15 +166,20 @@ json runCase(const BenchScaleOptions& o, const std::string& spec, const fs::path
     row["filter_voxels"] = voxels;
   }
   json stages = json::object();
-  int frames = 0;
+  int frames = 0, checked = 0, agreed = 0;
   for (const auto& [key, stage] : kStages) stages[stage] = 0.0;
   for (const auto& it : s.value("per_iteration", json::array())) {
     for (const auto& [key, stage] : kStages)
       if (it.contains(key) && it[key].is_number()) stages[stage] = stages[stage].get<double>() + it[key].get<double>() / 1000;
     frames += it.value("frames_integrated", 0);
+    if (it.contains("coarse_agreed") && it["coarse_agreed"].is_boolean()) {
+      ++checked;
+      agreed += it["coarse_agreed"].get<bool>();
+    }
   }
   row["stages_s"] = stages;
   row["frames"] = frames;
+  if (checked) row["coarse_agreement"] = {{"checked", checked}, {"agreed", agreed}};
   return row;
 }
 
@@ -179,7 +194,8 @@ json fits(const json& rows) {
   std::map<std::string, std::vector<const json*>> by_scene;
   std::map<double, std::vector<const json*>> by_res;
   for (const auto& r : rows) {
-    if (r.value("status", "") != "ok") continue;
+    // The growth of the exact evaluation; the coarse runs sit beside it in the table.
+    if (r.value("status", "") != "ok" || r.value("coarse_factor", 1) != 1) continue;
     by_scene[r["scene"].get<std::string>()].push_back(&r);
     by_res[r["resolution_m"].get<double>()].push_back(&r);
   }
@@ -230,21 +246,35 @@ void run(const BenchScaleOptions& o) {
     if (o.json_file.empty()) return;
     writeFileAtomically(o.json_file, doc.dump(2) + "\n");
   };
-  for (const auto& spec : o.cases) {
-    rows.push_back(runCase(o, spec, work, base, scene_files));
-    save();
-  }
+  std::vector<int> factors{1};
+  if (o.coarse_factor > 1) factors.push_back(o.coarse_factor);
+  for (const auto& spec : o.cases)
+    for (int factor : factors) {
+      // The median wall time's run of `repeats` (the others under "repeats_wall_s").
+      std::vector<json> runs;
+      for (int r = 0; r < o.repeats; ++r) runs.push_back(runCase(o, spec, work, base, scene_files, factor, o.repeats > 1 ? r + 1 : 0));
+      std::vector<double> walls;
+      for (const json& r : runs) walls.push_back(r["wall_s"].get<double>());
+      std::sort(runs.begin(), runs.end(), [](const json& a, const json& b) { return a["wall_s"].get<double>() < b["wall_s"].get<double>(); });
+      json row = runs[runs.size() / 2];
+      if (o.repeats > 1) row["repeats_wall_s"] = walls;
+      rows.push_back(row);
+      save();
+    }
   if (temp) fs::remove_all(work);
 
-  std::printf("%-14s %6s %9s %5s %8s %8s %8s %8s %8s %8s %8s %9s %6s\n", "scene", "res_mm", "voxels", "views", "wall_s",
-              "sample", "eval", "plan", "move", "capture", "integr", "peak_MB", "status");
+  std::printf("%-14s %6s %3s %9s %5s %8s %8s %8s %8s %8s %8s %8s %9s %7s %9s %6s\n", "scene", "res_mm", "cf", "voxels", "views",
+              "wall_s", "sample", "eval", "plan", "move", "capture", "integr", "peak_MB", "known", "agree", "status");
   for (const auto& r : rows) {
     const json st = r.value("stages_s", json::object());
-    std::printf("%-14s %6.0f %9.0f %5d %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %9.0f %6s\n", r["scene"].get<std::string>().c_str(),
-                r["resolution_m"].get<double>() * 1000, r.value("exploration_voxels", 0.0), r.value("views", 0),
+    std::string agree = "-";
+    if (r.contains("coarse_agreement"))
+      agree = std::to_string(r["coarse_agreement"]["agreed"].get<int>()) + "/" + std::to_string(r["coarse_agreement"]["checked"].get<int>());
+    std::printf("%-14s %6.0f %3d %9.0f %5d %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %9.0f %7.4f %9s %6s\n", r["scene"].get<std::string>().c_str(),
+                r["resolution_m"].get<double>() * 1000, r.value("coarse_factor", 1), r.value("exploration_voxels", 0.0), r.value("views", 0),
                 r["wall_s"].get<double>(), st.value("sample", 0.0), st.value("evaluate", 0.0), st.value("plan", 0.0),
                 st.value("move", 0.0), st.value("capture", 0.0), st.value("integrate", 0.0), r["peak_rss_mb"].get<double>(),
-                r.value("status", "?").c_str());
+                r.value("known_fraction", 0.0), agree.c_str(), r.value("status", "?").c_str());
   }
   for (const auto& f : doc["fits"])
     if (f["cost"] == "wall_s" || f["cost"] == "peak_rss_mb")
@@ -270,6 +300,13 @@ void registerBenchScale(CLI::App& bench) {
   cmd->add_option("--room-seed", o->room_seed, "seed of the generated room cell")->capture_default_str();
   cmd->add_option("--room-objects", o->room_objects, "objects in the room cell (1-80)")->capture_default_str();
   cmd->add_option("--json", o->json_file, "write the results (cases, stage times, fits) to this JSON file");
+  cmd->add_option("--coarse-factor", o->coarse_factor,
+                  "also run every case with evaluation.coarse_factor this (> 1), beside the exact evaluation")
+      ->check(CLI::Range(1, 16));
+  cmd->add_flag("--coarse-check", o->coarse_check,
+                "the coarse runs also evaluate every candidate exactly and count the iterations whose first view agrees");
+  cmd->add_option("--repeats", o->repeats, "runs per case (and variant); the table shows the median wall time's")
+      ->check(CLI::Range(1, 100));
   cmd->add_option("--work-dir", o->work_dir, "keep the runs, configs and logs here (default: a temporary directory, removed)");
   cmd->callback([o] {
     try {

@@ -8,6 +8,7 @@
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
+#include "nbv/evaluation/coarse_summary.hpp"
 #include "nbv/evaluation/metrics.hpp"
 #include "walk_frame.hpp"
 
@@ -29,7 +30,8 @@ EvaluationContext::EvaluationContext(const map::OccupancyMap& map, const Context
 
 EvaluationContext::EvaluationContext(const map::OccupancyMap& map, const map::UnknownSet& unknown,
                                      const ContextNeeds& needs, const NoReturnSpace* no_return)
-    : map_(&map), dense_(map.denseFilterStates()), no_return_(no_return) {
+    : map_(&map), dense_(map.denseFilterStates()), exploration_grid_(map.explorationGrid()),
+      filter_grid_(map.filterGrid()), no_return_(no_return) {
   const map::VoxelGrid& g = map.explorationGrid();
   if (no_return && !sameGrid(no_return->filterGrid(), map.filterGrid()))
     throw std::logic_error("evaluation: the no-return space was built on another filter grid than the map's");
@@ -81,6 +83,75 @@ EvaluationContext::EvaluationContext(const map::OccupancyMap& map, const map::Un
       walk_codes_[walk_grid_.linear(v)] =
           static_cast<std::uint8_t>(kWalkUnknown | (no_return && no_return->contains(v) ? kWalkNoReturn : 0));
   if (needs.any()) layers_ = std::make_shared<const MapLayers>(buildMapLayers(map, walk_grid_, needs));
+}
+
+EvaluationContext EvaluationContext::coarsened(const CoarseSummary& summary) const {
+  if (layers_) throw std::logic_error("EvaluationContext::coarsened: a context with metric layers");
+  if (!sameGrid(coarsenGrid(filter_grid_, summary.factor()), summary.filterGrid()) || factor_ != 1)
+    throw std::logic_error("EvaluationContext::coarsened: a summary of another map");
+  EvaluationContext c;
+  c.map_ = map_;
+  c.no_return_ = no_return_;
+  c.factor_ = summary.factor();
+  c.exploration_grid_ = summary.explorationGrid();
+  c.filter_grid_ = summary.filterGrid();
+  c.walk_grid_ = c.filter_grid_;
+  c.walk_grid_.min_index -= VoxelIndex::Constant(2);
+  c.walk_grid_.dims += VoxelIndex::Constant(4);
+  c.walk_codes_.assign(c.walk_grid_.count(), kWalkNothing);
+  const map::VoxelGrid& cf = c.filter_grid_;
+  const std::vector<CoarseSummary::Cell>& cells = summary.cells();
+  std::size_t lin = 0;
+  for (int z = 0; z < cf.dims.z(); ++z)
+    for (int y = 0; y < cf.dims.y(); ++y) {
+      std::uint8_t* row = c.walk_codes_.data() + c.walk_grid_.linear(cf.min_index + VoxelIndex(0, y, z));
+      for (int x = 0; x < cf.dims.x(); ++x, ++lin) {
+        const CoarseSummary::Cell& cell = cells[lin];
+        if (cell.occupied)
+          row[x] = kWalkOccupied;
+        else
+          row[x] = static_cast<std::uint8_t>((cell.unknown_inside ? kWalkUnknown : 0) |
+                                             (no_return_ && cell.unknown_outside ? kWalkOutsideUnknown : 0));
+      }
+    }
+  // A cell is in the no-return space when one of its unknown voxels is.
+  if (no_return_)
+    for (std::uint32_t i : no_return_->indices()) {
+      const VoxelIndex v = filter_grid_.fromLinear(i);
+      if (summary.fineState(v) != VoxelState::Unknown) continue;
+      std::uint8_t& code = c.walk_codes_[c.walk_grid_.linear(coarseCell(v, c.factor_))];
+      if (code != kWalkOccupied && code != kWalkNothing) code |= kWalkNoReturn;
+    }
+  const map::VoxelGrid& ce = c.exploration_grid_;
+  for (int z = 0; z < ce.dims.z(); ++z)
+    for (int y = 0; y < ce.dims.y(); ++y)
+      for (int x = 0; x < ce.dims.x(); ++x) {
+        const VoxelIndex v = ce.min_index + VoxelIndex(x, y, z);
+        const CoarseSummary::Cell cell = summary.cell(v);
+        if (!cell.unknown_inside || cell.occupied) continue;
+        const Vec3 p = ce.center(v);
+        c.unknown_linear_.push_back(static_cast<std::uint32_t>(ce.linear(v)));
+        c.cx_.push_back(static_cast<float>(p.x()));
+        c.cy_.push_back(static_cast<float>(p.y()));
+        c.cz_.push_back(static_cast<float>(p.z()));
+      }
+  c.summary_ = &summary;
+  if (outside_occluders_) {
+    // Grown to whole coarse cells: every coarse cell with an occupied voxel outside the grid.
+    const double r = cf.resolution_m;
+    c.outside_occluders_ = Aabb{(outside_occluders_->min / r).array().floor().matrix() * r,
+                                (outside_occluders_->max / r).array().ceil().matrix() * r};
+  }
+  return c;
+}
+
+std::uint32_t EvaluationContext::fineUnknown(const VoxelIndex& cell) const {
+  if (!exploration_grid_.contains(cell)) return 0;
+  if (summary_) return summary_->cell(cell).unknown_inside;
+  return std::binary_search(unknown_linear_.begin(), unknown_linear_.end(),
+                            static_cast<std::uint32_t>(exploration_grid_.linear(cell)))
+             ? 1u
+             : 0u;
 }
 
 namespace {

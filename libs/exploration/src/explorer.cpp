@@ -6,12 +6,14 @@
 #include <atomic>
 #include <cmath>
 #include <numeric>
+#include <tuple>
 #include <utility>
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
 #include "nbv/core/rng.hpp"
 #include "nbv/core/timer.hpp"
+#include "nbv/evaluation/coarse_summary.hpp"
 #include "nbv/map/clusters.hpp"
 #include "nbv/exploration/self_filter.hpp"
 #include "nbv/exploration/stages.hpp"
@@ -74,6 +76,7 @@ struct Explorer::Impl {
   planning::MotionPlanner planner;
   scoring::VisibilityWeights visibility;
   std::optional<evaluation::NoReturnSpace> no_return_space;  // ExplorationConfig::predictsReturns
+  std::optional<evaluation::CoarseSummary> coarse_summary;  // evaluation.coarse_factor > 1, from the first evaluation
   StopRule stop_rule;
   Rng root;
   double between_ms = 0;  // Explorer::run's between_iterations before the next step (its record's)
@@ -244,7 +247,7 @@ struct Explorer::Impl {
     if (obs) obs->onStage(rec.iteration, "evaluate");
     sw.reset();
     const evaluation::EvaluationContext ctx = context(unknown);
-    const Evaluated ev = evaluate(sampled, ctx);
+    const Evaluated ev = evaluate(sampled, ctx, rankInputs(rec.iteration, T_now));
     const std::vector<std::size_t> order =
         rank(rec, sampled, ev, T_now);
     rec.eval_ms = sw.elapsedMs();
@@ -283,8 +286,9 @@ struct Explorer::Impl {
     const views::SamplingResult sampled = sample(p.record, unknown, checker, q_now);
     if (sampled.candidates.empty()) return p;
     const evaluation::EvaluationContext ctx = context(unknown);
-    const Evaluated ev = evaluate(sampled, ctx);
-    p.order = rank(p.record, sampled, ev, robot.cameraPose(q_now));
+    const Isometry3 T_now = robot.cameraPose(q_now);
+    const Evaluated ev = evaluate(sampled, ctx, rankInputs(p.record.iteration, T_now));
+    p.order = rank(p.record, sampled, ev, T_now);
     p.done = p.order.empty() || stop_rule.stopValue(p.record) < cfg.stop.score_threshold;
     if (!p.order.empty()) proposed_best = p.record.candidates[p.order.front()].candidate.T_W_C;
     if (with_path == ProposalPath::Plan && !p.order.empty()) {
@@ -337,7 +341,8 @@ struct Explorer::Impl {
   std::vector<std::size_t> rank(IterationRecord& rec, const views::SamplingResult& sampled, const Evaluated& ev,
                                 const Isometry3& T_now) {
     std::vector<std::size_t> order =
-        rankCandidates(rec, sampled.candidates, ev.evals, ev.gains, rankInputs(rec.iteration, T_now));
+        rankCandidates(rec, sampled.candidates, ev.evals, ev.gains, rankInputs(rec.iteration, T_now), ev.exact);
+    rec.coarse_agreed = ev.coarse_agreed;
     if (!ranking_hook) return order;
     const std::vector<double> u = ranking_hook(*map, rec.candidates, ev.evals);
     if (u.size() != rec.candidates.size())
@@ -422,25 +427,81 @@ struct Explorer::Impl {
   struct Evaluated {
     std::vector<evaluation::ViewEvaluation> evals;
     std::vector<scoring::Gain> gains;
+    std::vector<std::uint8_t> exact;    // empty: every evaluation is exact (rankCandidates)
+    std::optional<bool> coarse_agreed;  // evaluation.coarse_check
   };
 
   /// Evaluate (paper 3.5, Algorithm 1), every candidate in parallel. Each evaluation's voxel
   /// lists go as soon as its gain is taken: at 10 mm the lists of all ~2,700 candidates of an
   /// iteration held together were 1.1 GB, most of the run's peak memory (docs/BENCHMARKS.md).
-  Evaluated evaluate(const views::SamplingResult& sampled, const evaluation::EvaluationContext& ctx) const {
+  Evaluated evaluate(const views::SamplingResult& sampled, const evaluation::EvaluationContext& ctx,
+                     const RankInputs& in) {
+    const std::size_t n = sampled.candidates.size();
+    const std::size_t k = static_cast<std::size_t>(std::max(cfg.evaluation.coarse_top_k, cfg.scoring.tour_size));
+    if (!cfg.evaluation.coarseToFine() || in.ranking != scoring::Ranking::Score || n <= k) return evaluateExactly(sampled, ctx);
+    // Brought up to date with the tiles changed since the last iteration's evaluation.
+    if (!coarse_summary) coarse_summary.emplace(*map, cfg.evaluation.coarse_factor);
+    coarse_summary->update(*map);
+    const Evaluated coarse = evaluateCoarsely(sampled, ctx.coarsened(*coarse_summary));
+    IterationRecord scratch;
+    const std::vector<std::size_t> coarse_order = rankCandidates(scratch, sampled.candidates, coarse.evals, coarse.gains, in);
+    Evaluated out = coarse;
+    out.exact.assign(n, 0);
+    const std::vector<std::size_t> top(coarse_order.begin(), coarse_order.begin() + static_cast<std::ptrdiff_t>(k));
+    parallelFor(k, cfg.evaluation.threads, [&](std::size_t j) {
+      std::tie(out.evals[top[j]], out.gains[top[j]]) = evaluateExactly(sampled.candidates[top[j]].T_W_C, ctx);
+      out.exact[top[j]] = 1;
+    });
+    if (cfg.evaluation.coarse_check) {
+      const Evaluated full = evaluateExactly(sampled, ctx);
+      IterationRecord a, b;
+      out.coarse_agreed = rankCandidates(a, sampled.candidates, full.evals, full.gains, in).front() ==
+                          rankCandidates(b, sampled.candidates, out.evals, out.gains, in, out.exact).front();
+    }
+    return out;
+  }
+
+  /// One candidate on the map itself: its counts (the voxel lists dropped) and its gain with the
+  /// learnt weights.
+  std::pair<evaluation::ViewEvaluation, scoring::Gain> evaluateExactly(const Isometry3& T_W_C,
+                                                                      const evaluation::EvaluationContext& ctx) const {
+    evaluation::ViewEvaluation e = evaluator->evaluate(ctx, T_W_C);
+    const scoring::Gain g = visibility.gain(e, T_W_C.translation());
+    // Swapped with empty vectors: `= {}` would clear them and keep their capacity.
+    std::vector<map::VoxelIndex>().swap(e.expected_voxels);
+    std::vector<std::uint8_t>().swap(e.expected_posterior);
+    std::vector<map::VoxelIndex>().swap(e.registered_by_target);
+    return {std::move(e), g};
+  }
+
+  Evaluated evaluateExactly(const views::SamplingResult& sampled, const evaluation::EvaluationContext& ctx) const {
     const std::size_t n = sampled.candidates.size();
     Evaluated out;
     out.evals.resize(n);
     out.gains.resize(n);
     parallelFor(n, cfg.evaluation.threads, [&](std::size_t i) {
-      const Isometry3& T_W_C = sampled.candidates[i].T_W_C;
-      evaluation::ViewEvaluation e = evaluator->evaluate(ctx, T_W_C);
-      out.gains[i] = visibility.gain(e, T_W_C.translation());
-      // Swapped with empty vectors: `= {}` would clear them and keep their capacity.
-      std::vector<map::VoxelIndex>().swap(e.expected_voxels);
-      std::vector<std::uint8_t>().swap(e.expected_posterior);
-      std::vector<map::VoxelIndex>().swap(e.registered_by_target);
-      out.evals[i] = std::move(e);
+      std::tie(out.evals[i], out.gains[i]) = evaluateExactly(sampled.candidates[i].T_W_C, ctx);
+    });
+    return out;
+  }
+
+  /// Every candidate on the coarse map (EvaluationContext::coarsened): the counts are the map's
+  /// unknown voxels in the coarse cells registered, each weighted 1 (the learnt weights are per
+  /// voxel; the top k evaluated again exactly have them).
+  Evaluated evaluateCoarsely(const views::SamplingResult& sampled, const evaluation::EvaluationContext& coarse) const {
+    const std::size_t n = sampled.candidates.size();
+    Evaluated out;
+    out.evals.resize(n);
+    out.gains.resize(n);
+    parallelFor(n, cfg.evaluation.threads, [&](std::size_t i) {
+      const evaluation::ViewEvaluation e = evaluator->evaluate(coarse, sampled.candidates[i].T_W_C);
+      evaluation::ViewEvaluation& est = out.evals[i];
+      for (std::size_t j = 0; j < e.expected_voxels.size(); ++j)
+        (e.expected_posterior[j] ? est.n_posterior : est.n_first) += coarse.fineUnknown(e.expected_voxels[j]);
+      est.ray_steps = e.ray_steps;
+      est.rays_cast = e.rays_cast;
+      est.frustum_voxels = e.frustum_voxels;
+      out.gains[i] = scoring::countGain(est);
     });
     return out;
   }

@@ -24,10 +24,14 @@ std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<
 
 std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<views::Candidate>& candidates,
                                         const std::vector<evaluation::ViewEvaluation>& evals,
-                                        const std::vector<scoring::Gain>& gains, const RankInputs& in) {
-  if (evals.size() != candidates.size() || gains.size() != candidates.size())
+                                        const std::vector<scoring::Gain>& gains, const RankInputs& in,
+                                        const std::vector<std::uint8_t>& exact) {
+  if (evals.size() != candidates.size() || gains.size() != candidates.size() ||
+      (!exact.empty() && exact.size() != candidates.size()))
     throw InputError("rankCandidates: " + std::to_string(evals.size()) + " evaluations and " +
                      std::to_string(gains.size()) + " gains for " + std::to_string(candidates.size()) + " candidates");
+  auto isExact = [&](std::size_t i) { return exact.empty() || exact[i] != 0; };
+  rec.exact_candidates = 0;
   rec.candidates.resize(evals.size());
   rec.best_score = 0;
   Rng random(in.random_seed);
@@ -53,11 +57,14 @@ std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<
         c.utility = random.uniform();
         break;
     }
+    if (!isExact(i)) continue;
+    ++rec.exact_candidates;
     rec.best_score = std::max(rec.best_score, c.score);
   }
   std::vector<std::size_t> order(rec.candidates.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (isExact(a) != isExact(b)) return isExact(a);
     return rec.candidates[a].utility > rec.candidates[b].utility;
   });
   tourFirst(order, rec.candidates, in.camera_now_W, in.tour_size, in.tour_min_ratio);

@@ -107,6 +107,11 @@ std::size_t OccupancyMap::tileCount() const {
   return std::size_t(t.x()) * std::size_t(t.y()) * std::size_t(t.z());
 }
 
+void OccupancyMap::statesOfLogOdds(const float* log_odds, std::size_t n, VoxelState* out) const {
+  const detail::LogOddsParams lo(config_);
+  for (std::size_t i = 0; i < n; ++i) out[i] = std::isnan(log_odds[i]) ? VoxelState::Unknown : lo.classify(log_odds[i]);
+}
+
 void OccupancyMap::tiles(std::uint64_t /*since*/, const std::function<void(std::uint32_t, const float*)>& f) const {
   // Without change tracking: every tile with a known voxel, read voxel by voxel.
   const VoxelIndex td = tileDims(), dims = filter_grid_.dims;

@@ -1,4 +1,4 @@
-nbv_add_test(test_evaluation SOURCES test_evaluation.cpp test_metrics.cpp DEPS nbv::evaluation)
+nbv_add_test(test_evaluation SOURCES test_evaluation.cpp test_metrics.cpp test_coarse.cpp DEPS nbv::evaluation)
 if(TARGET nbv_sensor_sim AND TARGET nbv_robot)
   nbv_add_test(test_evaluation_realised SOURCES test_realised.cpp DEPS nbv::evaluation nbv::sensor_sim nbv::robot)
 else()

@@ -392,6 +392,34 @@ TEST(Explorer, NoReturnRaysTeachTheLearningAndReachTheMapOnlyWhenItClears) {
   EXPECT_EQ(again.explorer.state().no_return_space, s.no_return_space);
 }
 
+// Coarse-to-fine (evaluation.coarse_factor): the top k of the coarse ranking are evaluated on the
+// map itself, and the chosen view is one of them, so its counts are the exact evaluation's (the
+// expected voxels the loop takes of it again); evaluation.coarse_check records the agreement.
+TEST(Explorer, CoarseToFineChoosesAnExactlyEvaluatedView) {
+  ExplorationConfig c = smallConfig();
+  c.evaluation.coarse_factor = 2;
+  c.evaluation.coarse_top_k = 3;
+  c.evaluation.coarse_check = true;
+  LoopRun run(c);
+  run.go();
+  ASSERT_FALSE(run.rec.records.empty());
+  for (const IterationRecord& r : run.rec.records) {
+    ASSERT_TRUE(r.chosen);
+    ASSERT_GT(r.candidates.size(), 3u);
+    EXPECT_EQ(r.exact_candidates, 3u) << "iteration " << r.iteration;
+    const CandidateRecord& chosen = r.candidates[*r.chosen];
+    EXPECT_EQ(chosen.n_first + chosen.n_posterior, r.expected_voxels.size()) << "iteration " << r.iteration;
+    EXPECT_TRUE(r.coarse_agreed.has_value());
+  }
+  // Off (the default): every candidate exact, nothing recorded of the check.
+  LoopRun exact(smallConfig());
+  exact.go();
+  for (const IterationRecord& r : exact.rec.records) {
+    EXPECT_EQ(r.exact_candidates, r.candidates.size());
+    EXPECT_FALSE(r.coarse_agreed.has_value());
+  }
+}
+
 TEST(Explorer, SameRunForAnyThreadCount) {
   ExplorationConfig one = smallConfig();
   one.stop.max_iterations = 3;

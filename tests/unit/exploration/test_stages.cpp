@@ -67,6 +67,23 @@ TEST_F(RankFixture, TravelCostReordersUtilityButNotTheStopValue) {
   EXPECT_EQ(rec.best_score, 10.0);  // the stop rule sees the score, never the discounted utility
 }
 
+// Coarse-to-fine: estimates (exact 0) rank after every exact evaluation whatever their score, and
+// the stop value is the exact ones' best.
+TEST_F(RankFixture, EstimatesRankAfterTheExactEvaluations) {
+  const std::vector<views::Candidate> cands = {candidateAt(0), candidateAt(1), candidateAt(2), candidateAt(3)};
+  const std::vector<evaluation::ViewEvaluation> evals = {evalWith(5), evalWith(9), evalWith(4), evalWith(7)};
+  std::vector<scoring::Gain> gains;
+  for (const auto& e : evals) gains.push_back(scoring::countGain(e));
+  IterationRecord rec;
+  const RankInputs in{scorer, weights, {}, 0.1, Vec3::Zero(), 0.0};
+  const std::vector<std::size_t> order = rankCandidates(rec, cands, evals, gains, in, {1, 0, 1, 0});
+  EXPECT_EQ(order, (std::vector<std::size_t>{0, 2, 1, 3}));
+  EXPECT_EQ(rec.best_score, 5.0);
+  EXPECT_EQ(rec.exact_candidates, 2u);
+  EXPECT_EQ(rec.candidates[1].score, 9.0);  // the estimate is still recorded
+  EXPECT_THROW(rankCandidates(rec, cands, evals, gains, in, {1, 0}), InputError);
+}
+
 TEST_F(RankFixture, MismatchedInputsAreAnError) {
   IterationRecord rec;
   const RankInputs in{scorer, weights, {}, 0.1, Vec3::Zero(), 0.0};

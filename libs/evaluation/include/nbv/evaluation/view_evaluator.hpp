@@ -59,6 +59,8 @@ struct MetricThresholds {
   double unknown_max = 0.8;
 };
 
+class CoarseSummary;  // nbv/evaluation/coarse_summary.hpp
+
 struct ContextNeeds {
   bool flags = false;          ///< per-voxel flags (occupied, inside, unknown)
   bool probabilities = false;  ///< and occupancy probabilities and entropies
@@ -86,9 +88,26 @@ class EvaluationContext {
   /// Takes its own snapshot of the unknown voxels (for callers without an iteration's).
   explicit EvaluationContext(const map::OccupancyMap& map, const ContextNeeds& needs = {});
 
+  /// This context on `summary`'s coarse cells, for the coarse-to-fine evaluation
+  /// (EvaluationConfig::coarse_factor): a coarse cell's state is its voxels' maximum in the order
+  /// free < unknown < occupied (max-pooled: a cell with an occupied voxel occludes, else one with
+  /// an unknown exploration voxel is unknown, kWalkNoReturn when one of its unknown voxels is in
+  /// the no-return space), its unknown voxels are the coarse exploration cells that are unknown, at
+  /// the cells' centres, and fineUnknown() their exact counts (those of occupied cells are not
+  /// counted: they lie on a surface, mostly behind it). `summary` must be a
+  /// CoarseSummary of this context's map, updated after the map's last change (it is read, not
+  /// updated, here); held by reference. O(coarse cells). std::logic_error for a summary of other
+  /// grids or a context with metric layers.
+  EvaluationContext coarsened(const CoarseSummary& summary) const;
+  /// The coarse summary's factor for a coarsened() context, 1 for the map's own grids.
+  int factor() const { return factor_; }
+  /// Unknown exploration voxels of the map inside exploration cell `cell`: for a coarsened()
+  /// context its summary's exact count, for the map's own grids 1 or 0.
+  std::uint32_t fineUnknown(const map::VoxelIndex& cell) const;
+
   const map::OccupancyMap& map() const { return *map_; }
-  const map::VoxelGrid& explorationGrid() const { return map_->explorationGrid(); }
-  const map::VoxelGrid& filterGrid() const { return map_->filterGrid(); }
+  const map::VoxelGrid& explorationGrid() const { return exploration_grid_; }
+  const map::VoxelGrid& filterGrid() const { return filter_grid_; }
   /// Dense filter-grid states, nullptr for backends without them (then state(idx) is used).
   const map::VoxelState* denseStates() const { return dense_; }
   /// Unknown voxels of the exploration volume: exploration-grid linear indices, ascending.
@@ -109,7 +128,8 @@ class EvaluationContext {
   /// ends at most one voxel beyond it.
   const map::VoxelGrid& walkGrid() const { return walk_grid_; }
   // Flags: a voxel's code is one of 0, kWalkOccupied, kWalkUnknown or kWalkOutsideUnknown, the
-  // last two possibly with kWalkNoReturn.
+  // last two possibly with kWalkNoReturn; a coarse cell's (coarsened()) also kWalkUnknown with
+  // kWalkOutsideUnknown.
   static constexpr std::uint8_t kWalkNothing = 0;   ///< free, outside the filter volume, or (without a no-return space) unknown outside the exploration volume
   static constexpr std::uint8_t kWalkOccupied = 1;  ///< occupied voxel of the filter volume
   static constexpr std::uint8_t kWalkUnknown = 2;   ///< unknown voxel of the exploration volume
@@ -123,9 +143,13 @@ class EvaluationContext {
   const MapLayers* layers() const { return layers_.get(); }
 
  private:
-  const map::OccupancyMap* map_;
-  const map::VoxelState* dense_;
-  const NoReturnSpace* no_return_;
+  EvaluationContext() = default;
+  const map::OccupancyMap* map_ = nullptr;
+  const map::VoxelState* dense_ = nullptr;
+  int factor_ = 1;
+  map::VoxelGrid exploration_grid_, filter_grid_;
+  const CoarseSummary* summary_ = nullptr;  // coarsened() only
+  const NoReturnSpace* no_return_ = nullptr;
   std::optional<Aabb> outside_occluders_;
   map::VoxelGrid walk_grid_;
   std::vector<std::uint8_t> walk_codes_;
@@ -167,6 +191,16 @@ struct EvaluationConfig {
   int pixel_stride = 1;                ///< per-pixel evaluators: one ray every `pixel_stride` pixels per axis
   unsigned threads = 0;                ///< evaluateAll threads, 0 = all cores
   MetricThresholds metric_thresholds;  ///< the metrics' voxel classes (not Algorithm 1's counts)
+  /// Coarse-to-fine (voxel_sorting only): every candidate is evaluated on
+  /// EvaluationContext::coarsened(coarse_factor), its counts the fine unknown voxels of the coarse
+  /// cells it registers, and the coarse_top_k best of that ranking again on the map itself, so the
+  /// chosen view's counts are exact. 1: every candidate exactly (the paper).
+  int coarse_factor = 1;
+  int coarse_top_k = 16;
+  /// With coarse_factor > 1: also evaluate every candidate exactly and record whether the view
+  /// ranked first is the same (IterationRecord::coarse_agreed); for measuring, it costs both.
+  bool coarse_check = false;
+  bool coarseToFine() const { return coarse_factor > 1 && type == "voxel_sorting"; }
 
   /// Throws InputError "<where>: <key>: ..." for the first value its declaration rejects.
   void validate(const std::string& where) const;
@@ -190,6 +224,15 @@ void declare(V& v, EvaluationConfig& c) {
     "metrics: above this occupancy probability a voxel is occupied (rear side end points, VGAF); the reference "
     "code's p_unknown_upper_bound",
     Check::range(0.5, 1.0));
+  v("coarse_factor", c.coarse_factor,
+    "voxel_sorting: evaluate every candidate on the map coarsened this many times per axis (max-pooled, exact unknown "
+    "counts per coarse cell), then the coarse_top_k best exactly; 1 = every candidate exactly, the paper",
+    Check::range(1, 8));
+  v("coarse_top_k", c.coarse_top_k, "with coarse_factor > 1: how many of the coarse ranking's best are evaluated again exactly",
+    Check::atLeast(1));
+  v("coarse_check", c.coarse_check,
+    "with coarse_factor > 1: also evaluate every candidate exactly and record whether the first-ranked view is the "
+    "same (coarse_agreed in the iteration records); doubles the evaluation time");
 }
 /// Errors in a file name the key path ("evaluation.type").
 constexpr config::ErrorStyle errorStyle(const EvaluationConfig*) { return config::ErrorStyle::KeyPath; }

@@ -209,6 +209,12 @@ struct IterationRecord {
   /// Wall time of Explorer::run's between_iterations just before this iteration: the front
   /// end's work between two iterations (SimulatedRun's checkpoint of the previous one).
   double between_ms = 0;
+  /// evaluation.coarse_check only: whether the coarse-to-fine evaluation ranked first the view
+  /// the exact evaluation of every candidate ranks first.
+  std::optional<bool> coarse_agreed;
+  /// Candidates evaluated on the map itself; the others' counts and score are estimates on the
+  /// coarse map (evaluation.coarse_factor; all of them when it is 1).
+  std::size_t exact_candidates = 0;
   map::VolumeStats stats_after;
   /// The run's totals after this iteration (accumulate): the writer's cumulative figures.
   RunSummary totals;
@@ -274,6 +280,10 @@ declare(V& v, R& r, J& j) {
     "unknown voxels the move's no-return pixels crossed, each learnt as missed from that direction");
   v("between_ms", r.between_ms, C,
     "wall time of the front end's work before this iteration (Explorer::run's between_iterations: the checkpoint) (timing)");
+  v("coarse_agreed", r.coarse_agreed, F | C | kOmitEmpty,
+    "evaluation.coarse_check: the coarse-to-fine evaluation ranked first the exact evaluation's first view");
+  v("exact_candidates", r.exact_candidates, F,
+    "candidates evaluated on the map itself; the others' counts and score are coarse estimates (evaluation.coarse_factor)");
   v("retreat_states", r.retreat_states, F, "path states spent leaving the way the arm came");
   v("fault", r.fault, F, "a fault of the world and what the loop did; null when none");
   v("arm_deviation_rad", r.arm_deviation_rad, F, "largest joint difference of the reported end configuration");

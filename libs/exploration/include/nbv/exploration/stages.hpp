@@ -73,9 +73,13 @@ std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<
 /// candidate i), computed while the evaluation still held its voxel lists, so that `evals` need
 /// only the counts and the metric (the loop drops the lists as it goes; all candidates' lists at
 /// once were most of a fine-resolution run's memory). InputError when the sizes differ.
+/// `exact` (empty: every candidate's evaluation is exact): exact[i] == 0 marks an estimate (the
+/// coarse-to-fine evaluation's, EvaluationConfig::coarse_factor); those rank after every exact
+/// one, and rec.best_score is the exact ones' best.
 std::vector<std::size_t> rankCandidates(IterationRecord& rec, const std::vector<views::Candidate>& candidates,
                                         const std::vector<evaluation::ViewEvaluation>& evals,
-                                        const std::vector<scoring::Gain>& gains, const RankInputs& in);
+                                        const std::vector<scoring::Gain>& gains, const RankInputs& in,
+                                        const std::vector<std::uint8_t>& exact = {});
 
 /// Decide: every stop rule of the loop (paper 3.6 and the documented departures in StopConfig).
 /// It keeps the per-view revealed counts the stall rule needs, which are part of a run's state.

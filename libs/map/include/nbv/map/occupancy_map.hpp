@@ -213,6 +213,9 @@ class OccupancyMap {
   /// was `since` (when tracksChanges(); 0 = every tile with a known voxel); log_odds holds the
   /// tile's kTileVoxels values, NaN for unknown, valid during the call only.
   virtual void tiles(std::uint64_t since, const std::function<void(std::uint32_t, const float*)>& f) const;
+  /// The states of `n` voxels with these log-odds as tiles() reports them (NaN: unknown), by the
+  /// config's occupancy_threshold as state() classes them.
+  void statesOfLogOdds(const float* log_odds, std::size_t n, VoxelState* out) const;
 
  protected:
   OccupancyMap(const MapConfig& config, const Aabb& exploration_volume);
