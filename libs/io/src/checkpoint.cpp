@@ -54,8 +54,11 @@ void put(std::string& out, const T& v) {
   out.append(reinterpret_cast<const char*>(&v), sizeof(T));
 }
 
-/// Calls f(key, misses) for every MissMap field of LoopState's declaration flagged
-/// kCheckpointBinary, in declaration order: the binary files' sections.
+/// An index set of LoopState (the no-return space): ascending filter-grid linear indices.
+using IndexSet = std::vector<std::uint32_t>;
+
+/// Calls f(key, value) for every field of LoopState's declaration flagged kCheckpointBinary, a
+/// MissMap or an IndexSet, in declaration order: the binary files' sections.
 template <class F>
 class BinaryFields {
  public:
@@ -64,7 +67,7 @@ class BinaryFields {
   void operator()(const char* key, T&& value, unsigned sinks, const char* /*doc*/) {
     using U = std::remove_cv_t<std::remove_reference_t<T>>;
     if (!(sinks & exploration::kCheckpointBinary)) return;
-    if constexpr (std::is_same_v<U, MissMap>) f_(key, value);
+    if constexpr (std::is_same_v<U, MissMap> || std::is_same_v<U, IndexSet>) f_(key, value);
     else throw std::logic_error(std::string("checkpoint: ") + key + " is kCheckpointBinary but has no binary form");
   }
   void pose(const Isometry3&, unsigned, const char*) {}
@@ -183,19 +186,43 @@ void readTiles(BinaryReader& r, std::size_t tile_count, F&& f) {
   }
 }
 
-/// The miss sections, each by its field's name: entries replace a voxel's directions.
-void readMisses(BinaryReader& r, exploration::LoopState& loop) {
+/// An index-set section: its indices join the set (ascending within the section).
+void readIndexSet(BinaryReader& r, const std::string& name, IndexSet& set) {
+  const auto n = r.get<std::uint64_t>(name.c_str());
+  IndexSet added;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const auto index = r.get<std::uint32_t>(name.c_str());
+    if (!added.empty() && index <= added.back())
+      r.fail(name, "entry " + std::to_string(i) + " (index " + std::to_string(index) + ") not above the one before");
+    added.push_back(index);
+  }
+  IndexSet merged;
+  merged.reserve(set.size() + added.size());
+  std::set_union(set.begin(), set.end(), added.begin(), added.end(), std::back_inserter(merged));
+  set.swap(merged);
+}
+
+/// The sections, each by its field's name: a miss section's entries replace a voxel's
+/// directions, an index set's join the set.
+void readSections(BinaryReader& r, exploration::LoopState& loop) {
   const auto sections = r.get<std::uint32_t>("sections");
   std::vector<std::string> seen;
   for (std::uint32_t s = 0; s < sections; ++s) {
     const std::string name = r.name("sections");
     MissMap* target = nullptr;
-    forBinaryFields(loop, [&](const char* key, MissMap& m) {
-      if (name == key) target = &m;
+    IndexSet* set = nullptr;
+    forBinaryFields(loop, [&](const char* key, auto& value) {
+      if (name != key) return;
+      if constexpr (std::is_same_v<std::decay_t<decltype(value)>, MissMap>) target = &value;
+      else set = &value;
     });
-    if (!target || std::find(seen.begin(), seen.end(), name) != seen.end())
+    if ((!target && !set) || std::find(seen.begin(), seen.end(), name) != seen.end())
       r.fail("sections", "unknown or repeated section '" + name + "'");
     seen.push_back(name);
+    if (set) {
+      readIndexSet(r, name, *set);
+      continue;
+    }
     const auto n = r.get<std::uint64_t>(name.c_str());
     std::int64_t last = -1;
     for (std::uint64_t i = 0; i < n; ++i) {
@@ -242,10 +269,10 @@ void readChain(const std::vector<std::string>& chain, std::uint64_t iterations, 
     std::size_t tile_count = std::size_t(-1);
     if (grid_of) tile_count = grid_of->tileCount();
     readTiles(r, tile_count, tiles);
-    if (loop) readMisses(r, *loop);
+    if (loop) readSections(r, *loop);
     else {
       exploration::LoopState scratch;
-      readMisses(r, scratch);
+      readSections(r, scratch);
     }
     r.expectEnd();
   }
@@ -313,28 +340,41 @@ void CheckpointWriter::save(const exploration::LoopState& loop, const map::Occup
   std::uint32_t sections = 0;
   const std::size_t sections_at = out.size();
   put(out, sections);
-  forBinaryFields(loop, [&](const char* key, const MissMap& misses) {
+  // Index sets: the indices not written since the last full snapshot (they only grow in a run).
+  std::map<std::string, IndexSet> written_sets = full ? decltype(written_sets_){} : written_sets_;
+  forBinaryFields(loop, [&](const char* key, const auto& value) {
     ++sections;
-    std::vector<std::uint8_t>& counts = written[key];
-    std::vector<std::uint32_t> changed;
-    for (const auto& [voxel, dirs] : misses) {
-      if (dirs.size() > 255) throw std::length_error(std::string("checkpoint: over 255 directions in ") + key);
-      if (voxel < counts.size() && counts[voxel] == dirs.size()) continue;
-      changed.push_back(voxel);
-    }
-    std::sort(changed.begin(), changed.end());
     const std::string name(key);
     put(out, static_cast<std::uint8_t>(name.size()));
     out += name;
-    put(out, std::uint64_t(changed.size()));
-    for (std::uint32_t voxel : changed) {
-      const std::vector<Vec3f>& dirs = misses.at(voxel);
-      put(out, voxel);
-      put(out, static_cast<std::uint8_t>(dirs.size()));
-      for (const Vec3f& d : dirs)
-        for (int a = 0; a < 3; ++a) put(out, d[a]);
-      if (voxel >= counts.size()) counts.resize(std::max<std::size_t>(voxel + 1, counts.size() * 3 / 2), 0);
-      counts[voxel] = static_cast<std::uint8_t>(dirs.size());
+    if constexpr (std::is_same_v<std::decay_t<decltype(value)>, IndexSet>) {
+      IndexSet& done = written_sets[key];
+      IndexSet changed;
+      std::set_difference(value.begin(), value.end(), done.begin(), done.end(), std::back_inserter(changed));
+      put(out, std::uint64_t(changed.size()));
+      for (std::uint32_t index : changed) put(out, index);
+      done = value;
+      return;
+    } else {
+      const MissMap& misses = value;
+      std::vector<std::uint8_t>& counts = written[key];
+      std::vector<std::uint32_t> changed;
+      for (const auto& [voxel, dirs] : misses) {
+        if (dirs.size() > 255) throw std::length_error(std::string("checkpoint: over 255 directions in ") + key);
+        if (voxel < counts.size() && counts[voxel] == dirs.size()) continue;
+        changed.push_back(voxel);
+      }
+      std::sort(changed.begin(), changed.end());
+      put(out, std::uint64_t(changed.size()));
+      for (std::uint32_t voxel : changed) {
+        const std::vector<Vec3f>& dirs = misses.at(voxel);
+        put(out, voxel);
+        put(out, static_cast<std::uint8_t>(dirs.size()));
+        for (const Vec3f& d : dirs)
+          for (int a = 0; a < 3; ++a) put(out, d[a]);
+        if (voxel >= counts.size()) counts.resize(std::max<std::size_t>(voxel + 1, counts.size() * 3 / 2), 0);
+        counts[voxel] = static_cast<std::uint8_t>(dirs.size());
+      }
     }
   });
   std::memcpy(&out[sections_at], &sections, sizeof(sections));
@@ -355,6 +395,7 @@ void CheckpointWriter::save(const exploration::LoopState& loop, const map::Occup
   writeJsonFile((dir / "state.json").string(), j);
   chain_ = std::move(chain);
   written_ = std::move(written);
+  written_sets_ = std::move(written_sets);
   sequence_ = sequence;
   map_ = &map;
   map_changes_ = changes;
@@ -407,6 +448,12 @@ Checkpoint loadCheckpoint(const std::string& run_dir) {
     if (!loop.is_object()) throw InputError(file, "loop", "not a JSON object");
     detail::JsonReader r(loop, exploration::kLoopCheckpoint, file, exploration::kCheckpointBinary);
     exploration::declare(r, c.loop);
+    // A field that had no binary section yet when the checkpoint was written is in state.json
+    // (the no-return space before this build): read from there, the chain's sections join it.
+    detail::JsonReader old(loop, exploration::kLoopCheckpoint, file);
+    forBinaryFields(c.loop, [&](const char* key, auto& value) {
+      if (loop.contains(key)) old(key, value, exploration::kLoopCheckpoint, "");
+    });
   }
   for (const std::string& name : field<std::vector<std::string>>(j, "chain", file)) c.chain.push_back(inDir(name, "chain"));
   if (c.chain.empty()) throw InputError(file, "chain", "is empty");

@@ -2,6 +2,7 @@
 // it, and a damaged or missing checkpoint is refused by name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -172,12 +173,16 @@ TEST(Checkpoint, DeltaChainsReadBackExactly) {
     s.misses[42].push_back(Vec3f(0, 0, 1));
     s.misses[static_cast<std::uint32_t>(100 + i)] = {Vec3f(1, 0, 0)};
     s.no_return_misses[static_cast<std::uint32_t>(7 * i)] = {Vec3f(0, 1, 0)};
+    // The no-return space grows on both sides of what was written.
+    s.no_return_space.insert(std::upper_bound(s.no_return_space.begin(), s.no_return_space.end(), 50u - i), 50u - i);
+    s.no_return_space.push_back(static_cast<std::uint32_t>(60 + i));
     writer.save(s, *m, json::object(), json::object());
     chains.push_back(chainNames(run));
     bytes.push_back(writer.lastBytes());
     const Checkpoint cp = loadCheckpoint(run.string());
     EXPECT_EQ(cp.loop.misses, s.misses) << "checkpoint " << i;
     EXPECT_EQ(cp.loop.no_return_misses, s.no_return_misses) << "checkpoint " << i;
+    EXPECT_EQ(cp.loop.no_return_space, s.no_return_space) << "checkpoint " << i;
     EXPECT_EQ(cp.loop.revealed, s.revealed);
     expectSameVoxels(*loadCheckpointMap(cp, mc, kVolume), *m);
   }
@@ -189,8 +194,21 @@ TEST(Checkpoint, DeltaChainsReadBackExactly) {
   s.summary.iterations = 5;
   writer.save(s, *m, json::object(), json::object());
   EXPECT_FALSE(writer.lastWasFull());
-  EXPECT_LT(writer.lastBytes(), 128u);  // header 76 bytes, two empty sections, checksum
+  EXPECT_LT(writer.lastBytes(), 160u);  // header 76 bytes, three empty sections, checksum
   expectSameVoxels(*loadCheckpointMap(loadCheckpoint(run.string()), mc, kVolume), *m);
+  // The space is in the binary files, not in state.json; a state.json of an earlier build that
+  // holds it as a list still resumes with it.
+  const fs::path state = run / "checkpoint" / "state.json";
+  json j = json::parse(std::ifstream(state));
+  EXPECT_FALSE(j["loop"].contains("no_return_space"));
+  s.no_return_space = {};
+  s.summary.iterations = 6;
+  CheckpointWriter fresh(run.string());
+  fresh.save(s, *m, json::object(), json::object());
+  j = json::parse(std::ifstream(state));
+  j["loop"]["no_return_space"] = {3, 9, 11};
+  std::ofstream(state) << j.dump();
+  EXPECT_EQ(loadCheckpoint(run.string()).loop.no_return_space, (std::vector<std::uint32_t>{3, 9, 11}));
   fs::remove_all(run);
 }
 

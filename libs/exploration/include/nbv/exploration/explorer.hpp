@@ -73,7 +73,8 @@ DeclarationOf<S, LoopState> declare(V& v, S& s) {
   v("no_return_misses", s.no_return_misses, L | kOmitEmpty | kCheckpointBinary,
     "the learnt visibility's no-return misses (learning.no_return), the same way");
   // Absent in checkpoints written before learning.no_return_space existed.
-  v("no_return_space", s.no_return_space, L | kOmitEmpty,
+  // In state.json before it had a binary section (still read from there, io's checkpoint).
+  v("no_return_space", s.no_return_space, L | kOmitEmpty | kCheckpointBinary,
     "where rays return nothing (learning.no_return_space): filter-grid linear indices, ascending");
   v("consecutive_arm_faults", s.consecutive_arm_faults, L, "arm faults in a row");
 }

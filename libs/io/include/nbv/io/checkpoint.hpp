@@ -2,8 +2,9 @@
 // A run's state after a completed iteration, on disk (docs/RUN_OUTPUT.md "checkpoint/"):
 // <dir>/checkpoint/state.json (format nbv-checkpoint/2: the loop's LoopState but its
 // kCheckpointBinary fields, the front end's own state, the writer's totals) names a chain of
-// binary files, a full snapshot then deltas (nbv-ckpt/1: the map's tiles and the learnt misses
-// changed since the file before). Every file is written atomically and state.json last, so whenever
+// binary files, a full snapshot then deltas (nbv-ckpt/1: the map's tiles, the learnt misses and
+// the no-return space's new indices changed since the file before; a section per field, a miss
+// map's as voxel, count, directions, an index set's as count, ascending u32 indices). Every file is written atomically and state.json last, so whenever
 // a run dies the checkpoint on disk is a complete one; the files no state.json names go after.
 // nbv-checkpoint/1 (state.json with every field, and a whole .ot map) is still read.
 
@@ -73,6 +74,8 @@ class CheckpointWriter {
   // Directions written per voxel, per kCheckpointBinary field: a voxel whose count differs is
   // written again. Misses only grow (VisibilityWeights), so this is the whole change set.
   std::map<std::string, std::vector<std::uint8_t>> written_;
+  // Indices written per index-set field (the no-return space) since the last full snapshot.
+  std::map<std::string, std::vector<std::uint32_t>> written_sets_;
   std::size_t last_bytes_ = 0;
   bool last_full_ = false;
 };
