@@ -49,7 +49,7 @@ sampling:
   n_candidates: 150         # N of Eq. 1 (the paper's value and Table 1's protocol; 600 measured, docs/EXPLORATION.md)
   quota: equal              # Eq. 1's N / N_clusters each; beyond the paper: size, sqrt_size, learnt_size, learnt_sqrt_size
   max_attempts_per_candidate: 40
-  look_at: centroid         # paper 3.3; cluster_voxel: a random unknown voxel of the cluster (docs/ROBOT.md, FR3)
+  look_at: reach            # the centroid (paper 3.3) when the reach shell reaches the volume's top, else a frontier voxel (docs/ROBOT.md)
   front_hemisphere: true
   # front_direction_W: [1, 0, 0]   # default: from the shoulder towards the volume's centre
   shoulder_offset_B: [0, 0, 0]

@@ -24,6 +24,7 @@ scoring:
 sampling:
   n_candidates: 150
   quota: equal
+  look_at: centroid         # paper 3.3, whatever the arm's reach
 
 # One ray per point into the OctoMap, as insertPointCloud does by default (the default casts one
 # ray per distinct endpoint voxel: map.discretize).

@@ -1,11 +1,14 @@
 // Robot description YAML -> RobotConfig.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/yaml.hpp"
+#include "nbv/robot/hand_eye.hpp"
 #include "nbv/robot/robot_model.hpp"
+#include "urdf_chain.hpp"
 
 namespace nbv::robot {
 
@@ -18,6 +21,12 @@ Mat3 rotationFromRpy(const Vec3& rpy_rad) {
   return (Eigen::AngleAxisd(rpy_rad.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy_rad.y(), Vec3::UnitY()) *
           Eigen::AngleAxisd(rpy_rad.x(), Vec3::UnitX()))
       .toRotationMatrix();
+}
+
+/// rotationFromRpy's inverse (Eigen's z-y-x Euler angles, reordered roll, pitch, yaw).
+Vec3 rpyFromRotation(const Mat3& R) {
+  const Vec3 ypr = R.eulerAngles(2, 1, 0);
+  return Vec3(ypr.z(), ypr.y(), ypr.x());
 }
 
 /// {position, rpy_deg | quaternion}. Offsets beyond 1 m are refused: every transform read here is
@@ -82,9 +91,30 @@ KinematicsConfig readKinematics(const YamlReader& k) {
 
 }  // namespace
 
+std::string describeTransform(const Isometry3& T) {
+  const Vec3 p = T.translation();
+  const Vec3 rpy = rpyFromRotation(T.linear()) / kDegToRad;
+  char text[160];
+  std::snprintf(text, sizeof text, "position [%.4f, %.4f, %.4f] m, rpy_deg [%.2f, %.2f, %.2f]", p.x(), p.y(), p.z(),
+                rpy.x(), rpy.y(), rpy.z());
+  return text;
+}
+
+std::optional<std::string> handEyeMismatch(const Isometry3& a, const std::string& a_name, const Isometry3& b,
+                                           const std::string& b_name, const HandEyeTolerance& tol) {
+  const double dp = (a.translation() - b.translation()).norm();
+  const double da = Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() / kDegToRad;
+  if (dp <= tol.position_m && da <= tol.angle_deg) return std::nullopt;
+  char by[120];
+  std::snprintf(by, sizeof by, " differ by %.4f m and %.2f deg (tolerance %.4f m, %.2f deg)", dp, da, tol.position_m,
+                tol.angle_deg);
+  return "hand-eye transforms " + a_name + " (" + describeTransform(a) + ") and " + b_name + " (" +
+         describeTransform(b) + ")" + by;
+}
+
 RobotConfig loadRobotConfig(const std::string& file) {
   const YamlReader r = YamlReader::fromFile(file);
-  r.rejectUnknownKeys({"urdf", "base_link", "tip_link", "camera_mount", "kinematics", "joint_limits"});
+  r.rejectUnknownKeys({"urdf", "base_link", "tip_link", "camera_mount", "camera_link", "kinematics", "joint_limits"});
   RobotConfig cfg;
   cfg.file = file;
   const std::string urdf = r.require<std::string>("urdf");
@@ -97,7 +127,20 @@ RobotConfig loadRobotConfig(const std::string& file) {
   cfg.tip_link = r.get<std::string>("tip_link", cfg.tip_link);
   if (cfg.base_link.empty()) r.fail("base_link", "empty link name");
   if (cfg.tip_link.empty()) r.fail("tip_link", "empty link name");
+  // One hand-eye transform: the URDF's camera_link when named, else camera_mount; a file giving
+  // both must give the same transform twice (docs/ROBOT.md, The camera mount).
   if (r.has("camera_mount")) cfg.T_F_C = readMount(r.child("camera_mount"));
+  if (r.has("camera_link")) {
+    const std::string camera_link = r.require<std::string>("camera_link");
+    if (camera_link.empty()) r.fail("camera_link", "empty link name");
+    const Isometry3 T_urdf = detail::fixedTransformBelow(cfg.urdf_file, cfg.tip_link, camera_link, "camera_link");
+    if (r.has("camera_mount")) {
+      if (auto differ = handEyeMismatch(cfg.T_F_C, file + " camera_mount", T_urdf,
+                                        cfg.urdf_file + " " + cfg.tip_link + " -> " + camera_link))
+        r.fail("camera_mount", *differ + "; give one of them, or make them agree");
+    }
+    cfg.T_F_C = T_urdf;
+  }
   if (r.has("kinematics")) cfg.kinematics = readKinematics(r.child("kinematics"));
   if (r.has("joint_limits")) {
     const YamlReader limits = r.child("joint_limits");

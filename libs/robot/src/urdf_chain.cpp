@@ -147,14 +147,43 @@ void appendShapes(const urdf::Link& link, const std::string& file, std::vector<C
 
 }  // namespace
 
-UrdfChain parseUrdfChain(const std::string& urdf_file, const std::string& base_link,
-                         const std::string& tip_link) {
+namespace {
+
+urdf::ModelInterfaceSharedPtr parseUrdfFile(const std::string& urdf_file) {
   if (!std::filesystem::is_regular_file(urdf_file)) throw InputError(urdf_file, "urdf", "file not found");
   std::ifstream in(urdf_file);
   std::stringstream text;
   text << in.rdbuf();
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
   if (!model) throw InputError(urdf_file, "urdf", "not a valid URDF (urdfdom could not parse it)");
+  return model;
+}
+
+}  // namespace
+
+Isometry3 fixedTransformBelow(const std::string& urdf_file, const std::string& parent_link,
+                              const std::string& child_link, const std::string& field) {
+  const urdf::ModelInterfaceSharedPtr model = parseUrdfFile(urdf_file);
+  if (!model->getLink(parent_link)) throw InputError(urdf_file, field, "link '" + parent_link + "' not in the URDF");
+  urdf::LinkConstSharedPtr l = model->getLink(child_link);
+  if (!l) throw InputError(urdf_file, field, "link '" + child_link + "' not in the URDF");
+  Isometry3 T_child_in_parent = Isometry3::Identity();
+  while (l->name != parent_link) {
+    const urdf::JointConstSharedPtr j = l->parent_joint;
+    if (!j) throw InputError(urdf_file, field, "link '" + child_link + "' is not below '" + parent_link + "'");
+    if (j->type != urdf::Joint::FIXED)
+      throw InputError(urdf_file, field,
+                       "joint '" + j->name + "' between '" + parent_link + "' and '" + child_link +
+                           "' is not fixed: a camera mount must not move");
+    T_child_in_parent = toEigen(j->parent_to_joint_origin_transform) * T_child_in_parent;
+    l = l->getParent();
+  }
+  return T_child_in_parent;
+}
+
+UrdfChain parseUrdfChain(const std::string& urdf_file, const std::string& base_link,
+                         const std::string& tip_link) {
+  const urdf::ModelInterfaceSharedPtr model = parseUrdfFile(urdf_file);
 
   const urdf::LinkConstSharedPtr base = model->getLink(base_link);
   if (!base) throw InputError(urdf_file, "base_link", "link '" + base_link + "' not in the URDF");

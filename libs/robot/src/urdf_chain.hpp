@@ -27,4 +27,10 @@ struct UrdfChain {
 UrdfChain parseUrdfChain(const std::string& urdf_file, const std::string& base_link,
                          const std::string& tip_link);
 
+/// The pose of `child_link` in `parent_link` when only fixed joints lie between them (a camera
+/// frame the URDF mounts on the flange). InputError naming the file, `field` and the links when
+/// either link is missing, the child is not below the parent, or a joint between them moves.
+Isometry3 fixedTransformBelow(const std::string& urdf_file, const std::string& parent_link,
+                              const std::string& child_link, const std::string& field);
+
 }  // namespace nbv::robot::detail

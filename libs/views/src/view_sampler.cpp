@@ -1,5 +1,6 @@
 #include "nbv/views/view_sampler.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nbv/core/error.hpp"
@@ -80,6 +81,8 @@ struct SamplingFrame {
   const std::vector<Vec3>* all_unknown;
   Vec3 shoulder, front;
   double r_min = 0, r_max = 0, min_dist = 0;
+  /// The shell does not reach the exploration volume's top face anywhere (look_at "reach").
+  bool below_volume_top = false;
   robot::IkOptions ik;
 };
 
@@ -100,6 +103,10 @@ SamplingFrame samplingFrame(const map::OccupancyMap& map, const robot::RobotMode
   if (f.front.norm() < 1e-9) f.front = Vec3::UnitX();
   f.front.normalize();
   f.min_dist = cfg.min_distance_to_target_m.value_or(camera.min_range_m);
+  const Aabb& vol = map.explorationVolume();
+  const Vec3 top_nearest(std::clamp(f.shoulder.x(), vol.min.x(), vol.max.x()),
+                         std::clamp(f.shoulder.y(), vol.min.y(), vol.max.y()), vol.max.z());
+  f.below_volume_top = (top_nearest - f.shoulder).norm() > f.r_max;
   f.ik.max_restarts = cfg.ik_max_restarts;
   return f;
 }
@@ -153,6 +160,48 @@ std::vector<Vec3> unknownCentres(const map::OccupancyMap& map, const map::Cluste
   return out;
 }
 
+/// The cluster's unknown exploration voxels with a free 6-neighbour: where unknown space meets
+/// space the camera's rays have already crossed, so a view aimed there can see into it (the
+/// cluster's interior, behind surfaces, is often unobservable from anywhere).
+std::vector<Vec3> frontierCentres(const map::OccupancyMap& map, const map::Cluster& cluster) {
+  const map::VoxelGrid& eg = map.explorationGrid();
+  const std::vector<map::VoxelState>& states = map.explorationStates();
+  static const map::VoxelIndex kSteps[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<Vec3> out;
+  for (const map::VoxelIndex& v : cluster.voxels) {
+    if (!eg.contains(v) || states[eg.linear(v)] != map::VoxelState::Unknown) continue;
+    for (const map::VoxelIndex& d : kSteps) {
+      const map::VoxelIndex n = v + d;
+      if (eg.contains(n) && states[eg.linear(n)] == map::VoxelState::Free) {
+        out.push_back(eg.center(v));
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+/// Where the attempts of one cluster look (SamplingConfig::look_at): its centroid, or points drawn
+/// from `targets` (empty: the centroid).
+struct ClusterTargets {
+  Vec3 centroid;
+  std::vector<Vec3> targets;
+};
+
+ClusterTargets clusterTargets(const SamplingFrame& f, const map::OccupancyMap& map, const map::Cluster& cluster,
+                              const std::vector<Vec3>& cluster_centres) {
+  ClusterTargets t{cluster.centroid_W, {}};
+  const std::string& rule = f.cfg->look_at;
+  if (rule == "cluster_voxel") t.targets = cluster_centres;
+  // An arm whose camera cannot rise to the volume's top looks at a cluster's centroid from below
+  // and beside it only: its frustum keeps covering the cluster's middle, not the upper and far
+  // parts it could see from the same poses aimed elsewhere. Such a short arm aims at the
+  // cluster's frontier; an arm that reaches the top keeps the paper's rule.
+  if (rule == "frontier_voxel" || (rule == "reach" && f.below_volume_top))
+    t.targets = frontierCentres(map, cluster);
+  return t;
+}
+
 /// Attempts for cluster c in batches, judged in order, until its quota is kept or its budget is
 /// spent; appends the kept candidates. @return how many were kept.
 int sampleCluster(const SamplingFrame& f, const map::OccupancyMap& map, const map::Cluster& cluster, int c, int quota,
@@ -162,6 +211,7 @@ int sampleCluster(const SamplingFrame& f, const map::OccupancyMap& map, const ma
     Candidate cand;
   };
   const std::vector<Vec3> cluster_centres = unknownCentres(map, cluster);
+  const ClusterTargets targets = clusterTargets(f, map, cluster, cluster_centres);
   const long budget = static_cast<long>(quota) * f.cfg->max_attempts_per_candidate;
   int kept = 0;
   long next = 0;
@@ -171,9 +221,9 @@ int sampleCluster(const SamplingFrame& f, const map::OccupancyMap& map, const ma
     std::vector<Attempt> att(static_cast<std::size_t>(batch));
     parallelFor(att.size(), f.cfg->threads, [&](std::size_t i) {
       Rng r = cluster_rng.fork(static_cast<std::uint64_t>(next) + i);
-      Vec3 target = cluster.centroid_W;
-      if (f.cfg->look_at == "cluster_voxel" && !cluster_centres.empty())
-        target = cluster_centres[static_cast<std::size_t>(r.uniformInt(0, static_cast<std::int64_t>(cluster_centres.size()) - 1))];
+      const std::vector<Vec3>& tv = targets.targets;
+      const Vec3 target =
+          tv.empty() ? targets.centroid : tv[static_cast<std::size_t>(r.uniformInt(0, static_cast<std::int64_t>(tv.size()) - 1))];
       att[i].outcome = attempt(f, target, cluster_centres, c, r, att[i].cand);
     });
     for (Attempt& a : att) {

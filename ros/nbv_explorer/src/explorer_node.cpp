@@ -23,6 +23,7 @@
 #include "nbv/io/engine_config.hpp"
 #include "nbv/io/run_writer.hpp"
 #include "nbv/planning/motion_planner.hpp"
+#include "nbv/robot/hand_eye.hpp"
 
 namespace nbv::ros_node {
 
@@ -98,6 +99,7 @@ NodeParams readParams(const ros::NodeHandle& pnh) {
   if (!(p.exploration_volume.min.array() < p.exploration_volume.max.array()).all())
     throw InputError("~exploration_volume", "", "min must be below max on every axis");
   p.robot_tf_timeout_s = positive(pnh, "robot_tf_timeout", 5.0);
+  p.camera_frame = param<std::string>(pnh, "camera_frame", param<std::string>(pnh, "sensor_frame", ""));
   p.run_dir = param<std::string>(pnh, "run_dir", "");
   p.publish_free_and_unknown = param(pnh, "publish_free_and_unknown", true);
   p.capture_settle_s = positive(pnh, "capture_settle_s", p.capture_settle_s);
@@ -245,7 +247,23 @@ const robot::RobotModel& ExplorerNode::robot() {
   const Isometry3 T_W_B = tf2::transformToEigen(tf_.lookupTransform(p_.camera.world_frame, p_.base_frame, ros::Time(0)));
   robot_ = std::make_unique<robot::RobotModel>(p_.robot, T_W_B);
   arm_.setRobot(robot_.get());
+  checkHandEye(*robot_);
   return *robot_;
+}
+
+void ExplorerNode::checkHandEye(const robot::RobotModel& r) {
+  if (p_.camera_frame.empty()) return;
+  const std::string& tip = p_.robot.tip_link;
+  std::string err;
+  if (!tf_.canTransform(tip, p_.camera_frame, ros::Time(0), ros::Duration(p_.robot_tf_timeout_s), &err)) {
+    ROS_WARN("nbv_explorer: cannot check the hand-eye transform: no tf from '%s' to '%s' (%s); using %s's",
+             tip.c_str(), p_.camera_frame.c_str(), err.c_str(), p_.robot.file.c_str());
+    return;
+  }
+  const Isometry3 T_tf = tf2::transformToEigen(tf_.lookupTransform(tip, p_.camera_frame, ros::Time(0)));
+  if (const auto differ = robot::handEyeMismatch(r.T_F_C(), p_.robot.file, T_tf, "tf " + tip + " -> " + p_.camera_frame))
+    ROS_ERROR("nbv_explorer: %s; the views are planned with %s's: fix the robot file or the tf tree",
+              differ->c_str(), p_.robot.file.c_str());
 }
 
 std::unique_ptr<exploration::Explorer> ExplorerNode::makeExplorer(const exploration::ExplorationConfig& config) {

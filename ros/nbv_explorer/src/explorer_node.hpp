@@ -36,6 +36,10 @@ struct NodeParams {
   std::string base_frame;
   Aabb exploration_volume;
   double robot_tf_timeout_s = 5.0;
+  /// The camera's optical frame in tf (~camera_frame, default ~sensor_frame): the hand-eye
+  /// transform the robot file gives is checked against tf's tip_link -> this frame at the start;
+  /// empty = no check.
+  std::string camera_frame;
   std::string run_dir;
   bool publish_free_and_unknown = true;
   /// ~capture: joint_states must stay within the tolerance for settle_s before the frame is taken,
@@ -79,6 +83,9 @@ class ExplorerNode {
   bool reset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   /// The robot placed where tf says its base is; RunError when tf has no world -> base.
   const robot::RobotModel& robot();
+  /// Compares the robot file's hand-eye transform with tf's tip_link -> camera_frame and logs an
+  /// error naming both when they differ (robot::handEyeMismatch); a warning when tf has none.
+  void checkHandEye(const robot::RobotModel& robot);
   /// A new Explorer (new map) on `config`, after the first joint_states.
   std::unique_ptr<exploration::Explorer> makeExplorer(const exploration::ExplorationConfig& config);
   /// The next goal's run directory, claimed by the CLI's rule (io::claimNewRunDirectory: its

@@ -13,6 +13,7 @@
 #include "nbv/collision_reference/fcl_reference.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
+#include "nbv/robot/hand_eye.hpp"
 #include "nbv/robot/robot_model.hpp"
 #include "nbv/robot/shape_geometry.hpp"
 
@@ -519,6 +520,50 @@ TEST(RobotConfigFile, LoadsMountFromRpyAndQuaternion) {
   EXPECT_LT((a.T_F_C.linear().col(0) - Vec3::UnitY()).norm(), 1e-12);
   const RobotConfig b = loadRobotConfig(dir.write("b.yaml", "urdf: arm.urdf\ncamera_mount: {position: [0, 0, 0.05], quaternion: [0.70710678, 0, 0, 0.70710678]}\n"));
   EXPECT_TRUE(a.T_F_C.isApprox(b.T_F_C, 1e-7));
+}
+
+// One hand-eye source: a URDF camera link fixed below the tip gives T_F_C; a file that also gives
+// camera_mount must give the same transform, else the error names both.
+TEST(RobotConfigFile, HandEyeFromTheUrdfCameraLinkOrTheMountNeverTwoDifferent) {
+  TempDir dir;
+  std::string urdf = readFile(kUrdf);
+  const std::string camera =
+      "  <link name=\"camera_body\"/>\n  <link name=\"camera_optical\"/>\n  <link name=\"camera_moving\"/>\n"
+      "  <joint name=\"tool0_camera_body\" type=\"fixed\"><parent link=\"tool0\"/><child link=\"camera_body\"/>"
+      "<origin xyz=\"0.01 0.02 0.03\" rpy=\"0 0 1.5707963267948966\"/></joint>\n"
+      "  <joint name=\"camera_body_optical\" type=\"fixed\"><parent link=\"camera_body\"/><child link=\"camera_optical\"/>"
+      "<origin xyz=\"0 0 0.02\" rpy=\"0 0 0\"/></joint>\n"
+      "  <joint name=\"camera_pan\" type=\"revolute\"><parent link=\"tool0\"/><child link=\"camera_moving\"/>"
+      "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>\n";
+  urdf.insert(urdf.rfind("</robot>"), camera);
+  dir.write("arm.urdf", urdf);
+  // tool0 -> camera_optical: (0.01, 0.02, 0.05), yawed 90 degrees.
+  const RobotConfig from_urdf = loadRobotConfig(dir.write("u.yaml", "urdf: arm.urdf\ncamera_link: camera_optical\n"));
+  EXPECT_LT((from_urdf.T_F_C.translation() - Vec3(0.01, 0.02, 0.05)).norm(), 1e-12);
+  EXPECT_LT((from_urdf.T_F_C.linear().col(0) - Vec3::UnitY()).norm(), 1e-12);
+  const RobotConfig agree = loadRobotConfig(dir.write(
+      "a.yaml", "urdf: arm.urdf\ncamera_link: camera_optical\ncamera_mount: {position: [0.01, 0.02, 0.05], rpy_deg: [0, 0, 90]}\n"));
+  EXPECT_TRUE(agree.T_F_C.isApprox(from_urdf.T_F_C, 1e-12));
+  const std::string differ = dir.write(
+      "d.yaml", "urdf: arm.urdf\ncamera_link: camera_optical\ncamera_mount: {position: [0.01, 0.02, 0.06], rpy_deg: [0, 0, 90]}\n");
+  expectInputError([&] { loadRobotConfig(differ); },
+                   {"d.yaml", "camera_mount", "tool0 -> camera_optical", "[0.0100, 0.0200, 0.0600]",
+                    "[0.0100, 0.0200, 0.0500]", "0.0100 m"});
+  expectInputError([&] { loadRobotConfig(dir.write("m.yaml", "urdf: arm.urdf\ncamera_link: camera_moving\n")); },
+                   {"arm.urdf", "camera_link", "camera_pan", "not fixed"});
+  expectInputError([&] { loadRobotConfig(dir.write("n.yaml", "urdf: arm.urdf\ncamera_link: lens\n")); },
+                   {"arm.urdf", "camera_link", "lens"});
+  expectInputError([&] { loadRobotConfig(dir.write("b.yaml", "urdf: arm.urdf\ncamera_link: base_link\n")); },
+                   {"arm.urdf", "camera_link", "not below 'tool0'"});
+  // Within the tolerance two sources are one mount; the message names both and the difference.
+  Isometry3 near = from_urdf.T_F_C;
+  near.translation().x() += 5e-4;
+  EXPECT_FALSE(handEyeMismatch(from_urdf.T_F_C, "a", near, "b"));
+  near.translation().x() += 1e-3;
+  const auto text = handEyeMismatch(from_urdf.T_F_C, "urdf", near, "tf");
+  ASSERT_TRUE(text);
+  EXPECT_NE(text->find("urdf ("), std::string::npos) << *text;
+  EXPECT_NE(text->find("tf ("), std::string::npos) << *text;
 }
 
 TEST(RobotConfigFile, ErrorsNameFileAndField) {

@@ -4,9 +4,12 @@
 #include <atomic>
 #include <cstdio>
 #include <limits>
+#include <memory>
+#include <optional>
 
 #include "nbv/core/data_path.hpp"
 #include "nbv/core/error.hpp"
+#include "nbv/core/point_cloud.hpp"
 #include "nbv/map/clusters.hpp"
 #include "nbv/views/view_sampler.hpp"
 
@@ -320,6 +323,82 @@ TEST(SamplingConfig, LoadsAndRejects) {
   EXPECT_THROW(loadSamplingConfig(YamlReader::fromString("n_candidates: 0\n", "s.yaml")), InputError);
   EXPECT_THROW(loadSamplingConfig(YamlReader::fromString("min_reach_m: 1.0\nmax_reach_m: 0.5\n", "s.yaml")), InputError);
   EXPECT_THROW(loadSamplingConfig(YamlReader::fromString("front_direction_W: [0, 0, 0]\n", "s.yaml")), InputError);
+}
+
+/// A map whose front part was seen: a wall of points at x = 1.25 sensed from (0.3, 0, 0.7), so
+/// the space before it is free and the unknown cluster behind it meets free space only where the
+/// wall ends.
+struct SeenWorld {
+  std::unique_ptr<map::OccupancyMap> map;
+  std::vector<map::Cluster> clusters;
+  SeenWorld() {
+    map::MapConfig mc;
+    mc.resolution_m = 0.1;
+    map = map::makeOccupancyMap(mc, kVolume);
+    PointCloud cloud;
+    cloud.origin_W = Vec3(0.3, 0.0, 0.7);
+    for (double y = -0.5; y <= 0.5; y += 0.02)
+      for (double z = 0.2; z <= 1.0; z += 0.02) cloud.points_W.emplace_back(1.25f, float(y), float(z));
+    map->integrate(cloud);
+    clusters = map::clusterUnknown(map->unknownVoxels(), map->explorationGrid());
+  }
+};
+
+// look_at: frontier_voxel aims every candidate at an unknown voxel of its cluster that has a free
+// 6-neighbour; reach is the centroid while the reach shell reaches the volume's top face and
+// frontier_voxel's when it does not.
+TEST(Sampling, LookAtFrontierVoxelAndTheReachRule) {
+  const World& w = world();
+  const SeenWorld s;
+  ASSERT_FALSE(s.clusters.empty());
+  const map::VoxelGrid& eg = s.map->explorationGrid();
+  const auto& states = s.map->explorationStates();
+  const auto isFrontier = [&](const map::VoxelIndex& v) {
+    if (states[eg.linear(v)] != map::VoxelState::Unknown) return false;
+    for (int a = 0; a < 3; ++a)
+      for (int d : {-1, 1}) {
+        map::VoxelIndex n = v;
+        n[a] += d;
+        if (eg.contains(n) && states[eg.linear(n)] == map::VoxelState::Free) return true;
+      }
+    return false;
+  };
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  const auto sample = [&](const std::string& look_at, std::optional<double> max_reach) {
+    SamplingConfig cfg;
+    cfg.n_candidates = 20;
+    cfg.look_at = look_at;
+    cfg.max_reach_m = max_reach;
+    Rng rng(7);
+    return sampleViews(*s.map, s.clusters, w.robot, cam, w.q0, cfg, rng);
+  };
+  const SamplingResult frontier = sample("frontier_voxel", std::nullopt);
+  ASSERT_FALSE(frontier.candidates.empty());
+  int through_frontier = 0;
+  for (const Candidate& c : frontier.candidates) {
+    const Vec3 p = c.T_W_C.translation(), z = c.T_W_C.linear().col(2);
+    for (const map::VoxelIndex& v : s.clusters[static_cast<std::size_t>(c.cluster)].voxels) {
+      const Vec3 d = eg.center(v) - p;
+      if ((d - d.dot(z) * z).norm() < 1e-9 && isFrontier(v)) {
+        ++through_frontier;
+        break;
+      }
+    }
+  }
+  EXPECT_EQ(through_frontier, static_cast<int>(frontier.candidates.size()))
+      << "every optical axis passes through a frontier voxel of its cluster";
+
+  const auto samePoses = [](const SamplingResult& a, const SamplingResult& b) {
+    if (a.candidates.size() != b.candidates.size()) return false;
+    for (std::size_t i = 0; i < a.candidates.size(); ++i)
+      if (!a.candidates[i].T_W_C.isApprox(b.candidates[i].T_W_C, 1e-12)) return false;
+    return true;
+  };
+  // kVolume's top face is nearest the shoulder (the origin) at (0.5, 0, 1.345), 1.435 m away: a
+  // shell reaching it keeps the paper's rule, a shell short of it aims at the frontier.
+  EXPECT_TRUE(samePoses(sample("reach", 1.5), sample("centroid", 1.5)));
+  EXPECT_TRUE(samePoses(sample("reach", 1.4), sample("frontier_voxel", 1.4)));
+  EXPECT_FALSE(samePoses(sample("centroid", 1.4), sample("frontier_voxel", 1.4)));
 }
 
 // look_at: cluster_voxel aims each candidate at one of its cluster's unknown voxels, drawn at

@@ -35,8 +35,12 @@ struct SamplingConfig {
   /// What each attempt looks at. "centroid": its cluster's centroid (paper 3.3). "cluster_voxel":
   /// an unknown voxel of its cluster drawn at random, so that the views of a cluster larger than
   /// what one frustum covers from within the arm's reach spread over it (a short-reach arm looking
-  /// at a deep cluster's centroid sees only its middle).
-  std::string look_at = "centroid";
+  /// at a deep cluster's centroid sees only its middle). "frontier_voxel": an unknown voxel of the
+  /// cluster with a free 6-neighbour, drawn at random (the centroid when it has none). "reach"
+  /// (the default): the centroid when the reach shell (max_reach_m from the shoulder) reaches the
+  /// exploration volume's top face, else frontier_voxel's: an arm that can raise its camera to
+  /// the volume's top keeps the paper's rule, a shorter one aims where its views can see.
+  std::string look_at = "reach";
   bool front_hemisphere = true;          ///< paper 3.3: keep the arm from occluding the volume
   /// Direction of the front hemisphere; none = horizontal direction from the shoulder to the
   /// exploration volume's centre (so it works for any scene placement).
@@ -68,8 +72,11 @@ void declare(V& v, SamplingConfig& c) {
     Check::oneOf({"equal", "size", "sqrt_size", "learnt_size", "learnt_sqrt_size"}));
   v("max_attempts_per_candidate", c.max_attempts_per_candidate,
     "a cluster with quota q gets q x this attempts (at most 10000)", Check::range(1, 10000));
-  v("look_at", c.look_at, "what an attempt looks at: centroid (its cluster's, paper 3.3) or cluster_voxel (a random unknown voxel of its cluster)",
-    Check::oneOf({"centroid", "cluster_voxel"}));
+  v("look_at", c.look_at,
+    "what an attempt looks at: centroid (its cluster's, paper 3.3), cluster_voxel (a random unknown voxel of its "
+    "cluster), frontier_voxel (a random unknown voxel of its cluster next to a free one) or reach (the centroid when "
+    "the reach shell reaches the exploration volume's top face, else frontier_voxel's)",
+    Check::oneOf({"centroid", "cluster_voxel", "frontier_voxel", "reach"}));
   v("front_hemisphere", c.front_hemisphere, "keep views in front of the arm (paper 3.3)");
   v("front_direction_W", c.front_direction_W,
     "front direction; none = horizontal, shoulder to the volume's centre", Check::nonZero());
