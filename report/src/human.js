@@ -46,7 +46,8 @@ const CHECK_DEBOUNCE_MS = 150;
  * per-iteration layers, which the slider rebuilds). `onPose(pose)` gets every pose the person
  * leaves the gizmo at (debounced); `pose()` is the current one as the server takes it.
  */
-function cameraGizmo(viewer, onPose) {
+// onMove: the gizmo left the pose last checked (its answer is stale at once, before the debounce).
+function cameraGizmo(viewer, onPose, onMove) {
   const body = new THREE.Group();
   const lines = viewer.frustumLines([{ position: [0, 0, 0], quaternion: [1, 0, 0, 0] }], () => new THREE.Color(0xffffff), 2);
   body.add(lines);
@@ -67,6 +68,7 @@ function cameraGizmo(viewer, onPose) {
     quaternion: [body.quaternion.w, body.quaternion.x, body.quaternion.y, body.quaternion.z] });
   tc.addEventListener('objectChange', () => {
     clearTimeout(timer);
+    onMove();
     timer = setTimeout(() => onPose(pose()), CHECK_DEBOUNCE_MS);
   });
   return {
@@ -163,6 +165,11 @@ export function attachHumanPanel({ live, viewer, pending, current }) {
     document.body.dataset.humanCheck = r.ok ? 'ok' : 'refused';
     gizmo.setColor(r.ok ? 0x2dff6a : 0xff3b3b);
     $('human-go').disabled = !r.ok;
+  }, () => {
+    ++checks;  // an answer still on its way is for a pose the person has left
+    $('human-place-status').textContent = 'moving…';
+    document.body.dataset.humanCheck = 'moving';
+    $('human-go').disabled = true;
   });
   const setMode = (m) => {
     mode = m;

@@ -111,10 +111,21 @@ async function checked(page) {
 async function placeByDragging(page) {
   await page.click('#human-mode-place');
   check((await checked(page)).state === 'ok', 'place mode: the gizmo starts at the selected candidate, accepted');
+  // A long drag along the longest handle, forward then backward: where the candidate lies, one
+  // of the two leaves the workspace (which one depends on the scene and the candidate).
   const a = await longestAxis(page);
-  const hovered = await dragGizmo(page, a.axis, a.dir[0] * 500, a.dir[1] * 500);
-  check(hovered === a.axis, `the mouse is on the gizmo's ${a.axis} handle (${hovered})`);
-  const far = await checked(page);
+  let far = null;
+  for (const sign of [1, -1]) {
+    if (sign < 0) {
+      await page.click('#human-mode-pick');
+      await page.click('#human-mode-place');
+      await checked(page);
+    }
+    const hovered = await dragGizmo(page, a.axis, sign * a.dir[0] * 500, sign * a.dir[1] * 500);
+    check(hovered === a.axis, `the mouse is on the gizmo's ${a.axis} handle (${hovered})`);
+    far = await checked(page);
+    if (far.state === 'refused') break;
+  }
   if (screenshot) await page.screenshot({ path: screenshot.replace(/\.png$/, '_refused.png') });
   check(far.state === 'refused' && /^refused: (outside the exploration workspace|no IK solution|camera in collision|arm in collision)/.test(far.text) &&
     !far.go, `a placement out of reach is refused with its reason on the page: "${far.text}"`);

@@ -334,8 +334,11 @@ void RunWriter::writeCsv() const {
     for (const auto& c : columns) {
       out << (first ? "" : ",");
       first = false;
-      const json& v = row[c];
-      if (v.is_null()) continue;
+      // find, not operator[]: a const json's operator[] on a missing key (an omitted empty
+      // field, kOmitEmpty) is undefined behaviour, and it crashed now and then.
+      const auto it = row.find(c);
+      if (it == row.end() || it->is_null()) continue;
+      const json& v = *it;
       if (v.is_boolean())
         out << (v.get<bool>() ? 1 : 0);
       else

@@ -495,8 +495,6 @@ IntegrationStats FastMap::integrate(const PointCloud& cloud) {
   // The free-only rays' ends lie on the filter volume's boundary or inside it once cut, so the
   // padded-grid invariant of the walk holds for them too.
   cutFreeRays(scan, config_, freeRayBox(filter_grid_));
-  // Far rays that leave the grid through the same voxel are walked once (docs/MAP.md).
-  if (config_.discretize) discretizeFree(scan);
   const std::size_t np = scan.size(), nf = scan.freeSize();
   if (np + nf == 0) return scan.stats;
   ++changes_;

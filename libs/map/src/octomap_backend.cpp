@@ -84,10 +84,9 @@ class OctomapMap final : public MapBackend {
       if (config_.discretize) tree_.computeDiscreteUpdate(pc, origin, free_cells, occupied_cells, maxr);
       else tree_.computeUpdate(pc, origin, free_cells, occupied_cells, maxr);
     }
-    // computeDiscreteUpdate's rule on the free-only rays among themselves: the first end of
-    // each key, moved to keyToCoord of that key. Applied to the given ends, and again to the cut
-    // ends, so that far rays that leave the grid through the same voxel are walked once.
-    auto discretizeFree = [&] {
+    if (config_.discretize) {
+      // computeDiscreteUpdate's rule on the free-only rays among themselves: the first end of
+      // each key, moved to keyToCoord of that key; then they are cut like any free-only ray.
       octomap::KeySet ends;
       std::size_t kept = 0;
       for (std::size_t i = 0; i < scan.freeSize(); ++i) {
@@ -99,10 +98,8 @@ class OctomapMap final : public MapBackend {
         ++kept;
       }
       scan.free_xyz.resize(3 * kept);
-    };
-    if (config_.discretize) discretizeFree();
+    }
     cutFreeRays(scan, config_, freeRayBox(filter_grid_));
-    if (config_.discretize) discretizeFree();
     octomap::KeyRay ray;
     for (std::size_t i = 0; i < scan.freeSize(); ++i) {
       const float* e = &scan.free_xyz[3 * i];
