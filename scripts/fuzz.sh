@@ -5,15 +5,18 @@
 # Builds only when BUILD_DIR has no fuzzers yet (clang, NBV_SANITIZE=ON, NBV_BUILD_FUZZ=ON).
 # Each target runs on a copy of tests/fuzz/corpus/<target> in BUILD_DIR/fuzz-out/<target>/corpus
 # (the seeds are never written to). Prints the executions per target from libFuzzer's final
-# stats and exits nonzero on any crash, leak, timeout (> 10 s per input) or out-of-memory,
+# stats and exits nonzero on any crash, leak, timeout (> NBV_FUZZ_TIMEOUT s per input) or out-of-memory,
 # naming the input that caused it. NBV_FUZZ_TARGETS="ply report" limits the targets;
-# NBV_FUZZ_NICE (19) is the nice level.
+# NBV_FUZZ_NICE (19) is the nice level. NBV_FUZZ_TIMEOUT (10) is libFuzzer's per-input limit in
+# seconds: it is wall time, so a campaign beside other work at nice 19 needs more (a starved
+# process otherwise reports inputs that take 1 s alone as timeouts).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET=${1:-30}
 BUILD_DIR=${2:-build-fuzz}
 TARGETS=(${NBV_FUZZ_TARGETS:-scene_yaml run_config octree_file ply map_points report checkpoint robot_config oracle_cache})
 NICE=${NBV_FUZZ_NICE:-19}
+TIMEOUT=${NBV_FUZZ_TIMEOUT:-10}
 
 if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
   echo "== fuzz: configuring $BUILD_DIR (clang, ASan + UBSan, libFuzzer)"
@@ -42,7 +45,7 @@ for t in "${TARGETS[@]}"; do
   rm -rf "$dir/artifacts"
   mkdir -p "$dir/corpus" "$dir/artifacts"
   cp -r tests/fuzz/corpus/"$t"/. "$dir/corpus/"
-  args=(-max_total_time="$SECONDS_PER_TARGET" -timeout=10 -rss_limit_mb=2048 -max_len="${MAX_LEN[$t]}"
+  args=(-max_total_time="$SECONDS_PER_TARGET" -timeout="$TIMEOUT" -rss_limit_mb=2048 -max_len="${MAX_LEN[$t]}"
         -print_final_stats=1 -artifact_prefix="$dir/artifacts/")
   if [ -n "${DICT[$t]:-}" ]; then args+=(-dict="tests/fuzz/${DICT[$t]}"); fi
   start=$(date +%s)

@@ -36,6 +36,7 @@
 #include "nbv/report/compare_page.hpp"
 #include "nbv/scene/scene.hpp"
 #include "nbv/simulation/run_config.hpp"
+#include "nbv/core/path_checks.hpp"
 
 namespace nbv::cli {
 namespace {
@@ -76,7 +77,7 @@ std::vector<compare::GridScene> resolveScenes(const std::string& list) {
   std::vector<compare::GridScene> out;
   for (const std::string& s : compare::splitList(list, "--scenes")) {
     scene::loadScene(s);  // bad scene files fail here, before any run, naming file and field
-    const bool file = fs::exists(s);
+    const bool file = pathExists(s);
     compare::GridScene a{file ? fs::path(s).stem().string() : s, file ? fs::absolute(s).string() : s};
     for (const compare::GridScene& b : out)
       if (b.label == a.label)

@@ -15,6 +15,7 @@
 #include "nbv/scene/scene.hpp"
 #include "nbv/scoring/score.hpp"
 #include "nbv/simulation/run_config.hpp"
+#include "nbv/core/path_checks.hpp"
 
 namespace nbv::cli {
 namespace {
@@ -52,7 +53,7 @@ EvalSettings loadSettings(const std::string& file) {
 void run(const EvaluateOptions& o) {
   const scene::Scene sc = scene::loadScene(o.scene);
   EvalSettings st = loadSettings(o.config_file);
-  if (!std::filesystem::exists(o.map_file)) throw InputError(o.map_file, "--map", "file does not exist");
+  if (!pathExists(o.map_file)) throw InputError(o.map_file, "--map", "file does not exist");
 
   Isometry3 T_W_C;
   if (!o.pose.empty()) {

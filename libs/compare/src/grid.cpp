@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "nbv/core/error.hpp"
+#include "nbv/core/path_checks.hpp"
 
 extern char** environ;
 
@@ -129,7 +130,7 @@ std::string readText(const fs::path& file) {
 
 RunState runState(const std::string& dir, const std::string& expected_config_yaml) {
   const fs::path summary_file = fs::path(dir) / "summary.json";
-  if (!fs::exists(summary_file)) return RunState::Missing;
+  if (!pathExists(summary_file)) return RunState::Missing;
   nlohmann::json summary;
   try {
     std::ifstream in(summary_file);

@@ -1,4 +1,5 @@
 #include "nbv/core/data_path.hpp"
+#include "nbv/core/path_checks.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -16,7 +17,7 @@ std::string dataDir() {
   if (const char* env = std::getenv("NBV_DATA_DIR"); env && *env) return env;
   namespace fs = std::filesystem;
   const std::string source = NBV_SOURCE_DATA_DIR;
-  if (!source.empty() && fs::exists(fs::path(source) / "scenes")) return source;
+  if (!source.empty() && pathExists(fs::path(source) / "scenes")) return source;
   return NBV_INSTALL_DATA_DIR;
 }
 

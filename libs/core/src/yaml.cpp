@@ -1,4 +1,5 @@
 #include "nbv/core/yaml.hpp"
+#include "nbv/core/path_checks.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -50,7 +51,7 @@ void rejectDuplicateAndEmpty(const YAML::Node& n, const std::string& file, const
 }  // namespace
 
 YamlReader YamlReader::fromFile(const std::string& file) {
-  if (!std::filesystem::exists(file)) throw InputError(file, "", "file not found");
+  if (!pathExists(file)) throw InputError(file, "", "file not found");
   try {
     YAML::Node n = YAML::LoadFile(file);
     if (n.IsNull()) n = YAML::Node(YAML::NodeType::Map);

@@ -15,6 +15,7 @@
 #include "nbv/core/atomic_file.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/io/run_writer.hpp"
+#include "nbv/core/path_checks.hpp"
 
 namespace nbv::io {
 namespace fs = std::filesystem;
@@ -435,7 +436,7 @@ Checkpoint loadCheckpoint(const std::string& run_dir) {
     if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
       throw InputError(file, key, "'" + name + "' must be a file name in checkpoint/");
     const std::string path = (dir / name).string();
-    if (!fs::exists(path)) throw InputError(file, key, "names " + path + ", which does not exist");
+    if (!pathExists(path)) throw InputError(file, key, "names " + path + ", which does not exist");
     return path;
   };
   if (format == kFormatV1) {

@@ -17,6 +17,7 @@
 #include "nbv/exploration/records.hpp"
 #include "nbv/scene/scene.hpp"
 #include "report_assets.hpp"
+#include "nbv/core/path_checks.hpp"
 
 namespace nbv::report {
 
@@ -165,7 +166,7 @@ namespace {
 ReportInfo buildReport(const std::string& run_dir, const std::string& out_html, const ReportOptions& options,
                        std::string& reading) {
   const fs::path dir = fs::absolute(run_dir);
-  if (!fs::is_directory(dir)) throw InputError(run_dir, "", "run directory not found");
+  if (!isDirectory(dir)) throw InputError(run_dir, "", "run directory not found");
   const fs::path summary_file = dir / "summary.json";
   const std::string sfile = summary_file.string();
   reading = sfile;
@@ -191,7 +192,7 @@ ReportInfo buildReport(const std::string& run_dir, const std::string& out_html, 
   json iterations = json::array();
   for (int it = 0; it < n_claimed; ++it) {
     const fs::path file = dir / "iterations" / iterationFileName(it);
-    if (!fs::exists(file)) {
+    if (!pathExists(file)) {
       info.notes.push_back("iterations/" + iterationFileName(it) + " is missing: the report shows iterations 0.." +
                            std::to_string(it - 1) + " of " + std::to_string(n_claimed));
       break;

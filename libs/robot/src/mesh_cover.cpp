@@ -13,6 +13,7 @@
 #include "nbv/core/error.hpp"
 #include "nbv/robot/mesh_loader.hpp"
 #include "nbv/robot/shape_geometry.hpp"
+#include "nbv/core/path_checks.hpp"
 
 namespace nbv::robot::detail {
 
@@ -110,7 +111,7 @@ std::mutex& loaderMutex() {
 
 CoveredMesh readMesh(const std::string& mesh_file, const Vec3& scale, const std::string& urdf_file,
                      const std::string& field) {
-  if (!std::filesystem::is_regular_file(mesh_file))
+  if (!isRegularFile(mesh_file))
     throw InputError(urdf_file, field, "mesh file not found: '" + mesh_file + "'");
   MeshLoader loader;
   {

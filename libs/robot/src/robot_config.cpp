@@ -9,6 +9,7 @@
 #include "nbv/robot/hand_eye.hpp"
 #include "nbv/robot/robot_model.hpp"
 #include "urdf_chain.hpp"
+#include "nbv/core/path_checks.hpp"
 
 namespace nbv::robot {
 
@@ -121,7 +122,7 @@ RobotConfig loadRobotConfig(const std::string& file) {
   std::filesystem::path urdf_path(urdf);
   if (urdf_path.is_relative()) urdf_path = std::filesystem::absolute(file).parent_path() / urdf_path;
   urdf_path = urdf_path.lexically_normal();
-  if (!std::filesystem::is_regular_file(urdf_path)) r.fail("urdf", "URDF file not found: " + urdf_path.string());
+  if (!isRegularFile(urdf_path)) r.fail("urdf", "URDF file not found: " + urdf_path.string());
   cfg.urdf_file = urdf_path.string();
   cfg.base_link = r.get<std::string>("base_link", cfg.base_link);
   cfg.tip_link = r.get<std::string>("tip_link", cfg.tip_link);

@@ -12,6 +12,7 @@
 
 #include "nbv/core/error.hpp"
 #include "mesh_cover.hpp"
+#include "nbv/core/path_checks.hpp"
 
 namespace nbv::robot::detail {
 
@@ -72,7 +73,7 @@ std::string resolveMeshFile(const std::string& name, const std::string& urdf_fil
       if (!d.empty()) candidates.push_back(fs::path(d) / package / inside);
   }
   for (const fs::path& c : candidates)
-    if (fs::is_regular_file(c)) return c.lexically_normal().string();
+    if (isRegularFile(c)) return c.lexically_normal().string();
   throw InputError(urdf_file, field,
                    "mesh '" + name + "' not found: package '" + package +
                        "' is neither an ancestor directory of the URDF nor in $ROS_PACKAGE_PATH");
@@ -150,7 +151,7 @@ void appendShapes(const urdf::Link& link, const std::string& file, std::vector<C
 namespace {
 
 urdf::ModelInterfaceSharedPtr parseUrdfFile(const std::string& urdf_file) {
-  if (!std::filesystem::is_regular_file(urdf_file)) throw InputError(urdf_file, "urdf", "file not found");
+  if (!isRegularFile(urdf_file)) throw InputError(urdf_file, "urdf", "file not found");
   std::ifstream in(urdf_file);
   std::stringstream text;
   text << in.rdbuf();

@@ -7,12 +7,13 @@
 #include <filesystem>
 
 #include "nbv/core/error.hpp"
+#include "nbv/core/path_checks.hpp"
 
 namespace nbv::robot_meshes {
 
 robot::MeshTriangles readMeshFile(const std::string& mesh_file, const std::string& owner_file,
                                   const std::string& field) {
-  if (!std::filesystem::is_regular_file(mesh_file))
+  if (!isRegularFile(mesh_file))
     throw InputError(owner_file, field, "mesh file not found: '" + mesh_file + "'");
   Assimp::Importer importer;
   // PreTransformVertices bakes the node hierarchy (DAE, glTF) into the vertices, so every format

@@ -10,6 +10,7 @@
 #include "nbv/core/error.hpp"
 #include "nbv/core/yaml.hpp"
 #include "primitives.hpp"
+#include "nbv/core/path_checks.hpp"
 
 namespace nbv::scene {
 
@@ -163,12 +164,12 @@ std::string resolveRobotFile(const YamlReader& r, const fs::path& scene_dir) {
   const std::string rel = r.get<std::string>("file", "robots/ur10e.yaml");
   const fs::path p(rel);
   if (p.is_absolute()) {
-    if (!fs::exists(p)) r.fail("file", "robot description not found: '" + rel + "'");
+    if (!pathExists(p)) r.fail("file", "robot description not found: '" + rel + "'");
     return p.lexically_normal().string();
   }
   // Relative to the scene file first (a scene shipped with its own robot), then the data dir.
   for (const fs::path& cand : {scene_dir / p, fs::path(dataDir()) / p})
-    if (fs::exists(cand)) return fs::absolute(cand).lexically_normal().string();
+    if (pathExists(cand)) return fs::absolute(cand).lexically_normal().string();
   r.fail("file", "robot description '" + rel + "' not found next to the scene (" + scene_dir.string() +
                      ") nor in the data directory (" + dataDir() + ")");
 }
@@ -177,11 +178,11 @@ fs::path resolveSceneFile(const std::string& name_or_file) {
   const fs::path p(name_or_file);
   const bool looks_like_path = p.has_extension() || p.has_parent_path();
   if (looks_like_path) {
-    if (!fs::exists(p)) throw InputError(name_or_file, "", "scene file not found");
+    if (!pathExists(p)) throw InputError(name_or_file, "", "scene file not found");
     return fs::absolute(p).lexically_normal();
   }
   const fs::path builtin = fs::path(dataDir()) / "scenes" / (name_or_file + ".yaml");
-  if (!fs::exists(builtin)) {
+  if (!pathExists(builtin)) {
     std::string known;
     for (const auto& n : builtinSceneNames()) known += (known.empty() ? "" : ", ") + n;
     throw InputError("", "scene", "no built-in scene or file named '" + name_or_file + "' (built-in: " + known + ")");

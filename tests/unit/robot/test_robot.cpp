@@ -571,6 +571,10 @@ TEST(RobotConfigFile, ErrorsNameFileAndField) {
   dir.write("arm.urdf", readFile(kUrdf));
   const std::string missing = dir.write("missing.yaml", "urdf: nothere.urdf\n");
   expectInputError([&] { loadRobotConfig(missing); }, {"missing.yaml", "urdf", "nothere.urdf"});
+  // A name the OS refuses to look up (longer than NAME_MAX; found by fuzz_robot_config) is not
+  // there either: std::filesystem's throwing overload escaped as filesystem_error.
+  const std::string too_long = dir.write("long.yaml", "urdf: " + std::string(300, 'z') + ".urdf\n");
+  expectInputError([&] { loadRobotConfig(too_long); }, {"long.yaml", "urdf", "not found"});
   const std::string unknown = dir.write("unknown.yaml", "urdf: arm.urdf\ntip_lnk: tool0\n");
   expectInputError([&] { loadRobotConfig(unknown); }, {"unknown.yaml", "tip_lnk"});
   const std::string quat = dir.write("quat.yaml", "urdf: arm.urdf\ncamera_mount: {position: [0, 0, 0.05], quaternion: [2, 0, 0, 0]}\n");
