@@ -20,5 +20,6 @@ void registerReport(CLI::App& app);
 void registerCompare(CLI::App& app);
 void registerIntegrate(CLI::App& app);
 void registerHuman(CLI::App& app);
+void registerCover(CLI::App& app);
 
 }  // namespace nbv::cli

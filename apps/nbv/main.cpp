@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   nbv::cli::registerCompare(app);
   nbv::cli::registerIntegrate(app);
   nbv::cli::registerHuman(app);
+  nbv::cli::registerCover(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

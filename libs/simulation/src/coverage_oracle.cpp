@@ -28,7 +28,8 @@ CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const rob
                                        const judge::CollisionJudge& judge,
                                        const sensor::CameraIntrinsics& camera,
                                        const map::MapConfig& map_config, const Aabb& volume,
-                                       const OracleConfig& cfg, const std::function<bool()>& stop_requested) {
+                                       const OracleConfig& cfg, const std::function<bool()>& stop_requested,
+                                       const PoseObserver& on_pose) {
   cfg.validate("oracle");
   const map::MapConfig mc = mapConfig(map_config);
   auto truth = map::makeOccupancyMap(mc, volume);
@@ -52,6 +53,7 @@ CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const rob
     if (stop_requested && stop_requested()) throw Interrupted("interrupted while computing the coverage oracle");
     const std::size_t n = std::min<std::size_t>(batch, static_cast<std::size_t>(cfg.max_attempts) - attempt);
     std::vector<std::optional<PointCloud>> clouds(n);
+    std::vector<Isometry3> poses(n);
     parallelFor(n, threads, [&](std::size_t k) {
       Rng rng = root.fork(attempt + k);
       // Uniform in the ball of the arm's reach, restricted like the view sampler.
@@ -72,10 +74,12 @@ CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const rob
       if (!q || judge.collides(*q)) return;
       Rng noise_rng = rng.fork(0);
       clouds[k] = renderer.render(T_W_C, noise_rng).cloud;
+      poses[k] = T_W_C;
     });
     for (std::size_t k = 0; k < n && oracle.poses_used_ < static_cast<std::size_t>(cfg.n_poses); ++k) {
       if (!clouds[k]) continue;
       truth->integrate(*clouds[k]);
+      if (on_pose) on_pose(poses[k], *clouds[k]);
       ++oracle.poses_used_;
     }
     attempt += n;

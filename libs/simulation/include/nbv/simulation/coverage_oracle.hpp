@@ -56,15 +56,20 @@ class CoverageOracle {
   /// integration, is then judged against the same observable set (and shares one cached oracle).
   static map::MapConfig mapConfig(const map::MapConfig& run_map);
 
+  /// Told each pose the oracle senses from and its frame, in the order they enter the map, on
+  /// compute's thread: for analyses of single views (nbv/simulation/view_cover.hpp).
+  using PoseObserver = std::function<void(const Isometry3& T_W_C, const PointCloud& frame)>;
+
   /// Senses the scene from cfg.n_poses random reachable poses looking into the volume, into a map
   /// of mapConfig(map_config). `stop_requested` (may be empty) is asked before each batch of
   /// poses; when it returns true the computation ends with nbv::Interrupted (a signal during a
-  /// run's set-up), having changed nothing.
+  /// run's set-up), having changed nothing. `on_pose` (may be empty) sees every frame used.
   static CoverageOracle compute(const scene::RayCaster& caster, const robot::RobotModel& robot,
                                 const judge::CollisionJudge& judge,
                                 const sensor::CameraIntrinsics& camera, const map::MapConfig& map_config,
                                 const Aabb& exploration_volume, const OracleConfig& cfg,
-                                const std::function<bool()>& stop_requested = {});
+                                const std::function<bool()>& stop_requested = {},
+                                const PoseObserver& on_pose = {});
 
   /// |known(map) ∩ observable| / |observable|; 0 when nothing is observable. The map must use
   /// the same exploration grid.
