@@ -7,6 +7,8 @@
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
 #include "nbv/core/rng.hpp"
+#include "nbv/exploration/self_filter.hpp"
+#include "nbv/simulation/arm_geometry.hpp"
 #include "nbv/sensor_sim/depth_renderer.hpp"
 #include "nbv/views/view_sampler.hpp"
 
@@ -28,14 +30,18 @@ CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const rob
                                        const judge::CollisionJudge& judge,
                                        const sensor::CameraIntrinsics& camera,
                                        const map::MapConfig& map_config, const Aabb& volume,
-                                       const OracleConfig& cfg, const std::function<bool()>& stop_requested) {
+                                       const OracleConfig& cfg, const OracleSensing& sensing,
+                                       const std::function<bool()>& stop_requested) {
   cfg.validate("oracle");
   const map::MapConfig mc = mapConfig(map_config);
   auto truth = map::makeOccupancyMap(mc, volume);
   sensor_sim::DepthNoise no_noise;
   no_noise.enabled = false;
-  // Parallelism is across poses; each render then runs on one thread.
-  const sensor_sim::DepthRenderer renderer(caster, camera, no_noise, 1);
+  // Parallelism is across poses; each render then runs on one thread. The no-return rays only
+  // where the run's map clears along them (the loop drops them otherwise).
+  const sensor_sim::DepthRenderer renderer(caster, camera, no_noise, 1, sensing.sensor.clearsNoReturn());
+  std::optional<exploration::SelfFilter> self_filter;
+  if (sensing.sensor.self_filter) self_filter.emplace(robot, sensing.sensor.self_filter_padding_m);
 
   const Rng root(cfg.seed);
   const Vec3 base = robot.T_W_B().translation();
@@ -71,7 +77,11 @@ CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const rob
       const auto q = robot.inverseKinematics(T_W_C, seed_q, rng);
       if (!q || judge.collides(*q)) return;
       Rng noise_rng = rng.fork(0);
-      clouds[k] = renderer.render(T_W_C, noise_rng).cloud;
+      std::optional<ArmGeometry> arm;
+      if (sensing.render_arm) arm.emplace(robot, *q);
+      PointCloud cloud = renderer.render(T_W_C, noise_rng, arm ? &*arm : nullptr).cloud;
+      if (self_filter) self_filter->apply(cloud, *q);
+      clouds[k] = std::move(cloud);
     });
     for (std::size_t k = 0; k < n && oracle.poses_used_ < static_cast<std::size_t>(cfg.n_poses); ++k) {
       if (!clouds[k]) continue;

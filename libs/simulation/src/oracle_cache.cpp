@@ -153,7 +153,8 @@ std::string worldDigest(const scene::Scene& sc, const robot::RobotConfig& robot)
 std::string oracleCacheKey(const OracleInputs& in) {
   if (!in.scene || !in.robot) throw std::logic_error("oracleCacheKey: scene and robot are required");
   KeyHasher h;
-  h.text("format", "nbv-oracle-cache/1");
+  // 2: the oracle senses as the run does (the arm rendered, the sensor section applied).
+  h.text("format", "nbv-oracle-cache/2");
   h.text("code", in.code_version);
   hashSceneAndRobot(h, *in.scene, *in.robot);
   h.number("judge_padding_m", in.judge_padding_m);
@@ -162,6 +163,11 @@ std::string oracleCacheKey(const OracleInputs& in) {
   h.vec("volume_min", in.volume.min);
   h.vec("volume_max", in.volume.max);
   h.text("oracle", io::configToJson(in.oracle).dump());
+  // The padding only matters while the self-filter is on.
+  sensor::SensorConfig sensor = in.sensing.sensor;
+  if (!sensor.self_filter) sensor.self_filter_padding_m = 0;
+  h.text("sensor", io::configToJson(sensor).dump());
+  h.number("render_arm", in.sensing.render_arm ? 1 : 0);
   return h.hex();
 }
 

@@ -36,6 +36,8 @@ std::uint64_t SimWorld::cameraSeed() const { return Rng(config_.exploration.seed
 
 void SimWorld::attachOracle(const OracleOptions& options) {
   Stopwatch sw;
+  OracleSensing sensing;
+  sensing.sensor = config_.exploration.sensor;
   std::string key;
   if (!options.cache_dir.empty()) {
     OracleInputs in;
@@ -46,6 +48,7 @@ void SimWorld::attachOracle(const OracleOptions& options) {
     in.map = config_.exploration.map;
     in.volume = scene_.exploration_volume;
     in.oracle = config_.oracle;
+    in.sensing = sensing;
     in.code_version = runningCodeVersion();
     key = oracleCacheKey(in);
   }
@@ -54,7 +57,7 @@ void SimWorld::attachOracle(const OracleOptions& options) {
       options.log("coverage oracle: sensing the true scene from " + std::to_string(config_.oracle.n_poses) +
                   " reachable poses...");
     return CoverageOracle::compute(*caster_, *robot_, *judge_, config_.exploration.camera, config_.exploration.map,
-                                   scene_.exploration_volume, config_.oracle, options.stop_requested);
+                                   scene_.exploration_volume, config_.oracle, sensing, options.stop_requested);
   });
   oracle_ = std::move(cached.oracle);
   if (options.log) {

@@ -45,7 +45,7 @@ struct World {
   }
   CoverageOracle compute() {
     ++computed;
-    return CoverageOracle::compute(caster, robot, judge, in.camera, in.map, in.volume, in.oracle);
+    return CoverageOracle::compute(caster, robot, judge, in.camera, in.map, in.volume, in.oracle, in.sensing);
   }
   CachedOracle get(const std::string& dir) {
     return loadOrComputeOracle(oracleCacheKey(in), dir, [this] { return compute(); });
@@ -110,7 +110,8 @@ TEST(OracleCache, ConcurrentMissesComputeOnce) {
     ++computed;
     first_inside = true;
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the other asker arrives meanwhile
-    return CoverageOracle::compute(w.caster, w.robot, w.judge, w.in.camera, w.in.map, w.in.volume, w.in.oracle);
+    return CoverageOracle::compute(w.caster, w.robot, w.judge, w.in.camera, w.in.map, w.in.volume, w.in.oracle,
+                                   w.in.sensing);
   };
   CachedOracle a, b;
   std::thread t([&] { a = loadOrComputeOracle(key, dir.path.string(), slow); });
@@ -169,6 +170,10 @@ TEST(OracleCache, EveryInputChangesTheKey) {
   add("oracle poses", [](OracleInputs& v) { v.oracle.n_poses += 1; });
   add("oracle seed", [](OracleInputs& v) { v.oracle.seed += 1; });
   add("oracle hemisphere", [](OracleInputs& v) { v.oracle.front_hemisphere = !v.oracle.front_hemisphere; });
+  add("sensor no_return", [](OracleInputs& v) { v.sensing.sensor.no_return = "clear_to_max_range"; });
+  add("self-filter off", [](OracleInputs& v) { v.sensing.sensor.self_filter = false; });
+  add("self-filter padding", [](OracleInputs& v) { v.sensing.sensor.self_filter_padding_m += 0.01; });
+  add("arm not rendered", [](OracleInputs& v) { v.sensing.render_arm = false; });
   add("code version", [](OracleInputs& v) { v.code_version += "x"; });
 
   std::set<std::string> keys{base_key};
@@ -207,6 +212,12 @@ TEST(OracleCache, InputsTheOracleDoesNotUseKeepTheKey) {
     change(v);
     EXPECT_EQ(oracleCacheKey(v), base_key);
   }
+  // The padding of a self-filter that is off.
+  OracleInputs filter_off = base;
+  filter_off.sensing.sensor.self_filter = false;
+  OracleInputs other_padding = filter_off;
+  other_padding.sensing.sensor.self_filter_padding_m += 0.1;
+  EXPECT_EQ(oracleCacheKey(other_padding), oracleCacheKey(filter_off));
   EXPECT_FALSE(CoverageOracle::mapConfig(base.map).discretize);
   EXPECT_EQ(CoverageOracle::mapConfig(base.map).backend, "fast");
 }

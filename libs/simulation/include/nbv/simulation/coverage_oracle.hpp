@@ -2,7 +2,10 @@
 // The coverage judge beside the loop (never read by it): which voxels of the exploration volume
 // can be observed at all from collision-free reachable camera poses. Found by sensing the
 // ground-truth scene, noise off, from a dense random set of such poses into a map of the same
-// configuration; the voxels that map knows are "observable".
+// configuration; the voxels that map knows are "observable". The oracle senses as the run does
+// (OracleSensing): the arm is rendered at each pose's joint state and the run's sensor section
+// decides what a no-return pixel clears and what the self-filter removes, so "observable" means
+// what this run's camera could see.
 
 #include <functional>
 #include <cstdint>
@@ -16,6 +19,7 @@
 #include "nbv/robot/robot_model.hpp"
 #include "nbv/scene/ray_caster.hpp"
 #include "nbv/sensor/camera.hpp"
+#include "nbv/sensor/sensor_config.hpp"
 
 namespace nbv::simulation {
 
@@ -48,6 +52,16 @@ constexpr config::ErrorStyle errorStyle(const OracleConfig*) { return config::Er
 
 OracleConfig loadOracleConfig(const YamlReader& section);
 
+/// How the oracle's frames are made, as the run's are (SimulatedCamera, Explorer's sense stage).
+struct OracleSensing {
+  /// The run's `sensor:` section: no_return (clear_to_max_range frees the voxels along a
+  /// no-return pixel's ray) and the self-filter (points on the arm's padded shapes are dropped).
+  sensor::SensorConfig sensor;
+  /// Render the robot's own links at each pose's joint state (SimulatedCamera's default): the arm
+  /// hides what lies behind it. False only to measure what it hides.
+  bool render_arm = true;
+};
+
 /// Observable voxels of an exploration volume.
 class CoverageOracle {
  public:
@@ -57,14 +71,14 @@ class CoverageOracle {
   static map::MapConfig mapConfig(const map::MapConfig& run_map);
 
   /// Senses the scene from cfg.n_poses random reachable poses looking into the volume, into a map
-  /// of mapConfig(map_config). `stop_requested` (may be empty) is asked before each batch of
+  /// of mapConfig(map_config), each frame made as `sensing` says. `stop_requested` (may be empty) is asked before each batch of
   /// poses; when it returns true the computation ends with nbv::Interrupted (a signal during a
   /// run's set-up), having changed nothing.
   static CoverageOracle compute(const scene::RayCaster& caster, const robot::RobotModel& robot,
                                 const judge::CollisionJudge& judge,
                                 const sensor::CameraIntrinsics& camera, const map::MapConfig& map_config,
                                 const Aabb& exploration_volume, const OracleConfig& cfg,
-                                const std::function<bool()>& stop_requested = {});
+                                const OracleSensing& sensing, const std::function<bool()>& stop_requested = {});
 
   /// |known(map) ∩ observable| / |observable|; 0 when nothing is observable. The map must use
   /// the same exploration grid.

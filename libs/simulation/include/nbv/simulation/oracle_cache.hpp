@@ -1,8 +1,8 @@
 #pragma once
 // A coverage oracle computed once per set of inputs and kept in a user cache directory, so that a
 // second run on the same scene does not pay for it again (issue 14). The file name is a SHA-256
-// of every input the oracle depends on (scene triangles, robot, judge padding, camera, map and
-// oracle configs, exploration volume, code version), so a cached file can never be stale: any
+// of every input the oracle depends on (scene triangles, robot, judge padding, camera, map,
+// sensor and oracle configs, exploration volume, code version), so a cached file can never be stale: any
 // change gives another name. Files are written atomically (temporary file + rename) and carry a
 // checksum; a corrupt file is reported, recomputed and replaced.
 
@@ -26,6 +26,7 @@ struct OracleInputs {
   map::MapConfig map;
   Aabb volume;                                ///< exploration volume
   OracleConfig oracle;
+  OracleSensing sensing;                      ///< the run's sensor section and the arm's rendering
   /// Identifies the code that computes the oracle (the CLI: a digest of its executable and the
   /// libraries it loaded); a new build gives new keys.
   std::string code_version;
