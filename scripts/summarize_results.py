@@ -545,7 +545,8 @@ def main():
       "start pose on. **camera path**: the length the camera's optical centre travelled along every "
       "executed, interpolated path; **path / pose** is their ratio per run.")
     w("- **observable known**: known voxels over the voxels the coverage oracle found observable (the "
-      "true scene sensed, noise off, from 400 random collision-free reachable poses). **views to 95 % / "
+      "true scene sensed, noise off, from 400 random collision-free reachable poses, as the run senses: its "
+      "`sensor.no_return`, the arm rendered at each pose's joints, the run's self-filter). **views to 95 % / "
       "99 %**: visited views until the observable known fraction first reached that level (0: the start "
       "frame already did), mean ± sd over the runs that reached it, with how many did.")
     w("- **precision / recall**: of the chosen views' predictions, over the visited views of a run: voxels "
