@@ -50,6 +50,9 @@ void run(const BenchMapOptions& o) {
         j["ms"] = r.median;
         j["cpu_ms"] = r.cpu_median_ms;
         j["agreement"] = r.agreement.value_or(0.0);
+      } else if (r.case_name == "walk_steps") {
+        j["rays"] = r.rays;
+        j["keys"] = r.keys;
       } else {
         j["ns_per_voxel"] = r.median;
       }
@@ -70,6 +73,11 @@ void run(const BenchMapOptions& o) {
   // integrate_far: against the octomap backend under carve in the same discretize mode.
   double base = 0, base_cpu = 0, disc_base = 0, disc_base_cpu = 0;
   for (const auto& r : rows) {
+    if (r.case_name == "walk_steps") {
+      std::printf("%-13s %6.3f %-24s %9zu rays, %zu keys\n", r.case_name.c_str(), r.resolution_m, r.impl.c_str(), r.rays,
+                  r.keys);
+      continue;
+    }
     if (r.impl == "octomap" || r.impl == "octomap_search" || r.impl == "octomap_carve")
       base = r.median, base_cpu = r.cpu_median_ms;
     if (r.impl == "octomap_discretize" || r.impl == "octomap_carve_discretize")

@@ -185,6 +185,20 @@ std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& v
         im.row.voxels = g.count();
         rows.push_back(im.row);
       }
+      // The walk those times pay for: carve adds the free-only rays' steps to the points'.
+      for (const bool d : {false, true}) {
+        MapConfig c = carve_cfg;
+        c.discretize = d;
+        const detail::WalkCount w = detail::countOctomapWalk(cloud, c, volume);
+        MapBenchRow points = row("walk_steps", res, d ? "point_rays_discretize" : "point_rays");
+        MapBenchRow free = row("walk_steps", res, d ? "free_only_rays_discretize" : "free_only_rays");
+        points.rays = w.point_rays, points.keys = w.point_keys;
+        free.rays = w.free_rays, free.keys = w.free_keys;
+        for (MapBenchRow* r : {&points, &free}) {
+          r->voxels = g.count();
+          rows.push_back(*r);
+        }
+      }
     }
 
     // Unknown extraction over the exploration volume, on the map both just built.

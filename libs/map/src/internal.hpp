@@ -128,6 +128,16 @@ class MapBackend : public OccupancyMap {
 };
 
 std::unique_ptr<MapBackend> makeOctomapBackend(const MapConfig& config, const Aabb& exploration_volume);
+
+/// The work of the octomap backend's integrate(cloud) in ray walks, for `nbv bench map`'s
+/// walk_steps rows: the points' rays (computeUpdate's, one per endpoint key with discretize, cut
+/// at max range) and the free-only rays (far points under carve, no-return ends; discretized and
+/// cut as integrate() does), each with the keys computeRayKeys gives them. The fast backend walks
+/// the same rays with the same keys (agreement 1.000000), so this is its walk too.
+struct WalkCount {
+  std::size_t point_rays = 0, point_keys = 0, free_rays = 0, free_keys = 0;
+};
+WalkCount countOctomapWalk(const PointCloud& cloud, const MapConfig& config, const Aabb& exploration_volume);
 std::unique_ptr<MapBackend> makeFastBackend(const MapConfig& config, const Aabb& exploration_volume);
 
 /// Known voxels (index, log-odds) of a map, written through octomap::OcTree (setNodeValue, prune)

@@ -84,22 +84,7 @@ class OctomapMap final : public MapBackend {
       if (config_.discretize) tree_.computeDiscreteUpdate(pc, origin, free_cells, occupied_cells, maxr);
       else tree_.computeUpdate(pc, origin, free_cells, occupied_cells, maxr);
     }
-    if (config_.discretize) {
-      // computeDiscreteUpdate's rule on the free-only rays among themselves: the first end of
-      // each key, moved to keyToCoord of that key; then they are cut like any free-only ray.
-      octomap::KeySet ends;
-      std::size_t kept = 0;
-      for (std::size_t i = 0; i < scan.freeSize(); ++i) {
-        const float* p = &scan.free_xyz[3 * i];
-        const octomap::OcTreeKey k = tree_.coordToKey(octomap::point3d(p[0], p[1], p[2]));
-        if (!ends.insert(k).second) continue;
-        const octomap::point3d c = tree_.keyToCoord(k);
-        for (int a = 0; a < 3; ++a) scan.free_xyz[3 * kept + a] = c(a);
-        ++kept;
-      }
-      scan.free_xyz.resize(3 * kept);
-    }
-    cutFreeRays(scan, config_, freeRayBox(filter_grid_));
+    prepareFreeRays(scan);
     octomap::KeyRay ray;
     for (std::size_t i = 0; i < scan.freeSize(); ++i) {
       const float* e = &scan.free_xyz[3 * i];
@@ -111,6 +96,37 @@ class OctomapMap final : public MapBackend {
     for (const octomap::OcTreeKey& k : occupied_cells) tree_.updateNode(k, true, false);
     refreshChanged();
     return scan.stats;
+  }
+
+  /// The rays integrate() walks for `cloud` and the keys computeRayKeys gives them (countOctomapWalk).
+  WalkCount countWalk(const PointCloud& cloud) const {
+    PreparedScan scan = prepareScan(cloud, config_, filter_volume_);
+    const octomap::point3d origin(scan.origin[0], scan.origin[1], scan.origin[2]);
+    const double maxr = config_.max_range_m ? *config_.max_range_m : -1.0;
+    WalkCount w;
+    octomap::KeyRay ray;
+    // computeUpdate's rays (after computeDiscreteUpdate's one point per endpoint key), cut at max range.
+    octomap::KeySet ends;
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      octomap::point3d p(scan.xyz[3 * i], scan.xyz[3 * i + 1], scan.xyz[3 * i + 2]);
+      if (config_.discretize) {
+        const octomap::OcTreeKey k = tree_.coordToKey(p);
+        if (!ends.insert(k).second) continue;
+        p = tree_.keyToCoord(k);
+      }
+      if (maxr >= 0 && (p - origin).norm() > maxr) p = origin + (p - origin).normalized() * float(maxr);
+      if (!tree_.computeRayKeys(origin, p, ray)) continue;
+      ++w.point_rays;
+      w.point_keys += ray.size();
+    }
+    prepareFreeRays(scan);
+    for (std::size_t i = 0; i < scan.freeSize(); ++i) {
+      const float* e = &scan.free_xyz[3 * i];
+      if (!tree_.computeRayKeys(origin, octomap::point3d(e[0], e[1], e[2]), ray)) continue;
+      ++w.free_rays;
+      w.free_keys += ray.size();
+    }
+    return w;
   }
 
   VoxelState state(const VoxelIndex& idx) const override {
@@ -161,6 +177,25 @@ class OctomapMap final : public MapBackend {
   }
 
  private:
+  /// The free-only rays as integrate() walks them: with discretize, computeDiscreteUpdate's rule
+  /// among themselves (the first end of each key, moved to keyToCoord of that key); then cut like
+  /// any free-only ray.
+  void prepareFreeRays(PreparedScan& scan) const {
+    if (config_.discretize) {
+      octomap::KeySet ends;
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < scan.freeSize(); ++i) {
+        const float* p = &scan.free_xyz[3 * i];
+        const octomap::OcTreeKey k = tree_.coordToKey(octomap::point3d(p[0], p[1], p[2]));
+        if (!ends.insert(k).second) continue;
+        const octomap::point3d c = tree_.keyToCoord(k);
+        for (int a = 0; a < 3; ++a) scan.free_xyz[3 * kept + a] = c(a);
+        ++kept;
+      }
+      scan.free_xyz.resize(3 * kept);
+    }
+    cutFreeRays(scan, config_, freeRayBox(filter_grid_));
+  }
   // Change detection reports every leaf created or flipped by the last scan, so the exploration
   // cache is refreshed without enumerating the whole volume.
   void refreshChanged() {
@@ -181,6 +216,10 @@ class OctomapMap final : public MapBackend {
 
 std::unique_ptr<MapBackend> makeOctomapBackend(const MapConfig& config, const Aabb& exploration_volume) {
   return std::make_unique<OctomapMap>(config, exploration_volume);
+}
+
+WalkCount countOctomapWalk(const PointCloud& cloud, const MapConfig& config, const Aabb& exploration_volume) {
+  return OctomapMap(config, exploration_volume).countWalk(cloud);
 }
 
 void writeVoxelsAsOctree(const std::vector<std::pair<VoxelIndex, float>>& voxels, const MapConfig& config,

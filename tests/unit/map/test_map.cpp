@@ -4,12 +4,14 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 
 #include <octomap/OcTree.h>
 #include <unistd.h>
 
 #include "nbv/core/error.hpp"
+#include "nbv/map/benchmark.hpp"
 #include "nbv/map/clusters.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "../../common/synthetic_boxes.hpp"
@@ -837,6 +839,36 @@ TEST(MapPly, ExportsOccupiedCentres) {
   EXPECT_EQ(pts.size(), occ);
   ASSERT_FALSE(pts.empty());
   EXPECT_EQ(m->stateAt(pts.front().cast<double>()), VoxelState::Occupied);
+}
+
+// `nbv bench map`'s walk_steps rows count what an integration walks: one ray per point (per
+// endpoint key with discretize) and one per far point under carve, each with its DDA keys. From a
+// voxel centre, a point 10 voxels along +x gives 10 keys (the end key is the endpoint's), and a
+// far point along +y frees every voxel from the origin's to the filter grid's last.
+TEST(MapBench, WalkStepsCountTheRaysAndKeysOfThePointsAndOfTheFarPoints) {
+  const Aabb volume{Vec3(0, 0, 0), Vec3(0.8, 0.8, 0.8)};
+  MapConfig c;
+  c.resolution_m = 0.04;
+  const VoxelGrid fg = makeOccupancyMap(c, volume)->filterGrid();
+  PointCloud pc;
+  pc.origin_W = Vec3(0.42, 0.42, 0.42);  // the centre of voxel (10, 10, 10)
+  pc.points_W = {Vec3f(0.82f, 0.42f, 0.42f), Vec3f(0.82f, 0.42f, 0.42f), Vec3f(0.42f, 5.42f, 0.42f)};
+  MapBenchOptions o;
+  o.resolutions_m = {0.04};
+  o.repeat = 1;
+  o.threads = 1;
+  const std::size_t far_keys = static_cast<std::size_t>(fg.min_index.y() + fg.dims.y() - 1 - 10 + 1);
+  std::map<std::string, std::pair<std::size_t, std::size_t>> expected = {
+      {"point_rays", {2, 20}}, {"free_only_rays", {1, far_keys}},
+      {"point_rays_discretize", {1, 10}}, {"free_only_rays_discretize", {1, far_keys}}};
+  for (const MapBenchRow& r : runMapBenchmarks(pc, volume, o)) {
+    if (r.case_name != "walk_steps") continue;
+    ASSERT_TRUE(expected.count(r.impl)) << r.impl;
+    EXPECT_EQ(r.rays, expected[r.impl].first) << r.impl;
+    EXPECT_EQ(r.keys, expected[r.impl].second) << r.impl;
+    expected.erase(r.impl);
+  }
+  EXPECT_TRUE(expected.empty()) << expected.size() << " walk_steps rows missing";
 }
 
 }  // namespace

@@ -14,10 +14,11 @@ namespace nbv::map {
 
 /// One measured (case, resolution, implementation).
 struct MapBenchRow {
-  std::string case_name;  ///< "integrate", "integrate_far", "unknown_scan" or "cluster"
+  std::string case_name;  ///< "integrate", "integrate_far", "walk_steps", "unknown_scan" or "cluster"
   double resolution_m = 0;
   /// integrate: "octomap", "octomap_discretize", "fast" or "fast_discretize"; integrate_far:
-  /// "octomap_carve", "fast_carve", "fast_drop" and their "_discretize" forms; unknown_scan:
+  /// "octomap_carve", "fast_carve", "fast_drop" and their "_discretize" forms; walk_steps (under
+  /// carve): "point_rays" and "free_only_rays" and their "_discretize" forms; unknown_scan:
   /// "octomap_search" or "fast"; cluster: "fast".
   std::string impl;
   double median = 0;      ///< ms per frame (integrate) or ns per exploration voxel (the others)
@@ -32,6 +33,9 @@ struct MapBenchRow {
   /// the same discretize mode; fast_drop rows, state equal to insertPointCloud's.
   std::optional<double> agreement;
   std::size_t voxels = 0;  ///< exploration-volume voxels
+  /// walk_steps only: rays walked and the keys OcTree::computeRayKeys gives them (each key a DDA
+  /// step), the work behind the integrate_far rows' times.
+  std::size_t rays = 0, keys = 0;
 };
 
 struct MapBenchOptions {
@@ -46,7 +50,8 @@ struct MapBenchOptions {
 /// and clustering. Medians over `repeat` runs. The integrate rows run under far_points: drop (what
 /// insertPointCloud does with the filtered cloud); when the cloud has points beyond the filter
 /// volume, "integrate_far" rows time the same cloud under carve (fast and octomap backends) and
-/// drop (fast), with and without discretize.
+/// drop (fast), with and without discretize, and "walk_steps" rows count the rays and DDA steps
+/// of the points and of the free-only rays (what carving adds) in both discretize modes.
 std::vector<MapBenchRow> runMapBenchmarks(const PointCloud& cloud, const Aabb& exploration_volume,
                                           const MapBenchOptions& options);
 
