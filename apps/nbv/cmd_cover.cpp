@@ -29,7 +29,7 @@ struct CoverArgs {
 };
 
 /// Appends the camera poses of every candidate a run directory's iteration files record.
-void candidatePoses(const std::string& dir, std::vector<Isometry3>& out) {
+void candidateViews(const std::string& dir, int dof, std::vector<simulation::ArmView>& out) {
   namespace fs = std::filesystem;
   const fs::path it = fs::path(dir) / "iterations";
   std::error_code ec;
@@ -45,8 +45,15 @@ void candidatePoses(const std::string& dir, std::vector<Isometry3>& out) {
       for (const auto& c : j.at("candidates")) {
         const auto& p = c.at("position");
         const auto& q = c.at("quaternion");
-        out.push_back(makeIsometry(Vec3(p.at(0), p.at(1), p.at(2)),
-                                   Quat(q.at(0).get<double>(), q.at(1), q.at(2), q.at(3)).normalized()));
+        const auto joints = c.at("joints").get<std::vector<double>>();
+        if (static_cast<int>(joints.size()) != dof)
+          throw InputError(f.string(), "candidates.joints",
+                           std::to_string(joints.size()) + " joints; this scene's robot has " + std::to_string(dof));
+        simulation::ArmView v;
+        v.T_W_C = makeIsometry(Vec3(p.at(0), p.at(1), p.at(2)),
+                               Quat(q.at(0).get<double>(), q.at(1), q.at(2), q.at(3)).normalized());
+        v.q = Eigen::Map<const VectorX>(joints.data(), dof);
+        out.push_back(std::move(v));
       }
     } catch (const nlohmann::json::exception& e) {
       throw InputError(f.string(), "candidates", std::string("cannot read the candidates' poses: ") + e.what());
@@ -64,8 +71,8 @@ void run(const CoverArgs& a) {
     config.oracle.validate("--poses");
   }
   const simulation::SimWorld world(a.scene, config);
-  std::vector<Isometry3> pool;
-  for (const std::string& dir : a.runs) candidatePoses(dir, pool);
+  std::vector<simulation::ArmView> pool;
+  for (const std::string& dir : a.runs) candidateViews(dir, world.robot().dof(), pool);
   if (!a.runs.empty()) std::cout << pool.size() << " candidate views from " << a.runs.size() << " run(s)\n";
   Stopwatch sw;
   const simulation::ViewCover c = simulation::sceneViewCover(world, a.target, pool);

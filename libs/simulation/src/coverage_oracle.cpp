@@ -7,6 +7,8 @@
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
 #include "nbv/core/rng.hpp"
+#include "nbv/exploration/self_filter.hpp"
+#include "nbv/simulation/arm_geometry.hpp"
 #include "nbv/sensor_sim/depth_renderer.hpp"
 #include "nbv/views/view_sampler.hpp"
 
@@ -24,19 +26,50 @@ map::MapConfig CoverageOracle::mapConfig(const map::MapConfig& run_map) {
   return mc;
 }
 
+struct OracleCamera::Impl {
+  Impl(const scene::RayCaster& caster, const robot::RobotModel& r, const sensor::CameraIntrinsics& camera,
+       const OracleSensing& sensing, unsigned threads)
+      : robot(r), render_arm(sensing.render_arm),
+        // The no-return rays only where the run's map clears along them (the loop drops them otherwise).
+        renderer(caster, camera, noNoise(), threads, sensing.sensor.clearsNoReturn()) {
+    if (sensing.sensor.self_filter) self_filter.emplace(robot, sensing.sensor.self_filter_padding_m);
+  }
+  static sensor_sim::DepthNoise noNoise() {
+    sensor_sim::DepthNoise n;
+    n.enabled = false;
+    return n;
+  }
+  const robot::RobotModel& robot;
+  bool render_arm;
+  sensor_sim::DepthRenderer renderer;
+  std::optional<exploration::SelfFilter> self_filter;
+};
+
+OracleCamera::OracleCamera(const scene::RayCaster& caster, const robot::RobotModel& robot,
+                           const sensor::CameraIntrinsics& camera, const OracleSensing& sensing, unsigned threads)
+    : impl_(std::make_unique<Impl>(caster, robot, camera, sensing, threads)) {}
+
+OracleCamera::~OracleCamera() = default;
+
+PointCloud OracleCamera::sense(const Isometry3& T_W_C, const VectorX& q, Rng& rng) const {
+  std::optional<ArmGeometry> arm;
+  if (impl_->render_arm) arm.emplace(impl_->robot, q);
+  PointCloud cloud = impl_->renderer.render(T_W_C, rng, arm ? &*arm : nullptr).cloud;
+  if (impl_->self_filter) impl_->self_filter->apply(cloud, q);
+  return cloud;
+}
+
 CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const robot::RobotModel& robot,
                                        const judge::CollisionJudge& judge,
                                        const sensor::CameraIntrinsics& camera,
                                        const map::MapConfig& map_config, const Aabb& volume,
-                                       const OracleConfig& cfg, const std::function<bool()>& stop_requested,
-                                       const PoseObserver& on_pose) {
+                                       const OracleConfig& cfg, const OracleSensing& sensing,
+                                       const std::function<bool()>& stop_requested, const PoseObserver& on_pose) {
   cfg.validate("oracle");
   const map::MapConfig mc = mapConfig(map_config);
   auto truth = map::makeOccupancyMap(mc, volume);
-  sensor_sim::DepthNoise no_noise;
-  no_noise.enabled = false;
   // Parallelism is across poses; each render then runs on one thread.
-  const sensor_sim::DepthRenderer renderer(caster, camera, no_noise, 1);
+  const OracleCamera oracle_camera(caster, robot, camera, sensing, 1);
 
   const Rng root(cfg.seed);
   const Vec3 base = robot.T_W_B().translation();
@@ -73,7 +106,7 @@ CoverageOracle CoverageOracle::compute(const scene::RayCaster& caster, const rob
       const auto q = robot.inverseKinematics(T_W_C, seed_q, rng);
       if (!q || judge.collides(*q)) return;
       Rng noise_rng = rng.fork(0);
-      clouds[k] = renderer.render(T_W_C, noise_rng).cloud;
+      clouds[k] = oracle_camera.sense(T_W_C, *q, noise_rng);
       poses[k] = T_W_C;
     });
     for (std::size_t k = 0; k < n && oracle.poses_used_ < static_cast<std::size_t>(cfg.n_poses); ++k) {

@@ -8,7 +8,6 @@
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/rng.hpp"
-#include "nbv/sensor_sim/depth_renderer.hpp"
 
 namespace nbv::simulation {
 
@@ -90,30 +89,31 @@ VoxelSet knownBy(const PointCloud& frame, map::OccupancyMap& m) {
 
 }  // namespace
 
-ViewCover sceneViewCover(const SimWorld& world, double target, const std::vector<Isometry3>& poses,
+ViewCover sceneViewCover(const SimWorld& world, double target, const std::vector<ArmView>& pool,
                          const std::function<bool()>& stop_requested) {
   const RunConfig& cfg = world.config();
   const Aabb& volume = world.scene().exploration_volume;
+  const OracleSensing sensing = world.oracleSensing();
   const auto scratch = map::makeOccupancyMap(CoverageOracle::mapConfig(cfg.exploration.map), volume);
   // Each frame's known set as it comes: the frames themselves would take gigabytes.
   std::vector<VoxelSet> views;
   CoverageOracle::PoseObserver own_poses;
-  if (poses.empty()) own_poses = [&](const Isometry3&, const PointCloud& frame) { views.push_back(knownBy(frame, *scratch)); };
+  if (pool.empty()) own_poses = [&](const Isometry3&, const PointCloud& frame) { views.push_back(knownBy(frame, *scratch)); };
   const CoverageOracle oracle =
       CoverageOracle::compute(world.caster(), world.robot(), world.judge(), cfg.exploration.camera,
-                              cfg.exploration.map, volume, cfg.oracle, stop_requested, own_poses);
+                              cfg.exploration.map, volume, cfg.oracle, sensing, stop_requested, own_poses);
 
-  // Other frames as the oracle would sense them: noise off.
-  sensor_sim::DepthNoise no_noise;
-  no_noise.enabled = false;
-  const sensor_sim::DepthRenderer renderer(world.caster(), cfg.exploration.camera, no_noise, 0);
-  Rng rng(cfg.oracle.seed);
-  auto sense = [&](const Isometry3& T_W_C) { return knownBy(renderer.render(T_W_C, rng).cloud, *scratch); };
-  for (const Isometry3& T : poses) {
+  const OracleCamera camera(world.caster(), world.robot(), cfg.exploration.camera, sensing, 0);
+  Rng rng(cfg.oracle.seed);  // unused by a noiseless frame, but render() takes one
+  auto sense = [&](const Isometry3& T_W_C, const VectorX& q) { return knownBy(camera.sense(T_W_C, q, rng), *scratch); };
+  for (const ArmView& v : pool) {
     if (stop_requested && stop_requested()) throw Interrupted("interrupted while sensing the views to cover with");
-    views.push_back(sense(T));
+    if (v.q.size() != world.robot().dof())
+      throw std::invalid_argument("sceneViewCover: a view's joints do not match the robot's " +
+                                  std::to_string(world.robot().dof()));
+    views.push_back(sense(v.T_W_C, v.q));
   }
-  VoxelSet start = sense(world.robot().cameraPose(world.startJoints()));
+  VoxelSet start = sense(world.robot().cameraPose(world.startJoints()), world.startJoints());
 
   // Renumber by rank among the observable voxels (a frame knows no voxel the oracle does not).
   std::vector<std::uint32_t> rank(oracle.observable().size(), 0);

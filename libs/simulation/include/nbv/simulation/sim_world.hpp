@@ -58,6 +58,8 @@ class SimWorld {
   /// per frame in every front end.
   std::uint64_t cameraSeed() const;
 
+  /// How this run's coverage oracle senses: the config's sensor section, the arm rendered.
+  OracleSensing oracleSensing() const;
   /// Computes the coverage oracle for this world and config, or reads it from the cache (keyed by
   /// the world, the config's camera, map and oracle sections and the running code).
   void attachOracle(const OracleOptions& options);

@@ -40,12 +40,18 @@ struct ViewCover {
 ViewCover greedyViewCover(const std::vector<VoxelSet>& views, const VoxelSet& start, std::size_t universe,
                           double target);
 
+/// A view to choose from: the camera pose and the arm's joints there (the arm is in the frame).
+struct ArmView {
+  Isometry3 T_W_C = Isometry3::Identity();
+  VectorX q;
+};
+
 /// The cover of `world`'s scene, after the frame at the scene's start joints, counted over the
 /// voxels its coverage oracle (world.config().oracle, computed afresh) calls observable. The views
-/// to choose from are `poses` (camera optical frames, for example the candidates a run sampled),
-/// or the oracle's own random poses when `poses` is empty. Every frame is sensed as the oracle
-/// senses: noise off, the arm not rendered. `stop_requested` as for CoverageOracle::compute.
-ViewCover sceneViewCover(const SimWorld& world, double target, const std::vector<Isometry3>& poses = {},
+/// to choose from are `views` (for example the candidates runs sampled), or the oracle's own
+/// random poses when `views` is empty. Every frame is sensed through the oracle's camera
+/// (OracleCamera). `stop_requested` as for CoverageOracle::compute.
+ViewCover sceneViewCover(const SimWorld& world, double target, const std::vector<ArmView>& views = {},
                          const std::function<bool()>& stop_requested = {});
 
 }  // namespace nbv::simulation
