@@ -196,7 +196,7 @@ void run(const BenchEvalOptions& o) {
                       << "\n";
           } else {
             std::printf("%-6.0f %-5s metric %-8s stride %d: %9.3f ms/pose (%5.2fx per_pixel, %6.1fx voxel_sort), context +%.1f ms\n",
-                        res * 1000, kind, type, o.metric_stride, mr.ms_per_pose, mr.ms_per_pose / res_rows[2].ms_per_pose,
+                        res * 1000, kind, type.c_str(), o.metric_stride, mr.ms_per_pose, mr.ms_per_pose / res_rows[2].ms_per_pose,
                         mr.ms_per_pose / vs_sub.ms_per_pose, median(ctx_ms));
           }
         }

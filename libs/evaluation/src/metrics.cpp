@@ -222,10 +222,21 @@ struct MetricCursor {
 /// end, endOccupied() for an end point in the exploration volume (a voxel of the map's Occupied),
 /// endRay() once per ray that enters the walk (after endOccupied when there is one), missRay() for
 /// a ray that misses the volume. value() is the view's gain. `f` are the voxel's MapLayers flags.
+/// done() after a voxel() ends the ray's walk early: only when nothing the rest of the ray could
+/// meet can change value() by a single bit, so the result is the full walk's.
 struct Ray {
   const L& lay;
   void missRay() {}
+  bool done() const { return false; }
 };
+
+/// Bounds for the visibility-weighted sums' early end. A term P_v H with H <= ln 2 (a float
+/// entropy; 0.75 covers its rounding and the product's) is below half an ulp of a positive double
+/// g once P_v * 0.75 < g * 2^-54 (ulp(g) > g * 2^-53), so g + term rounds back to g; P_v only falls
+/// along a ray (each factor, P_o or 1 - P_o, is at most 1), so every later term is below it too.
+constexpr double kMaxTermEntropy = 0.75;
+constexpr double kHalfUlpFactor = 0x1p-54;
+inline bool negligible(double bound, double g) { return bound < g * kHalfUlpFactor; }
 
 /// The visibility P_v after a measurement of P_o = p: the reference code's P_v *= p, or the
 /// paper's P_v *= 1 - p (metrics.hpp).
@@ -245,6 +256,7 @@ struct OcclusionAware : Ray {
   }
   void endOccupied(std::uint8_t f, std::int64_t el) { voxel(f, el); }
   void endRay() {}
+  bool done() const { return negligible(pv * kMaxTermEntropy, g); }
   double value() const { return g; }
 };
 
@@ -260,6 +272,7 @@ struct UnobservedVoxel : Ray {
   }
   void endOccupied(std::uint8_t f, std::int64_t el) { voxel(f, el); }
   void endRay() {}
+  bool done() const { return negligible(pv * kMaxTermEntropy, g); }
   double value() const { return g; }
 };
 
@@ -277,9 +290,12 @@ struct RearSideVoxel : Ray {
 
 /// Rear side entropy: for a ray ending on a surface (P_o above the unknown band, the reference's
 /// isOccupied), P_v H summed over the run of unknown voxels directly before it (a known voxel
-/// restarts the run) plus P_v H of the end point; other rays add nothing.
+/// restarts the run) plus P_v H of the end point; other rays add nothing. The ray adds at most
+/// run + (max_voxels + 1) P_v ln 2 (the run so far, or none after a restart, plus every voxel the
+/// walk can still meet), done() once twice that is negligible.
 template <bool kPaper>
 struct RearSideEntropy : Ray {
+  double max_voxels;  // voxels a ray can cross in the walk grid (dims x + y + z)
   double g = 0, pv = 1, run = 0;
   void begin() { pv = 1, run = 0; }
   void voxel(std::uint8_t f, std::int64_t el) {
@@ -290,6 +306,7 @@ struct RearSideEntropy : Ray {
     if (f & L::kSurface) g += run + pv * lay.entropy[el];
   }
   void endRay() {}
+  bool done() const { return negligible(2.0 * (run + (max_voxels + 1.0) * pv * kMaxTermEntropy), g); }
   double value() const { return g; }
 };
 
@@ -338,6 +355,7 @@ struct VasquezGomez : Ray {
   }
   void endRay() { unobserved += registered ? 0.0 : 1.0; }
   void missRay() { unobserved += 1; }
+  bool done() const { return registered; }  // the rest of a registered ray is ignored
   double value() const {
     const double sum = occupied + occplane + unobserved;
     if (sum == 0) return 0;
@@ -394,6 +412,12 @@ struct FrontierScratch {
   }
 };
 
+/// Voxels a ray can cross in the walk grid: one per face crossing, at most dims x + y + z.
+double maxVoxels(const EvaluationContext& ctx) {
+  const map::VoxelGrid& w = ctx.walkGrid();
+  return static_cast<double>(w.dims.x()) + w.dims.y() + w.dims.z();
+}
+
 /// Casts every pixel ray of a view and feeds the metric `m`. Returns the DDA steps taken.
 template <typename M>
 std::size_t castRays(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam,
@@ -422,8 +446,9 @@ std::size_t castRays(const EvaluationContext& ctx, const sensor::CameraIntrinsic
         if (measured) m.endOccupied(f, v.el);
         return false;
       }
-      if (measured) m.voxel(f, v.el);
-      return true;
+      if (!measured) return true;
+      m.voxel(f, v.el);
+      return !m.done();
     };
     if (visit(c)) map::ray::walk<map::ray::Bound::Entry>(ray, t1, c, visit);
     m.endRay();
@@ -474,8 +499,8 @@ double MetricEvaluator::metricValue(const EvaluationContext& ctx, const Isometry
     case Metric::UnobservedVoxel: run(UnobservedVoxel<false>{{*lay}}); break;
     case Metric::UnobservedVoxelPaper: run(UnobservedVoxel<true>{{*lay}}); break;
     case Metric::RearSideVoxel: run(RearSideVoxel{{*lay}}); break;
-    case Metric::RearSideEntropy: run(RearSideEntropy<false>{{*lay}}); break;
-    case Metric::RearSideEntropyPaper: run(RearSideEntropy<true>{{*lay}}); break;
+    case Metric::RearSideEntropy: run(RearSideEntropy<false>{{*lay}, maxVoxels(ctx)}); break;
+    case Metric::RearSideEntropyPaper: run(RearSideEntropy<true>{{*lay}, maxVoxels(ctx)}); break;
     case Metric::ProximityCount: run(ProximityCount{{*lay}}); break;
     case Metric::VasquezGomezAreaFactor: run(VasquezGomez{{*lay}}); break;
     case Metric::AverageEntropy: run(AverageEntropy{{*lay}}); break;

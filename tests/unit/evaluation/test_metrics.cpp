@@ -287,6 +287,36 @@ TEST(Metrics, CountsAreAlgorithm1sAndThreadCountIndependent) {
   EXPECT_THROW(oa.evaluate(EvaluationContext(*m), poses[0]), std::logic_error);
 }
 
+// A ray's walk ends once its visibility is too small to change the sum by a bit (metrics.cpp,
+// done()); the value must be the full walk's to the last bit. A row of 30 voxels seen free ten
+// times (P_o clamped at 0.1192) before a surface: the reference visibility 0.1192^k falls below
+// 2^-54 of the sum from voxel 18 on, while voxels 12-17 still change its last bits. The sum below
+// is the metric's formula in the walk's order, on the layers' float P_o and H (of the double P_o).
+TEST(Metrics, AnEarlyEndOfTheWalkLeavesTheSumBitIdentical) {
+  constexpr double res = 0.02, y = 0.01, z = 0.51;  // the row: y index 0, z index 25
+  auto m = evaltest::emptyMap(res);
+  for (int i = 0; i < 10; ++i) observeRay(*m, Vec3(-0.3, y, z), Vec3(0.61, y, z));
+  ASSERT_EQ(m->state(VoxelIndex(30, 0, 25)), map::VoxelState::Occupied);
+  double oa = 0, pv = 1, oa_paper = 0, pv_paper = 1;
+  for (int x = 0; x <= 30; ++x) {
+    const double p_exact = pOf(*m, VoxelIndex(x, 0, 25));
+    const auto p = static_cast<float>(p_exact);
+    const auto h = static_cast<float>(entropy(p_exact));
+    oa += pv * h;
+    pv *= p;
+    oa_paper += pv_paper * h;
+    pv_paper *= 1.0 - p;
+  }
+  EXPECT_NEAR(pOf(*m, VoxelIndex(5, 0, 25)), 0.1192, 1e-4);
+  const Isometry3 front = lookAt(Vec3(-0.3, y, z), Vec3(1.0, y, z));
+  const MetricEvaluator ev(Metric::OcclusionAware, narrowCamera(), 1), paper(Metric::OcclusionAwarePaper, narrowCamera(), 1);
+  const EvaluationContext ctx(*m, ev.needs());
+  std::size_t steps = 0, paper_steps = 0;
+  EXPECT_EQ(ev.metricValue(ctx, front, &steps), oa);
+  EXPECT_EQ(paper.metricValue(ctx, front, &paper_steps), oa_paper);
+  EXPECT_LT(steps, paper_steps);  // the reference visibility's walk did end early
+}
+
 TEST(Metrics, TypeNames) {
   for (const char* type : {"oa", "oa_paper", "uv", "uv_paper", "rsv", "rse", "rse_paper", "pc", "vgaf", "ae", "frontier"}) {
     ASSERT_TRUE(metricFromType(type)) << type;
