@@ -136,9 +136,11 @@ namespace detail {
 /// The DDA step on SSE2 scalar lanes: picks the axis without branches (as a branch it
 /// mispredicts), moves its border parameter, advances the cursor. With Bound::Entry it first
 /// checks the entry of the next voxel (the smallest border parameter) against `bound`; with
-/// Bound::Exit it checks the exit of the new voxel afterwards. False: the walk ends here.
+/// Bound::Exit it checks the exit of the new voxel afterwards. False: the walk ends here. Always
+/// inlined, as walk() is: in a large caller (the metrics' one function over eleven visitors) GCC's
+/// inliner otherwise gives up and a call per step cost the metric walks about a third.
 template <Bound B, typename Cursor>
-inline bool step(__m128d& T0, __m128d& T1, __m128d& T2, const __m128d D[3], __m128d bound, Cursor& c) {
+__attribute__((always_inline)) inline bool step(__m128d& T0, __m128d& T1, __m128d& T2, const __m128d D[3], __m128d bound, Cursor& c) {
   if (B == Bound::Entry && _mm_comigt_sd(_mm_min_sd(_mm_min_sd(T0, T1), T2), bound)) return false;
   const __m128d ones = _mm_castsi128_pd(_mm_set1_epi32(-1));
   const __m128d lt01 = _mm_cmplt_sd(T0, T1), lt02 = _mm_cmplt_sd(T0, T2), lt12 = _mm_cmplt_sd(T1, T2);
@@ -160,7 +162,7 @@ inline bool step(__m128d& T0, __m128d& T1, __m128d& T2, const __m128d D[3], __m1
 /// Bound) or until visit returns false. Leaves r.t where it stopped, so a walk can be resumed with
 /// other policies.
 template <Bound B, typename Cursor, typename Visit>
-inline void walk(Ray& r, double bound, Cursor& c, Visit&& visit) {
+__attribute__((always_inline)) inline void walk(Ray& r, double bound, Cursor& c, Visit&& visit) {
   __m128d T0 = _mm_set_sd(r.t[0]), T1 = _mm_set_sd(r.t[1]), T2 = _mm_set_sd(r.t[2]);
   const __m128d D[3] = {_mm_set_sd(r.d[0]), _mm_set_sd(r.d[1]), _mm_set_sd(r.d[2])};
   const __m128d L = _mm_set_sd(bound);
