@@ -83,11 +83,12 @@ void run(const CoverArgs& a) {
   std::snprintf(line, sizeof line, "start frame: %.2f %% of the observable voxels\n", 100 * c.start_fraction);
   std::cout << line;
   for (std::size_t k = 0; k < c.chosen.size(); ++k) {
-    std::snprintf(line, sizeof line, "  view %zu: oracle pose %zu, %.2f %%\n", k + 1, c.chosen[k], 100 * c.fraction[k]);
+    std::snprintf(line, sizeof line, "  view %zu: %s %zu, %.2f %%\n", k + 1, pool.empty() ? "oracle pose" : "candidate",
+                  c.chosen[k], 100 * c.fraction[k]);
     std::cout << line;
   }
   if (c.greedy_views < 0) {
-    std::snprintf(line, sizeof line, "the oracle's poses together never reach %.2f %%\n", 100 * a.target);
+    std::snprintf(line, sizeof line, "the views together never reach %.2f %%\n", 100 * a.target);
     std::cout << line;
   } else {
     std::snprintf(line, sizeof line, "%.2f %% takes at most %d views after the start frame (greedy) and at least %d (%.1f s)\n",
