@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 
 #include "nbv/core/error.hpp"
 #include "nbv/core/parallel.hpp"
@@ -154,9 +155,9 @@ std::uint32_t EvaluationContext::fineUnknown(const VoxelIndex& cell) const {
              : 0u;
 }
 
-namespace {
+namespace detail {
 
-/// Thread-local per-evaluation scratch. stamp[e] (exploration-grid linear index) is
+/// Per-evaluation scratch, one per evaluation running at a time (ScratchPool). stamp[e] (exploration-grid linear index) is
 /// >= 2 * epoch when voxel e was visited in the current evaluation and == 2 * epoch + 1 when it
 /// was also registered as expected-to-be-known; a new evaluation only increments the epoch, so
 /// each candidate costs O(frustum voxels + ray steps), not O(grid).
@@ -188,10 +189,48 @@ struct Scratch {
   }
 };
 
-Scratch& threadScratch() {
-  thread_local Scratch s;
-  return s;
-}
+/// The scratch of one EvaluationContext's evaluations: a Scratch per evaluation running at a
+/// time, reused by the next, freed with the context. Thread-local scratch lived as long as the
+/// threads: at 10 mm its sort keys and stamps were 155 MB through every move and checkpoint
+/// (docs/BENCHMARKS.md), when no evaluation runs.
+struct ScratchPool {
+  std::mutex mutex;
+  std::vector<std::unique_ptr<Scratch>> idle;
+};
+
+std::shared_ptr<ScratchPool> makeScratchPool() { return std::make_shared<ScratchPool>(); }
+
+}  // namespace detail
+
+namespace {
+
+using detail::Scratch;
+
+/// A Scratch of `ctx`'s pool for one evaluation, given back at the end of it.
+class ScratchLease {
+ public:
+  explicit ScratchLease(const EvaluationContext& ctx) : pool_(ctx.scratchPool()) {
+    std::lock_guard<std::mutex> lock(pool_.mutex);
+    if (pool_.idle.empty()) {
+      s_ = std::make_unique<Scratch>();
+    } else {
+      s_ = std::move(pool_.idle.back());
+      pool_.idle.pop_back();
+    }
+  }
+  ~ScratchLease() {
+    std::lock_guard<std::mutex> lock(pool_.mutex);
+    pool_.idle.push_back(std::move(s_));
+  }
+  ScratchLease(const ScratchLease&) = delete;
+  ScratchLease& operator=(const ScratchLease&) = delete;
+  Scratch& operator*() { return *s_; }
+
+ private:
+  detail::ScratchPool& pool_;
+  std::unique_ptr<Scratch> s_;
+};
+
 
 /// Makes room for `more` registrations after the current ones.
 void reserveRegistrations(Scratch& s, std::size_t more) {
@@ -484,7 +523,8 @@ template <typename Source>
 ViewEvaluation voxelSorting(const EvaluationContext& ctx, const sensor::CameraIntrinsics& cam,
                             const Isometry3& T_W_C, const Source& source, bool record_targets) {
   ViewEvaluation out;
-  Scratch& s = threadScratch();
+  ScratchLease lease(ctx);
+  Scratch& s = *lease;
   const std::uint32_t base = s.begin(ctx.explorationGrid().count());
   out.frustum_voxels = frustumKeys(ctx, cam, T_W_C, s);
   // Step 2: furthest first.
@@ -538,7 +578,8 @@ PerPixelEvaluator::PerPixelEvaluator(const sensor::CameraIntrinsics& camera, int
 
 ViewEvaluation PerPixelEvaluator::evaluate(const EvaluationContext& ctx, const Isometry3& T_W_C) const {
   ViewEvaluation out;
-  Scratch& s = threadScratch();
+  ScratchLease lease(ctx);
+  Scratch& s = *lease;
   const std::uint32_t base = s.begin(ctx.explorationGrid().count());
   const Walker w(ctx, camera_, T_W_C);
   const Mat3 R = T_W_C.linear();

@@ -249,10 +249,12 @@ struct Explorer::Impl {
   StopReason iterate(IterationRecord& rec, const map::UnknownSet& unknown, ExplorationObserver* obs) {
     const VectorX q_now = arm.joints();
     const Isometry3 T_now = robot.cameraPose(q_now);
-    // One collision snapshot per iteration: the sampler's goal check and the planner agree.
+    // One collision snapshot per iteration: the sampler's goal check and the planner agree. It
+    // ends with the plan, before the move's frames.
     if (obs) obs->onStage(rec.iteration, "sample");
     Stopwatch sw;
-    const planning::CollisionChecker checker(robot, *map, cfg.planning.collision);
+    std::optional<const planning::CollisionChecker> snapshot(std::in_place, robot, *map, cfg.planning.collision);
+    const planning::CollisionChecker& checker = *snapshot;
     const views::SamplingResult sampled = sample(rec, unknown, checker, q_now);
     rec.sample_ms = sw.elapsedMs();
     if (sampled.candidates.empty()) return StopReason::NoCandidates;
@@ -260,9 +262,10 @@ struct Explorer::Impl {
 
     if (obs) obs->onStage(rec.iteration, "evaluate");
     sw.reset();
-    const evaluation::EvaluationContext ctx = context(unknown);
-    const Evaluated ev = evaluate(sampled, ctx, rankInputs(rec.iteration, T_now));
-    const std::vector<std::size_t> order = rank(rec, sampled, ev, T_now, ctx, checker, q_now);
+    // Ends before the move: with it go its unknown-voxel lists and the evaluators' scratch.
+    std::optional<evaluation::EvaluationContext> ctx(context(unknown));
+    const Evaluated ev = evaluate(sampled, *ctx, rankInputs(rec.iteration, T_now));
+    const std::vector<std::size_t> order = rank(rec, sampled, ev, T_now, *ctx, checker, q_now);
     rec.eval_ms = sw.elapsedMs();
     if (const StopReason r = stop_rule.beforeMove(rec); r != StopReason::None) return r;
     checkStop();
@@ -271,12 +274,14 @@ struct Explorer::Impl {
     sw.reset();
     planning::PlanResult plan = planBest(rec, order, checker, q_now);
     rec.plan_ms = sw.elapsedMs();
+    snapshot.reset();
     if (!rec.chosen) return StopReason::AllPlansFailed;
     // The chosen view's voxel lists were dropped with the others': evaluate it again (same map,
     // same pose, a deterministic evaluator: the same list) for the learning and the records.
     sw.reset();
     rec.expected_voxels =
-        std::move(evaluator->evaluate(ctx, rec.candidates[*rec.chosen].candidate.T_W_C).expected_voxels);
+        std::move(evaluator->evaluate(*ctx, rec.candidates[*rec.chosen].candidate.T_W_C).expected_voxels);
+    ctx.reset();
     rec.eval_ms += sw.elapsedMs();
     checkStop();
 

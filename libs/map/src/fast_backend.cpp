@@ -256,11 +256,11 @@ class FastMap final : public MapBackend {
 
   void save(const std::string& path) const override {
     isBinaryOctreePath(path);
-    std::vector<std::pair<VoxelIndex, float>> known;
-    store_.forEachKnown([&](int x, int y, int z, float v) {
-      known.emplace_back(filter_grid_.min_index + VoxelIndex(x, y, z), v);
-    });
-    writeVoxelsAsOctree(known, config_, path);
+    writeVoxelsAsOctree(
+        [this](const std::function<void(const VoxelIndex&, float)>& f) {
+          store_.forEachKnown([&](int x, int y, int z, float v) { f(filter_grid_.min_index + VoxelIndex(x, y, z), v); });
+        },
+        config_, path);
   }
   std::string backendName() const override { return "fast"; }
 

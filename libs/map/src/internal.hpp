@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iostream>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -130,10 +131,12 @@ class MapBackend : public OccupancyMap {
 std::unique_ptr<MapBackend> makeOctomapBackend(const MapConfig& config, const Aabb& exploration_volume);
 std::unique_ptr<MapBackend> makeFastBackend(const MapConfig& config, const Aabb& exploration_volume);
 
-/// Known voxels (index, log-odds) of a map, written through octomap::OcTree (setNodeValue, prune)
-/// as .bt or .ot chosen by the extension of `path`.
-void writeVoxelsAsOctree(const std::vector<std::pair<VoxelIndex, float>>& voxels, const MapConfig& config,
-                         const std::string& path);
+/// Calls its argument once for each known voxel (index, log-odds), in a fixed order.
+using KnownVoxels = std::function<void(const std::function<void(const VoxelIndex&, float)>&)>;
+/// The known voxels of a map, written through octomap::OcTree (setNodeValue, prune) as .bt or .ot
+/// chosen by the extension of `path`. Streamed into the tree, not gathered first: at 10 mm a list
+/// of them was 256 MB of the run's peak, on top of the tree (docs/BENCHMARKS.md).
+void writeVoxelsAsOctree(const KnownVoxels& known, const MapConfig& config, const std::string& path);
 
 /// "bt" or "ot" from the path's extension; InputError otherwise.
 bool isBinaryOctreePath(const std::string& path);

@@ -183,13 +183,12 @@ std::unique_ptr<MapBackend> makeOctomapBackend(const MapConfig& config, const Aa
   return std::make_unique<OctomapMap>(config, exploration_volume);
 }
 
-void writeVoxelsAsOctree(const std::vector<std::pair<VoxelIndex, float>>& voxels, const MapConfig& config,
-                         const std::string& path) {
+void writeVoxelsAsOctree(const KnownVoxels& known, const MapConfig& config, const std::string& path) {
   isBinaryOctreePath(path);
   octomap::OcTree tree(config.resolution_m);
   configureTree(tree, config);
   const int offset = keyOffset(tree);
-  for (const auto& [idx, lo] : voxels) tree.setNodeValue(toKey(idx, offset), lo, true);
+  known([&](const VoxelIndex& idx, float lo) { tree.setNodeValue(toKey(idx, offset), lo, true); });
   tree.updateInnerOccupancy();
   tree.prune();
   writeTree(tree, path);

@@ -43,10 +43,16 @@ struct CollisionChecker::Impl {
   std::vector<std::vector<robot::CollisionShape>> self_shapes;
   std::vector<std::pair<int, int>> self_pairs;
 
-  // Fast engine: obstacle flags of the filter grid and their 3-D prefix sums, which answer
-  // "any obstacle in this voxel box?" in O(1) before any exact test.
+  // Fast engine: obstacle flags of the filter grid, and 3-D prefix sums of their counts per
+  // kCell^3 cell, which answer "any obstacle near this voxel box?" in O(1) before any exact test.
+  // Per cell rather than per voxel: a voxel-level uint32 prefix was 4 bytes per filter voxel, at
+  // 10 mm 114 MB of a run's peak (docs/BENCHMARKS.md); per 4^3 cell it is 1/64 of that. The test
+  // stays conservative (a box with no obstacle in its cells has none), so every answer, and the
+  // first voxel hit, is the voxel scan's as before.
+  static constexpr int kCellShift = 2;
   map::VoxelGrid grid;
   std::vector<std::uint8_t> obstacle;
+  Vec3i cells = Vec3i::Zero();  // cells per axis
   std::vector<std::uint32_t> prefix;
   std::size_t obstacle_count = 0;
 
@@ -55,12 +61,14 @@ struct CollisionChecker::Impl {
 
   std::size_t pidx(int x, int y, int z) const {
     return static_cast<std::size_t>(x) +
-           static_cast<std::size_t>(grid.dims.x() + 1) *
-               (static_cast<std::size_t>(y) + static_cast<std::size_t>(grid.dims.y() + 1) * static_cast<std::size_t>(z));
+           static_cast<std::size_t>(cells.x() + 1) *
+               (static_cast<std::size_t>(y) + static_cast<std::size_t>(cells.y() + 1) * static_cast<std::size_t>(z));
   }
-  /// Obstacles in the local voxel box [lo, hi] (inclusive).
+  /// Obstacles in the cells that hold the local voxel box [lo, hi] (inclusive): 0 only when the
+  /// box holds none.
   std::uint32_t boxCount(const Vec3i& lo, const Vec3i& hi) const {
-    const int x0 = lo.x(), y0 = lo.y(), z0 = lo.z(), x1 = hi.x() + 1, y1 = hi.y() + 1, z1 = hi.z() + 1;
+    const int x0 = lo.x() >> kCellShift, y0 = lo.y() >> kCellShift, z0 = lo.z() >> kCellShift;
+    const int x1 = (hi.x() >> kCellShift) + 1, y1 = (hi.y() >> kCellShift) + 1, z1 = (hi.z() >> kCellShift) + 1;
     // Inclusion-exclusion in signed arithmetic; the result is a non-negative count.
     const std::int64_t v = std::int64_t(prefix[pidx(x1, y1, z1)]) - prefix[pidx(x0, y1, z1)] -
                            prefix[pidx(x1, y0, z1)] - prefix[pidx(x1, y1, z0)] + prefix[pidx(x0, y0, z1)] +
@@ -85,17 +93,23 @@ struct CollisionChecker::Impl {
 
   void buildPrefix() {
     const int dx = grid.dims.x(), dy = grid.dims.y(), dz = grid.dims.z();
-    prefix.assign(static_cast<std::size_t>(dx + 1) * (dy + 1) * (dz + 1), 0);
+    const int c = 1 << kCellShift;
+    cells = Vec3i((dx + c - 1) >> kCellShift, (dy + c - 1) >> kCellShift, (dz + c - 1) >> kCellShift);
+    prefix.assign(static_cast<std::size_t>(cells.x() + 1) * (cells.y() + 1) * (cells.z() + 1), 0);
+    // Each cell's own count at its prefix slot first, then the sums in place.
     for (int z = 0; z < dz; ++z)
       for (int y = 0; y < dy; ++y)
         for (int x = 0; x < dx; ++x) {
           const std::size_t li = static_cast<std::size_t>(x) +
                                  static_cast<std::size_t>(dx) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(dy) * z);
-          prefix[pidx(x + 1, y + 1, z + 1)] = obstacle[li] + prefix[pidx(x, y + 1, z + 1)] +
-                                              prefix[pidx(x + 1, y, z + 1)] + prefix[pidx(x + 1, y + 1, z)] -
-                                              prefix[pidx(x, y, z + 1)] - prefix[pidx(x, y + 1, z)] -
-                                              prefix[pidx(x + 1, y, z)] + prefix[pidx(x, y, z)];
+          prefix[pidx((x >> kCellShift) + 1, (y >> kCellShift) + 1, (z >> kCellShift) + 1)] += obstacle[li];
         }
+    for (int z = 1; z <= cells.z(); ++z)
+      for (int y = 1; y <= cells.y(); ++y)
+        for (int x = 1; x <= cells.x(); ++x)
+          prefix[pidx(x, y, z)] += prefix[pidx(x - 1, y, z)] + prefix[pidx(x, y - 1, z)] + prefix[pidx(x, y, z - 1)] -
+                                   prefix[pidx(x - 1, y - 1, z)] - prefix[pidx(x - 1, y, z - 1)] -
+                                   prefix[pidx(x, y - 1, z - 1)] + prefix[pidx(x - 1, y - 1, z - 1)];
   }
 
   /// Fast engine: the first obstacle voxel overlapping a placed shape.

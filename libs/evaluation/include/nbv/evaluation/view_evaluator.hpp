@@ -70,6 +70,10 @@ struct ContextNeeds {
   bool any() const { return flags || probabilities || frontier || occlusion; }
 };
 struct MapLayers;
+namespace detail {
+struct ScratchPool;  // view_evaluator.cpp
+std::shared_ptr<ScratchPool> makeScratchPool();
+}  // namespace detail
 
 /// Per-iteration data shared read-only by all candidate evaluations: the map's grids, a direct
 /// pointer to its dense states when the backend has one, and the unknown voxels of the exploration
@@ -141,6 +145,9 @@ class EvaluationContext {
   const NoReturnSpace* noReturnSpace() const { return no_return_; }
   /// The layers asked for at construction (nullptr when none were).
   const MapLayers* layers() const { return layers_.get(); }
+  /// The evaluators' working memory for this context (thread-safe; freed with the context and
+  /// its copies, so an iteration's evaluation memory goes when its context does).
+  detail::ScratchPool& scratchPool() const { return *scratch_; }
 
  private:
   EvaluationContext() = default;
@@ -156,10 +163,11 @@ class EvaluationContext {
   std::vector<std::uint32_t> unknown_linear_;
   std::vector<float> cx_, cy_, cz_;
   std::shared_ptr<const MapLayers> layers_;
+  std::shared_ptr<detail::ScratchPool> scratch_ = detail::makeScratchPool();
 };
 
 /// Estimates what a pose would reveal. Thread safety: evaluate() is const and may be called
-/// concurrently (scratch memory is thread-local).
+/// concurrently (the scratch memory is the context's, EvaluationContext::scratchPool).
 class ViewEvaluator {
  public:
   virtual ~ViewEvaluator();
