@@ -202,6 +202,15 @@ std::shared_ptr<ScratchPool> makeScratchPool() { return std::make_shared<Scratch
 
 }  // namespace detail
 
+std::size_t EvaluationContext::scratchBytes() const {
+  std::lock_guard<std::mutex> lock(scratch_->mutex);
+  std::size_t bytes = 0;
+  for (const auto& s : scratch_->idle)
+    bytes += s->stamp.capacity() * sizeof(std::uint32_t) + (s->keys.capacity() + s->tmp.capacity()) * sizeof(std::uint64_t) +
+             s->reg_key.capacity() * sizeof(std::int64_t) + s->reg_post.capacity();
+  return bytes;
+}
+
 namespace {
 
 using detail::Scratch;

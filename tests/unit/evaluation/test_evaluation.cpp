@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <set>
 
 #include "nbv/evaluation/view_evaluator.hpp"
@@ -244,6 +245,40 @@ TEST(VoxelSorting, ResultsIndependentOfThreadCount) {
         EXPECT_EQ(one[i].ray_steps, many[i].ray_steps);
       }
     }
+  }
+}
+
+// The evaluators' working memory is the context's (issue 29: thread-local scratch held 155 MB at
+// 10 mm through every move): it grows with the first evaluation and goes with the context, and a
+// context's results do not depend on what another context's evaluations left behind.
+TEST(EvaluationContext, TheEvaluatorsScratchIsTheContextsAndGoesWithIt) {
+  const auto cam = sensor::CameraIntrinsics::defaults();
+  Rng rng(12);
+  auto a = evaltest::randomMap(rng, 8, 2), b = evaltest::randomMap(rng, 6, 2);
+  std::vector<Isometry3> poses;
+  for (int i = 0; i < 6; ++i) poses.push_back(evaltest::randomFrontPose(rng));
+  for (const char* type : {"voxel_sorting", "per_pixel"}) {
+    EvaluationConfig cfg;
+    cfg.type = type;
+    cfg.pixel_stride = 4;
+    auto ev = makeEvaluator(cfg, cam);
+    std::vector<ViewEvaluation> alone;
+    {
+      const EvaluationContext ca(*a);
+      alone = evaluateAll(*ev, ca, poses, 1);
+    }
+    const EvaluationContext ca(*a);
+    EXPECT_EQ(ca.scratchBytes(), 0u) << type << ": a new context holds no working memory";
+    std::optional<EvaluationContext> cb(std::in_place, *b);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const ViewEvaluation e = ev->evaluate(ca, poses[i]);
+      ev->evaluate(*cb, poses[i]);  // another grid's stamps and keys in between
+      EXPECT_EQ(e.expected_voxels, alone[i].expected_voxels) << type << " pose " << i;
+      EXPECT_EQ(e.ray_steps, alone[i].ray_steps);
+    }
+    EXPECT_GE(ca.scratchBytes(), a->explorationGrid().count() * sizeof(std::uint32_t)) << type << ": its stamps";
+    const EvaluationContext copy = *cb;
+    EXPECT_GT(copy.scratchBytes(), 0u) << type << ": a copy shares its context's memory";
   }
 }
 

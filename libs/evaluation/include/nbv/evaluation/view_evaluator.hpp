@@ -148,6 +148,8 @@ class EvaluationContext {
   /// The evaluators' working memory for this context (thread-safe; freed with the context and
   /// its copies, so an iteration's evaluation memory goes when its context does).
   detail::ScratchPool& scratchPool() const { return *scratch_; }
+  /// Bytes that working memory holds now (0 before the first evaluation).
+  std::size_t scratchBytes() const;
 
  private:
   EvaluationContext() = default;
