@@ -222,13 +222,12 @@ WalkCount countOctomapWalk(const PointCloud& cloud, const MapConfig& config, con
   return OctomapMap(config, exploration_volume).countWalk(cloud);
 }
 
-void writeVoxelsAsOctree(const std::vector<std::pair<VoxelIndex, float>>& voxels, const MapConfig& config,
-                         const std::string& path) {
+void writeVoxelsAsOctree(const KnownVoxels& known, const MapConfig& config, const std::string& path) {
   isBinaryOctreePath(path);
   octomap::OcTree tree(config.resolution_m);
   configureTree(tree, config);
   const int offset = keyOffset(tree);
-  for (const auto& [idx, lo] : voxels) tree.setNodeValue(toKey(idx, offset), lo, true);
+  known([&](const VoxelIndex& idx, float lo) { tree.setNodeValue(toKey(idx, offset), lo, true); });
   tree.updateInnerOccupancy();
   tree.prune();
   writeTree(tree, path);
