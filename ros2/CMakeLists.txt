@@ -72,31 +72,27 @@ nbv_set_warnings(nbv_ros2_graph)
 # The node and the simulator over that layer (docs/ROS2.md). tf2's BufferCore is ROS's transform
 # cache and needs no middleware (its API takes ROS 1's geometry_msgs structs, header-only).
 find_package(CLI11 REQUIRED)
-find_package(octomap REQUIRED)
+find_package(octomap REQUIRED)  # the end-to-end test reads the published map back with OctoMap
 find_library(NBV_TF2 tf2 REQUIRED)
 find_library(NBV_ROSTIME rostime REQUIRED)
 find_path(NBV_TF2_INCLUDE_DIR tf2/buffer_core.h REQUIRED)
-# The depth image conversion is the ROS 1 node's, ROS-free (one implementation for both nodes).
-add_library(nbv_ros2_node_io STATIC node/src/messages.cpp node/src/endpoints.cpp node/src/action.cpp node/src/ros_arguments.cpp
-            ${PROJECT_SOURCE_DIR}/ros/nbv_explorer/src/depth_image.cpp)
+# The depth image conversion is nbv::sensor's, shared with the ROS 1 node.
+add_library(nbv_ros2_node_io STATIC node/src/messages.cpp node/src/endpoints.cpp node/src/action.cpp node/src/ros_arguments.cpp)
 target_include_directories(nbv_ros2_node_io PUBLIC node/include)
-# Only the ROS-free header of that directory is included (the rest needs ROS 1).
-target_include_directories(nbv_ros2_node_io PUBLIC ${PROJECT_SOURCE_DIR}/ros/nbv_explorer/src)
 find_package(yaml-cpp REQUIRED)
-target_link_libraries(nbv_ros2_node_io PUBLIC nbv_ros2_graph nbv::map nbv::trajectory PRIVATE octomap octomath yaml-cpp)
+target_link_libraries(nbv_ros2_node_io PUBLIC nbv_ros2_graph nbv::map nbv::sensor nbv::trajectory PRIVATE yaml-cpp)
 nbv_set_warnings(nbv_ros2_node_io)
 
 # nbv_ros2 links the engine and nothing of the simulator, as the ROS 1 node does.
-add_executable(nbv_ros2 node/src/node_main.cpp node/src/interfaces.cpp node/src/explore_action.cpp node/src/cli_parameters.cpp)
+add_executable(nbv_ros2 node/src/node_main.cpp node/src/ros2_interfaces.cpp node/src/explore_action.cpp node/src/cli_parameters.cpp)
 target_include_directories(nbv_ros2 SYSTEM PRIVATE ${NBV_TF2_INCLUDE_DIR})
 target_link_libraries(nbv_ros2 PRIVATE nbv_ros2_node_io nbv::exploration nbv::io CLI11::CLI11 yaml-cpp ${NBV_TF2}
                       ${NBV_ROSTIME})
 nbv_set_warnings(nbv_ros2)
 
-# The controller's interpolation is nbv::trajectory's TrajectoryPlayer, shared with the ROS 1 simulator;
-# the depth rendering is the ROS 1 simulator's ROS-free depth_render.
-add_executable(nbv_ros2_sim sim/sim_main.cpp sim/depth_images.cpp ${PROJECT_SOURCE_DIR}/ros/nbv_sim/src/depth_render.cpp)
-target_include_directories(nbv_ros2_sim PRIVATE ${PROJECT_SOURCE_DIR}/ros/nbv_sim/src)
+# The controller's interpolation is nbv::trajectory's TrajectoryPlayer and the depth images are
+# nbv::sensor_sim's renderDepthImage, both shared with the ROS 1 simulator.
+add_executable(nbv_ros2_sim sim/sim_main.cpp sim/depth_images.cpp)
 target_link_libraries(nbv_ros2_sim PRIVATE nbv_ros2_node_io nbv::simulation CLI11::CLI11)
 nbv_set_warnings(nbv_ros2_sim)
 

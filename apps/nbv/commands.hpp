@@ -3,10 +3,13 @@
 // library calls together; no algorithm lives here.
 #include <CLI/CLI.hpp>
 
+#include "nbv/core/exit_status.hpp"
+
 namespace nbv::cli {
 
-/// Exit codes: 0 success, 1 the run failed (planner error, ...), 2 bad input (file, field, value).
-enum ExitCode : int { kOk = 0, kRunFailed = 1, kBadInput = 2 };
+/// Exit codes: 0 success, 1 the run failed (planner error, ...), 2 bad input (file, field, value);
+/// every front end's (nbv::ExitStatus).
+enum ExitCode : int { kOk = kExitOk, kRunFailed = kExitRunFailed, kBadInput = kExitBadInput };
 
 void registerScenes(CLI::App& app);
 void registerGenerateScene(CLI::App& app);

@@ -1,9 +1,9 @@
 #include <spdlog/spdlog.h>
 
-#include <iostream>
 
 #include "commands.hpp"
 #include "nbv/core/error.hpp"
+#include "nbv/core/exit_status.hpp"
 #include "nbv/robot_meshes/robot_meshes.hpp"
 
 int main(int argc, char** argv) {
@@ -25,19 +25,15 @@ int main(int argc, char** argv) {
   nbv::cli::registerCompare(app);
   nbv::cli::registerIntegrate(app);
   nbv::cli::registerHuman(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::RuntimeError& e) {
-    return e.get_exit_code();  // a subcommand's own exit code (see ExitCode)
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : nbv::cli::kBadInput;
-  } catch (const nbv::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return nbv::cli::kBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return nbv::cli::kRunFailed;
-  }
-  return 0;
+  return nbv::runReportingErrors([&]() -> int {
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::RuntimeError& e) {
+      return e.get_exit_code();  // a subcommand's own exit code (see ExitCode)
+    } catch (const CLI::ParseError& e) {
+      const int rc = app.exit(e);
+      return rc == 0 ? 0 : nbv::cli::kBadInput;
+    }
+    return 0;
+  });
 }

@@ -123,12 +123,8 @@ py::dict recordDict(const IterationRecord& r, int dof) {
 
 py::dict summaryDict(const exploration::RunSummary& s) {
   py::dict d;
-  d["iterations"] = s.iterations, d["views"] = s.views;
-  d["stop_reason"] = std::string(exploration::toString(s.stop_reason));
-  d["error"] = s.error, d["final_best_score"] = s.final_best_score;
-  d["pose_distance_m"] = s.pose_distance_m, d["camera_path_m"] = s.camera_path_m;
-  d["joint_distance_rad"] = s.joint_distance_rad, d["planning_failures"] = s.planning_failures;
-  d["total_time_s"] = s.total_time_s;
+  DictWriter w(d, 0);
+  exploration::declare(w, s);
   d["final_stats"] = volumeStatsDict(s.final_stats);
   return d;
 }

@@ -48,14 +48,20 @@ def test_run_equals_cli(cli_run, tmp_path):
     np.testing.assert_allclose(chosen, run["poses"][:, :3], atol=1e-3)
 
 
-def declared_record_keys():
-    """The iteration record's declared keys, from docs/RUN_OUTPUT.md's tables, which are generated
-    from the declaration (records.hpp): the iterations.csv columns and the iter_NNN.json keys."""
+def declared_keys(*titles):
+    """The keys of docs/RUN_OUTPUT.md's field tables under these titles, which are generated from
+    the declarations (records.hpp)."""
     text = open(os.path.join(SRC, "docs", "RUN_OUTPUT.md")).read()
     keys = set()
-    for title in ("### iterations.csv columns", "### iterations/iter_NNN.json (IterationRecord)"):
+    for title in titles:
         table = text[text.index(title):].split("\n\n")[1]
         keys |= set(re.findall(r"^\| `([a-z0-9_]+)`", table, re.M))
+    return keys
+
+
+def declared_record_keys():
+    """The iteration record's declared keys: the iterations.csv columns and the iter_NNN.json keys."""
+    keys = declared_keys("### iterations.csv columns", "### iterations/iter_NNN.json (IterationRecord)")
     return keys - {"cluster_labels_rle", "map_after_rle"}  # the writer's map encodings, no record fields
 
 
@@ -69,6 +75,19 @@ def test_a_record_has_every_declared_field(cli_run, tmp_path):
     assert r["sampling"]["kept"] == r["n_reachable"]
     assert r["camera_path"].shape == (r["joint_path"].shape[0], 3)
     assert r["precision"] is None  # the run writer's judgement
+
+
+def test_a_summary_has_every_declared_field(tmp_path):
+    e = nbv.Explorer(SCENE, FAST, out=tmp_path / "py", seed=7, oracle=False)
+    s = e.run()
+    keys = declared_keys("### summary.json totals (RunSummary)")
+    assert {"iterations", "views", "pose_distance_m", "camera_rotation_rad", "known_fraction"} <= keys
+    assert keys <= set(s), f"declared but not in the summary: {sorted(keys - set(s))}"
+    assert isinstance(s["stop_reason"], str) and s["stop_reason"] != "none"
+    assert s["known_fraction"] == s["final_stats"]["known_fraction"]
+    run = nbv.read_run(tmp_path / "py")
+    for key in ("views", "pose_distance_m", "camera_path_m", "camera_rotation_rad"):
+        assert s[key] == pytest.approx(run["summary"][key]), key
 
 
 def test_step_equals_run(cli_run, tmp_path):

@@ -18,7 +18,7 @@ endif()
 set(_nbv_ros_deps roscpp actionlib actionlib_msgs std_msgs std_srvs geometry_msgs sensor_msgs trajectory_msgs
     visualization_msgs nav_msgs tf2 tf2_ros tf2_eigen message_filters octomap_msgs control_msgs)
 find_package(catkin REQUIRED COMPONENTS message_generation ${_nbv_ros_deps})
-find_package(octomap REQUIRED)
+find_package(octomap REQUIRED)  # the tests read the published map back with OctoMap
 find_package(yaml-cpp REQUIRED)
 
 # A sourced workspace exports NBV_DATA_DIR, the engine's data the launch files' defaults name.
@@ -31,10 +31,10 @@ generate_messages(DEPENDENCIES actionlib_msgs std_msgs geometry_msgs trajectory_
 catkin_package(CATKIN_DEPENDS message_runtime ${_nbv_ros_deps})
 
 # The node's parts as a library, so the conversions' unit test links what the node runs.
-add_library(nbv_explorer_ros STATIC src/conversions.cpp src/depth_image.cpp src/ros_interfaces.cpp src/explorer_node.cpp)
+add_library(nbv_explorer_ros STATIC src/conversions.cpp src/ros_interfaces.cpp src/explorer_node.cpp)
 target_include_directories(nbv_explorer_ros PUBLIC src ${catkin_INCLUDE_DIRS})
-target_link_libraries(nbv_explorer_ros PUBLIC nbv::io nbv::exploration nbv::trajectory ${catkin_LIBRARIES} octomap octomath
-                      yaml-cpp)
+# The map message's payload is nbv::map's octomapBinary: OctoMap stays private to the map.
+target_link_libraries(nbv_explorer_ros PUBLIC nbv::io nbv::exploration nbv::trajectory ${catkin_LIBRARIES} yaml-cpp)
 add_dependencies(nbv_explorer_ros ${PROJECT_NAME}_generate_messages_cpp)
 # The vendored message packages' generators (ros/CMakeLists.txt), when they are the ones built.
 foreach(_msgs octomap_msgs control_msgs)

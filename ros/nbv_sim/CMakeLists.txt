@@ -48,7 +48,7 @@ set(NBV_DATA ${nbv_DATA_DIR})
 catkin_add_env_hooks(50.nbv_data SHELLS sh DIRECTORY ${nbv_CATKIN_HOOKS_DIR})
 catkin_package(CATKIN_DEPENDS ${_nbv_sim_deps})
 
-add_executable(nbv_sim src/nbv_sim_node.cpp src/depth_render.cpp)
+add_executable(nbv_sim src/nbv_sim_node.cpp)
 target_include_directories(nbv_sim SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(nbv_sim PRIVATE nbv::simulation nbv::scene nbv::sensor_sim nbv::judge nbv::robot
                       nbv::trajectory nbv::core ${catkin_LIBRARIES})

@@ -1,6 +1,6 @@
 #include "depth_images.hpp"
 
-#include "depth_render.hpp"
+#include "nbv/sensor_sim/depth_image_frame.hpp"
 #include "nbv/core/error.hpp"
 #include "nbv/ros2/messages.hpp"
 
@@ -19,7 +19,7 @@ DepthImagePublisher::DepthImagePublisher(Participant& participant, std::string e
 
 void DepthImagePublisher::publish(const PointCloud& cloud_W, const Isometry3& T_C_W,
                                   const sensor::CameraIntrinsics& in, double stamp) {
-  ros_sim::DepthImageFrame f = ros_sim::renderDepthImage(cloud_W, T_C_W, in, encoding_);
+  sensor_sim::DepthImageFrame f = sensor_sim::renderDepthImage(cloud_W, T_C_W, in, encoding_);
   info_.write(&cameraInfoMessage(f.width, f.height, f.K, f.P, frame_, stamp)->msg);
   image_.write(&imageMessage(f.encoding, f.width, f.height, f.step, f.big_endian, std::move(f.data), frame_, stamp)->msg);
 }

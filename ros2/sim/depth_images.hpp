@@ -1,6 +1,6 @@
 // nbv_ros2_sim's depth camera (--depth-images): each frame also as sensor_msgs/Image on
 // /depth/image with its CameraInfo on /depth/camera_info (sensor-data QoS), rendered as the ROS 1
-// simulator renders them (ros/nbv_sim/src/depth_render.hpp).
+// simulator renders them (nbv/sensor_sim/depth_image_frame.hpp).
 #pragma once
 
 #include <string>

@@ -27,12 +27,14 @@
 #include <thread>
 
 #include "nbv/core/error.hpp"
+#include "nbv/core/exit_status.hpp"
 #include "nbv/ros2/endpoints.hpp"
 #include "nbv/ros2/follow_joint_trajectory.hpp"
 #include "nbv/ros2/messages.hpp"
 #include "nbv/simulation/run_config.hpp"
 #include "nbv/simulation/sim_world.hpp"
 #include "nbv/simulation/simulated_robot.hpp"
+#include "nbv/simulation/snapshot_arm.hpp"
 #include "depth_images.hpp"
 #include "nbv/trajectory/trajectory_player.hpp"
 
@@ -49,20 +51,6 @@ struct Options {
   std::string depth_images;  // empty, or each frame also as a depth image in this encoding
   double cloud_rate_hz = 5.0, joint_state_rate_hz = 50.0, judge_step_rad = 0.01;
   bool no_tf = false, nan_clouds = false, drop_commands = false, abort_trajectories = false;
-};
-
-// An arm frozen at one configuration: the camera thread renders from a snapshot of the moving arm.
-class SnapshotArm : public exploration::ArmInterface {
- public:
-  explicit SnapshotArm(VectorX q) : q_(std::move(q)) {}
-  VectorX joints() const override { return q_; }
-  exploration::ExecutionResult followPath(const std::vector<VectorX>&, const std::function<void(std::size_t)>&) override {
-    throw std::logic_error("SnapshotArm does not move");
-  }
-  void set(const VectorX& q) { q_ = q; }
-
- private:
-  VectorX q_;
 };
 
 class Sim {
@@ -343,7 +331,7 @@ class Sim {
   simulation::SimWorld world_;
   const robot::RobotModel& robot_;
   simulation::SimulatedArm arm_;       // control loop only
-  SnapshotArm snapshot_;               // camera thread only
+  simulation::SnapshotArm snapshot_;   // camera thread only
   simulation::SimulatedCamera camera_;  // camera thread only
   ros2::Participant participant_;
   ros2::Subscriptions subs_;
@@ -399,18 +387,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  try {
+  return nbv::runReportingErrors([&] {
     nbv::simulation::RunConfig cfg = o.config_file.empty() ? nbv::simulation::parseRunConfig("", "defaults")
                                                            : nbv::simulation::loadRunConfig(o.config_file);
     if (*seed_opt) cfg.exploration.seed = seed;
     Sim sim(o, cfg);
     sim.run();
     return 0;
-  } catch (const nbv::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -132,29 +132,23 @@ RunResult readIncludedRun(const std::string& run_dir) {
   return r;
 }
 
-const std::vector<std::string>& csvColumns() {
-  static const std::vector<std::string> columns = {
-      "scene", "strategy", "seed", "status", "iterations", "views", "pose_distance_m", "camera_path_m",
-      "views_to_90", "views_to_95", "views_to_99", "observable_known_fraction", "collisions",
-      "compute_s_per_iteration", "stop_reason", "wall_s", "think_s"};
-  return columns;
-}
-
-const std::vector<std::string>& csvTimingColumns() {
-  static const std::vector<std::string> columns = {"compute_s_per_iteration", "wall_s", "think_s"};
-  return columns;
-}
-
 namespace {
 
-std::string cell(const std::optional<int>& v) { return v ? std::to_string(*v) : ""; }
+/// The names of declareColumns' columns, all or only the timing ones.
+struct ColumnNames {
+  bool timing_only = false;
+  std::vector<std::string> names;
+  template <class T>
+  void operator()(const char* name, const T&, const char*, bool timing) {
+    if (timing || !timing_only) names.emplace_back(name);
+  }
+};
 
-/// Enough digits that the same run gives the same text and a reader gets the double back.
-std::string cell(const std::optional<double>& v, const char* format = "%.10g") {
-  if (!v) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, *v);
-  return buf;
+std::vector<std::string> columnNames(bool timing_only) {
+  ColumnNames v{timing_only, {}};
+  const RunResult r;
+  declareColumns(v, r);
+  return v.names;
 }
 
 /// RFC 4180: quote a cell holding a comma, quote or line break.
@@ -165,20 +159,47 @@ std::string csvText(const std::string& s) {
   return out + "\"";
 }
 
+/// One row of results.csv: each declared column's text, empty for a figure the run lacks.
+struct CsvCells {
+  std::vector<std::string> cells;
+  void operator()(const char*, const std::string& v, const char*, bool) { cells.push_back(csvText(v)); }
+  void operator()(const char*, std::uint64_t v, const char*, bool) { cells.push_back(std::to_string(v)); }
+  void operator()(const char*, const std::optional<int>& v, const char*, bool) {
+    cells.push_back(v ? std::to_string(*v) : "");
+  }
+  /// Enough digits by default that the same run gives the same text and a reader gets the double back.
+  void operator()(const char*, const std::optional<double>& v, const char* format, bool) {
+    if (!v) {
+      cells.emplace_back();
+      return;
+    }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, *format ? format : "%.10g", *v);
+    cells.emplace_back(buf);
+  }
+};
+
 }  // namespace
+
+const std::vector<std::string>& csvColumns() {
+  static const std::vector<std::string> columns = columnNames(false);
+  return columns;
+}
+
+const std::vector<std::string>& csvTimingColumns() {
+  static const std::vector<std::string> columns = columnNames(true);
+  return columns;
+}
 
 std::string resultsCsv(const std::vector<RunResult>& results) {
   std::string out;
   for (const auto& c : csvColumns()) out += (out.empty() ? "" : ",") + c;
   out += "\n";
   for (const RunResult& r : results) {
-    const std::vector<std::string> cells = {
-        csvText(r.scene), csvText(r.strategy), std::to_string(r.seed), r.status, cell(r.iterations), cell(r.views),
-        cell(r.pose_distance_m), cell(r.camera_path_m), cell(r.views_to_90), cell(r.views_to_95), cell(r.views_to_99),
-        cell(r.observable_known_fraction), cell(r.collisions), cell(r.compute_s_per_iteration, "%.4f"),
-        csvText(r.stop_reason), cell(r.wall_s, "%.3f"), cell(r.think_s, "%.3f")};
+    CsvCells row;
+    declareColumns(row, r);
     std::string line;
-    for (std::size_t n = 0; n < cells.size(); ++n) line += (n ? "," : "") + cells[n];
+    for (std::size_t n = 0; n < row.cells.size(); ++n) line += (n ? "," : "") + row.cells[n];
     out += line + "\n";
   }
   return out;

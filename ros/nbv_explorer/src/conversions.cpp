@@ -1,21 +1,17 @@
 #include "conversions.hpp"
 
-#include <octomap/OcTree.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cstring>
 #include <limits>
-#include <atomic>
 #include <cmath>
-#include <filesystem>
 #include <fstream>
-#include <sstream>
 
-#include "depth_image.hpp"
+#include "nbv/sensor/depth_image.hpp"
 #include "nbv/core/error.hpp"
+#include "nbv/map/octomap_binary.hpp"
 
 namespace nbv::ros_node {
 
@@ -93,12 +89,12 @@ PointCloud toWorldCloud(const sensor_msgs::PointCloud2& msg, const Isometry3& T_
 
 PointCloud depthImageToWorldCloud(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info,
                                   const Isometry3& T_W_O, double no_return_depth_m, std::size_t* no_return) {
-  ros_common::DepthImageView view{image.header.frame_id, image.encoding, image.width, image.height, image.step,
+  sensor::DepthImageView view{image.header.frame_id, image.encoding, image.width, image.height, image.step,
                                   image.is_bigendian != 0, image.data.data(), image.data.size()};
-  ros_common::CameraInfoView calibration{info.width, info.height, info.binning_x, info.binning_y, info.roi.width,
+  sensor::CameraInfoView calibration{info.width, info.height, info.binning_x, info.binning_y, info.roi.width,
                                          info.roi.height, {}};
   std::copy(info.K.begin(), info.K.end(), calibration.K.begin());
-  return ros_common::depthImageToWorldCloud(view, calibration, T_W_O, no_return_depth_m, no_return);
+  return sensor::depthImageToWorldCloud(view, calibration, T_W_O, no_return_depth_m, no_return);
 }
 
 trajectory::JointLimits scaledLimits(const std::vector<std::string>& joint_names, const VectorX& velocity_limits,
@@ -198,28 +194,14 @@ std::string toYaml(const XmlRpc::XmlRpcValue& value) {
 }
 
 octomap_msgs::Octomap toOctomapMsg(const map::OccupancyMap& map, const std::string& frame_id) {
-  // The map writes OctoMap's own .bt (its backends keep OctoMap types private); OctoMap reads it
-  // back and serialises the tree as octomap_msgs::binaryMapToMsg does (writeBinaryData).
-  static std::atomic<unsigned> counter{0};
-  const std::filesystem::path tmp = std::filesystem::temp_directory_path() /
-                                    ("nbv_explorer_" + std::to_string(::getpid()) + "_" +
-                                     std::to_string(counter++) + ".bt");
-  map.save(tmp.string());
-  octomap::OcTree tree(map.resolution());
-  const bool read = tree.readBinary(tmp.string());
-  std::error_code ec;
-  std::filesystem::remove(tmp, ec);
-  if (!read) throw RunError("OctoMap could not read back the map written to " + tmp.string());
-  std::stringstream data;
-  if (!tree.writeBinaryData(data)) throw RunError("OctoMap could not serialise the map");
-  const std::string bytes = data.str();
+  map::OctomapBinary tree = map::octomapBinary(map);
   octomap_msgs::Octomap msg;
   msg.header.frame_id = frame_id;
   msg.header.stamp = ros::Time::now();
   msg.binary = true;
-  msg.id = tree.getTreeType();
-  msg.resolution = tree.getResolution();
-  msg.data.assign(bytes.begin(), bytes.end());
+  msg.id = tree.id;
+  msg.resolution = tree.resolution;
+  msg.data.assign(tree.data.begin(), tree.data.end());
   return msg;
 }
 

@@ -268,9 +268,9 @@ void ExplorerNode::checkHandEye(const robot::RobotModel& r) {
 
 std::unique_ptr<exploration::Explorer> ExplorerNode::makeExplorer(const exploration::ExplorationConfig& config) {
   const robot::RobotModel& r = robot();
-  if (!arm_.waitForJointStates(p_.arm.joint_states_timeout_s))
+  if (!arm_.waitForJointStates(p_.arm.follow.joint_states_timeout_s))
     throw RunError("no joint_states with the arm's joints on '" + nh_.resolveName("joint_states") + "' within " +
-                   std::to_string(p_.arm.joint_states_timeout_s) + " s (joint_states_timeout)");
+                   std::to_string(p_.arm.follow.joint_states_timeout_s) + " s (joint_states_timeout)");
   return std::make_unique<exploration::Explorer>(config, r, p_.exploration_volume, camera_, arm_);
 }
 

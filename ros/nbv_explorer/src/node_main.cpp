@@ -6,6 +6,7 @@
 
 #include "explorer_node.hpp"
 #include "nbv/core/error.hpp"
+#include "nbv/core/exit_status.hpp"
 #include "nbv/robot_meshes/robot_meshes.hpp"
 
 int main(int argc, char** argv) {
@@ -18,18 +19,13 @@ int main(int argc, char** argv) {
   nbv::robot_meshes::install();  // a real arm's URDF describes its collision geometry as meshes
   ros::NodeHandle nh, pnh("~");
   std::unique_ptr<nbv::ros_node::ExplorerNode> node;
-  try {
-    node = std::make_unique<nbv::ros_node::ExplorerNode>(nh, pnh, nbv::ros_node::readParams(pnh));
-  } catch (const nbv::InputError& e) {
-    // The CLI's wording and exit code for bad input (apps/nbv/main.cpp).
-    std::cerr << "error: " << e.what() << "\n";
-    ROS_FATAL("nbv_explorer: %s", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    ROS_FATAL("nbv_explorer: %s", e.what());
-    return 1;
-  }
+  const int status = nbv::runReportingErrors(
+      [&] {
+        node = std::make_unique<nbv::ros_node::ExplorerNode>(nh, pnh, nbv::ros_node::readParams(pnh));
+        return 0;
+      },
+      [](const char* what) { ROS_FATAL("nbv_explorer: %s", what); });
+  if (!node) return status;
   // Services, subscriptions and tf on their own threads; the action's goals on the server's.
   ros::AsyncSpinner spinner(4);
   spinner.start();

@@ -10,6 +10,7 @@
 
 #include "conversions.hpp"
 #include "nbv/core/error.hpp"
+#include "nbv/trajectory/path_following.hpp"
 
 namespace nbv::ros_node {
 
@@ -219,11 +220,11 @@ ArmParams readArmParams(const ros::NodeHandle& pnh, const std::string& robot_fil
                        std::string("must be ") + (at_most_one ? "in (0, 1]" : "a positive number") + ", got " +
                            std::to_string(value));
   };
-  read("goal_tolerance_rad", p.goal_tolerance_rad, false);
+  read("goal_tolerance_rad", p.follow.goal_tolerance_rad, false);
   read("velocity_scale", p.velocity_scale, true);
   read("acceleration_scale", p.acceleration_scale, true);
-  read("stall_timeout_s", p.stall_timeout_s, false);
-  read("joint_states_timeout", p.joint_states_timeout_s, false);
+  read("stall_timeout_s", p.follow.stall_timeout_s, false);
+  read("joint_states_timeout", p.follow.joint_states_timeout_s, false);
   read("action_server_timeout_s", p.action_server_timeout_s, false);
   std::string interface = "action";
   pnh.param<std::string>("trajectory_interface", interface, interface);
@@ -386,58 +387,22 @@ exploration::ExecutionResult RosArm::followPath(const std::vector<VectorX>& path
     const std::string why = send(traj);
     if (!why.empty()) return fail(why);
   }
-  if (at_waypoint) at_waypoint(0);
-  // Progress is what joint_states show, not a schedule: a controller slowed by a speed slider, or
-  // paused, is waited for as long as the arm keeps moving along the path or towards the goal.
-  ros::Time last_progress = ros::Time::now();
-  double best_goal_error = std::numeric_limits<double>::infinity();
-  constexpr double kProgressRad = 1e-3;
-  for (;;) {
-    if (abort_) return fail("motion aborted (goal preempted)");
-    if (!ros::ok()) return fail("ROS is shutting down");
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if ((ros::Time::now() - last_arrival_).toSec() > p_.joint_states_timeout_s)
-        return fail("no joint_states for " + std::to_string(p_.joint_states_timeout_s) + " s while moving");
-    }
-    const std::string fault = controllerFault();
-    if (!fault.empty()) return fail(fault);
-    const VectorX q = joints();
-    const double goal_error = (q - path.back()).cwiseAbs().maxCoeff();
-    if (goal_error <= p_.goal_tolerance_rad) break;
-    // The waypoint nearest the arm among those not yet passed (the goal is arrival's alone).
-    std::size_t nearest = reached;
-    double nearest_d = (path[reached] - q).cwiseAbs().maxCoeff();
-    for (std::size_t i = reached + 1; i < last; ++i) {
-      const double d = (path[i] - q).cwiseAbs().maxCoeff();
-      if (d < nearest_d) nearest_d = d, nearest = i;
-    }
-    bool progressed = false;
-    if (goal_error < best_goal_error - kProgressRad) best_goal_error = goal_error, progressed = true;
-    if (nearest > reached) {
-      progressed = true;
-      // The loop decides at each waypoint whether a frame is due; a frame is placed by tf at its
-      // own stamp, wherever the arm really was.
-      while (reached < nearest) {
-        ++reached;
-        if (at_waypoint) at_waypoint(reached);
-      }
-    }
-    // Time spent sensing in at_waypoint is not the arm's stall.
-    if (progressed) last_progress = ros::Time::now();
-    if ((ros::Time::now() - last_progress).toSec() > p_.stall_timeout_s) {
-      char buf[320];
-      std::snprintf(buf, sizeof buf,
-                    "the arm did not reach the goal: no progress along the path for stall_timeout_s %.2f s (at "
-                    "waypoint %zu of %zu, largest joint error to the goal %.4f rad > goal_tolerance_rad %.4f)",
-                    p_.stall_timeout_s, reached, last, goal_error, p_.goal_tolerance_rad);
-      return fail(buf);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  while (reached + 1 < last && at_waypoint) at_waypoint(++reached);
+  trajectory::MeasuredArm measured;
+  measured.fault = [&]() -> std::string {
+    if (abort_) return "motion aborted (goal preempted)";
+    if (!ros::ok()) return "ROS is shutting down";
+    return controllerFault();
+  };
+  measured.last_joints_s = [this] {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return last_arrival_.toSec();
+  };
+  measured.joints = [this] { return joints(); };
+  measured.now_s = [] { return ros::Time::now().toSec(); };
+  const trajectory::Following f = trajectory::followMeasured(path, p_.follow, measured, at_waypoint);
+  reached = f.reached;
+  if (!f.arrived) return fail(f.stopped);
   result.reached = last;
-  if (at_waypoint && last > 0) at_waypoint(last);
   return result;
 }
 

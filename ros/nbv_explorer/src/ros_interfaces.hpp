@@ -26,6 +26,7 @@
 
 #include "nbv/exploration/interfaces.hpp"
 #include "nbv/robot/robot_model.hpp"
+#include "nbv/trajectory/path_following.hpp"
 #include "nbv/trajectory/time_parameterisation.hpp"
 
 namespace nbv::ros_node {
@@ -99,13 +100,9 @@ class RosCamera : public exploration::CameraInterface {
 };
 
 struct ArmParams {
-  double goal_tolerance_rad = 0.01;  ///< every joint within this of the goal = arrived
-  double velocity_scale = 0.5;       ///< fraction of the velocity limits the trajectory uses
-  double acceleration_scale = 0.5;   ///< fraction of the robot file's acceleration limits
-  /// No progress along the path for this long (ROS time) = an arm fault. A move slowed by a
-  /// speed slider or paused on the pendant makes no fault before this.
-  double stall_timeout_s = 10.0;
-  double joint_states_timeout_s = 2.0;  ///< joint_states older than this while moving: a fault
+  trajectory::FollowLimits follow;  ///< arrival, stall and joint_states timeouts (ROS time)
+  double velocity_scale = 0.5;      ///< fraction of the velocity limits the trajectory uses
+  double acceleration_scale = 0.5;  ///< fraction of the robot file's acceleration limits
   /// true: FollowJointTrajectory action client on `action_ns`; false: JointTrajectory on
   /// arm_controller/command.
   bool use_action = true;

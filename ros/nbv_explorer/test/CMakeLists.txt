@@ -1,7 +1,7 @@
 # ROS tests: ctest label `ros` (scripts/test.sh runs them with NBV_BUILD_ROS=ON). Each test that
 # needs a master starts its own roscore on a free loopback port and stops everything it started.
 add_executable(test_nbv_explorer_conversions test_conversions.cpp)
-target_link_libraries(test_nbv_explorer_conversions PRIVATE nbv_explorer_ros GTest::gtest GTest::gtest_main)
+target_link_libraries(test_nbv_explorer_conversions PRIVATE nbv_explorer_ros octomap octomath GTest::gtest GTest::gtest_main)
 target_compile_options(test_nbv_explorer_conversions PRIVATE -Wno-shadow -Wno-pedantic)
 gtest_discover_tests(test_nbv_explorer_conversions PROPERTIES LABELS ros DISCOVERY_TIMEOUT 60
   ENVIRONMENT "NBV_DATA_DIR=${NBV_SOURCE_DATA_DIR}")

@@ -36,11 +36,13 @@
 #include <thread>
 
 #include "nbv/core/error.hpp"
+#include "nbv/core/exit_status.hpp"
 #include "nbv/robot/robot_model.hpp"
 #include "nbv/simulation/run_config.hpp"
 #include "nbv/simulation/sim_world.hpp"
 #include "nbv/simulation/simulated_robot.hpp"
-#include "depth_render.hpp"
+#include "nbv/simulation/snapshot_arm.hpp"
+#include "nbv/sensor_sim/depth_image_frame.hpp"
 #include "nbv/trajectory/trajectory_player.hpp"
 
 namespace nbv::ros_sim {
@@ -147,21 +149,6 @@ geometry_msgs::TransformStamped toTransform(const Isometry3& T, const std::strin
   return t;
 }
 
-/// An arm frozen at one configuration: the camera thread renders from a snapshot of the moving
-/// arm, never from the arm the control loop is changing.
-class SnapshotArm : public exploration::ArmInterface {
- public:
-  explicit SnapshotArm(VectorX q) : q_(std::move(q)) {}
-  VectorX joints() const override { return q_; }
-  exploration::ExecutionResult followPath(const std::vector<VectorX>&, const std::function<void(std::size_t)>&) override {
-    throw std::logic_error("SnapshotArm does not move");
-  }
-  void set(const VectorX& q) { q_ = q; }
-
- private:
-  VectorX q_;
-};
-
 /// The node's config file (the defaults without one), with ~seed over its seed.
 simulation::RunConfig runConfig(const SimParams& p) {
   simulation::RunConfig cfg =
@@ -180,7 +167,7 @@ class SimNode {
     const VectorX& q0 = world_->startJoints();
     arm_ = std::make_unique<simulation::SimulatedArm>(robot_, q0, &world_->judge());
     qd_ = VectorX::Zero(robot_.dof());
-    snapshot_arm_ = std::make_unique<SnapshotArm>(q0);
+    snapshot_arm_ = std::make_unique<simulation::SnapshotArm>(q0);
     camera_ = std::make_unique<simulation::SimulatedCamera>(world_->renderer(), robot_, *snapshot_arm_,
                                                            world_->cameraSeed());
     checkRobotDescription();
@@ -527,7 +514,7 @@ class SimNode {
   /// for (its ray through the pixel's centre), depth = its z; a pixel with no point is no return
   /// (also one whose surface was nearer than min range: a real sensor's 0 too).
   void publishDepth(const PointCloud& cloud, const Isometry3& T_C_W, const ros::Time& stamp) {
-    ros_sim::DepthImageFrame frame = ros_sim::renderDepthImage(cloud, T_C_W, cfg_.exploration.camera, p_.depth_image);
+    sensor_sim::DepthImageFrame frame = sensor_sim::renderDepthImage(cloud, T_C_W, cfg_.exploration.camera, p_.depth_image);
     sensor_msgs::Image img;
     img.header.stamp = stamp;
     img.header.frame_id = p_.camera_frame;
@@ -559,7 +546,7 @@ class SimNode {
   const robot::RobotConfig& robot_config_;
   const robot::RobotModel& robot_;
   std::unique_ptr<simulation::SimulatedArm> arm_;  // control loop only
-  std::unique_ptr<SnapshotArm> snapshot_arm_;       // camera thread only
+  std::unique_ptr<simulation::SnapshotArm> snapshot_arm_;  // camera thread only
   std::unique_ptr<simulation::SimulatedCamera> camera_;  // camera thread only
 
   TrajectoryPlayer player_;
@@ -598,17 +585,13 @@ int main(int argc, char** argv) {
   std::unique_ptr<nbv::ros_sim::SimNode> node;
   // Bad input stops the node at start-up with the CLI's message and exit code (2), so a launch
   // with a bad scene or config fails the way `nbv explore` would.
-  try {
-    node = std::make_unique<nbv::ros_sim::SimNode>(nh, pnh, nbv::ros_sim::readParams(pnh));
-  } catch (const nbv::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    ROS_FATAL("nbv_sim: %s", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    ROS_FATAL("nbv_sim: %s", e.what());
-    return 1;
-  }
+  const int status = nbv::runReportingErrors(
+      [&] {
+        node = std::make_unique<nbv::ros_sim::SimNode>(nh, pnh, nbv::ros_sim::readParams(pnh));
+        return 0;
+      },
+      [](const char* what) { ROS_FATAL("nbv_sim: %s", what); });
+  if (!node) return status;
   node->start();
   ros::spin();
   node.reset();

@@ -10,7 +10,7 @@
 #include <deque>
 #include <string>
 
-#include "interfaces.hpp"
+#include "ros2_interfaces.hpp"
 #include "nbv/ros2/action.hpp"
 #include "nbv_explorer/action/Explore_rpc.h"
 #include "std_srvs/srv/Trigger_rpc.h"

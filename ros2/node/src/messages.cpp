@@ -1,17 +1,12 @@
 #include "nbv/ros2/messages.hpp"
 
-#include <octomap/OcTree.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <sstream>
 
 #include "nbv/core/error.hpp"
+#include "nbv/map/octomap_binary.hpp"
 
 namespace nbv::ros2 {
 
@@ -133,8 +128,8 @@ std::unique_ptr<DepthFrame> toDepthFrame(const sensor_msgs_msg_dds__Image_& msg)
   return f;
 }
 
-ros_common::CameraInfoView toCameraInfo(const sensor_msgs_msg_dds__CameraInfo_& msg) {
-  ros_common::CameraInfoView info{msg.width_, msg.height_, msg.binning_x_, msg.binning_y_, msg.roi_.width_,
+sensor::CameraInfoView toCameraInfo(const sensor_msgs_msg_dds__CameraInfo_& msg) {
+  sensor::CameraInfoView info{msg.width_, msg.height_, msg.binning_x_, msg.binning_y_, msg.roi_.width_,
                                   msg.roi_.height_, {}};
   std::copy(std::begin(msg.k_), std::end(msg.k_), info.K.begin());
   return info;
@@ -264,26 +259,13 @@ void fillJointTrajectory(trajectory_msgs_msg_dds__JointTrajectory_& msg, SampleS
 
 std::unique_ptr<Outgoing<octomap_msgs_msg_dds__Octomap_>> octomapMessage(const map::OccupancyMap& map,
                                                                         const std::string& frame_id, double stamp) {
-  // The map writes OctoMap's own .bt (its backends keep OctoMap types private); OctoMap reads it
-  // back and serialises the tree as octomap_msgs' binaryMapToMsg does (writeBinaryData).
-  static std::atomic<unsigned> counter{0};
-  const std::filesystem::path tmp = std::filesystem::temp_directory_path() /
-                                    ("nbv_ros2_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".bt");
-  map.save(tmp.string());
-  octomap::OcTree tree(map.resolution());
-  const bool read = tree.readBinary(tmp.string());
-  std::error_code ec;
-  std::filesystem::remove(tmp, ec);
-  if (!read) throw RunError("OctoMap could not read back the map written to " + tmp.string());
-  std::stringstream data;
-  if (!tree.writeBinaryData(data)) throw RunError("OctoMap could not serialise the map");
-  const std::string bytes = data.str();
+  map::OctomapBinary tree = map::octomapBinary(map);
   auto out = std::make_unique<Outgoing<octomap_msgs_msg_dds__Octomap_>>();
   header(out->msg.header_, out->storage, frame_id, stamp);
   out->msg.binary_ = true;
-  out->msg.id_ = out->storage.text(tree.getTreeType());
-  out->msg.resolution_ = tree.getResolution();
-  fill(out->msg.data_, out->storage, std::vector<std::uint8_t>(bytes.begin(), bytes.end()));
+  out->msg.id_ = out->storage.text(tree.id);
+  out->msg.resolution_ = tree.resolution;
+  fill(out->msg.data_, out->storage, std::move(tree.data));
   return out;
 }
 

@@ -20,9 +20,10 @@
 
 #include "cli_parameters.hpp"
 #include "explore_action.hpp"
-#include "interfaces.hpp"
+#include "ros2_interfaces.hpp"
 #include "nbv/core/data_path.hpp"
 #include "nbv/core/error.hpp"
+#include "nbv/core/exit_status.hpp"
 #include "nbv/core/yaml.hpp"
 #include "nbv/exploration/explorer.hpp"
 #include "nbv/io/engine_config.hpp"
@@ -369,9 +370,9 @@ int run(const Options& o) {
                    " s (--robot-tf-timeout): " + err);
   const robot::RobotModel robot(robot_config, *T_W_B);
   arm.setRobot(&robot, robot_config.file);
-  if (!arm.waitForJointStates(o.arm.joint_states_timeout_s))
+  if (!arm.waitForJointStates(o.arm.follow.joint_states_timeout_s))
     throw RunError("no joint_states with the arm's joints on /joint_states within " +
-                   std::to_string(o.arm.joint_states_timeout_s) + " s (--joint-states-timeout)");
+                   std::to_string(o.arm.follow.joint_states_timeout_s) + " s (--joint-states-timeout)");
 
   exploration::Explorer explorer(cfg, robot, volume, camera, arm);
   {
@@ -478,13 +479,13 @@ int main(int argc, char** argv) {
   app.add_option("--robot-tf-timeout", o.robot_tf_timeout_s, "wait for world -> base (s)")->check(CLI::PositiveNumber);
   app.add_option("--tf-timeout", o.camera.tf_timeout_s, "a cloud's transform may come this late (s)")->check(CLI::PositiveNumber);
   app.add_option("--cloud-timeout", o.camera.cloud_timeout_s, "a capture gives up after (s)")->check(CLI::PositiveNumber);
-  app.add_option("--joint-states-timeout", o.arm.joint_states_timeout_s, "joint_states older than this while moving: a fault (s)")
+  app.add_option("--joint-states-timeout", o.arm.follow.joint_states_timeout_s, "joint_states older than this while moving: a fault (s)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--stall-timeout", o.arm.stall_timeout_s, "no progress for this long: an arm fault (s)")->check(CLI::PositiveNumber);
+  app.add_option("--stall-timeout", o.arm.follow.stall_timeout_s, "no progress for this long: an arm fault (s)")->check(CLI::PositiveNumber);
   app.add_option("--velocity-scale", o.arm.velocity_scale, "fraction of the velocity limits")->check(CLI::Range(1e-6, 1.0));
   app.add_option("--acceleration-scale", o.arm.acceleration_scale, "fraction of the acceleration limits")
       ->check(CLI::Range(1e-6, 1.0));
-  app.add_option("--goal-tolerance", o.arm.goal_tolerance_rad, "arrived when every joint is within this (rad)")
+  app.add_option("--goal-tolerance", o.arm.follow.goal_tolerance_rad, "arrived when every joint is within this (rad)")
       ->check(CLI::PositiveNumber);
   app.add_option("--trajectory-action", o.arm.trajectory_action,
                  "command the arm by this FollowJointTrajectory action (e.g. /arm_controller/follow_joint_trajectory) "
@@ -521,14 +522,6 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  try {
-    return run(o);
-  } catch (const nbv::InputError& e) {
-    // The CLI's wording and exit code for bad input (apps/nbv/main.cpp).
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  // The CLI's wording and exit codes (apps/nbv/main.cpp).
+  return nbv::runReportingErrors([&] { return run(o); });
 }

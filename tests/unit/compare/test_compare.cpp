@@ -422,6 +422,25 @@ TEST(CompareTables, MeanSd) {
   EXPECT_EQ(m.n, 8u);
 }
 
+// results.csv's columns come from one declaration (declareColumns): names, formats, timing flags.
+TEST(CompareTables, CsvColumnsFormatsAndTimingColumnsComeFromTheDeclaration) {
+  EXPECT_EQ(csvTimingColumns(), (std::vector<std::string>{"compute_s_per_iteration", "wall_s", "think_s"}));
+  EXPECT_EQ(csvColumns().front(), "scene");
+  EXPECT_EQ(csvColumns().size(), 17u);
+  RunResult r;
+  r.scene = "a,b";
+  r.strategy = "s";
+  r.seed = 18446744073709551615ull;
+  r.status = "ok";
+  r.pose_distance_m = 1.0 / 3.0;
+  r.compute_s_per_iteration = 0.123456;
+  r.wall_s = 2.5;
+  r.stop_reason = "max_iterations";
+  const auto ls = lines(resultsCsv({r}));
+  ASSERT_EQ(ls.size(), 2u);
+  EXPECT_EQ(ls[1], "\"a,b\",s,18446744073709551615,ok,,,0.3333333333,,,,,,,0.1235,max_iterations,2.500,");
+}
+
 TEST(CompareTables, CsvOneRowPerRunNeverReachedEmpty) {
   std::vector<RunResult> rs = {result("s", "default", 1, 4, 3), result("s", "default", 2, 6, std::nullopt)};
   RunResult crashed;

@@ -7,15 +7,39 @@
 #include <limits>
 #include <optional>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "nbv/core/config.hpp"
 #include "nbv/core/error.hpp"
+#include "nbv/core/exit_status.hpp"
 #include "nbv/core/parallel.hpp"
 #include "nbv/core/point_cloud.hpp"
 #include "nbv/core/rng.hpp"
 #include "nbv/core/yaml.hpp"
 
 using namespace nbv;
+
+// Every front end's main ends through runReportingErrors: the CLI's wording and exit codes.
+TEST(ExitStatus, BadInputIsTwoAnyOtherErrorOneEachPrintedAndLogged) {
+  std::vector<std::string> logged;
+  auto log = [&](const char* what) { logged.emplace_back(what); };
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(runReportingErrors([]() -> int { throw InputError("f.yaml", "seed", "must be >= 0"); }, log),
+            kExitBadInput);
+  EXPECT_EQ(runReportingErrors([]() -> int { throw RunError("the planner failed"); }, log), kExitRunFailed);
+  EXPECT_EQ(runReportingErrors([]() -> int { throw IoError("out/x", "write", 28); }, log), kExitRunFailed);
+  EXPECT_EQ(runReportingErrors([] { return 7; }, log), 7);
+  EXPECT_EQ(runReportingErrors([] { return 0; }), kExitOk);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(kExitBadInput, 2);
+  EXPECT_EQ(kExitRunFailed, 1);
+  EXPECT_EQ(err.rfind("error: f.yaml: seed: must be >= 0\nerror: the planner failed\nerror: out/x: write: ", 0), 0u)
+      << err;
+  ASSERT_EQ(logged.size(), 3u);
+  EXPECT_EQ(logged[0], "f.yaml: seed: must be >= 0");
+  EXPECT_EQ(logged[1], "the planner failed");
+}
 
 TEST(Rng, SameSeedSameSequenceAndForksDiffer) {
   Rng a(42), b(42), c(43);

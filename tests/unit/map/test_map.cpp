@@ -12,6 +12,7 @@
 #include "nbv/core/error.hpp"
 #include "nbv/map/clusters.hpp"
 #include "nbv/map/occupancy_map.hpp"
+#include "nbv/map/octomap_binary.hpp"
 #include "../../common/synthetic_boxes.hpp"
 
 namespace nbv::map {
@@ -321,6 +322,33 @@ TEST_P(BothBackends, FileRoundTrip) {
     }
     std::remove(path.c_str());
   }
+}
+
+// The map message's payload (both ROS nodes publish it): OctoMap reads it back as the map, voxel
+// for voxel, with OctoMap's type id and the map's resolution.
+TEST_P(BothBackends, TheOctomapMessagePayloadIsTheMap) {
+  auto map = makeOccupancyMap(cfg(GetParam()), kVolume);
+  Rng rng(7);
+  map->integrate(renderBoxes(lookAt(Vec3(-0.9, 0.1, 0.2), Vec3(0, 0, 0)), {kBox, kWall}, 160, 120, 3.5, &rng));
+  const OctomapBinary msg = octomapBinary(*map);
+  EXPECT_EQ(msg.id, "OcTree");
+  EXPECT_EQ(msg.resolution, map->resolution());
+  octomap::OcTree tree(msg.resolution);
+  std::istringstream in(std::string(msg.data.begin(), msg.data.end()));
+  ASSERT_TRUE(tree.readBinaryData(in));
+  const VoxelGrid& g = map->filterGrid();
+  std::size_t counts[3] = {0, 0, 0}, wrong = 0;
+  for (std::size_t i = 0; i < g.count(); ++i) {
+    const VoxelIndex v = g.fromLinear(i);
+    const Vec3 c = g.center(v);
+    const octomap::OcTreeNode* n = tree.search(c.x(), c.y(), c.z());
+    const VoxelState read = !n ? VoxelState::Unknown : tree.isNodeOccupied(n) ? VoxelState::Occupied : VoxelState::Free;
+    ++counts[int(map->state(v))];
+    if (read != map->state(v)) ++wrong;
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(counts[int(VoxelState::Occupied)], 100u);
+  EXPECT_GT(counts[int(VoxelState::Free)], 1000u);
 }
 
 // A camera outside the filter volume is a pose (the arm swings behind its base): its rays carve

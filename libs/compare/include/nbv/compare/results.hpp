@@ -52,6 +52,30 @@ RunResult readRunResult(const std::string& run_dir, const std::string& scene, co
 /// "explore". InputError naming the file when it has no finished summary.json.
 RunResult readIncludedRun(const std::string& run_dir);
 
+/// results.csv's columns, in order, declared once: each RunResult figure with its column name,
+/// its printf format ("" for the default: every digit of a double) and whether it depends on the
+/// machine rather than on the run (`timing`). csvColumns, csvTimingColumns and resultsCsv visit it.
+template <class V, class R>
+void declareColumns(V& v, R& r) {
+  v("scene", r.scene, "", false);
+  v("strategy", r.strategy, "", false);
+  v("seed", r.seed, "", false);
+  v("status", r.status, "", false);
+  v("iterations", r.iterations, "", false);
+  v("views", r.views, "", false);
+  v("pose_distance_m", r.pose_distance_m, "", false);
+  v("camera_path_m", r.camera_path_m, "", false);
+  v("views_to_90", r.views_to_90, "", false);
+  v("views_to_95", r.views_to_95, "", false);
+  v("views_to_99", r.views_to_99, "", false);
+  v("observable_known_fraction", r.observable_known_fraction, "", false);
+  v("collisions", r.collisions, "", false);
+  v("compute_s_per_iteration", r.compute_s_per_iteration, "%.4f", true);
+  v("stop_reason", r.stop_reason, "", false);
+  v("wall_s", r.wall_s, "%.3f", true);
+  v("think_s", r.think_s, "%.3f", true);
+}
+
 /// The column names of results.csv, in order.
 const std::vector<std::string>& csvColumns();
 /// The columns of csvColumns() that depend on the machine, not on the run: a grid run twice, or

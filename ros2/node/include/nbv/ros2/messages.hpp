@@ -15,7 +15,7 @@
 #include "nbv/core/types.hpp"
 #include "nbv/map/occupancy_map.hpp"
 #include "nbv/trajectory/time_parameterisation.hpp"
-#include "depth_image.hpp"
+#include "nbv/sensor/depth_image.hpp"
 #include "sensor_msgs/msg/dds_/CameraInfo_.h"
 #include "sensor_msgs/msg/dds_/Image_.h"
 #include "geometry_msgs/msg/dds_/Pose_.h"
@@ -87,11 +87,11 @@ PointCloud toWorldCloud(const CloudFrame& cloud, const Isometry3& T_W_P, const V
 // A depth image as it came off the wire, owned (the view's data points into `data`).
 struct DepthFrame {
   double stamp = 0;
-  ros_common::DepthImageView view;
+  sensor::DepthImageView view;
   std::vector<std::uint8_t> data;
 };
 std::unique_ptr<DepthFrame> toDepthFrame(const sensor_msgs_msg_dds__Image_& msg);
-ros_common::CameraInfoView toCameraInfo(const sensor_msgs_msg_dds__CameraInfo_& msg);
+sensor::CameraInfoView toCameraInfo(const sensor_msgs_msg_dds__CameraInfo_& msg);
 
 // A depth image (16UC1 or 32FC1) in frame_id and its CameraInfo (plumb_bob, no distortion,
 // R = identity), as a depth camera driver publishes them; K and P row-major.

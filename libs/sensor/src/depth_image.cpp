@@ -1,4 +1,4 @@
-#include "depth_image.hpp"
+#include "nbv/sensor/depth_image.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "nbv/core/error.hpp"
 
-namespace nbv::ros_common {
+namespace nbv::sensor {
 
 PointCloud depthImageToWorldCloud(const DepthImageView& image, const CameraInfoView& info, const Isometry3& T_W_O,
                                   double no_return_depth_m, std::size_t* no_return) {
@@ -60,4 +60,4 @@ PointCloud depthImageToWorldCloud(const DepthImageView& image, const CameraInfoV
   return out;
 }
 
-}  // namespace nbv::ros_common
+}  // namespace nbv::sensor

@@ -1,7 +1,7 @@
 #pragma once
-// A depth camera's frame (sensor_msgs/Image + CameraInfo) as the map's cloud, with no ROS type in
-// the interface: the ROS 1 node (conversions.cpp) and the ROS 2 node (ros2/node) fill these views
-// from their own message types and share one conversion.
+// A depth camera's frame (sensor_msgs/Image + CameraInfo) as the map's cloud, with no middleware
+// type in the interface: the ROS 1 node (ros/nbv_explorer conversions.cpp) and the ROS 2 node
+// (ros2/node messages.cpp) fill these views from their own message types and share one conversion.
 
 #include <array>
 #include <cstddef>
@@ -11,7 +11,7 @@
 #include "nbv/core/point_cloud.hpp"
 #include "nbv/core/types.hpp"
 
-namespace nbv::ros_common {
+namespace nbv::sensor {
 
 /// The fields of a sensor_msgs/Image the conversion reads; `data` is borrowed for the call.
 struct DepthImageView {
@@ -43,4 +43,4 @@ struct CameraInfoView {
 PointCloud depthImageToWorldCloud(const DepthImageView& image, const CameraInfoView& info, const Isometry3& T_W_O,
                                   double no_return_depth_m, std::size_t* no_return = nullptr);
 
-}  // namespace nbv::ros_common
+}  // namespace nbv::sensor

@@ -1,4 +1,4 @@
-#include "interfaces.hpp"
+#include "ros2_interfaces.hpp"
 
 #include <geometry_msgs/TransformStamped.h>
 
@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "nbv/core/error.hpp"
+#include "nbv/trajectory/path_following.hpp"
 
 namespace nbv::ros2 {
 
@@ -120,7 +121,7 @@ std::optional<PointCloud> Ros2Camera::toWorld(const Pending& f, const Isometry3&
       return std::nullopt;
     }
     // A depth image is in its optical frame: the rays start at its origin.
-    cloud = ros_common::depthImageToWorldCloud(f.image->view, *f.info, T_W_P, p_.no_return_depth_m, &non_finite);
+    cloud = sensor::depthImageToWorldCloud(f.image->view, *f.info, T_W_P, p_.no_return_depth_m, &non_finite);
   } else {
     cloud = toWorldCloud(*f.cloud, T_W_P, T_W_P.translation(), &non_finite);
   }
@@ -278,14 +279,9 @@ exploration::ExecutionResult Ros2Arm::followPath(const std::vector<VectorX>& pat
   } else if (traj.points.size() > 1) {
     command_.write(&jointTrajectoryMessage(traj, robot_->jointNames())->msg);
   }
-  if (at_waypoint) at_waypoint(0);
-  // Progress is what joint_states show, not a schedule: a slowed controller is waited for as long
-  // as the arm keeps moving along the path or towards the goal.
-  double last_progress = now();
-  double best_goal_error = std::numeric_limits<double>::infinity();
-  constexpr double kProgressRad = 1e-3;
-  for (;;) {
-    if (aborted_) return fail("stopped: the goal was canceled");
+  trajectory::MeasuredArm measured;
+  measured.fault = [&]() -> std::string {
+    if (aborted_) return "stopped: the goal was canceled";
     if (fjt_goal_) {
       std::string why;
       fjt_->takeResult([&](const FollowJointTrajectoryAction::GetResultResponse& r) {
@@ -295,47 +291,22 @@ exploration::ExecutionResult Ros2Arm::followPath(const std::vector<VectorX>& pat
                 " (FollowJointTrajectory error_code " + std::to_string(r.response.result_.error_code_) + ": " +
                 (r.response.result_.error_string_ ? r.response.result_.error_string_ : "") + ")";
       });
-      if (!why.empty()) {
-        fjt_goal_.reset();  // ended: nothing to cancel
-        return fail(why);
-      }
+      if (!why.empty()) fjt_goal_.reset();  // ended: nothing to cancel
+      return why;
     }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (now() - last_arrival_ > p_.joint_states_timeout_s)
-        return fail("no joint_states for " + std::to_string(p_.joint_states_timeout_s) + " s while moving");
-    }
-    const VectorX q = joints();
-    const double goal_error = (q - path.back()).cwiseAbs().maxCoeff();
-    if (goal_error <= p_.goal_tolerance_rad) break;
-    std::size_t nearest = reached;
-    double nearest_d = (path[reached] - q).cwiseAbs().maxCoeff();
-    for (std::size_t i = reached + 1; i < last; ++i) {
-      const double d = (path[i] - q).cwiseAbs().maxCoeff();
-      if (d < nearest_d) nearest_d = d, nearest = i;
-    }
-    bool progressed = false;
-    if (goal_error < best_goal_error - kProgressRad) best_goal_error = goal_error, progressed = true;
-    while (reached < nearest) {
-      progressed = true;
-      ++reached;
-      if (at_waypoint) at_waypoint(reached);
-    }
-    if (progressed) last_progress = now();
-    if (now() - last_progress > p_.stall_timeout_s) {
-      char buf[320];
-      std::snprintf(buf, sizeof buf,
-                    "the arm did not reach the goal: no progress along the path for stall_timeout_s %.2f s (at "
-                    "waypoint %zu of %zu, largest joint error to the goal %.4f rad > goal_tolerance_rad %.4f)",
-                    p_.stall_timeout_s, reached, last, goal_error, p_.goal_tolerance_rad);
-      return fail(buf);
-    }
-    sleepMs(5);
-  }
-  fjt_goal_.reset();
-  while (reached + 1 < last && at_waypoint) at_waypoint(++reached);
+    return std::string();
+  };
+  measured.last_joints_s = [this] {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return last_arrival_;
+  };
+  measured.joints = [this] { return joints(); };
+  measured.now_s = [] { return now(); };
+  measured.arrived = [this] { fjt_goal_.reset(); };
+  const trajectory::Following f = trajectory::followMeasured(path, p_.follow, measured, at_waypoint);
+  reached = f.reached;
+  if (!f.arrived) return fail(f.stopped);
   result.reached = last;
-  if (at_waypoint && last > 0) at_waypoint(last);
   return result;
 }
 
@@ -350,7 +321,7 @@ std::string Ros2Arm::sendGoal(const trajectory::Trajectory& traj) {
   goal.msg.multi_dof_trajectory_.header_.frame_id_ = goal.storage.text("");
   const GoalId id = fjt_->sendGoal(goal.msg);
   std::optional<bool> accepted;
-  const double end = now() + p_.stall_timeout_s;
+  const double end = now() + p_.follow.stall_timeout_s;
   while (!(accepted = fjt_->accepted()) && now() < end) sleepMs(2);
   if (!accepted) return "no answer to the trajectory goal on " + p_.trajectory_action + " within stall_timeout_s";
   if (!*accepted) return "the controller rejected the trajectory goal on " + p_.trajectory_action;

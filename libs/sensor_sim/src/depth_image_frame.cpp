@@ -1,4 +1,4 @@
-#include "depth_render.hpp"
+#include "nbv/sensor_sim/depth_image_frame.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace nbv::ros_sim {
+namespace nbv::sensor_sim {
 
 DepthImageFrame renderDepthImage(const PointCloud& cloud_W, const Isometry3& T_C_W,
                                  const sensor::CameraIntrinsics& in, const std::string& encoding) {
@@ -43,4 +43,4 @@ DepthImageFrame renderDepthImage(const PointCloud& cloud_W, const Isometry3& T_C
   return img;
 }
 
-}  // namespace nbv::ros_sim
+}  // namespace nbv::sensor_sim

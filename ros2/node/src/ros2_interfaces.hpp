@@ -22,6 +22,7 @@
 #include "nbv/ros2/endpoints.hpp"
 #include "nbv/ros2/follow_joint_trajectory.hpp"
 #include "nbv/ros2/messages.hpp"
+#include "nbv/trajectory/path_following.hpp"
 #include "nbv/trajectory/time_parameterisation.hpp"
 
 namespace nbv::ros2 {
@@ -80,21 +81,19 @@ class Ros2Camera : public exploration::CameraInterface {
     std::string frame_id;
     std::shared_ptr<const CloudFrame> cloud;
     std::shared_ptr<const DepthFrame> image;
-    std::optional<ros_common::CameraInfoView> info;
+    std::optional<sensor::CameraInfoView> info;
     double arrived;
   };
   void push(Pending frame);
   std::optional<PointCloud> toWorld(const Pending& frame, const Isometry3& T_W_P);
-  std::optional<ros_common::CameraInfoView> latest_info_;
+  std::optional<sensor::CameraInfoView> latest_info_;
   std::deque<Pending> pending_;
   CameraCounts counts_;
 };
 
 struct ArmParams {
-  double goal_tolerance_rad = 0.01;
+  trajectory::FollowLimits follow;  // arrival, stall and joint_states timeouts
   double velocity_scale = 0.5, acceleration_scale = 0.5;
-  double stall_timeout_s = 10.0;       // no progress along the path for this long = an arm fault
-  double joint_states_timeout_s = 2.0;  // joint_states older than this while moving = a fault
   // Empty: trajectories on the controller's command topic. Else the controller's
   // FollowJointTrajectory action (/<controller>/follow_joint_trajectory): each path is a goal, a
   // rejected or aborted goal is an arm fault named with the controller's error, a stop cancels it.

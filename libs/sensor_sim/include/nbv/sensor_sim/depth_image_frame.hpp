@@ -1,6 +1,6 @@
 #pragma once
 // The simulated camera's frame as a depth camera driver publishes it (sensor_msgs/Image +
-// CameraInfo), with no ROS type: the ROS 1 simulator (nbv_sim_node.cpp) and the ROS 2 one
+// CameraInfo), with no middleware type: the ROS 1 simulator (ros/nbv_sim) and the ROS 2 one
 // (ros2/sim) copy it into their own messages.
 
 #include <array>
@@ -12,7 +12,7 @@
 #include "nbv/core/types.hpp"
 #include "nbv/sensor/camera.hpp"
 
-namespace nbv::ros_sim {
+namespace nbv::sensor_sim {
 
 struct DepthImageFrame {
   std::string encoding;  // 16UC1 (mm, 0 = no return) or 32FC1 (m, NaN = no return)
@@ -32,4 +32,4 @@ struct DepthImageFrame {
 DepthImageFrame renderDepthImage(const PointCloud& cloud_W, const Isometry3& T_C_W,
                                  const sensor::CameraIntrinsics& in, const std::string& encoding);
 
-}  // namespace nbv::ros_sim
+}  // namespace nbv::sensor_sim
