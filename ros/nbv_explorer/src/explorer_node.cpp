@@ -264,6 +264,9 @@ void ExplorerNode::checkHandEye(const robot::RobotModel& r) {
   if (const auto differ = robot::handEyeMismatch(r.T_F_C(), p_.robot.file, T_tf, "tf " + tip + " -> " + p_.camera_frame))
     ROS_ERROR("nbv_explorer: %s; the views are planned with %s's: fix the robot file or the tf tree",
               differ->c_str(), p_.robot.file.c_str());
+  else  // said, so a log shows the check ran (a missing tf only warns)
+    ROS_INFO("nbv_explorer: the hand-eye transform of %s agrees with tf %s -> %s", p_.robot.file.c_str(), tip.c_str(),
+             p_.camera_frame.c_str());
 }
 
 std::unique_ptr<exploration::Explorer> ExplorerNode::makeExplorer(const exploration::ExplorationConfig& config) {

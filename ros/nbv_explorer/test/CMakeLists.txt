@@ -35,6 +35,8 @@ function(nbv_ros_test NAME SCRIPT TIMEOUT)
                        ENVIRONMENT "${_ros_env};NBV_TEST_BUDGET_S=${_budget}")
 endfunction()
 nbv_ros_test(ros_explorer_node test_node.py 180)
+# tf's tip_link -> ~camera_frame against the robot file's hand-eye transform: an error naming both.
+nbv_ros_test(ros_hand_eye test_hand_eye.py 120)
 # Trajectories against nbv_sim's FollowJointTrajectory server (speed scaling, pause, abort).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../../nbv_sim/CMakeLists.txt)
   nbv_ros_test(ros_motion test_motion.py 600)
