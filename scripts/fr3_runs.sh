@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The 7-DOF FR3-class arm (robots/fr3.yaml) on the three built-in scenes (scenes/fr3/*.yaml: the
-# same scenes, the FR3 at the same base pose with its own start joints), the default config, or
+# same scenes, the FR3 at the UR10e's base x, y with its own start joints; on a 0.3 m pedestal in
+# shelf_cabinet, docs/ROBOT.md, Where the arm stands), the default config, or
 # --config FILE (e.g. one with sampling.look_at: cluster_voxel, docs/ROBOT.md).
 #   NBV=build/apps/nbv/nbv bash scripts/fr3_runs.sh [--out DIR] [--seeds "1 2 3"] [--scenes "..."] [--config FILE]
 # Prints one line per run: observable known fraction (the target: >= 0.99), collisions counted by

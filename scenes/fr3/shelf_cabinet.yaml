@@ -1,15 +1,17 @@
 # shelf_cabinet (scenes/shelf_cabinet.yaml) with the FR3-class 7-DOF arm (robots/fr3.yaml) instead of the UR10e.
 # Test scenario 1 of Santos et al. 2020 (sec. 4.1): a cabinet with three drawers, the top one
 # semi-open with an object inside, a shelf behind it with objects on its boards, and a traffic cone.
-# World frame: robot base at the origin, x forward (towards the scene), z up; metres.
+# World frame: on the floor under the robot base (which stands 0.3 m up), x forward (towards the scene), z up; metres.
 name: shelf_cabinet_fr3
 description: cabinet with a semi-open drawer, a shelf behind it, a traffic cone (paper sec. 4.1)
 
 robot:
   file: robots/fr3.yaml
-  position: [0, 0, 0]
+  # On a 0.3 m pedestal, as an FR3 stands on a table: its reach shell (1.27 m about the base) then
+  # reaches 0.11 m past the volume's top face (docs/ROBOT.md, Where the arm stands: measured).
+  position: [0, 0, 0.3]
   rpy_deg: [0, 0, 0]
-  # Camera at (0.30, 0, 0.90) m looking along +x, 30 degrees down, image x = world -y.
+  # Camera at (0.30, 0, 1.20) m looking along +x, 30 degrees down, image x = world -y.
   start_joints: [-0.027974, -0.761133, 0.008856, -1.699203, 0.023736, 1.985190, 1.555747]
 
 # 1.5 x 1.75 x 1.345 m = 3.531 m^3 (the paper's Table 1 volume for this scenario).
@@ -23,6 +25,8 @@ meshes:
     position: [1.62, -0.50, 0.46]
 
 primitives:
+  # The FR3's pedestal: 0.3 m under its base (link0's footprint is 0.22 x 0.18 m).
+  - {name: pedestal, type: box, size_m: [0.32, 0.26, 0.30], position: [-0.02, 0.0, 0.15]}
   # The room: a lab has walls within the sensor's range, and a ray that returns nothing carves
   # no free space (OctoMap inserts points, not misses), so without a background the air above and
   # behind the objects would stay unknown however often it is looked at. Walls stand inside the

@@ -55,6 +55,13 @@ Isometry3 lookAtPose(const Vec3& position_W, const Vec3& target_W, Rng& rng) {
   return T;
 }
 
+double reachPastVolumeTop(const robot::RobotModel& robot, const SamplingConfig& cfg, const Aabb& vol) {
+  const Vec3 shoulder = robot.T_W_B() * cfg.shoulder_offset_B;
+  const Vec3 top_nearest(std::clamp(shoulder.x(), vol.min.x(), vol.max.x()),
+                         std::clamp(shoulder.y(), vol.min.y(), vol.max.y()), vol.max.z());
+  return cfg.max_reach_m.value_or(robot.reachRadius()) - (top_nearest - shoulder).norm();
+}
+
 namespace {
 
 enum class Outcome { Kept, OutOfHemisphere, TooLow, TooClose, Implausible, Unreachable, GoalInCollision };
@@ -103,10 +110,7 @@ SamplingFrame samplingFrame(const map::OccupancyMap& map, const robot::RobotMode
   if (f.front.norm() < 1e-9) f.front = Vec3::UnitX();
   f.front.normalize();
   f.min_dist = cfg.min_distance_to_target_m.value_or(camera.min_range_m);
-  const Aabb& vol = map.explorationVolume();
-  const Vec3 top_nearest(std::clamp(f.shoulder.x(), vol.min.x(), vol.max.x()),
-                         std::clamp(f.shoulder.y(), vol.min.y(), vol.max.y()), vol.max.z());
-  f.below_volume_top = (top_nearest - f.shoulder).norm() > f.r_max;
+  f.below_volume_top = reachPastVolumeTop(robot, cfg, map.explorationVolume()) < 0;
   f.ik.max_restarts = cfg.ik_max_restarts;
   return f;
 }

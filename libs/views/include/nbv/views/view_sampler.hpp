@@ -140,6 +140,13 @@ inline bool quotaUsesLearntSizes(const std::string& rule) { return rule.rfind("l
 /// vector r, x = y x z. Draws r from rng until z x r is not degenerate.
 Isometry3 lookAtPose(const Vec3& position_W, const Vec3& target_W, Rng& rng);
 
+/// How far the robot's reach shell (SamplingConfig::max_reach_m, none = robot.reachRadius(), about
+/// the shoulder T_W_B * shoulder_offset_B) reaches past the exploration volume's top face: the
+/// shell's radius less the distance from the shoulder to the face's nearest point, m. Negative
+/// when the shell misses the top face: look_at "reach" then aims at frontier voxels (docs/ROBOT.md,
+/// Where the arm stands: the FR3 on a pedestal in front of the shelf).
+double reachPastVolumeTop(const robot::RobotModel& robot, const SamplingConfig& cfg, const Aabb& volume);
+
 /// Accepts or rejects a goal configuration (the planner's own collision check, so that every
 /// candidate can be planned to). Called concurrently: it must be thread-safe.
 using GoalCheck = std::function<bool(const VectorX& q)>;
