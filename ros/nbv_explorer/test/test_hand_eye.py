@@ -13,7 +13,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rosharness import Harness  # noqa: E402
+from rosharness import Harness, run_unittests  # noqa: E402
 
 H = Harness("hand_eye")
 
@@ -96,8 +96,4 @@ class HandEyeTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    try:
-        result = unittest.main(exit=False, verbosity=2).result
-    finally:
-        H.stop_all()
-    sys.exit(0 if result.wasSuccessful() else 1)
+    run_unittests(H)
