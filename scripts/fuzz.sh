@@ -45,7 +45,7 @@ for t in "${TARGETS[@]}"; do
   rm -rf "$dir/artifacts"
   mkdir -p "$dir/corpus" "$dir/artifacts"
   cp -r tests/fuzz/corpus/"$t"/. "$dir/corpus/"
-  args=(-max_total_time="$SECONDS_PER_TARGET" -timeout="$TIMEOUT" -rss_limit_mb=2048 -max_len="${MAX_LEN[$t]}"
+  args=(-max_total_time="$SECONDS_PER_TARGET" -timeout="$TIMEOUT" -report_slow_units="$TIMEOUT" -rss_limit_mb=2048 -max_len="${MAX_LEN[$t]}"
         -print_final_stats=1 -artifact_prefix="$dir/artifacts/")
   if [ -n "${DICT[$t]:-}" ]; then args+=(-dict="tests/fuzz/${DICT[$t]}"); fi
   start=$(date +%s)

@@ -279,6 +279,18 @@ TEST(Checkpoint, NoneOrADanglingMapIsRefused) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("map_5.ot"), std::string::npos) << e.what();
   }
+  // A name the OS refuses to look up (over NAME_MAX; found by fuzz_checkpoint) is missing too,
+  // not a filesystem_error escaping the loader.
+  const std::string long_name = "map_" + std::string(300, '7') + ".ot";
+  std::ofstream(run / "checkpoint" / "state.json") << R"({"format": "nbv-checkpoint/1", "map": ")" << long_name
+                                                    << R"(", "loop": )" << toJson(sampleState()).dump()
+                                                    << R"(, "front_end": {}, "writer": {}})";
+  try {
+    loadCheckpoint(run.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
   std::ofstream(run / "checkpoint" / "state.json") << "{ not json";
   EXPECT_THROW(loadCheckpoint(run.string()), InputError);
   fs::remove_all(run);
