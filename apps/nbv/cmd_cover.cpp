@@ -1,6 +1,8 @@
-// `nbv cover`: how few views could cover a scene, from its coverage oracle's poses
-// (nbv/simulation/view_cover.hpp). Prints the greedy cover and a lower bound; --json writes them.
+// `nbv cover`: how few views could cover a scene, from its coverage oracle's poses or from the
+// candidates runs sampled (nbv/simulation/view_cover.hpp). Prints the greedy cover and a lower
+// bound; --json writes them.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,7 +37,9 @@ void candidateViews(const std::string& dir, int dof, std::vector<simulation::Arm
   std::error_code ec;
   if (!fs::is_directory(it, ec)) throw InputError(dir, "--from-runs", "no iterations/ directory: not a run directory");
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(it)) if (e.path().extension() == ".json") files.push_back(e.path());
+  for (const auto& e : fs::directory_iterator(it, ec))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  if (ec) throw InputError(it.string(), "--from-runs", "cannot list the directory: " + ec.message());
   std::sort(files.begin(), files.end());
   for (const fs::path& f : files) {
     std::ifstream in(f);
@@ -49,9 +53,14 @@ void candidateViews(const std::string& dir, int dof, std::vector<simulation::Arm
         if (static_cast<int>(joints.size()) != dof)
           throw InputError(f.string(), "candidates.joints",
                            std::to_string(joints.size()) + " joints; this scene's robot has " + std::to_string(dof));
+        const Vec3 position(p.at(0), p.at(1), p.at(2));
+        const Quat rotation(q.at(0).get<double>(), q.at(1), q.at(2), q.at(3));
+        const bool finite = position.allFinite() && rotation.coeffs().allFinite() &&
+                            std::all_of(joints.begin(), joints.end(), [](double x) { return std::isfinite(x); });
+        if (!finite || rotation.norm() < 1e-6)
+          throw InputError(f.string(), "candidates", "a candidate's position, quaternion or joints are not finite, or its quaternion is zero");
         simulation::ArmView v;
-        v.T_W_C = makeIsometry(Vec3(p.at(0), p.at(1), p.at(2)),
-                               Quat(q.at(0).get<double>(), q.at(1), q.at(2), q.at(3)).normalized());
+        v.T_W_C = makeIsometry(position, rotation.normalized());
         v.q = Eigen::Map<const VectorX>(joints.data(), dof);
         out.push_back(std::move(v));
       }
